@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.20)
+project(loopdyn VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(LOOPDYN_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(LOOPDYN_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
+
+add_library(loopdyn
+  src/io/load_model.cpp
+  src/model/build_model.cpp
+  src/kinematics/implicit_constraints.cpp
+  src/kinematics/assembly.cpp
+  src/kinematics/explicit_constraints.cpp
+)
+add_library(loopdyn::loopdyn ALIAS loopdyn)
+target_include_directories(loopdyn PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(loopdyn PUBLIC Eigen3::Eigen PkgConfig::GINAC fmt::fmt PRIVATE yaml-cpp)
+target_compile_options(loopdyn PRIVATE -Wall -Wextra)
+
+add_executable(loopdyn_cli tools/loopdyn.cpp tools/report.cpp)
+set_target_properties(loopdyn_cli PROPERTIES OUTPUT_NAME loopdyn)
+target_link_libraries(loopdyn_cli PRIVATE loopdyn nlohmann_json::nlohmann_json CLI11::CLI11)
+target_compile_options(loopdyn_cli PRIVATE -Wall -Wextra)
+
+install(TARGETS loopdyn loopdyn_cli EXPORT loopdynTargets
+  ARCHIVE DESTINATION lib LIBRARY DESTINATION lib RUNTIME DESTINATION bin)
+install(DIRECTORY include/ DESTINATION include)
+
+if(LOOPDYN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(LOOPDYN_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,83 @@
+#pragma once
+/// \file implicit_constraints.hpp
+/// Implicit loop-closure constraints h(q1, q2) = 0 and their derivatives (seed 2.3.4).
+///
+/// Per loop, with the closing (virtual) frame a and its target frame b expressed in the loop's
+/// ancestor frame (so h depends on loop joints only):
+///  - planar loop (all revolute axes parallel to the normal n, prismatic axes in the plane):
+///    h = (e1 . dp, e2 . dp, h_r), dp = p_a - p_b, h_r the angle of R_b^T R_a about n
+///    (seed eq. 2.16-2.19);
+///  - spatial loop: h = (dp, vee(R_e - R_e^T) / 2), R_e = R_b^T R_a.
+/// All loops are stacked in loop order. J = dh/dq = [J1 J2] (columns of q = [q1; q2]),
+/// qd2 = B qd1 with B = -J2^-1 J1 (seed 2.20-2.22), qdd2 = B qdd1 + Bdot qd1 with
+/// Bdot qd1 = -J2^-1 (Jdot qd).
+
+#include <cmath>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "loopdyn/kinematics/forward_kinematics.hpp"
+
+namespace loopdyn {
+
+/// Residual of one loop from the frame poses T_0_j (any scalar). Writes loop.n_eq values.
+template <class S>
+void loop_residual(const Loop& loop, const std::vector<Pose<S>>& T0, S* h) {
+  using std::atan2;
+  const Pose<S> Tinv = T0[loop.ancestor].inverse();
+  const Pose<S> Ta = Tinv * T0[loop.closing];
+  const Pose<S> Tb = Tinv * T0[loop.target];
+  const Vec3<S> dp = Ta.p - Tb.p;
+  const Mat3<S> Re = Tb.R.transpose() * Ta.R;
+  const Vec3<S> w{(Re(2, 1) - Re(1, 2)) / S(2), (Re(0, 2) - Re(2, 0)) / S(2), (Re(1, 0) - Re(0, 1)) / S(2)};
+  if (loop.planar) {
+    const Vec3<S> e1{S(loop.e1.x), S(loop.e1.y), S(loop.e1.z)};
+    const Vec3<S> e2{S(loop.e2.x), S(loop.e2.y), S(loop.e2.z)};
+    const Vec3<S> n{S(loop.normal.x), S(loop.normal.y), S(loop.normal.z)};
+    const Vec3<S> m = Tb.R.transpose() * n;  // the normal in frame b
+    h[0] = dot(e1, dp);
+    h[1] = dot(e2, dp);
+    h[2] = atan2(dot(m, w), (Re(0, 0) + Re(1, 1) + Re(2, 2) - S(1)) / S(2));
+  } else {
+    h[0] = dp.x; h[1] = dp.y; h[2] = dp.z;
+    h[3] = w.x; h[4] = w.y; h[5] = w.z;
+  }
+}
+
+/// Stacked residual h(q) of all loops.
+template <class S>
+std::vector<S> constraint_residual(const Model& model, const CoordState<S>& st) {
+  const auto T0 = forward_kinematics(model, st);
+  std::vector<S> h(model.n_constraint_eq);
+  int row = 0;
+  for (const Loop& loop : model.loops) {
+    loop_residual(loop, T0, h.data() + row);
+    row += loop.n_eq;
+  }
+  return h;
+}
+
+Eigen::VectorXd constraint_residual(const Model& model, const std::vector<double>& q);
+
+/// Full 6-D closure error of one loop (max of |dp| and the rotation angle), for diagnostics.
+double loop_closure_error(const Model& model, const Loop& loop, const std::vector<Pose<double>>& T0);
+
+/// Analytic Jacobian J = dh/dq (n_eq x n), from the geometric Jacobians of both loop branches.
+Eigen::MatrixXd constraint_jacobian(const Model& model, const std::vector<double>& q);
+
+/// Jdot * qd (exact, by second-order Taylor propagation of h along q + t qd).
+Eigen::VectorXd constraint_bias(const Model& model, const std::vector<double>& q, const std::vector<double>& qd);
+
+/// Passive rates from the implicit form at a closed configuration q.
+struct ImplicitRates {
+  Eigen::MatrixXd J1, J2, B;    ///< B = -J2^-1 J1 (least squares when equations are redundant)
+  Eigen::VectorXd qd2, qdd2;    ///< filled when qd1 (and qdd1) are given
+  Eigen::VectorXd bias;         ///< Bdot qd1 = -J2^-1 Jdot qd
+};
+
+/// Throws NumericalError when J2 is singular here (names the loop and the singular value).
+ImplicitRates implicit_rates(const Model& model, const std::vector<double>& q, const Eigen::VectorXd* qd1 = nullptr,
+                             const Eigen::VectorXd* qdd1 = nullptr);
+
+}  // namespace loopdyn

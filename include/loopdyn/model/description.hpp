@@ -1,0 +1,52 @@
+#pragma once
+/// \file description.hpp
+/// A parsed description file before semantic checks: what the user wrote, with positions.
+/// `io/load_model` produces it; `build_model` turns it into a `Model` (loops, reference).
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "loopdyn/model/model.hpp"
+
+namespace loopdyn {
+
+struct Description {
+  std::string file;
+  std::string name;
+  Vec3<double> gravity{0, 0, -9.81};
+  std::vector<Constant> constants;
+
+  struct FrameSpec {
+    Frame frame;  ///< id, pred, type, active, var, parameters, closes (coord and poses unset)
+    SourceLoc pred_loc, closes_loc, active_loc, var_loc;
+  };
+  std::vector<FrameSpec> frames;  ///< in file order (ids 1..N)
+  std::vector<Body> bodies;
+  std::vector<SourceLoc> body_frame_locs;
+
+  struct Value {
+    std::string name;
+    double value = 0;
+    SourceLoc loc;
+  };
+  bool has_reference = false;
+  SourceLoc reference_loc;
+  std::vector<double> reference_q;
+  SourceLoc reference_q_loc;
+  std::vector<Value> reference_passive;
+
+  struct Limit {
+    std::string name;
+    double lo = 0, hi = 0;
+    SourceLoc loc;
+  };
+  std::vector<Limit> limits;
+};
+
+/// Semantic checks, loop detection, reference refinement and loop classification.
+/// Throws InputError (with FILE:LINE:COL) for inconsistent descriptions.
+Model build_model(const Description& d);
+
+}  // namespace loopdyn

@@ -1,0 +1,148 @@
+#pragma once
+/// \file model.hpp
+/// The robot model: frames in modified Denavit-Hartenberg notation (Khalil-Kleinfinger), the
+/// bodies on them, the closed loops found from the `closes:` frames, and the consistent
+/// reference configuration. Built once by `build_model` and never changed by an algorithm.
+///
+/// Coordinates: the full vector q = [q1; q2] holds the active (minimal) coordinates q1 in frame
+/// order, then the passive coordinates q2 in frame order. `Frame::coord` indexes into it.
+/// Transform of frame j (seed eq. 2.3-2.4):
+///   T(pred->j) = Rz(beta) Tz(b) Rx(alpha) Tx(a) Rz(theta) Tz(d),
+///   revolute: theta := theta + q + offset; prismatic: d := d + q + offset.
+/// loopdyn splits it as T = Pre * Motion(q) * Post with Motion = Rz(q) (revolute) or Tz(q)
+/// (prismatic), so every algorithm sees the joint variable in one place.
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <ginac/ginac.h>
+
+#include "loopdyn/math/pose.hpp"
+#include "loopdyn/model/errors.hpp"
+
+namespace loopdyn {
+
+enum class JointType { Revolute, Prismatic, Fixed };
+
+/// A geometric quantity: the expression as written (in the symbols of the constants) and its value.
+struct Param {
+  GiNaC::ex expr = 0;
+  double value = 0;
+};
+
+struct Constant {
+  std::string name;
+  GiNaC::symbol symbol;
+  GiNaC::ex expr;  ///< in the symbols of earlier constants
+  double value = 0;
+  SourceLoc loc;
+  bool used = false;  ///< referenced by a frame parameter or another used constant
+};
+
+struct Frame {
+  int id = 0;
+  int pred = -1;  ///< predecessor frame v(j); -1 only for the base frame 0
+  JointType type = JointType::Fixed;
+  bool active = false;
+  std::string var;  ///< coordinate name (empty for fixed frames)
+  Param offset, beta, b, alpha, a, theta, d;
+  int closes = -1;  ///< for a virtual frame: the id of the frame it must coincide with
+  int coord = -1;   ///< index into q = [q1; q2], -1 for fixed frames
+  Pose<double> pre, post;  ///< T(pred->j) = pre * Motion(q) * post
+  SourceLoc loc;
+};
+
+/// The 10 standard inertial parameters of one body about its frame origin, in Khalil's order
+/// XX XY XZ YY YZ ZZ MX MY MZ M (seed eq. 2.27). Tensor entries: off-diagonals are
+/// -integral(x y dm). Units kg m^2, kg m, kg.
+struct Body {
+  int frame = 0;
+  std::string name;
+  std::array<double, 10> standard{};
+  SourceLoc loc;
+};
+
+enum class LoopClass { FourBar, Parallelogram, General };
+enum class GrashofClass { NotApplicable, Grashof, ChangePoint, NonGrashof };
+
+/// One element of a loop's closure cycle: a constant transform or the motion of one joint,
+/// traversed forwards (+1: Motion(q)) or towards the root (-1: Motion(-q)).
+struct CycleElement {
+  bool is_joint = false;
+  Pose<double> T;  ///< constant transform (when !is_joint)
+  int frame = -1;  ///< joint frame (when is_joint)
+  int dir = 1;
+};
+
+/// A pivot of a planar loop: where one or more loop joints meet, in the loop's ancestor frame.
+struct Vertex {
+  std::vector<int> frames;
+  Vec3<double> position;  ///< at the reference configuration
+};
+
+/// How a loop's passive coordinates are obtained in explicit form.
+struct ExplicitPlan {
+  enum class Kind { None, CircleCircle, CircleLine, Parallelogram };
+  Kind kind = Kind::None;
+  std::string reason;           ///< why there is no explicit form (Kind::None)
+  std::array<int, 3> elem{};    ///< cycle indices of the three unknown joints U1, U2, U3
+  int prismatic = -1;           ///< which of U1..U3 is prismatic (CircleLine), else -1
+  int rotation = 1;             ///< which of U1..U3 follows from the rotation closure
+  int branch = 1;               ///< sign of the intersection chosen at the reference
+  Vec3<double> normal_f1{0, 0, 1};  ///< loop normal in the frame F1 before U1
+  double branch_margin = 0;     ///< distance between the two intersection points at the reference
+  // Parallelogram identities: q_u = c_u + sum_k S(u,k) q_k, S integer.
+  std::vector<int> unknown_coords, known_coords;
+  std::vector<std::vector<int>> S;
+  std::vector<double> c;
+};
+
+struct Loop {
+  int index = 0;
+  int closing = 0;   ///< the virtual frame with `closes:`
+  int target = 0;    ///< the frame it must coincide with
+  int ancestor = 0;  ///< nearest common predecessor of both
+  std::vector<int> path_a, path_b;  ///< frames from the ancestor (exclusive) to closing / target
+  std::vector<CycleElement> cycle;  ///< T_anc->closing * (T_anc->target)^-1 = I when closed
+  std::vector<int> joint_frames;    ///< moving joints of the loop in cycle order
+  bool planar = false;
+  int n_eq = 6;                     ///< 3 (planar: h_tx, h_ty, h_r) or 6 (spatial)
+  Vec3<double> normal, e1, e2;      ///< plane normal and in-plane basis, ancestor frame
+  LoopClass cls = LoopClass::General;
+  std::vector<Vertex> vertices;     ///< planar revolute loops: distinct pivots in cycle order
+  std::vector<double> sides;        ///< |V1V2|, |V2V3|, ... (four-bars)
+  double parallelogram_mismatch = 0;  ///< max | |opposite side| difference | (parallelograms)
+  GrashofClass grashof = GrashofClass::NotApplicable;
+  std::string grashof_detail;
+  std::vector<int> solves;  ///< passive coordinates this loop determines (explicit order)
+  ExplicitPlan plan;
+};
+
+struct Model {
+  std::string name;
+  std::string file;  ///< the description file, for messages
+  Vec3<double> gravity{0, 0, -9.81};
+  std::vector<Constant> constants;
+  std::vector<Frame> frames;  ///< frames[j] has id j; frames[0] is the base
+  std::vector<Body> bodies;
+  std::vector<int> coord_frame;         ///< coordinate index -> frame id
+  std::vector<std::string> coord_name;  ///< coordinate index -> name
+  int n_active = 0, n_passive = 0;
+  std::vector<double> q_ref;  ///< consistent reference, all coordinates (refined by Newton)
+  std::vector<double> q_ref_given;  ///< passive values as written in the file
+  std::vector<std::optional<std::array<double, 2>>> limits;  ///< per active coordinate
+  std::vector<Loop> loops;
+  std::vector<int> explicit_order;  ///< loops in an order solvable one after another
+  bool has_explicit = false;        ///< every loop has an explicit form
+  int n_constraint_eq = 0, constraint_rank = 0, passive_rank = 0;
+  std::vector<std::string> warnings;
+
+  int n() const { return n_active + n_passive; }
+  /// Coordinate index of a name, or -1.
+  int coord_index(const std::string& name) const;
+  bool is_revolute(int coord) const { return frames[coord_frame[coord]].type == JointType::Revolute; }
+};
+
+}  // namespace loopdyn

@@ -1,0 +1,394 @@
+#include "loopdyn/io/load_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+namespace loopdyn {
+
+std::string located_message(const std::string& file, SourceLoc loc, const std::string& message) {
+  if (loc.line > 0) return fmt::format("{}:{}:{}: error: {}", file, loc.line, loc.col, message);
+  return fmt::format("{}: error: {}", file, message);
+}
+
+namespace {
+
+SourceLoc loc_of(const YAML::Node& n) {
+  const YAML::Mark m = n.Mark();
+  if (m.line < 0) return {};
+  return {m.line + 1, m.column + 1};
+}
+
+const char* type_name(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Map: return "a mapping";
+    case YAML::NodeType::Sequence: return "a list";
+    case YAML::NodeType::Scalar: return "a scalar";
+    case YAML::NodeType::Null: return "empty";
+    default: return "undefined";
+  }
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
+  return s;
+}
+
+/// Parser state: the file name for messages and the constants' symbol table.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) { table_["pi"] = GiNaC::Pi; }
+
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& msg) const { fail(loc_of(n), msg); }
+  [[noreturn]] void fail(SourceLoc loc, const std::string& msg) const {
+    throw InputError(located_message(file_, loc, msg));
+  }
+
+  void require_map(const YAML::Node& n, const std::string& what) const {
+    if (!n.IsMap()) fail(n, fmt::format("{} must be a mapping (key: value), got {}", what, type_name(n)));
+  }
+  void require_seq(const YAML::Node& n, const std::string& what) const {
+    if (!n.IsSequence()) fail(n, fmt::format("{} must be a list, got {}", what, type_name(n)));
+  }
+
+  /// Rejects keys outside `allowed`, naming the allowed ones.
+  void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed, const std::string& where) const {
+    for (const auto& kv : map) {
+      const std::string key = kv.first.Scalar();
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+        fail(kv.first, fmt::format("unknown key '{}' in {}; allowed keys: {}", key, where, join(allowed)));
+    }
+  }
+
+  std::string scalar(const YAML::Node& n, const std::string& what) const {
+    if (!n.IsScalar()) fail(n, fmt::format("{} must be a single value, got {}", what, type_name(n)));
+    return n.Scalar();
+  }
+
+  /// Parses a scalar as an expression of the constants defined so far.
+  GiNaC::ex expression(const YAML::Node& n, const std::string& what) const {
+    const std::string text = scalar(n, what);
+    std::string lower = text;
+    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+    for (const char* bad : {"nan", ".nan", "inf", ".inf", "-.inf", "+.inf", "-inf", "+inf", "infinity"})
+      if (lower == bad) fail(n, fmt::format("{} is '{}': NaN and Inf are not allowed; give a finite number", what, text));
+    try {
+      GiNaC::parser p(table_, true);
+      return p(text);
+    } catch (const std::invalid_argument& e) {
+      std::string m = e.what();
+      const auto q1 = m.find('"'), q2 = m.rfind('"');
+      if (q1 != std::string::npos && q2 > q1)
+        fail(n, fmt::format("{}: '{}' names no constant defined before this point (defined: {}); define it under "
+                            "'constants:' above its first use",
+                            what, m.substr(q1 + 1, q2 - q1 - 1), defined_names()));
+      fail(n, fmt::format("{}: cannot read '{}' as an expression: {}", what, text, m));
+    } catch (const std::exception&) {
+      fail(n, fmt::format("{}: cannot read '{}' as a number or expression (use numbers, constants, + - * / ^, "
+                          "sin cos tan sqrt atan2 ..., pi)",
+                          what, text));
+    }
+  }
+
+  double evaluate(const GiNaC::ex& e, const YAML::Node& n, const std::string& what) const {
+    GiNaC::ex v;
+    try {
+      v = GiNaC::evalf(e.subs(values_));
+    } catch (const std::exception& ex) {
+      fail(n, fmt::format("{}: cannot evaluate '{}': {}", what, n.Scalar(), ex.what()));
+    }
+    if (!GiNaC::is_a<GiNaC::numeric>(v) || !GiNaC::ex_to<GiNaC::numeric>(v).is_real())
+      fail(n, fmt::format("{}: '{}' does not evaluate to a real number (got {})", what, n.Scalar(), to_string(v)));
+    const double d = GiNaC::ex_to<GiNaC::numeric>(v).to_double();
+    if (!std::isfinite(d)) fail(n, fmt::format("{}: '{}' evaluates to {}, not a finite number", what, n.Scalar(), d));
+    return d;
+  }
+
+  Param param(const YAML::Node& n, const std::string& what) const {
+    Param p;
+    p.expr = expression(n, what);
+    p.value = evaluate(p.expr, n, what);
+    return p;
+  }
+  double number(const YAML::Node& n, const std::string& what) const { return param(n, what).value; }
+
+  int integer(const YAML::Node& n, const std::string& what) const {
+    const std::string s = scalar(n, what);
+    try {
+      size_t pos = 0;
+      const int v = std::stoi(s, &pos);
+      if (pos == s.size()) return v;
+    } catch (const std::exception&) {
+    }
+    fail(n, fmt::format("{} must be an integer, got '{}'", what, s));
+  }
+
+  bool boolean(const YAML::Node& n, const std::string& what) const {
+    const std::string s = scalar(n, what);
+    if (s == "true" || s == "yes" || s == "True") return true;
+    if (s == "false" || s == "no" || s == "False") return false;
+    fail(n, fmt::format("{} must be true or false, got '{}'", what, s));
+  }
+
+  std::vector<double> vector(const YAML::Node& n, size_t len, const std::string& what) const {
+    require_seq(n, what);
+    if (len && n.size() != len) fail(n, fmt::format("{} must have {} values, got {}", what, len, n.size()));
+    std::vector<double> v;
+    for (size_t i = 0; i < n.size(); ++i) v.push_back(number(n[i], fmt::format("{}[{}]", what, i)));
+    return v;
+  }
+
+  void add_constant(Constant& c) {
+    if (table_.count(c.name)) throw std::logic_error("duplicate");
+    table_[c.name] = c.symbol;
+    values_.append(c.symbol == c.value);
+  }
+  bool defined(const std::string& name) const { return table_.count(name) > 0; }
+
+ private:
+  std::string defined_names() const {
+    std::vector<std::string> v;
+    for (const auto& kv : table_)
+      if (kv.first != "pi") v.push_back(kv.first);
+    return v.empty() ? "none" : join(v);
+  }
+  static std::string to_string(const GiNaC::ex& e) {
+    std::ostringstream os;
+    os << e;
+    return os.str();
+  }
+
+  std::string file_;
+  GiNaC::symtab table_;
+  GiNaC::lst values_;
+};
+
+bool valid_identifier(const std::string& s) {
+  if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
+  return std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isalnum(c) || c == '_'; });
+}
+
+/// Inertia tensor entries from a {xx, yy, zz, xy, xz, yz} mapping.
+std::array<double, 6> read_tensor(const Reader& r, const YAML::Node& n, const std::string& what) {
+  r.require_map(n, what);
+  r.check_keys(n, {"xx", "yy", "zz", "xy", "xz", "yz"}, what);
+  auto get = [&](const char* k) { return n[k] ? r.number(n[k], what + "." + k) : 0.0; };
+  return {get("xx"), get("xy"), get("xz"), get("yy"), get("yz"), get("zz")};  // XX XY XZ YY YZ ZZ
+}
+
+Body read_body(const Reader& r, const YAML::Node& n, size_t index) {
+  const std::string where = fmt::format("bodies[{}]", index);
+  r.require_map(n, where);
+  r.check_keys(n, {"frame", "name", "mass", "com", "inertia_com", "inertia_origin", "standard"}, where);
+  Body b;
+  b.loc = loc_of(n);
+  if (!n["frame"]) r.fail(n, where + " needs 'frame: ID' (the frame the body sits on)");
+  b.frame = r.integer(n["frame"], where + ".frame");
+  b.name = n["name"] ? r.scalar(n["name"], where + ".name") : fmt::format("body{}", b.frame);
+  const bool has_std = static_cast<bool>(n["standard"]);
+  const bool has_mass = n["mass"] || n["com"] || n["inertia_com"] || n["inertia_origin"];
+  if (has_std && has_mass)
+    r.fail(n, where + ": give either 'standard: [XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, M]' or 'mass'/'com'/"
+                      "'inertia_com' (or 'inertia_origin'), not both");
+  if (has_std) {
+    const auto v = r.vector(n["standard"], 10, where + ".standard");
+    std::copy(v.begin(), v.end(), b.standard.begin());
+    if (b.standard[9] < 0) r.fail(n["standard"], where + ".standard: the mass M (10th value) must not be negative");
+    return b;
+  }
+  if (!n["mass"]) r.fail(n, where + " needs 'mass' (kg), or 'standard: [10 values]'");
+  const double m = r.number(n["mass"], where + ".mass");
+  if (m < 0) r.fail(n["mass"], fmt::format("{}.mass is {}; a mass must not be negative", where, m));
+  const auto c = n["com"] ? r.vector(n["com"], 3, where + ".com") : std::vector<double>{0, 0, 0};
+  if (n["inertia_com"] && n["inertia_origin"])
+    r.fail(n, where + ": give 'inertia_com' (about the centre of mass) or 'inertia_origin' (about the frame "
+                      "origin), not both");
+  std::array<double, 6> I{};  // XX XY XZ YY YZ ZZ
+  if (n["inertia_origin"]) {
+    I = read_tensor(r, n["inertia_origin"], where + ".inertia_origin");
+  } else if (n["inertia_com"]) {
+    I = read_tensor(r, n["inertia_com"], where + ".inertia_com");
+    // Steiner: I_O = I_C + m (|c|^2 E - c c^T)
+    const double cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+    I[0] += m * (cc - c[0] * c[0]);
+    I[1] -= m * c[0] * c[1];
+    I[2] -= m * c[0] * c[2];
+    I[3] += m * (cc - c[1] * c[1]);
+    I[4] -= m * c[1] * c[2];
+    I[5] += m * (cc - c[2] * c[2]);
+  }
+  for (int i = 0; i < 6; ++i) b.standard[i] = I[i];
+  b.standard[6] = m * c[0];
+  b.standard[7] = m * c[1];
+  b.standard[8] = m * c[2];
+  b.standard[9] = m;
+  return b;
+}
+
+}  // namespace
+
+Description parse_description(const std::string& text, const std::string& file) {
+  Reader r(file);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(located_message(file, {e.mark.line + 1, e.mark.column + 1}, "malformed YAML: " + e.msg));
+  }
+  if (!root.IsMap())
+    throw InputError(located_message(file, loc_of(root), "a description file is a YAML mapping starting with "
+                                                         "'loopdyn: 1'; see docs/format.md"));
+  r.check_keys(root, {"loopdyn", "name", "gravity", "constants", "frames", "bodies", "reference", "limits"},
+               "the top level");
+  Description d;
+  d.file = file;
+  if (!root["loopdyn"]) r.fail(root, "missing 'loopdyn: 1' (the format version) at the top level");
+  if (r.scalar(root["loopdyn"], "loopdyn") != "1")
+    r.fail(root["loopdyn"], fmt::format("format version '{}' is not supported; this loopdyn reads 'loopdyn: 1'",
+                                        root["loopdyn"].Scalar()));
+  d.name = root["name"] ? r.scalar(root["name"], "name") : "robot";
+
+  // constants: in order, each an expression of earlier ones
+  if (const YAML::Node cs = root["constants"]) {
+    if (!cs.IsNull()) {
+      r.require_map(cs, "constants");
+      for (const auto& kv : cs) {
+        Constant c;
+        c.name = kv.first.Scalar();
+        c.loc = loc_of(kv.first);
+        if (!valid_identifier(c.name) || c.name == "pi")
+          r.fail(kv.first, fmt::format("constant name '{}' is not allowed: use letters, digits and _, starting with "
+                                       "a letter, and not 'pi'",
+                                       c.name));
+        if (r.defined(c.name)) r.fail(kv.first, fmt::format("constant '{}' is defined twice", c.name));
+        c.symbol = GiNaC::symbol(c.name);
+        c.expr = r.expression(kv.second, "constant " + c.name);
+        c.value = r.evaluate(c.expr, kv.second, "constant " + c.name);
+        r.add_constant(c);
+        d.constants.push_back(c);
+      }
+    }
+  }
+
+  if (root["gravity"]) {
+    const auto g = r.vector(root["gravity"], 3, "gravity");
+    d.gravity = {g[0], g[1], g[2]};
+  }
+
+  // frames
+  if (!root["frames"]) r.fail(root, "missing 'frames:' (the MDH rows, frame 1 first)");
+  const YAML::Node fs = root["frames"];
+  r.require_seq(fs, "frames");
+  if (fs.size() == 0) r.fail(fs, "'frames' is empty; a robot needs at least one frame");
+  const std::vector<std::string> frame_keys = {"id", "pred", "joint", "active", "var", "offset", "beta",
+                                               "b", "alpha", "a", "theta", "d", "closes"};
+  for (size_t i = 0; i < fs.size(); ++i) {
+    const YAML::Node fn = fs[i];
+    const std::string where = fmt::format("frames[{}]", i);
+    r.require_map(fn, where);
+    r.check_keys(fn, frame_keys, where);
+    Description::FrameSpec spec;
+    Frame& f = spec.frame;
+    f.loc = loc_of(fn);
+    if (!fn["id"]) r.fail(fn, where + " needs 'id'");
+    f.id = r.integer(fn["id"], where + ".id");
+    if (f.id != static_cast<int>(i) + 1)
+      r.fail(fn["id"], fmt::format("frame ids must be 1, 2, ... in list order: entry {} has id {}, expected {}", i + 1,
+                                   f.id, i + 1));
+    const std::string fw = fmt::format("frame {}", f.id);
+    if (!fn["pred"]) r.fail(fn, fw + " needs 'pred' (its predecessor frame, 0 for the base)");
+    f.pred = r.integer(fn["pred"], fw + ".pred");
+    spec.pred_loc = loc_of(fn["pred"]);
+    if (!fn["joint"]) r.fail(fn, fw + " needs 'joint: revolute | prismatic | fixed'");
+    const std::string jt = r.scalar(fn["joint"], fw + ".joint");
+    if (jt == "revolute") f.type = JointType::Revolute;
+    else if (jt == "prismatic") f.type = JointType::Prismatic;
+    else if (jt == "fixed") f.type = JointType::Fixed;
+    else r.fail(fn["joint"], fmt::format("{}.joint is '{}'; allowed: revolute, prismatic, fixed", fw, jt));
+    if (fn["active"]) {
+      f.active = r.boolean(fn["active"], fw + ".active");
+      spec.active_loc = loc_of(fn["active"]);
+    }
+    if (fn["var"]) {
+      f.var = r.scalar(fn["var"], fw + ".var");
+      spec.var_loc = loc_of(fn["var"]);
+      if (!valid_identifier(f.var))
+        r.fail(fn["var"], fmt::format("{}.var '{}' is not a valid coordinate name (letters, digits, _)", fw, f.var));
+    }
+    auto get = [&](const char* key) {
+      return fn[key] ? r.param(fn[key], fmt::format("{}.{}", fw, key)) : Param{};
+    };
+    f.offset = get("offset");
+    f.beta = get("beta");
+    f.b = get("b");
+    f.alpha = get("alpha");
+    f.a = get("a");
+    f.theta = get("theta");
+    f.d = get("d");
+    if (fn["closes"]) {
+      f.closes = r.integer(fn["closes"], fw + ".closes");
+      spec.closes_loc = loc_of(fn["closes"]);
+    }
+    d.frames.push_back(spec);
+  }
+
+  if (const YAML::Node bs = root["bodies"]) {
+    if (!bs.IsNull()) {
+      r.require_seq(bs, "bodies");
+      for (size_t i = 0; i < bs.size(); ++i) {
+        d.bodies.push_back(read_body(r, bs[i], i));
+        d.body_frame_locs.push_back(loc_of(bs[i]["frame"]));
+      }
+    }
+  }
+
+  if (const YAML::Node ref = root["reference"]) {
+    r.require_map(ref, "reference");
+    r.check_keys(ref, {"q", "passive"}, "reference");
+    d.has_reference = true;
+    d.reference_loc = loc_of(ref);
+    if (!ref["q"]) r.fail(ref, "reference needs 'q: [...]' (the active coordinates in frame order)");
+    d.reference_q = r.vector(ref["q"], 0, "reference.q");
+    d.reference_q_loc = loc_of(ref["q"]);
+    if (const YAML::Node p = ref["passive"]) {
+      r.require_map(p, "reference.passive");
+      for (const auto& kv : p)
+        d.reference_passive.push_back({kv.first.Scalar(), r.number(kv.second, "reference.passive." + kv.first.Scalar()),
+                                       loc_of(kv.first)});
+    }
+  }
+
+  if (const YAML::Node lim = root["limits"]) {
+    if (!lim.IsNull()) {
+      r.require_map(lim, "limits");
+      for (const auto& kv : lim) {
+        const std::string nm = kv.first.Scalar();
+        const auto v = r.vector(kv.second, 2, "limits." + nm);
+        if (!(v[0] < v[1]))
+          r.fail(kv.second, fmt::format("limits.{}: the lower limit {} must be below the upper limit {}", nm, v[0], v[1]));
+        d.limits.push_back({nm, v[0], v[1], loc_of(kv.first)});
+      }
+    }
+  }
+  return d;
+}
+
+Model load_model_from_string(const std::string& text, const std::string& file) {
+  return build_model(parse_description(text, file));
+}
+
+Model load_model(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("error: cannot open '{}': no such file or not readable", path));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return load_model_from_string(ss.str(), path);
+}
+
+}  // namespace loopdyn

@@ -1,0 +1,123 @@
+#include "loopdyn/kinematics/assembly.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "loopdyn/kinematics/implicit_constraints.hpp"
+
+namespace loopdyn {
+
+namespace {
+
+double max_abs(const Eigen::VectorXd& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
+
+std::string format_vector(const std::vector<double>& v, size_t n) {
+  std::string s;
+  for (size_t i = 0; i < n; ++i) s += fmt::format("{}{:.6g}", i ? ", " : "", v[i]);
+  return s;
+}
+
+/// The loop whose equations hold the largest residual, and that residual.
+std::pair<const Loop*, double> worst_loop(const Model& model, const Eigen::VectorXd& h) {
+  const Loop* worst = nullptr;
+  double r = -1;
+  int row = 0;
+  for (const Loop& loop : model.loops) {
+    const double v = h.segment(row, loop.n_eq).cwiseAbs().maxCoeff();
+    if (v > r) {
+      r = v;
+      worst = &loop;
+    }
+    row += loop.n_eq;
+  }
+  return {worst, r};
+}
+
+}  // namespace
+
+int passive_jacobian_sign(const Model& model, const std::vector<double>& q) {
+  if (model.n_passive == 0 || model.n_constraint_eq != model.n_passive) return 0;
+  const Eigen::MatrixXd J2 = constraint_jacobian(model, q).rightCols(model.n_passive);
+  const double det = J2.determinant();
+  return det > 0 ? 1 : (det < 0 ? -1 : 0);
+}
+
+std::vector<double> newton_passive(const Model& model, const std::vector<double>& q1, std::vector<double> q,
+                                   NewtonReport* report) {
+  const int n1 = model.n_active, n2 = model.n_passive;
+  for (int i = 0; i < n1; ++i) q[i] = q1[i];
+  if (n2 == 0) return q;
+  Eigen::VectorXd h = constraint_residual(model, q);
+  double norm = h.norm();
+  int it = 0;
+  for (; it < 60 && max_abs(h) > 1e-15; ++it) {
+    const Eigen::MatrixXd J2 = constraint_jacobian(model, q).rightCols(n2);
+    const Eigen::VectorXd step = -J2.colPivHouseholderQr().solve(h);
+    if (!step.allFinite()) break;
+    double alpha = 1.0;
+    std::vector<double> trial = q;
+    Eigen::VectorXd ht;
+    bool improved = false;
+    for (int ls = 0; ls < 30; ++ls) {
+      for (int i = 0; i < n2; ++i) trial[n1 + i] = q[n1 + i] + alpha * step[i];
+      ht = constraint_residual(model, trial);
+      if (ht.allFinite() && ht.norm() < (1 - 1e-4 * alpha) * norm) {
+        improved = true;
+        break;
+      }
+      alpha /= 2;
+    }
+    if (!improved) break;
+    q = trial;
+    h = ht;
+    norm = h.norm();
+    if (step.cwiseAbs().maxCoeff() * alpha < 1e-16) break;
+  }
+  const double res = max_abs(h);
+  if (report) *report = {it, res};
+  if (!(res < 1e-10)) {
+    const auto [loop, r] = worst_loop(model, h);
+    throw NumericalError(fmt::format(
+        "error: loop {} (frame {} closes frame {}) cannot close at q1 = ({}): residual {:.3g} after {} Newton "
+        "iterations; this pose is outside the loop's workspace (or beyond a singular pose). Choose active values "
+        "within the limits",
+        loop->index + 1, loop->closing, loop->target, format_vector(q1, static_cast<size_t>(n1)), r, it));
+  }
+  return q;
+}
+
+std::vector<double> assemble(const Model& model, const std::vector<double>& q1, const std::vector<double>* q_from,
+                             double max_step, NewtonReport* report) {
+  const int n1 = model.n_active;
+  std::vector<double> q = q_from ? *q_from : model.q_ref;
+  double dist = 0;
+  for (int i = 0; i < n1; ++i) dist = std::max(dist, std::abs(q1[i] - q[i]));
+  const int steps = std::max(1, static_cast<int>(std::ceil(dist / max_step)));
+  const std::vector<double> q1_start(q.begin(), q.begin() + n1);
+  int sign = passive_jacobian_sign(model, q);
+  NewtonReport total;
+  for (int k = 1; k <= steps; ++k) {
+    std::vector<double> qk(static_cast<size_t>(n1));
+    const double t = static_cast<double>(k) / steps;
+    for (int i = 0; i < n1; ++i) qk[i] = q1_start[i] + t * (q1[i] - q1_start[i]);
+    // predictor: first-order step along qd2 = B qd1 would be better; Newton from previous is enough here
+    NewtonReport rep;
+    q = newton_passive(model, qk, q, &rep);
+    total.iterations += rep.iterations;
+    total.residual = rep.residual;
+    const int s = passive_jacobian_sign(model, q);
+    if (sign != 0 && s != 0 && s != sign)
+      throw NumericalError(fmt::format(
+          "error: between q1 = ({}) and q1 = ({}) the mechanism passes a singular pose (det J2 changes sign): a loop "
+          "would switch to its other assembly mode. Stay within the limits or start from a configuration on the "
+          "other side",
+          format_vector(q1_start, n1), format_vector(qk, n1)));
+    if (s != 0) sign = s;
+  }
+  if (report) *report = total;
+  return q;
+}
+
+}  // namespace loopdyn

@@ -1,0 +1,130 @@
+#include "loopdyn/kinematics/implicit_constraints.hpp"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+
+#include "loopdyn/math/jet.hpp"
+
+namespace loopdyn {
+
+Eigen::VectorXd constraint_residual(const Model& model, const std::vector<double>& q) {
+  const auto h = constraint_residual(model, state_from_coordinates(model, q));
+  return Eigen::Map<const Eigen::VectorXd>(h.data(), static_cast<Eigen::Index>(h.size()));
+}
+
+double loop_closure_error(const Model& model, const Loop& loop, const std::vector<Pose<double>>& T0) {
+  (void)model;
+  const Pose<double> Ta = T0[loop.closing], Tb = T0[loop.target];
+  const Vec3<double> dp = Ta.p - Tb.p;
+  const Mat3<double> Re = Tb.R.transpose() * Ta.R;
+  const double c = std::clamp((Re(0, 0) + Re(1, 1) + Re(2, 2) - 1) / 2, -1.0, 1.0);
+  const Vec3<double> w{(Re(2, 1) - Re(1, 2)) / 2, (Re(0, 2) - Re(2, 0)) / 2, (Re(1, 0) - Re(0, 1)) / 2};
+  const double angle = std::atan2(std::sqrt(dot(w, w)), c);
+  return std::max(std::sqrt(dot(dp, dp)), angle);
+}
+
+namespace {
+
+Vec3<double> to_anc(const Mat3<double>& Rt, const Vec3<double>& v) { return Rt * v; }
+
+}  // namespace
+
+Eigen::MatrixXd constraint_jacobian(const Model& model, const std::vector<double>& q) {
+  const auto T0 = forward_kinematics(model, q);
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(model.n_constraint_eq, model.n());
+  int row = 0;
+  for (const Loop& loop : model.loops) {
+    const Pose<double> Tinv = T0[loop.ancestor].inverse();
+    const Pose<double> Ta = Tinv * T0[loop.closing];
+    const Pose<double> Tb = Tinv * T0[loop.target];
+    const Mat3<double> Re = Tb.R.transpose() * Ta.R;
+    const double tr = Re(0, 0) + Re(1, 1) + Re(2, 2);
+    auto add = [&](const std::vector<int>& path, const Vec3<double>& p_end, double sign) {
+      for (int j : path) {
+        const Frame& f = model.frames[j];
+        if (f.type == JointType::Fixed) continue;
+        const Pose<double> Tj = Tinv * T0[j];
+        const Vec3<double> z = Tj.R.col(2);
+        Vec3<double> dp, dw{0, 0, 0};
+        if (f.type == JointType::Revolute) {
+          dp = cross(z, p_end - Tj.p);
+          dw = z;
+        } else {
+          dp = z;
+        }
+        dp = sign * dp;
+        dw = sign * dw;
+        const int c = f.coord;
+        if (loop.planar) {
+          J(row + 0, c) += dot(loop.e1, dp);
+          J(row + 1, c) += dot(loop.e2, dp);
+          J(row + 2, c) += dot(loop.normal, dw);
+        } else {
+          J(row + 0, c) += dp.x;
+          J(row + 1, c) += dp.y;
+          J(row + 2, c) += dp.z;
+          // d/dt vee(Re - Re^T)/2 = (tr(Re) E - Re) u / 2, u = R_b^T dw
+          const Vec3<double> u = to_anc(Tb.R.transpose(), dw);
+          const Vec3<double> Reu = Re * u;
+          J(row + 3, c) += (tr * u.x - Reu.x) / 2;
+          J(row + 4, c) += (tr * u.y - Reu.y) / 2;
+          J(row + 5, c) += (tr * u.z - Reu.z) / 2;
+        }
+      }
+    };
+    add(loop.path_a, Ta.p, 1.0);
+    add(loop.path_b, Tb.p, -1.0);
+    row += loop.n_eq;
+  }
+  return J;
+}
+
+Eigen::VectorXd constraint_bias(const Model& model, const std::vector<double>& q, const std::vector<double>& qd) {
+  using J2d = Jet2<double>;
+  std::vector<J2d> qj(q.size());
+  for (size_t i = 0; i < q.size(); ++i) qj[i] = J2d(q[i], qd[i], 0.0);
+  const auto h = constraint_residual(model, state_from_coordinates(model, qj));
+  Eigen::VectorXd b(static_cast<Eigen::Index>(h.size()));
+  for (size_t i = 0; i < h.size(); ++i) b[static_cast<Eigen::Index>(i)] = h[i].d2;
+  return b;
+}
+
+ImplicitRates implicit_rates(const Model& model, const std::vector<double>& q, const Eigen::VectorXd* qd1,
+                             const Eigen::VectorXd* qdd1) {
+  const int n1 = model.n_active, n2 = model.n_passive;
+  ImplicitRates r;
+  const Eigen::MatrixXd J = constraint_jacobian(model, q);
+  r.J1 = J.leftCols(n1);
+  r.J2 = J.rightCols(n2);
+  if (n2 == 0) {
+    r.B = Eigen::MatrixXd::Zero(0, n1);
+    if (qd1) r.qd2 = Eigen::VectorXd::Zero(0);
+    if (qdd1) r.qdd2 = Eigen::VectorXd::Zero(0);
+    return r;
+  }
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(r.J2);
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(r.J2);
+  const auto& sv = svd.singularValues();
+  const double smax = sv(0), smin = sv(sv.size() - 1);
+  if (!(smin > 1e-10 * std::max(1.0, smax))) {
+    std::string where;
+    for (const Loop& loop : model.loops) where += (where.empty() ? "" : ", ") + fmt::format("loop {}", loop.index + 1);
+    throw NumericalError(fmt::format(
+        "error: the passive Jacobian J2 is singular here (smallest singular value {:.3g}, largest {:.3g}; {}): the "
+        "mechanism is at a singular pose (links collinear) and qd2 = B qd1 is not defined",
+        smin, smax, where));
+  }
+  r.B = -qr.solve(r.J1);
+  if (qd1) {
+    r.qd2 = r.B * (*qd1);
+    std::vector<double> qd(q.size());
+    for (int i = 0; i < n1; ++i) qd[i] = (*qd1)[i];
+    for (int i = 0; i < n2; ++i) qd[n1 + i] = r.qd2[i];
+    r.bias = -qr.solve(constraint_bias(model, q, qd));
+    if (qdd1) r.qdd2 = r.B * (*qdd1) + r.bias;
+  }
+  return r;
+}
+
+}  // namespace loopdyn
