@@ -10,3 +10,13 @@ function(loopdyn_test name)
     LOOPDYN_CLI="$<TARGET_FILE:loopdyn_cli>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
+
+loopdyn_test(kinematics_test
+  kinematics/forward_kinematics_test.cpp
+  kinematics/implicit_constraints_test.cpp
+  kinematics/assembly_test.cpp
+  kinematics/explicit_constraints_test.cpp
+  kinematics/robots_crosscheck_test.cpp)
+loopdyn_test(io_test io/load_model_test.cpp model/build_model_test.cpp)
+loopdyn_test(cli_test cli/cli_test.cpp)
+add_dependencies(cli_test loopdyn_cli)

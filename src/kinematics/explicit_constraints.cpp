@@ -4,8 +4,7 @@ namespace loopdyn {
 
 namespace detail {
 
-void throw_no_intersection(const Model& model, const Loop& loop, const char* what, double disc) {
-  (void)model;
+void throw_no_intersection(const Loop& loop, const char* what, double disc) {
   throw NumericalError(fmt::format(
       "error: loop {} (frame {} closes frame {}) cannot close here: {} of its explicit solution do not intersect "
       "(discriminant {:.3g} < 0); the active coordinates are outside the loop's workspace",

@@ -43,12 +43,6 @@ bool is_identity(const Pose<double>& T) {
   return true;
 }
 
-std::string vec_str(const std::vector<double>& v, size_t from, size_t to) {
-  std::string s;
-  for (size_t i = from; i < to; ++i) s += fmt::format("{}{:.6g}", i > from ? ", " : "", v[i]);
-  return s;
-}
-
 class Builder {
  public:
   explicit Builder(const Description& d) : d_(d) {}

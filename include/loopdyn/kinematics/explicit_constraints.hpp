@@ -58,7 +58,7 @@ inline double disc_value(double x) { return x; }
 template <class T>
 double disc_value(const Jet2<T>& x) { return disc_value(x.v); }
 
-[[noreturn]] void throw_no_intersection(const Model& model, const Loop& loop, const char* what, double disc);
+[[noreturn]] void throw_no_intersection(const Loop& loop, const char* what, double disc);
 
 template <class S>
 S proj_norm2(const Vec3<S>& v, const Vec3<double>& n) {
@@ -73,10 +73,10 @@ Vec3<S> cvec(const Vec3<double>& v) {
 
 /// Root of t^2 + 2 b t + c = 0 on the given branch.
 template <class S>
-S quadratic_root(const Model& model, const Loop& loop, const S& b, const S& c, int branch) {
+S quadratic_root(const Loop& loop, const S& b, const S& c, int branch) {
   using std::sqrt;
   const S disc = b * b - c;
-  if (disc_value(disc) < 0) throw_no_intersection(model, loop, "the circle and the line", disc_value(disc));
+  if (disc_value(disc) < 0) throw_no_intersection(loop, "the circle and the line", disc_value(disc));
   return -b + S(branch) * sqrt(disc);
 }
 
@@ -111,14 +111,14 @@ void solve_triangle(const Model& model, const Loop& loop, CoordState<S>& st) {
     const S d2 = P3.x * P3.x + P3.y * P3.y;
     const S k = (d2 + r1 - r3) / (S(2) * d2);
     const S disc = r1 / d2 - k * k;
-    if (disc_value(disc) < 0) throw_no_intersection(model, loop, "the two circles", disc_value(disc));
+    if (disc_value(disc) < 0) throw_no_intersection(loop, "the two circles", disc_value(disc));
     const S m = S(sigma) * sqrt(disc);
     P2 = {k * P3.x - m * P3.y, k * P3.y + m * P3.x, a1.z};
   } else if (P.prismatic == 0) {
     // P2 = t1 ez + a1 on a line in F1; |P2 - P3|_plane = |w|_plane
     const Vec3<S> D = a1 - P3;
     const S c0 = proj_norm2(D, n1) - (w.x * w.x + w.y * w.y);
-    t[0] = quadratic_root(model, loop, D.z, c0, sigma);
+    t[0] = quadratic_root(loop, D.z, c0, sigma);
     P2 = t[0] * ez + a1;
   } else if (P.prismatic == 2) {
     // P2 = q0 + t3 e', q0 = G^-1 (w), e' = -R(G^-1) ez; |P2|_plane = |a1|_plane
@@ -126,7 +126,7 @@ void solve_triangle(const Model& model, const Loop& loop, CoordState<S>& st) {
     const Vec3<S> ep = -(Ginv.R * ez);
     const S b = dot(ep, q0);
     const S c0 = proj_norm2(q0, n1) - (a1.x * a1.x + a1.y * a1.y);
-    t[2] = quadratic_root(model, loop, b, c0, sigma);
+    t[2] = quadratic_root(loop, b, c0, sigma);
     P2 = q0 + t[2] * ep;
   } else {
     // prismatic U2: P3 = Rz(theta1) (cc + t2 u), cc = A1 (A2 origin), u = R(A1) ez
@@ -134,7 +134,7 @@ void solve_triangle(const Model& model, const Loop& loop, CoordState<S>& st) {
     const Vec3<S> u = A1.R * ez;
     const S b = cc.x * u.x + cc.y * u.y;
     const S c0 = cc.x * cc.x + cc.y * cc.y - (P3.x * P3.x + P3.y * P3.y);
-    t[1] = quadratic_root(model, loop, b, c0, sigma);
+    t[1] = quadratic_root(loop, b, c0, sigma);
     const Vec3<S> v0 = cc + t[1] * u;
     const S r = P3.x * P3.x + P3.y * P3.y;
     c[0] = (v0.x * P3.x + v0.y * P3.y) / r;
@@ -177,7 +177,7 @@ void solve_triangle(const Model& model, const Loop& loop, CoordState<S>& st) {
 
 /// Parallelogram identities: q_u = c_u + sum_k S(u,k) q_k.
 template <class S>
-void solve_parallelogram(const Model& model, const Loop& loop, CoordState<S>& st, ExplicitMode mode) {
+void solve_parallelogram(const Loop& loop, CoordState<S>& st, ExplicitMode mode) {
   using std::cos;
   using std::sin;
   const ExplicitPlan& P = loop.plan;
@@ -252,7 +252,7 @@ CoordState<S> solve_explicit(const Model& model, const std::vector<S>& q1, Expli
   for (int li : model.explicit_order) {
     const Loop& loop = model.loops[static_cast<size_t>(li)];
     if (loop.plan.kind == ExplicitPlan::Kind::Parallelogram) {
-      detail::solve_parallelogram(model, loop, st, mode);
+      detail::solve_parallelogram(loop, st, mode);
       continue;
     }
     detail::solve_triangle(model, loop, st);
