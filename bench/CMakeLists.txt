@@ -1,1 +1,9 @@
 find_package(benchmark REQUIRED)
+
+# Loop-closure kinematics timings per robot model: explicit solution (TE, DE) against the
+# implicit one (Newton on h(q1, q2) = 0), and passive rates by jets against B = -J2^-1 J1.
+# Run: ./build/bench/loopdyn_bench_kinematics (prints the usual table, then ratios).
+add_executable(loopdyn_bench_kinematics kinematics_bench.cpp)
+target_link_libraries(loopdyn_bench_kinematics PRIVATE loopdyn::loopdyn benchmark::benchmark)
+target_compile_definitions(loopdyn_bench_kinematics PRIVATE LOOPDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(loopdyn_bench_kinematics PRIVATE -Wall -Wextra)

@@ -1,1 +1,357 @@
-int main(){}
+// loopdyn command-line tool: check a robot description, solve its loop-closure kinematics.
+//
+// Exit codes: 0 success, 2 input error (file or command line), 1 numerical failure
+// (e.g. a loop that cannot close at the requested pose).
+
+#include <cmath>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <ginac/ginac.h>
+#include <nlohmann/json.hpp>
+
+#include "loopdyn/io/load_model.hpp"
+#include "loopdyn/kinematics/assembly.hpp"
+#include "loopdyn/kinematics/explicit_constraints.hpp"
+#include "loopdyn/kinematics/implicit_constraints.hpp"
+#include "report.hpp"
+
+using nlohmann::json;
+
+namespace loopdyn::cli {
+namespace {
+
+/// Parses "a,b,c" (numbers or expressions such as pi/2) into exactly n values.
+std::vector<double> parse_vector(const std::string& text, size_t n, const std::string& flag) {
+  std::vector<std::string> parts;
+  std::string cur;
+  for (char ch : text) {
+    if (ch == ',') {
+      parts.push_back(cur);
+      cur.clear();
+    } else if (ch != ' ') {
+      cur += ch;
+    }
+  }
+  parts.push_back(cur);
+  if (parts.size() != n)
+    throw InputError(fmt::format("error: {}: expected {} values, got {} (comma-separated, e.g. {} 0,1.2,1.3,0)", flag, n,
+                                 parts.size(), flag));
+  std::vector<double> v;
+  GiNaC::symtab table;
+  table["pi"] = GiNaC::Pi;
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const std::string& p = parts[i];
+    std::string lower;
+    for (char ch : p) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    if (lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos)
+      throw InputError(fmt::format("error: {}: value {} is '{}': NaN and Inf are not allowed", flag, i + 1, p));
+    double x = NAN;
+    try {
+      GiNaC::parser reader(table, true);
+      const GiNaC::ex e = GiNaC::evalf(reader(p));
+      if (GiNaC::is_a<GiNaC::numeric>(e) && GiNaC::ex_to<GiNaC::numeric>(e).is_real())
+        x = GiNaC::ex_to<GiNaC::numeric>(e).to_double();
+    } catch (const std::exception&) {
+    }
+    if (!std::isfinite(x))
+      throw InputError(fmt::format("error: {}: value {} '{}' is not a number (numbers or expressions like pi/2)", flag,
+                                   i + 1, p));
+    v.push_back(x);
+  }
+  return v;
+}
+
+enum class Method { Default, TE, DE, IC };
+
+Method parse_method(const std::string& s) {
+  if (s.empty()) return Method::Default;
+  if (s == "te") return Method::TE;
+  if (s == "de") return Method::DE;
+  if (s == "ic") return Method::IC;
+  throw InputError(fmt::format("error: --method: '{}' is not a method; use te, de or ic", s));
+}
+
+const char* method_name(Method m) {
+  switch (m) {
+    case Method::TE: return "te";
+    case Method::DE: return "de";
+    default: return "ic";
+  }
+}
+
+Method resolve(const Model& model, Method m) {
+  if (m == Method::Default) return model.has_explicit ? Method::TE : Method::IC;
+  return m;
+}
+
+std::vector<std::string> limit_warnings(const Model& model, const std::vector<double>& q1) {
+  std::vector<std::string> w;
+  for (int i = 0; i < model.n_active; ++i)
+    if (model.limits[i] && (q1[i] < (*model.limits[i])[0] || q1[i] > (*model.limits[i])[1]))
+      w.push_back(fmt::format("{} = {:.6g} lies outside its limits [{:.6g}, {:.6g}]", model.coord_name[i], q1[i],
+                              (*model.limits[i])[0], (*model.limits[i])[1]));
+  return w;
+}
+
+/// Passive solution at one point, by the chosen method.
+struct Point {
+  std::vector<double> q, qd, qdd;  // all coordinates; qd/qdd empty without rates
+  double residual = 0;
+};
+
+Point solve_point(const Model& model, Method method, const std::vector<double>& q1, const std::vector<double>* qd1,
+                  const std::vector<double>* qdd1, const std::vector<double>* previous) {
+  Point p;
+  if (method == Method::IC) {
+    p.q = assemble(model, q1, previous);
+    if (qd1) {
+      const Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(qd1->data(), model.n_active);
+      Eigen::VectorXd a;
+      if (qdd1) a = Eigen::Map<const Eigen::VectorXd>(qdd1->data(), model.n_active);
+      const ImplicitRates r = implicit_rates(model, p.q, &v, qdd1 ? &a : nullptr);
+      p.qd.assign(qd1->begin(), qd1->end());
+      for (int i = 0; i < model.n_passive; ++i) p.qd.push_back(r.qd2[i]);
+      if (qdd1) {
+        p.qdd.assign(qdd1->begin(), qdd1->end());
+        for (int i = 0; i < model.n_passive; ++i) p.qdd.push_back(r.qdd2[i]);
+      }
+    }
+  } else {
+    const ExplicitSolution s =
+        explicit_solution(model, q1, method == Method::TE ? ExplicitMode::TE : ExplicitMode::DE, qd1, qdd1, previous);
+    p.q = s.q;
+    p.qd = s.qd;
+    p.qdd = s.qdd;
+  }
+  const Eigen::VectorXd h = constraint_residual(model, p.q);
+  p.residual = h.size() ? h.cwiseAbs().maxCoeff() : 0.0;
+  for (double x : p.q)
+    if (!std::isfinite(x)) throw NumericalError("error: the solution is not finite here (singular pose)");
+  for (const auto* v : {&p.qd, &p.qdd})
+    for (double x : *v)
+      if (!std::isfinite(x)) throw NumericalError("error: the passive rates are not finite here (singular pose)");
+  return p;
+}
+
+json named(const Model& model, const std::vector<double>& v, bool passive) {
+  json j = json::object();
+  if (v.empty()) return j;
+  for (int i = passive ? model.n_active : 0; i < (passive ? model.n() : model.n_active); ++i) j[model.coord_name[i]] = v[i];
+  return j;
+}
+
+std::string fmt_num(double v) {
+  if (std::abs(v) < 5e-16) v = 0;
+  return fmt::format("{:.12g}", v);
+}
+
+BuildOptions g_build;  // set from --circles
+
+int run_check(const std::string& file, bool as_json) {
+  const Model model = load_model(file, g_build);
+  if (as_json) std::cout << check_json(model).dump(2) << "\n";
+  else std::cout << check_text(model);
+  return 0;
+}
+
+int run_kinematics(const std::string& file, const std::string& qs, const std::string& qds, const std::string& qdds,
+                   const std::string& ms, bool as_json) {
+  const Model model = load_model(file, g_build);
+  Method method = parse_method(ms);
+  const auto n1 = static_cast<size_t>(model.n_active);
+  const std::vector<double> q1 = parse_vector(qs, n1, "--q");
+  std::optional<std::vector<double>> qd1, qdd1;
+  if (!qds.empty()) qd1 = parse_vector(qds, n1, "--qd");
+  if (!qdds.empty()) {
+    if (!qd1) throw InputError("error: --qdd needs --qd as well (the accelerations of the passive joints depend on both)");
+    qdd1 = parse_vector(qdds, n1, "--qdd");
+  }
+  method = resolve(model, method);
+  const Point p = solve_point(model, method, q1, qd1 ? &*qd1 : nullptr, qdd1 ? &*qdd1 : nullptr, nullptr);
+  const auto T0 = forward_kinematics(model, p.q);
+  std::vector<std::string> warnings = limit_warnings(model, q1);
+  if (as_json) {
+    json j;
+    j["robot"] = model.name;
+    j["method"] = method_name(method);
+    j["active"] = named(model, p.q, false);
+    j["passive"] = named(model, p.q, true);
+    if (qd1) {
+      j["active_d"] = named(model, p.qd, false);
+      j["passive_d"] = named(model, p.qd, true);
+    }
+    if (qdd1) {
+      j["active_dd"] = named(model, p.qdd, false);
+      j["passive_dd"] = named(model, p.qdd, true);
+    }
+    j["residual"] = p.residual;
+    json frames = json::object();
+    for (size_t k = 0; k < T0.size(); ++k) frames[std::to_string(k)] = row_major(T0[k]);
+    j["frames"] = frames;
+    j["warnings"] = warnings;
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << fmt::format("{}: kinematics by {}\n", model.name,
+                           method == Method::TE ? "trigonometric elimination (te)"
+                                                : (method == Method::DE ? "direct elimination (de)" : "implicit constraints, Newton (ic)"));
+  std::cout << fmt::format("\n  {:<8} {:>18} {:>18} {:>18}\n", "coord", "q", qd1 ? "qd" : "", qdd1 ? "qdd" : "");
+  for (int i = 0; i < model.n(); ++i) {
+    if (i == model.n_active) std::cout << "  passive:\n";
+    std::cout << fmt::format("  {:<8} {:>18} {:>18} {:>18}\n", model.coord_name[i], fmt_num(p.q[i]),
+                             qd1 ? fmt_num(p.qd[i]) : "", qdd1 ? fmt_num(p.qdd[i]) : "");
+  }
+  std::cout << fmt::format("\nloop residual max|h| = {:.3g}\n\nframe poses T_0_j (rotation rows | origin):\n", p.residual);
+  for (size_t k = 1; k < T0.size(); ++k) {
+    const auto& T = T0[k];
+    for (int r = 0; r < 3; ++r)
+      std::cout << fmt::format("  {:>4} [{:>10.6f} {:>10.6f} {:>10.6f} | {:>10.6f}]\n", r == 0 ? std::to_string(k) : "",
+                               T.R(r, 0), T.R(r, 1), T.R(r, 2), T.p[r]);
+  }
+  for (const auto& w : warnings) std::cerr << "warning: " << w << "\n";
+  return 0;
+}
+
+int run_trajectory(const std::string& file, const std::string& from, const std::string& to, int steps, double duration,
+                   const std::string& ms, bool as_json) {
+  const Model model = load_model(file, g_build);
+  Method method = resolve(model, parse_method(ms));
+  const auto n1 = static_cast<size_t>(model.n_active);
+  if (steps < 1) throw InputError(fmt::format("error: --steps: must be at least 1, got {}", steps));
+  if (!(duration > 0) || !std::isfinite(duration))
+    throw InputError(fmt::format("error: --duration: must be a positive number of seconds, got {}", duration));
+  const std::vector<double> qa =
+      from.empty() ? std::vector<double>(model.q_ref.begin(), model.q_ref.begin() + model.n_active)
+                   : parse_vector(from, n1, "--from");
+  const std::vector<double> qb = parse_vector(to, n1, "--to");
+  std::vector<std::string> warnings = limit_warnings(model, qa);
+  for (const auto& w : limit_warnings(model, qb)) warnings.push_back(w);
+  // quintic point-to-point law: s = 10 tau^3 - 15 tau^4 + 6 tau^5 (zero rate and acceleration at both ends)
+  std::vector<double> prev = model.q_ref;
+  json points = json::array();
+  if (!as_json) {
+    std::cout << fmt::format("{}: point-to-point move in {} s, {} steps, by {}\n\n", model.name, duration, steps,
+                             method_name(method));
+    std::string head = fmt::format("{:>7}", "t");
+    for (int i = 0; i < model.n(); ++i) head += fmt::format(" {:>10}", model.coord_name[i]);
+    std::cout << head << fmt::format(" {:>9}\n", "max|h|");
+  }
+  // start with a continuation from the reference to the first point
+  for (int k = 0; k <= steps; ++k) {
+    const double tau = static_cast<double>(k) / steps, t = tau * duration;
+    const double s = tau * tau * tau * (10 - 15 * tau + 6 * tau * tau);
+    const double sd = 30 * tau * tau * (1 - tau) * (1 - tau) / duration;
+    const double sdd = 60 * tau * (1 - tau) * (1 - 2 * tau) / (duration * duration);
+    std::vector<double> q1(n1), qd1(n1), qdd1(n1);
+    for (size_t i = 0; i < n1; ++i) {
+      q1[i] = qa[i] + s * (qb[i] - qa[i]);
+      qd1[i] = sd * (qb[i] - qa[i]);
+      qdd1[i] = sdd * (qb[i] - qa[i]);
+    }
+    const Point p = solve_point(model, method, q1, &qd1, &qdd1, &prev);
+    prev = p.q;
+    if (as_json) {
+      points.push_back({{"t", t},
+                        {"active", named(model, p.q, false)},
+                        {"passive", named(model, p.q, true)},
+                        {"active_d", named(model, p.qd, false)},
+                        {"passive_d", named(model, p.qd, true)},
+                        {"active_dd", named(model, p.qdd, false)},
+                        {"passive_dd", named(model, p.qdd, true)},
+                        {"residual", p.residual}});
+    } else {
+      std::string line = fmt::format("{:>7.3f}", t);
+      for (int i = 0; i < model.n(); ++i) line += fmt::format(" {:>10.6f}", std::abs(p.q[i]) < 5e-7 ? 0.0 : p.q[i]);
+      std::cout << line << fmt::format(" {:>9.1e}\n", p.residual);
+    }
+  }
+  if (as_json) {
+    std::cout << json({{"robot", model.name}, {"method", method_name(method)}, {"duration", duration},
+                       {"points", points}, {"warnings", warnings}})
+                     .dump(2)
+              << "\n";
+  }
+  for (const auto& w : warnings) std::cerr << "warning: " << w << "\n";
+  return 0;
+}
+
+}  // namespace
+}  // namespace loopdyn::cli
+
+int main(int argc, char** argv) {
+  using namespace loopdyn::cli;
+  CLI::App app{"loopdyn: exact kinematics of serial-hybrid robots with closed loops (four-bars, parallelograms)\n"
+               "from modified Denavit-Hartenberg description files. Exit codes: 0 ok, 2 input error,\n"
+               "1 numerical failure. Vectors are comma-separated; --flag=-0.5,... for a leading minus."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "loopdyn 0.1.0");
+
+  std::string file, q, qd, qdd, method, from, to;
+  bool as_json = false, circles = false;
+  int steps = 10;
+  double duration = 2.0;
+
+  CLI::App* check = app.add_subcommand("check", "Describe a robot file: frames, bodies, loops (planar/spatial, "
+                                                "four-bar/parallelogram, Grashof), mobility, warnings");
+  check->add_option("ROBOT", file, "description file (YAML, see docs/format.md)")->required();
+  check->add_flag("--json", as_json, "machine-readable output");
+  const char* circles_help = "solve parallelograms by circle intersection like general four-bars instead of by their "
+                             "identities (a cross-check of both explicit forms)";
+  check->add_flag("--circles", circles, circles_help);
+
+  CLI::App* kin = app.add_subcommand("kinematics", "Passive coordinates (and rates), loop residual and all frame poses "
+                                                   "at one configuration");
+  kin->add_option("ROBOT", file, "description file")->required();
+  kin->add_option("--q", q, "active coordinates, comma-separated (rad, m)")->required();
+  kin->add_option("--qd", qd, "active velocities (optional)");
+  kin->add_option("--qdd", qdd, "active accelerations (optional, needs --qd)");
+  kin->add_option("--method", method, "te (trigonometric elimination), de (direct elimination, atan2) or ic (implicit, "
+                                      "Newton); default te when every loop has an explicit form, else ic");
+  kin->add_flag("--json", as_json, "machine-readable output");
+  kin->add_flag("--circles", circles, circles_help);
+
+  CLI::App* traj = app.add_subcommand("trajectory", "Passive coordinates along a quintic point-to-point move of the "
+                                                    "active coordinates");
+  traj->add_option("ROBOT", file, "description file")->required();
+  traj->add_option("--from", from, "start, comma-separated (default: the reference)");
+  traj->add_option("--to", to, "end, comma-separated")->required();
+  traj->add_option("--steps", steps, "number of intervals (default 10)");
+  traj->add_option("--duration", duration, "duration in s (default 2)");
+  traj->add_option("--method", method, "te, de or ic (as for kinematics)");
+  traj->add_flag("--json", as_json, "machine-readable output");
+  traj->add_flag("--circles", circles, circles_help);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "error: " << e.what() << "\nRun 'loopdyn --help' or 'loopdyn COMMAND --help'.\n";
+    return 2;
+  }
+  g_build.parallelogram_identities = !circles;
+  try {
+    if (check->parsed()) return run_check(file, as_json);
+    if (kin->parsed()) return run_kinematics(file, q, qd, qdd, method, as_json);
+    if (traj->parsed()) return run_trajectory(file, from, to, steps, duration, method, as_json);
+  } catch (const loopdyn::InputError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const loopdyn::NumericalError& e) {
+    std::cerr << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "error: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -379,16 +379,16 @@ Description parse_description(const std::string& text, const std::string& file) 
   return d;
 }
 
-Model load_model_from_string(const std::string& text, const std::string& file) {
-  return build_model(parse_description(text, file));
+Model load_model_from_string(const std::string& text, const std::string& file, const BuildOptions& options) {
+  return build_model(parse_description(text, file), options);
 }
 
-Model load_model(const std::string& path) {
+Model load_model(const std::string& path, const BuildOptions& options) {
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("error: cannot open '{}': no such file or not readable", path));
   std::stringstream ss;
   ss << in.rdbuf();
-  return load_model_from_string(ss.str(), path);
+  return load_model_from_string(ss.str(), path, options);
 }
 
 }  // namespace loopdyn

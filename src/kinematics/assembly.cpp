@@ -49,6 +49,7 @@ std::vector<double> newton_passive(const Model& model, const std::vector<double>
   const int n1 = model.n_active, n2 = model.n_passive;
   for (int i = 0; i < n1; ++i) q[i] = q1[i];
   if (n2 == 0) return q;
+  const std::vector<double> start = q;
   Eigen::VectorXd h = constraint_residual(model, q);
   double norm = h.norm();
   int it = 0;
@@ -85,6 +86,9 @@ std::vector<double> newton_passive(const Model& model, const std::vector<double>
         "within the limits",
         loop->index + 1, loop->closing, loop->target, format_vector(q1, static_cast<size_t>(n1)), r, it));
   }
+  // revolute passives: the representative nearest the start (Newton may step across 2 pi)
+  for (int i = n1; i < n1 + n2; ++i)
+    if (model.is_revolute(i)) q[i] += 2 * M_PI * std::round((start[i] - q[i]) / (2 * M_PI));
   return q;
 }
 

@@ -45,7 +45,7 @@ bool is_identity(const Pose<double>& T) {
 
 class Builder {
  public:
-  explicit Builder(const Description& d) : d_(d) {}
+  Builder(const Description& d, const BuildOptions& o) : d_(d), opt_(o) {}
 
   Model build() {
     m_.name = d_.name;
@@ -587,7 +587,7 @@ class Builder {
           if (!known[m_.frames[j].coord]) unknown.push_back(m_.frames[j].coord);
         if (!L.planar || static_cast<int>(unknown.size()) != 3) continue;
         L.solves = unknown;
-        if (!parallelogram_plan(L, known)) triangle_plan(L, known);
+        if (!opt_.parallelogram_identities || !parallelogram_plan(L, known)) triangle_plan(L, known);
         if (L.plan.kind == ExplicitPlan::Kind::None) continue;
         done[L.index] = true;
         m_.explicit_order.push_back(L.index);
@@ -631,11 +631,12 @@ class Builder {
   }
 
   const Description& d_;
+  BuildOptions opt_;
   Model m_;
 };
 
 }  // namespace
 
-Model build_model(const Description& d) { return Builder(d).build(); }
+Model build_model(const Description& d, const BuildOptions& options) { return Builder(d, options).build(); }
 
 }  // namespace loopdyn

@@ -15,9 +15,10 @@ namespace loopdyn {
 Description parse_description(const std::string& text, const std::string& file);
 
 /// Reads, parses and builds the model from a file.
-Model load_model(const std::string& path);
+Model load_model(const std::string& path, const BuildOptions& options = {});
 
 /// Same, from text (tests, tools that generate descriptions).
-Model load_model_from_string(const std::string& text, const std::string& file = "<string>");
+Model load_model_from_string(const std::string& text, const std::string& file = "<string>",
+                            const BuildOptions& options = {});
 
 }  // namespace loopdyn

@@ -58,6 +58,14 @@ inline double disc_value(double x) { return x; }
 template <class T>
 double disc_value(const Jet2<T>& x) { return disc_value(x.v); }
 
+/// A discriminant that is negative by rounding only (|disc| <= 1e-14 scale, a singular pose)
+/// is set to zero; a clearly negative one means the loop cannot close.
+inline void clamp_rounding(double& disc, double scale) {
+  if (disc < 0 && disc >= -1e-14 * scale) disc = 0;
+}
+template <class T>
+void clamp_rounding(Jet2<T>& disc, double scale) { clamp_rounding(disc.v, scale); }
+
 [[noreturn]] void throw_no_intersection(const Loop& loop, const char* what, double disc);
 
 template <class S>
@@ -75,7 +83,8 @@ Vec3<S> cvec(const Vec3<double>& v) {
 template <class S>
 S quadratic_root(const Loop& loop, const S& b, const S& c, int branch) {
   using std::sqrt;
-  const S disc = b * b - c;
+  S disc = b * b - c;
+  clamp_rounding(disc, disc_value(b * b) + std::abs(disc_value(c)));
   if (disc_value(disc) < 0) throw_no_intersection(loop, "the circle and the line", disc_value(disc));
   return -b + S(branch) * sqrt(disc);
 }
@@ -110,7 +119,8 @@ void solve_triangle(const Model& model, const Loop& loop, CoordState<S>& st) {
     const S r3 = w.x * w.x + w.y * w.y;
     const S d2 = P3.x * P3.x + P3.y * P3.y;
     const S k = (d2 + r1 - r3) / (S(2) * d2);
-    const S disc = r1 / d2 - k * k;
+    S disc = r1 / d2 - k * k;
+    clamp_rounding(disc, disc_value(r1 / d2));
     if (disc_value(disc) < 0) throw_no_intersection(loop, "the two circles", disc_value(disc));
     const S m = S(sigma) * sqrt(disc);
     P2 = {k * P3.x - m * P3.y, k * P3.y + m * P3.x, a1.z};

@@ -45,8 +45,15 @@ struct Description {
   std::vector<Limit> limits;
 };
 
+/// Choices made while building a model.
+struct BuildOptions {
+  /// Solve parallelogram loops (in their parallel mode) by their identities; when false they
+  /// are solved by circle intersection like any four-bar (used to cross-check both forms).
+  bool parallelogram_identities = true;
+};
+
 /// Semantic checks, loop detection, reference refinement and loop classification.
 /// Throws InputError (with FILE:LINE:COL) for inconsistent descriptions.
-Model build_model(const Description& d);
+Model build_model(const Description& d, const BuildOptions& options = {});
 
 }  // namespace loopdyn

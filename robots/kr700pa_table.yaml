@@ -1,0 +1,69 @@
+# KUKA KR 700 PA type palletizer with the rounded angles of seed Table 3.2 (seed section 3.2,
+# Bild 3.3). Identical to robots/kr700pa.yaml except phi79 = 1.0122 and phi410 = 0.9273 as printed
+# in the table, instead of the exact phi79 = pi/2 - phi78 and phi410 = pi/2 - phi1.
+# This variant exists to show the near-degenerate geometry: with the 4-digit angles the flange
+# axis (z of frame 5) is tilted about 8.5e-6 rad from vertical (axes 1 and 5 are parallel within
+# 8.5e-6 rad but not exactly), so a numeric rank test of the regressor becomes tolerance-dependent
+# (singular values 2e-4 and 1e-9 appear); `loopdyn check` warns about the nearly parallel axes.
+# 4 active joints, 6 passive joints, 2 loops, 8 moving bodies. Loop A-B-C-D (frame 11 closes frame 9)
+# and loop B-E-P-G (frame 12 closes frame 10) are both parallelograms (Grashof limit case).
+# Geometry: the example geometry of the public HybrDyn serial-hybrid robot library (not
+# manufacturer data).
+# Inertial data: EXAMPLE VALUES of a machine this size (not manufacturer data).
+loopdyn: 1
+name: KR 700 PA type (Table 3.2 rounded angles)
+gravity: [0, 0, -9.81]
+constants:
+  AB: 1.3
+  BC: 0.8
+  BE: 0.5
+  BG: 1.3
+  DC: 1.3
+  DT2: 0.22
+  EP: 1.3
+  GH: 0.3
+  GP: 0.5
+  HW: 0.3
+  OT1: 0.9
+  T1A: 0.42
+  T1T2: 0.48
+  phi78: 0.5586
+  DA: sqrt((T1A + DT2)^2 + T1T2^2)      # = 0.8 = BC: A-B-C-D is a parallelogram
+  phi1: atan2(T1T2, T1A + DT2)          # angle of AD against the horizontal (phi1 = phi2)
+  phi79: 1.0122                         # as printed in Table 3.2 (exact: pi/2 - phi78 = 1.0121963...)
+  phi410: 0.9273                        # as printed in Table 3.2 (exact: pi/2 - phi1 = 0.9272952...)
+frames:
+  - {id: 1,  pred: 0, joint: revolute, active: true,  var: q1, d: OT1}
+  - {id: 2,  pred: 1, joint: revolute, active: true,  var: q2, alpha: pi/2, a: T1A}
+  - {id: 3,  pred: 2, joint: revolute, active: true,  var: q3, offset: pi, a: AB}
+  - {id: 4,  pred: 3, joint: revolute, active: false, var: xi34, a: BG}
+  - {id: 5,  pred: 4, joint: revolute, active: true,  var: q4, alpha: pi/2, a: GH, d: HW}
+  - {id: 6,  pred: 1, joint: revolute, active: false, var: eta16, b: T1T2, alpha: pi/2, a: -DT2}
+  - {id: 7,  pred: 2, joint: revolute, active: false, var: eta27, a: AB}
+  - {id: 8,  pred: 7, joint: revolute, active: false, var: xi78, offset: pi, beta: -phi78, a: BE}
+  - {id: 9,  pred: 7, joint: revolute, active: false, var: eta79, offset: pi, beta: phi79, a: BC}
+  - {id: 10, pred: 4, joint: revolute, active: false, var: xi410, beta: phi410, a: GP}
+  - {id: 11, pred: 6, joint: fixed, a: DC, closes: 9}
+  - {id: 12, pred: 8, joint: fixed, beta: pi, a: -EP, closes: 10}
+bodies:
+  - {frame: 1, name: column, mass: 950, com: [0.12, -0.04, -0.35],
+     inertia_com: {xx: 118.0, yy: 131.0, zz: 96.0, xy: -2.1, xz: 6.4, yz: 1.3}}
+  - {frame: 2, name: link arm, mass: 310, com: [0.62, 0.03, 0.11],
+     inertia_com: {xx: 9.8, yy: 52.4, zz: 50.1, xy: 1.2, xz: -0.7, yz: 0.25}}
+  - {frame: 3, name: arm, mass: 260, com: [0.58, -0.02, -0.08],
+     inertia_com: {xx: 6.2, yy: 41.5, zz: 40.3, xy: -0.9, xz: 0.4, yz: -0.15}}
+  - {frame: 4, name: wrist housing, mass: 115, com: [0.14, 0.05, 0.03],
+     inertia_com: {xx: 3.1, yy: 2.6, zz: 3.4, xy: 0.12, xz: -0.08, yz: 0.05}}
+  - {frame: 5, name: flange, mass: 55, com: [0.01, -0.02, 0.07],
+     inertia_com: {xx: 1.4, yy: 1.5, zz: 2.2, xy: 0.03, xz: 0.02, yz: -0.04}}
+  - {frame: 6, name: rod DC, mass: 38, com: [0.64, 0.01, 0.04],
+     inertia_com: {xx: 0.12, yy: 5.6, zz: 5.55, xy: 0.02, xz: -0.03, yz: 0.005}}
+  - {frame: 7, name: rocker, mass: 62, com: [0.31, 0.12, 0.02],
+     inertia_com: {xx: 1.9, yy: 2.4, zz: 3.9, xy: -0.35, xz: 0.04, yz: 0.02}}
+  - {frame: 8, name: rod EP, mass: 34, com: [0.66, -0.01, 0.03],
+     inertia_com: {xx: 0.1, yy: 5.0, zz: 4.95, xy: -0.02, xz: 0.02, yz: 0.004}}
+reference:
+  q: [0, pi/2, pi/2, 0]
+  passive: {eta16: 1.5707963268, eta27: -0.0849047820, eta79: 2.2142974356, xi34: -0.0000084552, xi78: 2.2143011088,
+            xi410: 2.2143011088}
+limits: {q1: [-3.1416, 3.1416], q2: [0.7854, 1.5708], q3: [0.7854, 1.5708], q4: [-3.1416, 3.1416]}

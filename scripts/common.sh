@@ -1,0 +1,76 @@
+# shellcheck shell=bash
+# Shared by scripts/test.sh and scripts/demo.sh (source it, do not run it): installs the
+# Debian 12 build dependencies when they are missing, then configures and builds loopdyn.
+#
+# After sourcing, the working directory is the repository root, whatever the caller's cwd.
+
+# The Debian packages loopdyn needs (README.md, "Dependencies", says what each one is for).
+LOOPDYN_PACKAGES=(
+  g++ cmake make pkg-config
+  libeigen3-dev libginac-dev libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev
+  libgtest-dev libbenchmark-dev
+)
+
+LOOPDYN_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+LOOPDYN_BUILD_DIR="build"
+cd "$LOOPDYN_ROOT" || return 1
+
+# Prints the packages of LOOPDYN_PACKAGES that are not installed, one per line.
+loopdyn_missing_packages() {
+  local pkg status
+  for pkg in "${LOOPDYN_PACKAGES[@]}"; do
+    status="$(dpkg-query -W -f='${db:Status-Status}' "$pkg" 2>/dev/null || true)"
+    if [[ "$status" != "installed" ]]; then
+      printf '%s\n' "$pkg"
+    fi
+  done
+}
+
+# Installs the missing packages (as root), or says how to and fails (otherwise).
+loopdyn_install_dependencies() {
+  if ! command -v dpkg-query >/dev/null 2>&1; then
+    echo "error: dpkg-query not found: these scripts install dependencies on Debian 12 only;" >&2
+    echo "       install the equivalents of: ${LOOPDYN_PACKAGES[*]}" >&2
+    return 1
+  fi
+  local missing=()
+  mapfile -t missing < <(loopdyn_missing_packages)
+  if ((${#missing[@]} == 0)); then
+    return 0
+  fi
+  if [[ "$(id -u)" != 0 ]]; then
+    echo "error: missing Debian packages: ${missing[*]}" >&2
+    echo "       install them as root, then run this script again:" >&2
+    echo "       apt-get update && apt-get install -y --no-install-recommends ${missing[*]}" >&2
+    return 1
+  fi
+  echo "== installing missing Debian packages: ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update
+  apt-get install -y --no-install-recommends "${missing[@]}"
+}
+
+# Configures (Release) and builds in ./build; optional arguments are targets to build
+# (default: everything, including tests and benchmarks).
+loopdyn_build() {
+  local cache="$LOOPDYN_BUILD_DIR/CMakeCache.txt" home
+  # A cache made for another source tree (e.g. a build directory copied or committed from
+  # elsewhere) makes cmake refuse to configure: start that build directory afresh.
+  if [[ -f "$cache" ]]; then
+    home="$(sed -n 's/^CMAKE_HOME_DIRECTORY:INTERNAL=//p' "$cache")"
+    if [[ -n "$home" && "$home" != "$LOOPDYN_ROOT" ]]; then
+      echo "== $cache belongs to $home, not $LOOPDYN_ROOT: removing the stale cache"
+      rm -rf "$cache" "$LOOPDYN_BUILD_DIR/CMakeFiles"
+    fi
+  fi
+  local jobs
+  jobs="$(nproc)"
+  echo "== configure: cmake -S . -B $LOOPDYN_BUILD_DIR -DCMAKE_BUILD_TYPE=Release"
+  cmake -S . -B "$LOOPDYN_BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
+  local target_args=()
+  if (($# > 0)); then
+    target_args=(--target "$@")
+  fi
+  echo "== build: cmake --build $LOOPDYN_BUILD_DIR -j$jobs ${target_args[*]}"
+  cmake --build "$LOOPDYN_BUILD_DIR" -j"$jobs" "${target_args[@]}"
+}

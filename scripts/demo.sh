@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs missing Debian 12 packages (as root), builds the loopdyn command-line tool and runs
+# it on the KUKA KR 700 PA type palletizer (robots/kr700pa.yaml). Usage: bash scripts/demo.sh
+set -euo pipefail
+
+# shellcheck source=scripts/common.sh
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+
+loopdyn_install_dependencies
+loopdyn_build loopdyn_cli
+
+loopdyn="$LOOPDYN_BUILD_DIR/loopdyn"
+robot="robots/kr700pa.yaml"
+
+# Prints a header line, then runs the command (set -e stops the demo if it fails).
+run() {
+  local title="$1"
+  shift
+  echo
+  echo "== $title: $*"
+  "$@"
+}
+
+run "check (loops, assembly, warnings)" \
+  "$loopdyn" check "$robot"
+run "trajectory (passive coordinates along a palletizing-like move, trigonometric elimination)" \
+  "$loopdyn" trajectory "$robot" --from 0,1.2,1.3,0 --to 1.57,0.9,1.0,1.0 --steps 8 --method te
+run "kinematics (passive coordinates, rates and accelerations at one pose)" \
+  "$loopdyn" kinematics "$robot" --q 0.3,1.2,1.3,0.5 --qd 0.5,0.2,-0.3,1 --qdd 0,0.1,0.2,0 --method te

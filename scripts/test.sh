@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Installs missing Debian 12 packages (as root), builds loopdyn (Release) in ./build and runs
+# the test suite, skipping tests labelled 'long'. Usage: bash scripts/test.sh
+set -euo pipefail
+
+# shellcheck source=scripts/common.sh
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+
+loopdyn_install_dependencies
+# shellcheck disable=SC2119  # no targets: build everything
+loopdyn_build
+
+jobs="$(nproc)"
+echo "== test: ctest --test-dir $LOOPDYN_BUILD_DIR --output-on-failure -j$jobs -LE long"
+# --no-tests=error: a suite that registers no tests at all is a failure, not a pass.
+ctest --test-dir "$LOOPDYN_BUILD_DIR" --output-on-failure -j"$jobs" -LE long --no-tests=error

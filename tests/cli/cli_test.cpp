@@ -1,0 +1,221 @@
+// The command-line tool as a user runs it: help, JSON output, and every failure path with its
+// exit code (2 input error, 1 numerical failure) and message.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path temp_dir() {
+  static const fs::path dir = [] {
+    fs::path d = fs::temp_directory_path() / ("loopdyn_cli_test_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+CliRun run(const std::string& args) {
+  static int counter = 0;
+  const fs::path out = temp_dir() / ("out" + std::to_string(counter) + ".txt");
+  const fs::path err = temp_dir() / ("err" + std::to_string(counter++) + ".txt");
+  const std::string cmd = std::string("cd '") + LOOPDYN_SOURCE_DIR + "' && '" + LOOPDYN_CLI + "' " + args + " >'" +
+                          out.string() + "' 2>'" + err.string() + "'";
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+fs::path write_file(const std::string& name, const std::string& text) {
+  const fs::path p = temp_dir() / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+TEST(Cli, HelpForEveryCommand) {
+  for (const char* c : {"--help", "check --help", "kinematics --help", "trajectory --help"}) {
+    const CliRun r = run(c);
+    EXPECT_EQ(r.code, 0) << c << "\n" << r.err;
+    EXPECT_TRUE(contains(r.out, "--json") || std::string(c) == "--help") << c << "\n" << r.out;
+  }
+  EXPECT_TRUE(contains(run("--help").out, "kinematics"));
+}
+
+TEST(Cli, NoCommandOrUnknownFlagIsAnInputError) {
+  CliRun r = run("");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "error:")) << r.err;
+  r = run("check robots/kr700pa.yaml --bogus");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "--bogus")) << r.err;
+  r = run("kinematics robots/kr700pa.yaml");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "--q")) << r.err;
+}
+
+TEST(Cli, CheckDescribesTheKr700) {
+  const CliRun r = run("check robots/kr700pa.yaml");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "parallelogram")) << r.out;
+  EXPECT_TRUE(contains(r.out, "loop 2 (frame 12 closes frame 10)")) << r.out;
+  EXPECT_TRUE(contains(r.out, "4 degrees of freedom for 4 active coordinates: ok")) << r.out;
+  const CliRun j = run("check robots/kr700pa.yaml --json");
+  ASSERT_EQ(j.code, 0) << j.err;
+  const auto doc = nlohmann::json::parse(j.out);
+  EXPECT_EQ(doc["loops"].size(), 2u);
+  EXPECT_EQ(doc["loops"][0]["type"], "parallelogram");
+  EXPECT_EQ(doc["loops"][0]["equations"], 3);
+  EXPECT_EQ(doc["mobility"]["dof"], 4);
+  EXPECT_TRUE(doc["mobility"]["ok"].get<bool>());
+  EXPECT_EQ(doc["active"].size(), 4u);
+  EXPECT_EQ(doc["passive"].size(), 6u);
+}
+
+TEST(Cli, KinematicsJsonMethodsAgree) {
+  const std::string base = "kinematics robots/kr700pa.yaml --q 0.3,1.2,1.3,0.5 --qd 0.5,0.2,-0.3,1 --qdd 0,0.1,0.2,0 --json";
+  nlohmann::json te, de, ic;
+  for (auto [m, doc] : {std::pair<const char*, nlohmann::json*>{"te", &te}, {"de", &de}, {"ic", &ic}}) {
+    const CliRun r = run(base + " --method " + m);
+    ASSERT_EQ(r.code, 0) << m << "\n" << r.err;
+    *doc = nlohmann::json::parse(r.out);
+  }
+  for (const char* key : {"active", "passive", "passive_d", "passive_dd", "residual", "frames"})
+    EXPECT_TRUE(te.contains(key)) << key;
+  EXPECT_EQ(te["method"], "te");
+  EXPECT_EQ(te["passive"].size(), 6u);
+  EXPECT_EQ(te["frames"]["12"].size(), 16u);
+  EXPECT_LT(te["residual"].get<double>(), 1e-12);
+  for (const char* key : {"passive", "passive_d", "passive_dd"})
+    for (auto& [name, v] : te[key].items()) {
+      EXPECT_NEAR(v.get<double>(), de[key][name].get<double>(), 1e-10) << key << " " << name;
+      EXPECT_NEAR(v.get<double>(), ic[key][name].get<double>(), 1e-10) << key << " " << name;
+    }
+  // parallelogram identity of loop A-B-C-D: the rod DC stays parallel to the link arm AB
+  EXPECT_NEAR(te["passive"]["eta16"].get<double>(), 1.2, 1e-12);
+}
+
+TEST(Cli, WrongVectorLengthNanAndBadMethod) {
+  CliRun r = run("kinematics robots/kr700pa.yaml --q 1,2,3");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "error: --q: expected 4 values, got 3")) << r.err;
+  r = run("kinematics robots/kr700pa.yaml --q 0,nan,1.2,0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "NaN")) << r.err;
+  r = run("kinematics robots/kr700pa.yaml --q 0,1.2,1.3,0 --qd 1,2");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "error: --qd: expected 4 values, got 2")) << r.err;
+  r = run("kinematics robots/kr700pa.yaml --q 0,1.2,1.3,0 --method xyz");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "--method")) << r.err;
+  r = run("kinematics robots/kr700pa.yaml --q 0,pi/2,pi/2,0 --json");
+  EXPECT_EQ(r.code, 0) << r.err;  // expressions are accepted
+}
+
+TEST(Cli, MissingAndMalformedFiles) {
+  CliRun r = run("check /nonexistent/robot.yaml");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "cannot open")) << r.err;
+  const fs::path bad = write_file("bad.yaml", "loopdyn: 1\nframes: [ {id: 1, pred: 0\n");
+  r = run("check '" + bad.string() + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, bad.string() + ":")) << r.err;
+  EXPECT_TRUE(contains(r.err, "malformed YAML")) << r.err;
+  const fs::path unknown = write_file("unknown.yaml",
+                                      "loopdyn: 1\nframes:\n  - {id: 1, pred: 0, joint: revolute, active: true, var: q1, "
+                                      "lenght: 2}\n");
+  r = run("check '" + unknown.string() + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, unknown.string() + ":3:")) << r.err;
+  EXPECT_TRUE(contains(r.err, "unknown key 'lenght'")) << r.err;
+}
+
+TEST(Cli, PoseOutsideTheWorkspaceIsANumericalFailure) {
+  // a four-bar whose coupler cannot reach: |BD| = 6.49 > BC + DC = 6.2 at phi = 3
+  const fs::path f = write_file("reach.yaml", R"(loopdyn: 1
+name: short four-bar
+constants: {AB: 2, AD: 4.5, BC: 3, DC: 3.2}
+frames:
+  - {id: 1, pred: 0, joint: revolute, active: true, var: phi}
+  - {id: 2, pred: 1, joint: revolute, active: false, var: rho, offset: pi, a: AB}
+  - {id: 3, pred: 0, joint: revolute, active: false, var: eta, a: AD}
+  - {id: 4, pred: 2, joint: revolute, active: false, var: xi, a: BC}
+  - {id: 5, pred: 3, joint: fixed, a: DC, closes: 4}
+reference: {q: [0], passive: {rho: -1.9113404, eta: 2.0579641, xi: 0.8277118}}
+)");
+  const CliRun ok = run("check '" + f.string() + "' --json");
+  ASSERT_EQ(ok.code, 0) << ok.err;
+  for (const char* m : {"te", "ic"}) {
+    const CliRun r = run("kinematics '" + f.string() + "' --q 3.0 --method " + m);
+    EXPECT_EQ(r.code, 1) << m << "\n" << r.out << r.err;
+    EXPECT_TRUE(contains(r.err, "loop 1")) << m << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, "cannot close")) << m << "\n" << r.err;
+  }
+}
+
+TEST(Cli, FiveBarWithTwoActiveJointsIsExplicit) {
+  // a planar five-bar driven at both ground pivots: three unknowns, circle-circle intersection
+  const fs::path f = write_file("five.yaml", R"(loopdyn: 1
+name: five-bar
+constants: {L: 1}
+frames:
+  - {id: 1, pred: 0, joint: revolute, active: true, var: q1}
+  - {id: 2, pred: 1, joint: revolute, active: false, var: p2, a: L}
+  - {id: 3, pred: 2, joint: revolute, active: false, var: p3, a: L}
+  - {id: 4, pred: 0, joint: revolute, active: true, var: q4, a: 1.5}
+  - {id: 5, pred: 4, joint: revolute, active: false, var: p5, a: L}
+  - {id: 6, pred: 3, joint: fixed, a: L, closes: 5}
+reference: {q: [1.2, 1.9], passive: {p2: -0.0311221, p3: -2.3027352, p5: -3.0338573}}
+)");
+  const CliRun c = run("check '" + f.string() + "'");
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_TRUE(contains(c.out, "circle-circle")) << c.out;
+  const CliRun te = run("kinematics '" + f.string() + "' --q 1.1,2.0 --method te --json");
+  const CliRun ic = run("kinematics '" + f.string() + "' --q 1.1,2.0 --method ic --json");
+  ASSERT_EQ(te.code, 0) << te.err;
+  ASSERT_EQ(ic.code, 0) << ic.err;
+  const auto a = nlohmann::json::parse(te.out), b = nlohmann::json::parse(ic.out);
+  for (auto& [name, v] : a["passive"].items()) EXPECT_NEAR(v.get<double>(), b["passive"][name].get<double>(), 1e-10) << name;
+}
+
+TEST(Cli, TrajectoryJson) {
+  const CliRun r = run("trajectory robots/kr700pa.yaml --from 0,1.2,1.3,0 --to 1.57,0.9,1.0,1.0 --steps 4 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  ASSERT_EQ(doc["points"].size(), 5u);
+  EXPECT_NEAR(doc["points"][4]["active"]["q2"].get<double>(), 0.9, 1e-12);
+  EXPECT_NEAR(doc["points"][0]["passive_d"]["eta16"].get<double>(), 0.0, 1e-12);  // rest at the start
+  for (const auto& p : doc["points"]) EXPECT_LT(p["residual"].get<double>(), 1e-12);
+  const CliRun bad = run("trajectory robots/kr700pa.yaml --to 1,1,1 --steps 4");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_TRUE(contains(bad.err, "error: --to: expected 4 values, got 3")) << bad.err;
+}
+
+}  // namespace
