@@ -6,9 +6,10 @@
 # frame 2, so axis 2 coincides with axis 1 and the whole four-bar moves in the x1-y1 plane of
 # frame 1: the "rotating base" turns the ground link AD in the plane of the linkage. With gravity
 # along -z0 that axis (z1 = -y0) is horizontal, gravity lies in the linkage plane, and the model is
-# planar with 2 degrees of freedom; this is the mechanism whose 11 base parameters (ZZ, MX, MY of
-# bodies 1-3, ZZ, MY of body 4) the seed reports in Table 4.8. (A base turning about a vertical
-# axis with the linkage in a vertical plane would need alpha = pi/2 on frames 2 and 4 instead.)
+# planar with 2 degrees of freedom. That is the mechanism the seed's result fits: its Table 4.8
+# keeps only ZZ, MX, MY of the bodies (11 parameters), i.e. planar motion with gravity in the
+# plane. (A base turning about a vertical axis with the linkage in a vertical plane would need
+# alpha = pi/2 on frames 2 and 4 instead, and more parameters would survive.)
 # Lengths (the seed gives none; chosen to satisfy Grashof as the seed requires):
 # |OA| = 0.5, |AB| = 0.3 (crank), |AD| = 1.0 (ground link on the base), |BC| = 0.9 (coupler),
 # |DC| = 0.6 (rocker): l + s = 1.0 + 0.3 = 1.3 < p + q = 0.9 + 0.6 = 1.5 and the shortest link AB is

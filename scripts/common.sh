@@ -40,7 +40,7 @@ loopdyn_install_dependencies() {
   fi
   if [[ "$(id -u)" != 0 ]]; then
     echo "error: missing Debian packages: ${missing[*]}" >&2
-    echo "       install them as root, then run this script again:" >&2
+    echo "       install them as root (or prefix sudo), then run this script again:" >&2
     echo "       apt-get update && apt-get install -y --no-install-recommends ${missing[*]}" >&2
     return 1
   fi

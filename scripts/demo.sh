@@ -3,7 +3,7 @@
 # it on the KUKA KR 700 PA type palletizer (robots/kr700pa.yaml). Usage: bash scripts/demo.sh
 set -euo pipefail
 
-# shellcheck source=scripts/common.sh
+# shellcheck source=common.sh source-path=SCRIPTDIR
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 loopdyn_install_dependencies

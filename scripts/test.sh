@@ -3,7 +3,7 @@
 # the test suite, skipping tests labelled 'long'. Usage: bash scripts/test.sh
 set -euo pipefail
 
-# shellcheck source=scripts/common.sh
+# shellcheck source=common.sh source-path=SCRIPTDIR
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 loopdyn_install_dependencies

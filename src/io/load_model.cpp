@@ -78,9 +78,17 @@ class Reader {
     std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
     for (const char* bad : {"nan", ".nan", "inf", ".inf", "-.inf", "+.inf", "-inf", "+inf", "infinity"})
       if (lower == bad) fail(n, fmt::format("{} is '{}': NaN and Inf are not allowed; give a finite number", what, text));
+    if (text.find("**") != std::string::npos)
+      fail(n, fmt::format("{}: '{}': write powers with ^ (e.g. AB^2), not **", what, text));
+    for (char ch : text)
+      if (!(std::isalnum(static_cast<unsigned char>(ch)) || std::string("_.+-*/^(), ").find(ch) != std::string::npos))
+        fail(n, fmt::format("{}: '{}': the character '{}' is not allowed in an expression (numbers, constants, "
+                            "+ - * / ^, parentheses and functions such as sqrt, sin, cos, atan2; pi)",
+                            what, text, ch));
+    GiNaC::ex e;
     try {
       GiNaC::parser p(table_, true);
-      return p(text);
+      e = p(text);
     } catch (const std::invalid_argument& e) {
       std::string m = e.what();
       const auto q1 = m.find('"'), q2 = m.rfind('"');
@@ -94,6 +102,11 @@ class Reader {
                           "sin cos tan sqrt atan2 ..., pi)",
                           what, text));
     }
+    if (e.has(GiNaC::Euler) || e.has(GiNaC::Catalan) || e.has(GiNaC::I))
+      fail(n, fmt::format("{}: '{}' uses a GiNaC constant (Euler, Catalan, I); only pi and your constants are "
+                          "allowed",
+                          what, text));
+    return e;
   }
 
   double evaluate(const GiNaC::ex& e, const YAML::Node& n, const std::string& what) const {
@@ -212,8 +225,9 @@ Body read_body(const Reader& r, const YAML::Node& n, size_t index) {
   std::array<double, 6> I{};  // XX XY XZ YY YZ ZZ
   if (n["inertia_origin"]) {
     I = read_tensor(r, n["inertia_origin"], where + ".inertia_origin");
-  } else if (n["inertia_com"]) {
-    I = read_tensor(r, n["inertia_com"], where + ".inertia_com");
+  } else {
+    // inertia about the centre of mass (zero without 'inertia_com': a point mass at 'com')
+    if (n["inertia_com"]) I = read_tensor(r, n["inertia_com"], where + ".inertia_com");
     // Steiner: I_O = I_C + m (|c|^2 E - c c^T)
     const double cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
     I[0] += m * (cc - c[0] * c[0]);
@@ -333,6 +347,8 @@ Description parse_description(const std::string& text, const std::string& file) 
     f.d = get("d");
     if (fn["closes"]) {
       f.closes = r.integer(fn["closes"], fw + ".closes");
+      if (f.closes < 0)
+        r.fail(fn["closes"], fmt::format("{} 'closes: {}' names no frame (frames are 0..{})", fw, f.closes, fs.size()));
       spec.closes_loc = loc_of(fn["closes"]);
     }
     d.frames.push_back(spec);

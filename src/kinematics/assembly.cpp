@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -37,12 +38,33 @@ std::pair<const Loop*, double> worst_loop(const Model& model, const Eigen::Vecto
 
 }  // namespace
 
-int passive_jacobian_sign(const Model& model, const std::vector<double>& q) {
-  if (model.n_passive == 0 || model.n_constraint_eq != model.n_passive) return 0;
+namespace {
+
+/// Sign of det(P^T J2) (P = identity when J2 is square), 0 within rounding of a singular J2.
+int projected_sign(const Model& model, const std::vector<double>& q, const Eigen::MatrixXd* P) {
+  if (model.n_passive == 0) return 0;
   const Eigen::MatrixXd J2 = constraint_jacobian(model, q).rightCols(model.n_passive);
-  const double det = J2.determinant();
-  return det > 0 ? 1 : (det < 0 ? -1 : 0);
+  const Eigen::MatrixXd A = P ? Eigen::MatrixXd(P->transpose() * J2) : J2;
+  if (A.rows() != A.cols()) return 0;
+  double scale = 1;
+  for (Eigen::Index k = 0; k < A.cols(); ++k) scale *= std::max(A.col(k).norm(), 1e-300);
+  const double det = A.determinant();
+  if (std::abs(det) <= 1e-12 * scale) return 0;
+  return det > 0 ? 1 : -1;
 }
+
+/// For redundant equations (spatial loops of mobile mechanisms): the left singular vectors of
+/// J2 at q, a fixed basis to measure det(P^T J2) along a short path.
+std::optional<Eigen::MatrixXd> range_basis(const Model& model, const std::vector<double>& q) {
+  if (model.n_passive == 0 || model.n_constraint_eq == model.n_passive) return std::nullopt;
+  const Eigen::MatrixXd J2 = constraint_jacobian(model, q).rightCols(model.n_passive);
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J2, Eigen::ComputeThinU);
+  return Eigen::MatrixXd(svd.matrixU().leftCols(model.n_passive));
+}
+
+}  // namespace
+
+int passive_jacobian_sign(const Model& model, const std::vector<double>& q) { return projected_sign(model, q, nullptr); }
 
 std::vector<double> newton_passive(const Model& model, const std::vector<double>& q1, std::vector<double> q,
                                    NewtonReport* report) {
@@ -100,7 +122,9 @@ std::vector<double> assemble(const Model& model, const std::vector<double>& q1, 
   for (int i = 0; i < n1; ++i) dist = std::max(dist, std::abs(q1[i] - q[i]));
   const int steps = std::max(1, static_cast<int>(std::ceil(dist / max_step)));
   const std::vector<double> q1_start(q.begin(), q.begin() + n1);
-  int sign = passive_jacobian_sign(model, q);
+  const std::optional<Eigen::MatrixXd> P = range_basis(model, q);
+  const Eigen::MatrixXd* Pp = P ? &*P : nullptr;
+  int sign = projected_sign(model, q, Pp);
   NewtonReport total;
   for (int k = 1; k <= steps; ++k) {
     std::vector<double> qk(static_cast<size_t>(n1));
@@ -108,10 +132,16 @@ std::vector<double> assemble(const Model& model, const std::vector<double>& q1, 
     for (int i = 0; i < n1; ++i) qk[i] = q1_start[i] + t * (q1[i] - q1_start[i]);
     // predictor: first-order step along qd2 = B qd1 would be better; Newton from previous is enough here
     NewtonReport rep;
-    q = newton_passive(model, qk, q, &rep);
+    try {
+      q = newton_passive(model, qk, q, &rep);
+    } catch (const NumericalError& e) {
+      if (steps == 1) throw;
+      throw NumericalError(fmt::format("{} (on the continuation path from q1 = ({}) towards ({}))", e.what(),
+                                       format_vector(q1_start, n1), format_vector(q1, n1)));
+    }
     total.iterations += rep.iterations;
     total.residual = rep.residual;
-    const int s = passive_jacobian_sign(model, q);
+    const int s = projected_sign(model, q, Pp);
     if (sign != 0 && s != 0 && s != sign)
       throw NumericalError(fmt::format(
           "error: between q1 = ({}) and q1 = ({}) the mechanism passes a singular pose (det J2 changes sign): a loop "

@@ -108,11 +108,27 @@ ImplicitRates implicit_rates(const Model& model, const std::vector<double>& q, c
   const auto& sv = svd.singularValues();
   const double smax = sv(0), smin = sv(sv.size() - 1);
   if (!(smin > 1e-10 * std::max(1.0, smax))) {
+    // name the loop whose own block (its equations, its passive joints) is the most singular
     std::string where;
-    for (const Loop& loop : model.loops) where += (where.empty() ? "" : ", ") + fmt::format("loop {}", loop.index + 1);
+    double worst = 1e300;
+    int row = 0;
+    for (const Loop& loop : model.loops) {
+      std::vector<int> cols;
+      for (int f : loop.joint_frames)
+        if (!model.frames[f].active) cols.push_back(model.frames[f].coord - n1);
+      Eigen::MatrixXd blk(loop.n_eq, static_cast<Eigen::Index>(cols.size()));
+      for (size_t k = 0; k < cols.size(); ++k) blk.col(static_cast<Eigen::Index>(k)) = r.J2.block(row, cols[k], loop.n_eq, 1);
+      const auto bs = Eigen::JacobiSVD<Eigen::MatrixXd>(blk).singularValues();
+      const double rel = bs.size() ? bs(bs.size() - 1) / std::max(1e-300, bs(0)) : 1.0;
+      if (rel < worst) {
+        worst = rel;
+        where = fmt::format("loop {} (frame {} closes frame {})", loop.index + 1, loop.closing, loop.target);
+      }
+      row += loop.n_eq;
+    }
     throw NumericalError(fmt::format(
-        "error: the passive Jacobian J2 is singular here (smallest singular value {:.3g}, largest {:.3g}; {}): the "
-        "mechanism is at a singular pose (links collinear) and qd2 = B qd1 is not defined",
+        "error: the passive Jacobian J2 is singular here (smallest singular value {:.3g}, largest {:.3g}), most likely "
+        "in {}: the mechanism is at a singular pose (links collinear) and qd2 = B qd1 is not defined",
         smin, smax, where));
   }
   r.B = -qr.solve(r.J1);

@@ -86,6 +86,10 @@ class Builder {
         if (f.active) fail(spec.active_loc, fmt::format("frame {} is fixed and cannot be active; remove 'active'", f.id));
         if (!f.var.empty())
           fail(spec.var_loc, fmt::format("frame {} is fixed and has no coordinate; remove 'var: {}'", f.id, f.var));
+        if (!f.offset.expr.is_zero())
+          fail(f.loc, fmt::format("frame {} is fixed and has no coordinate to offset; put a constant angle into "
+                                  "'theta' (or a distance into 'd') instead of 'offset'",
+                                  f.id));
       } else {
         if (f.var.empty())
           fail(f.loc, fmt::format("frame {} is a {} joint and needs 'var: NAME' (its coordinate)", f.id,
@@ -116,7 +120,7 @@ class Builder {
     }
     for (const auto& spec : d_.frames) {
       const Frame& f = spec.frame;
-      if (f.closes >= 0 && (f.closes == f.id || f.closes >= static_cast<int>(m_.frames.size())))
+      if (f.closes != -1 && (f.closes < 0 || f.closes == f.id || f.closes >= static_cast<int>(m_.frames.size())))
         fail(spec.closes_loc, fmt::format("frame {} 'closes: {}' names no other frame ({})", f.id, f.closes,
                                           f.closes == f.id ? "a frame cannot close onto itself" : frame_range()));
     }
@@ -350,7 +354,7 @@ class Builder {
       if (dev > 0.01)
         fail(d_.reference_loc,
              fmt::format("the reference is not consistent: the loops close with {} = {:.6g}, not at the given {:.6g} "
-                         "(difference {:.3g} > 0.01); correct reference.passive (the given values select the assembly "
+                         "(difference {:.4g} > 0.01); correct reference.passive (the given values select the assembly "
                          "mode and must lie within 0.01 of the closed configuration)",
                          m_.coord_name[c], q[c], m_.q_ref[c], dev));
     }
@@ -515,6 +519,9 @@ class Builder {
         row.push_back(static_cast<int>(std::round(v)));
         cu -= row.back() * m_.q_ref[kcoords[k]];
       }
+      // rounding noise of the refined reference: snap to a nearby multiple of pi/2 (|error| < 1e-12)
+      const double quarter = std::round(cu / (M_PI / 2));
+      if (std::abs(cu - quarter * M_PI / 2) < 1e-12) cu = quarter * M_PI / 2;
       P.S.push_back(row);
       P.c.push_back(cu);
     }

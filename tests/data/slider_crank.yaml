@@ -31,5 +31,5 @@ bodies:
      inertia_com: {xx: 0.015, yy: 0.5, zz: 0.505, xy: -0.003, xz: 0.002, yz: 0.0005}}
   - {frame: 3, name: slider, mass: 20, com: [0.012, -0.02, 0.01],
      inertia_com: {xx: 0.09, yy: 0.11, zz: 0.08, xy: 0.004, xz: -0.002, yz: 0.003}}
-reference: {q: [1.5707963267948966], passive: {rho: 1.3549, x: 0.68374, xi: -1.7867}}
+reference: {q: [1.5707963267948966], passive: {rho: 1.3548358281, x: 0.6837397166, xi: -1.7867568255}}
 limits: {phi: [-3.14159, 3.14159]}

@@ -29,7 +29,8 @@ std::vector<double> newton_passive(const Model& model, const std::vector<double>
 std::vector<double> assemble(const Model& model, const std::vector<double>& q1, const std::vector<double>* q_from = nullptr,
                              double max_step = 0.05, NewtonReport* report = nullptr);
 
-/// Sign of det(J2) (0 when J2 is not square or singular) at a configuration.
+/// Sign of det(J2) at a configuration: 0 when J2 is not square or singular within rounding
+/// (|det| <= 1e-12 times the product of its column norms).
 int passive_jacobian_sign(const Model& model, const std::vector<double>& q);
 
 }  // namespace loopdyn

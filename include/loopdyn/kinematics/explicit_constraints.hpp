@@ -265,7 +265,13 @@ CoordState<S> solve_explicit(const Model& model, const std::vector<S>& q1, Expli
       detail::solve_parallelogram(loop, st, mode);
       continue;
     }
-    detail::solve_triangle(model, loop, st);
+    try {
+      detail::solve_triangle(model, loop, st);
+    } catch (const NumericalError& e) {
+      std::string at;
+      for (int i = 0; i < model.n_active; ++i) at += fmt::format("{}{:.6g}", i ? ", " : "", value_of(q1[i]));
+      throw NumericalError(fmt::format("{} (at q1 = ({}))", e.what(), at));
+    }
     if (mode == ExplicitMode::DE)
       for (int coord : loop.solves)
         if (model.is_revolute(coord))
