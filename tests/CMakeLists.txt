@@ -8,7 +8,7 @@ function(loopdyn_test name)
   target_compile_definitions(${name} PRIVATE
     LOOPDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     LOOPDYN_CLI="$<TARGET_FILE:loopdyn_cli>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 endfunction()
 
 loopdyn_test(kinematics_test

@@ -59,8 +59,11 @@ class Reader {
 
   /// Rejects keys outside `allowed`, naming the allowed ones.
   void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed, const std::string& where) const {
+    std::set<std::string> seen;
     for (const auto& kv : map) {
       const std::string key = kv.first.Scalar();
+      if (!seen.insert(key).second)
+        fail(kv.first, fmt::format("key '{}' appears twice in {}; give each key once", key, where));
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
         fail(kv.first, fmt::format("unknown key '{}' in {}; allowed keys: {}", key, where, join(allowed)));
     }
@@ -89,6 +92,14 @@ class Reader {
     try {
       GiNaC::parser p(table_, true);
       e = p(text);
+    } catch (const GiNaC::parse_error& e) {
+      std::string m = e.what();
+      m = m.substr(0, m.find('\n'));
+      const auto colon = m.find(": ", m.find("column"));
+      if (colon != std::string::npos) m = m.substr(colon + 2);
+      fail(n, fmt::format("{}: cannot read '{}' as an expression ({}); use numbers, constants, + - * / ^, "
+                          "parentheses, sqrt sin cos atan2 ..., pi",
+                          what, text, m));
     } catch (const std::invalid_argument& e) {
       std::string m = e.what();
       const auto q1 = m.find('"'), q2 = m.rfind('"');
@@ -102,8 +113,8 @@ class Reader {
                           "sin cos tan sqrt atan2 ..., pi)",
                           what, text));
     }
-    if (e.has(GiNaC::Euler) || e.has(GiNaC::Catalan) || e.has(GiNaC::I))
-      fail(n, fmt::format("{}: '{}' uses a GiNaC constant (Euler, Catalan, I); only pi and your constants are "
+    if (e.has(GiNaC::Euler) || e.has(GiNaC::Catalan))
+      fail(n, fmt::format("{}: '{}' uses a GiNaC constant (Euler, Catalan); only pi and your constants are "
                           "allowed",
                           what, text));
     return e;
@@ -195,8 +206,7 @@ std::array<double, 6> read_tensor(const Reader& r, const YAML::Node& n, const st
   return {get("xx"), get("xy"), get("xz"), get("yy"), get("yz"), get("zz")};  // XX XY XZ YY YZ ZZ
 }
 
-Body read_body(const Reader& r, const YAML::Node& n, size_t index) {
-  const std::string where = fmt::format("bodies[{}]", index);
+Body read_body(const Reader& r, const YAML::Node& n, const std::string& where) {
   r.require_map(n, where);
   r.check_keys(n, {"frame", "name", "mass", "com", "inertia_com", "inertia_origin", "standard"}, where);
   Body b;
@@ -258,7 +268,8 @@ Description parse_description(const std::string& text, const std::string& file) 
   if (!root.IsMap())
     throw InputError(located_message(file, loc_of(root), "a description file is a YAML mapping starting with "
                                                          "'loopdyn: 1'; see docs/format.md"));
-  r.check_keys(root, {"loopdyn", "name", "gravity", "constants", "frames", "bodies", "reference", "limits"},
+  r.check_keys(root,
+               {"loopdyn", "name", "gravity", "constants", "frames", "bodies", "reference", "limits", "drives", "payload"},
                "the top level");
   Description d;
   d.file = file;
@@ -358,10 +369,45 @@ Description parse_description(const std::string& text, const std::string& file) 
     if (!bs.IsNull()) {
       r.require_seq(bs, "bodies");
       for (size_t i = 0; i < bs.size(); ++i) {
-        d.bodies.push_back(read_body(r, bs[i], i));
+        d.bodies.push_back(read_body(r, bs[i], fmt::format("bodies[{}]", i)));
         d.body_frame_locs.push_back(loc_of(bs[i]["frame"]));
       }
     }
+  }
+
+  if (const YAML::Node ds = root["drives"]) {
+    if (!ds.IsNull()) {
+      r.require_seq(ds, "drives");
+      for (size_t i = 0; i < ds.size(); ++i) {
+        const YAML::Node dn = ds[i];
+        const std::string where = fmt::format("drives[{}]", i);
+        r.require_map(dn, where);
+        r.check_keys(dn, {"coord", "gear_ratio", "rotor_inertia", "viscous", "coulomb"}, where);
+        if (!dn["coord"]) r.fail(dn, where + " needs 'coord: NAME' (the active coordinate it drives)");
+        Description::DriveSpec spec;
+        spec.coord = r.scalar(dn["coord"], where + ".coord");
+        spec.drive.loc = loc_of(dn["coord"]);
+        auto get = [&](const char* k, double def) { return dn[k] ? r.number(dn[k], where + "." + k) : def; };
+        spec.drive.gear_ratio = get("gear_ratio", 1.0);
+        spec.drive.rotor_inertia = get("rotor_inertia", 0.0);
+        spec.drive.viscous = get("viscous", 0.0);
+        spec.drive.coulomb = get("coulomb", 0.0);
+        for (const char* k : {"rotor_inertia", "viscous", "coulomb"})
+          if (get(k, 0.0) < 0) r.fail(dn[k], fmt::format("{}.{} must not be negative", where, k));
+        if (spec.drive.gear_ratio == 0) r.fail(dn["gear_ratio"], where + ".gear_ratio must not be zero");
+        d.drives.push_back(spec);
+      }
+    }
+  }
+
+  if (const YAML::Node pl = root["payload"]) {
+    const Body b = read_body(r, pl, "payload");
+    Payload p;
+    p.frame = b.frame;
+    p.standard = b.standard;
+    p.loc = b.loc;
+    d.payload = p;
+    d.payload_frame_loc = loc_of(pl["frame"]);
   }
 
   if (const YAML::Node ref = root["reference"]) {

@@ -122,9 +122,10 @@ std::vector<double> assemble(const Model& model, const std::vector<double>& q1, 
   for (int i = 0; i < n1; ++i) dist = std::max(dist, std::abs(q1[i] - q[i]));
   const int steps = std::max(1, static_cast<int>(std::ceil(dist / max_step)));
   const std::vector<double> q1_start(q.begin(), q.begin() + n1);
-  const std::optional<Eigen::MatrixXd> P = range_basis(model, q);
-  const Eigen::MatrixXd* Pp = P ? &*P : nullptr;
-  int sign = projected_sign(model, q, Pp);
+  // redundant equations: det(P^T J2) with P the range of J2 at the previous step (re-based
+  // every step, so the measure follows the rotating range of J2 along the path)
+  std::optional<Eigen::MatrixXd> P = range_basis(model, q);
+  int sign = projected_sign(model, q, P ? &*P : nullptr);
   NewtonReport total;
   for (int k = 1; k <= steps; ++k) {
     std::vector<double> qk(static_cast<size_t>(n1));
@@ -141,14 +142,19 @@ std::vector<double> assemble(const Model& model, const std::vector<double>& q1, 
     }
     total.iterations += rep.iterations;
     total.residual = rep.residual;
-    const int s = projected_sign(model, q, Pp);
+    const int s = projected_sign(model, q, P ? &*P : nullptr);
     if (sign != 0 && s != 0 && s != sign)
       throw NumericalError(fmt::format(
-          "error: between q1 = ({}) and q1 = ({}) the mechanism passes a singular pose (det J2 changes sign): a loop "
-          "would switch to its other assembly mode. Stay within the limits or start from a configuration on the "
-          "other side",
-          format_vector(q1_start, n1), format_vector(qk, n1)));
+          "error: between q1 = ({}) and q1 = ({}) the mechanism passes a singular pose (det J2 changes sign; most "
+          "likely {}): the loop would switch to its other assembly mode. Stay within the limits or start from a "
+          "configuration on the other side",
+          format_vector(q1_start, n1), format_vector(qk, n1), most_singular_loop(model, q)));
     if (s != 0) sign = s;
+    if (P) {
+      P = range_basis(model, q);
+      const int s2 = projected_sign(model, q, &*P);
+      if (s2 != 0) sign = s2;
+    }
   }
   if (report) *report = total;
   return q;

@@ -90,6 +90,31 @@ Eigen::VectorXd constraint_bias(const Model& model, const std::vector<double>& q
   return b;
 }
 
+std::string most_singular_loop(const Model& model, const std::vector<double>& q) {
+  const Eigen::MatrixXd J2 = constraint_jacobian(model, q).rightCols(model.n_passive);
+  const int n1 = model.n_active;
+  std::string where;
+  double worst = 1e300;
+  int row = 0;
+  for (const Loop& loop : model.loops) {
+    std::vector<int> cols;
+    for (int f : loop.joint_frames)
+      if (!model.frames[f].active) cols.push_back(model.frames[f].coord - n1);
+    Eigen::MatrixXd blk(loop.n_eq, static_cast<Eigen::Index>(cols.size()));
+    for (size_t k = 0; k < cols.size(); ++k) blk.col(static_cast<Eigen::Index>(k)) = J2.block(row, cols[k], loop.n_eq, 1);
+    const auto bs = Eigen::JacobiSVD<Eigen::MatrixXd>(blk).singularValues();
+    // a loop block has rank min(n_eq, passives); its smallest nonzero-expected singular value
+    const Eigen::Index r = std::min<Eigen::Index>(bs.size(), loop.planar ? 3 : bs.size());
+    const double rel = r > 0 ? bs(r - 1) / std::max(1e-300, bs(0)) : 1.0;
+    if (rel < worst) {
+      worst = rel;
+      where = fmt::format("loop {} (frame {} closes frame {})", loop.index + 1, loop.closing, loop.target);
+    }
+    row += loop.n_eq;
+  }
+  return where;
+}
+
 ImplicitRates implicit_rates(const Model& model, const std::vector<double>& q, const Eigen::VectorXd* qd1,
                              const Eigen::VectorXd* qdd1) {
   const int n1 = model.n_active, n2 = model.n_passive;
@@ -108,24 +133,7 @@ ImplicitRates implicit_rates(const Model& model, const std::vector<double>& q, c
   const auto& sv = svd.singularValues();
   const double smax = sv(0), smin = sv(sv.size() - 1);
   if (!(smin > 1e-10 * std::max(1.0, smax))) {
-    // name the loop whose own block (its equations, its passive joints) is the most singular
-    std::string where;
-    double worst = 1e300;
-    int row = 0;
-    for (const Loop& loop : model.loops) {
-      std::vector<int> cols;
-      for (int f : loop.joint_frames)
-        if (!model.frames[f].active) cols.push_back(model.frames[f].coord - n1);
-      Eigen::MatrixXd blk(loop.n_eq, static_cast<Eigen::Index>(cols.size()));
-      for (size_t k = 0; k < cols.size(); ++k) blk.col(static_cast<Eigen::Index>(k)) = r.J2.block(row, cols[k], loop.n_eq, 1);
-      const auto bs = Eigen::JacobiSVD<Eigen::MatrixXd>(blk).singularValues();
-      const double rel = bs.size() ? bs(bs.size() - 1) / std::max(1e-300, bs(0)) : 1.0;
-      if (rel < worst) {
-        worst = rel;
-        where = fmt::format("loop {} (frame {} closes frame {})", loop.index + 1, loop.closing, loop.target);
-      }
-      row += loop.n_eq;
-    }
+    const std::string where = most_singular_loop(model, q);
     throw NumericalError(fmt::format(
         "error: the passive Jacobian J2 is singular here (smallest singular value {:.3g}, largest {:.3g}), most likely "
         "in {}: the mechanism is at a singular pose (links collinear) and qd2 = B qd1 is not defined",

@@ -54,6 +54,7 @@ class Builder {
     m_.constants = d_.constants;
     frames();
     bodies();
+    drives();
     loops();
     reference();
     limits();
@@ -172,6 +173,32 @@ class Builder {
       m_.bodies.push_back(b);
     }
     std::sort(m_.bodies.begin(), m_.bodies.end(), [](const Body& a, const Body& b) { return a.frame < b.frame; });
+  }
+
+  void drives() {
+    m_.payload = d_.payload;
+    if (m_.payload && (m_.payload->frame < 1 || m_.payload->frame >= static_cast<int>(m_.frames.size())))
+      fail(d_.payload_frame_loc, fmt::format("payload.frame {} does not exist (moving frames are 1..{})",
+                                             m_.payload->frame, m_.frames.size() - 1));
+    std::vector<bool> seen(static_cast<size_t>(m_.n_active), false);
+    for (const auto& spec : d_.drives) {
+      const int c = m_.coord_index(spec.coord);
+      if (c < 0 || c >= m_.n_active)
+        fail(spec.drive.loc, fmt::format("drives: '{}' is no active coordinate (drives act on active coordinates: {})",
+                                         spec.coord, active_names()));
+      if (seen[c]) fail(spec.drive.loc, fmt::format("drives: coordinate '{}' has two drives", spec.coord));
+      seen[c] = true;
+      Drive dr = spec.drive;
+      dr.coord = c;
+      m_.drives.push_back(dr);
+    }
+    std::sort(m_.drives.begin(), m_.drives.end(), [](const Drive& a, const Drive& b) { return a.coord < b.coord; });
+  }
+
+  std::string active_names() const {
+    std::string s;
+    for (int i = 0; i < m_.n_active; ++i) s += (i ? ", " : "") + m_.coord_name[i];
+    return s;
   }
 
   std::vector<int> chain(int f) const {  // f, pred(f), ..., 0

@@ -36,8 +36,17 @@ std::vector<std::string> robot_files() {
     for (const auto& e : fs::directory_iterator(dir))
       if (e.path().extension() == ".yaml") v.push_back("robots/" + e.path().filename().string());
   std::sort(v.begin(), v.end());
+  // the fixtures: every tests/data/*.yaml (broken ones live in tests/data/bad/), and the expected
+  // ones even when missing (their tests skip)
+  std::vector<std::string> data;
+  const fs::path ddir = fs::path(LOOPDYN_SOURCE_DIR) / "tests" / "data";
+  if (fs::is_directory(ddir))
+    for (const auto& e : fs::directory_iterator(ddir))
+      if (e.is_regular_file() && e.path().extension() == ".yaml") data.push_back("tests/data/" + e.path().filename().string());
   for (const char* f : {"tests/data/prismatic_fourbar.yaml", "tests/data/slider_crank.yaml", "tests/data/bennett.yaml"})
-    v.push_back(f);
+    if (std::find(data.begin(), data.end(), f) == data.end()) data.push_back(f);
+  std::sort(data.begin(), data.end());
+  v.insert(v.end(), data.begin(), data.end());
   return v;
 }
 
@@ -275,24 +284,35 @@ TEST_P(FkRobot, CosSinStateEqualsCoordinateState) {
 TEST_P(FkRobot, TeCosSinPathMatchesDeAnglePath) {
   const Model& m = model_;
   if (!m.has_explicit || m.loops.empty()) GTEST_SKIP() << "no explicit form";
-  const std::vector<double> q1(m.q_ref.begin(), m.q_ref.begin() + m.n_active);
-  const CoordState<double> te = solve_explicit(m, q1, ExplicitMode::TE);
-  const CoordState<double> de = solve_explicit(m, q1, ExplicitMode::DE);
-  std::vector<double> q(static_cast<size_t>(m.n()));
-  for (int i = 0; i < m.n(); ++i) q[i] = de[i].x;
-  const auto A = forward_kinematics(m, te);
-  const auto B = forward_kinematics(m, q);
-  for (size_t j = 0; j < A.size(); ++j) {
-    const Eigen::Isometry3d Bj = [&] {
-      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  std::mt19937_64 rng(26);
+  double worst = 0;
+  for (int k = 0; k < 100; ++k) {
+    std::vector<double> q1(m.q_ref.begin(), m.q_ref.begin() + m.n_active);
+    if (k > 0)
+      for (int i = 0; i < m.n_active; ++i)
+        if (m.limits[i]) q1[i] = std::uniform_real_distribution<double>((*m.limits[i])[0], (*m.limits[i])[1])(rng);
+    CoordState<double> te, de;
+    try {
+      te = solve_explicit(m, q1, ExplicitMode::TE);
+      de = solve_explicit(m, q1, ExplicitMode::DE);
+    } catch (const NumericalError&) {
+      continue;  // outside the workspace (covered by explicit_constraints_test)
+    }
+    std::vector<double> q(static_cast<size_t>(m.n()));
+    for (int i = 0; i < m.n(); ++i) q[i] = de[i].x;
+    const auto A = forward_kinematics(m, te);
+    const auto B = forward_kinematics(m, q);
+    for (size_t j = 0; j < A.size(); ++j) {
+      Eigen::Isometry3d Bj = Eigen::Isometry3d::Identity();
       for (int a = 0; a < 3; ++a) {
-        X.translation()(a) = B[j].p[a];
-        for (int b = 0; b < 3; ++b) X.linear()(a, b) = B[j].R(a, b);
+        Bj.translation()(a) = B[j].p[a];
+        for (int b = 0; b < 3; ++b) Bj.linear()(a, b) = B[j].R(a, b);
       }
-      return X;
-    }();
-    EXPECT_LT(pose_diff(A[j], Bj), 1e-12) << "frame " << j << "\nTE:\n" << show(A[j]) << "DE:\n" << show(B[j]);
+      worst = std::max(worst, pose_diff(A[j], Bj));
+      ASSERT_LT(pose_diff(A[j], Bj), 1e-12) << "frame " << j << "\nTE:\n" << show(A[j]) << "DE:\n" << show(B[j]);
+    }
   }
+  RecordProperty("max_error", std::to_string(worst));
 }
 
 // Jets: values bit-identical to the double evaluation; first and second derivatives of every

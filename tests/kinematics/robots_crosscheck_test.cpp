@@ -35,8 +35,17 @@ std::vector<std::string> robot_files() {
     for (const auto& e : fs::directory_iterator(dir))
       if (e.path().extension() == ".yaml") v.push_back("robots/" + e.path().filename().string());
   std::sort(v.begin(), v.end());
+  // the fixtures: every tests/data/*.yaml (broken ones live in tests/data/bad/), and the expected
+  // ones even when missing (their tests skip)
+  std::vector<std::string> data;
+  const fs::path ddir = fs::path(LOOPDYN_SOURCE_DIR) / "tests" / "data";
+  if (fs::is_directory(ddir))
+    for (const auto& e : fs::directory_iterator(ddir))
+      if (e.is_regular_file() && e.path().extension() == ".yaml") data.push_back("tests/data/" + e.path().filename().string());
   for (const char* f : {"tests/data/prismatic_fourbar.yaml", "tests/data/slider_crank.yaml", "tests/data/bennett.yaml"})
-    v.push_back(f);
+    if (std::find(data.begin(), data.end(), f) == data.end()) data.push_back(f);
+  std::sort(data.begin(), data.end());
+  v.insert(v.end(), data.begin(), data.end());
   return v;
 }
 
@@ -68,28 +77,52 @@ const char* grashof_name(GrashofClass g) {
   }
 }
 
-/// What the defining tables say about the known robots.
+/// What the defining tables (or the fixture's own header comment) say about the known files.
+struct LoopExpected {
+  LoopClass cls;
+  GrashofClass grashof;
+  bool planar;
+  ExplicitPlan::Kind plan;
+};
 struct Expected {
-  int n_active, n_passive, n_loops;
-  LoopClass cls;          ///< every loop
-  GrashofClass grashof;   ///< every loop
+  int n_active, n_passive;
+  std::vector<LoopExpected> loops;
 };
 const std::map<std::string, Expected>& expectations() {
+  using K = ExplicitPlan::Kind;
+  const LoopExpected para{LoopClass::Parallelogram, GrashofClass::ChangePoint, true, K::Parallelogram};
   static const std::map<std::string, Expected> e = {
       // Table 2.1: l = (4.5, 2, 3, 4), s + l = 6.5 < p + q = 7
-      {"fourbar", {1, 3, 1, LoopClass::FourBar, GrashofClass::Grashof}},
+      {"fourbar", {1, 3, {{LoopClass::FourBar, GrashofClass::Grashof, true, K::CircleCircle}}}},
       // seed 2.5.1: sides (0.3, 0.8, 0.3, 0.8): s + l = p + q
-      {"parallelogram", {1, 3, 1, LoopClass::Parallelogram, GrashofClass::ChangePoint}},
+      {"parallelogram", {1, 3, {para}}},
       // Table 3.1 with the file's lengths (0.3, 1.0, 0.9, 0.6): 1.3 < 1.5
-      {"fourbar_rotating_base", {2, 3, 1, LoopClass::FourBar, GrashofClass::Grashof}},
+      {"fourbar_rotating_base", {2, 3, {{LoopClass::FourBar, GrashofClass::Grashof, true, K::CircleCircle}}}},
       // Table 3.2: 4 active, 6 passive, two parallelograms (sides 1.3/0.8 and 1.3/0.5)
-      {"kr700pa", {4, 6, 2, LoopClass::Parallelogram, GrashofClass::ChangePoint}},
+      {"kr700pa", {4, 6, {para, para}}},
       // same table with the printed 4-digit angles: the side lengths are still equal
-      {"kr700pa_table", {4, 6, 2, LoopClass::Parallelogram, GrashofClass::ChangePoint}},
+      {"kr700pa_table", {4, 6, {para, para}}},
       // MPL800 type: 4 active, 9 passive, 3 parallelograms
-      {"mpl800", {4, 9, 3, LoopClass::Parallelogram, GrashofClass::ChangePoint}},
+      {"mpl800", {4, 9, {para, para, para}}},
+      // domain.md's DC: loop A-B-C-D becomes a non-Grashof four-bar (sides 0.67, 0.67, 1.1, 0.67)
+      {"mpl800_dc_domain",
+       {4, 9, {{LoopClass::FourBar, GrashofClass::NonGrashof, true, K::CircleCircle}, para, para}}},
+      // one prismatic joint in the loop: no four pivots, circle-circle (active s) / circle-line
+      {"prismatic_fourbar", {1, 3, {{LoopClass::General, GrashofClass::NotApplicable, true, K::CircleCircle}}}},
+      {"slider_crank", {1, 3, {{LoopClass::General, GrashofClass::NotApplicable, true, K::CircleLine}}}},
+      // spatial 4R: 6 equations of rank 3, no explicit form
+      {"bennett", {1, 3, {{LoopClass::General, GrashofClass::NotApplicable, false, K::None}}}},
   };
   return e;
+}
+
+const char* plan_name(ExplicitPlan::Kind k) {
+  switch (k) {
+    case ExplicitPlan::Kind::CircleCircle: return "CircleCircle";
+    case ExplicitPlan::Kind::CircleLine: return "CircleLine";
+    case ExplicitPlan::Kind::Parallelogram: return "Parallelogram";
+    default: return "None";
+  }
 }
 
 class RobotFile : public testing::TestWithParam<std::string> {
@@ -129,16 +162,26 @@ TEST_P(RobotFile, KnownRobotHasTheTableStructure) {
   const Expected& e = it->second;
   EXPECT_EQ(m.n_active, e.n_active);
   EXPECT_EQ(m.n_passive, e.n_passive);
-  ASSERT_EQ(static_cast<int>(m.loops.size()), e.n_loops);
-  for (const Loop& L : m.loops) {
-    EXPECT_TRUE(L.planar) << "loop " << L.index + 1;
-    EXPECT_EQ(L.n_eq, 3);
-    EXPECT_EQ(L.cls, e.cls) << "loop " << L.index + 1 << " is " << cls_name(L.cls) << ", expected " << cls_name(e.cls);
-    EXPECT_EQ(L.grashof, e.grashof) << "loop " << L.index + 1 << " is " << grashof_name(L.grashof) << ", expected "
-                                    << grashof_name(e.grashof) << " (" << L.grashof_detail << ")";
-    EXPECT_EQ(L.vertices.size(), 4u);
+  ASSERT_EQ(m.loops.size(), e.loops.size());
+  bool all_explicit = true;
+  for (size_t i = 0; i < e.loops.size(); ++i) {
+    const Loop& L = m.loops[i];
+    const LoopExpected& x = e.loops[i];
+    const std::string where = "loop " + std::to_string(i + 1) + " (frame " + std::to_string(L.closing) +
+                              " closes frame " + std::to_string(L.target) + ")";
+    EXPECT_EQ(L.planar, x.planar) << where;
+    EXPECT_EQ(L.n_eq, x.planar ? 3 : 6) << where;
+    EXPECT_EQ(L.cls, x.cls) << where << " is " << cls_name(L.cls) << ", expected " << cls_name(x.cls);
+    EXPECT_EQ(L.grashof, x.grashof) << where << " is " << grashof_name(L.grashof) << ", expected "
+                                    << grashof_name(x.grashof) << " (" << L.grashof_detail << ")";
+    EXPECT_EQ(L.plan.kind, x.plan) << where << " plan " << plan_name(L.plan.kind) << ", expected " << plan_name(x.plan)
+                                   << " " << L.plan.reason;
+    if (x.cls != LoopClass::General) {
+      EXPECT_EQ(L.vertices.size(), 4u) << where;
+    }
+    all_explicit = all_explicit && x.plan != ExplicitPlan::Kind::None;
   }
-  EXPECT_TRUE(m.has_explicit);
+  EXPECT_EQ(m.has_explicit, all_explicit);
 }
 
 TEST_P(RobotFile, FourBarSidesAreTheTableLengths) {
@@ -148,6 +191,12 @@ TEST_P(RobotFile, FourBarSidesAreTheTableLengths) {
   if (s == "fourbar") expected = {{2, 3, 4, 4.5}};
   else if (s == "parallelogram") expected = {{0.3, 0.3, 0.8, 0.8}};
   else if (s == "kr700pa" || s == "kr700pa_table") expected = {{0.8, 0.8, 1.3, 1.3}, {0.5, 0.5, 1.3, 1.3}};
+  else if (s == "fourbar_rotating_base") expected = {{0.3, 0.6, 0.9, 1.0}};
+  else if (s == "mpl800") {
+    // AB = ML = DC = 1.1 (HybrDyn's value of DC), DA = BC = AM = BL = 0.3 sqrt(5), BE = GP = 0.2 sqrt(2)
+    const double r5 = 0.3 * std::sqrt(5.0), r2 = 0.2 * std::sqrt(2.0);
+    expected = {{r5, r5, 1.1, 1.1}, {r5, r5, 1.1, 1.1}, {r2, r2, 1.2, 1.2}};
+  }
   else GTEST_SKIP() << "no side lengths on record for " << GetParam();
   ASSERT_EQ(m.loops.size(), expected.size());
   for (size_t i = 0; i < expected.size(); ++i) {

@@ -263,6 +263,9 @@ CoordState<S> solve_explicit(const Model& model, const std::vector<S>& q1, Expli
     const Loop& loop = model.loops[static_cast<size_t>(li)];
     if (loop.plan.kind == ExplicitPlan::Kind::Parallelogram) {
       detail::solve_parallelogram(loop, st, mode);
+      if (mode == ExplicitMode::DE)  // the affine angles, as the representative nearest the hint
+        for (int coord : loop.plan.unknown_coords)
+          st[coord].x = detail::unwrap_to(st[coord].x, h[static_cast<size_t>(coord)]);
       continue;
     }
     try {

@@ -13,6 +13,7 @@
 /// Bdot qd1 = -J2^-1 (Jdot qd).
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -68,6 +69,10 @@ Eigen::MatrixXd constraint_jacobian(const Model& model, const std::vector<double
 
 /// Jdot * qd (exact, by second-order Taylor propagation of h along q + t qd).
 Eigen::VectorXd constraint_bias(const Model& model, const std::vector<double>& q, const std::vector<double>& qd);
+
+/// The loop whose own constraint block is nearest to singular at q, e.g. "loop 2 (frame 12 closes
+/// frame 10)" (for messages at singular poses).
+std::string most_singular_loop(const Model& model, const std::vector<double>& q);
 
 /// Passive rates from the implicit form at a closed configuration q.
 struct ImplicitRates {

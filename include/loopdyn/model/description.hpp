@@ -26,6 +26,14 @@ struct Description {
   std::vector<Body> bodies;
   std::vector<SourceLoc> body_frame_locs;
 
+  struct DriveSpec {
+    std::string coord;
+    Drive drive;  ///< coord unset
+  };
+  std::vector<DriveSpec> drives;
+  std::optional<Payload> payload;
+  SourceLoc payload_frame_loc;
+
   struct Value {
     std::string name;
     double value = 0;

@@ -64,6 +64,21 @@ struct Body {
   SourceLoc loc;
 };
 
+/// A drive on an active coordinate: joint-side model tau_drive = IA qdd + FV qd + FC sign(qd),
+/// IA = gear_ratio^2 * rotor_inertia (the rotor inertia reflected to the joint).
+struct Drive {
+  int coord = -1;  ///< active coordinate index
+  double gear_ratio = 1, rotor_inertia = 0, viscous = 0, coulomb = 0;
+  SourceLoc loc;
+};
+
+/// A payload rigidly attached to a frame (merged into that frame's body for the dynamics).
+struct Payload {
+  int frame = 0;
+  std::array<double, 10> standard{};  ///< about the frame origin, in the frame's coordinates
+  SourceLoc loc;
+};
+
 enum class LoopClass { FourBar, Parallelogram, General };
 enum class GrashofClass { NotApplicable, Grashof, ChangePoint, NonGrashof };
 
@@ -127,6 +142,8 @@ struct Model {
   std::vector<Constant> constants;
   std::vector<Frame> frames;  ///< frames[j] has id j; frames[0] is the base
   std::vector<Body> bodies;
+  std::vector<Drive> drives;        ///< in active-coordinate order
+  std::optional<Payload> payload;
   std::vector<int> coord_frame;         ///< coordinate index -> frame id
   std::vector<std::string> coord_name;  ///< coordinate index -> name
   int n_active = 0, n_passive = 0;
