@@ -25,6 +25,7 @@ add_library(loopdyn
   src/kinematics/implicit_constraints.cpp
   src/kinematics/assembly.cpp
   src/kinematics/explicit_constraints.cpp
+  src/dynamics/closed_chain.cpp
 )
 add_library(loopdyn::loopdyn ALIAS loopdyn)
 target_include_directories(loopdyn PUBLIC

@@ -1,4 +1,5 @@
-// loopdyn command-line tool: check a robot description, solve its loop-closure kinematics.
+// loopdyn command-line tool: check a robot description, solve its loop-closure kinematics,
+// closed-chain inverse dynamics and regressor.
 //
 // Exit codes: 0 success, 2 input error (file or command line), 1 numerical failure
 // (e.g. a loop that cannot close at the requested pose).
@@ -14,6 +15,7 @@
 #include <ginac/ginac.h>
 #include <nlohmann/json.hpp>
 
+#include "loopdyn/dynamics/closed_chain.hpp"
 #include "loopdyn/io/load_model.hpp"
 #include "loopdyn/kinematics/assembly.hpp"
 #include "loopdyn/kinematics/explicit_constraints.hpp"
@@ -96,6 +98,10 @@ std::vector<std::string> limit_warnings(const Model& model, const std::vector<do
       w.push_back(fmt::format("{} = {:.6g} lies outside its limits [{:.6g}, {:.6g}]", model.coord_name[i], q1[i],
                               (*model.limits[i])[0], (*model.limits[i])[1]));
   return w;
+}
+
+KinematicsMethod dyn_method(Method m) {
+  return m == Method::TE ? KinematicsMethod::TE : (m == Method::DE ? KinematicsMethod::DE : KinematicsMethod::IC);
 }
 
 /// Passive solution at one point, by the chosen method.
@@ -218,7 +224,7 @@ int run_kinematics(const std::string& file, const std::string& qs, const std::st
 }
 
 int run_trajectory(const std::string& file, const std::string& from, const std::string& to, int steps, double duration,
-                   const std::string& ms, bool as_json) {
+                   const std::string& ms, bool torques, bool as_json) {
   const Model model = load_model(file, g_build);
   Method method = resolve(model, parse_method(ms));
   const auto n1 = static_cast<size_t>(model.n_active);
@@ -231,6 +237,7 @@ int run_trajectory(const std::string& file, const std::string& from, const std::
   const std::vector<double> qb = parse_vector(to, n1, "--to");
   std::vector<std::string> warnings = limit_warnings(model, qa);
   for (const auto& w : limit_warnings(model, qb)) warnings.push_back(w);
+  const Eigen::VectorXd X = standard_parameters(model).values;
   // quintic point-to-point law: s = 10 tau^3 - 15 tau^4 + 6 tau^5 (zero rate and acceleration at both ends)
   std::vector<double> prev = model.q_ref;
   json points = json::array();
@@ -239,6 +246,8 @@ int run_trajectory(const std::string& file, const std::string& from, const std::
                              method_name(method));
     std::string head = fmt::format("{:>7}", "t");
     for (int i = 0; i < model.n(); ++i) head += fmt::format(" {:>10}", model.coord_name[i]);
+    if (torques)
+      for (int i = 0; i < model.n_active; ++i) head += fmt::format(" {:>11}", "tau_" + model.coord_name[i]);
     std::cout << head << fmt::format(" {:>9}\n", "max|h|");
   }
   // start with a continuation from the reference to the first point
@@ -253,7 +262,15 @@ int run_trajectory(const std::string& file, const std::string& from, const std::
       qd1[i] = sd * (qb[i] - qa[i]);
       qdd1[i] = sdd * (qb[i] - qa[i]);
     }
-    const Point p = solve_point(model, method, q1, &qd1, &qdd1, &prev);
+    Point p;
+    Eigen::VectorXd torque;
+    if (torques) {  // the closed state carries the kinematics too
+      const ClosedState cs = closed_state(model, q1, qd1, qdd1, dyn_method(method), &prev);
+      torque = inverse_dynamics(model, X, cs, qd1, qdd1);
+      p = {cs.q, cs.qd, cs.qdd, constraint_residual(model, cs.q).cwiseAbs().maxCoeff()};
+    } else {
+      p = solve_point(model, method, q1, &qd1, &qdd1, &prev);
+    }
     prev = p.q;
     if (as_json) {
       points.push_back({{"t", t},
@@ -264,9 +281,12 @@ int run_trajectory(const std::string& file, const std::string& from, const std::
                         {"active_dd", named(model, p.qdd, false)},
                         {"passive_dd", named(model, p.qdd, true)},
                         {"residual", p.residual}});
+      if (torques) points.back()["tau"] = std::vector<double>(torque.data(), torque.data() + torque.size());
     } else {
       std::string line = fmt::format("{:>7.3f}", t);
       for (int i = 0; i < model.n(); ++i) line += fmt::format(" {:>10.6f}", std::abs(p.q[i]) < 5e-7 ? 0.0 : p.q[i]);
+      if (torques)
+        for (Eigen::Index i = 0; i < torque.size(); ++i) line += fmt::format(" {:>11.2f}", torque[i]);
       std::cout << line << fmt::format(" {:>9.1e}\n", p.residual);
     }
   }
@@ -280,19 +300,134 @@ int run_trajectory(const std::string& file, const std::string& from, const std::
   return 0;
 }
 
+struct DynInput {
+  std::vector<double> q1, qd1, qdd1;
+};
+
+DynInput read_state(const Model& model, const std::string& qs, const std::string& qds, const std::string& qdds) {
+  const auto n1 = static_cast<size_t>(model.n_active);
+  DynInput in;
+  in.q1 = parse_vector(qs, n1, "--q");
+  in.qd1 = qds.empty() ? std::vector<double>(n1, 0.0) : parse_vector(qds, n1, "--qd");
+  in.qdd1 = qdds.empty() ? std::vector<double>(n1, 0.0) : parse_vector(qdds, n1, "--qdd");
+  return in;
+}
+
+json matrix_json(const Eigen::MatrixXd& A) {
+  json rows = json::array();
+  for (Eigen::Index i = 0; i < A.rows(); ++i) {
+    json r = json::array();
+    for (Eigen::Index j = 0; j < A.cols(); ++j) r.push_back(A(i, j));
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+std::string unit_of(const Model& model, int coord) { return model.is_revolute(coord) ? "N m" : "N"; }
+
+int run_invdyn(const std::string& file, const std::string& qs, const std::string& qds, const std::string& qdds,
+               const std::string& ms, bool terms, bool as_json) {
+  const Model model = load_model(file, g_build);
+  const Method method = resolve(model, parse_method(ms));
+  const DynInput in = read_state(model, qs, qds, qdds);
+  const ParameterSet P = standard_parameters(model);
+  const ClosedState s = closed_state(model, in.q1, in.qd1, in.qdd1, dyn_method(method));
+  const Eigen::VectorXd tau = inverse_dynamics(model, P.values, s, in.qd1, in.qdd1);
+  if (!tau.allFinite()) throw NumericalError("error: the torques are not finite here (singular pose)");
+  std::optional<DynamicsTerms> t;
+  if (terms) t = dynamics_terms(model, P.values, s, in.qd1);
+  const std::vector<std::string> warnings = limit_warnings(model, in.q1);
+  if (as_json) {
+    json j;
+    j["robot"] = model.name;
+    j["method"] = method_name(method);
+    j["coordinates"] = std::vector<std::string>(model.coord_name.begin(), model.coord_name.begin() + model.n_active);
+    j["tau"] = std::vector<double>(tau.data(), tau.data() + tau.size());
+    if (t) {
+      j["M"] = matrix_json(t->M);
+      j["c"] = std::vector<double>(t->c.data(), t->c.data() + t->c.size());
+      j["g"] = std::vector<double>(t->g.data(), t->g.data() + t->g.size());
+    }
+    j["warnings"] = warnings;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << fmt::format("{}: closed-chain inverse dynamics by {} (generalized forces of the active coordinates)\n\n",
+                             model.name, method_name(method));
+    std::cout << fmt::format("  {:<8} {:>16} {:>16} {:>16} {:>18}{}\n", "coord", "q", "qd", "qdd", "tau",
+                             t ? fmt::format(" {:>16} {:>16}", "c", "g") : "");
+    for (int i = 0; i < model.n_active; ++i)
+      std::cout << fmt::format("  {:<8} {:>16} {:>16} {:>16} {:>14} {:<4}{}\n", model.coord_name[i], fmt_num(in.q1[i]),
+                               fmt_num(in.qd1[i]), fmt_num(in.qdd1[i]), fmt_num(tau[i]), unit_of(model, i),
+                               t ? fmt::format("{:>16} {:>16}", fmt_num(t->c[i]), fmt_num(t->g[i])) : "");
+    if (t) {
+      std::cout << "\n  M (mass matrix of the closed chain):\n";
+      for (Eigen::Index i = 0; i < t->M.rows(); ++i) {
+        std::string row = "   ";
+        for (Eigen::Index k = 0; k < t->M.cols(); ++k) row += fmt::format(" {:>14}", fmt_num(t->M(i, k)));
+        std::cout << row << "\n";
+      }
+    }
+  }
+  for (const auto& w : warnings) std::cerr << "warning: " << w << "\n";
+  return 0;
+}
+
+int run_regressor(const std::string& file, const std::string& qs, const std::string& qds, const std::string& qdds,
+                  const std::string& ms, bool as_json) {
+  const Model model = load_model(file, g_build);
+  const Method method = resolve(model, parse_method(ms));
+  const DynInput in = read_state(model, qs, qds, qdds);
+  const ParameterSet P = standard_parameters(model);
+  const ClosedState s = closed_state(model, in.q1, in.qd1, in.qdd1, dyn_method(method));
+  const Eigen::MatrixXd Y = regressor(model, s, in.qd1, in.qdd1);
+  if (!Y.allFinite()) throw NumericalError("error: the regressor is not finite here (singular pose)");
+  if (as_json) {
+    json j;
+    j["robot"] = model.name;
+    j["method"] = method_name(method);
+    j["rows"] = Y.rows();
+    j["cols"] = Y.cols();
+    std::vector<double> flat;
+    for (Eigen::Index i = 0; i < Y.rows(); ++i)
+      for (Eigen::Index k = 0; k < Y.cols(); ++k) flat.push_back(Y(i, k));
+    j["Y"] = flat;
+    j["parameter_names"] = P.names;
+    j["parameters"] = std::vector<double>(P.values.data(), P.values.data() + P.values.size());
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << fmt::format("{}: regressor tau1 = Y X by {}: {} x {} ({} standard parameters; columns that are zero here "
+                           "are omitted)\n\n",
+                           model.name, method_name(method), Y.rows(), Y.cols(), Y.cols());
+  std::string head = fmt::format("  {:<6} {:>14}", "param", "value");
+  for (int i = 0; i < model.n_active; ++i) head += fmt::format(" {:>14}", "Y:" + model.coord_name[i]);
+  std::cout << head << "\n";
+  for (Eigen::Index k = 0; k < Y.cols(); ++k) {
+    if (Y.col(k).cwiseAbs().maxCoeff() == 0) continue;
+    std::string row = fmt::format("  {:<6} {:>14}", P.names[static_cast<size_t>(k)], fmt_num(P.values[k]));
+    for (Eigen::Index i = 0; i < Y.rows(); ++i) row += fmt::format(" {:>14}", fmt_num(Y(i, k)));
+    std::cout << row << "\n";
+  }
+  const Eigen::VectorXd tau = Y * P.values;
+  std::string t = "\n  tau = Y X:";
+  for (Eigen::Index i = 0; i < tau.size(); ++i) t += fmt::format(" {}", fmt_num(tau[i]));
+  std::cout << t << "\n";
+  return 0;
+}
+
 }  // namespace
 }  // namespace loopdyn::cli
 
 int main(int argc, char** argv) {
   using namespace loopdyn::cli;
-  CLI::App app{"loopdyn: exact kinematics of serial-hybrid robots with closed loops (four-bars, parallelograms)\n"
+  CLI::App app{"loopdyn: exact kinematics and dynamics of serial-hybrid robots with closed loops (four-bars, parallelograms)\n"
                "from modified Denavit-Hartenberg description files. Exit codes: 0 ok, 2 input error,\n"
                "1 numerical failure. Vectors are comma-separated; --flag=-0.5,... for a leading minus."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "loopdyn 0.1.0");
 
   std::string file, q, qd, qdd, method, from, to;
-  bool as_json = false, circles = false;
+  bool as_json = false, circles = false, terms = false, torques = false;
   int steps = 10;
   double duration = 2.0;
 
@@ -325,6 +460,27 @@ int main(int argc, char** argv) {
   traj->add_option("--method", method, "te, de or ic (as for kinematics)");
   traj->add_flag("--json", as_json, "machine-readable output");
   traj->add_flag("--circles", circles, circles_help);
+  traj->add_flag("--torques", torques, "also the closed-chain inverse-dynamics torques of the active coordinates");
+
+  CLI::App* inv = app.add_subcommand("invdyn", "Closed-chain inverse dynamics: generalized forces tau of the active "
+                                               "coordinates (bodies, payload, drives)");
+  inv->add_option("ROBOT", file, "description file")->required();
+  inv->add_option("--q", q, "active coordinates, comma-separated")->required();
+  inv->add_option("--qd", qd, "active velocities (default 0)");
+  inv->add_option("--qdd", qdd, "active accelerations (default 0)");
+  inv->add_option("--method", method, "te, de or ic: how the loops are projected (results agree)");
+  inv->add_flag("--terms", terms, "also the mass matrix M, Coriolis/centrifugal c and gravity g (tau = M qdd + c + g)");
+  inv->add_flag("--json", as_json, "machine-readable output");
+  inv->add_flag("--circles", circles, circles_help);
+
+  CLI::App* reg = app.add_subcommand("regressor", "Regressor Y in the standard inertial parameters: tau = Y X");
+  reg->add_option("ROBOT", file, "description file")->required();
+  reg->add_option("--q", q, "active coordinates, comma-separated")->required();
+  reg->add_option("--qd", qd, "active velocities (default 0)");
+  reg->add_option("--qdd", qdd, "active accelerations (default 0)");
+  reg->add_option("--method", method, "te, de or ic");
+  reg->add_flag("--json", as_json, "machine-readable output");
+  reg->add_flag("--circles", circles, circles_help);
 
   try {
     app.parse(argc, argv);
@@ -342,7 +498,9 @@ int main(int argc, char** argv) {
   try {
     if (check->parsed()) return run_check(file, as_json);
     if (kin->parsed()) return run_kinematics(file, q, qd, qdd, method, as_json);
-    if (traj->parsed()) return run_trajectory(file, from, to, steps, duration, method, as_json);
+    if (traj->parsed()) return run_trajectory(file, from, to, steps, duration, method, torques, as_json);
+    if (inv->parsed()) return run_invdyn(file, q, qd, qdd, method, terms, as_json);
+    if (reg->parsed()) return run_regressor(file, q, qd, qdd, method, as_json);
   } catch (const loopdyn::InputError& e) {
     std::cerr << e.what() << "\n";
     return 2;

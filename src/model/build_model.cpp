@@ -180,6 +180,19 @@ class Builder {
     if (m_.payload && (m_.payload->frame < 1 || m_.payload->frame >= static_cast<int>(m_.frames.size())))
       fail(d_.payload_frame_loc, fmt::format("payload.frame {} does not exist (moving frames are 1..{})",
                                              m_.payload->frame, m_.frames.size() - 1));
+    if (m_.payload) {
+      // a payload on a frame without a body: give the frame a body (zero parameters of its own),
+      // so the payload's columns exist in the regressor
+      const bool has = std::any_of(m_.bodies.begin(), m_.bodies.end(), [&](const Body& b) { return b.frame == m_.payload->frame; });
+      if (!has) {
+        Body b;
+        b.frame = m_.payload->frame;
+        b.name = "payload carrier";
+        b.loc = m_.payload->loc;
+        m_.bodies.push_back(b);
+        std::sort(m_.bodies.begin(), m_.bodies.end(), [](const Body& x, const Body& y) { return x.frame < y.frame; });
+      }
+    }
     std::vector<bool> seen(static_cast<size_t>(m_.n_active), false);
     for (const auto& spec : d_.drives) {
       const int c = m_.coord_index(spec.coord);

@@ -8,26 +8,21 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "support/test_support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
+using loopdyn::test::slurp;
 
 struct CliRun {
   int code = -1;
   std::string out, err;
 };
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 fs::path temp_dir() {
   static const fs::path dir = [] {
@@ -216,6 +211,76 @@ TEST(Cli, TrajectoryJson) {
   const CliRun bad = run("trajectory robots/kr700pa.yaml --to 1,1,1 --steps 4");
   EXPECT_EQ(bad.code, 2);
   EXPECT_TRUE(contains(bad.err, "error: --to: expected 4 values, got 3")) << bad.err;
+}
+
+}  // namespace
+
+namespace {
+
+TEST(CliDynamics, InvdynJsonAgreesAcrossMethodsAndTermsAddUp) {
+  const std::string base = "invdyn robots/kr700pa.yaml --q 0.3,1.2,1.3,0.5 --qd 0.5,0.2,-0.3,1 --qdd 0,0.1,0.2,0 --json";
+  nlohmann::json te, ic;
+  for (auto [m, doc] : {std::pair<const char*, nlohmann::json*>{"te", &te}, {"ic", &ic}}) {
+    const CliRun r = run(base + " --terms --method " + m);
+    ASSERT_EQ(r.code, 0) << m << "\n" << r.err;
+    *doc = nlohmann::json::parse(r.out);
+  }
+  ASSERT_EQ(te["tau"].size(), 4u);
+  const std::vector<double> qdd{0, 0.1, 0.2, 0};
+  for (size_t i = 0; i < 4; ++i) {
+    const double t = te["tau"][i].get<double>();
+    EXPECT_NEAR(t, ic["tau"][i].get<double>(), 1e-9 * (1 + std::abs(t)));
+    double Mq = 0;
+    for (size_t k = 0; k < 4; ++k) Mq += te["M"][i][k].get<double>() * qdd[k];
+    EXPECT_NEAR(Mq + te["c"][i].get<double>() + te["g"][i].get<double>(), t, 1e-9 * (1 + std::abs(t)));
+  }
+}
+
+TEST(CliDynamics, RegressorJsonReproducesInvdyn) {
+  const std::string state = " --q 0.3,1.2,1.3,0.5 --qd 0.5,0.2,-0.3,1 --qdd 0,0.1,0.2,0 --json";
+  const CliRun r = run("regressor robots/kr700pa.yaml" + state);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  ASSERT_EQ(doc["rows"], 4);
+  ASSERT_EQ(doc["cols"], 80);
+  ASSERT_EQ(doc["parameter_names"].size(), 80u);
+  EXPECT_EQ(doc["parameter_names"][0], "XX1");
+  EXPECT_EQ(doc["parameter_names"][79], "M8");
+  const CliRun t = run("invdyn robots/kr700pa.yaml" + state);
+  ASSERT_EQ(t.code, 0) << t.err;
+  const auto tau = nlohmann::json::parse(t.out)["tau"];
+  for (int i = 0; i < 4; ++i) {
+    double y = 0;
+    for (int k = 0; k < 80; ++k) y += doc["Y"][i * 80 + k].get<double>() * doc["parameters"][k].get<double>();
+    EXPECT_NEAR(y, tau[i].get<double>(), 1e-9 * (1 + std::abs(y)));
+  }
+}
+
+TEST(CliDynamics, DrivesAddParameterNamesAndBadInputIsReported) {
+  const fs::path f = write_file("drive.yaml", slurp(fs::path(LOOPDYN_SOURCE_DIR) / "robots/fourbar.yaml") +
+                                                  "drives: [{coord: phi, gear_ratio: 40, rotor_inertia: 0.003, "
+                                                  "viscous: 2, coulomb: 5}]\n");
+  const CliRun r = run("regressor '" + f.string() + "' --q 1 --qd 0.5 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto names = nlohmann::json::parse(r.out)["parameter_names"];
+  EXPECT_EQ(names[names.size() - 2], "FV1");
+  const fs::path bad = write_file("drive_bad.yaml", slurp(fs::path(LOOPDYN_SOURCE_DIR) / "robots/fourbar.yaml") +
+                                                        "drives: [{coord: rho, viscous: 2}]\n");
+  const CliRun b = run("invdyn '" + bad.string() + "' --q 1");
+  EXPECT_EQ(b.code, 2);
+  EXPECT_TRUE(contains(b.err, "'rho' is no active coordinate")) << b.err;
+  const CliRun n = run("invdyn robots/kr700pa.yaml --q 0,1.2,1.3,0 --qdd 1,2");
+  EXPECT_EQ(n.code, 2);
+  EXPECT_TRUE(contains(n.err, "error: --qdd: expected 4 values, got 2")) << n.err;
+}
+
+TEST(CliDynamics, TrajectoryWithTorques) {
+  const CliRun r = run("trajectory robots/kr700pa.yaml --from 0,1.2,1.3,0 --to 1.57,0.9,1.0,1.0 --steps 4 --torques --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  ASSERT_EQ(doc["points"][2]["tau"].size(), 4u);
+  // at rest at both ends: only gravity, nothing about the vertical column axis
+  EXPECT_NEAR(doc["points"][0]["tau"][0].get<double>(), 0.0, 1e-9);
 }
 
 }  // namespace

@@ -18,12 +18,12 @@
 
 #include "loopdyn/io/load_model.hpp"
 #include "loopdyn/model/description.hpp"
+#include "support/test_support.hpp"
 
 namespace {
 
 using namespace loopdyn;
-
-std::string source_path(const std::string& rel) { return std::string(LOOPDYN_SOURCE_DIR) + "/" + rel; }
+using namespace loopdyn::test;
 
 /// The four-bar of robots/fourbar.yaml, written out here (bodies simplified to point masses).
 const std::string kFourBar = R"(loopdyn: 1
@@ -50,55 +50,6 @@ limits: {phi: [-3.14159, 3.14159]}
 
 /// The crank's inertial data in kFourBar.
 const std::string kCrank = "mass: 40, com: [1.0, 0.02, 0.05], inertia_com: {}";
-
-/// `text` with the single occurrence of `from` replaced by `to`.
-std::string with(const std::string& text, const std::string& from, const std::string& to) {
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << "test bug: '" << from << "' not in the text";
-  EXPECT_EQ(text.find(from, at + 1), std::string::npos) << "test bug: '" << from << "' occurs twice";
-  if (at == std::string::npos) return text;
-  return text.substr(0, at) + to + text.substr(at + from.size());
-}
-
-/// "LINE:COL" (1-based) of the first character of `token`, searched after `anchor` (the start of
-/// the text when empty).
-std::string place(const std::string& text, const std::string& token, const std::string& anchor = "") {
-  const size_t from = anchor.empty() ? 0 : text.find(anchor);
-  EXPECT_NE(from, std::string::npos) << "test bug: anchor '" << anchor << "' not in the text";
-  const size_t at = text.find(token, from == std::string::npos ? 0 : from);
-  EXPECT_NE(at, std::string::npos) << "test bug: '" << token << "' not in the text";
-  int line = 1;
-  size_t line_start = 0;
-  for (size_t i = 0; i < at; ++i)
-    if (text[i] == '\n') {
-      ++line;
-      line_start = i + 1;
-    }
-  return std::to_string(line) + ":" + std::to_string(at - line_start + 1);
-}
-
-/// The InputError message of loading `text` (test failure when it loads or throws anything else).
-std::string load_error(const std::string& text, const std::string& file = "bad.yaml") {
-  try {
-    load_model_from_string(text, file);
-  } catch (const InputError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected InputError, got another exception: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "expected InputError, but the text loaded:\n" << text;
-  return "";
-}
-
-/// Asserts "bad.yaml:PLACE: error: " followed by a message containing every one of `parts`.
-void expect_error(const std::string& text, const std::string& where, const std::vector<std::string>& parts) {
-  const std::string msg = load_error(text);
-  const std::string prefix = "bad.yaml:" + where + ": error: ";
-  EXPECT_EQ(msg.substr(0, prefix.size()), prefix) << "message: " << msg;
-  for (const std::string& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "missing '" << p << "' in: " << msg;
-  EXPECT_EQ(msg.find('\n'), std::string::npos) << "one line expected: " << msg;
-}
 
 TEST(LoadModel, BaseTextLoads) {
   const Model m = load_model_from_string(kFourBar, "ok.yaml");

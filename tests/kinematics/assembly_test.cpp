@@ -20,73 +20,16 @@
 #include "loopdyn/kinematics/assembly.hpp"
 #include "loopdyn/kinematics/explicit_constraints.hpp"
 #include "loopdyn/kinematics/implicit_constraints.hpp"
+#include "support/test_support.hpp"
 
 namespace {
 
 using namespace loopdyn;
+using namespace loopdyn::test;
 namespace fs = std::filesystem;
 
-std::string source_path(const std::string& rel) { return std::string(LOOPDYN_SOURCE_DIR) + "/" + rel; }
-
-std::vector<std::string> robot_files() {
-  std::vector<std::string> v;
-  const fs::path dir = fs::path(LOOPDYN_SOURCE_DIR) / "robots";
-  if (fs::is_directory(dir))
-    for (const auto& e : fs::directory_iterator(dir))
-      if (e.path().extension() == ".yaml") v.push_back("robots/" + e.path().filename().string());
-  std::sort(v.begin(), v.end());
-  // the fixtures: every tests/data/*.yaml (broken ones live in tests/data/bad/), and the expected
-  // ones even when missing (their tests skip)
-  std::vector<std::string> data;
-  const fs::path ddir = fs::path(LOOPDYN_SOURCE_DIR) / "tests" / "data";
-  if (fs::is_directory(ddir))
-    for (const auto& e : fs::directory_iterator(ddir))
-      if (e.is_regular_file() && e.path().extension() == ".yaml") data.push_back("tests/data/" + e.path().filename().string());
-  for (const char* f : {"tests/data/prismatic_fourbar.yaml", "tests/data/slider_crank.yaml", "tests/data/bennett.yaml"})
-    if (std::find(data.begin(), data.end(), f) == data.end()) data.push_back(f);
-  std::sort(data.begin(), data.end());
-  v.insert(v.end(), data.begin(), data.end());
-  return v;
-}
-
-std::string param_name(const testing::TestParamInfo<std::string>& info) {
-  std::string s = info.param;
-  if (s.rfind("robots/", 0) == 0) s = s.substr(7);
-  else if (s.rfind("tests/data/", 0) == 0) s = "data_" + s.substr(11);
-  if (s.size() > 5 && s.substr(s.size() - 5) == ".yaml") s.resize(s.size() - 5);
-  for (char& c : s)
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  return s;
-}
-
-double max_abs(const Eigen::VectorXd& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
-
-/// Difference of coordinate i, angles modulo 2 pi.
-double coord_diff(const Model& m, int i, double a, double b) {
-  return m.is_revolute(i) ? std::remainder(a - b, 2 * M_PI) : a - b;
-}
-double max_coord_diff(const Model& m, const std::vector<double>& a, const std::vector<double>& b) {
-  double e = 0;
-  for (int i = 0; i < m.n(); ++i) e = std::max(e, std::abs(coord_diff(m, i, a[i], b[i])));
-  return e;
-}
-std::string show(const std::vector<double>& v) {
-  std::string s;
-  for (double x : v) s += fmt::format("{}{:.15g}", s.empty() ? "" : ", ", x);
-  return "(" + s + ")";
-}
-
-std::vector<double> active_part(const Model& m, const std::vector<double>& q) {
-  return std::vector<double>(q.begin(), q.begin() + m.n_active);
-}
-
-/// Bounds used for sampling active coordinate i: its limits, else [-pi, pi] (revolute) or
-/// q_ref +- 0.05 m (prismatic without limits).
-std::array<double, 2> bounds(const Model& m, int i) {
-  if (m.limits[i]) return *m.limits[i];
-  if (m.is_revolute(i)) return {-M_PI, M_PI};
-  return {m.q_ref[i] - 0.05, m.q_ref[i] + 0.05};
-}
+// this file's messages print 15 significant digits (hides test::show)
+std::string show(const std::vector<double>& v) { return test::show(v, 15); }
 
 class AssemblyRobot : public testing::TestWithParam<std::string> {
  protected:
@@ -134,11 +77,7 @@ TEST_P(AssemblyRobot, NewtonAtRandomActiveValuesFromPerturbedSolution) {
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> u(-1e-2, 1e-2);
   for (int k = 0; k < 50; ++k) {
-    std::vector<double> q1(static_cast<size_t>(m.n_active));
-    for (int i = 0; i < m.n_active; ++i) {
-      const auto b = bounds(m, i);
-      q1[i] = std::uniform_real_distribution<double>(b[0], b[1])(rng);
-    }
+    const std::vector<double> q1 = sample_q1(m, rng);
     std::vector<double> q;
     try {
       q = assemble(m, q1);
@@ -182,8 +121,7 @@ TEST_P(AssemblyRobot, PassiveJacobianSignConstantInsideLimits) {
     ASSERT_EQ(passive_jacobian_sign(m, q), sign0) << "at " << show(q);
     const int N = 60;
     for (int k = 1; k <= N; ++k) {
-      std::vector<double> q1(a.size());
-      for (size_t i = 0; i < a.size(); ++i) q1[i] = a[i] + (b[i] - a[i]) * k / N;
+      const std::vector<double> q1 = path_point(a, b, k, N);
       try {
         q = assemble(m, q1, &q);
       } catch (const NumericalError& e) {
@@ -204,17 +142,12 @@ TEST_P(AssemblyRobot, ContinuationStaysOnExplicitBranch) {
   std::mt19937_64 rng(44);
   double worst = 0;
   for (int path = 0; path < 4; ++path) {
-    std::vector<double> b(static_cast<size_t>(m.n_active));
-    for (int i = 0; i < m.n_active; ++i) {
-      const auto bd = bounds(m, i);
-      b[i] = std::uniform_real_distribution<double>(bd[0], bd[1])(rng);
-    }
+    const std::vector<double> b = sample_q1(m, rng);
     std::vector<double> q = m.q_ref;
     const std::vector<double> a = active_part(m, q);
     const int N = 40;
     for (int k = 1; k <= N; ++k) {
-      std::vector<double> q1(a.size());
-      for (size_t i = 0; i < a.size(); ++i) q1[i] = a[i] + (b[i] - a[i]) * k / N;
+      const std::vector<double> q1 = path_point(a, b, k, N);
       try {
         q = assemble(m, q1, &q);
       } catch (const NumericalError& e) {

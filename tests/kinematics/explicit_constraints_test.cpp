@@ -17,82 +17,19 @@
 #include <vector>
 
 #include <Eigen/Dense>
-#include <Eigen/Geometry>
 #include <fmt/format.h>
 
 #include "loopdyn/io/load_model.hpp"
 #include "loopdyn/kinematics/assembly.hpp"
 #include "loopdyn/kinematics/explicit_constraints.hpp"
 #include "loopdyn/kinematics/implicit_constraints.hpp"
+#include "support/test_support.hpp"
 
 namespace {
 
 using namespace loopdyn;
+using namespace loopdyn::test;
 namespace fs = std::filesystem;
-
-std::string source_path(const std::string& rel) { return std::string(LOOPDYN_SOURCE_DIR) + "/" + rel; }
-
-std::vector<std::string> robot_files() {
-  std::vector<std::string> v;
-  const fs::path dir = fs::path(LOOPDYN_SOURCE_DIR) / "robots";
-  if (fs::is_directory(dir))
-    for (const auto& e : fs::directory_iterator(dir))
-      if (e.path().extension() == ".yaml") v.push_back("robots/" + e.path().filename().string());
-  std::sort(v.begin(), v.end());
-  // the fixtures: every tests/data/*.yaml (broken ones live in tests/data/bad/), and the expected
-  // ones even when missing (their tests skip)
-  std::vector<std::string> data;
-  const fs::path ddir = fs::path(LOOPDYN_SOURCE_DIR) / "tests" / "data";
-  if (fs::is_directory(ddir))
-    for (const auto& e : fs::directory_iterator(ddir))
-      if (e.is_regular_file() && e.path().extension() == ".yaml") data.push_back("tests/data/" + e.path().filename().string());
-  for (const char* f : {"tests/data/prismatic_fourbar.yaml", "tests/data/slider_crank.yaml", "tests/data/bennett.yaml"})
-    if (std::find(data.begin(), data.end(), f) == data.end()) data.push_back(f);
-  std::sort(data.begin(), data.end());
-  v.insert(v.end(), data.begin(), data.end());
-  return v;
-}
-
-std::string param_name(const testing::TestParamInfo<std::string>& info) {
-  std::string s = info.param;
-  if (s.rfind("robots/", 0) == 0) s = s.substr(7);
-  else if (s.rfind("tests/data/", 0) == 0) s = "data_" + s.substr(11);
-  if (s.size() > 5 && s.substr(s.size() - 5) == ".yaml") s.resize(s.size() - 5);
-  for (char& c : s)
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  return s;
-}
-
-double max_abs(const Eigen::MatrixXd& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
-
-double coord_diff(const Model& m, int i, double a, double b) {
-  return m.is_revolute(i) ? std::remainder(a - b, 2 * M_PI) : a - b;
-}
-double max_coord_diff(const Model& m, const std::vector<double>& a, const std::vector<double>& b) {
-  double e = 0;
-  for (int i = 0; i < m.n(); ++i) e = std::max(e, std::abs(coord_diff(m, i, a[i], b[i])));
-  return e;
-}
-std::string show(const std::vector<double>& v) {
-  std::string s;
-  for (double x : v) s += fmt::format("{}{:.17g}", s.empty() ? "" : ", ", x);
-  return "(" + s + ")";
-}
-std::string show(const Eigen::VectorXd& v) { return show(std::vector<double>(v.data(), v.data() + v.size())); }
-
-std::array<double, 2> bounds(const Model& m, int i) {
-  if (m.limits[i]) return *m.limits[i];
-  if (m.is_revolute(i)) return {-M_PI, M_PI};
-  return {m.q_ref[i] - 0.05, m.q_ref[i] + 0.05};  // prismatic without limits: near the reference
-}
-std::vector<double> sample_q1(const Model& m, std::mt19937_64& rng) {
-  std::vector<double> q1(static_cast<size_t>(m.n_active));
-  for (int i = 0; i < m.n_active; ++i) {
-    const auto b = bounds(m, i);
-    q1[i] = std::uniform_real_distribution<double>(b[0], b[1])(rng);
-  }
-  return q1;
-}
 
 /// Smallest singular value of J2 relative to the largest (distance from a singular pose).
 double j2_conditioning(const Model& m, const std::vector<double>& q) {
@@ -120,7 +57,7 @@ class ExplicitRobot : public testing::TestWithParam<std::string> {
 
 TEST_P(ExplicitRobot, ReproducesReference) {
   const Model& m = model_;
-  const std::vector<double> q1(m.q_ref.begin(), m.q_ref.begin() + m.n_active);
+  const std::vector<double> q1 = active_part(m, m.q_ref);
   for (ExplicitMode mode : {ExplicitMode::TE, ExplicitMode::DE}) {
     const ExplicitSolution s = explicit_solution(m, q1, mode);
     // at the reference the hint is the reference itself, so no 2 pi ambiguity either
@@ -250,7 +187,7 @@ TEST_P(ExplicitRobot, AssembleFromReferenceReachesTeSolution) {
 // and explicit_solution in TE and DE mode must return the same representative.
 TEST_P(ExplicitRobot, DeUnwrapsTowardsHintAndTeCarriesCosSin) {
   const Model& m = model_;
-  const std::vector<double> q1(m.q_ref.begin(), m.q_ref.begin() + m.n_active);
+  const std::vector<double> q1 = active_part(m, m.q_ref);
   std::vector<double> hint = m.q_ref;
   for (int i = m.n_active; i < m.n(); ++i)
     if (m.is_revolute(i)) hint[i] += 2 * M_PI * (i % 2 ? 1 : -1);
@@ -401,38 +338,9 @@ INSTANTIATE_TEST_SUITE_P(Robots, Kr700Type, testing::ValuesIn(kr_files()), param
 // ---------------------------------------------------------------------------------------------
 // No explicit form
 
-/// A spatial 7R loop (see implicit_constraints_test.cpp): its closing fixed frame on the base has
-/// the MDH parameters of the chain's pose at q0, computed here with Eigen.
-std::string spatial_7r_yaml() {
-  const double alpha[7] = {0.0, -0.1, 0.5, -0.5, -0.9, 1.5, 0.6};
-  const double a[7] = {0.0, 0.35, 0.15, 0.8, 0.65, 0.2, 0.35};
-  const double d[7] = {-0.15, -0.3, -0.2, 0.15, -0.2, -0.25, -0.05};
-  const double q0[7] = {-0.3, 0.0, 0.5, -1.4, 0.1, 2.0, -2.1};
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  for (int j = 0; j < 7; ++j)
-    T = T * Eigen::AngleAxisd(alpha[j], Eigen::Vector3d::UnitX()) * Eigen::Translation3d(a[j], 0, 0) *
-        Eigen::AngleAxisd(q0[j], Eigen::Vector3d::UnitZ()) * Eigen::Translation3d(0, 0, d[j]);
-  const Eigen::Matrix3d R = T.linear();
-  const double al = std::acos(R(2, 2)), be = std::atan2(R(0, 2), -R(1, 2)), th = std::atan2(R(2, 0), R(2, 1));
-  const Eigen::Vector3d v = Eigen::AngleAxisd(-be, Eigen::Vector3d::UnitZ()) * T.translation();
-  const double aa = v.x(), dd = -v.y() / std::sin(al), bb = v.z() - std::cos(al) * dd;
-  std::string y = "loopdyn: 1\nname: spatial 7R loop\nframes:\n";
-  for (int j = 0; j < 7; ++j)
-    y += fmt::format("  - {{id: {}, pred: {}, joint: revolute, active: {}, var: q{}, alpha: {:.17g}, a: {:.17g}, "
-                     "d: {:.17g}}}\n",
-                     j + 1, j, j == 0 ? "true" : "false", j + 1, alpha[j], a[j], d[j]);
-  y += fmt::format("  - {{id: 8, pred: 0, joint: fixed, beta: {:.17g}, b: {:.17g}, alpha: {:.17g}, a: {:.17g}, "
-                   "theta: {:.17g}, d: {:.17g}, closes: 7}}\n",
-                   be, bb, al, aa, th, dd);
-  y += fmt::format("reference: {{q: [{:.17g}], passive: {{", q0[0]);
-  for (int j = 1; j < 7; ++j) y += fmt::format("{}q{}: {:.17g}", j > 1 ? ", " : "", j + 1, q0[j]);
-  y += "}}\n";
-  return y;
-}
-
 void expect_no_explicit_form(const Model& m, const std::string& loop_text) {
   ASSERT_FALSE(m.has_explicit);
-  const std::vector<double> q1(m.q_ref.begin(), m.q_ref.begin() + m.n_active);
+  const std::vector<double> q1 = active_part(m, m.q_ref);
   for (ExplicitMode mode : {ExplicitMode::TE, ExplicitMode::DE}) {
     try {
       solve_explicit(m, q1, mode);

@@ -21,44 +21,13 @@
 #include "loopdyn/kinematics/explicit_constraints.hpp"
 #include "loopdyn/kinematics/forward_kinematics.hpp"
 #include "loopdyn/math/jet.hpp"
+#include "support/test_support.hpp"
 
 namespace {
 
 using namespace loopdyn;
+using namespace loopdyn::test;
 namespace fs = std::filesystem;
-
-std::string source_path(const std::string& rel) { return std::string(LOOPDYN_SOURCE_DIR) + "/" + rel; }
-
-std::vector<std::string> robot_files() {
-  std::vector<std::string> v;
-  const fs::path dir = fs::path(LOOPDYN_SOURCE_DIR) / "robots";
-  if (fs::is_directory(dir))
-    for (const auto& e : fs::directory_iterator(dir))
-      if (e.path().extension() == ".yaml") v.push_back("robots/" + e.path().filename().string());
-  std::sort(v.begin(), v.end());
-  // the fixtures: every tests/data/*.yaml (broken ones live in tests/data/bad/), and the expected
-  // ones even when missing (their tests skip)
-  std::vector<std::string> data;
-  const fs::path ddir = fs::path(LOOPDYN_SOURCE_DIR) / "tests" / "data";
-  if (fs::is_directory(ddir))
-    for (const auto& e : fs::directory_iterator(ddir))
-      if (e.is_regular_file() && e.path().extension() == ".yaml") data.push_back("tests/data/" + e.path().filename().string());
-  for (const char* f : {"tests/data/prismatic_fourbar.yaml", "tests/data/slider_crank.yaml", "tests/data/bennett.yaml"})
-    if (std::find(data.begin(), data.end(), f) == data.end()) data.push_back(f);
-  std::sort(data.begin(), data.end());
-  v.insert(v.end(), data.begin(), data.end());
-  return v;
-}
-
-std::string param_name(const testing::TestParamInfo<std::string>& info) {
-  std::string s = info.param;
-  if (s.rfind("robots/", 0) == 0) s = s.substr(7);
-  else if (s.rfind("tests/data/", 0) == 0) s = "data_" + s.substr(11);
-  if (s.size() > 5 && s.substr(s.size() - 5) == ".yaml") s.resize(s.size() - 5);
-  for (char& c : s)
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  return s;
-}
 
 double constant(const Model& m, const std::string& name) {
   for (const Constant& c : m.constants)
@@ -287,7 +256,7 @@ TEST_P(FkRobot, TeCosSinPathMatchesDeAnglePath) {
   std::mt19937_64 rng(26);
   double worst = 0;
   for (int k = 0; k < 100; ++k) {
-    std::vector<double> q1(m.q_ref.begin(), m.q_ref.begin() + m.n_active);
+    std::vector<double> q1 = active_part(m, m.q_ref);
     if (k > 0)
       for (int i = 0; i < m.n_active; ++i)
         if (m.limits[i]) q1[i] = std::uniform_real_distribution<double>((*m.limits[i])[0], (*m.limits[i])[1])(rng);

@@ -17,93 +17,27 @@
 #include <vector>
 
 #include <Eigen/Dense>
-#include <Eigen/Geometry>
 #include <fmt/format.h>
 
 #include "loopdyn/io/load_model.hpp"
 #include "loopdyn/kinematics/assembly.hpp"
 #include "loopdyn/kinematics/implicit_constraints.hpp"
+#include "support/test_support.hpp"
 
 namespace {
 
 using namespace loopdyn;
+using namespace loopdyn::test;
 namespace fs = std::filesystem;
-
-std::string source_path(const std::string& rel) { return std::string(LOOPDYN_SOURCE_DIR) + "/" + rel; }
 
 const char* const kSpatial = "generated:spatial7r";
 
+/// Every robot file and fixture, then the generated spatial 7R loop (spatial_7r_yaml()).
 std::vector<std::string> model_list() {
-  std::vector<std::string> v;
-  const fs::path dir = fs::path(LOOPDYN_SOURCE_DIR) / "robots";
-  if (fs::is_directory(dir))
-    for (const auto& e : fs::directory_iterator(dir))
-      if (e.path().extension() == ".yaml") v.push_back("robots/" + e.path().filename().string());
-  std::sort(v.begin(), v.end());
-  // the fixtures: every tests/data/*.yaml (broken ones live in tests/data/bad/), and the expected
-  // ones even when missing (their tests skip)
-  std::vector<std::string> data;
-  const fs::path ddir = fs::path(LOOPDYN_SOURCE_DIR) / "tests" / "data";
-  if (fs::is_directory(ddir))
-    for (const auto& e : fs::directory_iterator(ddir))
-      if (e.is_regular_file() && e.path().extension() == ".yaml") data.push_back("tests/data/" + e.path().filename().string());
-  for (const char* f : {"tests/data/prismatic_fourbar.yaml", "tests/data/slider_crank.yaml", "tests/data/bennett.yaml"})
-    if (std::find(data.begin(), data.end(), f) == data.end()) data.push_back(f);
-  std::sort(data.begin(), data.end());
-  v.insert(v.end(), data.begin(), data.end());
+  std::vector<std::string> v = robot_files();
   v.push_back(kSpatial);
   return v;
 }
-
-std::string param_name(const testing::TestParamInfo<std::string>& info) {
-  std::string s = info.param;
-  if (s.rfind("robots/", 0) == 0) s = s.substr(7);
-  else if (s.rfind("tests/data/", 0) == 0) s = "data_" + s.substr(11);
-  else if (s.rfind("generated:", 0) == 0) s = "generated_" + s.substr(10);
-  if (s.size() > 5 && s.substr(s.size() - 5) == ".yaml") s.resize(s.size() - 5);
-  for (char& c : s)
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  return s;
-}
-
-/// A spatial 7R loop: a serial chain of 7 revolute joints (joint 1 active) whose last frame must
-/// coincide with a fixed frame on the base. The fixed frame's MDH parameters are computed here
-/// from the chain's pose at chosen joint values q0 (an independent Eigen MDH product and the
-/// inverse of T = Rz(beta) Tz(b) Rx(alpha) Tx(a) Rz(theta) Tz(d)), so the reference closes exactly.
-std::string spatial_7r_yaml() {
-  const double alpha[7] = {0.0, -0.1, 0.5, -0.5, -0.9, 1.5, 0.6};
-  const double a[7] = {0.0, 0.35, 0.15, 0.8, 0.65, 0.2, 0.35};
-  const double d[7] = {-0.15, -0.3, -0.2, 0.15, -0.2, -0.25, -0.05};
-  const double q0[7] = {-0.3, 0.0, 0.5, -1.4, 0.1, 2.0, -2.1};
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  for (int j = 0; j < 7; ++j)
-    T = T * Eigen::AngleAxisd(alpha[j], Eigen::Vector3d::UnitX()) * Eigen::Translation3d(a[j], 0, 0) *
-        Eigen::AngleAxisd(q0[j], Eigen::Vector3d::UnitZ()) * Eigen::Translation3d(0, 0, d[j]);
-  const Eigen::Matrix3d R = T.linear();
-  const Eigen::Vector3d p = T.translation();
-  // R = Rz(beta) Rx(al) Rz(th): R(2,2) = cos al, R(0,2) = sin b sin al, R(1,2) = -cos b sin al,
-  // R(2,0) = sin al sin th, R(2,1) = sin al cos th
-  const double al = std::acos(R(2, 2));
-  const double be = std::atan2(R(0, 2), -R(1, 2));
-  const double th = std::atan2(R(2, 0), R(2, 1));
-  // p = Rz(beta) (a, -sin al dd, b + cos al dd)
-  const Eigen::Vector3d v = Eigen::AngleAxisd(-be, Eigen::Vector3d::UnitZ()) * p;
-  const double aa = v.x(), dd = -v.y() / std::sin(al), bb = v.z() - std::cos(al) * dd;
-  std::string y = "loopdyn: 1\nname: spatial 7R loop\nframes:\n";
-  for (int j = 0; j < 7; ++j)
-    y += fmt::format("  - {{id: {}, pred: {}, joint: revolute, active: {}, var: q{}, alpha: {:.17g}, a: {:.17g}, "
-                     "d: {:.17g}}}\n",
-                     j + 1, j, j == 0 ? "true" : "false", j + 1, alpha[j], a[j], d[j]);
-  y += fmt::format("  - {{id: 8, pred: 0, joint: fixed, beta: {:.17g}, b: {:.17g}, alpha: {:.17g}, a: {:.17g}, "
-                   "theta: {:.17g}, d: {:.17g}, closes: 7}}\n",
-                   be, bb, al, aa, th, dd);
-  y += fmt::format("reference: {{q: [{:.17g}], passive: {{", q0[0]);
-  for (int j = 1; j < 7; ++j) y += fmt::format("{}q{}: {:.17g}", j > 1 ? ", " : "", j + 1, q0[j]);
-  y += "}}\n";
-  return y;
-}
-
-double max_abs(const Eigen::MatrixXd& A) { return A.size() ? A.cwiseAbs().maxCoeff() : 0.0; }
 
 class ImplicitRobot : public testing::TestWithParam<std::string> {
  protected:
@@ -118,21 +52,6 @@ class ImplicitRobot : public testing::TestWithParam<std::string> {
     if (model_.loops.empty()) GTEST_SKIP() << "open chain";
   }
 
-  /// Active values within the limits (no limit: revolute [-pi, pi]; prismatic q_ref +- 0.05 m),
-  /// or near the reference (within +-`near`) when `near` > 0.
-  std::vector<double> sample_q1(std::mt19937_64& rng, double near = 0) const {
-    std::vector<double> q1(static_cast<size_t>(model_.n_active));
-    for (int i = 0; i < model_.n_active; ++i) {
-      double lo, hi;
-      if (model_.limits[i]) { lo = (*model_.limits[i])[0]; hi = (*model_.limits[i])[1]; }
-      else if (model_.is_revolute(i)) { lo = -M_PI; hi = M_PI; }
-      else { lo = model_.q_ref[i] - 0.05; hi = model_.q_ref[i] + 0.05; }
-      if (near > 0) { lo = std::max(lo, model_.q_ref[i] - near); hi = std::min(hi, model_.q_ref[i] + near); }
-      q1[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
-    }
-    return q1;
-  }
-
   /// Closed configurations on the reference's assembly mode, reached by our own continuation
   /// (steps <= 0.05 with Newton, independent of assemble()'s branch bookkeeping). Samples that
   /// cannot be reached are skipped; at least half must succeed.
@@ -145,16 +64,14 @@ class ImplicitRobot : public testing::TestWithParam<std::string> {
     const double near = GetParam() == kSpatial ? 1.0 : 0;
     const int n1 = model_.n_active;
     for (int k = 1; k < n; ++k) {
-      const std::vector<double> target = sample_q1(rng, near);
+      const std::vector<double> target = sample_q1(model_, rng, near);
       double dist = 0;
       for (int i = 0; i < n1; ++i) dist = std::max(dist, std::abs(target[i] - model_.q_ref[i]));
       const int steps = std::max(1, static_cast<int>(std::ceil(dist / 0.05)));
       std::vector<double> q = model_.q_ref;
       try {
         for (int s = 1; s <= steps; ++s) {
-          std::vector<double> q1(static_cast<size_t>(n1));
-          for (int i = 0; i < n1; ++i) q1[i] = model_.q_ref[i] + (target[i] - model_.q_ref[i]) * s / steps;
-          q = newton_passive(model_, q1, q);
+          q = newton_passive(model_, path_point(model_.q_ref, target, s, steps), q);
         }
         out.push_back(q);
       } catch (const NumericalError&) {

@@ -9,9 +9,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <random>
 #include <string>
 #include <vector>
@@ -23,13 +20,12 @@
 #include "loopdyn/kinematics/explicit_constraints.hpp"
 #include "loopdyn/kinematics/forward_kinematics.hpp"
 #include "loopdyn/kinematics/implicit_constraints.hpp"
+#include "support/test_support.hpp"
 
 namespace {
 
 using namespace loopdyn;
-namespace fs = std::filesystem;
-
-std::string source_path(const std::string& rel) { return std::string(LOOPDYN_SOURCE_DIR) + "/" + rel; }
+using namespace loopdyn::test;
 
 const std::string kFourBar = R"(loopdyn: 1
 name: test four-bar
@@ -46,54 +42,6 @@ bodies:
 reference: {q: [1.5707963267948966], passive: {rho: 2.0999374560, eta: 2.0686823675, xi: 1.5395412383}}
 limits: {phi: [-3.14159, 3.14159]}
 )";
-
-std::string with(const std::string& text, const std::string& from, const std::string& to) {
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << "test bug: '" << from << "' not in the text";
-  EXPECT_EQ(text.find(from, at + 1), std::string::npos) << "test bug: '" << from << "' occurs twice";
-  if (at == std::string::npos) return text;
-  return text.substr(0, at) + to + text.substr(at + from.size());
-}
-
-/// "LINE:COL" (1-based) of `token`, searched from `anchor`.
-std::string place(const std::string& text, const std::string& token, const std::string& anchor = "") {
-  const size_t from = anchor.empty() ? 0 : text.find(anchor);
-  EXPECT_NE(from, std::string::npos) << "test bug: anchor '" << anchor << "' not in the text";
-  const size_t at = text.find(token, from == std::string::npos ? 0 : from);
-  EXPECT_NE(at, std::string::npos) << "test bug: '" << token << "' not in the text";
-  int line = 1;
-  size_t line_start = 0;
-  for (size_t i = 0; i < at; ++i)
-    if (text[i] == '\n') {
-      ++line;
-      line_start = i + 1;
-    }
-  return std::to_string(line) + ":" + std::to_string(at - line_start + 1);
-}
-
-std::string load_error(const std::string& text, const std::string& file = "bad.yaml") {
-  try {
-    load_model_from_string(text, file);
-  } catch (const InputError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected InputError, got another exception: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "expected InputError, but the text loaded:\n" << text;
-  return "";
-}
-
-/// `where` is "LINE:COL", or "" for an error without a position ("bad.yaml: error: ...").
-void expect_error(const std::string& text, const std::string& where, const std::vector<std::string>& parts) {
-  const std::string msg = load_error(text);
-  const std::string prefix = where.empty() ? "bad.yaml: error: " : "bad.yaml:" + where + ": error: ";
-  EXPECT_EQ(msg.substr(0, prefix.size()), prefix) << "message: " << msg;
-  for (const std::string& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "missing '" << p << "' in: " << msg;
-  EXPECT_EQ(msg.find('\n'), std::string::npos) << "one line expected: " << msg;
-}
-
-double max_abs(const Eigen::VectorXd& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
 
 TEST(BuildModel, BaseTextBuilds) {
   const Model m = load_model_from_string(kFourBar, "ok.yaml");
@@ -248,10 +196,7 @@ TEST(BuildModel, ReferenceWithinToleranceIsRefined) {
 }
 
 TEST(BuildModel, ReferenceQOfWrongLength) {
-  const std::string kr = [] {
-    std::ifstream in(source_path("robots/kr700pa.yaml"));
-    return std::string(std::istreambuf_iterator<char>(in), {});
-  }();
+  const std::string kr = slurp(source_path("robots/kr700pa.yaml"));
   ASSERT_FALSE(kr.empty());
   const std::string t = with(kr, "q: [0, pi/2, pi/2, 0]", "q: [0, pi/2, pi/2]");
   expect_error(t, place(t, "[0, pi/2, pi/2]"), {"reference.q: expected 4 values (q1, q2, q3, q4), got 3"});

@@ -1,0 +1,106 @@
+#pragma once
+/// \file closed_chain.hpp
+/// Inverse dynamics, dynamics terms and regressor of the closed chain (seed 2.4).
+///
+/// The open tree's dynamics is projected onto the active coordinates with W = dq/dq1:
+///   qd = W qd1, qdd = W qdd1 + Wdot qd1,  tau1 = W^T tau_o(q, qd, qdd)   (seed 2.4.3),
+///   M = W^T M_o W,  c = W^T (c_o(q, qd) + M_o Wdot qd1),  g = W^T g_o,  Y = W^T Y_o.
+/// W comes from the implicit form, W = [E; B] with B = -J2^-1 J1 (method IC), or from the
+/// explicit form by exact jet differentiation of the TE (or DE) solution (methods TE, DE); the
+/// results must agree (seed 3.3). Drive terms (reflected rotor inertia, viscous and Coulomb
+/// friction per active coordinate) add linear parameters; they act on the active coordinates.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "loopdyn/model/model.hpp"
+
+namespace loopdyn {
+
+enum class KinematicsMethod { IC, TE, DE };
+
+/// "ic", "te", "de".
+const char* method_name(KinematicsMethod m);
+
+/// The standard parameter vector X of the model: 10 per body (payload merged into the body on
+/// its frame) in model.bodies order, then IA, FV, FC per drive. Names: "XX1" ... "M8" (suffix =
+/// frame id), "IA2", "FV2", "FC2" (suffix = active coordinate number, 1-based).
+struct ParameterSet {
+  std::vector<std::string> names;
+  Eigen::VectorXd values;
+};
+ParameterSet standard_parameters(const Model& model);
+
+/// Closed-chain kinematic state: all coordinates with their rates and W = dq/dq1 (n x n1).
+struct ClosedState {
+  std::vector<double> q, qd, qdd;
+  Eigen::MatrixXd W;
+  Eigen::VectorXd Wd_qd1;  ///< Wdot qd1 (n)
+};
+
+/// Solves the loops at (q1, qd1, qdd1). IC continues from `previous` (or the reference); TE/DE
+/// use the explicit form (hint: previous). Throws NumericalError at singular poses.
+ClosedState closed_state(const Model& model, const std::vector<double>& q1, const std::vector<double>& qd1,
+                         const std::vector<double>& qdd1, KinematicsMethod method,
+                         const std::vector<double>* previous = nullptr);
+
+/// Active-coordinate forces tau1 = Y X (bodies, payload and drives), n1 entries.
+Eigen::VectorXd inverse_dynamics(const Model& model, const Eigen::VectorXd& X, const ClosedState& s,
+                                 const std::vector<double>& qd1, const std::vector<double>& qdd1);
+
+/// M (n1 x n1), c, g (n1) of the closed chain, drives included (rotor inertia in M, friction
+/// in c). tau1 = M qdd1 + c + g.
+struct DynamicsTerms {
+  Eigen::MatrixXd M;
+  Eigen::VectorXd c, g;
+};
+DynamicsTerms dynamics_terms(const Model& model, const Eigen::VectorXd& X, const ClosedState& s,
+                             const std::vector<double>& qd1);
+
+/// Open-tree terms (every joint free, n = n1 + n2 coordinates): tau_o = M_o qdd + c_o + g_o.
+/// Only the body part of X is used (drives act on the closed chain).
+struct TreeTerms {
+  Eigen::MatrixXd M;
+  Eigen::VectorXd c, g;
+};
+TreeTerms tree_terms(const Model& model, const Eigen::VectorXd& X, const std::vector<double>& q,
+                     const std::vector<double>& qd);
+
+/// Regressor Y (n1 x p): tau1 = Y X.
+Eigen::MatrixXd regressor(const Model& model, const ClosedState& s, const std::vector<double>& qd1,
+                          const std::vector<double>& qdd1);
+
+/// Kinetic and potential energy of the bodies and drive rotors (rotor: 1/2 IA qd1^2) at a
+/// closed state; used for energy balances.
+struct Energy {
+  double kinetic = 0, potential = 0;
+};
+Energy energy(const Model& model, const Eigen::VectorXd& X, const std::vector<double>& q, const std::vector<double>& qd);
+
+/// Energy regressors of the bodies (rows of 10 nb, drive columns zero): T = h_T X, U = h_U X,
+/// with T = sum 1/2 w'Jw + MS.(v x w) + 1/2 M v'v and U = -sum g'(M p + R MS) (seed eq. 2.64).
+struct EnergyRegressor {
+  Eigen::RowVectorXd kinetic, potential;
+};
+EnergyRegressor energy_regressor(const Model& model, const std::vector<double>& q, const std::vector<double>& qd);
+
+/// Forward dynamics qdd1 = M^-1 (tau1 - c - g).
+Eigen::VectorXd forward_dynamics(const Model& model, const Eigen::VectorXd& X, const ClosedState& s,
+                                 const std::vector<double>& qd1, const Eigen::VectorXd& tau1);
+
+/// Classical Runge-Kutta 4 integration of the closed chain under a torque law tau1(t, q1, qd1).
+struct SimulationSample {
+  double t;
+  std::vector<double> q1, qd1, qdd1;
+  std::vector<double> q;  ///< all coordinates
+};
+template <class TorqueLaw>
+std::vector<SimulationSample> simulate(const Model& model, const Eigen::VectorXd& X, std::vector<double> q1,
+                                       std::vector<double> qd1, double dt, int steps, KinematicsMethod method,
+                                       TorqueLaw&& tau_law);
+
+}  // namespace loopdyn
+
+#include "loopdyn/dynamics/closed_chain_simulate.hpp"

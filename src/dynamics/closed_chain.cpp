@@ -1,0 +1,229 @@
+#include "loopdyn/dynamics/closed_chain.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "loopdyn/dynamics/rnea.hpp"
+#include "loopdyn/kinematics/assembly.hpp"
+#include "loopdyn/kinematics/explicit_constraints.hpp"
+#include "loopdyn/kinematics/implicit_constraints.hpp"
+
+namespace loopdyn {
+
+const char* method_name(KinematicsMethod m) {
+  switch (m) {
+    case KinematicsMethod::TE: return "te";
+    case KinematicsMethod::DE: return "de";
+    default: return "ic";
+  }
+}
+
+ParameterSet standard_parameters(const Model& model) {
+  static const char* base[10] = {"XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M"};
+  ParameterSet p;
+  const size_t nb = model.bodies.size(), nd = model.drives.size();
+  p.values.resize(static_cast<Eigen::Index>(10 * nb + 3 * nd));
+  for (size_t b = 0; b < nb; ++b) {
+    const Body& body = model.bodies[b];
+    for (int k = 0; k < 10; ++k) {
+      p.names.push_back(fmt::format("{}{}", base[k], body.frame));
+      double v = body.standard[static_cast<size_t>(k)];
+      if (model.payload && model.payload->frame == body.frame) v += model.payload->standard[static_cast<size_t>(k)];
+      p.values[static_cast<Eigen::Index>(10 * b + k)] = v;
+    }
+  }
+  for (size_t d = 0; d < nd; ++d) {
+    const Drive& dr = model.drives[d];
+    const auto i = static_cast<Eigen::Index>(10 * nb + 3 * d);
+    p.names.push_back(fmt::format("IA{}", dr.coord + 1));
+    p.names.push_back(fmt::format("FV{}", dr.coord + 1));
+    p.names.push_back(fmt::format("FC{}", dr.coord + 1));
+    p.values[i] = dr.gear_ratio * dr.gear_ratio * dr.rotor_inertia;
+    p.values[i + 1] = dr.viscous;
+    p.values[i + 2] = dr.coulomb;
+  }
+  return p;
+}
+
+ClosedState closed_state(const Model& model, const std::vector<double>& q1, const std::vector<double>& qd1,
+                         const std::vector<double>& qdd1, KinematicsMethod method, const std::vector<double>* previous) {
+  const int n1 = model.n_active, n = model.n();
+  ClosedState s;
+  s.W = Eigen::MatrixXd::Zero(n, n1);
+  if (method == KinematicsMethod::IC) {
+    s.q = assemble(model, q1, previous);
+    const Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(qd1.data(), n1);
+    const Eigen::VectorXd a = Eigen::Map<const Eigen::VectorXd>(qdd1.data(), n1);
+    const ImplicitRates r = implicit_rates(model, s.q, &v, &a);
+    s.W.topRows(n1).setIdentity();
+    s.W.bottomRows(model.n_passive) = r.B;
+    s.Wd_qd1 = Eigen::VectorXd::Zero(n);
+    s.Wd_qd1.tail(model.n_passive) = r.bias;
+  } else {
+    const ExplicitMode mode = method == KinematicsMethod::TE ? ExplicitMode::TE : ExplicitMode::DE;
+    const ExplicitSolution e = explicit_solution(model, q1, mode, &qd1, &qdd1, previous);
+    s.q = e.q;
+    // W column k: the rate of all coordinates for qd1 = e_k (first-order jets)
+    std::vector<double> ek(static_cast<size_t>(n1), 0.0), zero(static_cast<size_t>(n1), 0.0);
+    for (int k = 0; k < n1; ++k) {
+      ek.assign(static_cast<size_t>(n1), 0.0);
+      ek[k] = 1;
+      const ExplicitSolution ck = explicit_solution(model, q1, mode, &ek, &zero, &e.q);
+      for (int i = 0; i < n; ++i) s.W(i, k) = ck.qd[i];
+    }
+    // Wdot qd1 = qdd at qdd1 = 0
+    const ExplicitSolution b = explicit_solution(model, q1, mode, &qd1, &zero, &e.q);
+    s.Wd_qd1 = Eigen::Map<const Eigen::VectorXd>(b.qdd.data(), n);
+  }
+  const Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(qd1.data(), n1);
+  const Eigen::VectorXd a = Eigen::Map<const Eigen::VectorXd>(qdd1.data(), n1);
+  const Eigen::VectorXd qd = s.W * v, qdd = s.W * a + s.Wd_qd1;
+  s.qd.assign(qd.data(), qd.data() + n);
+  s.qdd.assign(qdd.data(), qdd.data() + n);
+  for (double x : s.qd)
+    if (!std::isfinite(x)) throw NumericalError("error: the passive rates are not finite here (singular pose)");
+  for (double x : s.qdd)
+    if (!std::isfinite(x)) throw NumericalError("error: the passive accelerations are not finite here (singular pose)");
+  return s;
+}
+
+namespace {
+
+Eigen::VectorXd tree_tau(const Model& model, const std::vector<double>& Xb, const std::vector<double>& q,
+                         const std::vector<double>& qd, const std::vector<double>& qdd, const Vec3<double>& g) {
+  const auto tau = tree_rnea(model, Xb, state_from_coordinates(model, q), qd, qdd, g);
+  return Eigen::Map<const Eigen::VectorXd>(tau.data(), static_cast<Eigen::Index>(tau.size()));
+}
+
+std::vector<double> body_part(const Model& model, const Eigen::VectorXd& X) {
+  const auto nb = static_cast<Eigen::Index>(10 * model.bodies.size());
+  if (X.size() != nb + 3 * static_cast<Eigen::Index>(model.drives.size()))
+    throw std::invalid_argument(fmt::format("parameter vector has {} entries, the model needs {}", X.size(),
+                                            nb + 3 * static_cast<Eigen::Index>(model.drives.size())));
+  return std::vector<double>(X.data(), X.data() + nb);
+}
+
+double sign(double x) { return x > 0 ? 1.0 : (x < 0 ? -1.0 : 0.0); }
+
+}  // namespace
+
+Eigen::VectorXd inverse_dynamics(const Model& model, const Eigen::VectorXd& X, const ClosedState& s,
+                                 const std::vector<double>& qd1, const std::vector<double>& qdd1) {
+  const std::vector<double> Xb = body_part(model, X);
+  Eigen::VectorXd tau = s.W.transpose() * tree_tau(model, Xb, s.q, s.qd, s.qdd, model.gravity);
+  const auto nb = static_cast<Eigen::Index>(10 * model.bodies.size());
+  for (size_t d = 0; d < model.drives.size(); ++d) {
+    const int c = model.drives[d].coord;
+    const auto i = nb + 3 * static_cast<Eigen::Index>(d);
+    tau[c] += X[i] * qdd1[c] + X[i + 1] * qd1[c] + X[i + 2] * sign(qd1[c]);
+  }
+  return tau;
+}
+
+TreeTerms tree_terms(const Model& model, const Eigen::VectorXd& X, const std::vector<double>& q,
+                     const std::vector<double>& qd) {
+  const std::vector<double> Xb = body_part(model, X);
+  const int n = model.n();
+  const std::vector<double> zero(static_cast<size_t>(n), 0.0);
+  const Vec3<double> nog{0, 0, 0};
+  TreeTerms t;
+  // mass matrix column by column (unit accelerations, no velocity, no gravity)
+  t.M.resize(n, n);
+  std::vector<double> e(static_cast<size_t>(n), 0.0);
+  for (int k = 0; k < n; ++k) {
+    std::fill(e.begin(), e.end(), 0.0);
+    e[k] = 1;
+    t.M.col(k) = tree_tau(model, Xb, q, zero, e, nog);
+  }
+  t.c = tree_tau(model, Xb, q, qd, zero, nog);
+  t.g = tree_tau(model, Xb, q, zero, zero, model.gravity);
+  return t;
+}
+
+DynamicsTerms dynamics_terms(const Model& model, const Eigen::VectorXd& X, const ClosedState& s,
+                             const std::vector<double>& qd1) {
+  const int n = model.n();
+  const TreeTerms o = tree_terms(model, X, s.q, s.qd);
+  DynamicsTerms t;
+  // M = W' Mo W, c = W' (co + Mo Wdot qd1), g = W' go
+  t.M = s.W.transpose() * o.M * s.W;
+  t.c = s.W.transpose() * (o.c + o.M * s.Wd_qd1);
+  t.g = s.W.transpose() * o.g;
+  (void)n;
+  const auto nb = static_cast<Eigen::Index>(10 * model.bodies.size());
+  for (size_t d = 0; d < model.drives.size(); ++d) {
+    const int c = model.drives[d].coord;
+    const auto i = nb + 3 * static_cast<Eigen::Index>(d);
+    t.M(c, c) += X[i];
+    t.c[c] += X[i + 1] * qd1[c] + X[i + 2] * sign(qd1[c]);
+  }
+  return t;
+}
+
+Eigen::MatrixXd regressor(const Model& model, const ClosedState& s, const std::vector<double>& qd1,
+                          const std::vector<double>& qdd1) {
+  const auto Yo = tree_regressor(model, state_from_coordinates(model, s.q), s.qd, s.qdd, model.gravity);
+  const int n = model.n(), n1 = model.n_active;
+  const auto nb = static_cast<Eigen::Index>(10 * model.bodies.size());
+  Eigen::MatrixXd Yt(n, nb);
+  for (int i = 0; i < n; ++i)
+    for (Eigen::Index k = 0; k < nb; ++k) Yt(i, k) = Yo[i][static_cast<size_t>(k)];
+  Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(n1, nb + 3 * static_cast<Eigen::Index>(model.drives.size()));
+  Y.leftCols(nb) = s.W.transpose() * Yt;
+  for (size_t d = 0; d < model.drives.size(); ++d) {
+    const int c = model.drives[d].coord;
+    const auto i = nb + 3 * static_cast<Eigen::Index>(d);
+    Y(c, i) = qdd1[c];
+    Y(c, i + 1) = qd1[c];
+    Y(c, i + 2) = sign(qd1[c]);
+  }
+  return Y;
+}
+
+EnergyRegressor energy_regressor(const Model& model, const std::vector<double>& q, const std::vector<double>& qd) {
+  const std::vector<double> zero(q.size(), 0.0);
+  const Vec3<double> nog{0, 0, 0};
+  const auto mo = tree_motion(model, state_from_coordinates(model, q), qd, zero, nog);
+  const auto T0 = forward_kinematics(model, q);
+  const auto nb = static_cast<Eigen::Index>(10 * model.bodies.size());
+  const auto p = nb + 3 * static_cast<Eigen::Index>(model.drives.size());
+  EnergyRegressor h{Eigen::RowVectorXd::Zero(p), Eigen::RowVectorXd::Zero(p)};
+  const Vec3<double>& g = model.gravity;
+  for (size_t b = 0; b < model.bodies.size(); ++b) {
+    const int j = model.bodies[b].frame;
+    const Vec3<double>& w = mo[j].w;
+    const Vec3<double>& v = mo[j].v;
+    const Vec3<double> vxw = cross(v, w);
+    const auto o = static_cast<Eigen::Index>(10 * b);
+    h.kinetic.segment(o, 10) << 0.5 * w.x * w.x, w.x * w.y, w.x * w.z, 0.5 * w.y * w.y, w.y * w.z, 0.5 * w.z * w.z, vxw.x,
+        vxw.y, vxw.z, 0.5 * dot(v, v);
+    // U = -g . (M p + R MS)
+    const Vec3<double> gR = T0[j].R.transpose() * g;
+    h.potential.segment(o + 6, 4) << -gR.x, -gR.y, -gR.z, -dot(g, T0[j].p);
+  }
+  return h;
+}
+
+Energy energy(const Model& model, const Eigen::VectorXd& X, const std::vector<double>& q, const std::vector<double>& qd) {
+  const EnergyRegressor h = energy_regressor(model, q, qd);
+  Energy e{h.kinetic.dot(X), h.potential.dot(X)};
+  const auto nb = static_cast<Eigen::Index>(10 * model.bodies.size());
+  for (size_t d = 0; d < model.drives.size(); ++d) {
+    const int c = model.drives[d].coord;
+    e.kinetic += 0.5 * X[nb + 3 * static_cast<Eigen::Index>(d)] * qd[c] * qd[c];
+  }
+  return e;
+}
+
+Eigen::VectorXd forward_dynamics(const Model& model, const Eigen::VectorXd& X, const ClosedState& s,
+                                 const std::vector<double>& qd1, const Eigen::VectorXd& tau1) {
+  const DynamicsTerms t = dynamics_terms(model, X, s, qd1);
+  const Eigen::LLT<Eigen::MatrixXd> llt(t.M);
+  if (llt.info() != Eigen::Success)
+    throw NumericalError("error: the closed-chain mass matrix is not positive definite here (singular pose or "
+                         "non-physical inertial parameters)");
+  return llt.solve(tau1 - t.c - t.g);
+}
+
+}  // namespace loopdyn
