@@ -7,3 +7,12 @@ add_executable(loopdyn_bench_kinematics kinematics_bench.cpp)
 target_link_libraries(loopdyn_bench_kinematics PRIVATE loopdyn::loopdyn benchmark::benchmark)
 target_compile_definitions(loopdyn_bench_kinematics PRIVATE LOOPDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(loopdyn_bench_kinematics PRIVATE -Wall -Wextra)
+
+# Closed-chain dynamics timings per robot model: inverse dynamics with W from the implicit form
+# (IC) or from the explicit one (TE, DE), regressor, M/c/g, the open-tree RNEA alone and forward
+# dynamics. Run: ./build/bench/loopdyn_bench_dynamics (prints the usual table, then ns/call and
+# the ratios to the TE inverse dynamics).
+add_executable(loopdyn_bench_dynamics dynamics_bench.cpp)
+target_link_libraries(loopdyn_bench_dynamics PRIVATE loopdyn::loopdyn benchmark::benchmark)
+target_compile_definitions(loopdyn_bench_dynamics PRIVATE LOOPDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(loopdyn_bench_dynamics PRIVATE -Wall -Wextra)

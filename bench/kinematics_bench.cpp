@@ -27,33 +27,24 @@
 /// and Newton agree on every sample (so all methods stay on the reference assembly mode).
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <cstdio>
-#include <map>
 #include <memory>
-#include <ostream>
-#include <random>
 #include <stdexcept>
 #include <string>
-#include <utility>
 #include <vector>
-
-#include <unistd.h>
 
 #include <Eigen/Dense>
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 
-#include "loopdyn/io/load_model.hpp"
+#include "bench_support.hpp"
 #include "loopdyn/kinematics/assembly.hpp"
 #include "loopdyn/kinematics/explicit_constraints.hpp"
 #include "loopdyn/kinematics/implicit_constraints.hpp"
 
 namespace {
 
-constexpr size_t kSamples = 1024;       // power of two: index wraps with a mask
-constexpr double kPreviousStep = 0.002;  // |q1 - q1_prev| per coordinate (rad or m)
+using loopdyn::bench::kSamples;
 
 /// One robot model with its sample poses; built once per model and shared by its benchmarks.
 struct ModelCase {
@@ -70,21 +61,12 @@ double angle_difference(double a, double b) { return std::remainder(a - b, 2 * M
 /// Newton agree on each. Throws std::runtime_error with the reason otherwise.
 std::unique_ptr<ModelCase> make_case(const std::string& relative_path) {
   auto c = std::make_unique<ModelCase>();
-  c->model = loopdyn::load_model(std::string(LOOPDYN_SOURCE_DIR) + "/" + relative_path);
+  c->model = loopdyn::bench::load_fixture_model(relative_path);
   const loopdyn::Model& m = c->model;
   const int n1 = m.n_active;
-  std::mt19937_64 rng(20260214);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * unit(rng); };
-  for (size_t k = 0; k < kSamples; ++k) {
-    std::vector<double> q1(n1), q1_prev(n1), qd1(n1), qdd1(n1);
-    for (int i = 0; i < n1; ++i) {
-      const auto lim = m.limits[static_cast<size_t>(i)].value_or(std::array<double, 2>{-M_PI, M_PI});
-      q1[i] = uniform(lim[0], lim[1]);
-      q1_prev[i] = std::clamp(q1[i] + uniform(-kPreviousStep, kPreviousStep), lim[0], lim[1]);
-      qd1[i] = uniform(-1, 1);
-      qdd1[i] = uniform(-2, 2);
-    }
+  const auto samples = loopdyn::bench::draw_active_samples(m);
+  for (size_t k = 0; k < samples.size(); ++k) {
+    const auto& [q1, q1_prev, qd1, qdd1] = samples[k];
     const auto de = loopdyn::explicit_solution(m, q1, loopdyn::ExplicitMode::DE);
     const auto te = loopdyn::explicit_solution(m, q1, loopdyn::ExplicitMode::TE);
     const auto prev = loopdyn::explicit_solution(m, q1_prev, loopdyn::ExplicitMode::DE);
@@ -112,36 +94,7 @@ std::unique_ptr<ModelCase> make_case(const std::string& relative_path) {
 }
 
 /// Base of the per-model fixtures: fetches the model's (cached) case before each run.
-class KinematicsFixture : public benchmark::Fixture {
- public:
-  using benchmark::Fixture::SetUp;
-  using benchmark::Fixture::TearDown;
-
-  void SetUp(benchmark::State& state) override {
-    static std::map<std::string, std::unique_ptr<ModelCase>> cache;
-    static std::map<std::string, std::string> failure;
-    if (!cache.count(file_) && !failure.count(file_)) {
-      try {
-        cache[file_] = make_case(file_);
-      } catch (const std::exception& e) {
-        failure[file_] = e.what();
-      }
-    }
-    if (failure.count(file_)) {
-      state.SkipWithError(failure[file_].c_str());
-      c_ = nullptr;
-      return;
-    }
-    c_ = cache[file_].get();
-  }
-
- protected:
-  explicit KinematicsFixture(std::string file) : file_(std::move(file)) {}
-  const ModelCase* c_ = nullptr;
-
- private:
-  std::string file_;
-};
+using KinematicsFixture = loopdyn::bench::CaseFixture<ModelCase, make_case>;
 
 /// KUKA KR 700 PA type: 4 active, 6 passive coordinates, two parallelogram loops.
 class Kr700pa : public KinematicsFixture {
@@ -196,70 +149,10 @@ class FourBar : public KinematicsFixture {
 LOOPDYN_KINEMATICS_BENCHMARKS(Kr700pa)
 LOOPDYN_KINEMATICS_BENCHMARKS(FourBar)
 
-/// The console table, followed by every benchmark's CPU time relative to its fixture's
-/// PassiveTE (CPU rather than real time: robust when other processes share the machine).
-class RatioReporter : public benchmark::ConsoleReporter {
- public:
-  explicit RatioReporter(OutputOptions options) : ConsoleReporter(options) {}
-
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const Run& r : runs) {
-      if (r.error_occurred) continue;
-      // with --benchmark_repetitions, the mean replaces the single runs
-      if (r.run_type == Run::RT_Aggregate && r.aggregate_name != "mean") continue;
-      const std::string name = r.run_name.function_name;  // "Fixture/Method"
-      if (!times_.count(name)) order_.push_back(name);
-      times_[name] = r.GetAdjustedCPUTime() / benchmark::GetTimeUnitMultiplier(r.time_unit) * 1e9;
-    }
-  }
-
-  void Finalize() override {
-    ConsoleReporter::Finalize();
-    if (order_.empty()) return;
-    std::ostream& out = GetOutputStream();
-    out << "\nRatios (CPU time / the same fixture's PassiveTE):\n";
-    for (const std::string& name : order_) {
-      const std::string fixture = name.substr(0, name.find('/'));
-      const auto base = times_.find(fixture + "/PassiveTE");
-      if (base == times_.end())
-        out << fmt::format("  {:<36} {:>12.1f} ns\n", name, times_[name]);
-      else
-        out << fmt::format("  {:<36} {:>12.1f} ns  {:>8.2f} x\n", name, times_[name], times_[name] / base->second);
-    }
-  }
-
- private:
-  std::vector<std::string> order_;
-  std::map<std::string, double> times_;
-};
-
-/// The value of `--NAME=VALUE` among the arguments, or `fallback`.
-std::string flag_value(int argc, char** argv, const std::string& name, const std::string& fallback) {
-  const std::string prefix = "--" + name + "=";
-  std::string v = fallback;
-  for (int i = 1; i < argc; ++i)
-    if (std::string(argv[i]).rfind(prefix, 0) == 0) v = std::string(argv[i]).substr(prefix.size());
-  return v;
-}
-
 }  // namespace
 
+// After the table: CPU time per call and as a ratio to the same fixture's PassiveTE.
 int main(int argc, char** argv) {
-  // --benchmark_format=json|csv: the library's own reporter (no ratio table)
-  const bool console = flag_value(argc, argv, "benchmark_format", "console") == "console";
-  const std::string color = flag_value(argc, argv, "benchmark_color", "auto");
-  const bool use_color = color == "auto" ? isatty(fileno(stdout)) != 0
-                                         : !(color == "false" || color == "no" || color == "0" || color == "off");
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  if (console) {
-    RatioReporter reporter(use_color ? benchmark::ConsoleReporter::OO_ColorTabular
-                                     : benchmark::ConsoleReporter::OO_Tabular);
-    benchmark::RunSpecifiedBenchmarks(&reporter);
-  } else {
-    benchmark::RunSpecifiedBenchmarks();
-  }
-  benchmark::Shutdown();
-  return 0;
+  return loopdyn::bench::run_main(argc, argv,
+                                  {"PassiveTE", "Ratios (CPU time / the same fixture's PassiveTE):", 36});
 }

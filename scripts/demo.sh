@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs missing Debian 12 packages (as root), builds the loopdyn command-line tool and runs
-# it on the KUKA KR 700 PA type palletizer (robots/kr700pa.yaml). Usage: bash scripts/demo.sh
+# it on the KUKA KR 700 PA type palletizer (robots/kr700pa.yaml): kinematics, then dynamics.
+# Usage: bash scripts/demo.sh
 set -euo pipefail
 
 # shellcheck source=common.sh source-path=SCRIPTDIR
@@ -27,3 +28,7 @@ run "trajectory (passive coordinates along a palletizing-like move, trigonometri
   "$loopdyn" trajectory "$robot" --from 0,1.2,1.3,0 --to 1.57,0.9,1.0,1.0 --steps 8 --method te
 run "kinematics (passive coordinates, rates and accelerations at one pose)" \
   "$loopdyn" kinematics "$robot" --q 0.3,1.2,1.3,0.5 --qd 0.5,0.2,-0.3,1 --qdd 0,0.1,0.2,0 --method te
+run "trajectory with torques (closed-chain inverse dynamics along the same move)" \
+  "$loopdyn" trajectory "$robot" --from 0,1.2,1.3,0 --to 1.57,0.9,1.0,1.0 --steps 8 --method te --torques
+run "invdyn (torques, mass matrix M, Coriolis/centrifugal c and gravity g at one state)" \
+  "$loopdyn" invdyn "$robot" --q 0.3,1.2,1.3,0.5 --qd 0.5,0.2,-0.3,1 --qdd 0,0.1,0.2,0 --terms

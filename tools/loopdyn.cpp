@@ -104,6 +104,12 @@ KinematicsMethod dyn_method(Method m) {
   return m == Method::TE ? KinematicsMethod::TE : (m == Method::DE ? KinematicsMethod::DE : KinematicsMethod::IC);
 }
 
+/// max |h| of all loop-closure equations (0 for a robot without loops).
+double max_residual(const Model& model, const std::vector<double>& q) {
+  const Eigen::VectorXd h = constraint_residual(model, q);
+  return h.size() ? h.cwiseAbs().maxCoeff() : 0.0;
+}
+
 /// Passive solution at one point, by the chosen method.
 struct Point {
   std::vector<double> q, qd, qdd;  // all coordinates; qd/qdd empty without rates
@@ -134,8 +140,7 @@ Point solve_point(const Model& model, Method method, const std::vector<double>& 
     p.qd = s.qd;
     p.qdd = s.qdd;
   }
-  const Eigen::VectorXd h = constraint_residual(model, p.q);
-  p.residual = h.size() ? h.cwiseAbs().maxCoeff() : 0.0;
+  p.residual = max_residual(model, p.q);
   for (double x : p.q)
     if (!std::isfinite(x)) throw NumericalError("error: the solution is not finite here (singular pose)");
   for (const auto* v : {&p.qd, &p.qdd})
@@ -151,10 +156,12 @@ json named(const Model& model, const std::vector<double>& v, bool passive) {
   return j;
 }
 
-std::string fmt_num(double v) {
-  if (std::abs(v) < 5e-16) v = 0;
+std::string fmt_num(double v, double scale = 0) {
+  if (std::abs(v) < 5e-16 || std::abs(v) < 1e-13 * scale) v = 0;  // rounding noise of a sum of large terms
   return fmt::format("{:.12g}", v);
 }
+
+double scale_of(const Eigen::MatrixXd& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
 
 BuildOptions g_build;  // set from --circles
 
@@ -267,7 +274,7 @@ int run_trajectory(const std::string& file, const std::string& from, const std::
     if (torques) {  // the closed state carries the kinematics too
       const ClosedState cs = closed_state(model, q1, qd1, qdd1, dyn_method(method), &prev);
       torque = inverse_dynamics(model, X, cs, qd1, qdd1);
-      p = {cs.q, cs.qd, cs.qdd, constraint_residual(model, cs.q).cwiseAbs().maxCoeff()};
+      p = {cs.q, cs.qd, cs.qdd, max_residual(model, cs.q)};
     } else {
       p = solve_point(model, method, q1, &qd1, &qdd1, &prev);
     }
@@ -286,7 +293,7 @@ int run_trajectory(const std::string& file, const std::string& from, const std::
       std::string line = fmt::format("{:>7.3f}", t);
       for (int i = 0; i < model.n(); ++i) line += fmt::format(" {:>10.6f}", std::abs(p.q[i]) < 5e-7 ? 0.0 : p.q[i]);
       if (torques)
-        for (Eigen::Index i = 0; i < torque.size(); ++i) line += fmt::format(" {:>11.2f}", torque[i]);
+        for (Eigen::Index i = 0; i < torque.size(); ++i) line += fmt::format(" {:>11.2f}", std::abs(torque[i]) < 0.005 ? 0.0 : torque[i]);
       std::cout << line << fmt::format(" {:>9.1e}\n", p.residual);
     }
   }
@@ -353,17 +360,18 @@ int run_invdyn(const std::string& file, const std::string& qs, const std::string
   } else {
     std::cout << fmt::format("{}: closed-chain inverse dynamics by {} (generalized forces of the active coordinates)\n\n",
                              model.name, method_name(method));
-    std::cout << fmt::format("  {:<8} {:>16} {:>16} {:>16} {:>18}{}\n", "coord", "q", "qd", "qdd", "tau",
-                             t ? fmt::format(" {:>16} {:>16}", "c", "g") : "");
+    std::cout << fmt::format("  {:<8} {:>16} {:>16} {:>16} {:>18} {:<4}{}\n", "coord", "q", "qd", "qdd", "tau", "unit",
+                             t ? fmt::format(" {:>18} {:>18}", "c", "g") : "");
+    const double st = scale_of(tau), sc = t ? scale_of(t->c) : 0, sg = t ? scale_of(t->g) : 0;
     for (int i = 0; i < model.n_active; ++i)
-      std::cout << fmt::format("  {:<8} {:>16} {:>16} {:>16} {:>14} {:<4}{}\n", model.coord_name[i], fmt_num(in.q1[i]),
-                               fmt_num(in.qd1[i]), fmt_num(in.qdd1[i]), fmt_num(tau[i]), unit_of(model, i),
-                               t ? fmt::format("{:>16} {:>16}", fmt_num(t->c[i]), fmt_num(t->g[i])) : "");
+      std::cout << fmt::format("  {:<8} {:>16} {:>16} {:>16} {:>18} {:<4}{}\n", model.coord_name[i], fmt_num(in.q1[i]),
+                               fmt_num(in.qd1[i]), fmt_num(in.qdd1[i]), fmt_num(tau[i], st), unit_of(model, i),
+                               t ? fmt::format(" {:>18} {:>18}", fmt_num(t->c[i], sc), fmt_num(t->g[i], sg)) : "");
     if (t) {
       std::cout << "\n  M (mass matrix of the closed chain):\n";
       for (Eigen::Index i = 0; i < t->M.rows(); ++i) {
         std::string row = "   ";
-        for (Eigen::Index k = 0; k < t->M.cols(); ++k) row += fmt::format(" {:>14}", fmt_num(t->M(i, k)));
+        for (Eigen::Index k = 0; k < t->M.cols(); ++k) row += fmt::format(" {:>16}", fmt_num(t->M(i, k), scale_of(t->M)));
         std::cout << row << "\n";
       }
     }
@@ -381,6 +389,8 @@ int run_regressor(const std::string& file, const std::string& qs, const std::str
   const ClosedState s = closed_state(model, in.q1, in.qd1, in.qdd1, dyn_method(method));
   const Eigen::MatrixXd Y = regressor(model, s, in.qd1, in.qdd1);
   if (!Y.allFinite()) throw NumericalError("error: the regressor is not finite here (singular pose)");
+  const std::vector<std::string> warnings = limit_warnings(model, in.q1);
+  for (const auto& w : warnings) std::cerr << "warning: " << w << "\n";
   if (as_json) {
     json j;
     j["robot"] = model.name;
@@ -393,12 +403,15 @@ int run_regressor(const std::string& file, const std::string& qs, const std::str
     j["Y"] = flat;
     j["parameter_names"] = P.names;
     j["parameters"] = std::vector<double>(P.values.data(), P.values.data() + P.values.size());
+    j["warnings"] = warnings;
     std::cout << j.dump(2) << "\n";
     return 0;
   }
-  std::cout << fmt::format("{}: regressor tau1 = Y X by {}: {} x {} ({} standard parameters; columns that are zero here "
-                           "are omitted)\n\n",
-                           model.name, method_name(method), Y.rows(), Y.cols(), Y.cols());
+  std::cout << fmt::format("{}: regressor tau1 = Y X by {}: {} x {} ({} standard parameters of {} bodies{}; columns that "
+                           "are zero here are omitted)\n\n",
+                           model.name, method_name(method), Y.rows(), Y.cols(), 10 * model.bodies.size(),
+                           model.bodies.size(),
+                           model.drives.empty() ? "" : fmt::format(", {} drive parameters", 3 * model.drives.size()));
   std::string head = fmt::format("  {:<6} {:>14}", "param", "value");
   for (int i = 0; i < model.n_active; ++i) head += fmt::format(" {:>14}", "Y:" + model.coord_name[i]);
   std::cout << head << "\n";
@@ -431,56 +444,48 @@ int main(int argc, char** argv) {
   int steps = 10;
   double duration = 2.0;
 
-  CLI::App* check = app.add_subcommand("check", "Describe a robot file: frames, bodies, loops (planar/spatial, "
-                                                "four-bar/parallelogram, Grashof), mobility, warnings");
-  check->add_option("ROBOT", file, "description file (YAML, see docs/format.md)")->required();
-  check->add_flag("--json", as_json, "machine-readable output");
   const char* circles_help = "solve parallelograms by circle intersection like general four-bars instead of by their "
                              "identities (a cross-check of both explicit forms)";
-  check->add_flag("--circles", circles, circles_help);
+  const char* method_help = "te (trigonometric elimination), de (direct elimination, atan2) or ic (implicit, Newton); "
+                            "default te when every loop has an explicit form, else ic";
+  // options every command shares: the file, --json, --circles
+  auto command = [&](const char* name, const char* help) {
+    CLI::App* c = app.add_subcommand(name, help);
+    c->add_option("ROBOT", file, "description file (YAML, see docs/format.md)")->required();
+    c->add_flag("--json", as_json, "machine-readable output");
+    c->add_flag("--circles", circles, circles_help);
+    return c;
+  };
+  // a configuration of the active coordinates with rates
+  auto state_options = [&](CLI::App* c, const char* rates_help) {
+    c->add_option("--q", q, "active coordinates, comma-separated (rad, m)")->required();
+    c->add_option("--qd", qd, std::string("active velocities ") + rates_help);
+    c->add_option("--qdd", qdd, std::string("active accelerations ") + rates_help);
+    c->add_option("--method", method, method_help);
+  };
 
-  CLI::App* kin = app.add_subcommand("kinematics", "Passive coordinates (and rates), loop residual and all frame poses "
-                                                   "at one configuration");
-  kin->add_option("ROBOT", file, "description file")->required();
-  kin->add_option("--q", q, "active coordinates, comma-separated (rad, m)")->required();
-  kin->add_option("--qd", qd, "active velocities (optional)");
-  kin->add_option("--qdd", qdd, "active accelerations (optional, needs --qd)");
-  kin->add_option("--method", method, "te (trigonometric elimination), de (direct elimination, atan2) or ic (implicit, "
-                                      "Newton); default te when every loop has an explicit form, else ic");
-  kin->add_flag("--json", as_json, "machine-readable output");
-  kin->add_flag("--circles", circles, circles_help);
+  CLI::App* check = command("check", "Describe a robot file: frames, bodies, loops (planar/spatial, "
+                                     "four-bar/parallelogram, Grashof), mobility, warnings");
+  CLI::App* kin = command("kinematics", "Passive coordinates (and rates), loop residual and all frame poses at one "
+                                        "configuration");
+  state_options(kin, "(optional; --qdd needs --qd)");
 
-  CLI::App* traj = app.add_subcommand("trajectory", "Passive coordinates along a quintic point-to-point move of the "
-                                                    "active coordinates");
-  traj->add_option("ROBOT", file, "description file")->required();
+  CLI::App* traj = command("trajectory", "Passive coordinates along a quintic point-to-point move of the active "
+                                         "coordinates");
   traj->add_option("--from", from, "start, comma-separated (default: the reference)");
   traj->add_option("--to", to, "end, comma-separated")->required();
   traj->add_option("--steps", steps, "number of intervals (default 10)");
   traj->add_option("--duration", duration, "duration in s (default 2)");
-  traj->add_option("--method", method, "te, de or ic (as for kinematics)");
-  traj->add_flag("--json", as_json, "machine-readable output");
-  traj->add_flag("--circles", circles, circles_help);
+  traj->add_option("--method", method, method_help);
   traj->add_flag("--torques", torques, "also the closed-chain inverse-dynamics torques of the active coordinates");
 
-  CLI::App* inv = app.add_subcommand("invdyn", "Closed-chain inverse dynamics: generalized forces tau of the active "
-                                               "coordinates (bodies, payload, drives)");
-  inv->add_option("ROBOT", file, "description file")->required();
-  inv->add_option("--q", q, "active coordinates, comma-separated")->required();
-  inv->add_option("--qd", qd, "active velocities (default 0)");
-  inv->add_option("--qdd", qdd, "active accelerations (default 0)");
-  inv->add_option("--method", method, "te, de or ic: how the loops are projected (results agree)");
+  CLI::App* inv = command("invdyn", "Closed-chain inverse dynamics: generalized forces tau of the active coordinates "
+                                    "(bodies, payload, drives)");
+  state_options(inv, "(default 0)");
   inv->add_flag("--terms", terms, "also the mass matrix M, Coriolis/centrifugal c and gravity g (tau = M qdd + c + g)");
-  inv->add_flag("--json", as_json, "machine-readable output");
-  inv->add_flag("--circles", circles, circles_help);
 
-  CLI::App* reg = app.add_subcommand("regressor", "Regressor Y in the standard inertial parameters: tau = Y X");
-  reg->add_option("ROBOT", file, "description file")->required();
-  reg->add_option("--q", q, "active coordinates, comma-separated")->required();
-  reg->add_option("--qd", qd, "active velocities (default 0)");
-  reg->add_option("--qdd", qdd, "active accelerations (default 0)");
-  reg->add_option("--method", method, "te, de or ic");
-  reg->add_flag("--json", as_json, "machine-readable output");
-  reg->add_flag("--circles", circles, circles_help);
+  CLI::App* reg = command("regressor", "Regressor Y in the standard inertial parameters: tau = Y X");
+  state_options(reg, "(default 0)");
 
   try {
     app.parse(argc, argv);

@@ -144,12 +144,27 @@ std::string check_text(const Model& m) {
   }
   double mass = 0;
   for (const Body& b : m.bodies) mass += b.standard[9];
-  o += fmt::format("\nbodies: {} (total mass {} kg)\n", m.bodies.size(), num(mass));
+  if (m.payload) mass += m.payload->standard[9];
+  o += fmt::format("\nbodies: {} (total mass {} kg{})\n", m.bodies.size(), num(mass), m.payload ? ", payload included" : "");
   for (const Body& b : m.bodies) {
     const auto& X = b.standard;
     const double M = X[9];
     o += fmt::format("  frame {:>2}  {:<16} m = {:>8} kg  com = [{}, {}, {}] m\n", b.frame, b.name, num(M),
                      M > 0 ? num(X[6] / M) : "-", M > 0 ? num(X[7] / M) : "-", M > 0 ? num(X[8] / M) : "-");
+  }
+  if (m.payload) {
+    const auto& X = m.payload->standard;
+    const double M = X[9];
+    o += fmt::format("  payload '{}' on frame {}: m = {} kg  com = [{}, {}, {}] m (added to that frame's body)\n",
+                     m.payload->name, m.payload->frame, num(M), M > 0 ? num(X[6] / M) : "-", M > 0 ? num(X[7] / M) : "-",
+                     M > 0 ? num(X[8] / M) : "-");
+  }
+  if (!m.drives.empty()) {
+    o += fmt::format("\ndrives: {}\n", m.drives.size());
+    for (const Drive& d : m.drives)
+      o += fmt::format("  {:<8} gear ratio {}, rotor inertia {} kg m^2 (reflected IA = {}), viscous {}, Coulomb {}\n",
+                       m.coord_name[d.coord], num(d.gear_ratio), num(d.rotor_inertia),
+                       num(d.gear_ratio * d.gear_ratio * d.rotor_inertia), num(d.viscous), num(d.coulomb));
   }
   std::string q1, q2;
   for (int i = 0; i < m.n(); ++i) (i < m.n_active ? q1 : q2) += (((i < m.n_active ? q1 : q2).empty()) ? "" : ", ") + m.coord_name[i];
@@ -221,6 +236,15 @@ nlohmann::json check_json(const Model& m) {
   json bodies = json::array();
   for (const Body& b : m.bodies) bodies.push_back({{"frame", b.frame}, {"name", b.name}, {"standard", b.standard}});
   j["bodies"] = bodies;
+  if (m.payload) j["payload"] = {{"frame", m.payload->frame}, {"name", m.payload->name}, {"standard", m.payload->standard}};
+  json drives = json::array();
+  for (const Drive& d : m.drives)
+    drives.push_back({{"coord", m.coord_name[d.coord]},
+                      {"gear_ratio", d.gear_ratio},
+                      {"rotor_inertia", d.rotor_inertia},
+                      {"viscous", d.viscous},
+                      {"coulomb", d.coulomb}});
+  j["drives"] = drives;
   json act = json::array(), pas = json::array();
   for (int i = 0; i < m.n(); ++i) (i < m.n_active ? act : pas).push_back(m.coord_name[i]);
   j["active"] = act;

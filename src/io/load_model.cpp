@@ -404,6 +404,7 @@ Description parse_description(const std::string& text, const std::string& file) 
     const Body b = read_body(r, pl, "payload");
     Payload p;
     p.frame = b.frame;
+    if (pl["name"]) p.name = b.name;
     p.standard = b.standard;
     p.loc = b.loc;
     d.payload = p;

@@ -138,6 +138,26 @@ class Builder {
                                                             "active (minimal) coordinate");
   }
 
+  /// Warning (not an error: identified parameter sets may violate it) when the inertia about the
+  /// centre of mass is not that of a real body.
+  void check_physical(const std::string& name, int frame, const std::array<double, 10>& X) {
+    const double M = X[9];
+    if (!(M > 0)) return;
+    const Vec3<double> c{X[6] / M, X[7] / M, X[8] / M};
+    const double cc = dot(c, c);
+    Eigen::Matrix3d I;
+    I << X[0], X[1], X[2], X[1], X[3], X[4], X[2], X[4], X[5];
+    Eigen::Matrix3d Sc;
+    Sc << cc - c.x * c.x, -c.x * c.y, -c.x * c.z, -c.x * c.y, cc - c.y * c.y, -c.y * c.z, -c.x * c.z, -c.y * c.z,
+        cc - c.z * c.z;
+    const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I - M * Sc).eigenvalues();
+    const double tol = 1e-9 * std::max(1.0, ev.cwiseAbs().maxCoeff());
+    if (ev(0) < -tol || ev(0) + ev(1) < ev(2) - tol)
+      m_.warnings.push_back(fmt::format("body '{}' (frame {}): the inertia about its centre of mass (principal moments "
+                                        "{:.4g}, {:.4g}, {:.4g}) is not physically possible",
+                                        name, frame, ev(0), ev(1), ev(2)));
+  }
+
   void bodies() {
     std::map<int, size_t> seen;
     for (size_t i = 0; i < d_.bodies.size(); ++i) {
@@ -150,26 +170,7 @@ class Builder {
         fail(b.loc, fmt::format("frame {} already carries body '{}'; one body per frame (merge their inertial data)",
                                 b.frame, d_.bodies[seen[b.frame]].name));
       seen[b.frame] = i;
-      // physical consistency of the inertia about the centre of mass (warning only: identified
-      // parameter sets may violate it)
-      const auto& X = b.standard;
-      const double M = X[9];
-      if (M > 0) {
-        const Vec3<double> c{X[6] / M, X[7] / M, X[8] / M};
-        const double cc = dot(c, c);
-        Eigen::Matrix3d I;
-        I << X[0], X[1], X[2], X[1], X[3], X[4], X[2], X[4], X[5];
-        Eigen::Matrix3d Sc;
-        Sc << cc - c.x * c.x, -c.x * c.y, -c.x * c.z, -c.x * c.y, cc - c.y * c.y, -c.y * c.z, -c.x * c.z,
-            -c.y * c.z, cc - c.z * c.z;
-        const Eigen::Matrix3d Ic = I - M * Sc;
-        const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(Ic).eigenvalues();
-        const double tol = 1e-9 * std::max(1.0, ev.cwiseAbs().maxCoeff());
-        if (ev(0) < -tol || ev(0) + ev(1) < ev(2) - tol)
-          m_.warnings.push_back(fmt::format("body '{}' (frame {}): the inertia about its centre of mass (principal "
-                                            "moments {:.4g}, {:.4g}, {:.4g}) is not physically possible",
-                                            b.name, b.frame, ev(0), ev(1), ev(2)));
-      }
+      check_physical(b.name, b.frame, b.standard);
       m_.bodies.push_back(b);
     }
     std::sort(m_.bodies.begin(), m_.bodies.end(), [](const Body& a, const Body& b) { return a.frame < b.frame; });
@@ -177,6 +178,7 @@ class Builder {
 
   void drives() {
     m_.payload = d_.payload;
+    if (m_.payload) check_physical(m_.payload->name, m_.payload->frame, m_.payload->standard);
     if (m_.payload && (m_.payload->frame < 1 || m_.payload->frame >= static_cast<int>(m_.frames.size())))
       fail(d_.payload_frame_loc, fmt::format("payload.frame {} does not exist (moving frames are 1..{})",
                                              m_.payload->frame, m_.frames.size() - 1));

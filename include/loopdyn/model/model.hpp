@@ -75,6 +75,7 @@ struct Drive {
 /// A payload rigidly attached to a frame (merged into that frame's body for the dynamics).
 struct Payload {
   int frame = 0;
+  std::string name = "payload";
   std::array<double, 10> standard{};  ///< about the frame origin, in the frame's coordinates
   SourceLoc loc;
 };
