@@ -284,3 +284,28 @@ TEST(CliDynamics, TrajectoryWithTorques) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliDynamics, SerialRobotWithoutLoops) {
+  // no loops: no passive coordinates, empty constraint residual (regression: --torques crashed)
+  const fs::path f = write_file("serial.yaml", R"(loopdyn: 1
+gravity: [0, -9.81, 0]
+frames:
+  - {id: 1, pred: 0, joint: revolute, active: true, var: q1}
+  - {id: 2, pred: 1, joint: revolute, active: true, var: q2, a: 0.8}
+bodies:
+  - {frame: 1, mass: 3, com: [0.4, 0, 0]}
+  - {frame: 2, mass: 2, com: [0.3, 0, 0]}
+)");
+  const CliRun t = run("trajectory '" + f.string() + "' --from 0,0 --to 1,1 --steps 2 --torques --json");
+  ASSERT_EQ(t.code, 0) << t.err;
+  const auto doc = nlohmann::json::parse(t.out);
+  // at rest at the start (q = 0, arm horizontal): tau1 = g (m1 l1/2-ish) = 9.81 (3*0.4 + 2*(0.8+0.3))
+  EXPECT_NEAR(doc["points"][0]["tau"][0].get<double>(), 9.81 * (3 * 0.4 + 2 * 1.1), 1e-9);
+  EXPECT_EQ(doc["points"][0]["residual"].get<double>(), 0.0);
+  const CliRun c = run("check '" + f.string() + "'");
+  EXPECT_EQ(c.code, 0) << c.err;
+}
+
+}  // namespace
