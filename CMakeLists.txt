@@ -26,6 +26,8 @@ add_library(loopdyn
   src/kinematics/assembly.cpp
   src/kinematics/explicit_constraints.cpp
   src/dynamics/closed_chain.cpp
+  src/regressor/numeric_base.cpp
+  src/regressor/symbolic_base.cpp
 )
 add_library(loopdyn::loopdyn ALIAS loopdyn)
 target_include_directories(loopdyn PUBLIC

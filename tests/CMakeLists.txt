@@ -20,5 +20,6 @@ loopdyn_test(kinematics_test
   kinematics/robots_crosscheck_test.cpp)
 loopdyn_test(io_test io/load_model_test.cpp model/build_model_test.cpp)
 loopdyn_test(dynamics_test dynamics/rnea_test.cpp dynamics/closed_chain_test.cpp)
+loopdyn_test(regressor_test regressor/base_parameters_test.cpp)
 loopdyn_test(cli_test cli/cli_test.cpp)
 add_dependencies(cli_test loopdyn_cli)

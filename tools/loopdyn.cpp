@@ -7,6 +7,7 @@
 #include <cmath>
 #include <iostream>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,7 @@
 
 #include "loopdyn/dynamics/closed_chain.hpp"
 #include "loopdyn/io/load_model.hpp"
+#include "loopdyn/regressor/symbolic_base.hpp"
 #include "loopdyn/kinematics/assembly.hpp"
 #include "loopdyn/kinematics/explicit_constraints.hpp"
 #include "loopdyn/kinematics/implicit_constraints.hpp"
@@ -428,6 +430,122 @@ int run_regressor(const std::string& file, const std::string& qs, const std::str
   return 0;
 }
 
+std::string ex_text(const GiNaC::ex& e) {
+  std::ostringstream os;
+  os << e;
+  return os.str();
+}
+
+/// "MX2 + 0.5*MX3" for a numeric base parameter.
+std::string numeric_expression(const NumericBase& b, const std::vector<std::string>& names, size_t i) {
+  std::string s = names[static_cast<size_t>(b.base[i])];
+  for (size_t d = 0; d < b.dependent.size(); ++d) {
+    const double k = b.K(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(d));
+    if (std::abs(k) < 1e-12) continue;
+    s += fmt::format(" {} {}*{}", k < 0 ? "-" : "+", fmt::format("{:.12g}", std::abs(k)), names[static_cast<size_t>(b.dependent[d])]);
+  }
+  return s;
+}
+
+int run_base_params(const std::string& file, const std::string& gravity_s, const std::string& method_s, bool as_json) {
+  const Model model = load_model(file, g_build);
+  GravityCase gravity = GravityCase::File;
+  if (gravity_s == "general") gravity = GravityCase::General;
+  else if (gravity_s != "file")
+    throw InputError(fmt::format("error: --gravity: '{}' is not a gravity case; use file or general", gravity_s));
+  if (method_s != "numeric" && method_s != "symbolic" && method_s != "both")
+    throw InputError(fmt::format("error: --method: '{}' is not a method; use numeric, symbolic or both", method_s));
+  const ParameterSet P = standard_parameters(model);
+  const bool symbolic = method_s != "numeric";
+  NumericBase num;
+  BaseParameterSet sym;
+  if (symbolic) {
+    sym = symbolic_base_parameters(model, gravity);
+    num = sym.numeric;
+  } else {
+    NumericBaseOptions o;
+    o.gravity = gravity;
+    num = numeric_base_parameters(model, o);
+  }
+  // the list in X_b order: symbolic when computed, else numeric
+  struct Row {
+    std::string name, expression;
+    double value;
+    int position;
+    bool numeric;
+  };
+  std::vector<Row> rows;
+  if (symbolic) {
+    for (const BaseParameter& b : sym.parameters) rows.push_back({b.name, ex_text(b.expression), b.value, b.position, b.numeric});
+  } else {
+    const Eigen::VectorXd xb = base_values(num, P.values);
+    for (size_t i = 0; i < num.base.size(); ++i)
+      rows.push_back({P.names[static_cast<size_t>(num.base[i])], numeric_expression(num, P.names, i),
+                      xb[static_cast<Eigen::Index>(i)], num.base[i], true});
+  }
+  const int base = symbolic ? sym.base : num.rank;
+  const bool agree = symbolic ? sym.agree : true;
+  std::vector<std::string> warnings = num.warnings;
+  if (symbolic)
+    for (const auto& n : sym.notes) warnings.push_back(n);
+  if (as_json) {
+    json j;
+    j["robot"] = model.name;
+    j["gravity"] = gravity == GravityCase::File ? "file" : "general";
+    j["method"] = method_s;
+    j["standard"] = num.standard;
+    j["base"] = base;
+    j["numeric_rank"] = num.rank;
+    j["singular_value_gap"] = std::isfinite(num.gap) ? json(num.gap) : json("inf");
+    j["gap_clear"] = num.clear;
+    j["agree"] = agree;
+    if (symbolic) {
+      j["after_tree_rules"] = sym.after_tree_rules;
+      j["loop_rule_eliminations"] = sym.loop_rule_eliminations;
+      j["torque_check"] = sym.torque_check;
+    }
+    json ps = json::array();
+    for (const Row& r : rows)
+      ps.push_back({{"name", r.name}, {"expression", r.expression}, {"value", r.value},
+                    {"standard_column", P.names[static_cast<size_t>(r.position)]}, {"numeric_coefficients", r.numeric}});
+    j["parameters"] = ps;
+    j["warnings"] = warnings;
+    std::cout << j.dump(2) << "\n";
+    return agree ? 0 : 1;
+  }
+  std::cout << fmt::format("{}: base (minimal) inertial parameters, gravity {}, method {}\n\n", model.name,
+                           gravity == GravityCase::File ? "of the file" : "general (any direction)", method_s);
+  // table like seed Table 4.10: a row per body, the base parameter standing at each position
+  std::cout << fmt::format("  {:>3}", "j");
+  static const char* cols[10] = {"XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M"};
+  for (const char* c : cols) std::cout << fmt::format(" {:>7}", c + std::string("_j"));
+  std::cout << "\n";
+  for (size_t b = 0; b < model.bodies.size(); ++b) {
+    std::cout << fmt::format("  {:>3}", model.bodies[b].frame);
+    for (int k = 0; k < 10; ++k) {
+      std::string cell = "0";
+      for (const Row& r : rows)
+        if (r.position == static_cast<int>(10 * b + k)) cell = r.name;
+      std::cout << fmt::format(" {:>7}", cell);
+    }
+    std::cout << "\n";
+  }
+  std::cout << fmt::format("\n  {} standard -> {} base parameters (numeric rank {}, singular-value gap {:.3g}{})\n",
+                           num.standard, base, num.rank, num.gap, num.clear ? "" : ", NOT CLEAR");
+  if (symbolic)
+    std::cout << fmt::format("  symbolic: {} left by the tree rules, {} removed by the cut-joint rules, {} with a nonzero "
+                             "regressor column, {} after the loop dependencies; agrees with the numeric rank: {}; "
+                             "max |Y_b X_b - Y X| / |Y X| = {:.2g}\n",
+                             sym.after_tree_rules, sym.loop_rule_eliminations, sym.after_elimination, sym.base,
+                             agree ? "yes" : "NO", sym.torque_check);
+  std::cout << "\n";
+  for (const Row& r : rows)
+    std::cout << fmt::format("  {:<7} = {}{}\n           = {}\n", r.name, r.expression, r.numeric && symbolic ? "   [numeric loop coefficients]" : "",
+                             fmt_num(r.value));
+  for (const auto& w : warnings) std::cerr << "warning: " << w << "\n";
+  return agree ? 0 : 1;
+}
+
 }  // namespace
 }  // namespace loopdyn::cli
 
@@ -487,6 +605,12 @@ int main(int argc, char** argv) {
   CLI::App* reg = command("regressor", "Regressor Y in the standard inertial parameters: tau = Y X");
   state_options(reg, "(default 0)");
 
+  std::string gravity_case = "file", base_method = "both";
+  CLI::App* bp = command("base-params", "Base (minimal) inertial parameters: numeric rank (QR of a stacked regressor) "
+                                        "and symbolic regrouping (Khalil & Bennis, GiNaC), checked against each other");
+  bp->add_option("--gravity", gravity_case, "file (the description's gravity) or general (any direction)");
+  bp->add_option("--method", base_method, "numeric, symbolic or both (default both)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -506,6 +630,7 @@ int main(int argc, char** argv) {
     if (traj->parsed()) return run_trajectory(file, from, to, steps, duration, method, torques, as_json);
     if (inv->parsed()) return run_invdyn(file, q, qd, qdd, method, terms, as_json);
     if (reg->parsed()) return run_regressor(file, q, qd, qdd, method, as_json);
+    if (bp->parsed()) return run_base_params(file, gravity_case, base_method, as_json);
   } catch (const loopdyn::InputError& e) {
     std::cerr << e.what() << "\n";
     return 2;

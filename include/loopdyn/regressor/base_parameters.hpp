@@ -1,0 +1,76 @@
+#pragma once
+/// \file base_parameters.hpp
+/// Numeric base (minimal) inertial parameters (Gautier 1990; seed 2.6.4 and chapter 4).
+///
+/// The closed-chain regressor Y (n1 x p) is stacked at many random states within the limits
+/// (deterministic seed). Its columns are scaled to unit norm; the rank r is read from the
+/// singular values, and the gap sigma_r / sigma_{r+1} is reported. The base columns are chosen
+/// greedily in Khalil's preference order (per body in frame order: XX XY XZ YZ ZZ MX MY, then
+/// YY MZ M), so that the parameters that Khalil & Bennis regroup into a predecessor (YY, MZ, M
+/// of revolute joints) become the dependent ones. With W = [W_1 W_2] (base, dependent columns),
+/// W_2 = W_1 K and the base parameters are X_b = X_1 + K X_2; the minimal regressor is
+/// Y_b = Y(:, base) and Y_b X_b == Y X.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "loopdyn/model/model.hpp"
+
+namespace loopdyn {
+
+enum class GravityCase {
+  File,    ///< the description's gravity vector
+  General  ///< any gravity vector (base set valid for every mounting)
+};
+
+struct NumericBaseOptions {
+  GravityCase gravity = GravityCase::File;
+  int samples = 0;          ///< random states; 0: enough for 5 rows per parameter
+  std::uint64_t seed = 1;   ///< sampling seed (the result must not depend on it)
+};
+
+struct NumericBase {
+  int standard = 0;                  ///< number of standard parameters p
+  int rank = 0;                      ///< numeric rank r = number of base parameters
+  std::vector<double> singular_values;  ///< of the column-scaled stacked regressor, descending
+  double gap = 0;                    ///< sigma_r / sigma_{r+1} (infinity when r = p)
+  bool clear = true;                 ///< gap >= 1e6 and sigma_r / sigma_1 >= 1e-8
+  std::vector<int> base;             ///< indices of the base columns (order of X_b)
+  std::vector<int> dependent;        ///< the other nonzero columns
+  std::vector<int> zero;             ///< columns that are identically zero (no effect)
+  Eigen::MatrixXd K;                 ///< r x |dependent|: X_b = X(base) + K X(dependent)
+  double fit_residual = 0;           ///< max |W_1 K - W_2| relative to the column norms
+  std::vector<std::string> warnings;
+  int samples = 0;
+};
+
+/// Numeric base parameters of the model's closed-chain regressor (bodies and drives).
+NumericBase numeric_base_parameters(const Model& model, const NumericBaseOptions& options = {});
+
+/// The regressor stacked at `samples` random states within the limits (rows: n1 per state); for
+/// GravityCase::General the states cycle through three orthogonal gravity directions.
+Eigen::MatrixXd stacked_regressor(const Model& model, GravityCase gravity, int samples, std::uint64_t seed);
+
+/// The default number of states: enough for 5 rows per standard parameter, at least 50.
+int default_samples(const Model& model);
+
+/// Khalil's preference order of the standard parameters (greedy base choice).
+std::vector<int> preference_order(const Model& model);
+
+/// Rank, gap, greedy base choice among the candidate columns `order` (in preference order; the
+/// other columns are ignored) and K, for a stacked regressor W.
+NumericBase analyse_columns(const Model& model, const Eigen::MatrixXd& W, const std::vector<int>& order);
+
+/// X_b = X(base) + K X(dependent).
+Eigen::VectorXd base_values(const NumericBase& b, const Eigen::VectorXd& X);
+
+/// Y_b = Y(:, base).
+Eigen::MatrixXd base_regressor(const NumericBase& b, const Eigen::MatrixXd& Y);
+
+/// The model with gravity replaced (the general-gravity case samples several directions).
+Model with_gravity(const Model& model, const Vec3<double>& g);
+
+}  // namespace loopdyn

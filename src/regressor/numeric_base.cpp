@@ -1,0 +1,219 @@
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include <fmt/format.h>
+
+#include "loopdyn/dynamics/closed_chain.hpp"
+#include "loopdyn/regressor/base_parameters.hpp"
+
+namespace loopdyn {
+
+Model with_gravity(const Model& model, const Vec3<double>& g) {
+  Model m = model;
+  m.gravity = g;
+  return m;
+}
+
+namespace {
+
+/// Khalil's preference: per body XX XY XZ YZ ZZ MX MY before YY MZ M (those are regrouped into
+/// the predecessor by the tree rules), bodies in frame order, drive parameters last.
+}  // namespace
+
+std::vector<int> preference_order(const Model& m) {
+  static const int per_body[10] = {0, 1, 2, 4, 5, 6, 7, 3, 8, 9};
+  std::vector<int> order;
+  for (size_t b = 0; b < m.bodies.size(); ++b)
+    for (int k : per_body) order.push_back(static_cast<int>(10 * b) + k);
+  for (size_t d = 0; d < 3 * m.drives.size(); ++d) order.push_back(static_cast<int>(10 * m.bodies.size() + d));
+  return order;
+}
+
+namespace {
+
+std::vector<double> sample_active(const Model& m, std::mt19937_64& rng) {
+  std::vector<double> q1(static_cast<size_t>(m.n_active));
+  for (int i = 0; i < m.n_active; ++i) {
+    double lo = -M_PI, hi = M_PI;
+    if (m.limits[i]) {
+      lo = (*m.limits[i])[0];
+      hi = (*m.limits[i])[1];
+    }
+    q1[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
+  }
+  return q1;
+}
+
+}  // namespace
+
+Eigen::MatrixXd stacked_regressor(const Model& model, GravityCase gravity, int samples, std::uint64_t seed) {
+  const int n1 = model.n_active;
+  const int p = static_cast<int>(10 * model.bodies.size() + 3 * model.drives.size());
+  // gravity: the file's, or three independent directions (the regressor is linear in g)
+  std::vector<Model> models;
+  if (gravity == GravityCase::File) {
+    models.push_back(model);
+  } else {
+    const double gn = std::sqrt(dot(model.gravity, model.gravity));
+    const double g = gn > 0 ? gn : 9.81;
+    for (Vec3<double> dir : {Vec3<double>{1, 0, 0}, Vec3<double>{0, 1, 0}, Vec3<double>{0, 0, 1}})
+      models.push_back(with_gravity(model, g * dir));
+  }
+  const KinematicsMethod km = model.has_explicit ? KinematicsMethod::TE : KinematicsMethod::IC;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> rate(-1.0, 1.0);
+  Eigen::MatrixXd W(static_cast<Eigen::Index>(samples) * n1, p);
+  for (int s = 0; s < samples; ++s) {
+    const Model& m = models[static_cast<size_t>(s) % models.size()];
+    const std::vector<double> q1 = sample_active(m, rng);
+    std::vector<double> qd1(static_cast<size_t>(n1)), qdd1(static_cast<size_t>(n1));
+    for (int i = 0; i < n1; ++i) {
+      qd1[i] = rate(rng);
+      qdd1[i] = rate(rng);
+    }
+    const ClosedState cs = closed_state(m, q1, qd1, qdd1, km);
+    W.middleRows(static_cast<Eigen::Index>(s) * n1, n1) = regressor(m, cs, qd1, qdd1);
+  }
+  return W;
+}
+
+int default_samples(const Model& model) {
+  const int p = static_cast<int>(10 * model.bodies.size() + 3 * model.drives.size());
+  return std::max(50, (5 * p + model.n_active - 1) / model.n_active);
+}
+
+NumericBase analyse_columns(const Model& model, const Eigen::MatrixXd& W, const std::vector<int>& order) {
+  NumericBase nb;
+  const int p = static_cast<int>(W.cols());
+  nb.standard = p;
+  // zero columns and scaling
+  Eigen::VectorXd norms = W.colwise().norm();
+  const double nmax = norms.maxCoeff();
+  Eigen::MatrixXd Wn = W;
+  std::vector<int> nonzero;
+  for (int k = 0; k < p; ++k) {
+    if (std::find(order.begin(), order.end(), k) == order.end()) {
+      Wn.col(k).setZero();  // not a candidate
+    } else if (norms[k] <= 1e-12 * nmax) {
+      nb.zero.push_back(k);
+      Wn.col(k).setZero();
+    } else {
+      Wn.col(k) /= norms[k];
+      nonzero.push_back(k);
+    }
+  }
+  // columns that are not zero but orders of magnitude below the others exist only through a
+  // nearly degenerate geometry (e.g. rounded angle constants): they make the count tolerance-dependent
+  std::vector<int> tiny;
+  for (int k : nonzero)
+    if (norms[k] < 1e-4 * nmax) tiny.push_back(k);
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Wn);
+  const Eigen::VectorXd sv = svd.singularValues();
+  nb.singular_values.assign(sv.data(), sv.data() + sv.size());
+  const double tol = 1e-10 * sv(0);
+  int r = 0;
+  while (r < sv.size() && sv(r) > tol) ++r;
+  nb.rank = r;
+  const double next = r < sv.size() ? sv(r) : 0.0;
+  nb.gap = next > 0 ? sv(r - 1) / next : std::numeric_limits<double>::infinity();
+  const double smallest = r > 0 ? sv(r - 1) / sv(0) : 1.0;
+  nb.clear = nb.gap >= 1e6 && smallest >= 1e-8 && tiny.empty();
+  const std::vector<std::string> names = standard_parameters(model).names;
+  if (!tiny.empty()) {
+    Eigen::MatrixXd Wt = Wn;
+    std::string list;
+    for (int k : tiny) {
+      Wt.col(k).setZero();
+      list += (list.empty() ? "" : ", ") + fmt::format("{} ({:.2g})", names[static_cast<size_t>(k)], norms[k] / nmax);
+    }
+    const Eigen::VectorXd st = Eigen::JacobiSVD<Eigen::MatrixXd>(Wt).singularValues();
+    int rt = 0;
+    while (rt < st.size() && st(rt) > 1e-10 * st(0)) ++rt;
+    std::string cause;
+    for (const std::string& w : model.warnings)
+      if (w.find("parallel within") != std::string::npos) cause += (cause.empty() ? "" : "; ") + w;
+    nb.warnings.push_back(fmt::format(
+        "the base-parameter count is tolerance-dependent: the regressor columns of {} are not zero but 1e-4 to 1e-12 "
+        "of the largest (relative norms in parentheses); counted, the rank is {}, treated as zero it is {}. Likely "
+        "cause: {}",
+        list, r, rt,
+        cause.empty() ? "a nearly degenerate geometry (axes nearly but not exactly parallel, rounded angle constants)"
+                      : cause));
+  }
+  if (nb.gap < 1e6 || smallest < 1e-8) {
+    int r6 = 0;
+    while (r6 < sv.size() && sv(r6) > 1e-6 * sv(0)) ++r6;
+    std::string cause;
+    for (const std::string& w : model.warnings)
+      if (w.find("parallel within") != std::string::npos) cause += (cause.empty() ? "" : "; ") + w;
+    nb.warnings.push_back(fmt::format(
+        "the numeric rank is not clear: sigma_{} / sigma_1 = {:.3g}, gap sigma_{} / sigma_{} = {:.3g} (< 1e6); at a "
+        "tolerance of 1e-6 the rank would be {} instead of {}. {}",
+        r, smallest, r, r + 1, nb.gap, r6, r,
+        cause.empty() ? "Likely cause: a nearly degenerate geometry (axes nearly but not exactly parallel, rounded "
+                        "angle constants)"
+                      : "Likely cause: " + cause));
+  }
+  // greedy choice of base columns in Khalil's preference order
+  const double tau = std::sqrt(std::max(sv(r - 1), 1e-300) * std::max(next, 1e-16));
+  std::vector<Eigen::VectorXd> Q;
+  for (int k : order) {
+    if (std::find(nonzero.begin(), nonzero.end(), k) == nonzero.end()) continue;
+    Eigen::VectorXd v = Wn.col(k);
+    for (int pass = 0; pass < 2; ++pass)
+      for (const auto& qv : Q) v -= qv.dot(v) * qv;
+    if (v.norm() > tau && static_cast<int>(Q.size()) < r) {
+      Q.push_back(v / v.norm());
+      nb.base.push_back(k);
+    } else {
+      nb.dependent.push_back(k);
+    }
+  }
+  if (static_cast<int>(nb.base.size()) != r)
+    nb.warnings.push_back(fmt::format("the greedy column choice found {} independent columns for rank {}",
+                                      nb.base.size(), r));
+  // K from W_1 K = W_2 (least squares, exact up to rounding)
+  Eigen::MatrixXd W1(W.rows(), static_cast<Eigen::Index>(nb.base.size()));
+  Eigen::MatrixXd W2(W.rows(), static_cast<Eigen::Index>(nb.dependent.size()));
+  for (size_t i = 0; i < nb.base.size(); ++i) W1.col(static_cast<Eigen::Index>(i)) = W.col(nb.base[i]);
+  for (size_t i = 0; i < nb.dependent.size(); ++i) W2.col(static_cast<Eigen::Index>(i)) = W.col(nb.dependent[i]);
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(W1);
+  nb.K = qr.solve(W2);
+  if (W2.cols() > 0) {
+    const Eigen::MatrixXd res = W1 * nb.K - W2;
+    for (Eigen::Index c = 0; c < res.cols(); ++c)
+      nb.fit_residual = std::max(nb.fit_residual, res.col(c).norm() / std::max(W2.col(c).norm(), 1e-300));
+  }
+  // round coefficients that are integers or zero within rounding (1e-12)
+  for (Eigen::Index i = 0; i < nb.K.rows(); ++i)
+    for (Eigen::Index j = 0; j < nb.K.cols(); ++j) {
+      const double k = nb.K(i, j), rk = std::round(k);
+      if (std::abs(k - rk) < 1e-12 * std::max(1.0, std::abs(k))) nb.K(i, j) = rk;
+    }
+  return nb;
+}
+
+NumericBase numeric_base_parameters(const Model& model, const NumericBaseOptions& opt) {
+  const int samples = opt.samples > 0 ? opt.samples : default_samples(model);
+  NumericBase nb = analyse_columns(model, stacked_regressor(model, opt.gravity, samples, opt.seed),
+                                   preference_order(model));
+  nb.samples = samples;
+  return nb;
+}
+
+Eigen::VectorXd base_values(const NumericBase& b, const Eigen::VectorXd& X) {
+  Eigen::VectorXd x1(static_cast<Eigen::Index>(b.base.size())), x2(static_cast<Eigen::Index>(b.dependent.size()));
+  for (size_t i = 0; i < b.base.size(); ++i) x1[static_cast<Eigen::Index>(i)] = X[b.base[i]];
+  for (size_t i = 0; i < b.dependent.size(); ++i) x2[static_cast<Eigen::Index>(i)] = X[b.dependent[i]];
+  return x1 + b.K * x2;
+}
+
+Eigen::MatrixXd base_regressor(const NumericBase& b, const Eigen::MatrixXd& Y) {
+  Eigen::MatrixXd Yb(Y.rows(), static_cast<Eigen::Index>(b.base.size()));
+  for (size_t i = 0; i < b.base.size(); ++i) Yb.col(static_cast<Eigen::Index>(i)) = Y.col(b.base[i]);
+  return Yb;
+}
+
+}  // namespace loopdyn

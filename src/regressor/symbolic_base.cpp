@@ -1,0 +1,395 @@
+#include "loopdyn/regressor/symbolic_base.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include <fmt/format.h>
+
+#include "loopdyn/dynamics/closed_chain.hpp"
+
+namespace loopdyn {
+
+namespace {
+
+using GiNaC::ex;
+
+/// Inertial parameters of a (virtual) body about its frame origin: J (tensor), MS, M.
+struct Inertia {
+  Mat3<ex> J;
+  Vec3<ex> MS{0, 0, 0};
+  ex M = 0;
+  Inertia() {
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) J(i, k) = 0;
+  }
+};
+
+Mat3<ex> skew(const Vec3<ex>& a) {
+  Mat3<ex> S;
+  S(0, 0) = 0; S(0, 1) = -a.z; S(0, 2) = a.y;
+  S(1, 0) = a.z; S(1, 1) = 0; S(1, 2) = -a.x;
+  S(2, 0) = -a.y; S(2, 1) = a.x; S(2, 2) = 0;
+  return S;
+}
+
+Mat3<ex> add(const Mat3<ex>& A, const Mat3<ex>& B, const ex& kb = 1) {
+  Mat3<ex> C;
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) C(i, k) = A(i, k) + kb * B(i, k);
+  return C;
+}
+
+/// Parameters of a body given in frame j, expressed about the origin of frame i, T = T(i -> j):
+/// M' = M, MS' = R MS + M p, J' = R J R^T - S(p) S(R MS) - S(R MS) S(p) - M S(p)^2.
+Inertia transport(const Inertia& b, const Pose<ex>& T) {
+  Inertia r;
+  r.M = b.M;
+  const Vec3<ex> RMS = T.R * b.MS;
+  r.MS = RMS + b.M * T.p;
+  const Mat3<ex> Sp = skew(T.p), Sm = skew(RMS);
+  Mat3<ex> J = T.R * b.J * T.R.transpose();
+  J = add(J, Sp * Sm, -1);
+  J = add(J, Sm * Sp, -1);
+  J = add(J, Sp * Sp, -b.M);
+  r.J = J;
+  return r;
+}
+
+void accumulate(Inertia& a, const Inertia& b) {
+  a.J = add(a.J, b.J);
+  a.MS = a.MS + b.MS;
+  a.M = a.M + b.M;
+}
+
+Pose<ex> rz(const ex& a) { Pose<ex> t; t.R = rot_z<ex>(GiNaC::cos(a), GiNaC::sin(a)); return t; }
+Pose<ex> rx(const ex& a) { Pose<ex> t; t.R = rot_x<ex>(GiNaC::cos(a), GiNaC::sin(a)); return t; }
+Pose<ex> tz(const ex& d) { Pose<ex> t; t.p.z = d; return t; }
+Pose<ex> tx(const ex& a) { Pose<ex> t; t.p.x = a; return t; }
+
+/// T(pred -> j) at q_j = 0, in the geometric symbols.
+Pose<ex> constant_transform(const Frame& f) {
+  Pose<ex> T = rz(f.beta.expr) * tz(f.b.expr) * rx(f.alpha.expr) * tx(f.a.expr);
+  if (f.type == JointType::Revolute) return T * rz(f.theta.expr + f.offset.expr) * tz(f.d.expr);
+  if (f.type == JointType::Prismatic) return T * rz(f.theta.expr) * tz(f.d.expr + f.offset.expr);
+  return T * rz(f.theta.expr) * tz(f.d.expr);
+}
+
+ex component(const Inertia& b, int k) {
+  switch (k) {
+    case 0: return b.J(0, 0);
+    case 1: return b.J(0, 1);
+    case 2: return b.J(0, 2);
+    case 3: return b.J(1, 1);
+    case 4: return b.J(1, 2);
+    case 5: return b.J(2, 2);
+    case 6: return b.MS.x;
+    case 7: return b.MS.y;
+    case 8: return b.MS.z;
+    default: return b.M;
+  }
+}
+
+/// Evaluates an expression in the standard parameters and the geometry.
+double evaluate(const ex& e, const GiNaC::lst& subs) {
+  const ex v = GiNaC::evalf(e.subs(subs));
+  if (!GiNaC::is_a<GiNaC::numeric>(v)) throw std::logic_error("base parameter does not evaluate to a number");
+  return GiNaC::ex_to<GiNaC::numeric>(v).to_double();
+}
+
+GiNaC::lst geometry_values(const Model& m) {
+  GiNaC::lst l;
+  for (const Constant& c : m.constants) l.append(c.symbol == c.value);
+  return l;
+}
+
+
+/// Zero symbolically, or numerically at the file's geometry (trigonometric identities GiNaC does
+/// not apply); 1e-12 relative to the magnitude of the terms.
+bool is_zero_ex(const ex& e, const GiNaC::lst& geo) {
+  if (e.is_zero()) return true;
+  const ex n = GiNaC::normal(e);
+  if (n.is_zero()) return true;
+  ex v;
+  try {
+    v = GiNaC::evalf(n.subs(geo));
+  } catch (const std::exception&) {
+    return false;
+  }
+  if (!GiNaC::is_a<GiNaC::numeric>(v)) return false;  // depends on parameters: not zero
+  return std::abs(GiNaC::ex_to<GiNaC::numeric>(v).to_double()) < 1e-12;
+}
+
+/// Tree rules (Khalil & Bennis): a linear map of standard-parameter vectors (10 per body, drive
+/// parameters unchanged), applied from the end effector to the base.
+std::vector<ex> tree_group(const Model& model, const std::vector<ex>& X) {
+  const size_t nb = model.bodies.size(), nf = model.frames.size();
+  std::vector<Inertia> acc(nf);
+  for (size_t b = 0; b < nb; ++b) {
+    Inertia& I = acc[static_cast<size_t>(model.bodies[b].frame)];
+    const size_t o = 10 * b;
+    I.J(0, 0) = X[o + 0]; I.J(0, 1) = X[o + 1]; I.J(0, 2) = X[o + 2];
+    I.J(1, 0) = X[o + 1]; I.J(1, 1) = X[o + 3]; I.J(1, 2) = X[o + 4];
+    I.J(2, 0) = X[o + 2]; I.J(2, 1) = X[o + 4]; I.J(2, 2) = X[o + 5];
+    I.MS = {X[o + 6], X[o + 7], X[o + 8]};
+    I.M = X[o + 9];
+  }
+  for (size_t j = nf - 1; j >= 1; --j) {
+    const Frame& f = model.frames[j];
+    Inertia& a = acc[j];
+    Inertia moved;
+    if (f.type == JointType::Revolute) {
+      // J* = diag(YY, YY, 0), MS* = (0, 0, MZ), M* = M: energy independent of q_j
+      const ex YY = a.J(1, 1);
+      moved.J(0, 0) = YY;
+      moved.J(1, 1) = YY;
+      moved.MS.z = a.MS.z;
+      moved.M = a.M;
+      a.J(0, 0) = a.J(0, 0) - YY;
+      a.J(1, 1) = 0;
+      a.MS.z = 0;
+      a.M = 0;
+    } else if (f.type == JointType::Prismatic) {
+      moved.J = a.J;  // rotational inertia only (no mass, no first moment: about any point)
+      a.J = Inertia().J;
+    } else {
+      moved = a;  // rigidly attached
+      a = Inertia();
+    }
+    // onto the base: constant energy, eliminated
+    if (f.pred > 0) accumulate(acc[static_cast<size_t>(f.pred)], transport(moved, constant_transform(f)));
+  }
+  std::vector<ex> g(X.size(), ex(0));
+  for (size_t b = 0; b < nb; ++b)
+    for (int k = 0; k < 10; ++k) g[10 * b + k] = GiNaC::expand(component(acc[static_cast<size_t>(model.bodies[b].frame)], k));
+  for (size_t d = 10 * nb; d < X.size(); ++d) g[d] = X[d];
+  return g;
+}
+
+/// The rigid carrier of frame f: the first frame at or above f that moves (revolute/prismatic)
+/// or the base, and the pose of f in it.
+std::pair<int, Pose<ex>> carrier(const Model& m, int f) {
+  Pose<ex> T;
+  while (f > 0 && m.frames[static_cast<size_t>(f)].type == JointType::Fixed) {
+    T = constant_transform(m.frames[static_cast<size_t>(f)]) * T;
+    f = m.frames[static_cast<size_t>(f)].pred;
+  }
+  return {f, T};
+}
+
+/// A point mass on the body of frame f at r (in frame f), as a parameter vector direction.
+void add_point_terms(std::vector<ex>& X, int body, const Vec3<ex>& r, const Vec3<ex>& z, int order, const ex& sign) {
+  // point r(t) = r + t z: J = |r|^2 E - r r^T, MS = r, M = 1, expanded in t (order 0, 1, 2)
+  ex J[6], MS[3], M = 0;
+  if (order == 0) {
+    J[0] = r.y * r.y + r.z * r.z; J[1] = -r.x * r.y; J[2] = -r.x * r.z;
+    J[3] = r.x * r.x + r.z * r.z; J[4] = -r.y * r.z; J[5] = r.x * r.x + r.y * r.y;
+    MS[0] = r.x; MS[1] = r.y; MS[2] = r.z; M = 1;
+  } else if (order == 1) {
+    const ex rz = 2 * (r.x * z.x + r.y * z.y + r.z * z.z);
+    J[0] = rz - 2 * r.x * z.x; J[1] = -(r.x * z.y + z.x * r.y); J[2] = -(r.x * z.z + z.x * r.z);
+    J[3] = rz - 2 * r.y * z.y; J[4] = -(r.y * z.z + z.y * r.z); J[5] = rz - 2 * r.z * z.z;
+    MS[0] = z.x; MS[1] = z.y; MS[2] = z.z;
+  } else {
+    J[0] = 1 - z.x * z.x; J[1] = -z.x * z.y; J[2] = -z.x * z.z;
+    J[3] = 1 - z.y * z.y; J[4] = -z.y * z.z; J[5] = 1 - z.z * z.z;
+    MS[0] = MS[1] = MS[2] = 0;
+  }
+  const size_t o = 10 * static_cast<size_t>(body);
+  for (int k = 0; k < 6; ++k) X[o + k] += sign * J[k];
+  for (int k = 0; k < 3; ++k) X[o + 6 + k] += sign * MS[k];
+  X[o + 9] += sign * M;
+}
+
+/// Directions X with Y X = 0 from a revolute cut joint: a point mass anywhere on the joint axis
+/// belongs to both bodies meeting there, so moving it from one to the other changes nothing
+/// (the seed's MX/MY and XZ/YZ rules at the cut joint, for any a and alpha).
+std::vector<std::vector<ex>> cut_joint_directions(const Model& m, const Loop& loop) {
+  std::vector<std::vector<ex>> dirs;
+  const Frame& k = m.frames[static_cast<size_t>(loop.target)];
+  if (k.type != JointType::Revolute) return dirs;
+  // side a: the closing frame's carrier; side b: the carrier of the cut joint's predecessor
+  const auto [fa, Ta] = carrier(m, loop.closing);
+  auto [fb, Tb] = carrier(m, k.pred);
+  Tb = Tb * constant_transform(k);
+  int ba = -1, bb = -1;
+  for (size_t b = 0; b < m.bodies.size(); ++b) {
+    if (m.bodies[b].frame == fa) ba = static_cast<int>(b);
+    if (m.bodies[b].frame == fb) bb = static_cast<int>(b);
+  }
+  if ((fa > 0 && ba < 0) || (fb > 0 && bb < 0) || fa == fb) return dirs;
+  const size_t p = 10 * m.bodies.size() + 3 * m.drives.size();
+  for (int order = 0; order < 3; ++order) {
+    std::vector<ex> X(p, ex(0));
+    if (ba >= 0) add_point_terms(X, ba, Ta.p, Ta.R.col(2), order, 1);
+    if (bb >= 0) add_point_terms(X, bb, Tb.p, Tb.R.col(2), order, -1);
+    dirs.push_back(X);
+  }
+  return dirs;
+}
+
+
+/// Collects an expression linear in the standard parameters by parameter; coefficients are
+/// normalized, and dropped when they vanish at the file's geometry (trigonometric identities
+/// GiNaC does not apply, e.g. sin(phi79)^2 + cos(phi79)^2 - 1).
+ex tidy(const ex& e, const std::vector<GiNaC::symbol>& syms, const GiNaC::lst& geo) {
+  ex out = 0;
+  for (const GiNaC::symbol& x : syms) {
+    // sin(u)^2 -> 1 - cos(u)^2, then normalize: removes sin^2 + cos^2 pairs
+    const GiNaC::wildcard w(0);
+    const ex c = GiNaC::normal(
+        GiNaC::expand(e.coeff(x, 1).subs(GiNaC::pow(GiNaC::sin(w), 2) == 1 - GiNaC::pow(GiNaC::cos(w), 2),
+                                          GiNaC::subs_options::algebraic)));
+    if (c.is_zero() || is_zero_ex(c, geo)) continue;
+    out += c * x;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<GiNaC::symbol> standard_parameter_symbols(const Model& model) {
+  const ParameterSet P = standard_parameters(model);
+  std::vector<GiNaC::symbol> s;
+  for (const std::string& n : P.names) s.emplace_back(n);
+  return s;
+}
+
+BaseParameterSet symbolic_base_parameters(const Model& model, GravityCase gravity, std::uint64_t seed) {
+  BaseParameterSet out;
+  const size_t nb = model.bodies.size(), nf = model.frames.size();
+  const int p = static_cast<int>(10 * nb + 3 * model.drives.size());
+  out.standard = p;
+  out.symbols = standard_parameter_symbols(model);
+  std::vector<int> body_of(nf, -1);
+  for (size_t b = 0; b < nb; ++b) body_of[static_cast<size_t>(model.bodies[b].frame)] = static_cast<int>(b);
+  // every predecessor of a body must carry a body of its own to receive regrouped parameters
+  for (size_t b = 0; b < nb; ++b)
+    for (int j = model.frames[model.bodies[b].frame].pred; j > 0; j = model.frames[j].pred)
+      if (body_of[static_cast<size_t>(j)] < 0)
+        throw InputError(fmt::format(
+            "error: base-params: frame {} carries no body but lies between body '{}' and the base; the regrouping "
+            "rules need a body there to receive parameters: add '{{frame: {}, standard: [0, 0, 0, 0, 0, 0, 0, 0, 0, 0]}}'",
+            j, model.bodies[b].name, j));
+
+  const std::vector<ex> Xs(out.symbols.begin(), out.symbols.end());
+  std::vector<ex> grouped = tree_group(model, Xs);
+  out.after_tree_rules = static_cast<int>(std::count_if(grouped.begin(), grouped.end(), [](const ex& e) { return !e.is_zero(); }));
+
+  // closed-loop rules at each revolute cut joint (symbolic directions of zero torque)
+  const GiNaC::lst geo0 = geometry_values(model);
+  std::vector<int> eliminated;
+  std::vector<std::pair<int, std::vector<ex>>> elims;
+  for (const Loop& loop : model.loops) {
+    const auto dirs = cut_joint_directions(model, loop);
+    for (const auto& phi : dirs) {
+      std::vector<ex> d = tree_group(model, phi);
+      for (const auto& [e, v] : elims)
+        if (!is_zero_ex(d[static_cast<size_t>(e)], geo0)) {
+          const ex f = d[static_cast<size_t>(e)] / v[static_cast<size_t>(e)];
+          for (size_t k = 0; k < d.size(); ++k) d[k] = GiNaC::normal(d[k] - f * v[k]);
+        }
+      // eliminate the least preferred surviving position the direction touches
+      const std::vector<int> pref = preference_order(model);
+      int e = -1;
+      for (auto it = pref.rbegin(); it != pref.rend(); ++it)
+        if (!grouped[static_cast<size_t>(*it)].is_zero() && !is_zero_ex(d[static_cast<size_t>(*it)], geo0) &&
+            std::find(eliminated.begin(), eliminated.end(), *it) == eliminated.end()) {
+          e = *it;
+          break;
+        }
+      if (e < 0) continue;
+      const ex f = grouped[static_cast<size_t>(e)] / d[static_cast<size_t>(e)];
+      for (size_t k = 0; k < grouped.size(); ++k) grouped[k] = GiNaC::normal(grouped[k] - f * d[k]);
+      grouped[static_cast<size_t>(e)] = 0;
+      eliminated.push_back(e);
+      elims.push_back({e, d});
+    }
+  }
+  out.loop_rule_eliminations = static_cast<int>(eliminated.size());
+
+  // survivors, in Khalil's preference order
+  std::vector<int> order;
+  for (int k : preference_order(model))
+    if (!grouped[static_cast<size_t>(k)].is_zero()) order.push_back(k);
+
+  // numeric side: the same stacked regressor decides rank, zero columns and loop dependencies
+  const int samples = default_samples(model);
+  const Eigen::MatrixXd W = stacked_regressor(model, gravity, samples, seed);
+  out.numeric = analyse_columns(model, W, preference_order(model));
+  out.numeric.samples = samples;
+  const NumericBase sym = analyse_columns(model, W, order);
+  out.after_elimination = static_cast<int>(sym.base.size() + sym.dependent.size());
+  out.base = static_cast<int>(sym.base.size());
+  for (const auto& w : sym.warnings)
+    if (std::find(out.numeric.warnings.begin(), out.numeric.warnings.end(), w) == out.numeric.warnings.end())
+      out.notes.push_back(w);
+
+  // base parameters: grouped expression + numeric loop coefficients times the dependent ones
+  const GiNaC::lst geo = geometry_values(model);
+  const ParameterSet P = standard_parameters(model);
+  GiNaC::lst values = geo;
+  for (int k = 0; k < p; ++k) values.append(out.symbols[static_cast<size_t>(k)] == P.values[k]);
+  for (size_t i = 0; i < sym.base.size(); ++i) {
+    BaseParameter bp;
+    bp.position = sym.base[i];
+    ex e = grouped[static_cast<size_t>(bp.position)];
+    for (size_t d = 0; d < sym.dependent.size(); ++d) {
+      const double k = sym.K(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(d));
+      if (std::abs(k) < 1e-12) continue;
+      bp.numeric = bp.numeric || std::abs(k - std::round(k)) > 0;
+      e += (std::abs(k - std::round(k)) == 0 ? ex(static_cast<long>(std::round(k))) : ex(k)) *
+           grouped[static_cast<size_t>(sym.dependent[d])];
+    }
+    bp.expression = tidy(GiNaC::expand(e), out.symbols, geo);
+    const std::string& nm = P.names[static_cast<size_t>(bp.position)];
+    const bool regrouped = !(bp.expression - out.symbols[static_cast<size_t>(bp.position)]).is_zero();
+    if (regrouped) {
+      const size_t digit = nm.find_first_of("0123456789");
+      bp.name = nm.substr(0, digit) + "R" + nm.substr(digit);
+    } else {
+      bp.name = nm;
+    }
+    bp.value = evaluate(bp.expression, values);
+    out.parameters.push_back(bp);
+  }
+  int numeric_count = 0;
+  for (const auto& bp : out.parameters) numeric_count += bp.numeric;
+  if (numeric_count)
+    out.notes.push_back(fmt::format(
+        "{} base parameters carry numeric coefficients: the tree rules leave {} parameters with a nonzero regressor "
+        "column, the closed loops make {} of them dependent, regrouped with coefficients from the stacked regressor",
+        numeric_count, out.after_elimination, out.after_elimination - out.base));
+
+  // proof: Y_b X_b(X) == Y X at fresh random states and random parameters
+  std::mt19937_64 rng(seed + 7919);
+  std::normal_distribution<double> nrm(0.0, 1.0);
+  const Eigen::MatrixXd Wt = stacked_regressor(model, gravity, 20, seed + 104729);
+  double worst = 0;
+  for (int t = 0; t < 5; ++t) {
+    Eigen::VectorXd X = P.values;
+    for (Eigen::Index k = 0; k < X.size(); ++k) X[k] += nrm(rng) * (1 + std::abs(X[k]));
+    const Eigen::VectorXd Xb = base_values(model, out, X);
+    const Eigen::VectorXd full = Wt * X, red = base_regressor(out, Wt) * Xb;
+    worst = std::max(worst, (full - red).cwiseAbs().maxCoeff() / (1 + full.cwiseAbs().maxCoeff()));
+  }
+  out.torque_check = worst;
+  out.agree = out.base == out.numeric.rank && worst < 1e-10;
+  return out;
+}
+
+Eigen::VectorXd base_values(const Model& model, const BaseParameterSet& b, const Eigen::VectorXd& X) {
+  GiNaC::lst subs = geometry_values(model);
+  for (size_t k = 0; k < b.symbols.size(); ++k) subs.append(b.symbols[k] == X[static_cast<Eigen::Index>(k)]);
+  Eigen::VectorXd xb(static_cast<Eigen::Index>(b.parameters.size()));
+  for (size_t i = 0; i < b.parameters.size(); ++i) xb[static_cast<Eigen::Index>(i)] = evaluate(b.parameters[i].expression, subs);
+  return xb;
+}
+
+Eigen::MatrixXd base_regressor(const BaseParameterSet& b, const Eigen::MatrixXd& Y) {
+  Eigen::MatrixXd Yb(Y.rows(), static_cast<Eigen::Index>(b.parameters.size()));
+  for (size_t i = 0; i < b.parameters.size(); ++i) Yb.col(static_cast<Eigen::Index>(i)) = Y.col(b.parameters[i].position);
+  return Yb;
+}
+
+}  // namespace loopdyn
