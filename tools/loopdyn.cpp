@@ -485,9 +485,8 @@ int run_base_params(const std::string& file, const std::string& gravity_s, const
   }
   const int base = symbolic ? sym.base : num.rank;
   const bool agree = symbolic ? sym.agree : true;
-  std::vector<std::string> warnings = num.warnings;
-  if (symbolic)
-    for (const auto& n : sym.notes) warnings.push_back(n);
+  const std::vector<std::string>& warnings = num.warnings;
+  const std::vector<std::string> notes = symbolic ? sym.notes : std::vector<std::string>{};
   if (as_json) {
     json j;
     j["robot"] = model.name;
@@ -509,6 +508,7 @@ int run_base_params(const std::string& file, const std::string& gravity_s, const
       ps.push_back({{"name", r.name}, {"expression", r.expression}, {"value", r.value},
                     {"standard_column", P.names[static_cast<size_t>(r.position)]}, {"numeric_coefficients", r.numeric}});
     j["parameters"] = ps;
+    j["notes"] = notes;
     j["warnings"] = warnings;
     std::cout << j.dump(2) << "\n";
     return agree ? 0 : 1;
@@ -533,15 +533,19 @@ int run_base_params(const std::string& file, const std::string& gravity_s, const
   std::cout << fmt::format("\n  {} standard -> {} base parameters (numeric rank {}, singular-value gap {:.3g}{})\n",
                            num.standard, base, num.rank, num.gap, num.clear ? "" : ", NOT CLEAR");
   if (symbolic)
-    std::cout << fmt::format("  symbolic: {} left by the tree rules, {} removed by the cut-joint rules, {} with a nonzero "
-                             "regressor column, {} after the loop dependencies; agrees with the numeric rank: {}; "
-                             "max |Y_b X_b - Y X| / |Y X| = {:.2g}\n",
+    std::cout << fmt::format("  symbolic: {} left by the tree rules, {} removed by the closed-loop rules (cut joints, "
+                             "parallel links), {} with a nonzero regressor column, {} after the remaining loop "
+                             "dependencies; agrees with the numeric rank: {}; max |Y_b X_b - Y X| / |Y X| = {:.2g}\n",
                              sym.after_tree_rules, sym.loop_rule_eliminations, sym.after_elimination, sym.base,
                              agree ? "yes" : "NO", sym.torque_check);
   std::cout << "\n";
   for (const Row& r : rows)
     std::cout << fmt::format("  {:<7} = {}{}\n           = {}\n", r.name, r.expression, r.numeric && symbolic ? "   [numeric loop coefficients]" : "",
                              fmt_num(r.value));
+  if (!notes.empty()) {
+    std::cout << "\nnotes:\n";
+    for (const auto& n : notes) std::cout << "  " << n << "\n";
+  }
   for (const auto& w : warnings) std::cerr << "warning: " << w << "\n";
   return agree ? 0 : 1;
 }

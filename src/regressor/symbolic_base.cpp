@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
+#include <sstream>
 
 #include <fmt/format.h>
 
 #include "loopdyn/dynamics/closed_chain.hpp"
+#include "loopdyn/kinematics/forward_kinematics.hpp"
 
 namespace loopdyn {
 
@@ -229,6 +232,152 @@ std::vector<std::vector<ex>> cut_joint_directions(const Model& m, const Loop& lo
 }
 
 
+/// Two bodies whose relative orientation never changes (opposite links of a parallelogram, a
+/// rocker kept parallel to the ground): a pure rotational inertia may sit on either.
+struct ParallelPair {
+  int a = -1, b = -1;  ///< body indices
+  Mat3<ex> R;          ///< R_ab = R_a^T R_b (constant), symbolic
+  std::string angle;   ///< how the constant angle was written
+};
+
+/// Sample closed configurations (the reference and random active values within the limits).
+std::vector<std::vector<Pose<double>>> sample_poses(const Model& m, int count) {
+  std::vector<std::vector<Pose<double>>> poses;
+  poses.push_back(forward_kinematics(m, m.q_ref));
+  std::mt19937_64 rng(4242);
+  for (int k = 0; k < count; ++k) {
+    std::vector<double> q1(static_cast<size_t>(m.n_active));
+    for (int i = 0; i < m.n_active; ++i) {
+      const double lo = m.limits[i] ? (*m.limits[i])[0] : -M_PI, hi = m.limits[i] ? (*m.limits[i])[1] : M_PI;
+      q1[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
+    }
+    const std::vector<double> z(q1.size(), 0.0);
+    poses.push_back(forward_kinematics(m, closed_state(m, q1, z, z, m.has_explicit ? KinematicsMethod::TE : KinematicsMethod::IC).q));
+  }
+  return poses;
+}
+
+/// The constant angle gamma as pi/2 multiples plus a -1/0/+1 combination of the angle constants
+/// (those used in beta, alpha, theta, offset, directly or through other constants), if one
+/// matches to 1e-11; the match is an identification at the file's geometry, not a derivation.
+std::optional<ex> recognise_angle(const Model& m, double gamma) {
+  std::vector<const Constant*> angles;
+  std::vector<ex> slots;
+  for (const Frame& f : m.frames)
+    for (const Param* p : {&f.beta, &f.alpha, &f.theta, &f.offset}) slots.push_back(p->expr);
+  for (auto it = m.constants.rbegin(); it != m.constants.rend(); ++it) {
+    bool used = false;
+    for (const ex& e : slots) used = used || e.has(it->symbol);
+    if (used) {
+      angles.push_back(&*it);
+      slots.push_back(it->expr);
+    }
+  }
+  if (angles.size() > 7) angles.resize(7);
+  const size_t n = angles.size();
+  std::optional<ex> best;
+  int best_terms = 1 << 30;
+  size_t combos = 1;
+  for (size_t i = 0; i < n; ++i) combos *= 3;
+  for (size_t c = 0; c < combos; ++c) {
+    double v = 0;
+    ex e = 0;
+    int terms = 0;
+    size_t code = c;
+    for (size_t i = 0; i < n; ++i, code /= 3) {
+      const int k = static_cast<int>(code % 3) - 1;
+      if (k == 0) continue;
+      v += k * angles[i]->value;
+      e += k * ex(angles[i]->symbol);
+      ++terms;
+    }
+    const double rest = gamma - v;
+    const double quarter = std::round(rest / (M_PI / 2));
+    const double diff = std::remainder(rest - quarter * M_PI / 2, 2 * M_PI);
+    if (std::abs(diff) < 1e-11 && terms < best_terms) {
+      best_terms = terms;
+      best = e + GiNaC::numeric(static_cast<long>(quarter), 2) * GiNaC::Pi;
+    }
+  }
+  return best;
+}
+
+std::vector<ParallelPair> parallel_bodies(const Model& m) {
+  std::vector<ParallelPair> pairs;
+  const auto poses = sample_poses(m, 6);
+  for (size_t a = 0; a < m.bodies.size(); ++a)
+    for (size_t b = a + 1; b < m.bodies.size(); ++b) {
+      const int fa = m.bodies[a].frame, fb = m.bodies[b].frame;
+      const Mat3<double> R0 = poses[0][static_cast<size_t>(fa)].R.transpose() * poses[0][static_cast<size_t>(fb)].R;
+      bool constant = true;
+      for (const auto& T : poses) {
+        const Mat3<double> R = T[static_cast<size_t>(fa)].R.transpose() * T[static_cast<size_t>(fb)].R;
+        for (int i = 0; i < 3; ++i)
+          for (int k = 0; k < 3; ++k) constant = constant && std::abs(R(i, k) - R0(i, k)) < 1e-10;
+      }
+      if (!constant) continue;
+      ParallelPair pp;
+      pp.a = static_cast<int>(a);
+      pp.b = static_cast<int>(b);
+      bool integer = true;
+      for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < 3; ++k) integer = integer && std::abs(R0(i, k) - std::round(R0(i, k))) < 1e-12;
+      if (integer) {
+        for (int i = 0; i < 3; ++i)
+          for (int k = 0; k < 3; ++k) pp.R(i, k) = static_cast<long>(std::round(R0(i, k)));
+        pp.angle = "exact";
+        pairs.push_back(pp);
+        continue;
+      }
+      // a rotation about a common z axis (planar loops), possibly with the axis reversed
+      const double flip = R0(2, 2) > 0 ? 1.0 : -1.0;
+      if (std::abs(std::abs(R0(2, 2)) - 1) > 1e-12) continue;
+      const double gamma = std::atan2(R0(1, 0), R0(0, 0));
+      const auto g = recognise_angle(m, gamma);
+      if (!g) continue;
+      const Mat3<ex> Rz = rot_z<ex>(GiNaC::cos(*g), GiNaC::sin(*g));
+      Mat3<ex> F = Mat3<ex>::identity();
+      F(1, 1) = static_cast<long>(flip);
+      F(2, 2) = static_cast<long>(flip);
+      pp.R = Rz * F;  // Rz(gamma) Rx(pi) when the axes are opposite
+      // check against the numeric rotation
+      bool ok = true;
+      const GiNaC::lst geo = geometry_values(m);
+      for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < 3; ++k) ok = ok && std::abs(evaluate(pp.R(i, k), geo) - R0(i, k)) < 1e-11;
+      if (!ok) continue;
+      std::ostringstream os;
+      os << *g;
+      pp.angle = os.str();
+      pairs.push_back(pp);
+    }
+  return pairs;
+}
+
+/// Directions of zero torque from a parallel pair: a unit rotational inertia E on body a equals
+/// R_ab^T E R_ab on body b (omega_a = R_ab omega_b).
+std::vector<std::vector<ex>> parallel_directions(const Model& m, const ParallelPair& pp) {
+  std::vector<std::vector<ex>> dirs;
+  const size_t p = 10 * m.bodies.size() + 3 * m.drives.size();
+  static const int slot[6][2] = {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 2}};
+  static const int pos[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+  for (const auto& s : slot) {
+    Mat3<ex> E;
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) E(i, k) = 0;
+    E(s[0], s[1]) = 1;
+    E(s[1], s[0]) = 1;  // symmetric unit tensor
+    const Mat3<ex> Eb = pp.R.transpose() * E * pp.R;
+    std::vector<ex> X(p, ex(0));
+    const size_t oa = 10 * static_cast<size_t>(pp.a), ob = 10 * static_cast<size_t>(pp.b);
+    X[oa + static_cast<size_t>(pos[s[0]][s[1]])] += 1;
+    for (int i = 0; i < 3; ++i)
+      for (int k = i; k < 3; ++k) X[ob + static_cast<size_t>(pos[i][k])] -= GiNaC::expand(Eb(i, k));
+    dirs.push_back(X);
+  }
+  return dirs;
+}
+
 /// Collects an expression linear in the standard parameters by parameter; coefficients are
 /// normalized, and dropped when they vanish at the file's geometry (trigonometric identities
 /// GiNaC does not apply, e.g. sin(phi79)^2 + cos(phi79)^2 - 1).
@@ -280,9 +429,20 @@ BaseParameterSet symbolic_base_parameters(const Model& model, GravityCase gravit
   const GiNaC::lst geo0 = geometry_values(model);
   std::vector<int> eliminated;
   std::vector<std::pair<int, std::vector<ex>>> elims;
-  for (const Loop& loop : model.loops) {
-    const auto dirs = cut_joint_directions(model, loop);
-    for (const auto& phi : dirs) {
+  std::vector<std::vector<ex>> all_dirs;
+  for (const Loop& loop : model.loops)
+    for (auto& d : cut_joint_directions(model, loop)) all_dirs.push_back(std::move(d));
+  const std::vector<ParallelPair> pairs = parallel_bodies(model);
+  for (const ParallelPair& pp : pairs) {
+    for (auto& d : parallel_directions(model, pp)) all_dirs.push_back(std::move(d));
+    out.notes.push_back(fmt::format("bodies '{}' and '{}' keep a constant relative orientation ({}): their rotational "
+                                    "inertias are regrouped",
+                                    model.bodies[static_cast<size_t>(pp.a)].name,
+                                    model.bodies[static_cast<size_t>(pp.b)].name,
+                                    pp.angle == "exact" ? "an exact rotation" : "angle " + pp.angle + ", identified"));
+  }
+  {
+    for (const auto& phi : all_dirs) {
       std::vector<ex> d = tree_group(model, phi);
       for (const auto& [e, v] : elims)
         if (!is_zero_ex(d[static_cast<size_t>(e)], geo0)) {
@@ -355,11 +515,15 @@ BaseParameterSet symbolic_base_parameters(const Model& model, GravityCase gravit
   }
   int numeric_count = 0;
   for (const auto& bp : out.parameters) numeric_count += bp.numeric;
-  if (numeric_count)
+  if (numeric_count) {
+    std::string dep;
+    for (int d : sym.dependent) dep += (dep.empty() ? "" : ", ") + P.names[static_cast<size_t>(d)];
     out.notes.push_back(fmt::format(
-        "{} base parameters carry numeric coefficients: the tree rules leave {} parameters with a nonzero regressor "
-        "column, the closed loops make {} of them dependent, regrouped with coefficients from the stacked regressor",
-        numeric_count, out.after_elimination, out.after_elimination - out.base));
+        "{} base parameters carry numeric coefficients: after the tree and cut-joint rules {} parameters have a "
+        "nonzero regressor column; the closed loops make {} of them dependent ({}), regrouped with coefficients from "
+        "the stacked regressor",
+        numeric_count, out.after_elimination, out.after_elimination - out.base, dep));
+  }
 
   // proof: Y_b X_b(X) == Y X at fresh random states and random parameters
   std::mt19937_64 rng(seed + 7919);

@@ -309,3 +309,50 @@ bodies:
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliBaseParams, JsonKeysCountsAndGravityCases) {
+  const CliRun r = run("base-params robots/kr700pa.yaml --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto d = nlohmann::json::parse(r.out);
+  for (const char* k : {"standard", "base", "numeric_rank", "singular_value_gap", "agree", "parameters"})
+    EXPECT_TRUE(d.contains(k)) << k;
+  EXPECT_EQ(d["standard"], 80);
+  EXPECT_EQ(d["base"], 22);
+  EXPECT_EQ(d["numeric_rank"], 22);
+  EXPECT_TRUE(d["agree"].get<bool>());
+  ASSERT_EQ(d["parameters"].size(), 22u);
+  for (const auto& p : d["parameters"])
+    for (const char* k : {"name", "expression", "value"}) EXPECT_TRUE(p.contains(k)) << k;
+  const CliRun g = run("base-params robots/kr700pa.yaml --gravity general --json");
+  ASSERT_EQ(g.code, 0) << g.err;
+  EXPECT_EQ(nlohmann::json::parse(g.out)["base"], 24);
+  const CliRun n = run("base-params robots/kr700pa.yaml --method numeric --json");
+  ASSERT_EQ(n.code, 0) << n.err;
+  EXPECT_EQ(nlohmann::json::parse(n.out)["base"], 22);
+}
+
+TEST(CliBaseParams, FourBarTableAndExpressions) {
+  const CliRun r = run("base-params robots/fourbar.yaml");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "30 standard -> 8 base parameters")) << r.out;
+  for (const char* n : {"ZZR1", "MXR1", "MY1", "ZZR2", "MXR2", "MY2", "ZZR3", "MY3"}) EXPECT_TRUE(contains(r.out, n)) << n;
+  // the rocker's first moment regrouped through the cut joint (GiNaC orders factors freely)
+  EXPECT_TRUE(contains(r.out, "DC*MX3") || contains(r.out, "MX3*DC")) << r.out;
+}
+
+TEST(CliBaseParams, BadOptionsAndNearlyDegenerateGeometry) {
+  CliRun r = run("base-params robots/kr700pa.yaml --gravity sideways");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "--gravity")) << r.err;
+  r = run("base-params robots/kr700pa.yaml --method guess");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "--method")) << r.err;
+  r = run("base-params robots/kr700pa_table.yaml");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "NOT CLEAR")) << r.out;
+  EXPECT_TRUE(contains(r.err, "tolerance-dependent")) << r.err;
+}
+
+}  // namespace
