@@ -16,3 +16,12 @@ add_executable(loopdyn_bench_dynamics dynamics_bench.cpp)
 target_link_libraries(loopdyn_bench_dynamics PRIVATE loopdyn::loopdyn benchmark::benchmark)
 target_compile_definitions(loopdyn_bench_dynamics PRIVATE LOOPDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(loopdyn_bench_dynamics PRIVATE -Wall -Wextra)
+
+# Base-parameter timings per robot model (offline computations, milliseconds, a few calls each):
+# symbolic_base_parameters (tree and closed-loop rules with GiNaC, completed and checked numerically)
+# and numeric_base_parameters (stacked regressor, SVD rank, greedy choice, K), with the file's gravity.
+# Run: ./build/bench/loopdyn_bench_base_parameters (prints the usual table, then the ratios to Numeric).
+add_executable(loopdyn_bench_base_parameters base_parameters_bench.cpp)
+target_link_libraries(loopdyn_bench_base_parameters PRIVATE loopdyn::loopdyn benchmark::benchmark)
+target_compile_definitions(loopdyn_bench_base_parameters PRIVATE LOOPDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(loopdyn_bench_base_parameters PRIVATE -Wall -Wextra)

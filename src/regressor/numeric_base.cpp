@@ -33,6 +33,15 @@ std::vector<int> preference_order(const Model& m) {
 
 namespace {
 
+/// The model's near-parallel-axes warnings, or the general explanation.
+std::string near_degenerate_cause(const Model& model) {
+  std::string cause;
+  for (const std::string& w : model.warnings)
+    if (w.find("parallel within") != std::string::npos) cause += (cause.empty() ? "" : "; ") + w;
+  return cause.empty() ? "a nearly degenerate geometry (axes nearly but not exactly parallel, rounded angle constants)"
+                       : cause;
+}
+
 std::vector<double> sample_active(const Model& m, std::mt19937_64& rng) {
   std::vector<double> q1(static_cast<size_t>(m.n_active));
   for (int i = 0; i < m.n_active; ++i) {
@@ -131,30 +140,19 @@ NumericBase analyse_columns(const Model& model, const Eigen::MatrixXd& W, const 
     const Eigen::VectorXd st = Eigen::JacobiSVD<Eigen::MatrixXd>(Wt).singularValues();
     int rt = 0;
     while (rt < st.size() && st(rt) > 1e-10 * st(0)) ++rt;
-    std::string cause;
-    for (const std::string& w : model.warnings)
-      if (w.find("parallel within") != std::string::npos) cause += (cause.empty() ? "" : "; ") + w;
     nb.warnings.push_back(fmt::format(
         "the base-parameter count is tolerance-dependent: the regressor columns of {} are not zero but 1e-4 to 1e-12 "
         "of the largest (relative norms in parentheses); counted, the rank is {}, treated as zero it is {}. Likely "
         "cause: {}",
-        list, r, rt,
-        cause.empty() ? "a nearly degenerate geometry (axes nearly but not exactly parallel, rounded angle constants)"
-                      : cause));
+        list, r, rt, near_degenerate_cause(model)));
   }
   if (nb.gap < 1e6 || smallest < 1e-8) {
     int r6 = 0;
     while (r6 < sv.size() && sv(r6) > 1e-6 * sv(0)) ++r6;
-    std::string cause;
-    for (const std::string& w : model.warnings)
-      if (w.find("parallel within") != std::string::npos) cause += (cause.empty() ? "" : "; ") + w;
     nb.warnings.push_back(fmt::format(
         "the numeric rank is not clear: sigma_{} / sigma_1 = {:.3g}, gap sigma_{} / sigma_{} = {:.3g} (< 1e6); at a "
-        "tolerance of 1e-6 the rank would be {} instead of {}. {}",
-        r, smallest, r, r + 1, nb.gap, r6, r,
-        cause.empty() ? "Likely cause: a nearly degenerate geometry (axes nearly but not exactly parallel, rounded "
-                        "angle constants)"
-                      : "Likely cause: " + cause));
+        "tolerance of 1e-6 the rank would be {} instead of {}. Likely cause: {}",
+        r, smallest, r, r + 1, nb.gap, r6, r, near_degenerate_cause(model)));
   }
   // greedy choice of base columns in Khalil's preference order
   const double tau = std::sqrt(std::max(sv(r - 1), 1e-300) * std::max(next, 1e-16));

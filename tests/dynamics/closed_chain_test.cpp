@@ -98,14 +98,7 @@ double lagrangian(const Model& m, const Eigen::VectorXd& X, const std::vector<do
   return e.T - e.U;
 }
 
-class ClosedChain : public testing::TestWithParam<std::string> {
- protected:
-  void SetUp() override {
-    if (!std::filesystem::exists(source_path(GetParam()))) GTEST_SKIP() << "fixture missing";
-    model = std::make_unique<Model>(load_model(source_path(GetParam())));
-  }
-  std::unique_ptr<Model> model;
-};
+class ClosedChain : public loopdyn::test::RobotFileTest {};
 
 TEST_P(ClosedChain, ImplicitAndExplicitProjectionsAgree) {
   const Model& m = *model;

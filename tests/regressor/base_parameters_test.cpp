@@ -20,14 +20,7 @@ using loopdyn::test::robot_files;
 using loopdyn::test::sample_q1;
 using loopdyn::test::source_path;
 
-class BaseParams : public testing::TestWithParam<std::string> {
- protected:
-  void SetUp() override {
-    if (!std::filesystem::exists(source_path(GetParam()))) GTEST_SKIP() << "fixture missing";
-    model = std::make_unique<Model>(load_model(source_path(GetParam())));
-  }
-  std::unique_ptr<Model> model;
-};
+class BaseParams : public loopdyn::test::RobotFileTest {};
 
 TEST_P(BaseParams, SymbolicEqualsNumericAndReproducesTheTorques) {
   const Model& m = *model;

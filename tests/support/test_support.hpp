@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -238,5 +239,15 @@ inline void expect_error(const std::string& text, const std::string& where, cons
   for (const std::string& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "missing '" << p << "' in: " << msg;
   EXPECT_EQ(msg.find('\n'), std::string::npos) << "one line expected: " << msg;
 }
+
+/// Tests parametrized over robot files: loads the model, skips a fixture that is missing.
+class RobotFileTest : public testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    if (!std::filesystem::exists(source_path(GetParam()))) GTEST_SKIP() << "fixture missing";
+    model = std::make_unique<Model>(load_model(source_path(GetParam())));
+  }
+  std::unique_ptr<Model> model;
+};
 
 }  // namespace loopdyn::test
