@@ -32,3 +32,7 @@ run "trajectory with torques (closed-chain inverse dynamics along the same move)
   "$loopdyn" trajectory "$robot" --from 0,1.2,1.3,0 --to 1.57,0.9,1.0,1.0 --steps 8 --method te --torques
 run "invdyn (torques, mass matrix M, Coriolis/centrifugal c and gravity g at one state)" \
   "$loopdyn" invdyn "$robot" --q 0.3,1.2,1.3,0.5 --qd 0.5,0.2,-0.3,1 --qdd 0,0.1,0.2,0 --terms
+run "base-params (minimal inertial parameters: numeric rank and symbolic regrouping, file gravity)" \
+  "$loopdyn" base-params "$robot"
+run "base-params for a general gravity direction (counts only)" \
+  "$loopdyn" base-params "$robot" --gravity general --method numeric

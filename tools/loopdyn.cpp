@@ -442,7 +442,8 @@ std::string numeric_expression(const NumericBase& b, const std::vector<std::stri
   for (size_t d = 0; d < b.dependent.size(); ++d) {
     const double k = b.K(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(d));
     if (std::abs(k) < 1e-12) continue;
-    s += fmt::format(" {} {}*{}", k < 0 ? "-" : "+", fmt::format("{:.12g}", std::abs(k)), names[static_cast<size_t>(b.dependent[d])]);
+    const std::string factor = std::abs(std::abs(k) - 1) < 1e-15 ? "" : fmt::format("{:.12g}*", std::abs(k));
+    s += fmt::format(" {} {}{}", k < 0 ? "-" : "+", factor, names[static_cast<size_t>(b.dependent[d])]);
   }
   return s;
 }
@@ -479,9 +480,12 @@ int run_base_params(const std::string& file, const std::string& gravity_s, const
     for (const BaseParameter& b : sym.parameters) rows.push_back({b.name, ex_text(b.expression), b.value, b.position, b.numeric});
   } else {
     const Eigen::VectorXd xb = base_values(num, P.values);
-    for (size_t i = 0; i < num.base.size(); ++i)
-      rows.push_back({P.names[static_cast<size_t>(num.base[i])], numeric_expression(num, P.names, i),
-                      xb[static_cast<Eigen::Index>(i)], num.base[i], true});
+    for (size_t i = 0; i < num.base.size(); ++i) {
+      std::string name = P.names[static_cast<size_t>(num.base[i])];
+      const std::string expr = numeric_expression(num, P.names, i);
+      if (expr != name) name.insert(name.find_first_of("0123456789"), "R");  // regrouped
+      rows.push_back({name, expr, xb[static_cast<Eigen::Index>(i)], num.base[i], true});
+    }
   }
   const int base = symbolic ? sym.base : num.rank;
   const bool agree = symbolic ? sym.agree : true;
