@@ -614,7 +614,7 @@ int main(int argc, char** argv) {
   state_options(reg, "(default 0)");
 
   std::string gravity_case = "file", base_method = "both";
-  CLI::App* bp = command("base-params", "Base (minimal) inertial parameters: numeric rank (QR of a stacked regressor) "
+  CLI::App* bp = command("base-params", "Base (minimal) inertial parameters: numeric rank (SVD of a stacked regressor, QR for the regrouping) "
                                         "and symbolic regrouping (Khalil & Bennis, GiNaC), checked against each other");
   bp->add_option("--gravity", gravity_case, "file (the description's gravity) or general (any direction)");
   bp->add_option("--method", base_method, "numeric, symbolic or both (default both)");
