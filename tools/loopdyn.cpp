@@ -430,12 +430,6 @@ int run_regressor(const std::string& file, const std::string& qs, const std::str
   return 0;
 }
 
-std::string ex_text(const GiNaC::ex& e) {
-  std::ostringstream os;
-  os << e;
-  return os.str();
-}
-
 /// "MX2 + 0.5*MX3" for a numeric base parameter.
 std::string numeric_expression(const NumericBase& b, const std::vector<std::string>& names, size_t i) {
   std::string s = names[static_cast<size_t>(b.base[i])];
@@ -477,7 +471,7 @@ int run_base_params(const std::string& file, const std::string& gravity_s, const
   };
   std::vector<Row> rows;
   if (symbolic) {
-    for (const BaseParameter& b : sym.parameters) rows.push_back({b.name, ex_text(b.expression), b.value, b.position, b.numeric});
+    for (const BaseParameter& b : sym.parameters) rows.push_back({b.name, expression_text(sym, b), b.value, b.position, b.numeric});
   } else {
     const Eigen::VectorXd xb = base_values(num, P.values);
     for (size_t i = 0; i < num.base.size(); ++i) {

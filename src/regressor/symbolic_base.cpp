@@ -542,6 +542,24 @@ BaseParameterSet symbolic_base_parameters(const Model& model, GravityCase gravit
   return out;
 }
 
+std::string expression_text(const BaseParameterSet& b, const BaseParameter& p) {
+  std::string out;
+  for (const GiNaC::symbol& x : b.symbols) {
+    const ex c = p.expression.coeff(x, 1);
+    if (c.is_zero()) continue;
+    std::ostringstream cs;
+    cs << c;
+    std::string mag = cs.str();
+    const bool sum = GiNaC::is_a<GiNaC::add>(c);
+    const bool negative = !sum && !mag.empty() && mag[0] == '-';  // a product or number with a minus sign
+    if (negative) mag = mag.substr(1);
+    out += out.empty() ? (negative ? "-" : "") : (negative ? " - " : " + ");
+    if (mag != "1") out += (sum ? "(" + mag + ")" : mag) + "*";
+    out += x.get_name();
+  }
+  return out.empty() ? "0" : out;
+}
+
 Eigen::VectorXd base_values(const Model& model, const BaseParameterSet& b, const Eigen::VectorXd& X) {
   GiNaC::lst subs = geometry_values(model);
   for (size_t k = 0; k < b.symbols.size(); ++k) subs.append(b.symbols[k] == X[static_cast<Eigen::Index>(k)]);

@@ -54,6 +54,10 @@ BaseParameterSet symbolic_base_parameters(const Model& model, GravityCase gravit
 /// The symbols of the standard parameters ("XX1" ... "M8", drive "IA2" ...), in X order.
 std::vector<GiNaC::symbol> standard_parameter_symbols(const Model& model);
 
+/// The expression as text, term by term in the order of the standard parameters (stable output):
+/// "ZZ3 - DC*MX3".
+std::string expression_text(const BaseParameterSet& b, const BaseParameter& p);
+
 /// X_b from standard parameter values X (evaluates the expressions; geometry from the model).
 Eigen::VectorXd base_values(const Model& model, const BaseParameterSet& b, const Eigen::VectorXd& X);
 
