@@ -378,6 +378,70 @@ std::vector<std::vector<ex>> parallel_directions(const Model& m, const ParallelP
   return dirs;
 }
 
+/// Position of a loop vertex (a pivot, given by the frames at it) in the frame of carrier X
+/// (a body frame, or 0 for the base), when the vertex is fixed in X.
+std::optional<Vec3<ex>> vertex_in(const Model& m, const std::vector<int>& frames, int X) {
+  for (int k : frames) {
+    const auto [c, T] = carrier(m, k);
+    if (c == X) return T.p;
+    if (m.frames[static_cast<size_t>(k)].type != JointType::Fixed) {
+      const auto [c2, T2] = carrier(m, m.frames[static_cast<size_t>(k)].pred);
+      if (c2 == X) return (T2 * constant_transform(m.frames[static_cast<size_t>(k)])).p;
+    }
+  }
+  return std::nullopt;
+}
+
+/// Parallelogram rule (first moments): for a side g with adjacent sides a (pivot P_a on g,
+/// joined to the opposite side r at Q_a) and b (pivot P_b, joined to r at Q_b), with
+/// S = Q_b - Q_a = P_b - P_a and s = Q_a - P_a = Q_b - P_b:
+///   dipole(r, Q_a, S) - dipole(g, P_a, S) + dipole(a, P_a, s) - dipole(b, P_b, s)
+/// has zero energy (r parallel to g, a parallel to b; derivation in docs/base_parameters.md).
+/// A dipole at point P along z is the first-order term of a point mass at P + t z.
+std::vector<std::vector<ex>> parallelogram_directions(const Model& m, const Loop& loop) {
+  std::vector<std::vector<ex>> dirs;
+  if (loop.cls != LoopClass::Parallelogram || loop.vertices.size() != 4) return dirs;
+  std::vector<std::vector<int>> V;
+  for (const Vertex& v : loop.vertices) {
+    V.push_back(v.frames);
+    if (std::find(v.frames.begin(), v.frames.end(), loop.target) != v.frames.end()) V.back().push_back(loop.closing);
+  }
+  std::vector<int> carriers{0};
+  for (const Body& b : m.bodies) carriers.push_back(b.frame);
+  std::array<int, 4> side{-1, -1, -1, -1};  // carrier frame of side V_i -> V_{i+1}
+  for (int i = 0; i < 4; ++i)
+    for (int X : carriers)
+      if (vertex_in(m, V[static_cast<size_t>(i)], X) && vertex_in(m, V[static_cast<size_t>((i + 1) % 4)], X)) {
+        side[static_cast<size_t>(i)] = X;
+        break;
+      }
+  for (int x : side)
+    if (x < 0) return dirs;
+  auto body_index = [&](int frame) {
+    for (size_t b = 0; b < m.bodies.size(); ++b)
+      if (m.bodies[b].frame == frame) return static_cast<int>(b);
+    return -1;
+  };
+  const size_t p = 10 * m.bodies.size() + 3 * m.drives.size();
+  auto at = [&](int vi, int X) { return *vertex_in(m, V[static_cast<size_t>((vi + 4) % 4)], X); };
+  for (int gi = 0; gi < 4; ++gi) {
+    const int g = side[static_cast<size_t>(gi)], a = side[static_cast<size_t>((gi + 3) % 4)],
+              b = side[static_cast<size_t>((gi + 1) % 4)], r = side[static_cast<size_t>((gi + 2) % 4)];
+    const int Pa = gi, Pb = gi + 1, Qa = gi - 1, Qb = gi + 2;
+    std::vector<ex> X(p, ex(0));
+    auto dipole = [&](int carrier_frame, const Vec3<ex>& point, const Vec3<ex>& along, int sign) {
+      const int bi = body_index(carrier_frame);
+      if (bi >= 0) add_point_terms(X, bi, point, along, 1, sign);  // on the base: constant energy
+    };
+    dipole(r, at(Qa, r), at(Qb, r) - at(Qa, r), 1);
+    dipole(g, at(Pa, g), at(Pb, g) - at(Pa, g), -1);
+    dipole(a, at(Pa, a), at(Qa, a) - at(Pa, a), 1);
+    dipole(b, at(Pb, b), at(Qb, b) - at(Pb, b), -1);
+    dirs.push_back(X);
+  }
+  return dirs;
+}
+
 /// Collects an expression linear in the standard parameters by parameter; coefficients are
 /// normalized, and dropped when they vanish at the file's geometry (trigonometric identities
 /// GiNaC does not apply, e.g. sin(phi79)^2 + cos(phi79)^2 - 1).
@@ -441,9 +505,27 @@ BaseParameterSet symbolic_base_parameters(const Model& model, GravityCase gravit
                                     model.bodies[static_cast<size_t>(pp.b)].name,
                                     pp.angle == "exact" ? "an exact rotation" : "angle " + pp.angle + ", identified"));
   }
+  for (const Loop& loop : model.loops)
+    for (auto& d : parallelogram_directions(model, loop)) all_dirs.push_back(std::move(d));
+  // every direction must have zero torque (a guard against a violated assumption, e.g. a crossed
+  // parallelogram): |W G(phi)| <= 1e-9 |W| |G(phi)| on the stacked regressor
+  const int samples = default_samples(model);
+  const Eigen::MatrixXd W = stacked_regressor(model, gravity, samples, seed);
+  const double wnorm = W.norm();
+  auto zero_torque = [&](const std::vector<ex>& d) {
+    Eigen::VectorXd v(static_cast<Eigen::Index>(d.size()));
+    for (size_t k = 0; k < d.size(); ++k) v[static_cast<Eigen::Index>(k)] = evaluate(d[k], geo0);
+    if (v.cwiseAbs().maxCoeff() < 1e-12) return true;  // zero up to identities GiNaC leaves (sin^2 + cos^2 - 1)
+    return (W * v).norm() <= 1e-9 * wnorm * v.norm();
+  };
+  int rejected = 0;
   {
     for (const auto& phi : all_dirs) {
       std::vector<ex> d = tree_group(model, phi);
+      if (!zero_torque(d)) {
+        ++rejected;
+        continue;
+      }
       for (const auto& [e, v] : elims)
         if (!is_zero_ex(d[static_cast<size_t>(e)], geo0)) {
           const ex f = d[static_cast<size_t>(e)] / v[static_cast<size_t>(e)];
@@ -473,9 +555,10 @@ BaseParameterSet symbolic_base_parameters(const Model& model, GravityCase gravit
   for (int k : preference_order(model))
     if (!grouped[static_cast<size_t>(k)].is_zero()) order.push_back(k);
 
+  if (rejected)
+    out.notes.push_back(fmt::format("{} candidate loop-rule directions did not have zero torque and were not used",
+                                    rejected));
   // numeric side: the same stacked regressor decides rank, zero columns and loop dependencies
-  const int samples = default_samples(model);
-  const Eigen::MatrixXd W = stacked_regressor(model, gravity, samples, seed);
   out.numeric = analyse_columns(model, W, preference_order(model));
   out.numeric.samples = samples;
   const NumericBase sym = analyse_columns(model, W, order);
