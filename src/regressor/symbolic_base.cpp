@@ -392,6 +392,21 @@ std::optional<Vec3<ex>> vertex_in(const Model& m, const std::vector<int>& frames
   return std::nullopt;
 }
 
+/// A vector with integer entries (within 1e-12) as exact expressions, else nothing.
+std::optional<Vec3<ex>> integer_vector(const Vec3<double>& v) {
+  Vec3<ex> r;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(v[i] - std::round(v[i])) > 1e-12) return std::nullopt;
+    r[i] = static_cast<long>(std::round(v[i]));
+  }
+  return r;
+}
+
+/// n . z_f (spatial) for the frame f at the reference poses.
+double n_spatial_dot_axis(const std::vector<Pose<double>>& T0, int f, const Vec3<double>& n) {
+  return dot(T0[static_cast<size_t>(f)].R.col(2), n);
+}
+
 /// Parallelogram rule (first moments): for a side g with adjacent sides a (pivot P_a on g,
 /// joined to the opposite side r at Q_a) and b (pivot P_b, joined to r at Q_b), with
 /// S = Q_b - Q_a = P_b - P_a and s = Q_a - P_a = Q_b - P_b:
@@ -424,6 +439,8 @@ std::vector<std::vector<ex>> parallelogram_directions(const Model& m, const Loop
   };
   const size_t p = 10 * m.bodies.size() + 3 * m.drives.size();
   auto at = [&](int vi, int X) { return *vertex_in(m, V[static_cast<size_t>((vi + 4) % 4)], X); };
+  const std::vector<Pose<double>> poses0 = forward_kinematics(m, m.q_ref);
+  const Vec3<double> n_spatial = poses0[static_cast<size_t>(loop.ancestor)].R * loop.normal;
   for (int gi = 0; gi < 4; ++gi) {
     const int g = side[static_cast<size_t>(gi)], a = side[static_cast<size_t>((gi + 3) % 4)],
               b = side[static_cast<size_t>((gi + 1) % 4)], r = side[static_cast<size_t>((gi + 2) % 4)];
@@ -437,6 +454,31 @@ std::vector<std::vector<ex>> parallelogram_directions(const Model& m, const Loop
     dipole(g, at(Pa, g), at(Pb, g) - at(Pa, g), -1);
     dipole(a, at(Pa, a), at(Qa, a) - at(Pa, a), 1);
     dipole(b, at(Pb, b), at(Qb, b) - at(Pb, b), -1);
+    dirs.push_back(X);
+    // Special geometry: g turns about one fixed axis z_g (its joint sits on the base) lying in the
+    // loop plane. Then for the in-plane direction w = n x S (perpendicular to S) only horizontal
+    // projections (perpendicular to z_g, unit e_h) enter, and
+    //   dipole(r, Q_a, w) - dipole(g, P_a, w) + (w.e_h)/(S.e_h) [dipole(a, P_a, s) - dipole(b, P_b, s)]
+    // has zero energy (docs/base_parameters.md, "Open item").
+    if (g <= 0 || m.frames[static_cast<size_t>(g)].type != JointType::Revolute ||
+        carrier(m, m.frames[static_cast<size_t>(g)].pred).first != 0 || r <= 0)
+      continue;
+    const auto n_g = integer_vector(poses0[static_cast<size_t>(g)].R.transpose() * n_spatial);
+    const auto n_r = integer_vector(poses0[static_cast<size_t>(r)].R.transpose() * n_spatial);
+    if (!n_g || !n_r || std::abs(n_spatial_dot_axis(poses0, g, n_spatial)) > 1e-12) continue;
+    const Vec3<ex> zg{0, 0, 1};
+    const Vec3<ex> eh = cross(*n_g, zg);  // in-plane, perpendicular to z_g (unit: n_g and z_g orthonormal)
+    const Vec3<ex> Sg = at(Pb, g) - at(Pa, g), Sr = at(Qb, r) - at(Qa, r);
+    const Vec3<ex> wg = cross(*n_g, Sg), wr = cross(*n_r, Sr);
+    const ex den = GiNaC::normal(dot(Sg, eh));
+    if (is_zero_ex(den, geometry_values(m))) continue;
+    const ex c = GiNaC::normal(dot(wg, eh) / den);
+    std::fill(X.begin(), X.end(), ex(0));  // the dipole helper writes into X
+    dipole(a, at(Pa, a), at(Qa, a) - at(Pa, a), 1);
+    dipole(b, at(Pb, b), at(Qb, b) - at(Pb, b), -1);
+    for (ex& x : X) x = c * x;
+    dipole(r, at(Qa, r), wr, 1);
+    dipole(g, at(Pa, g), wg, -1);
     dirs.push_back(X);
   }
   return dirs;

@@ -98,6 +98,20 @@ TEST(BaseParamsCounts, ShippedRobots) {
   }
 }
 
+TEST(BaseParamsCounts, ShippedRobotsAreFullySymbolic) {
+  // every base parameter symbolic in the geometry (no numeric loop coefficients), both gravity
+  // cases; the rounded-angle KR 700 variant is the documented exception (near-degenerate)
+  for (const char* f : {"robots/fourbar.yaml", "robots/parallelogram.yaml", "robots/fourbar_rotating_base.yaml",
+                        "robots/kr700pa.yaml", "robots/mpl800.yaml"}) {
+    const Model m = load_model(source_path(f));
+    for (GravityCase g : {GravityCase::File, GravityCase::General}) {
+      const BaseParameterSet b = symbolic_base_parameters(m, g);
+      EXPECT_TRUE(b.agree) << f;
+      for (const BaseParameter& p : b.parameters) EXPECT_FALSE(p.numeric) << f << ": " << p.name;
+    }
+  }
+}
+
 TEST(BaseParamsFourBar, HandDerivedRegrouping) {
   // Tree rules: M2 moves to link 1 (ZZ1 += AB^2 M2, MX1 += AB M2). Cut joint C: a point mass m at
   // C belongs to the rocker (at DC on its x axis) and to the coupler (at BC): with m = MX3 / DC,
