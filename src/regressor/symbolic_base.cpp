@@ -571,7 +571,8 @@ BaseParameterSet symbolic_base_parameters(const Model& model, GravityCase gravit
       for (const auto& [e, v] : elims)
         if (!is_zero_ex(d[static_cast<size_t>(e)], geo0)) {
           const ex f = d[static_cast<size_t>(e)] / v[static_cast<size_t>(e)];
-          for (size_t k = 0; k < d.size(); ++k) d[k] = GiNaC::normal(d[k] - f * v[k]);
+          for (size_t k = 0; k < d.size(); ++k)
+            if (!v[k].is_zero()) d[k] = GiNaC::normal(d[k] - f * v[k]);  // only the entries v touches
         }
       // eliminate the least preferred surviving position the direction touches
       const std::vector<int> pref = preference_order(model);
@@ -584,7 +585,8 @@ BaseParameterSet symbolic_base_parameters(const Model& model, GravityCase gravit
         }
       if (e < 0) continue;
       const ex f = grouped[static_cast<size_t>(e)] / d[static_cast<size_t>(e)];
-      for (size_t k = 0; k < grouped.size(); ++k) grouped[k] = GiNaC::normal(grouped[k] - f * d[k]);
+      for (size_t k = 0; k < grouped.size(); ++k)
+        if (!d[k].is_zero()) grouped[k] = GiNaC::normal(grouped[k] - f * d[k]);
       grouped[static_cast<size_t>(e)] = 0;
       eliminated.push_back(e);
       elims.push_back({e, d});
