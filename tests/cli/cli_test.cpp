@@ -157,13 +157,7 @@ TEST(Cli, PoseOutsideTheWorkspaceIsANumericalFailure) {
   const fs::path f = write_file("reach.yaml", R"(loopdyn: 1
 name: short four-bar
 constants: {AB: 2, AD: 4.5, BC: 3, DC: 3.2}
-frames:
-  - {id: 1, pred: 0, joint: revolute, active: true, var: phi}
-  - {id: 2, pred: 1, joint: revolute, active: false, var: rho, offset: pi, a: AB}
-  - {id: 3, pred: 0, joint: revolute, active: false, var: eta, a: AD}
-  - {id: 4, pred: 2, joint: revolute, active: false, var: xi, a: BC}
-  - {id: 5, pred: 3, joint: fixed, a: DC, closes: 4}
-reference: {q: [0], passive: {rho: -1.9113404, eta: 2.0579641, xi: 0.8277118}}
+)" + loopdyn::test::kFourBarFrames + R"(reference: {q: [0], passive: {rho: -1.9113404, eta: 2.0579641, xi: 0.8277118}}
 )");
   const CliRun ok = run("check '" + f.string() + "' --json");
   ASSERT_EQ(ok.code, 0) << ok.err;

@@ -101,7 +101,7 @@ double lagrangian(const Model& m, const Eigen::VectorXd& X, const std::vector<do
 class ClosedChain : public loopdyn::test::RobotFileTest {};
 
 TEST_P(ClosedChain, ImplicitAndExplicitProjectionsAgree) {
-  const Model& m = *model;
+  const Model& m = model_;
   if (!m.has_explicit) GTEST_SKIP() << "no explicit form";
   const ParameterSet P = standard_parameters(m);
   std::mt19937_64 rng(2024);
@@ -124,7 +124,7 @@ TEST_P(ClosedChain, ImplicitAndExplicitProjectionsAgree) {
 }
 
 TEST_P(ClosedChain, RegressorAndTermsReproduceTheTorques) {
-  const Model& m = *model;
+  const Model& m = model_;
   const ParameterSet P = standard_parameters(m);
   ASSERT_EQ(static_cast<size_t>(P.values.size()), P.names.size());
   std::mt19937_64 rng(99);
@@ -149,7 +149,7 @@ TEST_P(ClosedChain, RegressorAndTermsReproduceTheTorques) {
 }
 
 TEST_P(ClosedChain, MassMatrixSymmetricPositiveDefiniteWithinLimits) {
-  const Model& m = *model;
+  const Model& m = model_;
   const ParameterSet P = standard_parameters(m);
   std::mt19937_64 rng(3);
   double min_eig = 1e300;
@@ -165,7 +165,7 @@ TEST_P(ClosedChain, MassMatrixSymmetricPositiveDefiniteWithinLimits) {
 }
 
 TEST_P(ClosedChain, EnergyMatchesForwardKinematicsJets) {
-  const Model& m = *model;
+  const Model& m = model_;
   const ParameterSet P = standard_parameters(m);
   std::mt19937_64 rng(17);
   for (int it = 0; it < 100; ++it) {
@@ -184,7 +184,7 @@ TEST_P(ClosedChain, LagrangeEquationsThroughExplicitConstraints) {
   // tau = d/dt dL/dqd1 - dL/dq1 by central differences of L(q1, qd1) (FK-jet energy, explicit
   // q2(q1)). L is quadratic in qd1, so differences in qd1 are exact up to rounding; differences in
   // q1 carry O(eps^2) truncation: eps = 1e-4 gives ~1e-8 relative, rounding ~1e-9, hence 1e-6.
-  const Model& m = *model;
+  const Model& m = model_;
   if (!m.has_explicit) GTEST_SKIP() << "no explicit form";
   const ParameterSet P = standard_parameters(m);
   std::mt19937_64 rng(41);
@@ -219,7 +219,7 @@ TEST_P(ClosedChain, LagrangeEquationsThroughExplicitConstraints) {
 
 TEST_P(ClosedChain, PowerBalanceAlongASimulation) {
   // d(T + U)/dt = qd1' tau (no friction) at every RK4 sample, with dE/dt from FK jets
-  const Model& m = *model;
+  const Model& m = model_;
   const ParameterSet P = standard_parameters(m);
   std::vector<double> q1(m.q_ref.begin(), m.q_ref.begin() + m.n_active);
   std::vector<double> qd1(q1.size(), 0.1);
@@ -252,7 +252,7 @@ TEST_P(ClosedChain, PowerBalanceAlongASimulation) {
 }
 
 TEST_P(ClosedChain, ForwardDynamicsInvertsInverseDynamics) {
-  const Model& m = *model;
+  const Model& m = model_;
   const ParameterSet P = standard_parameters(m);
   std::mt19937_64 rng(8);
   for (int it = 0; it < 50; ++it) {
@@ -362,13 +362,7 @@ TEST(ClosedChainData, InertiaFormsDrivesAndPayload) {
   const std::string head = R"(loopdyn: 1
 gravity: [0, -9.81, 0]
 constants: {AB: 2, AD: 4.5, BC: 3, DC: 4}
-frames:
-  - {id: 1, pred: 0, joint: revolute, active: true, var: phi}
-  - {id: 2, pred: 1, joint: revolute, active: false, var: rho, offset: pi, a: AB}
-  - {id: 3, pred: 0, joint: revolute, active: false, var: eta, a: AD}
-  - {id: 4, pred: 2, joint: revolute, active: false, var: xi, a: BC}
-  - {id: 5, pred: 3, joint: fixed, a: DC, closes: 4}
-reference: {q: [1.5707963267948966], passive: {rho: 2.0999374560, eta: 2.0686823675, xi: 1.5395412383}}
+)" + loopdyn::test::kFourBarFrames + R"(reference: {q: [1.5707963267948966], passive: {rho: 2.0999374560, eta: 2.0686823675, xi: 1.5395412383}}
 bodies:
   - {frame: 3, mass: 70, com: [2.1, 0.04, -0.06], inertia_com: {xx: 0.7, yy: 93.8, zz: 94.1, xy: 0.2, xz: -0.1, yz: 0.03}}
 )";

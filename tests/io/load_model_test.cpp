@@ -34,13 +34,7 @@ constants:
   AD: 4.5
   BC: 3
   DC: 4
-frames:
-  - {id: 1, pred: 0, joint: revolute, active: true, var: phi}
-  - {id: 2, pred: 1, joint: revolute, active: false, var: rho, offset: pi, a: AB}
-  - {id: 3, pred: 0, joint: revolute, active: false, var: eta, a: AD}
-  - {id: 4, pred: 2, joint: revolute, active: false, var: xi, a: BC}
-  - {id: 5, pred: 3, joint: fixed, a: DC, closes: 4}
-bodies:
+)" + kFourBarFrames + R"(bodies:
   - {frame: 1, name: crank, mass: 40, com: [1.0, 0.02, 0.05], inertia_com: {}}
   - {frame: 2, name: coupler, mass: 55, com: [1.45, -0.03, 0.08], inertia_com: {}}
   - {frame: 3, name: rocker, mass: 70, com: [2.1, 0.04, -0.06], inertia_com: {}}
@@ -75,26 +69,16 @@ TEST(LoadModel, MalformedYamlNamesFileLineAndColumn) {
 
 TEST(LoadModel, MalformedYamlFileUsesThePath) {
   const std::string path = source_path("tests/data/bad/malformed.yaml");
-  try {
-    load_model(path);
-    FAIL() << "loaded a malformed file";
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    // yaml-cpp notices the unclosed '[' of gravity (line 4) where the flow sequence would have to
-    // continue: at the ':' of the next key (line 5, column 7)
-    EXPECT_EQ(msg.substr(0, path.size() + 12), path + ":5:7: error:") << msg;
-    EXPECT_NE(msg.find("malformed YAML"), std::string::npos) << msg;
-  }
+  const std::string msg = file_error(path);
+  // yaml-cpp notices the unclosed '[' of gravity (line 4) where the flow sequence would have to
+  // continue: at the ':' of the next key (line 5, column 7)
+  EXPECT_EQ(msg.substr(0, path.size() + 12), path + ":5:7: error:") << msg;
+  EXPECT_NE(msg.find("malformed YAML"), std::string::npos) << msg;
 }
 
 TEST(LoadModel, MissingFileIsAnInputError) {
   const std::string path = source_path("tests/data/bad/does_not_exist.yaml");
-  try {
-    load_model(path);
-    FAIL() << "loaded a missing file";
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "error: cannot open '" + path + "': no such file or not readable");
-  }
+  EXPECT_EQ(file_error(path), "error: cannot open '" + path + "': no such file or not readable");
 }
 
 TEST(LoadModel, NotAMappingOrEmpty) {
@@ -131,17 +115,12 @@ TEST(LoadModel, UnknownFrameKey) {
 
 TEST(LoadModel, UnknownBodyKeyInBlockStyleFile) {
   const std::string path = source_path("tests/data/bad/unknown_body_key.yaml");
-  try {
-    load_model(path);
-    FAIL() << "loaded a body with an unknown key";
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    EXPECT_EQ(msg.substr(0, path.size() + 14), path + ":14:5: error: ") << msg;
-    EXPECT_NE(msg.find("unknown key 'masss' in bodies[0]; allowed keys: frame, name, mass, com, inertia_com, "
-                       "inertia_origin, standard"),
-              std::string::npos)
-        << msg;
-  }
+  const std::string msg = file_error(path);
+  EXPECT_EQ(msg.substr(0, path.size() + 14), path + ":14:5: error: ") << msg;
+  EXPECT_NE(msg.find("unknown key 'masss' in bodies[0]; allowed keys: frame, name, mass, com, inertia_com, "
+                     "inertia_origin, standard"),
+            std::string::npos)
+      << msg;
 }
 
 TEST(LoadModel, UnknownKeysInNestedMappings) {

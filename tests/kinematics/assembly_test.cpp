@@ -31,15 +31,13 @@ namespace fs = std::filesystem;
 // this file's messages print 15 significant digits (hides test::show)
 std::string show(const std::vector<double>& v) { return test::show(v, 15); }
 
-class AssemblyRobot : public testing::TestWithParam<std::string> {
+class AssemblyRobot : public loopdyn::test::RobotFileTest {
  protected:
   void SetUp() override {
-    const std::string path = source_path(GetParam());
-    if (!fs::exists(path)) GTEST_SKIP() << GetParam() << " does not exist (yet)";
-    model_ = load_model(path);
+    RobotFileTest::SetUp();
+    if (IsSkipped()) return;
     if (model_.loops.empty()) GTEST_SKIP() << "open chain";
   }
-  Model model_;
 };
 
 TEST_P(AssemblyRobot, NewtonFromReferenceConverges) {

@@ -43,16 +43,14 @@ struct Agreement {
   int samples = 0, outside = 0, near_singular = 0;
 };
 
-class ExplicitRobot : public testing::TestWithParam<std::string> {
+class ExplicitRobot : public loopdyn::test::RobotFileTest {
  protected:
   void SetUp() override {
-    const std::string path = source_path(GetParam());
-    if (!fs::exists(path)) GTEST_SKIP() << GetParam() << " does not exist (yet)";
-    model_ = load_model(path);
+    RobotFileTest::SetUp();
+    if (IsSkipped()) return;
     if (model_.loops.empty()) GTEST_SKIP() << "open chain";
     if (!model_.has_explicit) GTEST_SKIP() << "no explicit form";
   }
-  Model model_;
 };
 
 TEST_P(ExplicitRobot, ReproducesReference) {

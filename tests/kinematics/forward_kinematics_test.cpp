@@ -162,15 +162,7 @@ TEST(ForwardKinematicsKr700, FrameOriginsMatchTable32) {
 // ---------------------------------------------------------------------------------------------
 // Per robot file
 
-class FkRobot : public testing::TestWithParam<std::string> {
- protected:
-  void SetUp() override {
-    const std::string path = source_path(GetParam());
-    if (!fs::exists(path)) GTEST_SKIP() << GetParam() << " does not exist (yet)";
-    model_ = load_model(path);
-  }
-  Model model_;
-};
+class FkRobot : public loopdyn::test::RobotFileTest {};
 
 TEST_P(FkRobot, MatchesIndependentMdhProduct) {
   const Model& m = model_;

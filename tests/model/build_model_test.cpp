@@ -30,13 +30,7 @@ using namespace loopdyn::test;
 const std::string kFourBar = R"(loopdyn: 1
 name: test four-bar
 constants: {AB: 2, AD: 4.5, BC: 3, DC: 4}
-frames:
-  - {id: 1, pred: 0, joint: revolute, active: true, var: phi}
-  - {id: 2, pred: 1, joint: revolute, active: false, var: rho, offset: pi, a: AB}
-  - {id: 3, pred: 0, joint: revolute, active: false, var: eta, a: AD}
-  - {id: 4, pred: 2, joint: revolute, active: false, var: xi, a: BC}
-  - {id: 5, pred: 3, joint: fixed, a: DC, closes: 4}
-bodies:
+)" + kFourBarFrames + R"(bodies:
   - {frame: 1, name: crank, mass: 40, com: [1.0, 0.02, 0.05], inertia_com: {}}
   - {frame: 2, name: coupler, mass: 55, com: [1.45, -0.03, 0.08], inertia_com: {}}
 reference: {q: [1.5707963267948966], passive: {rho: 2.0999374560, eta: 2.0686823675, xi: 1.5395412383}}
@@ -122,14 +116,9 @@ TEST(BuildModel, LoopThatCanNeverClose) {
 
 TEST(BuildModel, LoopThatCanNeverCloseFromFile) {
   const std::string path = source_path("tests/data/bad/loop_never_closes.yaml");
-  try {
-    load_model(path);
-    FAIL() << "loaded a loop that cannot close";
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    EXPECT_EQ(msg.substr(0, path.size() + 14), path + ":12:5: error: ") << msg;
-    EXPECT_NE(msg.find("can never close"), std::string::npos) << msg;
-  }
+  const std::string msg = file_error(path);
+  EXPECT_EQ(msg.substr(0, path.size() + 14), path + ":12:5: error: ") << msg;
+  EXPECT_NE(msg.find("can never close"), std::string::npos) << msg;
 }
 
 TEST(BuildModel, PassiveCoordinateInNoLoop) {

@@ -23,7 +23,7 @@ using loopdyn::test::source_path;
 class BaseParams : public loopdyn::test::RobotFileTest {};
 
 TEST_P(BaseParams, SymbolicEqualsNumericAndReproducesTheTorques) {
-  const Model& m = *model;
+  const Model& m = model_;
   const ParameterSet P = standard_parameters(m);
   for (GravityCase g : {GravityCase::File, GravityCase::General}) {
     const BaseParameterSet b = symbolic_base_parameters(m, g);
@@ -56,7 +56,7 @@ TEST_P(BaseParams, SymbolicEqualsNumericAndReproducesTheTorques) {
 }
 
 TEST_P(BaseParams, BaseSetDoesNotDependOnTheSampling) {
-  const Model& m = *model;
+  const Model& m = model_;
   for (GravityCase g : {GravityCase::File, GravityCase::General}) {
     NumericBaseOptions a, b;
     a.gravity = b.gravity = g;
@@ -75,7 +75,7 @@ TEST_P(BaseParams, BaseSetDoesNotDependOnTheSampling) {
 TEST_P(BaseParams, GeneralGravityNeedsAtLeastAsManyParameters) {
   NumericBaseOptions f, g;
   g.gravity = GravityCase::General;
-  EXPECT_LE(numeric_base_parameters(*model, f).rank, numeric_base_parameters(*model, g).rank);
+  EXPECT_LE(numeric_base_parameters(model_, f).rank, numeric_base_parameters(model_, g).rank);
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, BaseParams, testing::ValuesIn(robot_files()), param_name);

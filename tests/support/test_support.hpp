@@ -215,18 +215,39 @@ inline std::string place(const std::string& text, const std::string& token, cons
   return std::to_string(line) + ":" + std::to_string(at - line_start + 1);
 }
 
-/// The InputError message of loading `text` (test failure when it loads or throws anything else).
-inline std::string load_error(const std::string& text, const std::string& file = "bad.yaml") {
+/// The frames of the general four-bar of seed Table 2.1 (constants AB, AD, BC, DC), for test
+/// descriptions that vary the rest.
+inline const std::string kFourBarFrames = R"(frames:
+  - {id: 1, pred: 0, joint: revolute, active: true, var: phi}
+  - {id: 2, pred: 1, joint: revolute, active: false, var: rho, offset: pi, a: AB}
+  - {id: 3, pred: 0, joint: revolute, active: false, var: eta, a: AD}
+  - {id: 4, pred: 2, joint: revolute, active: false, var: xi, a: BC}
+  - {id: 5, pred: 3, joint: fixed, a: DC, closes: 4}
+)";
+
+/// The InputError message of `load()` (test failure when it succeeds or throws anything else).
+template <class Load>
+std::string input_error_of(Load&& load, const std::string& what) {
   try {
-    load_model_from_string(text, file);
+    load();
   } catch (const InputError& e) {
     return e.what();
   } catch (const std::exception& e) {
     ADD_FAILURE() << "expected InputError, got another exception: " << e.what();
     return "";
   }
-  ADD_FAILURE() << "expected InputError, but the text loaded:\n" << text;
+  ADD_FAILURE() << "expected InputError, but " << what << " loaded";
   return "";
+}
+
+/// The InputError message of loading `text`.
+inline std::string load_error(const std::string& text, const std::string& file = "bad.yaml") {
+  return input_error_of([&] { load_model_from_string(text, file); }, "the text\n" + text + "\n");
+}
+
+/// The InputError message of loading the file at `path`.
+inline std::string file_error(const std::string& path) {
+  return input_error_of([&] { load_model(path); }, "'" + path + "'");
 }
 
 /// Asserts that loading `text` fails with the one-line message "bad.yaml:WHERE: error: ..."
@@ -241,13 +262,15 @@ inline void expect_error(const std::string& text, const std::string& where, cons
 }
 
 /// Tests parametrized over robot files: loads the model, skips a fixture that is missing.
+/// Derived fixtures that skip further call RobotFileTest::SetUp() first and return if IsSkipped().
 class RobotFileTest : public testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
-    if (!std::filesystem::exists(source_path(GetParam()))) GTEST_SKIP() << "fixture missing";
-    model = std::make_unique<Model>(load_model(source_path(GetParam())));
+    const std::string path = source_path(GetParam());
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << GetParam() << " does not exist (yet)";
+    model_ = load_model(path);
   }
-  std::unique_ptr<Model> model;
+  Model model_;
 };
 
 }  // namespace loopdyn::test
