@@ -42,6 +42,8 @@ std::string near_degenerate_cause(const Model& model) {
                        : cause;
 }
 
+}  // namespace
+
 std::vector<double> sample_active(const Model& m, std::mt19937_64& rng) {
   std::vector<double> q1(static_cast<size_t>(m.n_active));
   for (int i = 0; i < m.n_active; ++i) {
@@ -55,7 +57,6 @@ std::vector<double> sample_active(const Model& m, std::mt19937_64& rng) {
   return q1;
 }
 
-}  // namespace
 
 Eigen::MatrixXd stacked_regressor(const Model& model, GravityCase gravity, int samples, std::uint64_t seed) {
   const int n1 = model.n_active;

@@ -246,11 +246,7 @@ std::vector<std::vector<Pose<double>>> sample_poses(const Model& m, int count) {
   poses.push_back(forward_kinematics(m, m.q_ref));
   std::mt19937_64 rng(4242);
   for (int k = 0; k < count; ++k) {
-    std::vector<double> q1(static_cast<size_t>(m.n_active));
-    for (int i = 0; i < m.n_active; ++i) {
-      const double lo = m.limits[i] ? (*m.limits[i])[0] : -M_PI, hi = m.limits[i] ? (*m.limits[i])[1] : M_PI;
-      q1[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
-    }
+    const std::vector<double> q1 = sample_active(m, rng);
     const std::vector<double> z(q1.size(), 0.0);
     poses.push_back(forward_kinematics(m, closed_state(m, q1, z, z, m.has_explicit ? KinematicsMethod::TE : KinematicsMethod::IC).q));
   }

@@ -12,6 +12,7 @@
 /// Y_b = Y(:, base) and Y_b X_b == Y X.
 
 #include <cstdint>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,9 @@ struct NumericBase {
 
 /// Numeric base parameters of the model's closed-chain regressor (bodies and drives).
 NumericBase numeric_base_parameters(const Model& model, const NumericBaseOptions& options = {});
+
+/// Random active coordinates, uniform within the limits (in [-pi, pi] without limits).
+std::vector<double> sample_active(const Model& model, std::mt19937_64& rng);
 
 /// The regressor stacked at `samples` random states within the limits (rows: n1 per state); for
 /// GravityCase::General the states cycle through three orthogonal gravity directions.
