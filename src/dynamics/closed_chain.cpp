@@ -72,9 +72,9 @@ ClosedState closed_state(const Model& model, const std::vector<double>& q1, cons
       const ExplicitSolution ck = explicit_solution(model, q1, mode, &ek, &zero, &e.q);
       for (int i = 0; i < n; ++i) s.W(i, k) = ck.qd[i];
     }
-    // Wdot qd1 = qdd at qdd1 = 0
-    const ExplicitSolution b = explicit_solution(model, q1, mode, &qd1, &zero, &e.q);
-    s.Wd_qd1 = Eigen::Map<const Eigen::VectorXd>(b.qdd.data(), n);
+    // Wdot qd1 = qdd - W qdd1 (the jets of the first solve already carry qdd)
+    s.Wd_qd1 = Eigen::Map<const Eigen::VectorXd>(e.qdd.data(), n) -
+               s.W * Eigen::Map<const Eigen::VectorXd>(qdd1.data(), n1);
   }
   const Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(qd1.data(), n1);
   const Eigen::VectorXd a = Eigen::Map<const Eigen::VectorXd>(qdd1.data(), n1);
