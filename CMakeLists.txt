@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(loopdyn VERSION 0.1.0 LANGUAGES CXX)
+project(loopdyn VERSION 0.1.0 LANGUAGES CXX C)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -9,6 +9,8 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(LOOPDYN_BUILD_TESTS "Build the GoogleTest suite" ON)
+include(cmake/LoopdynCodegen.cmake)
+
 option(LOOPDYN_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -28,6 +30,9 @@ add_library(loopdyn
   src/dynamics/closed_chain.cpp
   src/regressor/numeric_base.cpp
   src/regressor/symbolic_base.cpp
+  src/codegen/expr.cpp
+  src/codegen/emit.cpp
+  src/codegen/generate.cpp
 )
 add_library(loopdyn::loopdyn ALIAS loopdyn)
 target_include_directories(loopdyn PUBLIC
@@ -35,8 +40,9 @@ target_include_directories(loopdyn PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(loopdyn PUBLIC Eigen3::Eigen PkgConfig::GINAC fmt::fmt PRIVATE yaml-cpp)
 target_compile_options(loopdyn PRIVATE -Wall -Wextra)
+target_compile_definitions(loopdyn PRIVATE LOOPDYN_VERSION_STRING="${PROJECT_VERSION}")
 
-add_executable(loopdyn_cli tools/loopdyn.cpp tools/report.cpp)
+add_executable(loopdyn_cli tools/loopdyn.cpp tools/report.cpp tools/codegen_command.cpp)
 set_target_properties(loopdyn_cli PROPERTIES OUTPUT_NAME loopdyn)
 target_link_libraries(loopdyn_cli PRIVATE loopdyn nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_options(loopdyn_cli PRIVATE -Wall -Wextra)

@@ -22,6 +22,7 @@
 #include "loopdyn/kinematics/assembly.hpp"
 #include "loopdyn/kinematics/explicit_constraints.hpp"
 #include "loopdyn/kinematics/implicit_constraints.hpp"
+#include "codegen_command.hpp"
 #include "report.hpp"
 
 using nlohmann::json;
@@ -613,6 +614,21 @@ int main(int argc, char** argv) {
   bp->add_option("--gravity", gravity_case, "file (the description's gravity) or general (any direction)");
   bp->add_option("--method", base_method, "numeric, symbolic or both (default both)");
 
+  CodegenArgs cg;
+  CLI::App* gen = app.add_subcommand(
+      "codegen", "Generate code for the minimal-parameter model: feedforward tau = Y_b xb, regressor Y_b, M, c, g, "
+                 "passive kinematics and the standard-to-base map, as C99, IEC 61131-3 Structured Text or Octave");
+  gen->add_option("ROBOT", cg.file, "description file (YAML, see docs/format.md)")->required();
+  gen->add_option("--lang", cg.lang, "c (header + source per function), st (FUNCTION_BLOCK per function), octave "
+                                     "(function file per function) or all (default c)");
+  gen->add_option("--out", cg.out, "directory for the files (created when missing)")->required();
+  gen->add_option("--name", cg.name, "prefix of the generated names (default: the file's base name)");
+  gen->add_flag("--real32", cg.real32, "single precision (float / REAL) instead of double / LREAL");
+  gen->add_option("--loops", cg.loops, "formulation per loop: identities, circles or implicit, comma-separated (one "
+                                       "value for all loops); default: the cheapest feedforward");
+  gen->add_flag("--force", cg.force, "overwrite files that loopdyn did not generate (its own are always regenerated)");
+  gen->add_flag("--json", cg.as_json, "machine-readable output (op counts under 'ops')");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -633,6 +649,7 @@ int main(int argc, char** argv) {
     if (inv->parsed()) return run_invdyn(file, q, qd, qdd, method, terms, as_json);
     if (reg->parsed()) return run_regressor(file, q, qd, qdd, method, as_json);
     if (bp->parsed()) return run_base_params(file, gravity_case, base_method, as_json);
+    if (gen->parsed()) return run_codegen(cg);
   } catch (const loopdyn::InputError& e) {
     std::cerr << e.what() << "\n";
     return 2;

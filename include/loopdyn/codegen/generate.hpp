@@ -1,0 +1,68 @@
+#pragma once
+/// \file generate.hpp
+/// Code generation for the minimal-parameter model: the closed-chain algorithms of loopdyn,
+/// traced on the symbolic scalar (expr.hpp), as straight-line programs (program.hpp).
+///
+/// The programs run the same templated code as the numeric library: the explicit loop
+/// solution (detail::solve_triangle, detail::solve_parallelogram), forward kinematics and the
+/// implicit residual on Jet2<Sym> (rates), and the RNEA / tree regressor on Sym, projected with
+/// W = dq/dq1. The base parameters enter the RNEA directly: with X = (xb at the base columns,
+/// 0 elsewhere), Y X = Y_b xb, so the feedforward never forms Y_b.
+///
+/// Per loop, the passive positions, rates and W come from one of
+///   identities: a parallelogram's affine identities (rates are integer combinations);
+///   circles:    circle intersection, rates by exact jets of it (theta' = c s' - s c');
+///   implicit:   positions as above, rates from h(q) = 0: J_u qd_u = -J_k qd_k and
+///               J_u qdd_u = -(J_k qdd_k + Jdot qd), J_u inverted by its adjugate.
+/// By default every combination is traced and the one with the fewest additions and
+/// multiplications in the feedforward is used; the counts of all uniform variants are kept.
+
+#include <string>
+#include <vector>
+
+#include "loopdyn/codegen/program.hpp"
+#include "loopdyn/regressor/symbolic_base.hpp"
+
+namespace loopdyn::codegen {
+
+enum class LoopMethod { Identities, Circles, Implicit };
+
+/// "identities", "circles", "implicit".
+const char* loop_method_name(LoopMethod m);
+
+struct CodegenOptions {
+  /// Formulation per loop (model.loops order); empty: the cheapest feedforward.
+  std::vector<LoopMethod> loops;
+  /// The base parameters to use (from symbolic_base_parameters of the same model, file
+  /// gravity); computed when null.
+  const BaseParameterSet* base = nullptr;
+};
+
+/// Operation counts of one formulation.
+struct Variant {
+  std::string name;  ///< "identities", "circles", "implicit", or "mixed"
+  std::vector<LoopMethod> loops;
+  OpCount feedforward, regressor;
+};
+
+struct GeneratedCode {
+  /// feedforward, regressor, mass, coriolis, gravity, passive, base_parameters (in this order).
+  std::vector<Program> programs;
+  std::vector<LoopMethod> loops;  ///< the formulation of the programs
+  std::vector<Variant> variants;  ///< uniform formulations (those available) and the one used
+  BaseParameterSet base;          ///< the base parameters (xb order = base.parameters)
+  std::vector<double> base_values;  ///< xb with the file's inertial data
+  int combinations = 0;           ///< formulations traced to choose the cheapest
+
+  const Program& program(const std::string& function) const;
+};
+
+/// `model` as loaded (parallelograms with identities) and `circles`, the same description loaded
+/// with BuildOptions{parallelogram_identities = false} (the circle plans of parallelograms).
+/// Throws InputError when a loop has no explicit solution of its positions.
+GeneratedCode generate_code(const Model& model, const Model& circles, const CodegenOptions& options = {});
+
+/// Loads the description twice (both plans) and generates.
+GeneratedCode generate_code(const std::string& path, const CodegenOptions& options = {});
+
+}  // namespace loopdyn::codegen

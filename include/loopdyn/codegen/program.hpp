@@ -1,0 +1,73 @@
+#pragma once
+/// \file program.hpp
+/// Straight-line programs: the traced graph with named input and output arrays, their
+/// operation counts, numeric evaluation, and printing as C99, IEC 61131-3 Structured Text and
+/// Octave/MATLAB.
+///
+/// A program is printed in node order (operands before results). Only nodes that an output
+/// depends on are printed. A result used more than once, or an output, gets a temporary
+/// (t1, t2, ...); a result used once is written inline into its user while the expression stays
+/// short. Operation counts are taken over the printed nodes, so they are the operations the
+/// generated code executes: add (+, - and sign changes), mul, div, and function calls (sin, cos,
+/// sqrt, atan2, sign).
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "loopdyn/codegen/expr.hpp"
+
+namespace loopdyn::codegen {
+
+struct OpCount {
+  int add = 0, mul = 0, div = 0, fcn = 0;
+  int sin = 0, cos = 0, sqrt = 0, atan2 = 0, sign = 0;  ///< the function calls by kind
+  int add_mul() const { return add + mul; }
+  int total() const { return add + mul + div + fcn; }
+};
+
+/// A named array of a program's interface. Matrices (cols > 1) are row-major.
+struct ArraySpec {
+  std::string name;
+  int rows = 0, cols = 1;
+  std::string doc;  ///< one line: meaning, order, units
+  int size() const { return rows * cols; }
+};
+
+struct Program {
+  std::string function;  ///< e.g. "feedforward" (the generated name is <id>_<function>)
+  std::string doc;       ///< what it computes, one paragraph
+  std::vector<ArraySpec> inputs;   ///< the graph's input arrays, in order
+  std::vector<ArraySpec> outputs;
+  std::vector<std::vector<int>> output_nodes;  ///< per output, size() node ids (row-major)
+  std::shared_ptr<const Graph> graph;
+};
+
+OpCount count_ops(const Program& p);
+
+/// Evaluates the program in double precision (inputs in the order of p.inputs); returns the
+/// outputs in the order of p.outputs.
+std::vector<std::vector<double>> evaluate(const Program& p, const std::vector<std::vector<double>>& inputs);
+
+struct EmitOptions {
+  std::string id;        ///< prefix of the generated names (a C and IEC identifier)
+  bool real32 = false;   ///< float / REAL instead of double / LREAL
+  std::string banner;    ///< comment lines at the top (model, version, base-parameter order)
+};
+
+/// The first line of every generated file (also how loopdyn recognises its own files).
+std::string generated_marker();
+
+/// C99: header (<id>_<function>.h) and source (<id>_<function>.c).
+std::string emit_c_header(const Program& p, const EmitOptions& o);
+std::string emit_c_source(const Program& p, const EmitOptions& o);
+/// IEC 61131-3 (3rd edition) Structured Text: FUNCTION_BLOCK FB_<ID>_<FUNCTION>.
+std::string emit_st(const Program& p, const EmitOptions& o);
+/// Octave/MATLAB function file <id>_<function>.m.
+std::string emit_octave(const Program& p, const EmitOptions& o);
+
+/// Whether `id` can name generated code: [A-Za-z][A-Za-z0-9_]*, no "__", no trailing "_"
+/// (IEC 61131-3 identifiers), not longer than 40 characters. Returns the reason, or "".
+std::string identifier_problem(const std::string& id);
+
+}  // namespace loopdyn::codegen

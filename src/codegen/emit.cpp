@@ -1,0 +1,416 @@
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <functional>
+#include <sstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "loopdyn/codegen/program.hpp"
+
+namespace loopdyn::codegen {
+
+namespace {
+
+enum class Target { C, ST, Octave };
+
+bool is_op(Op op) { return op != Op::Const && op != Op::Input; }
+
+/// Which nodes are printed and how: reachable from the outputs; a temporary for results used
+/// twice or more, for sign/atan2 (statement forms in ST) and their operands, and when an inline
+/// expression would grow beyond kMaxInline operations.
+struct Schedule {
+  std::vector<char> reachable;
+  std::vector<int> uses;
+  std::vector<int> temp;   ///< 1-based temporary number, 0 = inline
+  std::vector<int> order;  ///< nodes with a temporary, in definition order
+};
+
+constexpr int kMaxInline = 10;
+
+Schedule schedule(const Program& p) {
+  const auto& nodes = p.graph->nodes();
+  const size_t nn = nodes.size();
+  Schedule s;
+  s.reachable.assign(nn, 0);
+  s.uses.assign(nn, 0);
+  s.temp.assign(nn, 0);
+  for (const auto& out : p.output_nodes)
+    for (int id : out) {
+      s.reachable[static_cast<size_t>(id)] = 1;
+      ++s.uses[static_cast<size_t>(id)];
+    }
+  for (size_t i = nn; i-- > 0;) {
+    if (!s.reachable[i] || !is_op(nodes[i].op)) continue;
+    for (int o : {nodes[i].a, nodes[i].b})
+      if (o >= 0) {
+        s.reachable[static_cast<size_t>(o)] = 1;
+        ++s.uses[static_cast<size_t>(o)];
+      }
+  }
+  std::vector<char> atom_operand(nn, 0);  // operands of statement-form ops must be atoms
+  for (size_t i = 0; i < nn; ++i)
+    if (s.reachable[i] && (nodes[i].op == Op::Sign || nodes[i].op == Op::Atan2))
+      for (int o : {nodes[i].a, nodes[i].b})
+        if (o >= 0) atom_operand[static_cast<size_t>(o)] = 1;
+  std::vector<int> size(nn, 0);
+  int next = 0;
+  for (size_t i = 0; i < nn; ++i) {
+    if (!s.reachable[i] || !is_op(nodes[i].op)) continue;
+    int sz = 1;
+    for (int o : {nodes[i].a, nodes[i].b})
+      if (o >= 0 && is_op(nodes[static_cast<size_t>(o)].op) && !s.temp[static_cast<size_t>(o)])
+        sz += size[static_cast<size_t>(o)];
+    size[i] = sz;
+    const bool stmt = nodes[i].op == Op::Sign || nodes[i].op == Op::Atan2;
+    if (s.uses[i] >= 2 || stmt || atom_operand[i] || sz > kMaxInline) {
+      s.temp[i] = ++next;
+      s.order.push_back(static_cast<int>(i));
+    }
+  }
+  return s;
+}
+
+std::string literal(double v, bool real32, Target t) {
+  if (!std::isfinite(v)) throw std::runtime_error(fmt::format("code generation: non-finite constant {}", v));
+  std::string s = real32 ? fmt::format("{}", static_cast<float>(v)) : fmt::format("{}", v);
+  std::string mant = s, expo;
+  const auto e = s.find_first_of("eE");
+  if (e != std::string::npos) {
+    mant = s.substr(0, e);
+    expo = s.substr(e + 1);
+  }
+  if (mant.find('.') == std::string::npos) mant += ".0";
+  std::string r = mant;
+  if (!expo.empty()) {
+    // IEC 61131-3 real_literal: digits '.' digits [('E'|'e') ['+'|'-'] digits]
+    r += (t == Target::ST ? "E" : "e") + expo;
+  }
+  if (t == Target::C && real32) r += "f";
+  return r;
+}
+
+struct Printer {
+  const Program& p;
+  const Schedule& s;
+  Target t;
+  bool real32;
+
+  const Node& nd(int id) const { return p.graph->node(id); }
+
+  std::string element(int array, int index, bool output) const {
+    const std::vector<ArraySpec>& specs = output ? p.outputs : p.inputs;
+    const ArraySpec& a = specs[static_cast<size_t>(array)];
+    const int r = index / a.cols, c = index % a.cols;
+    if (t == Target::C) return fmt::format("{}[{}]", a.name, index);
+    if (a.cols == 1) return t == Target::ST ? fmt::format("{}[{}]", a.name, r + 1) : fmt::format("{}({})", a.name, r + 1);
+    return t == Target::ST ? fmt::format("{}[{}, {}]", a.name, r + 1, c + 1)
+                           : fmt::format("{}({}, {})", a.name, r + 1, c + 1);
+  }
+
+  std::string fn(const char* name) const {
+    std::string n = name;
+    if (t == Target::ST) {
+      std::transform(n.begin(), n.end(), n.begin(), [](unsigned char ch) { return std::toupper(ch); });
+      return n;
+    }
+    if (t == Target::C && real32) n += "f";
+    return n;
+  }
+
+  /// The expression of node id as an operand (temporary name when it has one).
+  std::string ref(int id, bool top) const {
+    const Node& n = nd(id);
+    if (n.op == Op::Const) {
+      const std::string l = literal(n.c, real32, t);
+      return (n.c < 0 && !top) ? "(" + l + ")" : l;
+    }
+    if (n.op == Op::Input) {
+      const InputRef& in = p.graph->inputs()[static_cast<size_t>(n.input)];
+      return element(in.array, in.index, false);
+    }
+    if (s.temp[static_cast<size_t>(id)]) return fmt::format("t{}", s.temp[static_cast<size_t>(id)]);
+    return def(id, top);
+  }
+
+  /// The defining expression of an operation node.
+  std::string def(int id, bool top) const {
+    const Node& n = nd(id);
+    auto bin = [&](const char* o) {
+      const std::string e = ref(n.a, false) + " " + o + " " + ref(n.b, false);
+      return top ? e : "(" + e + ")";
+    };
+    switch (n.op) {
+      case Op::Add: return bin("+");
+      case Op::Sub: return bin("-");
+      case Op::Mul: return bin("*");
+      case Op::Div: return bin("/");
+      case Op::Neg: return top ? "-" + ref(n.a, false) : "(-" + ref(n.a, false) + ")";
+      case Op::Sin: return fn("sin") + "(" + ref(n.a, true) + ")";
+      case Op::Cos: return fn("cos") + "(" + ref(n.a, true) + ")";
+      case Op::Sqrt: return fn("sqrt") + "(" + ref(n.a, true) + ")";
+      case Op::Atan2:
+        if (t == Target::ST) throw std::logic_error("atan2 is a statement in ST");
+        return fn("atan2") + "(" + ref(n.a, true) + ", " + ref(n.b, true) + ")";
+      case Op::Sign:
+        if (t == Target::ST) throw std::logic_error("sign is a statement in ST");
+        if (t == Target::Octave) return "sign(" + ref(n.a, true) + ")";
+        return fmt::format("({})(({} > 0) - ({} < 0))", real32 ? "float" : "double", ref(n.a, true), ref(n.a, true));
+      default: throw std::logic_error("not an operation");
+    }
+  }
+
+  /// Statements of the body (temporaries, then outputs), each line indented by `ind`.
+  std::string body(const std::string& ind) const {
+    std::string out;
+    const char* assign = t == Target::ST ? " := " : " = ";
+    const std::string type = real32 ? "float" : "double";
+    for (int id : s.order) {
+      const Node& n = nd(id);
+      const std::string name = fmt::format("t{}", s.temp[static_cast<size_t>(id)]);
+      if (t == Target::ST && n.op == Op::Sign) {
+        const std::string a = ref(n.a, true);
+        out += fmt::format("{}IF {} > 0.0 THEN {} := 1.0; ELSIF {} < 0.0 THEN {} := -1.0; ELSE {} := 0.0; END_IF;\n", ind,
+                           a, name, a, name, name);
+        continue;
+      }
+      if (t == Target::ST && n.op == Op::Atan2) {
+        // ATAN2 is not an IEC 61131-3 standard function: quadrants from ATAN (the standard one)
+        const std::string y = ref(n.a, true), x = ref(n.b, true);
+        const std::string pi = literal(M_PI, real32, t), hpi = literal(M_PI / 2, real32, t);
+        out += fmt::format("{}IF {} > 0.0 THEN {} := ATAN({} / {});\n", ind, x, name, y, x);
+        out += fmt::format("{}ELSIF {} < 0.0 AND {} >= 0.0 THEN {} := ATAN({} / {}) + {};\n", ind, x, y, name, y, x, pi);
+        out += fmt::format("{}ELSIF {} < 0.0 THEN {} := ATAN({} / {}) - {};\n", ind, x, name, y, x, pi);
+        out += fmt::format("{}ELSIF {} > 0.0 THEN {} := {};\n", ind, y, name, hpi);
+        out += fmt::format("{}ELSIF {} < 0.0 THEN {} := -{};\n", ind, y, name, hpi);
+        out += fmt::format("{}ELSE {} := 0.0;\n{}END_IF;\n", ind, name, ind);
+        continue;
+      }
+      const std::string decl = t == Target::C ? "const " + type + " " : "";
+      out += ind + decl + name + assign + def(id, true) + ";\n";
+    }
+    for (size_t o = 0; o < p.outputs.size(); ++o)
+      for (size_t k = 0; k < p.output_nodes[o].size(); ++k)
+        out += ind + element(static_cast<int>(o), static_cast<int>(k), true) + assign +
+               ref(p.output_nodes[o][k], true) + ";\n";
+    return out;
+  }
+};
+
+std::string upper(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char ch) { return std::toupper(ch); });
+  return s;
+}
+
+std::string commented(const std::string& text, const std::string& open, const std::string& close) {
+  std::string out;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    // a comment terminator inside the text would end the comment early
+    for (const std::string& bad : std::initializer_list<std::string>{"*/", "*)", "(*"}) {
+      size_t pos;
+      while ((pos = line.find(bad)) != std::string::npos) line.replace(pos, bad.size(), bad[0] == '*' ? "* " : "( ");
+    }
+    out += open + line + close + "\n";
+  }
+  return out;
+}
+
+std::string interface_doc(const Program& p, bool real32, Target t) {
+  std::string d = p.doc + "\n";
+  auto dims = [&](const ArraySpec& a) {
+    if (a.cols == 1) return fmt::format("[{}]", a.rows);
+    return t == Target::C ? fmt::format("[{}] ({} x {}, row-major: [i*{} + j])", a.size(), a.rows, a.cols, a.cols)
+                          : fmt::format("[{} x {}]", a.rows, a.cols);
+  };
+  d += "Inputs:\n";
+  for (const ArraySpec& a : p.inputs) d += fmt::format("  {}{}: {}\n", a.name, dims(a), a.doc);
+  d += "Outputs:\n";
+  for (const ArraySpec& a : p.outputs) d += fmt::format("  {}{}: {}\n", a.name, dims(a), a.doc);
+  d += fmt::format("Arithmetic: {}.\n", real32 ? "single precision (--real32)" : "double precision");
+  return d;
+}
+
+std::vector<char> used_arrays(const Program& p, const Schedule& s) {
+  std::vector<char> used(p.inputs.size(), 0);
+  const auto& nodes = p.graph->nodes();
+  for (size_t i = 0; i < nodes.size(); ++i)
+    if (s.reachable[i] && nodes[i].op == Op::Input)
+      used[static_cast<size_t>(p.graph->inputs()[static_cast<size_t>(nodes[i].input)].array)] = 1;
+  return used;
+}
+
+std::string c_signature(const Program& p, const EmitOptions& o) {
+  const std::string type = o.real32 ? "float" : "double";
+  std::string sig = fmt::format("void {}_{}(", o.id, p.function);
+  bool first = true;
+  for (const ArraySpec& a : p.inputs) {
+    sig += fmt::format("{}const {} {}[]", first ? "" : ", ", type, a.name);
+    first = false;
+  }
+  for (const ArraySpec& a : p.outputs) {
+    sig += fmt::format("{}{} {}[]", first ? "" : ", ", type, a.name);
+    first = false;
+  }
+  return sig + ")";
+}
+
+}  // namespace
+
+std::string generated_marker() {
+  return "Generated by loopdyn " LOOPDYN_VERSION_STRING " (loopdyn codegen); do not edit, regenerate instead.";
+}
+
+OpCount count_ops(const Program& p) {
+  const Schedule s = schedule(p);
+  OpCount c;
+  const auto& nodes = p.graph->nodes();
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    if (!s.reachable[i]) continue;
+    switch (nodes[i].op) {
+      case Op::Add: case Op::Sub: case Op::Neg: ++c.add; break;
+      case Op::Mul: ++c.mul; break;
+      case Op::Div: ++c.div; break;
+      case Op::Sin: ++c.fcn; ++c.sin; break;
+      case Op::Cos: ++c.fcn; ++c.cos; break;
+      case Op::Sqrt: ++c.fcn; ++c.sqrt; break;
+      case Op::Atan2: ++c.fcn; ++c.atan2; break;
+      case Op::Sign: ++c.fcn; ++c.sign; break;
+      default: break;
+    }
+  }
+  return c;
+}
+
+std::vector<std::vector<double>> evaluate(const Program& p, const std::vector<std::vector<double>>& inputs) {
+  if (inputs.size() != p.inputs.size())
+    throw std::invalid_argument(fmt::format("{}: {} input arrays given, {} expected", p.function, inputs.size(),
+                                            p.inputs.size()));
+  for (size_t a = 0; a < inputs.size(); ++a)
+    if (static_cast<int>(inputs[a].size()) != p.inputs[a].size())
+      throw std::invalid_argument(fmt::format("{}: input {} has {} entries, {} expected", p.function, p.inputs[a].name,
+                                              inputs[a].size(), p.inputs[a].size()));
+  const auto& nodes = p.graph->nodes();
+  std::vector<double> v(nodes.size(), 0.0);
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    const Node& n = nodes[i];
+    const double a = n.a >= 0 ? v[static_cast<size_t>(n.a)] : 0, b = n.b >= 0 ? v[static_cast<size_t>(n.b)] : 0;
+    switch (n.op) {
+      case Op::Const: v[i] = n.c; break;
+      case Op::Input: {
+        const InputRef& in = p.graph->inputs()[static_cast<size_t>(n.input)];
+        v[i] = inputs[static_cast<size_t>(in.array)][static_cast<size_t>(in.index)];
+        break;
+      }
+      case Op::Add: v[i] = a + b; break;
+      case Op::Sub: v[i] = a - b; break;
+      case Op::Mul: v[i] = a * b; break;
+      case Op::Div: v[i] = a / b; break;
+      case Op::Neg: v[i] = -a; break;
+      case Op::Sin: v[i] = std::sin(a); break;
+      case Op::Cos: v[i] = std::cos(a); break;
+      case Op::Sqrt: v[i] = std::sqrt(a); break;
+      case Op::Atan2: v[i] = std::atan2(a, b); break;
+      case Op::Sign: v[i] = a > 0 ? 1.0 : (a < 0 ? -1.0 : 0.0); break;
+    }
+  }
+  std::vector<std::vector<double>> out;
+  for (const auto& o : p.output_nodes) {
+    out.emplace_back();
+    for (int id : o) out.back().push_back(v[static_cast<size_t>(id)]);
+  }
+  return out;
+}
+
+std::string emit_c_header(const Program& p, const EmitOptions& o) {
+  const std::string guard = upper(o.id + "_" + p.function) + "_H";
+  std::string h = "/* " + generated_marker() + " */\n";
+  h += commented(o.banner, "/* ", " */");
+  h += fmt::format("#ifndef {0}\n#define {0}\n\n#ifdef __cplusplus\nextern \"C\" {{\n#endif\n\n", guard);
+  h += commented(interface_doc(p, o.real32, Target::C), "/* ", " */");
+  h += c_signature(p, o) + ";\n\n#ifdef __cplusplus\n}\n#endif\n\n#endif\n";
+  return h;
+}
+
+std::string emit_c_source(const Program& p, const EmitOptions& o) {
+  const Schedule s = schedule(p);
+  const Printer pr{p, s, Target::C, o.real32};
+  std::string c = "/* " + generated_marker() + " */\n";
+  c += fmt::format("#include <math.h>\n\n#include \"{}_{}.h\"\n\n", o.id, p.function);
+  c += c_signature(p, o) + " {\n";
+  const auto used = used_arrays(p, s);
+  for (size_t a = 0; a < p.inputs.size(); ++a)
+    if (!used[a]) c += fmt::format("  (void){};\n", p.inputs[a].name);
+  c += pr.body("  ");
+  c += "}\n";
+  return c;
+}
+
+std::string emit_st(const Program& p, const EmitOptions& o) {
+  const Schedule s = schedule(p);
+  const Printer pr{p, s, Target::ST, o.real32};
+  const std::string type = o.real32 ? "REAL" : "LREAL";
+  std::string st = "(* " + generated_marker() + " *)\n";
+  st += commented(o.banner, "(* ", " *)");
+  st += commented(interface_doc(p, o.real32, Target::ST), "(* ", " *)");
+  st += fmt::format("FUNCTION_BLOCK FB_{}_{}\n", upper(o.id), upper(p.function));
+  auto decl = [&](const ArraySpec& a) {
+    const std::string dims = a.cols == 1 ? fmt::format("1..{}", a.rows) : fmt::format("1..{}, 1..{}", a.rows, a.cols);
+    std::string doc = a.doc;
+    for (const std::string& bad : std::initializer_list<std::string>{"*)", "(*"}) {
+      size_t pos;
+      while ((pos = doc.find(bad)) != std::string::npos) doc.replace(pos, bad.size(), bad[0] == '*' ? "* " : "( ");
+    }
+    return fmt::format("  {} : ARRAY[{}] OF {}; (* {} *)\n", a.name, dims, type, doc);
+  };
+  st += "VAR_INPUT\n";
+  for (const ArraySpec& a : p.inputs) st += decl(a);
+  st += "END_VAR\nVAR_OUTPUT\n";
+  for (const ArraySpec& a : p.outputs) st += decl(a);
+  st += "END_VAR\n";
+  if (!s.order.empty()) {
+    st += "VAR_TEMP\n";
+    for (size_t k = 0; k < s.order.size(); k += 12) {
+      std::string line = "  ";
+      for (size_t j = k; j < std::min(s.order.size(), k + 12); ++j)
+        line += fmt::format("{}t{}", j == k ? "" : ", ", s.temp[static_cast<size_t>(s.order[j])]);
+      st += line + " : " + type + ";\n";
+    }
+    st += "END_VAR\n";
+  }
+  st += pr.body("  ");
+  st += "END_FUNCTION_BLOCK\n";
+  return st;
+}
+
+std::string emit_octave(const Program& p, const EmitOptions& o) {
+  const Schedule s = schedule(p);
+  const Printer pr{p, s, Target::Octave, false};
+  std::string m = "% " + generated_marker() + "\n";
+  std::string outs, ins;
+  for (size_t k = 0; k < p.outputs.size(); ++k) outs += (k ? ", " : "") + p.outputs[k].name;
+  for (size_t k = 0; k < p.inputs.size(); ++k) ins += (k ? ", " : "") + p.inputs[k].name;
+  m += fmt::format("function [{}] = {}_{}({})\n", outs, o.id, p.function, ins);
+  m += commented(o.banner, "% ", "");
+  m += commented(interface_doc(p, false, Target::Octave), "% ", "");
+  for (const ArraySpec& a : p.outputs) m += fmt::format("  {} = zeros({}, {});\n", a.name, a.rows, a.cols);
+  m += pr.body("  ");
+  m += "end\n";
+  return m;
+}
+
+std::string identifier_problem(const std::string& id) {
+  if (id.empty()) return "it is empty";
+  if (id.size() > 40) return "it is longer than 40 characters";
+  if (!std::isalpha(static_cast<unsigned char>(id[0]))) return "it must start with a letter";
+  for (char ch : id)
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_')
+      return fmt::format("'{}' is not allowed (letters, digits and '_' only)", ch);
+  if (id.find("__") != std::string::npos) return "IEC 61131-3 identifiers cannot contain \"__\"";
+  if (id.back() == '_') return "IEC 61131-3 identifiers cannot end with '_'";
+  return "";
+}
+
+}  // namespace loopdyn::codegen

@@ -1,0 +1,644 @@
+#include "loopdyn/codegen/generate.hpp"
+
+#include <cmath>
+#include <functional>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "loopdyn/dynamics/closed_chain.hpp"
+#include "loopdyn/dynamics/rnea.hpp"
+#include "loopdyn/io/load_model.hpp"
+#include "loopdyn/kinematics/explicit_constraints.hpp"
+#include "loopdyn/kinematics/implicit_constraints.hpp"
+#include "loopdyn/math/jet.hpp"
+
+namespace loopdyn::codegen {
+
+const char* loop_method_name(LoopMethod m) {
+  switch (m) {
+    case LoopMethod::Identities: return "identities";
+    case LoopMethod::Circles: return "circles";
+    default: return "implicit";
+  }
+}
+
+const Program& GeneratedCode::program(const std::string& function) const {
+  for (const Program& p : programs)
+    if (p.function == function) return p;
+  throw std::out_of_range("no generated function '" + function + "'");
+}
+
+namespace {
+
+using J = Jet2<Sym>;
+using Vec = std::vector<Sym>;
+
+/// A direction of differentiation through the loops: d1, d2 per coordinate (time derivatives
+/// along a trajectory, or d1 = column k of W with d2 = 0).
+struct Channel {
+  Vec d1, d2;
+};
+
+/// The closed-chain kinematics, traced.
+struct Kinematics {
+  CoordState<Sym> st;  ///< positions ((c, s) of revolute coordinates)
+  Vec angle;           ///< coordinate values (passive angles: see passive_angle)
+  std::vector<Channel> channels;
+};
+
+class Tracer {
+ public:
+  Tracer(const Model& m, const Model& circles, std::vector<LoopMethod> methods)
+      : m_(m), circles_(circles), methods_(std::move(methods)) {}
+
+  /// Solves the loops for the positions and for each channel (d1, d2 of the active
+  /// coordinates given; the passive ones are filled in).
+  Kinematics kinematics(const Vec& q1, std::vector<Channel> channels) const {
+    const int n1 = m_.n_active, n = m_.n();
+    Kinematics k;
+    k.st.resize(static_cast<size_t>(n));
+    k.angle.resize(static_cast<size_t>(n));
+    for (int i = 0; i < n1; ++i) {
+      k.st[i].x = q1[i];
+      k.angle[i] = q1[i];
+      if (m_.is_revolute(i)) {
+        k.st[i].c = cos(q1[i]);
+        k.st[i].s = sin(q1[i]);
+      }
+    }
+    for (Channel& c : channels) {
+      c.d1.resize(static_cast<size_t>(n));
+      c.d2.resize(static_cast<size_t>(n));
+    }
+    for (int li : m_.explicit_order) {
+      const Loop& loop = m_.loops[static_cast<size_t>(li)];
+      const LoopMethod method = methods_[static_cast<size_t>(li)];
+      const bool identities = method == LoopMethod::Identities;
+      const Loop& geometry = triangle_loop(li, identities);
+      if (geometry.plan.kind == ExplicitPlan::Kind::Parallelogram) {
+        detail::solve_parallelogram(geometry, k.st, ExplicitMode::TE);
+        for (size_t u = 0; u < geometry.plan.unknown_coords.size(); ++u) {
+          const int cu = geometry.plan.unknown_coords[u];
+          Sym x = Sym(geometry.plan.c[u]);
+          for (size_t j = 0; j < geometry.plan.known_coords.size(); ++j)
+            x = x + Sym(static_cast<double>(geometry.plan.S[u][j])) * k.angle[geometry.plan.known_coords[j]];
+          k.angle[cu] = x;
+        }
+      } else {
+        detail::solve_triangle(m_, geometry, k.st);
+        for (int cu : loop.solves) k.angle[cu] = passive_angle(cu, k.st[cu]);
+      }
+      for (Channel& c : channels) {
+        if (method == LoopMethod::Implicit) implicit_rates(loop, k.st, c);
+        else if (geometry.plan.kind == ExplicitPlan::Kind::Parallelogram) identity_rates(geometry, c);
+        else circle_rates(geometry, k.st, c);
+      }
+    }
+    k.channels = std::move(channels);
+    return k;
+  }
+
+ private:
+  /// The loop with the plan the method needs (a parallelogram's circle plan comes from the
+  /// model built without identities).
+  const Loop& triangle_loop(int li, bool identities) const {
+    const Loop& l = m_.loops[static_cast<size_t>(li)];
+    if (identities || l.plan.kind != ExplicitPlan::Kind::Parallelogram) return l;
+    return circles_.loops[static_cast<size_t>(li)];
+  }
+
+  /// The angle of a passive revolute joint solved by intersection, within pi of its reference
+  /// value: q_ref + atan2(sin(q - q_ref), cos(q - q_ref)).
+  Sym passive_angle(int coord, const JointValue<Sym>& v) const {
+    if (!m_.is_revolute(coord)) return v.x;
+    const double r = m_.q_ref[static_cast<size_t>(coord)];
+    const Sym cr(std::cos(r)), sr(std::sin(r));
+    return Sym(r) + atan2(v.s * cr - v.c * sr, v.c * cr + v.s * sr);
+  }
+
+  void identity_rates(const Loop& loop, Channel& c) const {
+    const ExplicitPlan& P = loop.plan;
+    for (size_t u = 0; u < P.unknown_coords.size(); ++u) {
+      Sym d1 = 0, d2 = 0;
+      for (size_t j = 0; j < P.known_coords.size(); ++j) {
+        const Sym s(static_cast<double>(P.S[u][j]));
+        d1 = d1 + s * c.d1[P.known_coords[j]];
+        d2 = d2 + s * c.d2[P.known_coords[j]];
+      }
+      c.d1[P.unknown_coords[u]] = d1;
+      c.d2[P.unknown_coords[u]] = d2;
+    }
+  }
+
+  /// Jets of the known coordinates (d1, d2 of the channel) for the explicit solution.
+  CoordState<J> jet_state(const CoordState<Sym>& st, const Channel& c) const {
+    CoordState<J> js(st.size());
+    for (size_t i = 0; i < st.size(); ++i) {
+      const Sym& d1 = c.d1[i];
+      const Sym& d2 = c.d2[i];
+      if (m_.is_revolute(static_cast<int>(i))) {
+        const Sym& co = st[i].c;
+        const Sym& si = st[i].s;
+        const Sym d1s = d1 * d1;
+        js[i].c = J(co, -(si * d1), -(co * d1s) - si * d2);
+        js[i].s = J(si, co * d1, co * d2 - si * d1s);
+      } else {
+        js[i].x = J(st[i].x, d1, d2);
+      }
+    }
+    return js;
+  }
+
+  void circle_rates(const Loop& loop, const CoordState<Sym>& st, Channel& c) const {
+    CoordState<J> js = jet_state(st, c);
+    detail::solve_triangle(m_, loop, js);
+    for (int cu : loop.solves) {
+      const JointValue<J>& v = js[cu];
+      if (m_.is_revolute(cu)) {
+        // theta' = c s' - s c', theta'' = c s'' - s c'' on the unit circle
+        c.d1[cu] = v.c.v * v.s.d1 - v.s.v * v.c.d1;
+        c.d2[cu] = v.c.v * v.s.d2 - v.s.v * v.c.d2;
+      } else {
+        c.d1[cu] = v.x.d1;
+        c.d2[cu] = v.x.d2;
+      }
+    }
+  }
+
+  /// h of one loop on jets of all coordinates.
+  std::vector<J> residual(const Loop& loop, const CoordState<Sym>& st, const Channel& c) const {
+    const CoordState<J> js = jet_state(st, c);
+    const auto T0 = forward_kinematics(m_, js);
+    std::vector<J> h(static_cast<size_t>(loop.n_eq));
+    loop_residual(loop, T0, h.data());
+    return h;
+  }
+
+  void implicit_rates(const Loop& loop, const CoordState<Sym>& st, Channel& c) const {
+    const int n = m_.n();
+    const std::vector<int>& u = loop.solves;
+    if (!loop.planar || u.size() != 3)
+      throw InputError(fmt::format("error: loop {}: the implicit formulation is generated for planar loops with three "
+                                   "passive joints only; use identities or circles",
+                                   loop.index + 1));
+    // J_u (3 x 3) column by column: d1 = e_u
+    Sym A[3][3];
+    for (int k = 0; k < 3; ++k) {
+      Channel e{Vec(static_cast<size_t>(n), Sym(0)), Vec(static_cast<size_t>(n), Sym(0))};
+      e.d1[u[static_cast<size_t>(k)]] = Sym(1);
+      const auto h = residual(loop, st, e);
+      for (int r = 0; r < 3; ++r) A[r][k] = h[static_cast<size_t>(r)].d1;
+    }
+    // inverse by the adjugate
+    Sym adj[3][3];
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) {
+        const int r1 = (k + 1) % 3, r2 = (k + 2) % 3, c1 = (r + 1) % 3, c2 = (r + 2) % 3;
+        adj[r][k] = A[r1][c1] * A[r2][c2] - A[r1][c2] * A[r2][c1];
+      }
+    const Sym det = A[0][0] * adj[0][0] + A[0][1] * adj[1][0] + A[0][2] * adj[2][0];
+    if (std::abs(det.value()) < 1e-9)
+      throw NumericalError(fmt::format("error: loop {}: the implicit Jacobian J2 is singular at the reference "
+                                       "(det {:.3g}); the implicit formulation cannot be generated",
+                                       loop.index + 1, det.value()));
+    const Sym inv = Sym(1) / det;
+    auto solve = [&](const std::vector<Sym>& rhs, int k) {  // -(J_u^-1 rhs)_k
+      Sym s = adj[k][0] * rhs[0] + adj[k][1] * rhs[1] + adj[k][2] * rhs[2];
+      return -(s * inv);
+    };
+    Channel known = c;
+    for (int cu : u) {
+      known.d1[cu] = Sym(0);
+      known.d2[cu] = Sym(0);
+    }
+    const auto h1 = residual(loop, st, known);  // J_k qd_k
+    std::vector<Sym> r1{h1[0].d1, h1[1].d1, h1[2].d1};
+    for (int k = 0; k < 3; ++k) c.d1[u[static_cast<size_t>(k)]] = solve(r1, k);
+    Channel full = c;  // unknown d2 = 0: h.d2 = J_k qdd_k + Jdot qd
+    for (int cu : u) full.d2[cu] = Sym(0);
+    const auto h2 = residual(loop, st, full);
+    std::vector<Sym> r2{h2[0].d2, h2[1].d2, h2[2].d2};
+    for (int k = 0; k < 3; ++k) c.d2[u[static_cast<size_t>(k)]] = solve(r2, k);
+  }
+
+  const Model& m_;
+  const Model& circles_;
+  std::vector<LoopMethod> methods_;
+};
+
+std::vector<double> active_reference(const Model& m) {
+  return std::vector<double>(m.q_ref.begin(), m.q_ref.begin() + m.n_active);
+}
+
+std::vector<double> ramp(int n, double a) {
+  std::vector<double> v(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) v[static_cast<size_t>(i)] = a * (i + 1);
+  return v;
+}
+
+Vec syms(const std::vector<int>& ids) {
+  Vec v;
+  for (int id : ids) v.push_back(Sym::node(id));
+  return v;
+}
+
+std::vector<int> ids(const Vec& v) {
+  std::vector<int> r;
+  for (const Sym& s : v) r.push_back(s.id);
+  return r;
+}
+
+/// What the generator knows about the model and its base parameters.
+struct Context {
+  const Model& m;
+  const Model& circles;
+  const BaseParameterSet& base;
+  const std::vector<double>& xb_values;
+  const ParameterSet& standard;
+  std::string coord_list, passive_list, base_list;
+};
+
+/// The standard parameter vector with the base parameters at their columns, 0 elsewhere.
+struct SplitX {
+  Vec bodies;                 ///< 10 per body
+  std::vector<Sym> ia, fv, fc;  ///< per active coordinate (0 without a drive or when regrouped)
+};
+
+SplitX split_x(const Context& cx, const Vec& xb) {
+  const Model& m = cx.m;
+  SplitX s;
+  const size_t nb = 10 * m.bodies.size();
+  s.bodies.assign(nb, Sym(0));
+  s.ia.assign(static_cast<size_t>(m.n_active), Sym(0));
+  s.fv = s.ia;
+  s.fc = s.ia;
+  for (size_t j = 0; j < cx.base.parameters.size(); ++j) {
+    const auto pos = static_cast<size_t>(cx.base.parameters[j].position);
+    if (pos < nb) {
+      s.bodies[pos] = xb[j];
+      continue;
+    }
+    const size_t d = (pos - nb) / 3, kind = (pos - nb) % 3;
+    const auto c = static_cast<size_t>(m.drives[d].coord);
+    (kind == 0 ? s.ia : kind == 1 ? s.fv : s.fc)[c] = xb[j];
+  }
+  return s;
+}
+
+/// W^T v (v over all coordinates).
+Vec project(const Kinematics& k, const Vec& v, int n1, size_t w_first) {
+  Vec r(static_cast<size_t>(n1), Sym(0));
+  for (int a = 0; a < n1; ++a) {
+    const Channel& w = k.channels[w_first + static_cast<size_t>(a)];
+    Sym s = 0;
+    for (size_t i = 0; i < v.size(); ++i) s = s + w.d1[i] * v[i];
+    r[static_cast<size_t>(a)] = s;
+  }
+  return r;
+}
+
+/// Channels: [trajectory (qd1, qdd1)], then the n1 columns of W.
+std::vector<Channel> channels(const Model& m, const std::vector<Channel>& first) {
+  std::vector<Channel> ch = first;
+  for (int k = 0; k < m.n_active; ++k) {
+    Channel e{Vec(static_cast<size_t>(m.n_active), Sym(0)), Vec(static_cast<size_t>(m.n_active), Sym(0))};
+    e.d1[static_cast<size_t>(k)] = Sym(1);
+    ch.push_back(e);
+  }
+  return ch;
+}
+
+ArraySpec arr(const std::string& name, int rows, int cols, const std::string& doc) {
+  return ArraySpec{name, rows, cols, doc};
+}
+
+struct Builder {
+  const Context& cx;
+  const Tracer& tr;
+
+  Program start(std::shared_ptr<Graph>& g, const std::string& fn, const std::string& doc) const {
+    g = std::make_shared<Graph>();
+    Program p;
+    p.function = fn;
+    p.doc = doc;
+    return p;
+  }
+
+  std::string q_doc() const { return "active coordinates " + cx.coord_list + " (rad or m)"; }
+  std::string xb_doc() const { return "base parameters (order of loopdyn base-params): " + cx.base_list; }
+
+  Program feedforward() const {
+    const Model& m = cx.m;
+    const int n1 = m.n_active, nb = static_cast<int>(cx.base.parameters.size());
+    std::shared_ptr<Graph> g;
+    Program p = start(g, "feedforward", "Feedforward torques tau = Y_b(q, qd, qdd) xb of the active joints.");
+    GraphScope scope(*g);
+    const Vec q = syms(g->add_input_array("q", active_reference(m)));
+    const Vec qd = syms(g->add_input_array("qd", ramp(n1, 0.3)));
+    const Vec qdd = syms(g->add_input_array("qdd", ramp(n1, 0.7)));
+    const Vec xb = syms(g->add_input_array("xb", cx.xb_values));
+    p.inputs = {arr("q", n1, 1, q_doc()), arr("qd", n1, 1, "active velocities (rad/s or m/s)"),
+                arr("qdd", n1, 1, "active accelerations (rad/s^2 or m/s^2)"), arr("xb", nb, 1, xb_doc())};
+    const Kinematics k = tr.kinematics(q, channels(m, {Channel{qd, qdd}}));
+    const SplitX X = split_x(cx, xb);
+    const Vec tau_o = tree_rnea(m, X.bodies, k.st, k.channels[0].d1, k.channels[0].d2, m.gravity);
+    Vec tau = project(k, tau_o, n1, 1);
+    for (int a = 0; a < n1; ++a)
+      tau[a] = tau[a] + X.ia[a] * qdd[a] + X.fv[a] * qd[a] + X.fc[a] * sign(qd[a]);
+    p.outputs = {arr("tau", n1, 1, "joint forces of the active joints (N m or N)")};
+    p.output_nodes = {ids(tau)};
+    p.graph = g;
+    return p;
+  }
+
+  Program regressor() const {
+    const Model& m = cx.m;
+    const int n1 = m.n_active, nb = static_cast<int>(cx.base.parameters.size());
+    std::shared_ptr<Graph> g;
+    Program p = start(g, "regressor", "Minimal regressor Y_b(q, qd, qdd): tau = Y_b xb (identification).");
+    GraphScope scope(*g);
+    const Vec q = syms(g->add_input_array("q", active_reference(m)));
+    const Vec qd = syms(g->add_input_array("qd", ramp(n1, 0.3)));
+    const Vec qdd = syms(g->add_input_array("qdd", ramp(n1, 0.7)));
+    p.inputs = {arr("q", n1, 1, q_doc()), arr("qd", n1, 1, "active velocities (rad/s or m/s)"),
+                arr("qdd", n1, 1, "active accelerations (rad/s^2 or m/s^2)")};
+    const Kinematics k = tr.kinematics(q, channels(m, {Channel{qd, qdd}}));
+    const auto Yo = tree_regressor(m, k.st, k.channels[0].d1, k.channels[0].d2, m.gravity);
+    const size_t nbody = 10 * m.bodies.size();
+    Vec Y(static_cast<size_t>(n1 * nb), Sym(0));
+    for (int j = 0; j < nb; ++j) {
+      const auto pos = static_cast<size_t>(cx.base.parameters[static_cast<size_t>(j)].position);
+      if (pos < nbody) {
+        Vec col(Yo.size());
+        for (size_t i = 0; i < Yo.size(); ++i) col[i] = Yo[i][pos];
+        const Vec pr = project(k, col, n1, 1);
+        for (int a = 0; a < n1; ++a) Y[static_cast<size_t>(a * nb + j)] = pr[static_cast<size_t>(a)];
+      } else {
+        const size_t d = (pos - nbody) / 3, kind = (pos - nbody) % 3;
+        const int c = m.drives[d].coord;
+        Y[static_cast<size_t>(c * nb + j)] = kind == 0 ? qdd[c] : kind == 1 ? qd[c] : sign(qd[c]);
+      }
+    }
+    p.outputs = {arr("Y", n1, nb, "minimal regressor, columns in the order of xb")};
+    p.output_nodes = {ids(Y)};
+    p.graph = g;
+    return p;
+  }
+
+  enum class Term { Mass, Coriolis, Gravity };
+
+  Program term(Term t) const {
+    const Model& m = cx.m;
+    const int n1 = m.n_active, nb = static_cast<int>(cx.base.parameters.size());
+    std::shared_ptr<Graph> g;
+    const char* fn = t == Term::Mass ? "mass" : t == Term::Coriolis ? "coriolis" : "gravity";
+    const char* doc = t == Term::Mass       ? "Mass matrix M(q) of the closed chain (tau = M qdd + c + g)."
+                      : t == Term::Coriolis ? "Centrifugal, Coriolis and friction forces c(q, qd)."
+                                            : "Gravity forces g(q).";
+    Program p = start(g, fn, doc);
+    GraphScope scope(*g);
+    const Vec q = syms(g->add_input_array("q", active_reference(m)));
+    Vec qd(static_cast<size_t>(n1), Sym(0));
+    p.inputs.push_back(arr("q", n1, 1, q_doc()));
+    if (t == Term::Coriolis) {
+      qd = syms(g->add_input_array("qd", ramp(n1, 0.3)));
+      p.inputs.push_back(arr("qd", n1, 1, "active velocities (rad/s or m/s)"));
+    }
+    const Vec xb = syms(g->add_input_array("xb", cx.xb_values));
+    p.inputs.push_back(arr("xb", nb, 1, xb_doc()));
+    const Vec zero(static_cast<size_t>(n1), Sym(0));
+    const Kinematics k = tr.kinematics(q, channels(m, {Channel{qd, zero}}));
+    const SplitX X = split_x(cx, xb);
+    const Vec nz(static_cast<size_t>(m.n()), Sym(0));
+    const Vec3<double> no_g{0, 0, 0};
+    if (t == Term::Mass) {
+      Vec M(static_cast<size_t>(n1 * n1), Sym(0));
+      for (int c = 0; c < n1; ++c) {
+        const Vec tau_o = tree_rnea(m, X.bodies, k.st, nz, k.channels[1 + static_cast<size_t>(c)].d1, no_g);
+        const Vec col = project(k, tau_o, n1, 1);
+        for (int r = 0; r < n1; ++r) M[static_cast<size_t>(r * n1 + c)] = col[static_cast<size_t>(r)];
+        M[static_cast<size_t>(c * n1 + c)] = M[static_cast<size_t>(c * n1 + c)] + X.ia[c];
+      }
+      p.outputs = {arr("M", n1, n1, "mass matrix (symmetric)")};
+      p.output_nodes = {ids(M)};
+    } else if (t == Term::Coriolis) {
+      const Vec tau_o = tree_rnea(m, X.bodies, k.st, k.channels[0].d1, k.channels[0].d2, no_g);
+      Vec c = project(k, tau_o, n1, 1);
+      for (int a = 0; a < n1; ++a) c[a] = c[a] + X.fv[a] * qd[a] + X.fc[a] * sign(qd[a]);
+      p.outputs = {arr("c", n1, 1, "velocity-dependent forces including drive friction")};
+      p.output_nodes = {ids(c)};
+    } else {
+      const Vec tau_o = tree_rnea(m, X.bodies, k.st, nz, nz, m.gravity);
+      p.outputs = {arr("g", n1, 1, "gravity forces")};
+      p.output_nodes = {ids(project(k, tau_o, n1, 1))};
+    }
+    p.graph = g;
+    return p;
+  }
+
+  Program passive() const {
+    const Model& m = cx.m;
+    const int n1 = m.n_active, n2 = m.n_passive;
+    std::shared_ptr<Graph> g;
+    Program p = start(g, "passive",
+                      "Passive joint coordinates, velocities and accelerations from the active ones (loop closure). "
+                      "Parallelogram angles are affine in the others; the other passive angles lie within pi of "
+                      "their reference values.");
+    GraphScope scope(*g);
+    const Vec q = syms(g->add_input_array("q", active_reference(m)));
+    const Vec qd = syms(g->add_input_array("qd", ramp(n1, 0.3)));
+    const Vec qdd = syms(g->add_input_array("qdd", ramp(n1, 0.7)));
+    p.inputs = {arr("q", n1, 1, q_doc()), arr("qd", n1, 1, "active velocities (rad/s or m/s)"),
+                arr("qdd", n1, 1, "active accelerations (rad/s^2 or m/s^2)")};
+    const Kinematics k = tr.kinematics(q, {Channel{qd, qdd}});
+    Vec x, v, a;
+    for (int i = n1; i < m.n(); ++i) {
+      x.push_back(k.angle[static_cast<size_t>(i)]);
+      v.push_back(k.channels[0].d1[static_cast<size_t>(i)]);
+      a.push_back(k.channels[0].d2[static_cast<size_t>(i)]);
+    }
+    p.outputs = {arr("q2", n2, 1, "passive coordinates " + cx.passive_list + " (rad or m)"),
+                 arr("qd2", n2, 1, "passive velocities"), arr("qdd2", n2, 1, "passive accelerations")};
+    p.output_nodes = {ids(x), ids(v), ids(a)};
+    p.graph = g;
+    return p;
+  }
+
+  Program base_parameters() const {
+    const Model& m = cx.m;
+    const auto np = static_cast<int>(cx.standard.names.size());
+    const int nb = static_cast<int>(cx.base.parameters.size());
+    std::shared_ptr<Graph> g;
+    Program p = start(g, "base_parameters",
+                      "Base parameters xb from the standard parameters x (the regrouping of loopdyn base-params).");
+    GraphScope scope(*g);
+    std::vector<double> xv(cx.standard.values.data(), cx.standard.values.data() + np);
+    const Vec x = syms(g->add_input_array("x", xv));
+    std::string names;
+    for (int i = 0; i < np; ++i) names += (i ? ", " : "") + cx.standard.names[static_cast<size_t>(i)];
+    p.inputs = {arr("x", np, 1, "standard parameters (XX XY XZ YY YZ ZZ MX MY MZ M per body, IA FV FC per drive): " +
+                                    names)};
+    GiNaC::lst geometry;
+    for (const Constant& c : m.constants) geometry.append(c.symbol == c.value);
+    Vec xb;
+    for (const BaseParameter& bp : cx.base.parameters) {
+      const GiNaC::ex e = GiNaC::expand(bp.expression.subs(geometry));
+      Sym s = 0;
+      GiNaC::ex rest = e;
+      for (int j = 0; j < np; ++j) {
+        const GiNaC::symbol& sym = cx.base.symbols[static_cast<size_t>(j)];
+        const GiNaC::ex cf = GiNaC::evalf(e.coeff(sym, 1));
+        if (!GiNaC::is_a<GiNaC::numeric>(cf))
+          throw std::logic_error("base parameter " + bp.name + " is not linear in the standard parameters");
+        const double c = GiNaC::ex_to<GiNaC::numeric>(cf).to_double();
+        rest = rest - e.coeff(sym, 1) * sym;
+        if (c != 0) s = s + Sym(c) * x[static_cast<size_t>(j)];
+      }
+      const GiNaC::ex r = GiNaC::evalf(GiNaC::expand(rest));
+      if (!GiNaC::is_a<GiNaC::numeric>(r) || std::abs(GiNaC::ex_to<GiNaC::numeric>(r).to_double()) > 1e-12)
+        throw std::logic_error("base parameter " + bp.name + " is not linear in the standard parameters");
+      xb.push_back(s);
+    }
+    p.outputs = {arr("xb", nb, 1, xb_doc())};
+    p.output_nodes = {ids(xb)};
+    p.graph = g;
+    return p;
+  }
+};
+
+std::vector<std::vector<LoopMethod>> combinations(const Model& m) {
+  std::vector<std::vector<LoopMethod>> all{{}};
+  for (const Loop& l : m.loops) {
+    std::vector<LoopMethod> options;
+    if (l.plan.kind == ExplicitPlan::Kind::Parallelogram) options.push_back(LoopMethod::Identities);
+    options.push_back(LoopMethod::Circles);
+    if (l.planar && l.solves.size() == 3) options.push_back(LoopMethod::Implicit);
+    std::vector<std::vector<LoopMethod>> next;
+    for (const auto& a : all)
+      for (LoopMethod o : options) {
+        next.push_back(a);
+        next.back().push_back(o);
+      }
+    all = std::move(next);
+  }
+  return all;
+}
+
+bool cheaper(const OpCount& a, const OpCount& b) {
+  if (a.add_mul() != b.add_mul()) return a.add_mul() < b.add_mul();
+  if (a.fcn != b.fcn) return a.fcn < b.fcn;
+  return a.div < b.div;
+}
+
+}  // namespace
+
+GeneratedCode generate_code(const Model& model, const Model& circles, const CodegenOptions& options) {
+  if (!model.has_explicit) {
+    std::string why;
+    for (const Loop& loop : model.loops)
+      if (loop.plan.kind == ExplicitPlan::Kind::None)
+        why += fmt::format("; loop {} (frame {} closes frame {}): {}", loop.index + 1, loop.closing, loop.target,
+                           loop.plan.reason);
+    throw InputError("error: code generation needs an explicit solution of every loop's positions" + why);
+  }
+  if (circles.loops.size() != model.loops.size())
+    throw std::invalid_argument("generate_code: the two models are not the same description");
+  if (!options.loops.empty() && options.loops.size() != model.loops.size())
+    throw InputError(fmt::format("error: {} loop formulations given, the model has {} loops", options.loops.size(),
+                                 model.loops.size()));
+  for (size_t i = 0; i < options.loops.size(); ++i)
+    if (options.loops[i] == LoopMethod::Identities && model.loops[i].plan.kind != ExplicitPlan::Kind::Parallelogram)
+      throw InputError(fmt::format("error: loop {} is not a parallelogram: it has no identities; use circles or implicit",
+                                   i + 1));
+
+  GeneratedCode out;
+  out.base = options.base ? *options.base : symbolic_base_parameters(model, GravityCase::File);
+  const ParameterSet standard = standard_parameters(model);
+  const Eigen::VectorXd xbv = base_values(model, out.base, standard.values);
+  out.base_values.assign(xbv.data(), xbv.data() + xbv.size());
+  Context cx{model, circles, out.base, out.base_values, standard, "", "", ""};
+  for (int i = 0; i < model.n(); ++i)
+    (i < model.n_active ? cx.coord_list : cx.passive_list) +=
+        ((i == 0 || i == model.n_active) ? "" : ", ") + model.coord_name[static_cast<size_t>(i)];
+  for (size_t j = 0; j < out.base.parameters.size(); ++j)
+    cx.base_list += (j ? ", " : "") + out.base.parameters[j].name;
+
+  auto ops_of = [&](const std::vector<LoopMethod>& methods, bool with_regressor) {
+    const Tracer tr(model, circles, methods);
+    const Builder b{cx, tr};
+    Variant v;
+    v.loops = methods;
+    v.feedforward = count_ops(b.feedforward());
+    if (with_regressor) v.regressor = count_ops(b.regressor());
+    return v;
+  };
+
+  std::vector<LoopMethod> chosen = options.loops;
+  const auto all = combinations(model);
+  if (chosen.empty()) {
+    Variant best;
+    bool have = false;
+    for (const auto& c : all) {
+      Variant v;
+      try {
+        v = ops_of(c, false);
+      } catch (const NumericalError&) {
+        continue;  // e.g. an implicit Jacobian singular at the reference
+      }
+      ++out.combinations;
+      if (!have || cheaper(v.feedforward, best.feedforward)) {
+        best = v;
+        have = true;
+      }
+    }
+    if (!have) throw NumericalError("error: no loop formulation can be generated at the reference configuration");
+    chosen = best.loops;
+  }
+  // the uniform variants
+  for (LoopMethod u : {LoopMethod::Identities, LoopMethod::Circles, LoopMethod::Implicit}) {
+    std::vector<LoopMethod> methods;
+    bool ok = true;
+    for (const Loop& l : model.loops) {
+      LoopMethod mth = u;
+      if (u == LoopMethod::Identities && l.plan.kind != ExplicitPlan::Kind::Parallelogram) mth = LoopMethod::Circles;
+      if (u == LoopMethod::Implicit && !(l.planar && l.solves.size() == 3)) ok = false;
+      methods.push_back(mth);
+    }
+    if (!ok) continue;
+    if (u == LoopMethod::Identities) {
+      bool any = false;
+      for (const Loop& l : model.loops) any = any || l.plan.kind == ExplicitPlan::Kind::Parallelogram;
+      if (!any) continue;  // the same as circles
+    }
+    try {
+      Variant v = ops_of(methods, true);
+      v.name = loop_method_name(u);
+      out.variants.push_back(v);
+    } catch (const NumericalError&) {
+    }
+  }
+  bool uniform = false;
+  for (const Variant& v : out.variants) uniform = uniform || v.loops == chosen;
+  if (!uniform) {
+    Variant v = ops_of(chosen, true);
+    v.name = "mixed";
+    out.variants.push_back(v);
+  }
+  out.loops = chosen;
+  const Tracer tr(model, circles, chosen);
+  const Builder b{cx, tr};
+  out.programs = {b.feedforward(), b.regressor(),  b.term(Builder::Term::Mass), b.term(Builder::Term::Coriolis),
+                  b.term(Builder::Term::Gravity), b.passive(), b.base_parameters()};
+  return out;
+}
+
+GeneratedCode generate_code(const std::string& path, const CodegenOptions& options) {
+  const Model model = load_model(path);
+  BuildOptions circles_options;
+  circles_options.parallelogram_identities = false;
+  const Model circles = load_model(path, circles_options);
+  return generate_code(model, circles, options);
+}
+
+}  // namespace loopdyn::codegen
