@@ -121,7 +121,8 @@ int run_codegen(const CodegenArgs& a) {
     xb_order += fmt::format("\n  xb[{}] {} (standard column {})", j + 1, g.base.parameters[j].name,
                             standard.names[static_cast<size_t>(g.base.parameters[j].position)]);
   std::vector<std::pair<fs::path, std::string>> files;
-  for (const Program& p : g.programs) {
+  for (size_t k = 0; k < g.programs.size(); ++k) {
+    const Program& p = g.programs[k];
     const OpCount c = count_ops(p);
     eo.banner = fmt::format(
         "Robot: {} ({}). {} active and {} passive coordinates, {} base parameters (gravity of the file).\n"
@@ -129,7 +130,7 @@ int run_codegen(const CodegenArgs& a) {
         "This function: {} additions, {} multiplications, {} divisions, {} function calls.\n"
         "Base parameter order (as loopdyn base-params prints them):{}",
         model.name, fs::path(a.file).filename().string(), model.n_active, model.n_passive, g.base.parameters.size(),
-        methods_text(g.loops), c.add, c.mul, c.div, c.fcn, xb_order);
+        p.function == "base_parameters" ? "none (no kinematics)" : methods_text(g.program_loops[k]), c.add, c.mul, c.div, c.fcn, xb_order);
     const std::string stem = id + "_" + p.function;
     for (const std::string& l : langs) {
       if (l == "c") {
@@ -175,6 +176,14 @@ int run_codegen(const CodegenArgs& a) {
     json loops = json::array();
     for (size_t i = 0; i < g.loops.size(); ++i) loops.push_back({{"loop", i + 1}, {"method", loop_method_name(g.loops[i])}});
     j["loops"] = loops;
+    json per = json::object();
+    for (size_t k = 0; k < g.programs.size(); ++k) {
+      json lm = json::array();
+      if (g.programs[k].function != "base_parameters")
+        for (LoopMethod m : g.program_loops[k]) lm.push_back(loop_method_name(m));
+      per[g.programs[k].function] = lm;
+    }
+    j["formulations"] = per;
     json ops;
     for (const Program& p : g.programs) ops[p.function] = ops_json(count_ops(p));
     j["ops"] = ops;
@@ -183,7 +192,8 @@ int run_codegen(const CodegenArgs& a) {
       json lm = json::array();
       for (LoopMethod m : v.loops) lm.push_back(loop_method_name(m));
       vs.push_back({{"name", v.name}, {"loops", lm}, {"feedforward", ops_json(v.feedforward)},
-                    {"regressor", ops_json(v.regressor)}});
+                    {"regressor", ops_json(v.regressor)},
+                    {"feedforward_standard_parameters", ops_json(v.feedforward_standard)}});
     }
     j["variants"] = vs;
     j["combinations"] = g.combinations;
@@ -196,13 +206,21 @@ int run_codegen(const CodegenArgs& a) {
   }
   std::cout << fmt::format("{}: generated code '{}' ({}, {} base parameters)\n", model.name, id,
                            a.real32 ? "single precision" : "double precision", g.base.parameters.size());
-  std::cout << fmt::format("loop formulation: {}{}\n\n", methods_text(g.loops),
-                           options.loops.empty() ? fmt::format(" (the cheapest of {} traced)", g.combinations) : "");
-  std::cout << fmt::format("  {:<16} {:>6} {:>6} {:>5} {:>5} {:>8}\n", "function", "add", "mul", "div", "fcn", "add+mul");
-  for (const Program& p : g.programs) {
+  std::cout << fmt::format("loop formulation of the feedforward: {}{}\n\n", methods_text(g.loops),
+                           options.loops.empty()
+                               ? fmt::format(" (the cheapest of {} traced; each function uses its cheapest)",
+                                             g.combinations)
+                               : "");
+  std::cout << fmt::format("  {:<16} {:>6} {:>6} {:>5} {:>5} {:>8}  {}\n", "function", "add", "mul", "div", "fcn",
+                           "add+mul", "formulation");
+  for (size_t k = 0; k < g.programs.size(); ++k) {
+    const Program& p = g.programs[k];
     const OpCount c = count_ops(p);
-    std::cout << fmt::format("  {:<16} {:>6} {:>6} {:>5} {:>5} {:>8}\n", p.function, c.add, c.mul, c.div, c.fcn,
-                             c.add_mul());
+    std::string f;
+    for (LoopMethod m : g.program_loops[k]) f += (f.empty() ? "" : ",") + std::string(loop_method_name(m));
+    if (p.function == "base_parameters" || f.empty()) f = "-";
+    std::cout << fmt::format("  {:<16} {:>6} {:>6} {:>5} {:>5} {:>8}  {}\n", p.function, c.add, c.mul, c.div, c.fcn,
+                             c.add_mul(), f);
   }
   std::cout << "\nfeedforward by formulation:\n";
   for (const Variant& v : g.variants)

@@ -73,7 +73,8 @@ Schedule schedule(const Program& p) {
 }
 
 std::string literal(double v, bool real32, Target t) {
-  if (!std::isfinite(v)) throw std::runtime_error(fmt::format("code generation: non-finite constant {}", v));
+  if (!std::isfinite(v) || (real32 && !std::isfinite(static_cast<float>(v))))
+    throw std::runtime_error(fmt::format("code generation: constant {} is not finite{}", v, real32 ? " in float" : ""));
   std::string s = real32 ? fmt::format("{}", static_cast<float>(v)) : fmt::format("{}", v);
   std::string mant = s, expo;
   const auto e = s.find_first_of("eE");
@@ -184,7 +185,9 @@ struct Printer {
         out += fmt::format("{}ELSIF {} < 0.0 THEN {} := ATAN({} / {}) - {};\n", ind, x, name, y, x, pi);
         out += fmt::format("{}ELSIF {} > 0.0 THEN {} := {};\n", ind, y, name, hpi);
         out += fmt::format("{}ELSIF {} < 0.0 THEN {} := -{};\n", ind, y, name, hpi);
-        out += fmt::format("{}ELSE {} := 0.0;\n{}END_IF;\n", ind, name, ind);
+        out += fmt::format("{}ELSIF {} = 0.0 AND {} = 0.0 THEN {} := 0.0;\n", ind, x, y, name);
+        // every comparison is false for a NaN operand (a loop that cannot close): propagate it
+        out += fmt::format("{}ELSE {} := {} + {};\n{}END_IF;\n", ind, name, y, x, ind);
         continue;
       }
       const std::string decl = t == Target::C ? "const " + type + " " : "";

@@ -352,6 +352,37 @@ struct Builder {
     return p;
   }
 
+  /// The feedforward in all standard parameters (x instead of xb): for comparing op counts with
+  /// tools that do not reduce to the base parameters. Counted, not emitted.
+  Program feedforward_standard() const {
+    const Model& m = cx.m;
+    const int n1 = m.n_active;
+    const auto np = static_cast<int>(cx.standard.names.size());
+    std::shared_ptr<Graph> g;
+    Program p = start(g, "feedforward_standard", "Feedforward torques tau = Y(q, qd, qdd) x (standard parameters).");
+    GraphScope scope(*g);
+    const Vec q = syms(g->add_input_array("q", active_reference(m)));
+    const Vec qd = syms(g->add_input_array("qd", ramp(n1, 0.3)));
+    const Vec qdd = syms(g->add_input_array("qdd", ramp(n1, 0.7)));
+    const Vec x = syms(g->add_input_array(
+        "x", std::vector<double>(cx.standard.values.data(), cx.standard.values.data() + np)));
+    p.inputs = {arr("q", n1, 1, q_doc()), arr("qd", n1, 1, ""), arr("qdd", n1, 1, ""), arr("x", np, 1, "")};
+    const Kinematics k = tr.kinematics(q, channels(m, {Channel{qd, qdd}}));
+    const size_t nb = 10 * m.bodies.size();
+    const Vec bodies(x.begin(), x.begin() + static_cast<long>(nb));
+    const Vec tau_o = tree_rnea(m, bodies, k.st, k.channels[0].d1, k.channels[0].d2, m.gravity);
+    Vec tau = project(k, tau_o, n1, 1);
+    for (size_t d = 0; d < m.drives.size(); ++d) {
+      const int c = m.drives[d].coord;
+      const size_t i = nb + 3 * d;
+      tau[c] = tau[c] + x[i] * qdd[c] + x[i + 1] * qd[c] + x[i + 2] * sign(qd[c]);
+    }
+    p.outputs = {arr("tau", n1, 1, "")};
+    p.output_nodes = {ids(tau)};
+    p.graph = g;
+    return p;
+  }
+
   Program regressor() const {
     const Model& m = cx.m;
     const int n1 = m.n_active, nb = static_cast<int>(cx.base.parameters.size());
@@ -570,7 +601,10 @@ GeneratedCode generate_code(const Model& model, const Model& circles, const Code
     Variant v;
     v.loops = methods;
     v.feedforward = count_ops(b.feedforward());
-    if (with_regressor) v.regressor = count_ops(b.regressor());
+    if (with_regressor) {
+      v.regressor = count_ops(b.regressor());
+      v.feedforward_standard = count_ops(b.feedforward_standard());
+    }
     return v;
   };
 
@@ -626,10 +660,43 @@ GeneratedCode generate_code(const Model& model, const Model& circles, const Code
     out.variants.push_back(v);
   }
   out.loops = chosen;
-  const Tracer tr(model, circles, chosen);
-  const Builder b{cx, tr};
-  out.programs = {b.feedforward(), b.regressor(),  b.term(Builder::Term::Mass), b.term(Builder::Term::Coriolis),
-                  b.term(Builder::Term::Gravity), b.passive(), b.base_parameters()};
+  // every function in the formulation that is cheapest for it (the feedforward's unless the
+  // caller fixed one): e.g. the passive kinematics needs no W, so its best choice can differ
+  auto build = [&](const Builder& b, int k) {
+    switch (k) {
+      case 0: return b.feedforward();
+      case 1: return b.regressor();
+      case 2: return b.term(Builder::Term::Mass);
+      case 3: return b.term(Builder::Term::Coriolis);
+      case 4: return b.term(Builder::Term::Gravity);
+      case 5: return b.passive();
+      default: return b.base_parameters();
+    }
+  };
+  for (int k = 0; k < 7; ++k) {
+    std::vector<LoopMethod> best_loops = chosen;
+    const Tracer tr(model, circles, chosen);
+    Program best = build(Builder{cx, tr}, k);
+    if (options.loops.empty() && k > 0 && k < 6) {
+      OpCount best_ops = count_ops(best);
+      for (const auto& c : all) {
+        if (c == chosen) continue;
+        try {
+          const Tracer tc(model, circles, c);
+          Program p = build(Builder{cx, tc}, k);
+          const OpCount o = count_ops(p);
+          if (cheaper(o, best_ops)) {
+            best = std::move(p);
+            best_ops = o;
+            best_loops = c;
+          }
+        } catch (const NumericalError&) {
+        }
+      }
+    }
+    out.programs.push_back(std::move(best));
+    out.program_loops.push_back(best_loops);
+  }
   return out;
 }
 

@@ -14,8 +14,9 @@
 ///   circles:    circle intersection, rates by exact jets of it (theta' = c s' - s c');
 ///   implicit:   positions as above, rates from h(q) = 0: J_u qd_u = -J_k qd_k and
 ///               J_u qdd_u = -(J_k qdd_k + Jdot qd), J_u inverted by its adjugate.
-/// By default every combination is traced and the one with the fewest additions and
-/// multiplications in the feedforward is used; the counts of all uniform variants are kept.
+/// By default every combination is traced and, for each generated function, the one with the
+/// fewest additions and multiplications is used (the base-parameter map has no kinematics); the
+/// feedforward counts of all uniform variants are kept.
 
 #include <string>
 #include <vector>
@@ -43,12 +44,14 @@ struct Variant {
   std::string name;  ///< "identities", "circles", "implicit", or "mixed"
   std::vector<LoopMethod> loops;
   OpCount feedforward, regressor;
+  OpCount feedforward_standard;  ///< the feedforward in all standard parameters (not reduced)
 };
 
 struct GeneratedCode {
   /// feedforward, regressor, mass, coriolis, gravity, passive, base_parameters (in this order).
   std::vector<Program> programs;
-  std::vector<LoopMethod> loops;  ///< the formulation of the programs
+  std::vector<LoopMethod> loops;  ///< the formulation of the feedforward
+  std::vector<std::vector<LoopMethod>> program_loops;  ///< the formulation of each program
   std::vector<Variant> variants;  ///< uniform formulations (those available) and the one used
   BaseParameterSet base;          ///< the base parameters (xb order = base.parameters)
   std::vector<double> base_values;  ///< xb with the file's inertial data
