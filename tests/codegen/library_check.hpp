@@ -76,14 +76,17 @@ inline std::array<double, 7> check_against_library(const Model& model, const Bas
     const Eigen::VectorXd xb = base_values(model, base, X);
     // (e) standard -> base
     worst[6] = std::max(worst[6], rel_err(eval("base_parameters", {vec(X)})[0], xb));
-    // (b) feedforward
+    // (b) feedforward, relative to the largest of its terms M qdd, c, g (tau itself can nearly
+    // cancel, e.g. gravity against inertia)
+    const DynamicsTerms t = dynamics_terms(model, X, s, qd1);
     const Eigen::VectorXd tau = inverse_dynamics(model, X, s, qd1, qdd1);
-    worst[0] = std::max(worst[0], rel_err(eval("feedforward", {q1, qd1, qdd1, vec(xb)})[0], tau));
+    const Eigen::VectorXd Mqdd = t.M * Eigen::Map<const Eigen::VectorXd>(qdd1.data(), n1);
+    const double terms = std::max({max_abs(Mqdd), max_abs(t.c), max_abs(t.g)});
+    worst[0] = std::max(worst[0], rel_err(eval("feedforward", {q1, qd1, qdd1, vec(xb)})[0], tau, terms));
     // (c) regressor
     const Eigen::MatrixXd Yb = base_regressor(base, regressor(model, s, qd1, qdd1));
     worst[1] = std::max(worst[1], rel_err(eval("regressor", {q1, qd1, qdd1})[0], flat(Yb)));
     // (d) M, c, g; c and g relative to at least 1e-3 |M| (they vanish at some states)
-    const DynamicsTerms t = dynamics_terms(model, X, s, qd1);
     worst[2] = std::max(worst[2], rel_err(eval("mass", {q1, vec(xb)})[0], flat(t.M)));
     worst[3] = std::max(worst[3], rel_err(eval("coriolis", {q1, qd1, vec(xb)})[0], t.c, max_abs(t.M) * 1e-3));
     worst[4] = std::max(worst[4], rel_err(eval("gravity", {q1, vec(xb)})[0], t.g, max_abs(t.M) * 1e-3));

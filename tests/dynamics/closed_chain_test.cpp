@@ -91,6 +91,20 @@ EnergyJet fk_energy(const Model& m, const Eigen::VectorXd& X, const std::vector<
 }
 
 /// Lagrangian through the explicit constraints (TE) and the FK-jet energy.
+/// The drives' friction forces FV qd1 + FC sign(qd1) per active coordinate: dissipative, so
+/// neither in the Lagrangian nor in the energy balance.
+Eigen::VectorXd drive_friction(const Model& m, const Eigen::VectorXd& X, const std::vector<double>& qd1) {
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(m.n_active);
+  const auto nb = static_cast<Eigen::Index>(10 * m.bodies.size());
+  for (size_t d = 0; d < m.drives.size(); ++d) {
+    const int c = m.drives[d].coord;
+    const Eigen::Index i = nb + 3 * static_cast<Eigen::Index>(d);
+    const double v = qd1[static_cast<size_t>(c)];
+    f[c] = X[i + 1] * v + X[i + 2] * (v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0));
+  }
+  return f;
+}
+
 double lagrangian(const Model& m, const Eigen::VectorXd& X, const std::vector<double>& q1, const std::vector<double>& qd1) {
   const std::vector<double> zero(q1.size(), 0.0);
   const ExplicitSolution s = explicit_solution(m, q1, ExplicitMode::TE, &qd1, &zero);
@@ -211,14 +225,14 @@ TEST_P(ClosedChain, LagrangeEquationsThroughExplicitConstraints) {
       tau_l[static_cast<Eigen::Index>(k)] = dpdt - dLdq;
     }
     const ClosedState s = closed_state(m, q1, qd1, qdd1, KinematicsMethod::IC);
-    const Eigen::VectorXd tau = inverse_dynamics(m, P.values, s, qd1, qdd1);
+    const Eigen::VectorXd tau = inverse_dynamics(m, P.values, s, qd1, qdd1) - drive_friction(m, P.values, qd1);
     EXPECT_LT((tau - tau_l).cwiseAbs().maxCoeff(), 1e-6 * (1 + tau.cwiseAbs().maxCoeff()))
         << "rnea " << tau.transpose() << "\nlagrange " << tau_l.transpose();
   }
 }
 
 TEST_P(ClosedChain, PowerBalanceAlongASimulation) {
-  // d(T + U)/dt = qd1' tau (no friction) at every RK4 sample, with dE/dt from FK jets
+  // d(T + U)/dt = qd1' (tau - friction) at every RK4 sample, with dE/dt from FK jets
   const Model& m = model_;
   const ParameterSet P = standard_parameters(m);
   std::vector<double> q1(m.q_ref.begin(), m.q_ref.begin() + m.n_active);
@@ -233,22 +247,31 @@ TEST_P(ClosedChain, PowerBalanceAlongASimulation) {
   };
   const auto traj = simulate(m, P.values, q1, qd1, 2e-3, 100, km, law);
   double worst = 0, E0 = 0, work = 0, Eend = 0, prev_power = 0;
+  bool kink = false;
   for (size_t k = 0; k < traj.size(); ++k) {
     const SimulationSample& s = traj[k];
     const ClosedState cs = closed_state(m, s.q1, s.qd1, s.qdd1, km, &s.q);
     const EnergyJet e = fk_energy(m, P.values, cs.q, cs.qd, cs.qdd);
-    const Eigen::VectorXd tau = law(s.t, s.q1, s.qd1);
+    const Eigen::VectorXd tau = law(s.t, s.q1, s.qd1) - drive_friction(m, P.values, s.qd1);
     double power = 0;
     for (size_t i = 0; i < s.qd1.size(); ++i) power += s.qd1[i] * tau[static_cast<Eigen::Index>(i)];
     worst = std::max(worst, std::abs(e.Td + e.Ud - power) / (1 + std::abs(power) + std::abs(e.Td)));
     if (k == 0) E0 = e.T + e.U;
     else work += 0.5 * (power + prev_power) * (s.t - traj[k - 1].t);  // trapezoid
+    if (k > 0)  // Coulomb friction jumps where a driven velocity changes sign
+      for (const Drive& d : m.drives)
+        if (d.coulomb > 0 && s.qd1[static_cast<size_t>(d.coord)] * traj[k - 1].qd1[static_cast<size_t>(d.coord)] <= 0)
+          kink = true;
     prev_power = power;
     Eend = e.T + e.U;
   }
   EXPECT_LT(worst, 1e-8);
-  // integrated: the trapezoid rule's O(dt^2) error on 0.2 s of smooth motion
-  EXPECT_NEAR(Eend - E0, work, 1e-4 * (1 + std::abs(work)));
+  // integrated: the trapezoid rule's O(dt^2) error on 0.2 s of smooth motion; a velocity
+  // reversal under Coulomb friction makes the power jump (trapezoid error O(dt)), so there only
+  // the pointwise balance above applies
+  if (!kink) EXPECT_NEAR(Eend - E0, work, 1e-4 * (1 + std::abs(work)));
+  else std::printf("[ %s ] a driven velocity reverses under Coulomb friction: pointwise balance only\n",
+                   GetParam().c_str());
 }
 
 TEST_P(ClosedChain, ForwardDynamicsInvertsInverseDynamics) {
