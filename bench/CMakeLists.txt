@@ -25,3 +25,18 @@ add_executable(loopdyn_bench_base_parameters base_parameters_bench.cpp)
 target_link_libraries(loopdyn_bench_base_parameters PRIVATE loopdyn::loopdyn benchmark::benchmark)
 target_compile_definitions(loopdyn_bench_base_parameters PRIVATE LOOPDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(loopdyn_bench_base_parameters PRIVATE -Wall -Wextra)
+
+# Generated C (loopdyn codegen, compiled as strict C99) against the library's numeric path, per
+# robot model: feedforward against closed_state(IC|TE|DE) + inverse_dynamics, the minimal
+# regressor against closed_state(TE) + regressor + base_regressor, M and g alone, and the whole
+# generation for the KR 700 PA. The C gets its own ids (*_bench), apart from the tests' library.
+# Run: ./build/bench/loopdyn_bench_codegen (prints the usual table, then library / generated ratios).
+loopdyn_generate_c(bench_kr700pa ROBOT robots/kr700pa.yaml ID kr700pa_bench)
+loopdyn_generate_c(bench_mpl800 ROBOT robots/mpl800.yaml ID mpl800_bench)
+add_library(loopdyn_bench_generated STATIC ${bench_kr700pa} ${bench_mpl800})
+target_include_directories(loopdyn_bench_generated PUBLIC ${bench_kr700pa_DIR} ${bench_mpl800_DIR})
+loopdyn_strict_c99(loopdyn_bench_generated)
+add_executable(loopdyn_bench_codegen codegen_bench.cpp)
+target_link_libraries(loopdyn_bench_codegen PRIVATE loopdyn::loopdyn loopdyn_bench_generated benchmark::benchmark)
+target_compile_definitions(loopdyn_bench_codegen PRIVATE LOOPDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(loopdyn_bench_codegen PRIVATE -Wall -Wextra)

@@ -122,6 +122,10 @@ struct RatioTable {
   std::string baseline;  ///< the method every fixture's benchmarks are divided by, e.g. "PassiveTE"
   std::string heading;   ///< the line above the section
   int name_width;        ///< width of the "Fixture/Method" column
+  /// Optional: pairs (A, B) printed as A / B per fixture after the ratio section, e.g. a library
+  /// call over the generated code computing the same quantity.
+  std::vector<std::pair<std::string, std::string>> pairs = {};
+  std::string pairs_heading = {};
 };
 
 /// The console table, followed by every benchmark's CPU time per call and relative to its
@@ -157,6 +161,21 @@ class RatioReporter : public benchmark::ConsoleReporter {
         out << fmt::format("  {:<{}} {:>12.1f} ns  {:>8.2f} x\n", name, table_.name_width, times_[name],
                            times_[name] / base->second);
     }
+    std::vector<std::string> fixtures;
+    for (const std::string& name : order_) {
+      const std::string fixture = name.substr(0, name.find('/'));
+      if (name.find('/') != std::string::npos && std::find(fixtures.begin(), fixtures.end(), fixture) == fixtures.end())
+        fixtures.push_back(fixture);
+    }
+    bool heading = false;
+    for (const std::string& fixture : fixtures)
+      for (const auto& [a, b] : table_.pairs) {
+        const auto ta = times_.find(fixture + "/" + a), tb = times_.find(fixture + "/" + b);
+        if (ta == times_.end() || tb == times_.end()) continue;
+        if (!heading) out << "\n" << table_.pairs_heading << "\n";
+        heading = true;
+        out << fmt::format("  {:<10} {:<24} / {:<24} {:>8.1f} x\n", fixture, a, b, ta->second / tb->second);
+      }
   }
 
  private:
