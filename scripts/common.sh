@@ -6,7 +6,7 @@
 
 # The Debian packages loopdyn needs (README.md, "Dependencies", says what each one is for).
 LOOPDYN_PACKAGES=(
-  g++ cmake make pkg-config
+  g++ gcc cmake make pkg-config
   libeigen3-dev libginac-dev libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
 )

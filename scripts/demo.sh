@@ -36,3 +36,21 @@ run "base-params (minimal inertial parameters: numeric rank and symbolic regroup
   "$loopdyn" base-params "$robot"
 run "base-params for a general gravity direction (counts only)" \
   "$loopdyn" base-params "$robot" --gravity general --method numeric
+
+# Code generation: the PLC feedforward module (IEC 61131-3 Structured Text) and the same model in
+# C, written to out/codegen (loopdyn regenerates its own files there and refuses to overwrite
+# any other file).
+gen="out/codegen"
+run "codegen (feedforward, regressor, M, c, g, passive kinematics, base-parameter map as Structured Text)" \
+  "$loopdyn" codegen "$robot" --lang st --out "$gen"
+run "codegen (the same as C99)" \
+  "$loopdyn" codegen "$robot" --lang c --out "$gen"
+echo
+echo "== the generated function block (head of $gen/kr700pa_feedforward.st)"
+sed -n '/^FUNCTION_BLOCK/,/^VAR_TEMP/p' "$gen/kr700pa_feedforward.st"
+echo "  ..."
+tail -n 5 "$gen/kr700pa_feedforward.st"
+if command -v cc >/dev/null 2>&1; then
+  run "compile the generated C as strict C99" \
+    cc -std=c99 -pedantic -Wall -Wextra -Werror -c "$gen/kr700pa_feedforward.c" -o "$gen/kr700pa_feedforward.o"
+fi
