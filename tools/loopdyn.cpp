@@ -625,7 +625,7 @@ int main(int argc, char** argv) {
   gen->add_option("--name", cg.name, "prefix of the generated names (default: the file's base name)");
   gen->add_flag("--real32", cg.real32, "single precision (float / REAL) instead of double / LREAL");
   gen->add_option("--loops", cg.loops, "formulation per loop: identities, circles or implicit, comma-separated (one "
-                                       "value for all loops); default: the cheapest feedforward");
+                                       "value for all loops); default: for each function the cheapest");
   gen->add_flag("--force", cg.force, "overwrite files that loopdyn did not generate (its own are always regenerated)");
   gen->add_flag("--json", cg.as_json, "machine-readable output (op counts under 'ops')");
 

@@ -412,6 +412,7 @@ TEST(CliCodegen, BadOptionsAreInputErrors) {
       {"codegen tests/data/bennett.yaml" + out, "explicit solution"},
       {"codegen robots/kr700pa.yaml", "--out"},
       {"codegen robots/kr700pa.yaml --out robots/kr700pa.yaml", "not a directory"},
+      {"codegen robots/kr700pa.yaml --out /proc/loopdyn_cannot_be_here", "writable directory"},
   };
   for (const auto& c : cases) {
     const CliRun r = run(c.args);
