@@ -286,6 +286,23 @@ SplitX split_x(const Context& cx, const Vec& xb) {
   return s;
 }
 
+/// All standard parameters x (10 per body, then IA FV FC per drive) in the same split.
+SplitX split_standard(const Model& m, const Vec& x) {
+  SplitX s;
+  const size_t nb = 10 * m.bodies.size();
+  s.bodies.assign(x.begin(), x.begin() + static_cast<long>(nb));
+  s.ia.assign(static_cast<size_t>(m.n_active), Sym(0));
+  s.fv = s.ia;
+  s.fc = s.ia;
+  for (size_t d = 0; d < m.drives.size(); ++d) {
+    const auto c = static_cast<size_t>(m.drives[d].coord);
+    s.ia[c] = x[nb + 3 * d];
+    s.fv[c] = x[nb + 3 * d + 1];
+    s.fc[c] = x[nb + 3 * d + 2];
+  }
+  return s;
+}
+
 /// W^T v (v over all coordinates).
 Vec project(const Kinematics& k, const Vec& v, int n1, size_t w_first) {
   Vec r(static_cast<size_t>(n1), Sym(0));
@@ -328,56 +345,49 @@ struct Builder {
   std::string q_doc() const { return "active coordinates " + cx.coord_list + " (rad or m)"; }
   std::string xb_doc() const { return "base parameters (order of loopdyn base-params): " + cx.base_list; }
 
-  Program feedforward() const {
+  /// q, qd, qdd as the program's first inputs (trace values: the reference, nonzero rates).
+  struct Trajectory {
+    Vec q, qd, qdd;
+  };
+  Trajectory trajectory_inputs(Graph& g, Program& p) const {
+    const int n1 = cx.m.n_active;
+    Trajectory t{syms(g.add_input_array("q", active_reference(cx.m))), syms(g.add_input_array("qd", ramp(n1, 0.3))),
+                 syms(g.add_input_array("qdd", ramp(n1, 0.7)))};
+    p.inputs.push_back(arr("q", n1, 1, q_doc()));
+    p.inputs.push_back(arr("qd", n1, 1, "active velocities (rad/s or m/s)"));
+    p.inputs.push_back(arr("qdd", n1, 1, "active accelerations (rad/s^2 or m/s^2)"));
+    return t;
+  }
+
+  /// The feedforward tau = Y_b xb; with `standard`, tau = Y x in all standard parameters (for
+  /// comparing op counts with tools that do not reduce to the base parameters; counted, not
+  /// emitted).
+  Program feedforward(bool standard = false) const {
     const Model& m = cx.m;
-    const int n1 = m.n_active, nb = static_cast<int>(cx.base.parameters.size());
+    const int n1 = m.n_active;
     std::shared_ptr<Graph> g;
-    Program p = start(g, "feedforward", "Feedforward torques tau = Y_b(q, qd, qdd) xb of the active joints.");
+    Program p = standard ? start(g, "feedforward_standard", "Feedforward torques tau = Y(q, qd, qdd) x.")
+                         : start(g, "feedforward", "Feedforward torques tau = Y_b(q, qd, qdd) xb of the active joints.");
     GraphScope scope(*g);
-    const Vec q = syms(g->add_input_array("q", active_reference(m)));
-    const Vec qd = syms(g->add_input_array("qd", ramp(n1, 0.3)));
-    const Vec qdd = syms(g->add_input_array("qdd", ramp(n1, 0.7)));
-    const Vec xb = syms(g->add_input_array("xb", cx.xb_values));
-    p.inputs = {arr("q", n1, 1, q_doc()), arr("qd", n1, 1, "active velocities (rad/s or m/s)"),
-                arr("qdd", n1, 1, "active accelerations (rad/s^2 or m/s^2)"), arr("xb", nb, 1, xb_doc())};
-    const Kinematics k = tr.kinematics(q, channels(m, {Channel{qd, qdd}}));
-    const SplitX X = split_x(cx, xb);
+    const Trajectory t = trajectory_inputs(*g, p);
+    SplitX X;
+    if (standard) {
+      const auto np = static_cast<int>(cx.standard.names.size());
+      const Vec x = syms(g->add_input_array(
+          "x", std::vector<double>(cx.standard.values.data(), cx.standard.values.data() + np)));
+      p.inputs.push_back(arr("x", np, 1, "standard parameters"));
+      X = split_standard(m, x);
+    } else {
+      const Vec xb = syms(g->add_input_array("xb", cx.xb_values));
+      p.inputs.push_back(arr("xb", static_cast<int>(cx.base.parameters.size()), 1, xb_doc()));
+      X = split_x(cx, xb);
+    }
+    const Kinematics k = tr.kinematics(t.q, channels(m, {Channel{t.qd, t.qdd}}));
     const Vec tau_o = tree_rnea(m, X.bodies, k.st, k.channels[0].d1, k.channels[0].d2, m.gravity);
     Vec tau = project(k, tau_o, n1, 1);
     for (int a = 0; a < n1; ++a)
-      tau[a] = tau[a] + X.ia[a] * qdd[a] + X.fv[a] * qd[a] + X.fc[a] * sign(qd[a]);
+      tau[a] = tau[a] + X.ia[a] * t.qdd[a] + X.fv[a] * t.qd[a] + X.fc[a] * sign(t.qd[a]);
     p.outputs = {arr("tau", n1, 1, "joint forces of the active joints (N m or N)")};
-    p.output_nodes = {ids(tau)};
-    p.graph = g;
-    return p;
-  }
-
-  /// The feedforward in all standard parameters (x instead of xb): for comparing op counts with
-  /// tools that do not reduce to the base parameters. Counted, not emitted.
-  Program feedforward_standard() const {
-    const Model& m = cx.m;
-    const int n1 = m.n_active;
-    const auto np = static_cast<int>(cx.standard.names.size());
-    std::shared_ptr<Graph> g;
-    Program p = start(g, "feedforward_standard", "Feedforward torques tau = Y(q, qd, qdd) x (standard parameters).");
-    GraphScope scope(*g);
-    const Vec q = syms(g->add_input_array("q", active_reference(m)));
-    const Vec qd = syms(g->add_input_array("qd", ramp(n1, 0.3)));
-    const Vec qdd = syms(g->add_input_array("qdd", ramp(n1, 0.7)));
-    const Vec x = syms(g->add_input_array(
-        "x", std::vector<double>(cx.standard.values.data(), cx.standard.values.data() + np)));
-    p.inputs = {arr("q", n1, 1, q_doc()), arr("qd", n1, 1, ""), arr("qdd", n1, 1, ""), arr("x", np, 1, "")};
-    const Kinematics k = tr.kinematics(q, channels(m, {Channel{qd, qdd}}));
-    const size_t nb = 10 * m.bodies.size();
-    const Vec bodies(x.begin(), x.begin() + static_cast<long>(nb));
-    const Vec tau_o = tree_rnea(m, bodies, k.st, k.channels[0].d1, k.channels[0].d2, m.gravity);
-    Vec tau = project(k, tau_o, n1, 1);
-    for (size_t d = 0; d < m.drives.size(); ++d) {
-      const int c = m.drives[d].coord;
-      const size_t i = nb + 3 * d;
-      tau[c] = tau[c] + x[i] * qdd[c] + x[i + 1] * qd[c] + x[i + 2] * sign(qd[c]);
-    }
-    p.outputs = {arr("tau", n1, 1, "")};
     p.output_nodes = {ids(tau)};
     p.graph = g;
     return p;
@@ -389,11 +399,8 @@ struct Builder {
     std::shared_ptr<Graph> g;
     Program p = start(g, "regressor", "Minimal regressor Y_b(q, qd, qdd): tau = Y_b xb (identification).");
     GraphScope scope(*g);
-    const Vec q = syms(g->add_input_array("q", active_reference(m)));
-    const Vec qd = syms(g->add_input_array("qd", ramp(n1, 0.3)));
-    const Vec qdd = syms(g->add_input_array("qdd", ramp(n1, 0.7)));
-    p.inputs = {arr("q", n1, 1, q_doc()), arr("qd", n1, 1, "active velocities (rad/s or m/s)"),
-                arr("qdd", n1, 1, "active accelerations (rad/s^2 or m/s^2)")};
+    const Trajectory t = trajectory_inputs(*g, p);
+    const Vec &q = t.q, &qd = t.qd, &qdd = t.qdd;
     const Kinematics k = tr.kinematics(q, channels(m, {Channel{qd, qdd}}));
     const auto Yo = tree_regressor(m, k.st, k.channels[0].d1, k.channels[0].d2, m.gravity);
     const size_t nbody = 10 * m.bodies.size();
@@ -477,11 +484,8 @@ struct Builder {
                       "Parallelogram angles are affine in the others; the other passive angles lie within pi of "
                       "their reference values.");
     GraphScope scope(*g);
-    const Vec q = syms(g->add_input_array("q", active_reference(m)));
-    const Vec qd = syms(g->add_input_array("qd", ramp(n1, 0.3)));
-    const Vec qdd = syms(g->add_input_array("qdd", ramp(n1, 0.7)));
-    p.inputs = {arr("q", n1, 1, q_doc()), arr("qd", n1, 1, "active velocities (rad/s or m/s)"),
-                arr("qdd", n1, 1, "active accelerations (rad/s^2 or m/s^2)")};
+    const Trajectory t = trajectory_inputs(*g, p);
+    const Vec &q = t.q, &qd = t.qd, &qdd = t.qdd;
     const Kinematics k = tr.kinematics(q, {Channel{qd, qdd}});
     Vec x, v, a;
     for (int i = n1; i < m.n(); ++i) {
@@ -603,7 +607,7 @@ GeneratedCode generate_code(const Model& model, const Model& circles, const Code
     v.feedforward = count_ops(b.feedforward());
     if (with_regressor) {
       v.regressor = count_ops(b.regressor());
-      v.feedforward_standard = count_ops(b.feedforward_standard());
+      v.feedforward_standard = count_ops(b.feedforward(true));
     }
     return v;
   };
