@@ -48,19 +48,24 @@ bodies:
   - {frame: 1, name: column, mass: 950, com: [0.12, -0.04, -0.35],
      inertia_com: {xx: 118.0, yy: 131.0, zz: 96.0, xy: -2.1, xz: 6.4, yz: 1.3}}
   - {frame: 2, name: link arm, mass: 310, com: [0.62, 0.03, 0.11],
-     inertia_com: {xx: 9.8, yy: 52.4, zz: 50.1, xy: 1.2, xz: -0.7, yz: 0.25}}
+     inertia_com: {xx: 9.8, yy: 52.4, zz: 50.1, xy: 1.2, xz: -0.7, yz: 0.25},
+     assume: {symmetric: true}}
   - {frame: 3, name: arm, mass: 260, com: [0.58, -0.02, -0.08],
-     inertia_com: {xx: 6.2, yy: 41.5, zz: 40.3, xy: -0.9, xz: 0.4, yz: -0.15}}
+     inertia_com: {xx: 6.2, yy: 41.5, zz: 40.3, xy: -0.9, xz: 0.4, yz: -0.15},
+     assume: {symmetric: true}}
   - {frame: 4, name: wrist housing, mass: 115, com: [0.14, 0.05, 0.03],
-     inertia_com: {xx: 3.1, yy: 2.6, zz: 3.4, xy: 0.12, xz: -0.08, yz: 0.05}}
+     inertia_com: {xx: 3.1, yy: 2.6, zz: 3.4, xy: 0.12, xz: -0.08, yz: 0.05},
+     assume: {point_mass: true}}
   - {frame: 5, name: flange, mass: 55, com: [0.01, -0.02, 0.07],
      inertia_com: {xx: 1.4, yy: 1.5, zz: 2.2, xy: 0.03, xz: 0.02, yz: -0.04}}
   - {frame: 6, name: rod DC, mass: 38, com: [0.64, 0.01, 0.04],
-     inertia_com: {xx: 0.12, yy: 5.6, zz: 5.55, xy: 0.02, xz: -0.03, yz: 0.005}}
+     inertia_com: {xx: 0.12, yy: 5.6, zz: 5.55, xy: 0.02, xz: -0.03, yz: 0.005},
+     assume: {thin_plate: {size: [DC, 0.15], normal: z, centre: [DC/2, 0, 0]}, slender_rod: {from: [0, 0, 0], to: [DC, 0, 0]}, massless_rod: true}}
   - {frame: 7, name: rocker, mass: 62, com: [0.31, 0.12, 0.02],
      inertia_com: {xx: 1.9, yy: 2.4, zz: 3.9, xy: -0.35, xz: 0.04, yz: 0.02}}
   - {frame: 8, name: rod EP, mass: 34, com: [0.66, -0.01, 0.03],
-     inertia_com: {xx: 0.1, yy: 5.0, zz: 4.95, xy: -0.02, xz: 0.02, yz: 0.004}}
+     inertia_com: {xx: 0.1, yy: 5.0, zz: 4.95, xy: -0.02, xz: 0.02, yz: 0.004},
+     assume: {thin_plate: {size: [EP, 0.15], normal: z, centre: [EP/2, 0, 0]}, slender_rod: {from: [0, 0, 0], to: [EP, 0, 0]}, massless_rod: true}}
 reference:
   q: [0, pi/2, pi/2, 0]
   passive: {eta16: 1.5707963, eta27: -0.0849011, eta79: 2.2142974, xi34: 0, xi78: 2.2142974, xi410: 2.2142974}

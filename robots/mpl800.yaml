@@ -68,23 +68,29 @@ bodies:
   - {frame: 1, name: column, mass: 620, com: [0.08, 0.03, -0.25],
      inertia_com: {xx: 72.0, yy: 78.0, zz: 56.0, xy: -1.6, xz: 4.2, yz: 0.9}}
   - {frame: 2, name: lower arm AB, mass: 240, com: [0.56, 0.02, 0.09],
-     inertia_com: {xx: 4.4, yy: 25.6, zz: 24.1, xy: 0.8, xz: -0.5, yz: 0.2}}
+     inertia_com: {xx: 4.4, yy: 25.6, zz: 24.1, xy: 0.8, xz: -0.5, yz: 0.2},
+     assume: {symmetric: true}}
   - {frame: 3, name: upper arm BG, mass: 175, com: [0.52, -0.03, -0.06],
-     inertia_com: {xx: 3.1, yy: 22.3, zz: 21.7, xy: -0.6, xz: 0.3, yz: -0.1}}
+     inertia_com: {xx: 3.1, yy: 22.3, zz: 21.7, xy: -0.6, xz: 0.3, yz: -0.1},
+     assume: {symmetric: true}}
   - {frame: 4, name: wrist housing, mass: 62, com: [0.1, 0.04, 0.02],
-     inertia_com: {xx: 1.5, yy: 1.3, zz: 1.8, xy: 0.07, xz: -0.05, yz: 0.03}}
+     inertia_com: {xx: 1.5, yy: 1.3, zz: 1.8, xy: 0.07, xz: -0.05, yz: 0.03},
+     assume: {point_mass: true}}
   - {frame: 5, name: flange, mass: 38, com: [0.01, -0.015, 0.06],
      inertia_com: {xx: 0.9, yy: 1.0, zz: 1.5, xy: 0.02, xz: 0.015, yz: -0.03}}
   - {frame: 6, name: rod DC, mass: 30, com: [0.55, 0.01, 0.03],
-     inertia_com: {xx: 0.08, yy: 3.05, zz: 3.02, xy: 0.015, xz: -0.02, yz: 0.004}}
+     inertia_com: {xx: 0.08, yy: 3.05, zz: 3.02, xy: 0.015, xz: -0.02, yz: 0.004},
+     assume: {thin_plate: {size: [DC, 0.15], normal: z, centre: [DC/2, 0, 0]}, slender_rod: {from: [0, 0, 0], to: [DC, 0, 0]}, massless_rod: true}}
   - {frame: 7, name: rocker BCE, mass: 42, com: [0.12, 0.08, 0.02],
      inertia_com: {xx: 1.2, yy: 1.6, zz: 2.6, xy: -0.25, xz: 0.03, yz: 0.02}}
   - {frame: 8, name: crank AM, mass: 36, com: [0.31, -0.02, 0.04],
      inertia_com: {xx: 0.1, yy: 1.35, zz: 1.3, xy: 0.03, xz: -0.01, yz: 0.005}}
   - {frame: 9, name: rod ML, mass: 28, com: [0.54, 0.01, -0.03],
-     inertia_com: {xx: 0.07, yy: 2.85, zz: 2.82, xy: -0.012, xz: 0.015, yz: 0.003}}
+     inertia_com: {xx: 0.07, yy: 2.85, zz: 2.82, xy: -0.012, xz: 0.015, yz: 0.003},
+     assume: {thin_plate: {size: [ML, 0.15], normal: z, centre: [ML/2, 0, 0]}, slender_rod: {from: [0, 0, 0], to: [ML, 0, 0]}, massless_rod: true}}
   - {frame: 10, name: rod EP, mass: 25, com: [0.6, -0.01, 0.02],
-     inertia_com: {xx: 0.06, yy: 3.02, zz: 3.0, xy: -0.01, xz: 0.012, yz: 0.003}}
+     inertia_com: {xx: 0.06, yy: 3.02, zz: 3.0, xy: -0.01, xz: 0.012, yz: 0.003},
+     assume: {thin_plate: {size: [EP, 0.15], normal: z, centre: [EP/2, 0, 0]}, slender_rod: {from: [0, 0, 0], to: [EP, 0, 0]}, massless_rod: true}}
 reference:
   q: [0, 0, 0, 0]
   passive: {xi34: 0, eta16: 1.5707963268, eta27: -0.1609016574, rho28: 0.5235987756, rho89: 2.6179938780,

@@ -206,11 +206,100 @@ std::array<double, 6> read_tensor(const Reader& r, const YAML::Node& n, const st
   return {get("xx"), get("xy"), get("xz"), get("yy"), get("yz"), get("zz")};  // XX XY XZ YY YZ ZZ
 }
 
+Vec3<double> vec3(const Reader& r, const YAML::Node& n, const std::string& what) {
+  const auto v = r.vector(n, 3, what);
+  return {v[0], v[1], v[2]};
+}
+
+int axis_of(const Reader& r, const YAML::Node& n, const std::string& what) {
+  const std::string a = r.scalar(n, what);
+  if (a == "x") return 0;
+  if (a == "y") return 1;
+  if (a == "z") return 2;
+  r.fail(n, fmt::format("{} is '{}'; give an axis of the body frame: x, y or z", what, a));
+}
+
+/// `assume: {thin_plate: {...}, slender_rod: {...}, point_mass: ..., symmetric: true,
+/// com_on_axis: x, massless_rod: true}`: the simplifications a comparison may apply.
+std::vector<Assumption> read_assumptions(const Reader& r, const YAML::Node& n, const std::string& where) {
+  r.require_map(n, where);
+  r.check_keys(n, {"thin_plate", "slender_rod", "point_mass", "symmetric", "com_on_axis", "massless_rod"}, where);
+  std::vector<Assumption> out;
+  auto flag = [&](const YAML::Node& v, const std::string& what) {
+    const std::string s = r.scalar(v, what);
+    if (s != "true")
+      r.fail(v, fmt::format("{} is '{}'; write 'true' (or leave the assumption out)", what, s));
+  };
+  for (const auto& kv : n) {
+    const std::string key = kv.first.as<std::string>();
+    const YAML::Node v = kv.second;
+    const std::string what = where + "." + key;
+    Assumption a;
+    a.loc = loc_of(v);
+    if (key == "thin_plate") {
+      a.kind = Assumption::Kind::ThinPlate;
+      r.require_map(v, what);
+      r.check_keys(v, {"size", "normal", "centre"}, what);
+      if (!v["size"] || !v["centre"])
+        r.fail(v, what + " needs 'size: [a, b]' (side lengths in the plane, m) and 'centre: [x, y, z]' (m, body "
+                         "frame); 'normal: x|y|z' defaults to z");
+      const auto size = r.vector(v["size"], 2, what + ".size");
+      if (size[0] < 0 || size[1] < 0) r.fail(v["size"], what + ".size: side lengths must not be negative");
+      a.a = size[0];
+      a.b = size[1];
+      a.axis = v["normal"] ? axis_of(r, v["normal"], what + ".normal") : 2;
+      a.p1 = vec3(r, v["centre"], what + ".centre");
+    } else if (key == "slender_rod") {
+      a.kind = Assumption::Kind::SlenderRod;
+      r.require_map(v, what);
+      r.check_keys(v, {"from", "to"}, what);
+      if (!v["from"] || !v["to"])
+        r.fail(v, what + " needs 'from: [x, y, z]' and 'to: [x, y, z]' (the rod's ends in the body frame, m)");
+      a.p1 = vec3(r, v["from"], what + ".from");
+      a.p2 = vec3(r, v["to"], what + ".to");
+    } else if (key == "point_mass") {
+      a.kind = Assumption::Kind::PointMass;
+      if (v.IsMap()) {
+        r.check_keys(v, {"at"}, what);
+        if (!v["at"]) r.fail(v, what + " needs 'at: [x, y, z]' (m, body frame), or write 'point_mass: true'");
+        a.p1 = vec3(r, v["at"], what + ".at");
+      } else {
+        flag(v, what);
+        a.axis = -1;  // at the body's centre of mass (set by the caller from the inertial data)
+      }
+    } else if (key == "symmetric") {
+      a.kind = Assumption::Kind::Symmetric;
+      flag(v, what);
+    } else if (key == "com_on_axis") {
+      a.kind = Assumption::Kind::ComOnAxis;
+      a.axis = axis_of(r, v, what);
+    } else {
+      a.kind = Assumption::Kind::MasslessRod;
+      flag(v, what);
+    }
+    out.push_back(a);
+  }
+  return out;
+}
+
+/// `point_mass: true` stands at the body's centre of mass.
+void place_point_masses(const Reader& r, const YAML::Node& n, const std::string& where, Body& b) {
+  for (Assumption& a : b.assumptions)
+    if (a.kind == Assumption::Kind::PointMass && a.axis == -1) {
+      if (!(b.standard[9] > 0))
+        r.fail(n["assume"], where + ".assume.point_mass: true places the mass at the centre of mass, but the body has "
+                                    "no mass; give 'point_mass: {at: [x, y, z]}'");
+      a.p1 = {b.standard[6] / b.standard[9], b.standard[7] / b.standard[9], b.standard[8] / b.standard[9]};
+      a.axis = 2;
+    }
+}
+
 Body read_body(const Reader& r, const YAML::Node& n, const std::string& where) {
   r.require_map(n, where);
-  r.check_keys(n, {"frame", "name", "mass", "com", "inertia_com", "inertia_origin", "standard"}, where);
+  r.check_keys(n, {"frame", "name", "mass", "com", "inertia_com", "inertia_origin", "standard", "assume"}, where);
   Body b;
   b.loc = loc_of(n);
+  if (n["assume"]) b.assumptions = read_assumptions(r, n["assume"], where + ".assume");
   if (!n["frame"]) r.fail(n, where + " needs 'frame: ID' (the frame the body sits on)");
   b.frame = r.integer(n["frame"], where + ".frame");
   b.name = n["name"] ? r.scalar(n["name"], where + ".name") : fmt::format("body{}", b.frame);
@@ -223,6 +312,7 @@ Body read_body(const Reader& r, const YAML::Node& n, const std::string& where) {
     const auto v = r.vector(n["standard"], 10, where + ".standard");
     std::copy(v.begin(), v.end(), b.standard.begin());
     if (b.standard[9] < 0) r.fail(n["standard"], where + ".standard: the mass M (10th value) must not be negative");
+    place_point_masses(r, n, where, b);
     return b;
   }
   if (!n["mass"]) r.fail(n, where + " needs 'mass' (kg), or 'standard: [10 values]'");
@@ -252,6 +342,7 @@ Body read_body(const Reader& r, const YAML::Node& n, const std::string& where) {
   b.standard[7] = m * c[1];
   b.standard[8] = m * c[2];
   b.standard[9] = m;
+  place_point_masses(r, n, where, b);
   return b;
 }
 

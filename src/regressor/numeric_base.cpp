@@ -94,7 +94,8 @@ int default_samples(const Model& model) {
   return std::max(50, (5 * p + model.n_active - 1) / model.n_active);
 }
 
-NumericBase analyse_columns(const Model& model, const Eigen::MatrixXd& W, const std::vector<int>& order) {
+NumericBase analyse_columns(const Model& model, const Eigen::MatrixXd& W, const std::vector<int>& order,
+                            const std::vector<std::string>* column_names) {
   NumericBase nb;
   const int p = static_cast<int>(W.cols());
   nb.standard = p;
@@ -130,7 +131,7 @@ NumericBase analyse_columns(const Model& model, const Eigen::MatrixXd& W, const 
   nb.gap = next > 0 ? sv(r - 1) / next : std::numeric_limits<double>::infinity();
   const double smallest = r > 0 ? sv(r - 1) / sv(0) : 1.0;
   nb.clear = nb.gap >= 1e6 && smallest >= 1e-8 && tiny.empty();
-  const std::vector<std::string> names = standard_parameters(model).names;
+  const std::vector<std::string> names = column_names ? *column_names : standard_parameters(model).names;
   if (!tiny.empty()) {
     Eigen::MatrixXd Wt = Wn;
     std::string list;

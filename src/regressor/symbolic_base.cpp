@@ -698,3 +698,32 @@ Eigen::MatrixXd base_regressor(const BaseParameterSet& b, const Eigen::MatrixXd&
 }
 
 }  // namespace loopdyn
+
+namespace loopdyn {
+
+Eigen::MatrixXd base_coefficients(const Model& model, const BaseParameterSet& b) {
+  GiNaC::lst geometry;
+  for (const Constant& c : model.constants) geometry.append(c.symbol == c.value);
+  const auto np = static_cast<Eigen::Index>(b.symbols.size());
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(b.parameters.size()), np);
+  for (size_t i = 0; i < b.parameters.size(); ++i) {
+    const BaseParameter& bp = b.parameters[i];
+    const GiNaC::ex e = GiNaC::expand(bp.expression.subs(geometry));
+    GiNaC::ex rest = e;
+    for (Eigen::Index j = 0; j < np; ++j) {
+      const GiNaC::symbol& sym = b.symbols[static_cast<size_t>(j)];
+      const GiNaC::ex cf = e.coeff(sym, 1);
+      const GiNaC::ex v = GiNaC::evalf(cf);
+      if (!GiNaC::is_a<GiNaC::numeric>(v))
+        throw std::logic_error("base parameter " + bp.name + " is not linear in the standard parameters");
+      B(static_cast<Eigen::Index>(i), j) = GiNaC::ex_to<GiNaC::numeric>(v).to_double();
+      rest = rest - cf * sym;
+    }
+    const GiNaC::ex r = GiNaC::evalf(GiNaC::expand(rest));
+    if (!GiNaC::is_a<GiNaC::numeric>(r) || std::abs(GiNaC::ex_to<GiNaC::numeric>(r).to_double()) > 1e-12)
+      throw std::logic_error("base parameter " + bp.name + " is not linear in the standard parameters");
+  }
+  return B;
+}
+
+}  // namespace loopdyn

@@ -57,10 +57,23 @@ struct Frame {
 /// The 10 standard inertial parameters of one body about its frame origin, in Khalil's order
 /// XX XY XZ YY YZ ZZ MX MY MZ M (seed eq. 2.27). Tensor entries: off-diagonals are
 /// -integral(x y dm). Units kg m^2, kg m, kg.
+/// A simplifying assumption a body may be given (`assume:` in the file, docs/format.md); applied
+/// only by a comparison variant that names its kind (see model/assumptions.hpp).
+struct Assumption {
+  enum class Kind { ThinPlate, SlenderRod, PointMass, Symmetric, ComOnAxis, MasslessRod };
+  Kind kind = Kind::Symmetric;
+  Vec3<double> p1{0, 0, 0};  ///< thin plate: centre; slender rod: one end; point mass: position
+  Vec3<double> p2{0, 0, 0};  ///< slender rod: the other end
+  double a = 0, b = 0;       ///< thin plate: side lengths along the two in-plane axes
+  int axis = 2;              ///< thin plate: normal; centre of mass on an axis: that axis (0 x, 1 y, 2 z)
+  SourceLoc loc;
+};
+
 struct Body {
   int frame = 0;
   std::string name;
   std::array<double, 10> standard{};
+  std::vector<Assumption> assumptions;  ///< declared (not applied) simplifications
   SourceLoc loc;
 };
 

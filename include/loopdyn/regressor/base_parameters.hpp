@@ -66,7 +66,9 @@ std::vector<int> preference_order(const Model& model);
 
 /// Rank, gap, greedy base choice among the candidate columns `order` (in preference order; the
 /// other columns are ignored) and K, for a stacked regressor W.
-NumericBase analyse_columns(const Model& model, const Eigen::MatrixXd& W, const std::vector<int>& order);
+/// `names` names W's columns in messages (default: the standard parameters).
+NumericBase analyse_columns(const Model& model, const Eigen::MatrixXd& W, const std::vector<int>& order,
+                            const std::vector<std::string>* names = nullptr);
 
 /// X_b = X(base) + K X(dependent).
 Eigen::VectorXd base_values(const NumericBase& b, const Eigen::VectorXd& X);

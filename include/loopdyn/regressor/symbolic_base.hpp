@@ -64,4 +64,8 @@ Eigen::VectorXd base_values(const Model& model, const BaseParameterSet& b, const
 /// Y_b = Y(:, positions).
 Eigen::MatrixXd base_regressor(const BaseParameterSet& b, const Eigen::MatrixXd& Y);
 
+/// The coefficients of the expressions at the model's geometry: X_b = B X (B: base x p).
+/// Throws std::logic_error if an expression is not linear in the standard parameters.
+Eigen::MatrixXd base_coefficients(const Model& model, const BaseParameterSet& b);
+
 }  // namespace loopdyn
