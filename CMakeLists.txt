@@ -24,6 +24,7 @@ pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
 add_library(loopdyn
   src/io/load_model.cpp
   src/model/build_model.cpp
+  src/model/assumptions.cpp
   src/kinematics/implicit_constraints.cpp
   src/kinematics/assembly.cpp
   src/kinematics/explicit_constraints.cpp
@@ -33,16 +34,19 @@ add_library(loopdyn
   src/codegen/expr.cpp
   src/codegen/emit.cpp
   src/codegen/generate.cpp
+  src/study/trajectories.cpp
+  src/study/compare.cpp
 )
 add_library(loopdyn::loopdyn ALIAS loopdyn)
 target_include_directories(loopdyn PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(loopdyn PUBLIC Eigen3::Eigen PkgConfig::GINAC fmt::fmt PRIVATE yaml-cpp)
+target_link_libraries(loopdyn PUBLIC Eigen3::Eigen PkgConfig::GINAC fmt::fmt PRIVATE yaml-cpp ${CMAKE_DL_LIBS})
 target_compile_options(loopdyn PRIVATE -Wall -Wextra)
 target_compile_definitions(loopdyn PRIVATE LOOPDYN_VERSION_STRING="${PROJECT_VERSION}")
 
-add_executable(loopdyn_cli tools/loopdyn.cpp tools/report.cpp tools/codegen_command.cpp)
+add_executable(loopdyn_cli tools/loopdyn.cpp tools/report.cpp tools/codegen_command.cpp tools/compare_command.cpp
+  tools/html_report.cpp)
 set_target_properties(loopdyn_cli PROPERTIES OUTPUT_NAME loopdyn)
 target_link_libraries(loopdyn_cli PRIVATE loopdyn nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_options(loopdyn_cli PRIVATE -Wall -Wextra)

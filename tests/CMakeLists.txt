@@ -51,5 +51,10 @@ target_link_libraries(generated_c_test PRIVATE generated_robots)
 target_include_directories(generated_c_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(generated_c_test PRIVATE "LOOPDYN_GENERATED_ROBOTS=${generated_list}")
 
+loopdyn_test(study_test study/trajectories_test.cpp study/compare_test.cpp)
+
+loopdyn_test(html_report_test study/html_report_test.cpp ${PROJECT_SOURCE_DIR}/tools/html_report.cpp)
+target_include_directories(html_report_test PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+
 loopdyn_test(cli_test cli/cli_test.cpp)
 add_dependencies(cli_test loopdyn_cli)

@@ -23,6 +23,7 @@
 #include "loopdyn/kinematics/explicit_constraints.hpp"
 #include "loopdyn/kinematics/implicit_constraints.hpp"
 #include "codegen_command.hpp"
+#include "compare_command.hpp"
 #include "report.hpp"
 
 using nlohmann::json;
@@ -629,6 +630,27 @@ int main(int argc, char** argv) {
   gen->add_flag("--force", cg.force, "overwrite files that loopdyn did not generate (its own are always regenerated)");
   gen->add_flag("--json", cg.as_json, "machine-readable output (op counts under 'ops')");
 
+  CompareArgs cmp;
+  CLI::App* compare = app.add_subcommand(
+      "compare", "Compare simplifying assumptions (assume: in the description): base parameters, cost of the generated "
+                 "feedforward, model error and sensitivity to parameter uncertainty (Monte Carlo)");
+  compare->add_option("ROBOT", cmp.file, "description file (YAML, see docs/format.md)")->required();
+  compare->add_option("--variants", cmp.variants, "comma-separated: full, thin-plates, slender-rods, point-masses, "
+                                                   "massless-rods, symmetric, com-on-axis, or kinds joined by '+' "
+                                                   "(default: full and every kind the file declares)");
+  compare->add_option("--assume", cmp.assume, "more declarations FRAME:KIND (KIND symmetric, massless_rod, point_mass, "
+                                             "com_on_axis=x|y|z), comma-separated or repeated");
+  compare->add_option("--samples", cmp.samples, "Monte Carlo samples (default 1000)");
+  compare->add_option("--seed", cmp.seed, "seed of the Fourier trajectory, perturbations and noise (default 1)");
+  compare->add_option("--payload-mass", cmp.payload_mass, "payload carried at the flange during the study, kg (default 0)");
+  compare->add_option("--payload-offset", cmp.payload_offset, "its centre of mass below the flange origin, m (default 0.3)");
+  compare->add_option("--noise", cmp.noise, "torque noise, std. deviation as a fraction of each joint's RMS torque "
+                                           "(default 0.01)");
+  compare->add_option("--report", cmp.report, "write an HTML report with SVG plots into this directory");
+  compare->add_flag("--force", cmp.force, "let --report overwrite files loopdyn did not write");
+  compare->add_flag("--no-timing", cmp.no_timing, "do not compile and time the generated feedforwards");
+  compare->add_flag("--json", cmp.as_json, "machine-readable output");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -650,6 +672,7 @@ int main(int argc, char** argv) {
     if (reg->parsed()) return run_regressor(file, q, qd, qdd, method, as_json);
     if (bp->parsed()) return run_base_params(file, gravity_case, base_method, as_json);
     if (gen->parsed()) return run_codegen(cg);
+    if (compare->parsed()) return run_compare(cmp);
   } catch (const loopdyn::InputError& e) {
     std::cerr << e.what() << "\n";
     return 2;

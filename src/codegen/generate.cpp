@@ -393,6 +393,32 @@ struct Builder {
     return p;
   }
 
+  /// The feedforward for a linear parametrization X = A theta (inputs q, qd, qdd, theta).
+  Program feedforward_linear(const Eigen::MatrixXd& A, const std::vector<double>& theta_values) const {
+    const Model& m = cx.m;
+    const int n1 = m.n_active;
+    std::shared_ptr<Graph> g;
+    Program p = start(g, "feedforward", "Feedforward torques tau = Y(q, qd, qdd) A theta.");
+    GraphScope scope(*g);
+    const Trajectory t = trajectory_inputs(*g, p);
+    const Vec theta = syms(g->add_input_array("theta", theta_values));
+    p.inputs.push_back(arr("theta", static_cast<int>(A.cols()), 1, "parameters of the parametrization"));
+    Vec x(static_cast<size_t>(A.rows()), Sym(0));
+    for (Eigen::Index i = 0; i < A.rows(); ++i)
+      for (Eigen::Index k = 0; k < A.cols(); ++k)
+        if (A(i, k) != 0) x[static_cast<size_t>(i)] = x[static_cast<size_t>(i)] + Sym(A(i, k)) * theta[static_cast<size_t>(k)];
+    const SplitX X = split_standard(m, x);
+    const Kinematics k = tr.kinematics(t.q, channels(m, {Channel{t.qd, t.qdd}}));
+    const Vec tau_o = tree_rnea(m, X.bodies, k.st, k.channels[0].d1, k.channels[0].d2, m.gravity);
+    Vec tau = project(k, tau_o, n1, 1);
+    for (int a = 0; a < n1; ++a)
+      tau[a] = tau[a] + X.ia[a] * t.qdd[a] + X.fv[a] * t.qd[a] + X.fc[a] * sign(t.qd[a]);
+    p.outputs = {arr("tau", n1, 1, "joint forces of the active joints (N m or N)")};
+    p.output_nodes = {ids(tau)};
+    p.graph = g;
+    return p;
+  }
+
   Program regressor() const {
     const Model& m = cx.m;
     const int n1 = m.n_active, nb = static_cast<int>(cx.base.parameters.size());
@@ -514,25 +540,12 @@ struct Builder {
     for (int i = 0; i < np; ++i) names += (i ? ", " : "") + cx.standard.names[static_cast<size_t>(i)];
     p.inputs = {arr("x", np, 1, "standard parameters (XX XY XZ YY YZ ZZ MX MY MZ M per body, IA FV FC per drive): " +
                                     names)};
-    GiNaC::lst geometry;
-    for (const Constant& c : m.constants) geometry.append(c.symbol == c.value);
+    const Eigen::MatrixXd B = base_coefficients(m, cx.base);
     Vec xb;
-    for (const BaseParameter& bp : cx.base.parameters) {
-      const GiNaC::ex e = GiNaC::expand(bp.expression.subs(geometry));
+    for (Eigen::Index i = 0; i < B.rows(); ++i) {
       Sym s = 0;
-      GiNaC::ex rest = e;
-      for (int j = 0; j < np; ++j) {
-        const GiNaC::symbol& sym = cx.base.symbols[static_cast<size_t>(j)];
-        const GiNaC::ex cf = GiNaC::evalf(e.coeff(sym, 1));
-        if (!GiNaC::is_a<GiNaC::numeric>(cf))
-          throw std::logic_error("base parameter " + bp.name + " is not linear in the standard parameters");
-        const double c = GiNaC::ex_to<GiNaC::numeric>(cf).to_double();
-        rest = rest - e.coeff(sym, 1) * sym;
-        if (c != 0) s = s + Sym(c) * x[static_cast<size_t>(j)];
-      }
-      const GiNaC::ex r = GiNaC::evalf(GiNaC::expand(rest));
-      if (!GiNaC::is_a<GiNaC::numeric>(r) || std::abs(GiNaC::ex_to<GiNaC::numeric>(r).to_double()) > 1e-12)
-        throw std::logic_error("base parameter " + bp.name + " is not linear in the standard parameters");
+      for (Eigen::Index j = 0; j < B.cols(); ++j)
+        if (B(i, j) != 0) s = s + Sym(B(i, j)) * x[static_cast<size_t>(j)];
       xb.push_back(s);
     }
     p.outputs = {arr("xb", nb, 1, xb_doc())};
@@ -702,6 +715,37 @@ GeneratedCode generate_code(const Model& model, const Model& circles, const Code
     out.program_loops.push_back(best_loops);
   }
   return out;
+}
+
+Program generate_linear_feedforward(const Model& model, const Model& circles, const Eigen::MatrixXd& A,
+                                    const std::vector<double>& theta, const CodegenOptions& options) {
+  if (!model.has_explicit)
+    throw InputError("error: code generation needs an explicit solution of every loop's positions");
+  const BaseParameterSet none;
+  const ParameterSet standard = standard_parameters(model);
+  const std::vector<double> no_values;
+  Context cx{model, circles, none, no_values, standard, "", "", ""};
+  for (int i = 0; i < model.n_active; ++i) cx.coord_list += (i ? ", " : "") + model.coord_name[static_cast<size_t>(i)];
+  std::vector<std::vector<LoopMethod>> candidates =
+      options.loops.empty() ? combinations(model) : std::vector<std::vector<LoopMethod>>{options.loops};
+  Program best;
+  OpCount best_ops;
+  bool have = false;
+  for (const auto& c : candidates) {
+    try {
+      const Tracer tr(model, circles, c);
+      Program p = Builder{cx, tr}.feedforward_linear(A, theta);
+      const OpCount o = count_ops(p);
+      if (!have || cheaper(o, best_ops)) {
+        best = std::move(p);
+        best_ops = o;
+        have = true;
+      }
+    } catch (const NumericalError&) {
+    }
+  }
+  if (!have) throw NumericalError("error: no loop formulation can be generated at the reference configuration");
+  return best;
 }
 
 GeneratedCode generate_code(const std::string& path, const CodegenOptions& options) {

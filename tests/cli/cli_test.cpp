@@ -56,7 +56,7 @@ fs::path write_file(const std::string& name, const std::string& text) {
 bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 TEST(Cli, HelpForEveryCommand) {
-  for (const char* c : {"--help", "check --help", "kinematics --help", "trajectory --help", "codegen --help"}) {
+  for (const char* c : {"--help", "check --help", "kinematics --help", "trajectory --help", "codegen --help", "compare --help"}) {
     const CliRun r = run(c);
     EXPECT_EQ(r.code, 0) << c << "\n" << r.err;
     EXPECT_TRUE(contains(r.out, "--json") || std::string(c) == "--help") << c << "\n" << r.out;
@@ -437,6 +437,65 @@ TEST(CliCodegen, FormulationsByLoopAndDefaultName) {
       EXPECT_LT(v["feedforward"]["mul"].get<int>(), d["ops"]["feedforward"]["mul"].get<int>());
     }
   EXPECT_TRUE(found) << r.out;
+}
+
+
+// ---------------------------------------------------------------------------------------------
+// loopdyn compare
+
+TEST(CliCompare, JsonKeysReportAndReproducibility) {
+  const fs::path dir = temp_dir() / "compare_report";
+  fs::remove_all(dir);
+  const std::string cmd = "compare robots/kr700pa.yaml --variants full,massless-rods --samples 20 --no-timing "
+                          "--payload-mass 630 --json";
+  const CliRun r = run(cmd + " --report '" + dir.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto d = nlohmann::json::parse(r.out);
+  ASSERT_EQ(d["variants"].size(), 2u);
+  for (const auto& v : d["variants"])
+    for (const char* k : {"name", "base", "ops", "rms_error", "max_error", "sensitivity_median", "sensitivity_p95",
+                          "condition"})
+      EXPECT_TRUE(v.contains(k)) << k;
+  EXPECT_EQ(d["variants"][0]["name"], "full");
+  EXPECT_EQ(d["variants"][0]["base"], 22);
+  EXPECT_EQ(d["variants"][1]["base"], 20);
+  EXPECT_EQ(d["variants"][0]["rms_error"].size(), 4u);
+  EXPECT_TRUE(fs::exists(dir / "index.html"));
+  EXPECT_TRUE(fs::exists(dir / "sensitivity.svg"));
+  // the same seed gives the same numbers
+  const auto again = nlohmann::json::parse(run(cmd).out);
+  EXPECT_EQ(again["variants"][1]["sensitivity_median"], d["variants"][1]["sensitivity_median"]);
+  const auto other = nlohmann::json::parse(run(cmd + " --seed 2").out);
+  EXPECT_NE(other["variants"][1]["sensitivity_median"], d["variants"][1]["sensitivity_median"]);
+}
+
+TEST(CliCompare, TableAndBadInput) {
+  const CliRun t = run("compare robots/kr700pa.yaml --variants full,thin-plates --samples 10 --no-timing");
+  ASSERT_EQ(t.code, 0) << t.err;
+  for (const char* k : {"thin-plates", "sens med", "base parameters:", "MR6"}) EXPECT_TRUE(contains(t.out, k)) << k;
+  const struct {
+    std::string args, message;
+  } cases[] = {
+      {"compare robots/kr700pa.yaml --variants ellipsoids --samples 5", "not a variant"},
+      {"compare robots/kr700pa.yaml --variants com-on-axis --samples 5", "no body declares"},
+      {"compare robots/kr700pa.yaml --samples 0", "--samples"},
+      {"compare robots/kr700pa.yaml --noise -1 --samples 5", "--noise"},
+      {"compare robots/kr700pa.yaml --assume 42:symmetric --samples 5", "no body on frame"},
+      {"compare robots/lifting_fourbar.yaml --payload-mass 5 --samples 5", "already has a payload"},
+      {"compare tests/data/bennett.yaml --samples 5", "explicit solution"},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = run(c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, c.message)) << c.args << "\n" << r.err;
+  }
+  const fs::path dir = temp_dir() / "compare_foreign";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "index.html") << "<p>mine</p>\n";
+  const CliRun f = run("compare robots/kr700pa.yaml --variants full --samples 5 --no-timing --report '" + dir.string() + "'");
+  EXPECT_EQ(f.code, 2) << f.err;
+  EXPECT_EQ(slurp(dir / "index.html"), "<p>mine</p>\n");
 }
 
 }  // namespace

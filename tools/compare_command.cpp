@@ -1,0 +1,185 @@
+// `loopdyn compare`: simplifying assumptions compared by parameter count, cost of the generated
+// feedforward, model error and sensitivity to parameter uncertainty (Monte Carlo).
+
+#include "compare_command.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "html_report.hpp"
+#include "loopdyn/io/load_model.hpp"
+#include "loopdyn/model/assumptions.hpp"
+#include "loopdyn/study/compare.hpp"
+
+using nlohmann::json;
+
+namespace loopdyn::cli {
+
+namespace {
+
+std::vector<std::string> split(const std::string& text) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char ch : text + ",") {
+    if (ch == ',') {
+      if (!cur.empty()) out.push_back(cur);
+      cur.clear();
+    } else if (ch != ' ') {
+      cur += ch;
+    }
+  }
+  return out;
+}
+
+double max_of(const std::vector<double>& v) {
+  double m = 0;
+  for (double x : v) m = std::max(m, x);
+  return m;
+}
+
+json trajectory_json(const study::Trajectory& t) {
+  return {{"name", t.name},
+          {"description", t.description},
+          {"samples", t.t.size()},
+          {"duration", t.t.empty() ? 0.0 : t.t.back() - t.t.front()}};
+}
+
+}  // namespace
+
+int run_compare(const CompareArgs& a) {
+  if (a.samples < 1) throw InputError(fmt::format("error: --samples {}: need at least 1", a.samples));
+  if (a.samples > 1000000) throw InputError(fmt::format("error: --samples {}: at most 1000000", a.samples));
+  if (!(a.noise >= 0)) throw InputError("error: --noise must not be negative");
+  if (!(a.payload_mass >= 0)) throw InputError("error: --payload-mass must not be negative");
+  Model model = load_model(a.file);
+  BuildOptions co;
+  co.parallelogram_identities = false;
+  Model circles = load_model(a.file, co);
+  for (const std::string& s : a.assume) {
+    for (const std::string& one : split(s)) {
+      add_assumption(model, one);
+      add_assumption(circles, one);
+    }
+  }
+  if (model.n_active < 1) throw InputError("error: the robot has no active coordinate");
+  for (int i = 0; i < model.n_active; ++i)
+    if (!model.limits[static_cast<size_t>(i)])
+      throw InputError(fmt::format("error: {}: coordinate '{}' has no limits; the study's trajectories stay within the "
+                                   "limits: add 'limits:' to the description",
+                                   a.file, model.coord_name[static_cast<size_t>(i)]));
+  study::CompareOptions o;
+  o.variants = split(a.variants);
+  o.samples = a.samples;
+  o.seed = a.seed;
+  o.payload_mass = a.payload_mass;
+  o.payload_offset = a.payload_offset;
+  o.noise = a.noise;
+  o.time_calls = !a.no_timing;
+  const bool bar = ::isatty(fileno(stderr)) != 0;
+  o.progress = [&](int done, int total) {
+    if (!bar) return;
+    if (done != total && done % std::max(1, total / 100) != 0) return;
+    const int width = 40, fill = static_cast<int>(static_cast<double>(width) * done / total);
+    std::fprintf(stderr, "\rMonte Carlo [%s%s] %3d%% %d/%d", std::string(static_cast<size_t>(fill), '#').c_str(),
+                 std::string(static_cast<size_t>(width - fill), '.').c_str(), 100 * done / total, done, total);
+    if (done == total) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  };
+  const study::CompareResult r = study::compare_variants(model, circles, o);
+  std::vector<std::string> written;
+  if (!a.report.empty()) written = write_html_report(r, a.report, a.force);
+
+  if (a.as_json) {
+    json j;
+    j["robot"] = r.robot;
+    j["joints"] = r.joints;
+    j["samples"] = o.samples;
+    j["seed"] = o.seed;
+    j["payload_mass"] = o.payload_mass;
+    j["payload_offset"] = o.payload_offset;
+    j["noise"] = o.noise;
+    j["spreads"] = {{"mass", o.mass_spread}, {"com", o.com_spread}, {"inertia", o.inertia_spread}, {"drives", o.drive_spread}};
+    j["trajectories"] = {{"cycle", trajectory_json(r.cycle)}, {"exciting", trajectory_json(r.exciting)}};
+    j["timing"] = r.timing_note;
+    json vs = json::array();
+    for (const study::VariantResult& v : r.variants) {
+      vs.push_back({{"name", v.name},
+                    {"description", v.description},
+                    {"parameters", v.parameters},
+                    {"base", v.base},
+                    {"base_symbolic", v.base_symbolic},
+                    {"base_parameters", v.base_names},
+                    {"ops", v.ops_add + v.ops_mul},
+                    {"ops_detail", {{"add", v.ops_add}, {"mul", v.ops_mul}, {"div", v.ops_div}, {"fcn", v.ops_fcn}}},
+                    {"ops_ratio", v.ops_ratio},
+                    {"time_ns", v.time_ns},
+                    {"time_ratio", v.time_ratio},
+                    {"rms_error", v.rms_error},
+                    {"max_error", v.max_error},
+                    {"rms_error_exciting", v.rms_error_exciting},
+                    {"max_error_exciting", v.max_error_exciting},
+                    {"rms_relative", v.rms_relative},
+                    {"sensitivity_median", v.sensitivity_median},
+                    {"sensitivity_p95", v.sensitivity_p95},
+                    {"condition", v.condition}});
+    }
+    j["variants"] = vs;
+    j["report"] = written;
+    j["seconds"] = r.seconds;
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << fmt::format("{}: simplifying assumptions compared ({} Monte Carlo samples, seed {})\n", r.robot,
+                           o.samples, o.seed);
+  std::cout << fmt::format("  cycle:    {}\n  exciting: {}\n", r.cycle.description, r.exciting.description);
+  if (o.payload_mass > 0)
+    std::cout << fmt::format("  payload:  {} kg, {} m below the flange\n", o.payload_mass, o.payload_offset);
+  std::cout << fmt::format("  timing:   {}\n\n", r.timing_note);
+  size_t w = 12;
+  for (const study::VariantResult& v : r.variants) w = std::max(w, v.name.size());
+  std::cout << fmt::format("  {:<{}} {:>6} {:>5} {:>5} {:>7} {:>6} {:>8} {:>6} {:>9} {:>9} {:>8} {:>8} {:>9}\n",
+                           "variant", w, "params", "base", "(sym)", "ops", "ratio", "ns/call", "ratio", "model err",
+                           "max err", "sens med", "sens p95", "cond");
+  for (const study::VariantResult& v : r.variants)
+    std::cout << fmt::format(
+        "  {:<{}} {:>6} {:>5} {:>5} {:>7} {:>6.2f} {:>8.0f} {:>6.2f} {:>8.3f}% {:>7.1f}Nm {:>7.2f}% {:>7.2f}% {:>9.3g}\n",
+        v.name, w, v.parameters, v.base, v.base_symbolic, v.ops_add + v.ops_mul, v.ops_ratio, v.time_ns, v.time_ratio,
+        100 * v.rms_relative, max_of(v.max_error), 100 * v.sensitivity_median, 100 * v.sensitivity_p95, v.condition);
+  std::cout << "\n  model error per joint on the cycle, RMS / max (N m), after a least-squares fit to the full model:\n";
+  std::cout << fmt::format("  {:<{}}", "variant", w);
+  for (const std::string& jn : r.joints) std::cout << fmt::format(" {:>19}", jn);
+  std::cout << "\n";
+  for (const study::VariantResult& v : r.variants) {
+    std::cout << fmt::format("  {:<{}}", v.name, w);
+    for (size_t j = 0; j < v.rms_error.size(); ++j)
+      std::cout << fmt::format(" {:>9.3g} / {:>7.3g}", v.rms_error[j], v.max_error[j]);
+    std::cout << "\n";
+  }
+  std::cout << "\n  base parameters:\n";
+  for (const study::VariantResult& v : r.variants) {
+    std::string names;
+    for (const std::string& n : v.base_names) names += (names.empty() ? "" : " ") + n;
+    std::cout << fmt::format("  {:<{}} {}\n", v.name, w, names);
+    if (!v.description.empty() && v.name != "full") std::cout << fmt::format("  {:<{}} ({})\n", "", w, v.description);
+  }
+  for (const study::VariantResult& v : r.variants)
+    if (v.base != v.base_symbolic)
+      std::cout << fmt::format("\n  warning: {}: numeric rank {} and symbolic rank {} differ\n", v.name, v.base,
+                               v.base_symbolic);
+  if (!written.empty()) {
+    std::string index = written.back();
+    for (const std::string& w : written)
+      if (w.size() >= 10 && w.compare(w.size() - 10, 10, "index.html") == 0) index = w;
+    std::cout << fmt::format("\n  report: {} ({} files)\n", index, written.size());
+  }
+  std::cout << fmt::format("\n  {:.1f} s\n", r.seconds);
+  return 0;
+}
+
+}  // namespace loopdyn::cli
