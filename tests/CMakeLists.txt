@@ -58,3 +58,10 @@ target_include_directories(html_report_test PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 
 loopdyn_test(cli_test cli/cli_test.cpp)
 add_dependencies(cli_test loopdyn_cli)
+
+# The whole study of docs/simplifications.md on both palletizers (about a minute): label long,
+# skipped by scripts/test.sh and CI; run with ctest -L long.
+add_test(NAME study_both_palletizers
+  COMMAND sh -c "'$<TARGET_FILE:loopdyn_cli>' compare robots/kr700pa.yaml --payload-mass 630 --samples 1000 --json >/dev/null && '$<TARGET_FILE:loopdyn_cli>' compare robots/mpl800.yaml --payload-mass 720 --samples 1000 --json >/dev/null"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(study_both_palletizers PROPERTIES LABELS long)

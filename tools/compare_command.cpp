@@ -107,6 +107,8 @@ int run_compare(const CompareArgs& a) {
     j["spreads"] = {{"mass", o.mass_spread}, {"com", o.com_spread}, {"inertia", o.inertia_spread}, {"drives", o.drive_spread}};
     j["trajectories"] = {{"cycle", trajectory_json(r.cycle)}, {"exciting", trajectory_json(r.exciting)}};
     j["timing"] = r.timing_note;
+    j["rms_torque"] = r.rms_torque;
+    j["max_torque"] = r.max_torque;
     json vs = json::array();
     for (const study::VariantResult& v : r.variants) {
       vs.push_back({{"name", v.name},
@@ -140,7 +142,11 @@ int run_compare(const CompareArgs& a) {
   std::cout << fmt::format("  cycle:    {}\n  exciting: {}\n", r.cycle.description, r.exciting.description);
   if (o.payload_mass > 0)
     std::cout << fmt::format("  payload:  {} kg, {} m below the flange\n", o.payload_mass, o.payload_offset);
-  std::cout << fmt::format("  timing:   {}\n\n", r.timing_note);
+  std::cout << fmt::format("  timing:   {}\n", r.timing_note);
+  std::string tq;
+  for (size_t j = 0; j < r.joints.size(); ++j)
+    tq += fmt::format("{}{} {:.4g} / {:.4g}", j ? ", " : "", r.joints[j], r.rms_torque[j], r.max_torque[j]);
+  std::cout << fmt::format("  torques of the full model on the cycle, RMS / max (N m): {}\n\n", tq);
   size_t w = 12;
   for (const study::VariantResult& v : r.variants) w = std::max(w, v.name.size());
   std::cout << fmt::format("  {:<{}} {:>6} {:>5} {:>5} {:>7} {:>6} {:>8} {:>6} {:>9} {:>9} {:>8} {:>8} {:>9}\n",

@@ -213,6 +213,7 @@ CompareResult compare_variants(const Model& model_in, const Model& circles_in, c
   const Eigen::VectorXd X = standard_parameters(m).values;
   const Eigen::VectorXd tau_c = Yc * X, tau_e = Ye * X;
   r.tau_full = per_sample(tau_c, n1);
+  joint_errors(tau_c, n1, r.rms_torque, r.max_torque);
 
   // the base of every variant: numeric (random states, as loopdyn base-params) and from the
   // symbolic regrouping composed with the parametrization, rank(B A)

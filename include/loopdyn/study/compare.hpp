@@ -59,6 +59,7 @@ struct CompareResult {
   std::vector<std::string> joints;        ///< active coordinate names
   Trajectory cycle, exciting;
   std::vector<std::vector<double>> tau_full;  ///< full-model torques along the cycle [sample][joint]
+  std::vector<double> rms_torque, max_torque;  ///< of tau_full per joint (N m)
   std::vector<VariantResult> variants;    ///< variants[0] is "full"
   CompareOptions options;
   std::string timing_note;                ///< how time_ns was measured
