@@ -359,12 +359,26 @@ struct Builder {
     return t;
   }
 
+  /// tau = W^T RNEA(X) + drive terms along the trajectory inputs: the feedforward's body.
+  Program finish_feedforward(Program p, const std::shared_ptr<Graph>& g, const Trajectory& t, const SplitX& X) const {
+    const Model& m = cx.m;
+    const int n1 = m.n_active;
+    const Kinematics k = tr.kinematics(t.q, channels(m, {Channel{t.qd, t.qdd}}));
+    const Vec tau_o = tree_rnea(m, X.bodies, k.st, k.channels[0].d1, k.channels[0].d2, m.gravity);
+    Vec tau = project(k, tau_o, n1, 1);
+    for (int a = 0; a < n1; ++a)
+      tau[a] = tau[a] + X.ia[a] * t.qdd[a] + X.fv[a] * t.qd[a] + X.fc[a] * sign(t.qd[a]);
+    p.outputs = {arr("tau", n1, 1, "joint forces of the active joints (N m or N)")};
+    p.output_nodes = {ids(tau)};
+    p.graph = g;
+    return p;
+  }
+
   /// The feedforward tau = Y_b xb; with `standard`, tau = Y x in all standard parameters (for
   /// comparing op counts with tools that do not reduce to the base parameters; counted, not
   /// emitted).
   Program feedforward(bool standard = false) const {
     const Model& m = cx.m;
-    const int n1 = m.n_active;
     std::shared_ptr<Graph> g;
     Program p = standard ? start(g, "feedforward_standard", "Feedforward torques tau = Y(q, qd, qdd) x.")
                          : start(g, "feedforward", "Feedforward torques tau = Y_b(q, qd, qdd) xb of the active joints.");
@@ -382,21 +396,12 @@ struct Builder {
       p.inputs.push_back(arr("xb", static_cast<int>(cx.base.parameters.size()), 1, xb_doc()));
       X = split_x(cx, xb);
     }
-    const Kinematics k = tr.kinematics(t.q, channels(m, {Channel{t.qd, t.qdd}}));
-    const Vec tau_o = tree_rnea(m, X.bodies, k.st, k.channels[0].d1, k.channels[0].d2, m.gravity);
-    Vec tau = project(k, tau_o, n1, 1);
-    for (int a = 0; a < n1; ++a)
-      tau[a] = tau[a] + X.ia[a] * t.qdd[a] + X.fv[a] * t.qd[a] + X.fc[a] * sign(t.qd[a]);
-    p.outputs = {arr("tau", n1, 1, "joint forces of the active joints (N m or N)")};
-    p.output_nodes = {ids(tau)};
-    p.graph = g;
-    return p;
+    return finish_feedforward(std::move(p), g, t, X);
   }
 
   /// The feedforward for a linear parametrization X = A theta (inputs q, qd, qdd, theta).
   Program feedforward_linear(const Eigen::MatrixXd& A, const std::vector<double>& theta_values) const {
     const Model& m = cx.m;
-    const int n1 = m.n_active;
     std::shared_ptr<Graph> g;
     Program p = start(g, "feedforward", "Feedforward torques tau = Y(q, qd, qdd) A theta.");
     GraphScope scope(*g);
@@ -408,15 +413,7 @@ struct Builder {
       for (Eigen::Index k = 0; k < A.cols(); ++k)
         if (A(i, k) != 0) x[static_cast<size_t>(i)] = x[static_cast<size_t>(i)] + Sym(A(i, k)) * theta[static_cast<size_t>(k)];
     const SplitX X = split_standard(m, x);
-    const Kinematics k = tr.kinematics(t.q, channels(m, {Channel{t.qd, t.qdd}}));
-    const Vec tau_o = tree_rnea(m, X.bodies, k.st, k.channels[0].d1, k.channels[0].d2, m.gravity);
-    Vec tau = project(k, tau_o, n1, 1);
-    for (int a = 0; a < n1; ++a)
-      tau[a] = tau[a] + X.ia[a] * t.qdd[a] + X.fv[a] * t.qd[a] + X.fc[a] * sign(t.qd[a]);
-    p.outputs = {arr("tau", n1, 1, "joint forces of the active joints (N m or N)")};
-    p.output_nodes = {ids(tau)};
-    p.graph = g;
-    return p;
+    return finish_feedforward(std::move(p), g, t, X);
   }
 
   Program regressor() const {
