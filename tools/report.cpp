@@ -1,5 +1,6 @@
 #include "report.hpp"
 
+#include <iterator>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -40,8 +41,9 @@ std::string vertex_list(const Model& model, const Loop& loop) {
   std::string s;
   for (size_t i = 0; i < loop.vertices.size(); ++i) {
     std::string fr;
-    for (int f : loop.vertices[i].frames) fr += (fr.empty() ? "" : "+") + fmt::format("{} {}", f, model.frames[f].var);
-    s += (i ? ", " : "") + fmt::format("V{} [{}]", i + 1, fr);
+    // (appended piecewise: "literal" + std::string&& trips GCC 12's -Wrestrict false positive)
+    for (int f : loop.vertices[i].frames) fmt::format_to(std::back_inserter(fr), "{}{} {}", fr.empty() ? "" : "+", f, model.frames[f].var);
+    fmt::format_to(std::back_inserter(s), "{}V{} [{}]", i ? ", " : "", i + 1, fr);
   }
   return s;
 }
