@@ -51,9 +51,19 @@ set_target_properties(loopdyn_cli PROPERTIES OUTPUT_NAME loopdyn)
 target_link_libraries(loopdyn_cli PRIVATE loopdyn nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_options(loopdyn_cli PRIVATE -Wall -Wextra)
 
-install(TARGETS loopdyn loopdyn_cli EXPORT loopdynTargets
-  ARCHIVE DESTINATION lib LIBRARY DESTINATION lib RUNTIME DESTINATION bin)
+# Installed package: find_package(loopdyn) gives loopdyn::loopdyn (tests/consumer checks it)
+include(CMakePackageConfigHelpers)
+install(TARGETS loopdyn EXPORT loopdynTargets
+  ARCHIVE DESTINATION lib LIBRARY DESTINATION lib RUNTIME DESTINATION bin INCLUDES DESTINATION include)
+install(TARGETS loopdyn_cli RUNTIME DESTINATION bin)
 install(DIRECTORY include/ DESTINATION include)
+install(EXPORT loopdynTargets NAMESPACE loopdyn:: DESTINATION lib/cmake/loopdyn)
+configure_package_config_file(cmake/loopdynConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/loopdynConfig.cmake
+  INSTALL_DESTINATION lib/cmake/loopdyn)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/loopdynConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/loopdynConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/loopdynConfigVersion.cmake
+  cmake/LoopdynCodegen.cmake DESTINATION lib/cmake/loopdyn)
 
 if(LOOPDYN_BUILD_TESTS)
   enable_testing()

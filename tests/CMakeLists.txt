@@ -65,3 +65,7 @@ add_test(NAME study_both_palletizers
   COMMAND sh -c "'$<TARGET_FILE:loopdyn_cli>' compare robots/kr700pa.yaml --payload-mass 630 --samples 1000 --json >/dev/null && '$<TARGET_FILE:loopdyn_cli>' compare robots/mpl800.yaml --payload-mass 720 --samples 1000 --json >/dev/null"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(study_both_palletizers PROPERTIES LABELS long)
+
+# The installed package (find_package(loopdyn), loopdyn::loopdyn) in a user's project.
+add_test(NAME installed_package_consumer
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
