@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "html_report.hpp"
+#include "report.hpp"
 #include "loopdyn/io/load_model.hpp"
 #include "loopdyn/model/assumptions.hpp"
 #include "loopdyn/study/compare.hpp"
@@ -23,17 +24,11 @@ namespace loopdyn::cli {
 
 namespace {
 
+/// A comma-separated list without its empty entries ("full,,x" and "full,x" are the same).
 std::vector<std::string> split(const std::string& text) {
   std::vector<std::string> out;
-  std::string cur;
-  for (char ch : text + ",") {
-    if (ch == ',') {
-      if (!cur.empty()) out.push_back(cur);
-      cur.clear();
-    } else if (ch != ' ') {
-      cur += ch;
-    }
-  }
+  for (const std::string& s : split_list(text))
+    if (!s.empty()) out.push_back(s);
   return out;
 }
 

@@ -1,5 +1,7 @@
 #include "html_report.hpp"
 
+#include "owned_files.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -1002,14 +1004,6 @@ struct Report {
 // ---------------------------------------------------------------------------------------------
 // Files
 
-bool has_marker(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::string first;
-  char c = 0;
-  while (first.size() < 4096 && in.get(c) && c != '\n') first += c;
-  return first.find(kReportMarker) != std::string::npos;
-}
-
 }  // namespace
 
 std::vector<std::string> write_html_report(const CompareResult& r, const std::string& dir, bool force) {
@@ -1029,55 +1023,7 @@ std::vector<std::string> write_html_report(const CompareResult& r, const std::st
   files.emplace_back("cost_accuracy.svg", rep.cost_svg());
   files.emplace_back("index.html", rep.index_html());  // last: uses the notes of the plots
 
-  // every target checked before anything is written
-  std::vector<std::string> foreign;
-  for (const auto& [name, text] : files) {
-    const fs::path p = d / name;
-    const fs::file_status st = fs::symlink_status(p, ec);
-    if (ec || !fs::exists(st)) continue;
-    if (fs::is_directory(fs::status(p, ec)))
-      throw InputError(
-          fmt::format("error: {} is a directory: not overwritten (choose another --report directory or "
-                      "remove it)",
-                      p.string()));
-    if (!force && !has_marker(p)) foreign.push_back(p.string());
-  }
-  if (!foreign.empty())
-    throw InputError(
-        fmt::format("error: {} {} and {} not written by loopdyn: not overwritten (choose another --report "
-                    "directory, remove the {}, or pass --force)",
-                    join(foreign, ", "), foreign.size() == 1 ? "exists" : "exist", foreign.size() == 1 ? "was" : "were",
-                    foreign.size() == 1 ? "file" : "files"));
-
-  std::vector<std::string> written;
-  std::mt19937_64 rng(std::random_device{}());
-  fs::path tmp;
-  try {
-    fs::create_directories(d);
-    for (const auto& [name, text] : files) {  // each file complete or not at all
-      const fs::path p = d / name;
-      do tmp = d / fmt::format(".{}.tmp-loopdyn-{:08x}", name, static_cast<unsigned>(rng() & 0xffffffffu));
-      while (fs::exists(fs::symlink_status(tmp)));
-      {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        out << text;
-        out.close();
-        if (!out)
-          throw InputError(
-              fmt::format("error: --report {}: cannot write {}; choose a writable directory", dir, tmp.string()));
-      }
-      fs::rename(tmp, p);
-      tmp.clear();
-      written.push_back(p.string());
-    }
-  } catch (const fs::filesystem_error& e) {
-    if (!tmp.empty()) fs::remove(tmp, ec);
-    throw InputError(fmt::format("error: --report {}: {}; choose a writable directory", dir, e.code().message()));
-  } catch (...) {
-    if (!tmp.empty()) fs::remove(tmp, ec);
-    throw;
-  }
-  return written;
+  return write_owned_files("--report", dir, files, force);
 }
 
 }  // namespace loopdyn::cli

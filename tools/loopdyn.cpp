@@ -33,17 +33,7 @@ namespace {
 
 /// Parses "a,b,c" (numbers or expressions such as pi/2) into exactly n values.
 std::vector<double> parse_vector(const std::string& text, size_t n, const std::string& flag) {
-  std::vector<std::string> parts;
-  std::string cur;
-  for (char ch : text) {
-    if (ch == ',') {
-      parts.push_back(cur);
-      cur.clear();
-    } else if (ch != ' ') {
-      cur += ch;
-    }
-  }
-  parts.push_back(cur);
+  const std::vector<std::string> parts = split_list(text);
   if (parts.size() != n)
     throw InputError(fmt::format("error: {}: expected {} values, got {} (comma-separated, e.g. {} 0,1.2,1.3,0)", flag, n,
                                  parts.size(), flag));
