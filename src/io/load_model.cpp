@@ -1,4 +1,5 @@
 #include "loopdyn/io/load_model.hpp"
+#include "loopdyn/model/inertia.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -322,26 +323,16 @@ Body read_body(const Reader& r, const YAML::Node& n, const std::string& where) {
   if (n["inertia_com"] && n["inertia_origin"])
     r.fail(n, where + ": give 'inertia_com' (about the centre of mass) or 'inertia_origin' (about the frame "
                       "origin), not both");
+  // inertia about the centre of mass (zero without 'inertia_com': a point mass at 'com'), moved to
+  // the origin; or given about the origin
   std::array<double, 6> I{};  // XX XY XZ YY YZ ZZ
+  if (n["inertia_com"]) I = read_tensor(r, n["inertia_com"], where + ".inertia_com");
+  const StandardParameters x = standard_from_com(m, Eigen::Vector3d(c[0], c[1], c[2]), tensor_of(I.data()));
+  std::copy(x.data(), x.data() + 10, b.standard.begin());
   if (n["inertia_origin"]) {
     I = read_tensor(r, n["inertia_origin"], where + ".inertia_origin");
-  } else {
-    // inertia about the centre of mass (zero without 'inertia_com': a point mass at 'com')
-    if (n["inertia_com"]) I = read_tensor(r, n["inertia_com"], where + ".inertia_com");
-    // Steiner: I_O = I_C + m (|c|^2 E - c c^T)
-    const double cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
-    I[0] += m * (cc - c[0] * c[0]);
-    I[1] -= m * c[0] * c[1];
-    I[2] -= m * c[0] * c[2];
-    I[3] += m * (cc - c[1] * c[1]);
-    I[4] -= m * c[1] * c[2];
-    I[5] += m * (cc - c[2] * c[2]);
+    std::copy(I.begin(), I.end(), b.standard.begin());
   }
-  for (int i = 0; i < 6; ++i) b.standard[i] = I[i];
-  b.standard[6] = m * c[0];
-  b.standard[7] = m * c[1];
-  b.standard[8] = m * c[2];
-  b.standard[9] = m;
   place_point_masses(r, n, where, b);
   return b;
 }

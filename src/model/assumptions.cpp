@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "loopdyn/dynamics/closed_chain.hpp"
+#include "loopdyn/model/inertia.hpp"
 #include "loopdyn/regressor/base_parameters.hpp"
 
 namespace loopdyn {
@@ -22,15 +23,6 @@ bool geometric(Kind k) {
 }
 
 const char* axis_name(int a) { return a == 0 ? "x" : (a == 1 ? "y" : "z"); }
-
-/// The 10 standard parameters per unit mass of a shape with inertia J_C / M = Jc about its
-/// centre c: (Jc + |c|^2 E - c c^T, c, 1).
-Eigen::Matrix<double, 10, 1> per_unit_mass(const Eigen::Matrix3d& Jc, const Eigen::Vector3d& c) {
-  const Eigen::Matrix3d J = Jc + c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose();
-  Eigen::Matrix<double, 10, 1> x;
-  x << J(0, 0), J(0, 1), J(0, 2), J(1, 1), J(1, 2), J(2, 2), c.x(), c.y(), c.z(), 1.0;
-  return x;
-}
 
 Eigen::Vector3d ev(const Vec3<double>& v) { return {v.x, v.y, v.z}; }
 
@@ -183,7 +175,7 @@ ParameterMap parameter_map(const Model& m, const ModelVariant& v) {
         c = 0.5 * (ev(shape->p1) + ev(shape->p2));
       }
       Eigen::VectorXd col = Eigen::VectorXd::Zero(p);
-      col.segment(o, 10) = per_unit_mass(Jc, c);
+      col.segment(o, 10) = standard_from_com(1.0, c, Jc);  // per unit mass
       cols.push_back(col);
       rep.push_back(static_cast<int>(o + 9));
       out.names.push_back(fmt::format("M{}", body.frame));

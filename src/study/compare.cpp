@@ -17,6 +17,7 @@
 #include "loopdyn/dynamics/closed_chain.hpp"
 #include "loopdyn/kinematics/forward_kinematics.hpp"
 #include "loopdyn/model/assumptions.hpp"
+#include "loopdyn/model/inertia.hpp"
 #include "loopdyn/regressor/base_parameters.hpp"
 #include "loopdyn/regressor/symbolic_base.hpp"
 
@@ -76,18 +77,11 @@ Eigen::VectorXd perturb(const Model& m, const Eigen::VectorXd& X, const CompareO
     const auto k = static_cast<Eigen::Index>(10 * b);
     const double mass = X[k + 9];
     if (!(mass > 0)) continue;
-    const Eigen::Vector3d c(X[k + 6] / mass, X[k + 7] / mass, X[k + 8] / mass);
-    Eigen::Matrix3d J;
-    J << X[k], X[k + 1], X[k + 2], X[k + 1], X[k + 3], X[k + 4], X[k + 2], X[k + 4], X[k + 5];
-    const Eigen::Matrix3d S = c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose();
-    const Eigen::Matrix3d Jc = J - mass * S;
+    const MassProperties p = com_from_standard(X.data() + k);
     const double m2 = mass * (1 + o.mass_spread * u(rng));
-    Eigen::Vector3d c2 = c;
+    Eigen::Vector3d c2 = p.c;
     for (int i = 0; i < 3; ++i) c2[i] += o.com_spread * u(rng);
-    const Eigen::Matrix3d Jc2 = Jc * (1 + o.inertia_spread * u(rng));
-    const Eigen::Matrix3d J2 = Jc2 + m2 * (c2.squaredNorm() * Eigen::Matrix3d::Identity() - c2 * c2.transpose());
-    Y.segment(k, 10) << J2(0, 0), J2(0, 1), J2(0, 2), J2(1, 1), J2(1, 2), J2(2, 2), m2 * c2.x(), m2 * c2.y(),
-        m2 * c2.z(), m2;
+    Y.segment(k, 10) = standard_from_com(m2, c2, p.Jc * (1 + o.inertia_spread * u(rng)));
   }
   for (Eigen::Index i = static_cast<Eigen::Index>(10 * m.bodies.size()); i < X.size(); ++i) Y[i] *= 1 + o.drive_spread * u(rng);
   return Y;
@@ -111,16 +105,12 @@ void add_payload(Model& m, const CompareOptions& o) {
   if (gn > 0) down = (1.0 / gn) * g;
   const Vec3<double> c = T0[static_cast<size_t>(frame)].R.transpose() * (o.payload_offset * down);
   const double M = o.payload_mass, a = o.payload_box.x, b = o.payload_box.y, h = o.payload_box.z;
-  Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
-  J(0, 0) = M * (b * b + h * h) / 12;
-  J(1, 1) = M * (a * a + h * h) / 12;
-  J(2, 2) = M * (a * a + b * b) / 12;
-  const Eigen::Vector3d ce(c.x, c.y, c.z);
-  J += M * (ce.squaredNorm() * Eigen::Matrix3d::Identity() - ce * ce.transpose());
+  const Eigen::Matrix3d Jc = Eigen::Vector3d(b * b + h * h, a * a + h * h, a * a + b * b).asDiagonal() * (M / 12);
   Payload p;
   p.frame = frame;
   p.name = fmt::format("study payload {} kg", M);
-  p.standard = {J(0, 0), J(0, 1), J(0, 2), J(1, 1), J(1, 2), J(2, 2), M * c.x, M * c.y, M * c.z, M};
+  const StandardParameters x = standard_from_com(M, Eigen::Vector3d(c.x, c.y, c.z), Jc);
+  std::copy(x.data(), x.data() + 10, p.standard.begin());
   m.payload = p;
 }
 
