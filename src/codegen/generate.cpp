@@ -576,6 +576,40 @@ bool cheaper(const OpCount& a, const OpCount& b) {
   return a.div < b.div;
 }
 
+/// The cheapest of the programs `build(builder)` over the candidate formulations (the first wins
+/// ties). A formulation that cannot be traced (NumericalError, e.g. an implicit Jacobian singular
+/// at the reference) is skipped; `traced` counts the others. Throws when none can be traced.
+struct Cheapest {
+  Program program;
+  std::vector<LoopMethod> loops;
+  int traced = 0;
+};
+template <class Build>
+Cheapest cheapest(const Context& cx, const std::vector<std::vector<LoopMethod>>& candidates, Build&& build) {
+  Cheapest best;
+  OpCount best_ops;
+  std::string why;
+  for (const auto& c : candidates) {
+    try {
+      const Tracer tr(cx.m, cx.circles, c);
+      Program p = build(Builder{cx, tr});
+      const OpCount o = count_ops(p);
+      if (best.traced++ == 0 || cheaper(o, best_ops)) {
+        best.program = std::move(p);
+        best.loops = c;
+        best_ops = o;
+      }
+    } catch (const NumericalError& e) {
+      why = e.what();
+    }
+  }
+  if (best.traced == 0)
+    throw NumericalError(candidates.size() == 1 ? why
+                                                : "error: no loop formulation can be generated at the reference "
+                                                  "configuration; the last one: " + why);
+  return best;
+}
+
 }  // namespace
 
 GeneratedCode generate_code(const Model& model, const Model& circles, const CodegenOptions& options) {
@@ -609,40 +643,23 @@ GeneratedCode generate_code(const Model& model, const Model& circles, const Code
   for (size_t j = 0; j < out.base.parameters.size(); ++j)
     cx.base_list += (j ? ", " : "") + out.base.parameters[j].name;
 
-  auto ops_of = [&](const std::vector<LoopMethod>& methods, bool with_regressor) {
+  auto ops_of = [&](const std::vector<LoopMethod>& methods) {
     const Tracer tr(model, circles, methods);
     const Builder b{cx, tr};
     Variant v;
     v.loops = methods;
     v.feedforward = count_ops(b.feedforward());
-    if (with_regressor) {
-      v.regressor = count_ops(b.regressor());
-      v.feedforward_standard = count_ops(b.feedforward(true));
-    }
+    v.regressor = count_ops(b.regressor());
+    v.feedforward_standard = count_ops(b.feedforward(true));
     return v;
   };
 
-  std::vector<LoopMethod> chosen = options.loops;
   const auto all = combinations(model);
-  if (chosen.empty()) {
-    Variant best;
-    bool have = false;
-    for (const auto& c : all) {
-      Variant v;
-      try {
-        v = ops_of(c, false);
-      } catch (const NumericalError&) {
-        continue;  // e.g. an implicit Jacobian singular at the reference
-      }
-      ++out.combinations;
-      if (!have || cheaper(v.feedforward, best.feedforward)) {
-        best = v;
-        have = true;
-      }
-    }
-    if (!have) throw NumericalError("error: no loop formulation can be generated at the reference configuration");
-    chosen = best.loops;
-  }
+  const auto feedforward = [](const Builder& b) { return b.feedforward(); };
+  const Cheapest ff = cheapest(cx, options.loops.empty() ? all : std::vector<std::vector<LoopMethod>>{options.loops},
+                               feedforward);
+  const std::vector<LoopMethod> chosen = ff.loops;
+  if (options.loops.empty()) out.combinations = ff.traced;
   // the uniform variants
   for (LoopMethod u : {LoopMethod::Identities, LoopMethod::Circles, LoopMethod::Implicit}) {
     std::vector<LoopMethod> methods;
@@ -660,7 +677,7 @@ GeneratedCode generate_code(const Model& model, const Model& circles, const Code
       if (!any) continue;  // the same as circles
     }
     try {
-      Variant v = ops_of(methods, true);
+      Variant v = ops_of(methods);
       v.name = loop_method_name(u);
       out.variants.push_back(v);
     } catch (const NumericalError&) {
@@ -669,7 +686,7 @@ GeneratedCode generate_code(const Model& model, const Model& circles, const Code
   bool uniform = false;
   for (const Variant& v : out.variants) uniform = uniform || v.loops == chosen;
   if (!uniform) {
-    Variant v = ops_of(chosen, true);
+    Variant v = ops_of(chosen);
     v.name = "mixed";
     out.variants.push_back(v);
   }
@@ -687,29 +704,20 @@ GeneratedCode generate_code(const Model& model, const Model& circles, const Code
       default: return b.base_parameters();
     }
   };
+  std::vector<std::vector<LoopMethod>> chosen_first{chosen};  // chosen wins ties
+  for (const auto& c : all)
+    if (c != chosen) chosen_first.push_back(c);
   for (int k = 0; k < 7; ++k) {
-    std::vector<LoopMethod> best_loops = chosen;
-    const Tracer tr(model, circles, chosen);
-    Program best = build(Builder{cx, tr}, k);
-    if (options.loops.empty() && k > 0 && k < 6) {
-      OpCount best_ops = count_ops(best);
-      for (const auto& c : all) {
-        if (c == chosen) continue;
-        try {
-          const Tracer tc(model, circles, c);
-          Program p = build(Builder{cx, tc}, k);
-          const OpCount o = count_ops(p);
-          if (cheaper(o, best_ops)) {
-            best = std::move(p);
-            best_ops = o;
-            best_loops = c;
-          }
-        } catch (const NumericalError&) {
-        }
-      }
+    if (k == 0) {
+      out.programs.push_back(ff.program);
+      out.program_loops.push_back(chosen);
+      continue;
     }
-    out.programs.push_back(std::move(best));
-    out.program_loops.push_back(best_loops);
+    const bool search = options.loops.empty() && k < 6;  // the base map has no kinematics
+    Cheapest c = cheapest(cx, search ? chosen_first : std::vector<std::vector<LoopMethod>>{chosen},
+                          [&](const Builder& b) { return build(b, k); });
+    out.programs.push_back(std::move(c.program));
+    out.program_loops.push_back(c.loops);
   }
   return out;
 }
@@ -723,26 +731,9 @@ Program generate_linear_feedforward(const Model& model, const Model& circles, co
   const std::vector<double> no_values;
   Context cx{model, circles, none, no_values, standard, "", "", ""};
   for (int i = 0; i < model.n_active; ++i) cx.coord_list += (i ? ", " : "") + model.coord_name[static_cast<size_t>(i)];
-  std::vector<std::vector<LoopMethod>> candidates =
-      options.loops.empty() ? combinations(model) : std::vector<std::vector<LoopMethod>>{options.loops};
-  Program best;
-  OpCount best_ops;
-  bool have = false;
-  for (const auto& c : candidates) {
-    try {
-      const Tracer tr(model, circles, c);
-      Program p = Builder{cx, tr}.feedforward_linear(A, theta);
-      const OpCount o = count_ops(p);
-      if (!have || cheaper(o, best_ops)) {
-        best = std::move(p);
-        best_ops = o;
-        have = true;
-      }
-    } catch (const NumericalError&) {
-    }
-  }
-  if (!have) throw NumericalError("error: no loop formulation can be generated at the reference configuration");
-  return best;
+  return cheapest(cx, options.loops.empty() ? combinations(model) : std::vector<std::vector<LoopMethod>>{options.loops},
+                  [&](const Builder& b) { return b.feedforward_linear(A, theta); })
+      .program;
 }
 
 GeneratedCode generate_code(const std::string& path, const CodegenOptions& options) {
