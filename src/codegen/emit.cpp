@@ -206,18 +206,21 @@ std::string upper(std::string s) {
   return s;
 }
 
+/// `text` with comment delimiters (C "*/", IEC "(*" "*)") broken up, so it cannot end or open a
+/// comment it is put in.
+std::string comment_safe(std::string text) {
+  for (const std::string& bad : std::initializer_list<std::string>{"*/", "*)", "(*"}) {
+    size_t pos;
+    while ((pos = text.find(bad)) != std::string::npos) text.replace(pos, bad.size(), bad[0] == '*' ? "* " : "( ");
+  }
+  return text;
+}
+
 std::string commented(const std::string& text, const std::string& open, const std::string& close) {
   std::string out;
   std::istringstream in(text);
   std::string line;
-  while (std::getline(in, line)) {
-    // a comment terminator inside the text would end the comment early
-    for (const std::string& bad : std::initializer_list<std::string>{"*/", "*)", "(*"}) {
-      size_t pos;
-      while ((pos = line.find(bad)) != std::string::npos) line.replace(pos, bad.size(), bad[0] == '*' ? "* " : "( ");
-    }
-    out += open + line + close + "\n";
-  }
+  while (std::getline(in, line)) out += open + comment_safe(line) + close + "\n";
   return out;
 }
 
@@ -361,12 +364,7 @@ std::string emit_st(const Program& p, const EmitOptions& o) {
   st += fmt::format("FUNCTION_BLOCK FB_{}_{}\n", upper(o.id), upper(p.function));
   auto decl = [&](const ArraySpec& a) {
     const std::string dims = a.cols == 1 ? fmt::format("1..{}", a.rows) : fmt::format("1..{}, 1..{}", a.rows, a.cols);
-    std::string doc = a.doc;
-    for (const std::string& bad : std::initializer_list<std::string>{"*)", "(*"}) {
-      size_t pos;
-      while ((pos = doc.find(bad)) != std::string::npos) doc.replace(pos, bad.size(), bad[0] == '*' ? "* " : "( ");
-    }
-    return fmt::format("  {} : ARRAY[{}] OF {}; (* {} *)\n", a.name, dims, type, doc);
+    return fmt::format("  {} : ARRAY[{}] OF {}; (* {} *)\n", a.name, dims, type, comment_safe(a.doc));
   };
   st += "VAR_INPUT\n";
   for (const ArraySpec& a : p.inputs) st += decl(a);
