@@ -97,8 +97,8 @@ TEST(GeneratedCSinglePrecision, Kr700paFeedforwardError) {
   double worst = 0, mean = 0;
   const int states = 1000;
   for (int k = 0; k < states; ++k) {
-    const std::vector<double> q1 = sample_q1(m, rng), qd1 = uniform(m.n_active, 1.0, rng),
-                              qdd1 = uniform(m.n_active, 2.0, rng);
+    const std::vector<double> q1 = sample_q1(m, rng), qd1 = uniform(static_cast<size_t>(m.n_active), 1.0, rng),
+                              qdd1 = uniform(static_cast<size_t>(m.n_active), 2.0, rng);
     const Eigen::VectorXd tau = inverse_dynamics(m, standard.values, closed_state(m, q1, qd1, qdd1, KinematicsMethod::TE),
                                                  qd1, qdd1);
     std::vector<float> qf(q1.begin(), q1.end()), qdf(qd1.begin(), qd1.end()), qddf(qdd1.begin(), qdd1.end()), tf(4);

@@ -23,13 +23,6 @@ using Evaluate = std::function<std::vector<std::vector<double>>(const std::strin
 
 inline std::vector<double> vec(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
-inline std::vector<double> uniform(int n, double half, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(-half, half);
-  std::vector<double> v(static_cast<size_t>(n));
-  for (double& x : v) x = u(rng);
-  return v;
-}
-
 /// max |a - b| / max(|b|_inf, floor): relative to the size of the library's result.
 inline double rel_err(const std::vector<double>& a, const Eigen::VectorXd& b, double floor = 1e-300) {
   EXPECT_EQ(static_cast<Eigen::Index>(a.size()), b.size());
@@ -63,8 +56,8 @@ inline std::array<double, 7> check_against_library(const Model& model, const Bas
   int done = 0;
   for (int k = 0; k < states; ++k) {
     const std::vector<double> q1 = sample_q1(model, rng);
-    const std::vector<double> qd1 = uniform(n1, 1.0, rng), qdd1 = uniform(n1, 2.0, rng);
-    Eigen::VectorXd X = Eigen::Map<const Eigen::VectorXd>(uniform(p, 1.0, rng).data(), p);
+    const std::vector<double> qd1 = uniform(static_cast<size_t>(n1), 1.0, rng), qdd1 = uniform(static_cast<size_t>(n1), 2.0, rng);
+    Eigen::VectorXd X = Eigen::Map<const Eigen::VectorXd>(uniform(static_cast<size_t>(p), 1.0, rng).data(), p);
     X += standard.values;
     ClosedState s;
     try {

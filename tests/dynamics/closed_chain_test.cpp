@@ -20,17 +20,11 @@ using loopdyn::test::param_name;
 using loopdyn::test::robot_files;
 using loopdyn::test::sample_q1;
 using loopdyn::test::source_path;
+using loopdyn::test::uniform;
 using J2d = Jet2<double>;
 
 double rel(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   return (a - b).cwiseAbs().maxCoeff() / (1.0 + b.cwiseAbs().maxCoeff());
-}
-
-std::vector<double> random_rates(size_t n, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::vector<double> v(n);
-  for (double& x : v) x = u(rng);
-  return v;
 }
 
 /// Energy of the bodies from forward-kinematics jets only (no RNEA, no tree_motion): positions
@@ -122,7 +116,7 @@ TEST_P(ClosedChain, ImplicitAndExplicitProjectionsAgree) {
   double worst_tau = 0, worst_terms = 0;
   for (int it = 0; it < 1000; ++it) {
     const auto q1 = sample_q1(m, rng);
-    const auto qd1 = random_rates(q1.size(), rng), qdd1 = random_rates(q1.size(), rng);
+    const auto qd1 = uniform(q1.size(), 1.0, rng), qdd1 = uniform(q1.size(), 1.0, rng);
     const ClosedState ic = closed_state(m, q1, qd1, qdd1, KinematicsMethod::IC);
     const Eigen::VectorXd t_ic = inverse_dynamics(m, P.values, ic, qd1, qdd1);
     const DynamicsTerms d_ic = dynamics_terms(m, P.values, ic, qd1);
@@ -146,7 +140,7 @@ TEST_P(ClosedChain, RegressorAndTermsReproduceTheTorques) {
   double worst = 0;
   for (int it = 0; it < 300; ++it) {
     const auto q1 = sample_q1(m, rng);
-    const auto qd1 = random_rates(q1.size(), rng), qdd1 = random_rates(q1.size(), rng);
+    const auto qd1 = uniform(q1.size(), 1.0, rng), qdd1 = uniform(q1.size(), 1.0, rng);
     const ClosedState s = closed_state(m, q1, qd1, qdd1, KinematicsMethod::IC);
     Eigen::VectorXd X = P.values;
     for (Eigen::Index k = 0; k < X.size(); ++k) X[k] += nrm(rng);  // Y X = tau for any X
@@ -184,7 +178,7 @@ TEST_P(ClosedChain, EnergyMatchesForwardKinematicsJets) {
   std::mt19937_64 rng(17);
   for (int it = 0; it < 100; ++it) {
     const auto q1 = sample_q1(m, rng);
-    const auto qd1 = random_rates(q1.size(), rng);
+    const auto qd1 = uniform(q1.size(), 1.0, rng);
     const std::vector<double> z(q1.size(), 0.0);
     const ClosedState s = closed_state(m, q1, qd1, z, KinematicsMethod::IC);
     const Energy e = energy(m, P.values, s.q, s.qd);
@@ -206,7 +200,7 @@ TEST_P(ClosedChain, LagrangeEquationsThroughExplicitConstraints) {
   const size_t n1 = static_cast<size_t>(m.n_active);
   for (int it = 0; it < 20; ++it) {
     const auto q1 = sample_q1(m, rng);
-    const auto qd1 = random_rates(n1, rng), qdd1 = random_rates(n1, rng);
+    const auto qd1 = uniform(n1, 1.0, rng), qdd1 = uniform(n1, 1.0, rng);
     auto L = [&](const std::vector<double>& q, const std::vector<double>& v) { return lagrangian(m, P.values, q, v); };
     auto shifted = [](std::vector<double> v, size_t k, double d) { v[k] += d; return v; };
     auto along = [](std::vector<double> v, const std::vector<double>& dir, double d) {
@@ -280,7 +274,7 @@ TEST_P(ClosedChain, ForwardDynamicsInvertsInverseDynamics) {
   std::mt19937_64 rng(8);
   for (int it = 0; it < 50; ++it) {
     const auto q1 = sample_q1(m, rng);
-    const auto qd1 = random_rates(q1.size(), rng), qdd1 = random_rates(q1.size(), rng);
+    const auto qd1 = uniform(q1.size(), 1.0, rng), qdd1 = uniform(q1.size(), 1.0, rng);
     const ClosedState s = closed_state(m, q1, qd1, qdd1, KinematicsMethod::IC);
     const Eigen::VectorXd tau = inverse_dynamics(m, P.values, s, qd1, qdd1);
     const Eigen::VectorXd a = forward_dynamics(m, P.values, s, qd1, tau);

@@ -130,6 +130,14 @@ inline std::array<double, 2> bounds(const Model& m, int active_index) {
   return {m.q_ref[i] - 0.05, m.q_ref[i] + 0.05};
 }
 
+/// n values uniform in [-half, half] (rates, accelerations, random parameter offsets).
+inline std::vector<double> uniform(size_t n, double half, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-half, half);
+  std::vector<double> v(n);
+  for (double& x : v) x = u(rng);
+  return v;
+}
+
 /// Active values drawn uniformly within bounds(), coordinate by coordinate (one draw each); with
 /// `near` > 0 the interval is narrowed to q_ref +- `near`.
 inline std::vector<double> sample_q1(const Model& m, std::mt19937_64& rng, double near = 0) {
