@@ -21,19 +21,29 @@ find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
 
+# The library, area by area in layer order (tests/architecture/layers_test.cpp checks that no area
+# includes a later one; README.md "Architecture").
 add_library(loopdyn
-  src/io/load_model.cpp
-  src/model/build_model.cpp
-  src/model/assumptions.cpp
+  src/model/model.cpp
+  src/model/errors.cpp
+  src/model/parameters.cpp
+  src/model/symbolic_geometry.cpp
+  src/description/parse.cpp
   src/kinematics/implicit_constraints.cpp
   src/kinematics/assembly.cpp
   src/kinematics/explicit_constraints.cpp
+  src/build/build_model.cpp
+  src/build/topology.cpp
+  src/build/reference.cpp
+  src/build/loop_plans.cpp
+  src/build/load_model.cpp
   src/dynamics/closed_chain.cpp
   src/regressor/numeric_base.cpp
   src/regressor/symbolic_base.cpp
   src/codegen/expr.cpp
   src/codegen/emit.cpp
   src/codegen/generate.cpp
+  src/assumptions/assumptions.cpp
   src/study/trajectories.cpp
   src/study/compare.cpp
 )
@@ -46,7 +56,7 @@ target_compile_options(loopdyn PRIVATE -Wall -Wextra)
 target_compile_definitions(loopdyn PRIVATE LOOPDYN_VERSION_STRING="${PROJECT_VERSION}")
 
 add_executable(loopdyn_cli tools/loopdyn.cpp tools/report.cpp tools/codegen_command.cpp tools/compare_command.cpp
-  tools/html_report.cpp tools/owned_files.cpp)
+  tools/assume_option.cpp tools/html_report.cpp tools/owned_files.cpp)
 set_target_properties(loopdyn_cli PROPERTIES OUTPUT_NAME loopdyn)
 target_link_libraries(loopdyn_cli PRIVATE loopdyn nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_options(loopdyn_cli PRIVATE -Wall -Wextra)

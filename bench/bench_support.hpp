@@ -32,7 +32,7 @@
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 
-#include "loopdyn/io/load_model.hpp"
+#include "loopdyn/build/load_model.hpp"
 
 #ifndef LOOPDYN_SOURCE_DIR
 #error "LOOPDYN_SOURCE_DIR must name the source tree (target_compile_definitions in bench/CMakeLists.txt)"

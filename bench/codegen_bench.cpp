@@ -19,7 +19,7 @@
 ///   BM_GeneratedMass         <id>_mass(q1, xb, M)
 ///   BM_GeneratedGravity      <id>_gravity(q1, xb, g)
 ///   BM_GenerateCode          the whole generation for the KR 700 PA from its file,
-///                            codegen::generate_code(path) (load twice, base parameters, every
+///                            load_model + codegen::generate_code (base parameters, every
 ///                            loop formulation traced, the cheapest kept): milliseconds, 3 calls
 ///
 /// After the usual table, the program prints each benchmark's CPU time per call and its ratio to
@@ -256,7 +256,7 @@ LOOPDYN_CODEGEN_BENCHMARKS(Mpl800)
 void BM_GenerateCode(benchmark::State& state) {
   const std::string path = std::string(LOOPDYN_SOURCE_DIR) + "/robots/kr700pa.yaml";
   for (auto _ : state) {
-    auto code = loopdyn::codegen::generate_code(path);
+    auto code = loopdyn::codegen::generate_code(loopdyn::load_model(path));
     benchmark::DoNotOptimize(code);
   }
 }

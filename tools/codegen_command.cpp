@@ -16,7 +16,7 @@
 
 #include "loopdyn/codegen/generate.hpp"
 #include "loopdyn/dynamics/closed_chain.hpp"
-#include "loopdyn/io/load_model.hpp"
+#include "loopdyn/build/load_model.hpp"
 
 using nlohmann::json;
 
@@ -85,15 +85,12 @@ int run_codegen(const CodegenArgs& a) {
     throw InputError(fmt::format("error: --name '{}' cannot name generated code: {}", id, why));
 
   const Model model = load_model(a.file);
-  BuildOptions circles_options;
-  circles_options.parallelogram_identities = false;
-  const Model circles = load_model(a.file, circles_options);
   CodegenOptions options;
   options.loops = parse_loops(a.loops, model.loops.size());
   if (!options.loops.empty() && options.loops.size() != model.loops.size())
     throw InputError(fmt::format("error: --loops: {} formulations given, {} has {} loops", options.loops.size(),
                                  a.file, model.loops.size()));
-  const GeneratedCode g = generate_code(model, circles, options);
+  const GeneratedCode g = generate_code(model, options);
 
   // files to write, checked before anything is written
   EmitOptions eo;

@@ -12,10 +12,11 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "assume_option.hpp"
 #include "html_report.hpp"
 #include "report.hpp"
-#include "loopdyn/io/load_model.hpp"
-#include "loopdyn/model/assumptions.hpp"
+#include "loopdyn/build/load_model.hpp"
+#include "loopdyn/assumptions/assumptions.hpp"
 #include "loopdyn/study/compare.hpp"
 
 using nlohmann::json;
@@ -53,13 +54,9 @@ int run_compare(const CompareArgs& a) {
   if (!(a.noise >= 0)) throw InputError("error: --noise must not be negative");
   if (!(a.payload_mass >= 0)) throw InputError("error: --payload-mass must not be negative");
   Model model = load_model(a.file);
-  BuildOptions co;
-  co.parallelogram_identities = false;
-  Model circles = load_model(a.file, co);
   for (const std::string& s : a.assume) {
     for (const std::string& one : split(s)) {
-      add_assumption(model, one);
-      add_assumption(circles, one);
+      add_assume_option(model, one);
     }
   }
   if (model.n_active < 1) throw InputError("error: the robot has no active coordinate");
@@ -86,7 +83,14 @@ int run_compare(const CompareArgs& a) {
     if (done == total) std::fprintf(stderr, "\n");
     std::fflush(stderr);
   };
-  const study::CompareResult r = study::compare_variants(model, circles, o);
+  // what the study checks, in its order, with the options' names
+  if (!model.has_explicit)
+    throw InputError("error: compare needs an explicit solution of every loop (it generates each variant's "
+                     "feedforward); this robot has a loop without one (loopdyn check shows which)");
+  if (o.payload_mass > 0 && model.payload)
+    throw InputError("error: --payload-mass: the description already has a payload; remove one of them");
+  check_variants_declared(model, o.variants);
+  const study::CompareResult r = study::compare_variants(model, o);
   std::vector<std::string> written;
   if (!a.report.empty()) written = write_html_report(r, a.report, a.force);
 

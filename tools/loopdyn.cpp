@@ -17,7 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "loopdyn/dynamics/closed_chain.hpp"
-#include "loopdyn/io/load_model.hpp"
+#include "loopdyn/build/load_model.hpp"
 #include "loopdyn/regressor/symbolic_base.hpp"
 #include "loopdyn/kinematics/assembly.hpp"
 #include "loopdyn/kinematics/explicit_constraints.hpp"
@@ -80,8 +80,8 @@ const char* method_name(Method m) {
   }
 }
 
-Method resolve(const Model& model, Method m) {
-  if (m == Method::Default) return model.has_explicit ? Method::TE : Method::IC;
+Method resolve(const Model& model, Method m, const ExplicitOptions& eo) {
+  if (m == Method::Default) return explicit_form_problem(model, eo).empty() ? Method::TE : Method::IC;
   return m;
 }
 
@@ -111,7 +111,7 @@ struct Point {
 };
 
 Point solve_point(const Model& model, Method method, const std::vector<double>& q1, const std::vector<double>* qd1,
-                  const std::vector<double>* qdd1, const std::vector<double>* previous) {
+                  const std::vector<double>* qdd1, const std::vector<double>* previous, const ExplicitOptions& eo) {
   Point p;
   if (method == Method::IC) {
     p.q = assemble(model, q1, previous);
@@ -129,7 +129,7 @@ Point solve_point(const Model& model, Method method, const std::vector<double>& 
     }
   } else {
     const ExplicitSolution s =
-        explicit_solution(model, q1, method == Method::TE ? ExplicitMode::TE : ExplicitMode::DE, qd1, qdd1, previous);
+        explicit_solution(model, q1, method == Method::TE ? ExplicitMode::TE : ExplicitMode::DE, qd1, qdd1, previous, eo);
     p.q = s.q;
     p.qd = s.qd;
     p.qdd = s.qdd;
@@ -157,18 +157,16 @@ std::string fmt_num(double v, double scale = 0) {
 
 double scale_of(const Eigen::MatrixXd& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
 
-BuildOptions g_build;  // set from --circles
-
-int run_check(const std::string& file, bool as_json) {
-  const Model model = load_model(file, g_build);
-  if (as_json) std::cout << check_json(model).dump(2) << "\n";
-  else std::cout << check_text(model);
+int run_check(const std::string& file, bool as_json, const ExplicitOptions& eo) {
+  const Model model = load_model(file);
+  if (as_json) std::cout << check_json(model, eo).dump(2) << "\n";
+  else std::cout << check_text(model, eo);
   return 0;
 }
 
 int run_kinematics(const std::string& file, const std::string& qs, const std::string& qds, const std::string& qdds,
-                   const std::string& ms, bool as_json) {
-  const Model model = load_model(file, g_build);
+                   const std::string& ms, bool as_json, const ExplicitOptions& eo) {
+  const Model model = load_model(file);
   Method method = parse_method(ms);
   const auto n1 = static_cast<size_t>(model.n_active);
   const std::vector<double> q1 = parse_vector(qs, n1, "--q");
@@ -178,8 +176,8 @@ int run_kinematics(const std::string& file, const std::string& qs, const std::st
     if (!qd1) throw InputError("error: --qdd needs --qd as well (the accelerations of the passive joints depend on both)");
     qdd1 = parse_vector(qdds, n1, "--qdd");
   }
-  method = resolve(model, method);
-  const Point p = solve_point(model, method, q1, qd1 ? &*qd1 : nullptr, qdd1 ? &*qdd1 : nullptr, nullptr);
+  method = resolve(model, method, eo);
+  const Point p = solve_point(model, method, q1, qd1 ? &*qd1 : nullptr, qdd1 ? &*qdd1 : nullptr, nullptr, eo);
   const auto T0 = forward_kinematics(model, p.q);
   std::vector<std::string> warnings = limit_warnings(model, q1);
   if (as_json) {
@@ -225,9 +223,9 @@ int run_kinematics(const std::string& file, const std::string& qs, const std::st
 }
 
 int run_trajectory(const std::string& file, const std::string& from, const std::string& to, int steps, double duration,
-                   const std::string& ms, bool torques, bool as_json) {
-  const Model model = load_model(file, g_build);
-  Method method = resolve(model, parse_method(ms));
+                   const std::string& ms, bool torques, bool as_json, const ExplicitOptions& eo) {
+  const Model model = load_model(file);
+  Method method = resolve(model, parse_method(ms), eo);
   const auto n1 = static_cast<size_t>(model.n_active);
   if (steps < 1) throw InputError(fmt::format("error: --steps: must be at least 1, got {}", steps));
   if (!(duration > 0) || !std::isfinite(duration))
@@ -266,11 +264,11 @@ int run_trajectory(const std::string& file, const std::string& from, const std::
     Point p;
     Eigen::VectorXd torque;
     if (torques) {  // the closed state carries the kinematics too
-      const ClosedState cs = closed_state(model, q1, qd1, qdd1, dyn_method(method), &prev);
+      const ClosedState cs = closed_state(model, q1, qd1, qdd1, dyn_method(method), &prev, eo);
       torque = inverse_dynamics(model, X, cs, qd1, qdd1);
       p = {cs.q, cs.qd, cs.qdd, max_residual(model, cs.q)};
     } else {
-      p = solve_point(model, method, q1, &qd1, &qdd1, &prev);
+      p = solve_point(model, method, q1, &qd1, &qdd1, &prev, eo);
     }
     prev = p.q;
     if (as_json) {
@@ -327,12 +325,12 @@ json matrix_json(const Eigen::MatrixXd& A) {
 std::string unit_of(const Model& model, int coord) { return model.is_revolute(coord) ? "N m" : "N"; }
 
 int run_invdyn(const std::string& file, const std::string& qs, const std::string& qds, const std::string& qdds,
-               const std::string& ms, bool terms, bool as_json) {
-  const Model model = load_model(file, g_build);
-  const Method method = resolve(model, parse_method(ms));
+               const std::string& ms, bool terms, bool as_json, const ExplicitOptions& eo) {
+  const Model model = load_model(file);
+  const Method method = resolve(model, parse_method(ms), eo);
   const DynInput in = read_state(model, qs, qds, qdds);
   const ParameterSet P = standard_parameters(model);
-  const ClosedState s = closed_state(model, in.q1, in.qd1, in.qdd1, dyn_method(method));
+  const ClosedState s = closed_state(model, in.q1, in.qd1, in.qdd1, dyn_method(method), nullptr, eo);
   const Eigen::VectorXd tau = inverse_dynamics(model, P.values, s, in.qd1, in.qdd1);
   if (!tau.allFinite()) throw NumericalError("error: the torques are not finite here (singular pose)");
   std::optional<DynamicsTerms> t;
@@ -375,12 +373,12 @@ int run_invdyn(const std::string& file, const std::string& qs, const std::string
 }
 
 int run_regressor(const std::string& file, const std::string& qs, const std::string& qds, const std::string& qdds,
-                  const std::string& ms, bool as_json) {
-  const Model model = load_model(file, g_build);
-  const Method method = resolve(model, parse_method(ms));
+                  const std::string& ms, bool as_json, const ExplicitOptions& eo) {
+  const Model model = load_model(file);
+  const Method method = resolve(model, parse_method(ms), eo);
   const DynInput in = read_state(model, qs, qds, qdds);
   const ParameterSet P = standard_parameters(model);
-  const ClosedState s = closed_state(model, in.q1, in.qd1, in.qdd1, dyn_method(method));
+  const ClosedState s = closed_state(model, in.q1, in.qd1, in.qdd1, dyn_method(method), nullptr, eo);
   const Eigen::MatrixXd Y = regressor(model, s, in.qd1, in.qdd1);
   if (!Y.allFinite()) throw NumericalError("error: the regressor is not finite here (singular pose)");
   const std::vector<std::string> warnings = limit_warnings(model, in.q1);
@@ -434,8 +432,9 @@ std::string numeric_expression(const NumericBase& b, const std::vector<std::stri
   return s;
 }
 
-int run_base_params(const std::string& file, const std::string& gravity_s, const std::string& method_s, bool as_json) {
-  const Model model = load_model(file, g_build);
+int run_base_params(const std::string& file, const std::string& gravity_s, const std::string& method_s, bool as_json,
+                    const ExplicitOptions& eo) {
+  const Model model = load_model(file);
   GravityCase gravity = GravityCase::File;
   if (gravity_s == "general") gravity = GravityCase::General;
   else if (gravity_s != "file")
@@ -447,11 +446,12 @@ int run_base_params(const std::string& file, const std::string& gravity_s, const
   NumericBase num;
   BaseParameterSet sym;
   if (symbolic) {
-    sym = symbolic_base_parameters(model, gravity);
+    sym = symbolic_base_parameters(model, gravity, 1, eo);
     num = sym.numeric;
   } else {
     NumericBaseOptions o;
     o.gravity = gravity;
+    o.explicit_options = eo;
     num = numeric_base_parameters(model, o);
   }
   // the list in X_b order: symbolic when computed, else numeric
@@ -653,14 +653,14 @@ int main(int argc, char** argv) {
     std::cerr << "error: " << e.what() << "\nRun 'loopdyn --help' or 'loopdyn COMMAND --help'.\n";
     return 2;
   }
-  g_build.parallelogram_identities = !circles;
+  const loopdyn::ExplicitOptions eo{!circles};
   try {
-    if (check->parsed()) return run_check(file, as_json);
-    if (kin->parsed()) return run_kinematics(file, q, qd, qdd, method, as_json);
-    if (traj->parsed()) return run_trajectory(file, from, to, steps, duration, method, torques, as_json);
-    if (inv->parsed()) return run_invdyn(file, q, qd, qdd, method, terms, as_json);
-    if (reg->parsed()) return run_regressor(file, q, qd, qdd, method, as_json);
-    if (bp->parsed()) return run_base_params(file, gravity_case, base_method, as_json);
+    if (check->parsed()) return run_check(file, as_json, eo);
+    if (kin->parsed()) return run_kinematics(file, q, qd, qdd, method, as_json, eo);
+    if (traj->parsed()) return run_trajectory(file, from, to, steps, duration, method, torques, as_json, eo);
+    if (inv->parsed()) return run_invdyn(file, q, qd, qdd, method, terms, as_json, eo);
+    if (reg->parsed()) return run_regressor(file, q, qd, qdd, method, as_json, eo);
+    if (bp->parsed()) return run_base_params(file, gravity_case, base_method, as_json, eo);
     if (gen->parsed()) return run_codegen(cg);
     if (compare->parsed()) return run_compare(cmp);
   } catch (const loopdyn::InputError& e) {

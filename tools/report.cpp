@@ -22,11 +22,7 @@ std::string num(double v) {
   return fmt::format("{:.10g}", v);
 }
 
-std::string expr_text(const Param& p) {
-  std::ostringstream os;
-  os << p.expr;
-  return os.str();
-}
+std::string expr_text(const Param& p) { return p.text; }
 
 std::string grashof_name(GrashofClass g) {
   switch (g) {
@@ -96,8 +92,8 @@ std::string loop_class_name(const Loop& loop) {
   }
 }
 
-std::string explicit_description(const Model& model, const Loop& loop) {
-  const ExplicitPlan& p = loop.plan;
+std::string explicit_description(const Model& model, const Loop& loop, const ExplicitOptions& eo) {
+  const ExplicitPlan& p = explicit_plan(loop, eo);
   if (p.kind == ExplicitPlan::Kind::None) return "no explicit form: " + p.reason;
   if (p.kind == ExplicitPlan::Kind::Parallelogram) {
     std::string s = "parallelogram identities: ";
@@ -126,7 +122,7 @@ std::vector<double> row_major(const Pose<double>& T) {
   return v;
 }
 
-std::string check_text(const Model& m) {
+std::string check_text(const Model& m, const ExplicitOptions& eo) {
   std::string o;
   o += fmt::format("{} ({})\n", m.name, m.file);
   o += fmt::format("gravity: [{}, {}, {}] m/s^2 in frame 0\n", num(m.gravity.x), num(m.gravity.y), num(m.gravity.z));
@@ -189,7 +185,7 @@ std::string check_text(const Model& m) {
         o += fmt::format(" (opposite sides equal within {:.2g} m)", L.parallelogram_mismatch);
       o += fmt::format("\n    Grashof: {}\n", L.grashof_detail);
     }
-    o += fmt::format("    explicit: {}\n", explicit_description(m, L));
+    o += fmt::format("    explicit: {}\n", explicit_description(m, L, eo));
   }
   if (!m.loops.empty()) {
     const int dof = m.n() - m.constraint_rank;
@@ -197,7 +193,7 @@ std::string check_text(const Model& m) {
                      " -> {} degrees of freedom for {} active coordinates: {}\n",
                      m.n_constraint_eq, m.constraint_rank, m.n_passive, m.passive_rank, dof, m.n_active,
                      dof == m.n_active ? "ok" : "MISMATCH");
-    o += fmt::format("explicit form (TE/DE): {}\n", m.has_explicit ? "available for every loop" : "not available (use --method ic)");
+    o += fmt::format("explicit form (TE/DE): {}\n", explicit_form_problem(m, eo).empty() ? "available for every loop" : "not available (use --method ic)");
     o += "\nreference (closed by Newton):\n";
     for (int i = 0; i < m.n(); ++i) {
       const double dev = m.q_ref[i] - m.q_ref_given[i];
@@ -209,15 +205,16 @@ std::string check_text(const Model& m) {
   for (const Constant& c : m.constants)
     if (!c.used) unused += (unused.empty() ? "" : ", ") + c.name;
   if (!unused.empty()) o += fmt::format("\nnote: constants not used by any frame: {}\n", unused);
-  if (m.warnings.empty()) o += "\nwarnings: none\n";
+  const std::vector<std::string> warnings = model_warnings(m, eo);
+  if (warnings.empty()) o += "\nwarnings: none\n";
   else {
-    o += fmt::format("\nwarnings: {}\n", m.warnings.size());
-    for (const auto& w : m.warnings) o += "  warning: " + w + "\n";
+    o += fmt::format("\nwarnings: {}\n", warnings.size());
+    for (const auto& w : warnings) o += "  warning: " + w + "\n";
   }
   return o;
 }
 
-nlohmann::json check_json(const Model& m) {
+nlohmann::json check_json(const Model& m, const ExplicitOptions& eo) {
   using nlohmann::json;
   json j;
   j["name"] = m.name;
@@ -261,8 +258,8 @@ nlohmann::json check_json(const Model& m) {
                {"planar", L.planar},
                {"equations", L.n_eq},
                {"type", loop_class_name(L)},
-               {"explicit", plan_kind(L.plan)},
-               {"explicit_detail", explicit_description(m, L)}};
+               {"explicit", plan_kind(explicit_plan(L, eo))},
+               {"explicit_detail", explicit_description(m, L, eo)}};
     if (L.planar) lj["normal"] = {L.normal.x, L.normal.y, L.normal.z};
     if (!L.sides.empty()) {
       lj["sides"] = L.sides;
@@ -277,7 +274,7 @@ nlohmann::json check_json(const Model& m) {
                    {"passive_rank", m.passive_rank},
                    {"dof", m.n() - m.constraint_rank},
                    {"ok", m.loops.empty() || m.n() - m.constraint_rank == m.n_active}};
-  j["explicit"] = m.has_explicit;
+  j["explicit"] = explicit_form_problem(m, eo).empty();
   json ref = json::object();
   for (int i = 0; i < m.n(); ++i) ref[m.coord_name[i]] = m.q_ref[i];
   j["reference"] = ref;
@@ -285,7 +282,7 @@ nlohmann::json check_json(const Model& m) {
   for (const Constant& c : m.constants)
     if (!c.used) unused.push_back(c.name);
   j["unused_constants"] = unused;
-  j["warnings"] = m.warnings;
+  j["warnings"] = model_warnings(m, eo);
   return j;
 }
 

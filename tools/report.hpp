@@ -6,21 +6,22 @@
 
 #include <nlohmann/json.hpp>
 
+#include "loopdyn/kinematics/explicit_constraints.hpp"
 #include "loopdyn/model/model.hpp"
 
 namespace loopdyn::cli {
 
 /// Human-readable summary of the model (the `check` command).
-std::string check_text(const Model& model);
+std::string check_text(const Model& model, const ExplicitOptions& options = {});
 /// The same as JSON.
-nlohmann::json check_json(const Model& model);
+nlohmann::json check_json(const Model& model, const ExplicitOptions& options = {});
 
 /// "loop 1 (frame 11 closes frame 9)".
 std::string loop_title(const Loop& loop);
 /// Names of the loop's joints in cycle order, e.g. "6 eta16, 2 q2*, 7 eta27" (* = active).
 std::string loop_joints(const Model& model, const Loop& loop);
 std::string loop_class_name(const Loop& loop);
-std::string explicit_description(const Model& model, const Loop& loop);
+std::string explicit_description(const Model& model, const Loop& loop, const ExplicitOptions& options = {});
 
 /// "a, b,c" -> {"a", "b", "c"}: comma-separated command-line lists, spaces dropped, empty entries
 /// kept (so that "1,,2" counts three values).

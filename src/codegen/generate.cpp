@@ -8,7 +8,6 @@
 
 #include "loopdyn/dynamics/closed_chain.hpp"
 #include "loopdyn/dynamics/rnea.hpp"
-#include "loopdyn/io/load_model.hpp"
 #include "loopdyn/kinematics/explicit_constraints.hpp"
 #include "loopdyn/kinematics/implicit_constraints.hpp"
 #include "loopdyn/math/jet.hpp"
@@ -49,8 +48,7 @@ struct Kinematics {
 
 class Tracer {
  public:
-  Tracer(const Model& m, const Model& circles, std::vector<LoopMethod> methods)
-      : m_(m), circles_(circles), methods_(std::move(methods)) {}
+  Tracer(const Model& m, std::vector<LoopMethod> methods) : m_(m), methods_(std::move(methods)) {}
 
   /// Solves the loops for the positions and for each channel (d1, d2 of the active
   /// coordinates given; the passive ones are filled in).
@@ -74,25 +72,25 @@ class Tracer {
     for (int li : m_.explicit_order) {
       const Loop& loop = m_.loops[static_cast<size_t>(li)];
       const LoopMethod method = methods_[static_cast<size_t>(li)];
-      const bool identities = method == LoopMethod::Identities;
-      const Loop& geometry = triangle_loop(li, identities);
-      if (geometry.plan.kind == ExplicitPlan::Kind::Parallelogram) {
-        detail::solve_parallelogram(geometry, k.st, ExplicitMode::TE);
-        for (size_t u = 0; u < geometry.plan.unknown_coords.size(); ++u) {
-          const int cu = geometry.plan.unknown_coords[u];
-          Sym x = Sym(geometry.plan.c[u]);
-          for (size_t j = 0; j < geometry.plan.known_coords.size(); ++j)
-            x = x + Sym(static_cast<double>(geometry.plan.S[u][j])) * k.angle[geometry.plan.known_coords[j]];
+      // a parallelogram's circle plan unless its identities are asked for
+      const ExplicitPlan& plan = explicit_plan(loop, ExplicitOptions{method == LoopMethod::Identities});
+      if (plan.kind == ExplicitPlan::Kind::Parallelogram) {
+        detail::solve_parallelogram(plan, k.st, ExplicitMode::TE);
+        for (size_t u = 0; u < plan.unknown_coords.size(); ++u) {
+          const int cu = plan.unknown_coords[u];
+          Sym x = Sym(plan.c[u]);
+          for (size_t j = 0; j < plan.known_coords.size(); ++j)
+            x = x + Sym(static_cast<double>(plan.S[u][j])) * k.angle[plan.known_coords[j]];
           k.angle[cu] = x;
         }
       } else {
-        detail::solve_triangle(m_, geometry, k.st);
+        detail::solve_triangle(m_, loop, plan, k.st);
         for (int cu : loop.solves) k.angle[cu] = passive_angle(cu, k.st[cu]);
       }
       for (Channel& c : channels) {
         if (method == LoopMethod::Implicit) implicit_rates(loop, k.st, c);
-        else if (geometry.plan.kind == ExplicitPlan::Kind::Parallelogram) identity_rates(geometry, c);
-        else circle_rates(geometry, k.st, c);
+        else if (plan.kind == ExplicitPlan::Kind::Parallelogram) identity_rates(plan, c);
+        else circle_rates(loop, plan, k.st, c);
       }
     }
     k.channels = std::move(channels);
@@ -100,14 +98,6 @@ class Tracer {
   }
 
  private:
-  /// The loop with the plan the method needs (a parallelogram's circle plan comes from the
-  /// model built without identities).
-  const Loop& triangle_loop(int li, bool identities) const {
-    const Loop& l = m_.loops[static_cast<size_t>(li)];
-    if (identities || l.plan.kind != ExplicitPlan::Kind::Parallelogram) return l;
-    return circles_.loops[static_cast<size_t>(li)];
-  }
-
   /// The angle of a passive revolute joint solved by intersection, within pi of its reference
   /// value: q_ref + atan2(sin(q - q_ref), cos(q - q_ref)).
   Sym passive_angle(int coord, const JointValue<Sym>& v) const {
@@ -117,8 +107,7 @@ class Tracer {
     return Sym(r) + atan2(v.s * cr - v.c * sr, v.c * cr + v.s * sr);
   }
 
-  void identity_rates(const Loop& loop, Channel& c) const {
-    const ExplicitPlan& P = loop.plan;
+  void identity_rates(const ExplicitPlan& P, Channel& c) const {
     for (size_t u = 0; u < P.unknown_coords.size(); ++u) {
       Sym d1 = 0, d2 = 0;
       for (size_t j = 0; j < P.known_coords.size(); ++j) {
@@ -150,9 +139,9 @@ class Tracer {
     return js;
   }
 
-  void circle_rates(const Loop& loop, const CoordState<Sym>& st, Channel& c) const {
+  void circle_rates(const Loop& loop, const ExplicitPlan& plan, const CoordState<Sym>& st, Channel& c) const {
     CoordState<J> js = jet_state(st, c);
-    detail::solve_triangle(m_, loop, js);
+    detail::solve_triangle(m_, loop, plan, js);
     for (int cu : loop.solves) {
       const JointValue<J>& v = js[cu];
       if (m_.is_revolute(cu)) {
@@ -223,7 +212,6 @@ class Tracer {
   }
 
   const Model& m_;
-  const Model& circles_;
   std::vector<LoopMethod> methods_;
 };
 
@@ -252,7 +240,6 @@ std::vector<int> ids(const Vec& v) {
 /// What the generator knows about the model and its base parameters.
 struct Context {
   const Model& m;
-  const Model& circles;
   const BaseParameterSet& base;
   const std::vector<double>& xb_values;
   const ParameterSet& standard;
@@ -555,10 +542,12 @@ struct Builder {
 std::vector<std::vector<LoopMethod>> combinations(const Model& m) {
   std::vector<std::vector<LoopMethod>> all{{}};
   for (const Loop& l : m.loops) {
+    // circles and implicit take their positions from the circle intersection
+    const bool circles = explicit_plan(l, ExplicitOptions{false}).kind != ExplicitPlan::Kind::None;
     std::vector<LoopMethod> options;
     if (l.plan.kind == ExplicitPlan::Kind::Parallelogram) options.push_back(LoopMethod::Identities);
-    options.push_back(LoopMethod::Circles);
-    if (l.planar && l.solves.size() == 3) options.push_back(LoopMethod::Implicit);
+    if (circles) options.push_back(LoopMethod::Circles);
+    if (circles && l.planar && l.solves.size() == 3) options.push_back(LoopMethod::Implicit);
     std::vector<std::vector<LoopMethod>> next;
     for (const auto& a : all)
       for (LoopMethod o : options) {
@@ -591,7 +580,7 @@ Cheapest cheapest(const Context& cx, const std::vector<std::vector<LoopMethod>>&
   std::string why;
   for (const auto& c : candidates) {
     try {
-      const Tracer tr(cx.m, cx.circles, c);
+      const Tracer tr(cx.m, c);
       Program p = build(Builder{cx, tr});
       const OpCount o = count_ops(p);
       if (best.traced++ == 0 || cheaper(o, best_ops)) {
@@ -612,7 +601,7 @@ Cheapest cheapest(const Context& cx, const std::vector<std::vector<LoopMethod>>&
 
 }  // namespace
 
-GeneratedCode generate_code(const Model& model, const Model& circles, const CodegenOptions& options) {
+GeneratedCode generate_code(const Model& model, const CodegenOptions& options) {
   if (!model.has_explicit) {
     std::string why;
     for (const Loop& loop : model.loops)
@@ -621,8 +610,6 @@ GeneratedCode generate_code(const Model& model, const Model& circles, const Code
                            loop.plan.reason);
     throw InputError("error: code generation needs an explicit solution of every loop's positions" + why);
   }
-  if (circles.loops.size() != model.loops.size())
-    throw std::invalid_argument("generate_code: the two models are not the same description");
   if (!options.loops.empty() && options.loops.size() != model.loops.size())
     throw InputError(fmt::format("error: {} loop formulations given, the model has {} loops", options.loops.size(),
                                  model.loops.size()));
@@ -630,13 +617,17 @@ GeneratedCode generate_code(const Model& model, const Model& circles, const Code
     if (options.loops[i] == LoopMethod::Identities && model.loops[i].plan.kind != ExplicitPlan::Kind::Parallelogram)
       throw InputError(fmt::format("error: loop {} is not a parallelogram: it has no identities; use circles or implicit",
                                    i + 1));
+    else if (options.loops[i] != LoopMethod::Identities &&
+             explicit_plan(model.loops[i], ExplicitOptions{false}).kind == ExplicitPlan::Kind::None)
+      throw InputError(fmt::format("error: loop {} has no circle-intersection form ({}); use identities", i + 1,
+                                   model.loops[i].circle_plan.reason));
 
   GeneratedCode out;
   out.base = options.base ? *options.base : symbolic_base_parameters(model, GravityCase::File);
   const ParameterSet standard = standard_parameters(model);
   const Eigen::VectorXd xbv = base_values(model, out.base, standard.values);
   out.base_values.assign(xbv.data(), xbv.data() + xbv.size());
-  Context cx{model, circles, out.base, out.base_values, standard, "", "", ""};
+  Context cx{model, out.base, out.base_values, standard, "", "", ""};
   for (int i = 0; i < model.n(); ++i)
     (i < model.n_active ? cx.coord_list : cx.passive_list) +=
         ((i == 0 || i == model.n_active) ? "" : ", ") + model.coord_name[static_cast<size_t>(i)];
@@ -644,7 +635,7 @@ GeneratedCode generate_code(const Model& model, const Model& circles, const Code
     cx.base_list += (j ? ", " : "") + out.base.parameters[j].name;
 
   auto ops_of = [&](const std::vector<LoopMethod>& methods) {
-    const Tracer tr(model, circles, methods);
+    const Tracer tr(model, methods);
     const Builder b{cx, tr};
     Variant v;
     v.loops = methods;
@@ -722,26 +713,18 @@ GeneratedCode generate_code(const Model& model, const Model& circles, const Code
   return out;
 }
 
-Program generate_linear_feedforward(const Model& model, const Model& circles, const Eigen::MatrixXd& A,
+Program generate_linear_feedforward(const Model& model, const Eigen::MatrixXd& A,
                                     const std::vector<double>& theta, const CodegenOptions& options) {
   if (!model.has_explicit)
     throw InputError("error: code generation needs an explicit solution of every loop's positions");
   const BaseParameterSet none;
   const ParameterSet standard = standard_parameters(model);
   const std::vector<double> no_values;
-  Context cx{model, circles, none, no_values, standard, "", "", ""};
+  Context cx{model, none, no_values, standard, "", "", ""};
   for (int i = 0; i < model.n_active; ++i) cx.coord_list += (i ? ", " : "") + model.coord_name[static_cast<size_t>(i)];
   return cheapest(cx, options.loops.empty() ? combinations(model) : std::vector<std::vector<LoopMethod>>{options.loops},
                   [&](const Builder& b) { return b.feedforward_linear(A, theta); })
       .program;
-}
-
-GeneratedCode generate_code(const std::string& path, const CodegenOptions& options) {
-  const Model model = load_model(path);
-  BuildOptions circles_options;
-  circles_options.parallelogram_identities = false;
-  const Model circles = load_model(path, circles_options);
-  return generate_code(model, circles, options);
 }
 
 }  // namespace loopdyn::codegen

@@ -19,35 +19,9 @@ const char* method_name(KinematicsMethod m) {
   }
 }
 
-ParameterSet standard_parameters(const Model& model) {
-  static const char* base[10] = {"XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M"};
-  ParameterSet p;
-  const size_t nb = model.bodies.size(), nd = model.drives.size();
-  p.values.resize(static_cast<Eigen::Index>(10 * nb + 3 * nd));
-  for (size_t b = 0; b < nb; ++b) {
-    const Body& body = model.bodies[b];
-    for (int k = 0; k < 10; ++k) {
-      p.names.push_back(fmt::format("{}{}", base[k], body.frame));
-      double v = body.standard[static_cast<size_t>(k)];
-      if (model.payload && model.payload->frame == body.frame) v += model.payload->standard[static_cast<size_t>(k)];
-      p.values[static_cast<Eigen::Index>(10 * b + k)] = v;
-    }
-  }
-  for (size_t d = 0; d < nd; ++d) {
-    const Drive& dr = model.drives[d];
-    const auto i = static_cast<Eigen::Index>(10 * nb + 3 * d);
-    p.names.push_back(fmt::format("IA{}", dr.coord + 1));
-    p.names.push_back(fmt::format("FV{}", dr.coord + 1));
-    p.names.push_back(fmt::format("FC{}", dr.coord + 1));
-    p.values[i] = dr.gear_ratio * dr.gear_ratio * dr.rotor_inertia;
-    p.values[i + 1] = dr.viscous;
-    p.values[i + 2] = dr.coulomb;
-  }
-  return p;
-}
-
 ClosedState closed_state(const Model& model, const std::vector<double>& q1, const std::vector<double>& qd1,
-                         const std::vector<double>& qdd1, KinematicsMethod method, const std::vector<double>* previous) {
+                         const std::vector<double>& qdd1, KinematicsMethod method, const std::vector<double>* previous,
+                         const ExplicitOptions& options) {
   const int n1 = model.n_active, n = model.n();
   ClosedState s;
   s.W = Eigen::MatrixXd::Zero(n, n1);
@@ -62,14 +36,14 @@ ClosedState closed_state(const Model& model, const std::vector<double>& q1, cons
     s.Wd_qd1.tail(model.n_passive) = r.bias;
   } else {
     const ExplicitMode mode = method == KinematicsMethod::TE ? ExplicitMode::TE : ExplicitMode::DE;
-    const ExplicitSolution e = explicit_solution(model, q1, mode, &qd1, &qdd1, previous);
+    const ExplicitSolution e = explicit_solution(model, q1, mode, &qd1, &qdd1, previous, options);
     s.q = e.q;
     // W column k: the rate of all coordinates for qd1 = e_k (first-order jets)
     std::vector<double> ek(static_cast<size_t>(n1), 0.0), zero(static_cast<size_t>(n1), 0.0);
     for (int k = 0; k < n1; ++k) {
       ek.assign(static_cast<size_t>(n1), 0.0);
       ek[k] = 1;
-      const ExplicitSolution ck = explicit_solution(model, q1, mode, &ek, &zero, &e.q);
+      const ExplicitSolution ck = explicit_solution(model, q1, mode, &ek, &zero, &e.q, options);
       for (int i = 0; i < n; ++i) s.W(i, k) = ck.qd[i];
     }
     // Wdot qd1 = qdd - W qdd1 (the jets of the first solve already carry qdd)

@@ -18,21 +18,6 @@ Model with_gravity(const Model& model, const Vec3<double>& g) {
 
 namespace {
 
-/// Khalil's preference: per body XX XY XZ YZ ZZ MX MY before YY MZ M (those are regrouped into
-/// the predecessor by the tree rules), bodies in frame order, drive parameters last.
-}  // namespace
-
-std::vector<int> preference_order(const Model& m) {
-  static const int per_body[10] = {0, 1, 2, 4, 5, 6, 7, 3, 8, 9};
-  std::vector<int> order;
-  for (size_t b = 0; b < m.bodies.size(); ++b)
-    for (int k : per_body) order.push_back(static_cast<int>(10 * b) + k);
-  for (size_t d = 0; d < 3 * m.drives.size(); ++d) order.push_back(static_cast<int>(10 * m.bodies.size() + d));
-  return order;
-}
-
-namespace {
-
 /// The model's near-parallel-axes warnings, or the general explanation.
 std::string near_degenerate_cause(const Model& model) {
   std::string cause;
@@ -58,7 +43,8 @@ std::vector<double> sample_active(const Model& m, std::mt19937_64& rng) {
 }
 
 
-Eigen::MatrixXd stacked_regressor(const Model& model, GravityCase gravity, int samples, std::uint64_t seed) {
+Eigen::MatrixXd stacked_regressor(const Model& model, GravityCase gravity, int samples, std::uint64_t seed,
+                                  const ExplicitOptions& options) {
   const int n1 = model.n_active;
   const int p = static_cast<int>(10 * model.bodies.size() + 3 * model.drives.size());
   // gravity: the file's, or three independent directions (the regressor is linear in g)
@@ -71,7 +57,8 @@ Eigen::MatrixXd stacked_regressor(const Model& model, GravityCase gravity, int s
     for (Vec3<double> dir : {Vec3<double>{1, 0, 0}, Vec3<double>{0, 1, 0}, Vec3<double>{0, 0, 1}})
       models.push_back(with_gravity(model, g * dir));
   }
-  const KinematicsMethod km = model.has_explicit ? KinematicsMethod::TE : KinematicsMethod::IC;
+  const KinematicsMethod km =
+      explicit_form_problem(model, options).empty() ? KinematicsMethod::TE : KinematicsMethod::IC;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> rate(-1.0, 1.0);
   Eigen::MatrixXd W(static_cast<Eigen::Index>(samples) * n1, p);
@@ -83,7 +70,7 @@ Eigen::MatrixXd stacked_regressor(const Model& model, GravityCase gravity, int s
       qd1[i] = rate(rng);
       qdd1[i] = rate(rng);
     }
-    const ClosedState cs = closed_state(m, q1, qd1, qdd1, km);
+    const ClosedState cs = closed_state(m, q1, qd1, qdd1, km, nullptr, options);
     W.middleRows(static_cast<Eigen::Index>(s) * n1, n1) = regressor(m, cs, qd1, qdd1);
   }
   return W;
@@ -197,7 +184,7 @@ NumericBase analyse_columns(const Model& model, const Eigen::MatrixXd& W, const 
 
 NumericBase numeric_base_parameters(const Model& model, const NumericBaseOptions& opt) {
   const int samples = opt.samples > 0 ? opt.samples : default_samples(model);
-  NumericBase nb = analyse_columns(model, stacked_regressor(model, opt.gravity, samples, opt.seed),
+  NumericBase nb = analyse_columns(model, stacked_regressor(model, opt.gravity, samples, opt.seed, opt.explicit_options),
                                    preference_order(model));
   nb.samples = samples;
   return nb;

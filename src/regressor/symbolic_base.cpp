@@ -10,6 +10,7 @@
 
 #include "loopdyn/dynamics/closed_chain.hpp"
 #include "loopdyn/kinematics/forward_kinematics.hpp"
+#include "loopdyn/model/symbolic_geometry.hpp"
 
 namespace loopdyn {
 
@@ -71,11 +72,12 @@ Pose<ex> tz(const ex& d) { Pose<ex> t; t.p.z = d; return t; }
 Pose<ex> tx(const ex& a) { Pose<ex> t; t.p.x = a; return t; }
 
 /// T(pred -> j) at q_j = 0, in the geometric symbols.
-Pose<ex> constant_transform(const Frame& f) {
-  Pose<ex> T = rz(f.beta.expr) * tz(f.b.expr) * rx(f.alpha.expr) * tx(f.a.expr);
-  if (f.type == JointType::Revolute) return T * rz(f.theta.expr + f.offset.expr) * tz(f.d.expr);
-  if (f.type == JointType::Prismatic) return T * rz(f.theta.expr) * tz(f.d.expr + f.offset.expr);
-  return T * rz(f.theta.expr) * tz(f.d.expr);
+Pose<ex> constant_transform(const Model& m, const Frame& f) {
+  const FrameExpressions& g = symbolic_geometry(m).frames[static_cast<size_t>(f.id)];
+  Pose<ex> T = rz(g.beta) * tz(g.b) * rx(g.alpha) * tx(g.a);
+  if (f.type == JointType::Revolute) return T * rz(g.theta + g.offset) * tz(g.d);
+  if (f.type == JointType::Prismatic) return T * rz(g.theta) * tz(g.d + g.offset);
+  return T * rz(g.theta) * tz(g.d);
 }
 
 ex component(const Inertia& b, int k) {
@@ -100,11 +102,6 @@ double evaluate(const ex& e, const GiNaC::lst& subs) {
   return GiNaC::ex_to<GiNaC::numeric>(v).to_double();
 }
 
-GiNaC::lst geometry_values(const Model& m) {
-  GiNaC::lst l;
-  for (const Constant& c : m.constants) l.append(c.symbol == c.value);
-  return l;
-}
 
 
 /// Zero symbolically, or numerically at the file's geometry (trigonometric identities GiNaC does
@@ -160,7 +157,7 @@ std::vector<ex> tree_group(const Model& model, const std::vector<ex>& X) {
       a = Inertia();
     }
     // onto the base: constant energy, eliminated
-    if (f.pred > 0) accumulate(acc[static_cast<size_t>(f.pred)], transport(moved, constant_transform(f)));
+    if (f.pred > 0) accumulate(acc[static_cast<size_t>(f.pred)], transport(moved, constant_transform(model, f)));
   }
   std::vector<ex> g(X.size(), ex(0));
   for (size_t b = 0; b < nb; ++b)
@@ -174,7 +171,7 @@ std::vector<ex> tree_group(const Model& model, const std::vector<ex>& X) {
 std::pair<int, Pose<ex>> carrier(const Model& m, int f) {
   Pose<ex> T;
   while (f > 0 && m.frames[static_cast<size_t>(f)].type == JointType::Fixed) {
-    T = constant_transform(m.frames[static_cast<size_t>(f)]) * T;
+    T = constant_transform(m, m.frames[static_cast<size_t>(f)]) * T;
     f = m.frames[static_cast<size_t>(f)].pred;
   }
   return {f, T};
@@ -214,7 +211,7 @@ std::vector<std::vector<ex>> cut_joint_directions(const Model& m, const Loop& lo
   // side a: the closing frame's carrier; side b: the carrier of the cut joint's predecessor
   const auto [fa, Ta] = carrier(m, loop.closing);
   auto [fb, Tb] = carrier(m, k.pred);
-  Tb = Tb * constant_transform(k);
+  Tb = Tb * constant_transform(m, k);
   int ba = -1, bb = -1;
   for (size_t b = 0; b < m.bodies.size(); ++b) {
     if (m.bodies[b].frame == fa) ba = static_cast<int>(b);
@@ -257,16 +254,17 @@ std::vector<std::vector<Pose<double>>> sample_poses(const Model& m, int count) {
 /// (those used in beta, alpha, theta, offset, directly or through other constants), if one
 /// matches to 1e-11; the match is an identification at the file's geometry, not a derivation.
 std::optional<ex> recognise_angle(const Model& m, double gamma) {
-  std::vector<const Constant*> angles;
+  const SymbolicGeometry& G = symbolic_geometry(m);
+  std::vector<size_t> angles;  // indices into m.constants
   std::vector<ex> slots;
-  for (const Frame& f : m.frames)
-    for (const Param* p : {&f.beta, &f.alpha, &f.theta, &f.offset}) slots.push_back(p->expr);
-  for (auto it = m.constants.rbegin(); it != m.constants.rend(); ++it) {
+  for (const FrameExpressions& f : G.frames)
+    for (const ex* p : {&f.beta, &f.alpha, &f.theta, &f.offset}) slots.push_back(*p);
+  for (size_t i = m.constants.size(); i-- > 0;) {
     bool used = false;
-    for (const ex& e : slots) used = used || e.has(it->symbol);
+    for (const ex& e : slots) used = used || e.has(G.constants[i].symbol);
     if (used) {
-      angles.push_back(&*it);
-      slots.push_back(it->expr);
+      angles.push_back(i);
+      slots.push_back(G.constants[i].expr);
     }
   }
   if (angles.size() > 7) angles.resize(7);
@@ -283,8 +281,8 @@ std::optional<ex> recognise_angle(const Model& m, double gamma) {
     for (size_t i = 0; i < n; ++i, code /= 3) {
       const int k = static_cast<int>(code % 3) - 1;
       if (k == 0) continue;
-      v += k * angles[i]->value;
-      e += k * ex(angles[i]->symbol);
+      v += k * m.constants[angles[i]].value;
+      e += k * ex(G.constants[angles[i]].symbol);
       ++terms;
     }
     const double rest = gamma - v;
@@ -382,7 +380,7 @@ std::optional<Vec3<ex>> vertex_in(const Model& m, const std::vector<int>& frames
     if (c == X) return T.p;
     if (m.frames[static_cast<size_t>(k)].type != JointType::Fixed) {
       const auto [c2, T2] = carrier(m, m.frames[static_cast<size_t>(k)].pred);
-      if (c2 == X) return (T2 * constant_transform(m.frames[static_cast<size_t>(k)])).p;
+      if (c2 == X) return (T2 * constant_transform(m, m.frames[static_cast<size_t>(k)])).p;
     }
   }
   return std::nullopt;
@@ -506,7 +504,8 @@ std::vector<GiNaC::symbol> standard_parameter_symbols(const Model& model) {
   return s;
 }
 
-BaseParameterSet symbolic_base_parameters(const Model& model, GravityCase gravity, std::uint64_t seed) {
+BaseParameterSet symbolic_base_parameters(const Model& model, GravityCase gravity, std::uint64_t seed,
+                                          const ExplicitOptions& options) {
   BaseParameterSet out;
   const size_t nb = model.bodies.size(), nf = model.frames.size();
   const int p = static_cast<int>(10 * nb + 3 * model.drives.size());
@@ -548,7 +547,7 @@ BaseParameterSet symbolic_base_parameters(const Model& model, GravityCase gravit
   // every direction must have zero torque (a guard against a violated assumption, e.g. a crossed
   // parallelogram): |W G(phi)| <= 1e-9 |W| |G(phi)| on the stacked regressor
   const int samples = default_samples(model);
-  const Eigen::MatrixXd W = stacked_regressor(model, gravity, samples, seed);
+  const Eigen::MatrixXd W = stacked_regressor(model, gravity, samples, seed, options);
   const double wnorm = W.norm();
   auto zero_torque = [&](const std::vector<ex>& d) {
     Eigen::VectorXd v(static_cast<Eigen::Index>(d.size()));
@@ -651,7 +650,7 @@ BaseParameterSet symbolic_base_parameters(const Model& model, GravityCase gravit
   // proof: Y_b X_b(X) == Y X at fresh random states and random parameters
   std::mt19937_64 rng(seed + 7919);
   std::normal_distribution<double> nrm(0.0, 1.0);
-  const Eigen::MatrixXd Wt = stacked_regressor(model, gravity, 20, seed + 104729);
+  const Eigen::MatrixXd Wt = stacked_regressor(model, gravity, 20, seed + 104729, options);
   double worst = 0;
   for (int t = 0; t < 5; ++t) {
     Eigen::VectorXd X = P.values;
@@ -702,8 +701,7 @@ Eigen::MatrixXd base_regressor(const BaseParameterSet& b, const Eigen::MatrixXd&
 namespace loopdyn {
 
 Eigen::MatrixXd base_coefficients(const Model& model, const BaseParameterSet& b) {
-  GiNaC::lst geometry;
-  for (const Constant& c : model.constants) geometry.append(c.symbol == c.value);
+  const GiNaC::lst geometry = geometry_values(model);
   const auto np = static_cast<Eigen::Index>(b.symbols.size());
   Eigen::MatrixXd B = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(b.parameters.size()), np);
   for (size_t i = 0; i < b.parameters.size(); ++i) {

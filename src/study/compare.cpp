@@ -16,7 +16,7 @@
 #include "loopdyn/codegen/generate.hpp"
 #include "loopdyn/dynamics/closed_chain.hpp"
 #include "loopdyn/kinematics/forward_kinematics.hpp"
-#include "loopdyn/model/assumptions.hpp"
+#include "loopdyn/assumptions/assumptions.hpp"
 #include "loopdyn/model/inertia.hpp"
 #include "loopdyn/regressor/base_parameters.hpp"
 #include "loopdyn/regressor/symbolic_base.hpp"
@@ -172,15 +172,14 @@ double time_per_call(const codegen::Program& p, const Trajectory& cyc, const std
 
 }  // namespace
 
-CompareResult compare_variants(const Model& model_in, const Model& circles_in, const CompareOptions& o) {
+CompareResult compare_variants(const Model& model_in, const CompareOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   if (o.samples < 1) throw InputError(fmt::format("error: --samples {}: need at least 1", o.samples));
   if (!model_in.has_explicit)
     throw InputError("error: compare needs an explicit solution of every loop (it generates each variant's "
                      "feedforward); this robot has a loop without one (loopdyn check shows which)");
-  Model m = model_in, circles = circles_in;
+  Model m = model_in;
   add_payload(m, o);
-  add_payload(circles, o);
   const int n1 = m.n_active;
   CompareResult r;
   r.robot = m.name;
@@ -260,7 +259,7 @@ CompareResult compare_variants(const Model& model_in, const Model& circles_in, c
     // generated feedforward: cost and time
     const Eigen::MatrixXd Ab_only = Ab;
     std::vector<double> theta(theta_b.data(), theta_b.data() + theta_b.size());
-    const codegen::Program ff = codegen::generate_linear_feedforward(m, circles, Ab_only, theta);
+    const codegen::Program ff = codegen::generate_linear_feedforward(m, Ab_only, theta);
     const codegen::OpCount ops = codegen::count_ops(ff);
     vr.ops_add = ops.add;
     vr.ops_mul = ops.mul;

@@ -478,9 +478,12 @@ TEST(CliCompare, TableAndBadInput) {
   } cases[] = {
       {"compare robots/kr700pa.yaml --variants ellipsoids --samples 5", "not a variant"},
       {"compare robots/kr700pa.yaml --variants com-on-axis --samples 5", "no body declares"},
+      {"compare robots/kr700pa.yaml --variants full,com-on-axis --samples 5", "or --assume FRAME:com_on_axis"},
       {"compare robots/kr700pa.yaml --samples 0", "--samples"},
       {"compare robots/kr700pa.yaml --noise -1 --samples 5", "--noise"},
       {"compare robots/kr700pa.yaml --assume 42:symmetric --samples 5", "no body on frame"},
+      {"compare robots/kr700pa.yaml --assume 3:thin_plate --samples 5", "need dimensions"},
+      {"compare robots/kr700pa.yaml --assume symmetric --samples 5", "FRAME:"},
       {"compare robots/lifting_fourbar.yaml --payload-mass 5 --samples 5", "already has a payload"},
       {"compare tests/data/bennett.yaml --samples 5", "explicit solution"},
   };

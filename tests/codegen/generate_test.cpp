@@ -26,9 +26,6 @@ class Codegen : public RobotFileTest {
     RobotFileTest::SetUp();
     if (IsSkipped()) return;
     if (!model_.has_explicit) GTEST_SKIP() << "no explicit form (see NoExplicitFormIsAnInputError)";
-    BuildOptions o;
-    o.parallelogram_identities = false;
-    circles_ = load_model(source_path(GetParam()), o);
     base_ = symbolic_base_parameters(model_, GravityCase::File);
   }
 
@@ -52,10 +49,9 @@ class Codegen : public RobotFileTest {
     codegen::CodegenOptions o;
     o.loops = loops;
     o.base = &base_;
-    return codegen::generate_code(model_, circles_, o);
+    return codegen::generate_code(model_, o);
   }
 
-  Model circles_;
   BaseParameterSet base_;
 };
 
@@ -118,7 +114,7 @@ TEST_P(Codegen, GenerationIsDeterministic) {
 INSTANTIATE_TEST_SUITE_P(Robots, Codegen, testing::ValuesIn(robot_files()), param_name);
 
 TEST(CodegenErrors, NoExplicitFormIsAnInputError) {
-  const std::string msg = input_error_of([] { codegen::generate_code(source_path("tests/data/bennett.yaml")); },
+  const std::string msg = input_error_of([] { codegen::generate_code(load_model(source_path("tests/data/bennett.yaml"))); },
                                          "code generation for the Bennett linkage");
   EXPECT_NE(msg.find("explicit solution"), std::string::npos) << msg;
   EXPECT_NE(msg.find("loop 1"), std::string::npos) << msg;
@@ -128,13 +124,13 @@ TEST(CodegenErrors, IdentitiesOnANonParallelogramAreRefused) {
   codegen::CodegenOptions o;
   o.loops = {LoopMethod::Identities};
   const std::string msg =
-      input_error_of([&] { codegen::generate_code(source_path("robots/fourbar.yaml"), o); }, "identities on a four-bar");
+      input_error_of([&] { codegen::generate_code(load_model(source_path("robots/fourbar.yaml")), o); }, "identities on a four-bar");
   EXPECT_NE(msg.find("not a parallelogram"), std::string::npos) << msg;
 }
 
 TEST(CodegenOps, Kr700paFeedforwardWithinTheGoal) {
   // Issue goal: at most 600 additions + multiplications (public toolbox: 1210 at best).
-  const GeneratedCode g = codegen::generate_code(source_path("robots/kr700pa.yaml"));
+  const GeneratedCode g = codegen::generate_code(load_model(source_path("robots/kr700pa.yaml")));
   const codegen::OpCount c = codegen::count_ops(g.program("feedforward"));
   EXPECT_LE(c.add_mul(), 600) << "add " << c.add << " mul " << c.mul;
   EXPECT_EQ(c.div, 0);

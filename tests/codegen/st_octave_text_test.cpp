@@ -91,7 +91,7 @@ const GeneratedCode& generated(const std::string& rel) {
   static std::map<std::string, std::unique_ptr<GeneratedCode>> cache;
   auto it = cache.find(rel);
   if (it == cache.end())
-    it = cache.emplace(rel, std::make_unique<GeneratedCode>(codegen::generate_code(source_path(rel)))).first;
+    it = cache.emplace(rel, std::make_unique<GeneratedCode>(codegen::generate_code(load_model(source_path(rel))))).first;
   return *it->second;
 }
 

@@ -3,7 +3,7 @@
 #include <cstdio>
 
 #include "loopdyn/dynamics/closed_chain.hpp"
-#include "loopdyn/io/load_model.hpp"
+#include "loopdyn/build/load_model.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {

@@ -9,7 +9,7 @@
 #include <random>
 
 #include "loopdyn/dynamics/closed_chain.hpp"
-#include "loopdyn/io/load_model.hpp"
+#include "loopdyn/build/load_model.hpp"
 #include "loopdyn/kinematics/explicit_constraints.hpp"
 #include "support/test_support.hpp"
 
@@ -287,19 +287,17 @@ INSTANTIATE_TEST_SUITE_P(Robots, ClosedChain, testing::ValuesIn(robot_files()), 
 TEST(ClosedChainKr700, RemovableZeroOverZeroPosesAreFinite) {
   // q2 = q3 = pi/2 (and each alone): the circle form (parallelograms solved like general
   // four-bars) and the identities agree with the implicit form there
-  BuildOptions circles;
-  circles.parallelogram_identities = false;
   const Model mi = load_model(source_path("robots/kr700pa.yaml"));
-  const Model mc = load_model(source_path("robots/kr700pa.yaml"), circles);
   const ParameterSet P = standard_parameters(mi);
   const std::vector<double> qd1{0.3, -0.2, 0.4, 1.0}, qdd1{0.1, 0.2, -0.3, 0.5};
   for (const std::vector<double>& q1 : {std::vector<double>{0.2, M_PI / 2, M_PI / 2, 0.1},
                                         std::vector<double>{0.2, M_PI / 2, 1.2, 0.1},
                                         std::vector<double>{0.2, 1.0, M_PI / 2, 0.1}}) {
     const Eigen::VectorXd t_ic = inverse_dynamics(mi, P.values, closed_state(mi, q1, qd1, qdd1, KinematicsMethod::IC), qd1, qdd1);
-    for (const Model* m : {&mi, &mc})
+    for (const ExplicitOptions eo : {ExplicitOptions{true}, ExplicitOptions{false}})
       for (KinematicsMethod km : {KinematicsMethod::TE, KinematicsMethod::DE}) {
-        const Eigen::VectorXd t = inverse_dynamics(*m, P.values, closed_state(*m, q1, qd1, qdd1, km), qd1, qdd1);
+        const Eigen::VectorXd t =
+            inverse_dynamics(mi, P.values, closed_state(mi, q1, qd1, qdd1, km, nullptr, eo), qd1, qdd1);
         ASSERT_TRUE(t.allFinite());
         EXPECT_LT(rel(t, t_ic), 1e-10) << t.transpose() << "\n" << t_ic.transpose();
       }

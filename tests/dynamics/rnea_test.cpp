@@ -8,7 +8,7 @@
 
 #include "loopdyn/dynamics/closed_chain.hpp"
 #include "loopdyn/dynamics/rnea.hpp"
-#include "loopdyn/io/load_model.hpp"
+#include "loopdyn/build/load_model.hpp"
 #include "support/test_support.hpp"
 
 namespace {

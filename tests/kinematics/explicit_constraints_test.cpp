@@ -4,7 +4,7 @@
 // Oracles: a second and third implementation (DE angles, Newton on h = 0), the residual h at the
 // TE solution, the identity J1 + J2 B = 0, the implicit rates B qd1 and B qdd1 + Bdot qd1 against
 // the exact jets of the explicit formulas, the circle-intersection form of the same parallelogram
-// loops (BuildOptions::parallelogram_identities = false), and hand geometry of the KR 700 PA type
+// loops (ExplicitOptions::parallelogram_identities = false: Loop::circle_plan), and hand geometry of the KR 700 PA type
 // (its loops are parallelograms: eta16 = q2, the flange axis stays vertical).
 
 #include <gtest/gtest.h>
@@ -19,7 +19,7 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
-#include "loopdyn/io/load_model.hpp"
+#include "loopdyn/build/load_model.hpp"
 #include "loopdyn/kinematics/assembly.hpp"
 #include "loopdyn/kinematics/explicit_constraints.hpp"
 #include "loopdyn/kinematics/implicit_constraints.hpp"
@@ -235,15 +235,15 @@ class Kr700Type : public testing::TestWithParam<std::string> {
 // zero pose q2 = pi/2 of the KR 700 PA type): the explicit solution must be finite and correct
 // there, with the identities and with the circle-intersection form.
 TEST_P(Kr700Type, ZeroPoseAndNeighboursAreFiniteAndCorrect) {
-  const Model circ = load_model(path_, BuildOptions{false});
   const double h = M_PI / 2;
   const std::vector<std::vector<double>> poses = {
       {0, h, h, 0}, {0.3, h, 1.1, -0.4}, {-1.2, 0.9, h, 0.7}, {0, h, h, 0.5}, {2.0, 0.7854, 1.5708, 0}};
-  for (const Model* m : std::vector<const Model*>{&model_, &circ}) {
+  const Model* m = &model_;
+  for (const ExplicitOptions eo : {ExplicitOptions{true}, ExplicitOptions{false}}) {
     for (const auto& q1 : poses) {
       const std::vector<double> qd1 = {0.3, -0.7, 0.5, 0.2}, qdd1 = {-0.4, 0.6, 0.9, -0.1};
       for (ExplicitMode mode : {ExplicitMode::TE, ExplicitMode::DE}) {
-        const ExplicitSolution s = explicit_solution(*m, q1, mode, &qd1, &qdd1);
+        const ExplicitSolution s = explicit_solution(*m, q1, mode, &qd1, &qdd1, nullptr, eo);
         for (int i = 0; i < m->n(); ++i) {
           ASSERT_TRUE(std::isfinite(s.q[i]) && std::isfinite(s.qd[i]) && std::isfinite(s.qdd[i]))
               << m->coord_name[i] << " at " << show(q1);
@@ -265,11 +265,12 @@ TEST_P(Kr700Type, ZeroPoseAndNeighboursAreFiniteAndCorrect) {
 
 // The loops as parallelogram identities and as circle intersections are the same mechanism.
 TEST_P(Kr700Type, ParallelogramIdentitiesEqualCircleIntersection) {
-  const Model circ = load_model(path_, BuildOptions{false});
+  const ExplicitOptions circles{false};
   ASSERT_TRUE(model_.has_explicit);
-  ASSERT_TRUE(circ.has_explicit);
+  ASSERT_EQ(explicit_form_problem(model_, circles), "");
   for (const Loop& L : model_.loops) EXPECT_EQ(L.plan.kind, ExplicitPlan::Kind::Parallelogram) << "loop " << L.index + 1;
-  for (const Loop& L : circ.loops) EXPECT_EQ(L.plan.kind, ExplicitPlan::Kind::CircleCircle) << "loop " << L.index + 1;
+  for (const Loop& L : model_.loops) EXPECT_EQ(L.circle_plan.kind, ExplicitPlan::Kind::CircleCircle) << "loop " << L.index + 1;
+  for (const Loop& L : model_.loops) EXPECT_EQ(&explicit_plan(L, circles), &L.circle_plan);
   std::mt19937_64 rng(53);
   std::uniform_real_distribution<double> u(-1, 1);
   double worst = 0, worst_rate = 0;
@@ -277,7 +278,7 @@ TEST_P(Kr700Type, ParallelogramIdentitiesEqualCircleIntersection) {
     const std::vector<double> q1 = sample_q1(model_, rng);
     const std::vector<double> qd1 = {u(rng), u(rng), u(rng), u(rng)}, qdd1 = {u(rng), u(rng), u(rng), u(rng)};
     const ExplicitSolution a = explicit_solution(model_, q1, ExplicitMode::TE, &qd1, &qdd1);
-    const ExplicitSolution b = explicit_solution(circ, q1, ExplicitMode::TE, &qd1, &qdd1);
+    const ExplicitSolution b = explicit_solution(model_, q1, ExplicitMode::TE, &qd1, &qdd1, nullptr, circles);
     worst = std::max(worst, max_coord_diff(model_, a.q, b.q));
     ASSERT_LT(max_coord_diff(model_, a.q, b.q), 1e-12) << "q1 = " << show(q1) << "\nidentities " << show(a.q)
                                                        << "\ncircles    " << show(b.q);

@@ -17,7 +17,7 @@
 
 #include <Eigen/Geometry>
 
-#include "loopdyn/io/load_model.hpp"
+#include "loopdyn/build/load_model.hpp"
 #include "loopdyn/kinematics/explicit_constraints.hpp"
 #include "loopdyn/kinematics/forward_kinematics.hpp"
 #include "loopdyn/math/jet.hpp"

@@ -19,7 +19,7 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
-#include "loopdyn/io/load_model.hpp"
+#include "loopdyn/build/load_model.hpp"
 #include "loopdyn/kinematics/assembly.hpp"
 #include "loopdyn/kinematics/implicit_constraints.hpp"
 #include "support/test_support.hpp"

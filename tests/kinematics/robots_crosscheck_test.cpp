@@ -16,7 +16,7 @@
 
 #include <Eigen/Dense>
 
-#include "loopdyn/io/load_model.hpp"
+#include "loopdyn/build/load_model.hpp"
 #include "loopdyn/kinematics/forward_kinematics.hpp"
 #include "loopdyn/kinematics/implicit_constraints.hpp"
 #include "support/test_support.hpp"

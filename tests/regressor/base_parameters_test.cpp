@@ -8,7 +8,7 @@
 #include <random>
 
 #include "loopdyn/dynamics/closed_chain.hpp"
-#include "loopdyn/io/load_model.hpp"
+#include "loopdyn/build/load_model.hpp"
 #include "loopdyn/regressor/symbolic_base.hpp"
 #include "support/test_support.hpp"
 

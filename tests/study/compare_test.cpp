@@ -7,7 +7,7 @@
 #include <algorithm>
 
 #include "loopdyn/dynamics/closed_chain.hpp"
-#include "loopdyn/model/assumptions.hpp"
+#include "loopdyn/assumptions/assumptions.hpp"
 #include "loopdyn/study/compare.hpp"
 #include "support/test_support.hpp"
 
@@ -133,10 +133,15 @@ TEST(Assumptions, BadDeclarationsAndVariantsAreInputErrors) {
   const Model both = load_model_from_string(lifting("{thin_plate: {size: [1, 1], centre: [0, 0, 0]}, massless_rod: true}"));
   EXPECT_NE(err([&] { parse_variant(both, "thin-plates+massless-rods"); }).find("both"), std::string::npos);
   Model c = m;
-  EXPECT_NE(err([&] { add_assumption(c, "9:symmetric"); }).find("no body on frame"), std::string::npos);
-  EXPECT_NE(err([&] { add_assumption(c, "3:thin_plate"); }).find("need dimensions"), std::string::npos);
-  EXPECT_NE(err([&] { add_assumption(c, "symmetric"); }).find("FRAME:"), std::string::npos);
-  add_assumption(c, "2:com_on_axis=x");
+  Assumption on_x;
+  on_x.kind = Assumption::Kind::ComOnAxis;
+  on_x.axis = 0;
+  EXPECT_NE(err([&] { add_assumption(c, 9, on_x); }).find("no body on frame 9"), std::string::npos);
+  add_assumption(c, 2, on_x);
+  add_assumption(c, 2, on_x);  // a second declaration of the kind replaces the first
+  EXPECT_EQ(std::count_if(c.bodies.begin(), c.bodies.end(),
+                          [](const Body& b) { return b.frame == 2 && b.assumptions.size() == 1; }),
+            1);
   EXPECT_EQ(parse_variant(c, "com-on-axis").description.find("frame 2"), 0u);
   // the payload's body (frame 3 of the lifting four-bar carries the load)
   EXPECT_NE(err([&] { parameter_map(m, parse_variant(m, "thin-plates")); }).find("payload"), std::string::npos);
@@ -155,14 +160,11 @@ TEST(Compare, ExactAssumptionHasNoModelErrorAndNoiseFreeIdentificationIsExact) {
   const std::string rocker = fmt::format("mass: 14, com: [{}, 0, 0],\n     inertia_com: {{yy: {:.17g}, zz: {:.17g}}}", L / 2, I, I);
   const std::string y = no_payload(lifting("{slender_rod: {from: [0, 0, 0], to: [DC, 0, 0]}, massless_rod: true}", rocker));
   const Model m = load_model_from_string(y, "rod.yaml");
-  BuildOptions bo;
-  bo.parallelogram_identities = false;
-  const Model c = load_model_from_string(y, "rod.yaml", bo);
   CompareOptions o = quick();
   o.noise = 0;
   o.mass_spread = o.com_spread = o.inertia_spread = o.drive_spread = 0;
   o.variants = {"full", "slender-rods", "massless-rods"};
-  const CompareResult r = study::compare_variants(m, c, o);
+  const CompareResult r = study::compare_variants(m, o);
   ASSERT_EQ(r.variants.size(), 3u);
   const auto& full = r.variants[0];
   const auto& rod = r.variants[1];
@@ -179,12 +181,9 @@ TEST(Compare, ExactAssumptionHasNoModelErrorAndNoiseFreeIdentificationIsExact) {
 
 TEST(Compare, PalletizerVariantsRanksAgreeAndFullMatchesBaseParams) {
   const Model m = load_model(source_path("robots/kr700pa.yaml"));
-  BuildOptions bo;
-  bo.parallelogram_identities = false;
-  const Model c = load_model(source_path("robots/kr700pa.yaml"), bo);
   CompareOptions o = quick(30);
   o.payload_mass = 630;
-  const CompareResult r = study::compare_variants(m, c, o);
+  const CompareResult r = study::compare_variants(m, o);
   ASSERT_EQ(r.variants.front().name, "full");
   EXPECT_EQ(r.variants.front().base, 22);  // loopdyn base-params robots/kr700pa.yaml
   EXPECT_EQ(r.variants.front().ops_add + r.variants.front().ops_mul, 514);  // loopdyn codegen
@@ -204,14 +203,11 @@ TEST(Compare, PalletizerVariantsRanksAgreeAndFullMatchesBaseParams) {
 TEST(Compare, ReproducibleWithASeed) {
   const std::string y = no_payload(lifting("{massless_rod: true, point_mass: {at: [0.2, 0, 0]}}"));
   const Model m = load_model_from_string(y, "s.yaml");
-  BuildOptions bo;
-  bo.parallelogram_identities = false;
-  const Model c = load_model_from_string(y, "s.yaml", bo);
   CompareOptions o = quick(25);
   o.variants = {"full", "point-masses"};
-  const CompareResult a = study::compare_variants(m, c, o), b = study::compare_variants(m, c, o);
+  const CompareResult a = study::compare_variants(m, o), b = study::compare_variants(m, o);
   o.seed = 2;
-  const CompareResult d = study::compare_variants(m, c, o);
+  const CompareResult d = study::compare_variants(m, o);
   for (size_t v = 0; v < a.variants.size(); ++v) {
     EXPECT_EQ(a.variants[v].sensitivity, b.variants[v].sensitivity);
     EXPECT_NE(a.variants[v].sensitivity, d.variants[v].sensitivity);

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "loopdyn/io/load_model.hpp"
+#include "loopdyn/build/load_model.hpp"
 #include "loopdyn/kinematics/explicit_constraints.hpp"
 #include "loopdyn/kinematics/forward_kinematics.hpp"
 #include "loopdyn/study/trajectories.hpp"

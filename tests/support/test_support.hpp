@@ -23,7 +23,7 @@
 #include <Eigen/Geometry>
 #include <fmt/format.h>
 
-#include "loopdyn/io/load_model.hpp"
+#include "loopdyn/build/load_model.hpp"
 #include "loopdyn/model/errors.hpp"
 #include "loopdyn/model/model.hpp"
 

@@ -60,18 +60,14 @@ struct GeneratedCode {
   const Program& program(const std::string& function) const;
 };
 
-/// `model` as loaded (parallelograms with identities) and `circles`, the same description loaded
-/// with BuildOptions{parallelogram_identities = false} (the circle plans of parallelograms).
-/// Throws InputError when a loop has no explicit solution of its positions.
-GeneratedCode generate_code(const Model& model, const Model& circles, const CodegenOptions& options = {});
+/// Generates the programs of `model` (a parallelogram's identities or its circle plan per the
+/// formulation). Throws InputError when a loop has no explicit solution of its positions.
+GeneratedCode generate_code(const Model& model, const CodegenOptions& options = {});
 
 /// The feedforward tau = Y(q, qd, qdd) A theta for a linear parametrization X = A theta of the
 /// standard parameters (a simplified model, model/assumptions.hpp; inputs q, qd, qdd, theta),
 /// in the cheapest loop formulation unless options.loops fixes one. `theta` gives the trace values.
-Program generate_linear_feedforward(const Model& model, const Model& circles, const Eigen::MatrixXd& A,
+Program generate_linear_feedforward(const Model& model, const Eigen::MatrixXd& A,
                                     const std::vector<double>& theta, const CodegenOptions& options = {});
-
-/// Loads the description twice (both plans) and generates.
-GeneratedCode generate_code(const std::string& path, const CodegenOptions& options = {});
 
 }  // namespace loopdyn::codegen

@@ -16,6 +16,8 @@
 #include <Eigen/Dense>
 
 #include "loopdyn/model/model.hpp"
+#include "loopdyn/kinematics/explicit_constraints.hpp"
+#include "loopdyn/model/parameters.hpp"
 
 namespace loopdyn {
 
@@ -23,15 +25,6 @@ enum class KinematicsMethod { IC, TE, DE };
 
 /// "ic", "te", "de".
 const char* method_name(KinematicsMethod m);
-
-/// The standard parameter vector X of the model: 10 per body (payload merged into the body on
-/// its frame) in model.bodies order, then IA, FV, FC per drive. Names: "XX1" ... "M8" (suffix =
-/// frame id), "IA2", "FV2", "FC2" (suffix = active coordinate number, 1-based).
-struct ParameterSet {
-  std::vector<std::string> names;
-  Eigen::VectorXd values;
-};
-ParameterSet standard_parameters(const Model& model);
 
 /// Closed-chain kinematic state: all coordinates with their rates and W = dq/dq1 (n x n1).
 struct ClosedState {
@@ -41,10 +34,11 @@ struct ClosedState {
 };
 
 /// Solves the loops at (q1, qd1, qdd1). IC continues from `previous` (or the reference); TE/DE
-/// use the explicit form (hint: previous). Throws NumericalError at singular poses.
+/// use the explicit form (hint: previous; parallelogram plans per `options`). Throws
+/// NumericalError at singular poses.
 ClosedState closed_state(const Model& model, const std::vector<double>& q1, const std::vector<double>& qd1,
                          const std::vector<double>& qdd1, KinematicsMethod method,
-                         const std::vector<double>* previous = nullptr);
+                         const std::vector<double>* previous = nullptr, const ExplicitOptions& options = {});
 
 /// Active-coordinate forces tau1 = Y X (bodies, payload and drives), n1 entries.
 Eigen::VectorXd inverse_dynamics(const Model& model, const Eigen::VectorXd& X, const ClosedState& s,

@@ -30,6 +30,28 @@ namespace loopdyn {
 
 enum class ExplicitMode { TE, DE };
 
+/// Run-time choices of the explicit solution.
+struct ExplicitOptions {
+  /// Solve parallelograms (in their parallel mode) by their identities (Loop::plan); when false,
+  /// by circle intersection like any four-bar (Loop::circle_plan; a cross-check of both forms).
+  bool parallelogram_identities = true;
+};
+
+/// The plan of a loop under the options: its circle plan for a parallelogram when identities are
+/// off, else its plan.
+inline const ExplicitPlan& explicit_plan(const Loop& loop, const ExplicitOptions& options) {
+  if (!options.parallelogram_identities && loop.plan.kind == ExplicitPlan::Kind::Parallelogram) return loop.circle_plan;
+  return loop.plan;
+}
+
+/// Why the model has no explicit solution under the options: "loop 1 (frame 5 closes frame 3):
+/// REASON; ..." for every loop without a plan, or "" when every loop has one.
+std::string explicit_form_problem(const Model& model, const ExplicitOptions& options = {});
+
+/// The model's warnings with the warnings of the plans the options choose (Model::warnings holds
+/// those of the default plans).
+std::vector<std::string> model_warnings(const Model& model, const ExplicitOptions& options = {});
+
 namespace detail {
 
 template <class S>
@@ -89,11 +111,11 @@ S quadratic_root(const Loop& loop, const S& b, const S& c, int branch) {
   return -b + S(branch) * sqrt(disc);
 }
 
-/// Solves one planar loop's three unknowns by circle (or circle-line) intersection.
+/// Solves one planar loop's three unknowns by circle (or circle-line) intersection, by plan `P`
+/// (Kind::CircleCircle or CircleLine) of the loop.
 template <class S>
-void solve_triangle(const Model& model, const Loop& loop, CoordState<S>& st) {
+void solve_triangle(const Model& model, const Loop& loop, const ExplicitPlan& P, CoordState<S>& st) {
   using std::sqrt;
-  const ExplicitPlan& P = loop.plan;
   const int e1 = P.elem[0], e2 = P.elem[1], e3 = P.elem[2];
   const int nc = static_cast<int>(loop.cycle.size());
   const Pose<S> A1 = cycle_product(model, loop, st, e1 + 1, e2);
@@ -185,12 +207,11 @@ void solve_triangle(const Model& model, const Loop& loop, CoordState<S>& st) {
   }
 }
 
-/// Parallelogram identities: q_u = c_u + sum_k S(u,k) q_k.
+/// Parallelogram identities (plan `P` of Kind::Parallelogram): q_u = c_u + sum_k S(u,k) q_k.
 template <class S>
-void solve_parallelogram(const Loop& loop, CoordState<S>& st, ExplicitMode mode) {
+void solve_parallelogram(const ExplicitPlan& P, CoordState<S>& st, ExplicitMode mode) {
   using std::cos;
   using std::sin;
-  const ExplicitPlan& P = loop.plan;
   for (size_t u = 0; u < P.unknown_coords.size(); ++u) {
     JointValue<S>& v = st[P.unknown_coords[u]];
     if (mode == ExplicitMode::DE) {
@@ -238,17 +259,13 @@ Jet2<T> unwrap_to(const Jet2<T>& x, double hint) {
 /// Throws NumericalError if a loop cannot close, InputError if the model has no explicit form.
 template <class S>
 CoordState<S> solve_explicit(const Model& model, const std::vector<S>& q1, ExplicitMode mode,
-                             const std::vector<double>* hint = nullptr) {
+                             const std::vector<double>* hint = nullptr, const ExplicitOptions& options = {}) {
   using std::atan2;
   using std::cos;
   using std::sin;
-  if (!model.has_explicit) {
-    std::string why;
-    for (const Loop& loop : model.loops)
-      if (loop.plan.kind == ExplicitPlan::Kind::None)
-        why += fmt::format("{}loop {} (frame {} closes frame {}): {}", why.empty() ? "" : "; ", loop.index + 1,
-                           loop.closing, loop.target, loop.plan.reason);
-    throw InputError("error: --method te/de: no explicit form: " + why + "; use --method ic");
+  if (!model.has_explicit || !options.parallelogram_identities) {
+    const std::string why = explicit_form_problem(model, options);
+    if (!why.empty()) throw InputError("error: --method te/de: no explicit form: " + why + "; use --method ic");
   }
   const std::vector<double>& h = hint ? *hint : model.q_ref;
   CoordState<S> st(static_cast<size_t>(model.n()));
@@ -261,15 +278,16 @@ CoordState<S> solve_explicit(const Model& model, const std::vector<S>& q1, Expli
   }
   for (int li : model.explicit_order) {
     const Loop& loop = model.loops[static_cast<size_t>(li)];
-    if (loop.plan.kind == ExplicitPlan::Kind::Parallelogram) {
-      detail::solve_parallelogram(loop, st, mode);
+    const ExplicitPlan& plan = explicit_plan(loop, options);
+    if (plan.kind == ExplicitPlan::Kind::Parallelogram) {
+      detail::solve_parallelogram(plan, st, mode);
       if (mode == ExplicitMode::DE)  // the affine angles, as the representative nearest the hint
-        for (int coord : loop.plan.unknown_coords)
+        for (int coord : plan.unknown_coords)
           st[coord].x = detail::unwrap_to(st[coord].x, h[static_cast<size_t>(coord)]);
       continue;
     }
     try {
-      detail::solve_triangle(model, loop, st);
+      detail::solve_triangle(model, loop, plan, st);
     } catch (const NumericalError& e) {
       std::string at;
       for (int i = 0; i < model.n_active; ++i) at += fmt::format("{}{:.6g}", i ? ", " : "", value_of(q1[i]));
@@ -293,6 +311,6 @@ struct ExplicitSolution {
 
 ExplicitSolution explicit_solution(const Model& model, const std::vector<double>& q1, ExplicitMode mode,
                                    const std::vector<double>* qd1 = nullptr, const std::vector<double>* qdd1 = nullptr,
-                                   const std::vector<double>* hint = nullptr);
+                                   const std::vector<double>* hint = nullptr, const ExplicitOptions& options = {});
 
 }  // namespace loopdyn

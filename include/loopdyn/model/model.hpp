@@ -2,7 +2,9 @@
 /// \file model.hpp
 /// The robot model: frames in modified Denavit-Hartenberg notation (Khalil-Kleinfinger), the
 /// bodies on them, the closed loops found from the `closes:` frames, and the consistent
-/// reference configuration. Built once by `build_model` and never changed by an algorithm.
+/// reference configuration. Built once by `build_model` (build/build_model.hpp) and never changed
+/// by an algorithm. Numeric only: the geometry's symbolic expressions (GiNaC) are kept apart, in
+/// `SymbolicGeometry` (model/symbolic_geometry.hpp), so that this header needs no GiNaC.
 ///
 /// Coordinates: the full vector q = [q1; q2] holds the active (minimal) coordinates q1 in frame
 /// order, then the passive coordinates q2 in frame order. `Frame::coord` indexes into it.
@@ -13,11 +15,10 @@
 /// (prismatic), so every algorithm sees the joint variable in one place.
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <ginac/ginac.h>
 
 #include "loopdyn/math/pose.hpp"
 #include "loopdyn/model/errors.hpp"
@@ -26,20 +27,23 @@ namespace loopdyn {
 
 enum class JointType { Revolute, Prismatic, Fixed };
 
-/// A geometric quantity: the expression as written (in the symbols of the constants) and its value.
+/// A geometric quantity: its value and the expression as written (in the constants' names, as
+/// the symbolic geometry prints it; "0" when not given). The expression itself is in
+/// SymbolicGeometry::frames.
 struct Param {
-  GiNaC::ex expr = 0;
   double value = 0;
+  std::string text = "0";
 };
 
+/// A named constant of the description (its symbol and expression: SymbolicGeometry::constants).
 struct Constant {
   std::string name;
-  GiNaC::symbol symbol;
-  GiNaC::ex expr;  ///< in the symbols of earlier constants
   double value = 0;
   SourceLoc loc;
   bool used = false;  ///< referenced by a frame parameter or another used constant
 };
+
+struct SymbolicGeometry;  // model/symbolic_geometry.hpp
 
 struct Frame {
   int id = 0;
@@ -116,6 +120,7 @@ struct ExplicitPlan {
   enum class Kind { None, CircleCircle, CircleLine, Parallelogram };
   Kind kind = Kind::None;
   std::string reason;           ///< why there is no explicit form (Kind::None)
+  std::string warning;          ///< e.g. a reference (nearly) at a singular pose of the intersection
   std::array<int, 3> elem{};    ///< cycle indices of the three unknown joints U1, U2, U3
   int prismatic = -1;           ///< which of U1..U3 is prismatic (CircleLine), else -1
   int rotation = 1;             ///< which of U1..U3 follows from the rotation closure
@@ -146,7 +151,12 @@ struct Loop {
   GrashofClass grashof = GrashofClass::NotApplicable;
   std::string grashof_detail;
   std::vector<int> solves;  ///< passive coordinates this loop determines (explicit order)
-  ExplicitPlan plan;
+  ExplicitPlan plan;         ///< the explicit plan (a parallelogram's identities where it has them)
+  /// A parallelogram solved by its identities (plan.kind == Parallelogram) can also be solved by
+  /// circle intersection like any four-bar: that plan, computed once with the model (Kind::None
+  /// with a reason when the intersection does not reproduce the reference). Unused otherwise.
+  /// Chosen at run time by ExplicitOptions (kinematics/explicit_constraints.hpp).
+  ExplicitPlan circle_plan;
 };
 
 struct Model {
@@ -166,9 +176,11 @@ struct Model {
   std::vector<std::optional<std::array<double, 2>>> limits;  ///< per active coordinate
   std::vector<Loop> loops;
   std::vector<int> explicit_order;  ///< loops in an order solvable one after another
-  bool has_explicit = false;        ///< every loop has an explicit form
+  bool has_explicit = false;        ///< every loop has an explicit form (with its `plan`)
   int n_constraint_eq = 0, constraint_rank = 0, passive_rank = 0;
-  std::vector<std::string> warnings;
+  std::vector<std::string> warnings;  ///< with the loops' `plan` warnings (model_warnings for other plans)
+  /// The geometry as expressions in the constants' symbols (shared, never changed).
+  std::shared_ptr<const SymbolicGeometry> symbolic;
 
   int n() const { return n_active + n_passive; }
   /// Coordinate index of a name, or -1.

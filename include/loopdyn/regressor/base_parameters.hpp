@@ -18,7 +18,9 @@
 
 #include <Eigen/Dense>
 
+#include "loopdyn/kinematics/explicit_constraints.hpp"
 #include "loopdyn/model/model.hpp"
+#include "loopdyn/model/parameters.hpp"
 
 namespace loopdyn {
 
@@ -31,6 +33,7 @@ struct NumericBaseOptions {
   GravityCase gravity = GravityCase::File;
   int samples = 0;          ///< random states; 0: enough for 5 rows per parameter
   std::uint64_t seed = 1;   ///< sampling seed (the result must not depend on it)
+  ExplicitOptions explicit_options;  ///< the parallelogram plans of the explicit solution (TE)
 };
 
 struct NumericBase {
@@ -55,14 +58,14 @@ NumericBase numeric_base_parameters(const Model& model, const NumericBaseOptions
 std::vector<double> sample_active(const Model& model, std::mt19937_64& rng);
 
 /// The regressor stacked at `samples` random states within the limits (rows: n1 per state); for
-/// GravityCase::General the states cycle through three orthogonal gravity directions.
-Eigen::MatrixXd stacked_regressor(const Model& model, GravityCase gravity, int samples, std::uint64_t seed);
+/// GravityCase::General the states cycle through three orthogonal gravity directions. The loops
+/// are solved by TE (with the parallelogram plans of `options`) where every loop has an explicit
+/// form, else by IC.
+Eigen::MatrixXd stacked_regressor(const Model& model, GravityCase gravity, int samples, std::uint64_t seed,
+                                  const ExplicitOptions& options = {});
 
 /// The default number of states: enough for 5 rows per standard parameter, at least 50.
 int default_samples(const Model& model);
-
-/// Khalil's preference order of the standard parameters (greedy base choice).
-std::vector<int> preference_order(const Model& model);
 
 /// Rank, gap, greedy base choice among the candidate columns `order` (in preference order; the
 /// other columns are ignored) and K, for a stacked regressor W.

@@ -47,9 +47,10 @@ struct BaseParameterSet {
   std::vector<std::string> notes;
 };
 
-/// Symbolic base parameters of the model for a gravity case.
+/// Symbolic base parameters of the model for a gravity case (the numeric side stacks the
+/// regressor with the parallelogram plans of `options`).
 BaseParameterSet symbolic_base_parameters(const Model& model, GravityCase gravity = GravityCase::File,
-                                          std::uint64_t seed = 1);
+                                          std::uint64_t seed = 1, const ExplicitOptions& options = {});
 
 /// The symbols of the standard parameters ("XX1" ... "M8", drive "IA2" ...), in X order.
 std::vector<GiNaC::symbol> standard_parameter_symbols(const Model& model);

@@ -66,9 +66,7 @@ struct CompareResult {
   double seconds = 0;
 };
 
-/// Runs the study. `circles` is the same description loaded with parallelogram identities off
-/// (code generation traces both plans). Throws InputError for unknown variants or assumptions
-/// that cannot apply.
-CompareResult compare_variants(const Model& model, const Model& circles, const CompareOptions& options);
+/// Runs the study. Throws InputError for unknown variants or assumptions that cannot apply.
+CompareResult compare_variants(const Model& model, const CompareOptions& options);
 
 }  // namespace loopdyn::study

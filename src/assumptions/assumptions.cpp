@@ -1,13 +1,12 @@
-#include "loopdyn/model/assumptions.hpp"
+#include "loopdyn/assumptions/assumptions.hpp"
 
 #include <algorithm>
 #include <set>
 
 #include <fmt/format.h>
 
-#include "loopdyn/dynamics/closed_chain.hpp"
 #include "loopdyn/model/inertia.hpp"
-#include "loopdyn/regressor/base_parameters.hpp"
+#include "loopdyn/model/parameters.hpp"
 
 namespace loopdyn {
 
@@ -41,6 +40,11 @@ std::string describe(const Assumption& a) {
 }
 
 }  // namespace
+
+const std::vector<Assumption::Kind>& assumption_kinds() {
+  static const std::vector<Kind> kinds(std::begin(kKinds), std::end(kKinds));
+  return kinds;
+}
 
 const char* assumption_key(Assumption::Kind k) {
   switch (k) {
@@ -117,8 +121,8 @@ ModelVariant parse_variant(const Model& m, const std::string& spec) {
         }
     if (frames.empty())
       throw InputError(fmt::format("error: variant '{}': no body declares '{}'; add 'assume: {{{}: ...}}' to a body in "
-                                   "the description, or --assume FRAME:{}",
-                                   spec, part, assumption_key(*kind), assumption_key(*kind)));
+                                   "the description (or declare it with add_assumption)",
+                                   spec, part, assumption_key(*kind)));
     for (size_t b = 0; b < m.bodies.size(); ++b)
       for (const Assumption& a : m.bodies[b].assumptions)
         if (a.kind == *kind)
@@ -210,41 +214,15 @@ ParameterMap parameter_map(const Model& m, const ModelVariant& v) {
   return out;
 }
 
-void add_assumption(Model& m, const std::string& spec) {
-  const auto colon = spec.find(':');
-  const std::string usage = "use FRAME:symmetric, FRAME:massless_rod, FRAME:point_mass or FRAME:com_on_axis=x|y|z";
-  if (colon == std::string::npos) throw InputError(fmt::format("error: --assume '{}': {}", spec, usage));
-  int frame = -1;
-  try {
-    size_t used = 0;
-    frame = std::stoi(spec.substr(0, colon), &used);
-    if (used != colon) frame = -1;
-  } catch (const std::exception&) {
-    frame = -1;
-  }
+void add_assumption(Model& m, int frame, const Assumption& a) {
   auto body = std::find_if(m.bodies.begin(), m.bodies.end(), [&](const Body& b) { return b.frame == frame; });
   if (body == m.bodies.end())
-    throw InputError(fmt::format("error: --assume '{}': no body on frame '{}'; {}", spec, spec.substr(0, colon), usage));
-  const std::string kind = spec.substr(colon + 1);
-  Assumption a;
-  if (kind == "symmetric") {
-    a.kind = Kind::Symmetric;
-  } else if (kind == "massless_rod") {
-    a.kind = Kind::MasslessRod;
-  } else if (kind == "point_mass") {
-    if (!(body->standard[9] > 0))
-      throw InputError(fmt::format("error: --assume '{}': the body has no mass to place at its centre of mass", spec));
-    a.kind = Kind::PointMass;
-    a.p1 = {body->standard[6] / body->standard[9], body->standard[7] / body->standard[9],
-            body->standard[8] / body->standard[9]};
-  } else if (kind.rfind("com_on_axis=", 0) == 0 && kind.size() == 13 && std::string("xyz").find(kind[12]) != std::string::npos) {
-    a.kind = Kind::ComOnAxis;
-    a.axis = static_cast<int>(std::string("xyz").find(kind[12]));
-  } else {
-    throw InputError(fmt::format("error: --assume '{}': '{}' is not an assumption that needs no data; {} (thin plates "
-                                 "and slender rods need dimensions: declare them in the file)",
-                                 spec, kind, usage));
-  }
+    throw InputError(fmt::format("error: add_assumption: no body on frame {} (the model's bodies sit on frames {})",
+                                 frame, [&] {
+                                   std::string f;
+                                   for (const Body& b : m.bodies) f += (f.empty() ? "" : ", ") + std::to_string(b.frame);
+                                   return f.empty() ? std::string("none") : f;
+                                 }()));
   body->assumptions.erase(std::remove_if(body->assumptions.begin(), body->assumptions.end(),
                                          [&](const Assumption& x) { return x.kind == a.kind; }),
                           body->assumptions.end());

@@ -24,6 +24,9 @@
 
 namespace loopdyn {
 
+/// Every kind, in the order variants list them.
+const std::vector<Assumption::Kind>& assumption_kinds();
+
 /// The YAML key ("thin_plate", ...).
 const char* assumption_key(Assumption::Kind k);
 /// The variant that applies it ("thin-plates", "slender-rods", "point-masses", "symmetric",
@@ -55,8 +58,8 @@ struct ParameterMap {
 /// payload's parameters are not those of the assumed shape).
 ParameterMap parameter_map(const Model& m, const ModelVariant& v);
 
-/// Adds a declaration from the command line: "FRAME:KIND" with KIND symmetric, massless_rod,
-/// point_mass (at the body's centre of mass) or com_on_axis=x|y|z. Throws InputError.
-void add_assumption(Model& m, const std::string& spec);
+/// Declares `a` on the body of `frame` (replacing a declaration of the same kind on that body), as
+/// if it were written in the file's `assume:`. Throws InputError when no body sits on `frame`.
+void add_assumption(Model& m, int frame, const Assumption& a);
 
 }  // namespace loopdyn

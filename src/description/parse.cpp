@@ -1,9 +1,9 @@
-#include "loopdyn/io/load_model.hpp"
+#include "loopdyn/description/parse.hpp"
+
 #include "loopdyn/model/inertia.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <set>
 #include <sstream>
 
@@ -11,11 +11,6 @@
 #include <yaml-cpp/yaml.h>
 
 namespace loopdyn {
-
-std::string located_message(const std::string& file, SourceLoc loc, const std::string& message) {
-  if (loc.line > 0) return fmt::format("{}:{}:{}: error: {}", file, loc.line, loc.col, message);
-  return fmt::format("{}: error: {}", file, message);
-}
 
 namespace {
 
@@ -135,13 +130,19 @@ class Reader {
     return d;
   }
 
-  Param param(const YAML::Node& n, const std::string& what) const {
+  /// A geometric quantity: its value and its text (the expression as GiNaC prints it), and the
+  /// expression itself in `e`.
+  Param param(const YAML::Node& n, const std::string& what, GiNaC::ex& e) const {
+    e = expression(n, what);
     Param p;
-    p.expr = expression(n, what);
-    p.value = evaluate(p.expr, n, what);
+    p.value = evaluate(e, n, what);
+    p.text = to_string(e);
     return p;
   }
-  double number(const YAML::Node& n, const std::string& what) const { return param(n, what).value; }
+  double number(const YAML::Node& n, const std::string& what) const {
+    GiNaC::ex e;
+    return param(n, what, e).value;
+  }
 
   int integer(const YAML::Node& n, const std::string& what) const {
     const std::string s = scalar(n, what);
@@ -169,10 +170,10 @@ class Reader {
     return v;
   }
 
-  void add_constant(Constant& c) {
+  void add_constant(const Constant& c, const ConstantSymbol& s) {
     if (table_.count(c.name)) throw std::logic_error("duplicate");
-    table_[c.name] = c.symbol;
-    values_.append(c.symbol == c.value);
+    table_[c.name] = s.symbol;
+    values_.append(s.symbol == c.value);
   }
   bool defined(const std::string& name) const { return table_.count(name) > 0; }
 
@@ -374,11 +375,11 @@ Description parse_description(const std::string& text, const std::string& file) 
                                        "a letter, and not 'pi'",
                                        c.name));
         if (r.defined(c.name)) r.fail(kv.first, fmt::format("constant '{}' is defined twice", c.name));
-        c.symbol = GiNaC::symbol(c.name);
-        c.expr = r.expression(kv.second, "constant " + c.name);
-        c.value = r.evaluate(c.expr, kv.second, "constant " + c.name);
-        r.add_constant(c);
+        ConstantSymbol cs{GiNaC::symbol(c.name), r.expression(kv.second, "constant " + c.name)};
+        c.value = r.evaluate(cs.expr, kv.second, "constant " + c.name);
+        r.add_constant(c, cs);
         d.constants.push_back(c);
+        d.constant_symbols.push_back(cs);
       }
     }
   }
@@ -428,16 +429,17 @@ Description parse_description(const std::string& text, const std::string& file) 
       if (!valid_identifier(f.var))
         r.fail(fn["var"], fmt::format("{}.var '{}' is not a valid coordinate name (letters, digits, _)", fw, f.var));
     }
-    auto get = [&](const char* key) {
-      return fn[key] ? r.param(fn[key], fmt::format("{}.{}", fw, key)) : Param{};
+    auto get = [&](const char* key, GiNaC::ex& e) {
+      return fn[key] ? r.param(fn[key], fmt::format("{}.{}", fw, key), e) : Param{};
     };
-    f.offset = get("offset");
-    f.beta = get("beta");
-    f.b = get("b");
-    f.alpha = get("alpha");
-    f.a = get("a");
-    f.theta = get("theta");
-    f.d = get("d");
+    FrameExpressions& x = spec.expressions;
+    f.offset = get("offset", x.offset);
+    f.beta = get("beta", x.beta);
+    f.b = get("b", x.b);
+    f.alpha = get("alpha", x.alpha);
+    f.a = get("a", x.a);
+    f.theta = get("theta", x.theta);
+    f.d = get("d", x.d);
     if (fn["closes"]) {
       f.closes = r.integer(fn["closes"], fw + ".closes");
       if (f.closes < 0)
@@ -522,18 +524,6 @@ Description parse_description(const std::string& text, const std::string& file) 
     }
   }
   return d;
-}
-
-Model load_model_from_string(const std::string& text, const std::string& file, const BuildOptions& options) {
-  return build_model(parse_description(text, file), options);
-}
-
-Model load_model(const std::string& path, const BuildOptions& options) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("error: cannot open '{}': no such file or not readable", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return load_model_from_string(ss.str(), path, options);
 }
 
 }  // namespace loopdyn

@@ -16,8 +16,8 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
-#include "loopdyn/io/load_model.hpp"
-#include "loopdyn/model/description.hpp"
+#include "loopdyn/build/load_model.hpp"
+#include "loopdyn/description/parse.hpp"
 #include "support/test_support.hpp"
 
 namespace {

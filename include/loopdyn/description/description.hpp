@@ -1,7 +1,8 @@
 #pragma once
 /// \file description.hpp
 /// A parsed description file before semantic checks: what the user wrote, with positions.
-/// `io/load_model` produces it; `build_model` turns it into a `Model` (loops, reference).
+/// `parse_description` (description/parse.hpp) produces it; `build_model` (build/build_model.hpp)
+/// turns it into a `Model` (loops, reference, loop plans).
 
 #include <array>
 #include <optional>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "loopdyn/model/model.hpp"
+#include "loopdyn/model/symbolic_geometry.hpp"
 
 namespace loopdyn {
 
@@ -17,9 +19,11 @@ struct Description {
   std::string name;
   Vec3<double> gravity{0, 0, -9.81};
   std::vector<Constant> constants;
+  std::vector<ConstantSymbol> constant_symbols;  ///< one per constant
 
   struct FrameSpec {
     Frame frame;  ///< id, pred, type, active, var, parameters, closes (coord and poses unset)
+    FrameExpressions expressions;  ///< the parameters as written
     SourceLoc pred_loc, closes_loc, active_loc, var_loc;
   };
   std::vector<FrameSpec> frames;  ///< in file order (ids 1..N)
@@ -52,16 +56,5 @@ struct Description {
   };
   std::vector<Limit> limits;
 };
-
-/// Choices made while building a model.
-struct BuildOptions {
-  /// Solve parallelogram loops (in their parallel mode) by their identities; when false they
-  /// are solved by circle intersection like any four-bar (used to cross-check both forms).
-  bool parallelogram_identities = true;
-};
-
-/// Semantic checks, loop detection, reference refinement and loop classification.
-/// Throws InputError (with FILE:LINE:COL) for inconsistent descriptions.
-Model build_model(const Description& d, const BuildOptions& options = {});
 
 }  // namespace loopdyn

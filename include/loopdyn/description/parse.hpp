@@ -1,0 +1,17 @@
+#pragma once
+/// \file parse.hpp
+/// Reading robot description files (YAML, format version 1; see docs/format.md) into a
+/// `Description`, without semantic checks (build/build_model.hpp does those).
+
+#include <string>
+
+#include "loopdyn/description/description.hpp"
+
+namespace loopdyn {
+
+/// Parses a description without semantic checks. `file` is used in messages.
+/// Throws InputError("FILE:LINE:COL: error: ...") for malformed YAML, unknown keys, wrong types,
+/// unresolved names, NaN/Inf.
+Description parse_description(const std::string& text, const std::string& file);
+
+}  // namespace loopdyn

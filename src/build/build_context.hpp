@@ -1,0 +1,50 @@
+#pragma once
+// The state of one build_model run, shared by its steps (src/build/*.cpp): the description, the
+// model under construction and the geometric tolerances. Internal to the build area.
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "loopdyn/build/build_model.hpp"
+#include "loopdyn/math/pose.hpp"
+
+namespace loopdyn::build_detail {
+
+constexpr double kParallelTol = 1e-12;  // axes parallel "exactly" (rad)
+constexpr double kNearParallel = 1e-4;  // axes parallel within this but not exactly: warn
+constexpr double kPointTol = 1e-9;      // coincident pivots (m)
+
+struct BuildContext {
+  const Description& d;
+  Model m;
+
+  /// Throws InputError "FILE:LINE:COL: error: msg".
+  [[noreturn]] void fail(SourceLoc loc, const std::string& msg) const;
+};
+
+inline Pose<double> rz(double a) { Pose<double> t; t.R = rot_z(std::cos(a), std::sin(a)); return t; }
+inline Pose<double> rx(double a) { Pose<double> t; t.R = rot_x(std::cos(a), std::sin(a)); return t; }
+inline Pose<double> tz(double d) { return trans_z(d); }
+inline Pose<double> tx(double a) { Pose<double> t; t.p.x = a; return t; }
+inline double norm(const Vec3<double>& v) { return std::sqrt(dot(v, v)); }
+inline Vec3<double> unit(const Vec3<double>& v) { return (1.0 / norm(v)) * v; }
+
+// Topology (topology.cpp), in build order.
+void read_frames(BuildContext& ctx);     ///< frames, coordinates (active first), transforms
+void read_bodies(BuildContext& ctx);     ///< bodies (one per frame), physical plausibility warnings
+void read_drives(BuildContext& ctx);     ///< payload and drives
+void find_loops(BuildContext& ctx);      ///< loops from the `closes:` frames, closure cycles
+void read_reference(BuildContext& ctx);  ///< the reference configuration as written
+void read_limits(BuildContext& ctx);     ///< limits of the active coordinates
+
+// The reference configuration (reference.cpp).
+void refine_reference(BuildContext& ctx);           ///< planarity, Newton refinement, closure check
+void check_mobility(BuildContext& ctx);             ///< rank of J2 at the reference
+void warn_nearly_parallel_axes(BuildContext& ctx);  ///< axes parallel within 1e-4 but not exactly
+
+// Loop classes and explicit plans (loop_plans.cpp).
+void classify_loops(BuildContext& ctx);  ///< four-bar, parallelogram, Grashof class
+void plan_loops(BuildContext& ctx);      ///< explicit plans in a solvable order
+
+}  // namespace loopdyn::build_detail

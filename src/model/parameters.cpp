@@ -1,0 +1,47 @@
+#include "loopdyn/model/parameters.hpp"
+
+#include <fmt/format.h>
+
+namespace loopdyn {
+
+ParameterSet standard_parameters(const Model& model) {
+  static const char* base[10] = {"XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M"};
+  ParameterSet p;
+  const size_t nb = model.bodies.size(), nd = model.drives.size();
+  p.values.resize(static_cast<Eigen::Index>(10 * nb + 3 * nd));
+  for (size_t b = 0; b < nb; ++b) {
+    const Body& body = model.bodies[b];
+    for (int k = 0; k < 10; ++k) {
+      p.names.push_back(fmt::format("{}{}", base[k], body.frame));
+      double v = body.standard[static_cast<size_t>(k)];
+      if (model.payload && model.payload->frame == body.frame) v += model.payload->standard[static_cast<size_t>(k)];
+      p.values[static_cast<Eigen::Index>(10 * b + k)] = v;
+    }
+  }
+  for (size_t d = 0; d < nd; ++d) {
+    const Drive& dr = model.drives[d];
+    const auto i = static_cast<Eigen::Index>(10 * nb + 3 * d);
+    p.names.push_back(fmt::format("IA{}", dr.coord + 1));
+    p.names.push_back(fmt::format("FV{}", dr.coord + 1));
+    p.names.push_back(fmt::format("FC{}", dr.coord + 1));
+    p.values[i] = dr.gear_ratio * dr.gear_ratio * dr.rotor_inertia;
+    p.values[i + 1] = dr.viscous;
+    p.values[i + 2] = dr.coulomb;
+  }
+  return p;
+}
+
+int standard_parameter_count(const Model& model) {
+  return static_cast<int>(10 * model.bodies.size() + 3 * model.drives.size());
+}
+
+std::vector<int> preference_order(const Model& m) {
+  static const int per_body[10] = {0, 1, 2, 4, 5, 6, 7, 3, 8, 9};
+  std::vector<int> order;
+  for (size_t b = 0; b < m.bodies.size(); ++b)
+    for (int k : per_body) order.push_back(static_cast<int>(10 * b) + k);
+  for (size_t d = 0; d < 3 * m.drives.size(); ++d) order.push_back(static_cast<int>(10 * m.bodies.size() + d));
+  return order;
+}
+
+}  // namespace loopdyn
