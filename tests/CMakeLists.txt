@@ -22,7 +22,14 @@ loopdyn_test(io_test io/load_model_test.cpp model/build_model_test.cpp)
 loopdyn_test(dynamics_test dynamics/rnea_test.cpp dynamics/closed_chain_test.cpp)
 loopdyn_test(regressor_test regressor/base_parameters_test.cpp)
 loopdyn_test(codegen_test codegen/generate_test.cpp)
+# The readers of the emitted Structured Text and Octave text (tests/support/*_reader.*), compiled
+# once for the text tests of both languages.
+add_library(loopdyn_test_readers STATIC support/code_reader.cpp support/st_reader.cpp support/octave_reader.cpp)
+target_link_libraries(loopdyn_test_readers PUBLIC loopdyn::loopdyn)
+target_include_directories(loopdyn_test_readers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(loopdyn_test_readers PRIVATE -Wall -Wextra)
 loopdyn_test(codegen_text_test codegen/st_octave_text_test.cpp)
+target_link_libraries(codegen_text_test PRIVATE loopdyn_test_readers)
 # The generated C of every shipped robot (and the KR 700 PA in single precision), compiled as
 # strict C99 and checked against the library (tests/codegen/generated_c_test.cpp).
 set(generated_sources)
