@@ -28,8 +28,10 @@ add_library(loopdyn_test_readers STATIC support/code_reader.cpp support/st_reade
 target_link_libraries(loopdyn_test_readers PUBLIC loopdyn::loopdyn)
 target_include_directories(loopdyn_test_readers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(loopdyn_test_readers PRIVATE -Wall -Wextra)
-loopdyn_test(codegen_text_test codegen/st_octave_text_test.cpp)
-target_link_libraries(codegen_text_test PRIVATE loopdyn_test_readers)
+loopdyn_test(st_text_test codegen/st_text_test.cpp)
+target_link_libraries(st_text_test PRIVATE loopdyn_test_readers)
+loopdyn_test(octave_text_test codegen/octave_text_test.cpp)
+target_link_libraries(octave_text_test PRIVATE loopdyn_test_readers)
 # The generated C of every shipped robot (and the KR 700 PA in single precision), compiled as
 # strict C99 and checked against the library (tests/codegen/generated_c_test.cpp).
 set(generated_sources)

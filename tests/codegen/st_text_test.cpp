@@ -1,28 +1,20 @@
-// The emitted IEC 61131-3 Structured Text and Octave text of every program, checked as text,
-// independently of the emitter: a small tokenizer/parser of our own (nothing from src/codegen
-// except the public emit_st / emit_octave / evaluate) that
-//   1. checks that the ST conforms to IEC 61131-3 (3rd edition), in LREAL and in REAL;
-//   2. interprets the LREAL ST body and compares it with codegen::evaluate;
-//   3. interprets the Octave function and compares it with codegen::evaluate;
-//   4. is shown to fail (naming the line) on modified copies of a real emitted text.
-//
-// The readers: tests/support/st_reader.hpp and octave_reader.hpp.
+// The emitted IEC 61131-3 Structured Text of every program, checked as text, independently of
+// the emitter by the checker and reader of tests/support/st_reader.hpp (nothing from src/codegen
+// except the public emit_st / evaluate):
+//   1. the ST conforms to IEC 61131-3 (3rd edition), in LREAL and in REAL;
+//   2. the LREAL ST body, interpreted, matches codegen::evaluate;
+//   3. the checker fails (naming the line) on modified copies of a real emitted text.
+// The Octave text: octave_text_test.cpp.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
-#include <iostream>
-#include <limits>
-#include <map>
-#include <memory>
-#include <random>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
-#include <fmt/format.h>
-
+#include "codegen/emitted_text.hpp"
 #include "loopdyn/codegen/generate.hpp"
-#include "support/octave_reader.hpp"
 #include "support/st_reader.hpp"
 #include "support/test_support.hpp"
 
@@ -35,126 +27,7 @@ using codegen::GeneratedCode;
 using codegen::Program;
 
 // ---------------------------------------------------------------------------------------------
-// Generated code, once per robot file for the whole binary
-
-const GeneratedCode& generated(const std::string& rel) {
-  static std::map<std::string, std::unique_ptr<GeneratedCode>> cache;
-  auto it = cache.find(rel);
-  if (it == cache.end())
-    it = cache.emplace(rel, std::make_unique<GeneratedCode>(codegen::generate_code(source_path(rel)))).first;
-  return *it->second;
-}
-
-/// "robots/kr700pa_table.yaml" -> "kr700pa_table" (a valid generated-code id).
-std::string robot_id(const std::string& rel) {
-  std::string s = rel.substr(rel.find_last_of('/') + 1);
-  if (s.size() > 5 && s.substr(s.size() - 5) == ".yaml") s.resize(s.size() - 5);
-  for (char& c : s)
-    if (!is_letter(c) && !is_digit(c)) c = '_';
-  return s;
-}
-
-// A banner with comment delimiters in it: the emitter must neutralise them inside its comments.
-const char* const kBanner = "Banner (* with a nested opener *) and a closer *), xb[1] = 2*3\nsecond line (*";
-
-EmitOptions options_for(const std::string& rel, bool real32) {
-  EmitOptions o;
-  o.id = robot_id(rel);
-  o.real32 = real32;
-  o.banner = kBanner;
-  return o;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Random inputs and comparison
-
-std::vector<std::vector<double>> random_inputs(const Program& p, const Model& m, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::vector<std::vector<double>> in;
-  for (const ArraySpec& a : p.inputs) {
-    if (a.name == "q" && a.size() == m.n_active) {
-      in.push_back(sample_q1(m, rng));
-      continue;
-    }
-    in.emplace_back(static_cast<size_t>(a.size()));
-    for (double& x : in.back()) x = u(rng);
-  }
-  return in;
-}
-
-bool all_finite(const std::vector<std::vector<double>>& v) {
-  for (const auto& a : v)
-    for (double x : a)
-      if (!std::isfinite(x)) return false;
-  return true;
-}
-
-struct Worst {
-  double error = 0;
-  std::string where = "-";
-};
-
-/// Compares `run(code)` with codegen::evaluate at `samples` random finite input sets; returns the
-/// worst relative error |a - b| / max(1, |b|).
-Worst compare_with_evaluate(const Code& code, const Program& p, const Model& m, std::mt19937_64& rng, int samples,
-                            double tol, const std::string& what) {
-  Worst w;
-  int done = 0, tries = 0, failures = 0;
-  while (done < samples && tries < 20 * samples) {
-    ++tries;
-    const auto in = random_inputs(p, m, rng);
-    const auto ref = codegen::evaluate(p, in);
-    // A random q where a loop does not close gives NaN (no rounding clamp in generated code); such
-    // inputs are skipped. (There the emitted ST differs from evaluate, C and Octave: its atan2
-    // emulation falls through all comparisons to ELSE t := 0.0 and gives a finite angle instead
-    // of NaN. That is a matter of the emitter, not of this reader.)
-    if (!all_finite(ref)) continue;
-    ++done;
-    const auto got = run(code, p, in);
-    for (size_t o = 0; o < ref.size(); ++o)
-      for (size_t k = 0; k < ref[o].size(); ++k) {
-        double e = std::abs(got[o][k] - ref[o][k]) / std::max(1.0, std::abs(ref[o][k]));
-        if (std::isnan(e)) e = std::numeric_limits<double>::infinity();
-        if (e > w.error) {
-          w.error = e;
-          w.where = fmt::format("{} {}[{}]", p.function, p.outputs[o].name, k);
-        }
-        if (!(e <= tol) && ++failures <= 5)
-          ADD_FAILURE() << what << " " << p.function << " " << p.outputs[o].name << "[" << k << "]: " << got[o][k]
-                        << " vs evaluate " << ref[o][k] << " (relative error " << e << ")";
-      }
-  }
-  EXPECT_EQ(done, samples) << what << " " << p.function << ": too few input sets where the program is finite";
-  return w;
-}
-
-// Tolerance of the interpreters against codegen::evaluate. Both evaluate the same operations
-// in the same order in double (the literals are printed in shortest round-trip form, so they
-// parse back to the same doubles; sin/cos/sqrt/atan2 are the same libm calls), so the results
-// are bitwise equal, except for one thing in ST: there is no ATAN2, and the emitter writes
-// atan2(y, x) as ATAN(y / x) (+-pi by quadrant). That angle differs from std::atan2 by a few ulps
-// (rounding of y / x: relative 2^-53, times the condition number of atan, at most 1; plus the
-// rounding of the +-pi addition), i.e. an absolute error of ~1e-15 rad at most; it enters the
-// kinematics and dynamics through sin/cos and products of factors of order 1 to 1e3 (link
-// lengths, masses), which would leave the output error below ~1e-13 relative to max(1, |value|).
-// 1e-12 is that bound with a margin; a real bug (a wrong operator, operand or precedence) gives
-// errors of order 1 (InterpretersSeeAChangedOperator). Measured: Octave is bitwise equal; ST
-// differs by at most 4.4e-16, in the passive angles only (the dynamics use the sines and cosines
-// of the loop solution, not the atan2 angles, and are bitwise equal).
-constexpr double kTol = 1e-12;
-constexpr int kSamples = 50;
-
-// ---------------------------------------------------------------------------------------------
 // Per-robot tests
-
-class EmittedText : public RobotFileTest {
- protected:
-  void SetUp() override {
-    RobotFileTest::SetUp();
-    if (IsSkipped()) return;
-    if (!model_.has_explicit) GTEST_SKIP() << "no explicit form: generate_code refuses it";
-  }
-};
 
 TEST_P(EmittedText, StConformsToIec61131_3InLrealAndReal) {
   const GeneratedCode& g = generated(GetParam());
@@ -174,57 +47,15 @@ TEST_P(EmittedText, StConformsToIec61131_3InLrealAndReal) {
 }
 
 TEST_P(EmittedText, StInterpreterMatchesEvaluate) {
-  const GeneratedCode& g = generated(GetParam());
-  std::mt19937_64 rng(20240611);
-  Worst worst;
-  for (const Program& p : g.programs) {
-    const EmitOptions o = options_for(GetParam(), false);
-    Problems pr;
-    const Code c = check_st(codegen::emit_st(p, o), p, o, pr);
-    ASSERT_TRUE(pr.empty()) << p.function << ":\n" << pr.str();
-    const Worst w = compare_with_evaluate(c, p, model_, rng, kSamples, kTol, "ST");
-    if (w.error >= worst.error) worst = w;
-  }
-  std::cout << fmt::format("[ worst    ] {} ST vs evaluate: {:.3g} ({})\n", robot_id(GetParam()), worst.error,
-                           worst.where);
-  RecordProperty("st_worst_relative_error", fmt::format("{:.3g}", worst.error));
-}
-
-TEST_P(EmittedText, OctaveInterpreterMatchesEvaluate) {
-  const GeneratedCode& g = generated(GetParam());
-  std::mt19937_64 rng(20240612);
-  Worst worst;
-  for (const Program& p : g.programs) {
-    const EmitOptions o = options_for(GetParam(), false);
-    Problems pr;
-    const Code c = read_octave(codegen::emit_octave(p, o), p, o, pr);
-    ASSERT_TRUE(pr.empty()) << p.function << ":\n" << pr.str();
-    const Worst w = compare_with_evaluate(c, p, model_, rng, kSamples, kTol, "Octave");
-    if (w.error >= worst.error) worst = w;
-  }
-  std::cout << fmt::format("[ worst    ] {} Octave vs evaluate: {:.3g} ({})\n", robot_id(GetParam()), worst.error,
-                           worst.where);
-  RecordProperty("octave_worst_relative_error", fmt::format("{:.3g}", worst.error));
+  expect_interpreter_matches_evaluate(codegen::emit_st, check_st, 20240611, "ST", "st_worst_relative_error");
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, EmittedText, testing::ValuesIn(robot_files()), param_name);
 
 // ---------------------------------------------------------------------------------------------
-// The interpreters' precedence on handwritten text (the emitter parenthesises every inlined
-// binary subexpression, so the emitted text alone would not test it)
+// The interpreter's precedence on handwritten text, and a changed operator
 
-Program interface_only(const std::string& function, int in_rows, int out_rows, int out_cols) {
-  Program p;
-  p.function = function;
-  p.inputs = {ArraySpec{"a", in_rows, 1, ""}};
-  p.outputs = {ArraySpec{"y", out_rows, out_cols, ""}};
-  return p;
-}
-
-TEST(TextInterpreters, StandardPrecedence) {
-  const Program p = interface_only("prec", 2, 2, 3);
-  EmitOptions o;
-  o.id = "t";
+TEST(StTextInterpreters, StandardPrecedence) {
   const std::string st = R"((* precedence *)
 FUNCTION_BLOCK FB_T_PREC
 VAR_INPUT
@@ -248,84 +79,25 @@ END_VAR
   y[2, 3] := -(a[1] + a[2]) * 2.0;
 END_FUNCTION_BLOCK
 )";
-  const std::string m = R"(function [y] = t_prec(a)
-  y = zeros(2, 3);
-  t1 = -a(1) * a(2) - -2.0;
-  y(1, 1) = a(1) + a(2) * 3.0 - 4.0 / a(2);
-  y(1, 2) = t1;
-  y(1, 3) = a(1) - a(2) - 1.0;
-  y(2, 1) = 8.0 / a(2) / 2.0;
-  y(2, 2) = atan2(a(1), a(2)) + sign(a(2)) * 1.5e-1;
-  y(2, 3) = -(a(1) + a(2)) * 2.0;
-end
-)";
-  Problems ps, pm;
-  const Code cs = check_st(st, p, o, ps);
-  const Code cm = read_octave(m, p, o, pm);
-  ASSERT_TRUE(ps.empty()) << ps.str();
-  ASSERT_TRUE(pm.empty()) << pm.str();
-  for (const std::vector<double>& a : {std::vector<double>{0.7, -1.3}, std::vector<double>{-0.4, 2.5},
-                                       std::vector<double>{0.2, 0.9}}) {
-    const double a1 = a[0], a2 = a[1];
-    const double ifv = (a1 > 0 && a2 < 0) ? 1.0
-                       : a1 >= 0         ? 2.0 + 0.1 * 3.0
-                                         : std::sqrt(std::fabs(a1)) + std::atan(a2) * std::cos(a1) - std::sin(a2);
-    const std::vector<double> common = {a1 + a2 * 3.0 - 4.0 / a2, (-a1) * a2 + 2.0, (a1 - a2) - 1.0,
-                                        (8.0 / a2) / 2.0};
-    const auto ys = run(cs, p, {a})[0];
-    const auto ym = run(cm, p, {a})[0];
-    for (size_t k = 0; k < 4; ++k) {
-      EXPECT_DOUBLE_EQ(ys[k], common[k]) << "ST y[" << k << "]";
-      EXPECT_DOUBLE_EQ(ym[k], common[k]) << "Octave y[" << k << "]";
-    }
-    EXPECT_DOUBLE_EQ(ys[4], ifv);
-    EXPECT_DOUBLE_EQ(ym[4], std::atan2(a1, a2) + (a2 > 0 ? 1.0 : -1.0) * 0.15);
-    EXPECT_DOUBLE_EQ(ys[5], -(a1 + a2) * 2.0);
-    EXPECT_DOUBLE_EQ(ym[5], -(a1 + a2) * 2.0);
-  }
+  // y[2, 2]: the IF
+  const auto y22 = [](double a1, double a2) {
+    return (a1 > 0 && a2 < 0) ? 1.0
+           : a1 >= 0          ? 2.0 + 0.1 * 3.0
+                              : std::sqrt(std::fabs(a1)) + std::atan(a2) * std::cos(a1) - std::sin(a2);
+  };
+  expect_standard_precedence(st, check_st, y22, "ST");
 }
 
-int line_at_pos(const std::string& text, size_t pos) {
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
+/// Where the body starts (after the last END_VAR line).
+size_t body_start(const std::string& text) {
+  const size_t at = text.rfind("END_VAR\n");
+  EXPECT_NE(at, std::string::npos);
+  return at + 8;
 }
 
-/// max over outputs of |a - b| / max(1, |b|) between the interpreted text and evaluate at `in`.
-double max_error(const Code& c, const Program& p, const std::vector<std::vector<double>>& in) {
-  const auto ref = codegen::evaluate(p, in), got = run(c, p, in);
-  double e = 0;
-  for (size_t o = 0; o < ref.size(); ++o)
-    for (size_t k = 0; k < ref[o].size(); ++k) {
-      const double d = std::abs(got[o][k] - ref[o][k]) / std::max(1.0, std::abs(ref[o][k]));
-      e = std::max(e, std::isnan(d) ? std::numeric_limits<double>::infinity() : d);
-    }
-  return e;
-}
-
-TEST(TextInterpreters, InterpretersSeeAChangedOperator) {
+TEST(StTextInterpreters, InterpretersSeeAChangedOperator) {
   // The comparison with evaluate is not vacuous: one '+' turned into '-' (still valid text) is seen.
-  const std::string robot = "robots/kr700pa.yaml";
-  const Program& p = generated(robot).program("feedforward");
-  const EmitOptions o = options_for(robot, false);
-  Model m = load_model(source_path(robot));
-  std::mt19937_64 rng(7);
-  const auto in = random_inputs(p, m, rng);
-  for (bool octave : {false, true}) {
-    SCOPED_TRACE(octave ? "Octave" : "ST");
-    const std::string text = octave ? codegen::emit_octave(p, o) : codegen::emit_st(p, o);
-    auto read = [&](const std::string& t) {
-      Problems pr;
-      Code c = octave ? read_octave(t, p, o, pr) : check_st(t, p, o, pr);
-      EXPECT_TRUE(pr.empty()) << pr.str();
-      return c;
-    };
-    EXPECT_LE(max_error(read(text), p, in), kTol);
-    const size_t body = octave ? text.find("zeros(") : text.rfind("END_VAR\n");
-    const size_t plus = text.find(" + ", body);
-    ASSERT_NE(plus, std::string::npos);
-    std::string changed = text;
-    changed[plus + 1] = '-';
-    EXPECT_GT(max_error(read(changed), p, in), 1e-6) << "changed line " << line_at_pos(text, plus);
-  }
+  expect_a_changed_operator_seen(codegen::emit_st, check_st, body_start);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -336,15 +108,6 @@ size_t find(const std::string& text, const std::string& what, size_t from = 0) {
   const size_t at = text.find(what, from);
   if (at == std::string::npos) throw std::runtime_error("test bug: '" + what + "' not in the emitted text");
   return at;
-}
-
-int line_at(const std::string& text, size_t pos) { return line_at_pos(text, pos); }
-
-/// Where the body starts (after the last END_VAR line).
-size_t body_start(const std::string& text) {
-  const size_t at = text.rfind("END_VAR\n");
-  EXPECT_NE(at, std::string::npos);
-  return at + 8;
 }
 
 /// The first real literal of the body not followed by an exponent ("4.5", "0.5", ...).
