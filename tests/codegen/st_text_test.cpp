@@ -1,0 +1,320 @@
+// The emitted IEC 61131-3 Structured Text of every program, checked as text, independently of
+// the emitter by the checker and reader of tests/support/st_reader.hpp (nothing from src/codegen
+// except the public emit_st / evaluate):
+//   1. the ST conforms to IEC 61131-3 (3rd edition), in LREAL and in REAL;
+//   2. the LREAL ST body, interpreted, matches codegen::evaluate;
+//   3. the checker fails (naming the line) on modified copies of a real emitted text.
+// The Octave text: octave_text_test.cpp.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "codegen/emitted_text.hpp"
+#include "loopdyn/codegen/generate.hpp"
+#include "support/st_reader.hpp"
+#include "support/test_support.hpp"
+
+namespace loopdyn::test {
+namespace {
+
+using codegen::ArraySpec;
+using codegen::EmitOptions;
+using codegen::GeneratedCode;
+using codegen::Program;
+
+// ---------------------------------------------------------------------------------------------
+// Per-robot tests
+
+TEST_P(EmittedText, StConformsToIec61131_3InLrealAndReal) {
+  const GeneratedCode& g = generated(GetParam());
+  ASSERT_EQ(g.programs.size(), 7u);
+  for (const Program& p : g.programs)
+    for (bool real32 : {false, true}) {
+      const EmitOptions o = options_for(GetParam(), real32);
+      const std::string text = codegen::emit_st(p, o);
+      Problems pr;
+      const Code c = check_st(text, p, o, pr);
+      EXPECT_TRUE(pr.empty()) << p.function << (real32 ? " (REAL)" : " (LREAL)") << ":\n" << pr.str();
+      EXPECT_GT(c.statements, 0) << p.function;
+      int elements = 0;
+      for (const ArraySpec& a : p.outputs) elements += a.size();
+      EXPECT_GE(c.statements, elements) << p.function;
+    }
+}
+
+TEST_P(EmittedText, StInterpreterMatchesEvaluate) {
+  expect_interpreter_matches_evaluate(codegen::emit_st, check_st, 20240611, "ST", "st_worst_relative_error");
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, EmittedText, testing::ValuesIn(robot_files()), param_name);
+
+// ---------------------------------------------------------------------------------------------
+// The interpreter's precedence on handwritten text, and a changed operator
+
+TEST(StTextInterpreters, StandardPrecedence) {
+  const std::string st = R"((* precedence *)
+FUNCTION_BLOCK FB_T_PREC
+VAR_INPUT
+  a : ARRAY[1..2] OF LREAL;
+END_VAR
+VAR_OUTPUT
+  y : ARRAY[1..2, 1..3] OF LREAL;
+END_VAR
+VAR_TEMP
+  t1 : LREAL;
+END_VAR
+  t1 := -a[1] * a[2] - -2.0;
+  y[1, 1] := a[1] + a[2] * 3.0 - 4.0 / a[2];
+  y[1, 2] := t1;
+  y[1, 3] := a[1] - a[2] - 1.0;
+  y[2, 1] := 8.0 / a[2] / 2.0;
+  IF a[1] > 0.0 AND a[2] < 0.0 THEN y[2, 2] := 1.0;
+  ELSIF a[1] >= 0.0 THEN y[2, 2] := 2.0 + 1.0E-1 * 3.0;
+  ELSE y[2, 2] := SQRT(ABS(a[1])) + ATAN(a[2]) * COS(a[1]) - SIN(a[2]);
+  END_IF;
+  y[2, 3] := -(a[1] + a[2]) * 2.0;
+END_FUNCTION_BLOCK
+)";
+  // y[2, 2]: the IF
+  const auto y22 = [](double a1, double a2) {
+    return (a1 > 0 && a2 < 0) ? 1.0
+           : a1 >= 0          ? 2.0 + 0.1 * 3.0
+                              : std::sqrt(std::fabs(a1)) + std::atan(a2) * std::cos(a1) - std::sin(a2);
+  };
+  expect_standard_precedence(st, check_st, y22, "ST");
+}
+
+/// Where the body starts (after the last END_VAR line).
+size_t body_start(const std::string& text) {
+  const size_t at = text.rfind("END_VAR\n");
+  EXPECT_NE(at, std::string::npos);
+  return at + 8;
+}
+
+TEST(StTextInterpreters, InterpretersSeeAChangedOperator) {
+  // The comparison with evaluate is not vacuous: one '+' turned into '-' (still valid text) is seen.
+  expect_a_changed_operator_seen(codegen::emit_st, check_st, body_start);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The checker fails, naming the line, on modified copies of a real emitted text
+
+/// text.find(what, from), throwing (a test failure) when it is not there.
+size_t find(const std::string& text, const std::string& what, size_t from = 0) {
+  const size_t at = text.find(what, from);
+  if (at == std::string::npos) throw std::runtime_error("test bug: '" + what + "' not in the emitted text");
+  return at;
+}
+
+/// The first real literal of the body not followed by an exponent ("4.5", "0.5", ...).
+size_t first_body_literal(const std::string& text, size_t* length) {
+  for (size_t i = body_start(text); i + 2 < text.size(); ++i) {
+    if (!is_digit(text[i]) || (i > 0 && (is_letter(text[i - 1]) || is_digit(text[i - 1]) || text[i - 1] == '.')))
+      continue;
+    size_t j = i;
+    while (is_digit(text[j])) ++j;
+    if (text[j] != '.' || !is_digit(text[j + 1])) continue;
+    ++j;
+    while (is_digit(text[j])) ++j;
+    if (text[j] == 'E' || text[j] == 'e') continue;
+    *length = j - i;
+    return i;
+  }
+  ADD_FAILURE() << "no real literal in the body";
+  return std::string::npos;
+}
+
+class StCheckerFails : public testing::Test {
+ protected:
+  static constexpr const char* kRobot = "robots/kr700pa.yaml";
+  void SetUp() override {
+    p_ = &generated(kRobot).program("feedforward");
+    o_ = options_for(kRobot, false);
+    text_ = codegen::emit_st(*p_, o_);
+    Problems pr;
+    check_st(text_, *p_, o_, pr);
+    ASSERT_TRUE(pr.empty()) << "the unmodified text must pass:\n" << pr.str();
+  }
+  /// text_ with [pos, pos + len) replaced; the line of pos.
+  std::pair<std::string, int> edit(size_t pos, size_t len, const std::string& with) const {
+    EXPECT_NE(pos, std::string::npos);
+    std::string t = text_;
+    t.replace(pos, len, with);
+    return {t, line_at(text_, pos)};
+  }
+  /// Checks `text` and expects a problem on `line` mentioning `part`.
+  void expect_problem(const std::string& text, int line, const std::string& part, const Program* p = nullptr,
+                      const EmitOptions* o = nullptr) const {
+    Problems pr;
+    check_st(text, p ? *p : *p_, o ? *o : o_, pr);
+    EXPECT_FALSE(pr.empty()) << "the checker accepted a modified text (expected '" << part << "' on line " << line
+                             << ")";
+    EXPECT_TRUE(pr.has(line, part)) << "expected a problem on line " << line << " mentioning '" << part
+                                    << "', got:\n"
+                                    << pr.str();
+  }
+  const Program* p_ = nullptr;
+  EmitOptions o_;
+  std::string text_;
+};
+
+TEST_F(StCheckerFails, OnAtan2) {
+  const auto [t, line] = edit(find(text_, "SIN(", body_start(text_)), 4, "ATAN2(");
+  expect_problem(t, line, "'ATAN2' is not a standard function");
+}
+
+TEST_F(StCheckerFails, OnATemporaryMissingFromVarTemp) {
+  const size_t temp = find(text_, "VAR_TEMP");
+  const std::string t = edit(find(text_, " t5,", temp), 4, "").first;
+  const int use = line_at(text_, find(text_, "\n  t5 := ", body_start(text_)) + 1);
+  expect_problem(t, use, "undeclared identifier 't5'");
+}
+
+TEST_F(StCheckerFails, OnAWrongArrayDimension) {
+  const std::string decl = "q : ARRAY[1..4]";
+  const auto [t, line] = edit(find(text_, decl), decl.size(), "q : ARRAY[1..3]");
+  expect_problem(t, line, "declared ARRAY[1..3], the program's array is 4 x 1: expected ARRAY[1..4]");
+  // and every use of q[4] is now out of range
+  const int use = line_at(text_, find(text_, "q[4]", body_start(text_)));
+  expect_problem(t, use, "index 4 of 'q' out of range [1..3]");
+}
+
+TEST_F(StCheckerFails, OnAMalformedRealLiteral) {
+  size_t len = 0;
+  const size_t at = first_body_literal(text_, &len);
+  const std::string lit = text_.substr(at, len);
+  for (const std::string& bad : {lit + "E", lit + "E+", std::string("1e-05"), std::string(".5"), lit.substr(0, lit.find('.') + 1)}) {
+    SCOPED_TRACE(lit + " -> " + bad);
+    const auto [t, line] = edit(at, len, bad);
+    expect_problem(t, line, "malformed real literal '" + bad + "'");
+  }
+}
+
+TEST_F(StCheckerFails, OnAnIntegerLiteralOutsideAnIndex) {
+  size_t len = 0;
+  const size_t at = first_body_literal(text_, &len);
+  const std::string lit = text_.substr(at, len);
+  const auto [t, line] = edit(at, len, lit.substr(0, lit.find('.')));
+  expect_problem(t, line, "integer literal " + lit.substr(0, lit.find('.')) + " outside an array index");
+}
+
+TEST_F(StCheckerFails, OnAnIndexOutOfRange) {
+  const auto [t, line] = edit(find(text_, "qd[1]", body_start(text_)), 5, "qd[5]");
+  expect_problem(t, line, "index 5 of 'qd' out of range [1..4]");
+  const auto [t0, line0] = edit(find(text_, "qd[1]", body_start(text_)), 5, "qd[0]");
+  expect_problem(t0, line0, "index 0 of 'qd' out of range [1..4]");
+  const auto [t2, line2] = edit(find(text_, "qd[1]", body_start(text_)), 5, "qd[1, 1]");
+  expect_problem(t2, line2, "'qd' needs 1 indices, 2 given");
+  const auto [t3, line3] = edit(find(text_, "qd[1]", body_start(text_)), 5, "qd[1.0]");
+  expect_problem(t3, line3, "index of 'qd' is not an integer literal");
+}
+
+TEST_F(StCheckerFails, OnBadIdentifiersAndKeywords) {
+  const size_t temp = find(text_, "VAR_TEMP\n") + 9;
+  const int line = line_at(text_, temp);
+  expect_problem(edit(temp, 0, "  bad__name : LREAL;\n").first, line, "contains \"__\"");
+  expect_problem(edit(temp, 0, "  trailing_ : LREAL;\n").first, line, "ends with '_'");
+  expect_problem(edit(temp, 0, "  _ok1, 9lives : LREAL;\n").first, line, "'9lives' is neither a number nor an identifier");
+  expect_problem(edit(temp, 0, "  TIME : LREAL;\n").first, line, "'TIME' is a keyword");
+  expect_problem(edit(temp, 0, "  Sin : LREAL;\n").first, line, "'Sin' shadows a standard function");
+  expect_problem(edit(temp, 0, "  T5 : LREAL;\n").first, line_at(text_, find(text_, " t5,", temp)) + 1,
+                 "'t5' declared twice (identifiers are case-insensitive");
+  expect_problem(edit(temp, 0, "  unused : LREAL;\n").first, line, "'unused' is declared but never assigned");
+}
+
+TEST_F(StCheckerFails, OnAssignmentRules) {
+  const size_t end = find(text_, "END_FUNCTION_BLOCK");
+  const int end_line = line_at(text_, end);
+  expect_problem(edit(end, 0, "  q[1] := 0.0;\n").first, end_line, "input 'q' is assigned");
+  expect_problem(edit(end, 0, "  tau[1] := 0.0;\n").first, end_line, "'tau' assigned twice");
+  expect_problem(edit(end, 0, "  t1 := 0.0;\n").first, end_line, "'t1' assigned twice");
+  // an output element never assigned
+  const size_t out = find(text_, "\n  tau[4] := ") + 1;
+  const size_t eol = find(text_, "\n", out) + 1;
+  expect_problem(edit(out, eol - out, "").first, line_at(text_, find(text_, "tau : ARRAY")),
+                 "output element tau[4] (row-major index) is never assigned");
+  // a temporary read before it is assigned
+  const size_t first = body_start(text_);
+  const auto [t, line] = edit(first, 0, "  tx := t1;\n");
+  const size_t temp = find(t, "VAR_TEMP\n") + 9;
+  std::string t2 = t;
+  t2.insert(temp, "  tx : LREAL;\n");
+  expect_problem(t2, line + 1, "temporary 't1' is read before it is assigned");
+}
+
+TEST_F(StCheckerFails, OnStructure) {
+  // nested comment opener, unterminated comment
+  expect_problem(edit(0, 3, "(* (* ").first, 1, "'(*' inside a comment");
+  expect_problem(text_ + "(* open\n", line_at(text_, text_.size()), "unterminated comment");
+  // name of the block
+  const size_t fb = find(text_, "FB_KR700PA_FEEDFORWARD");
+  expect_problem(edit(fb, 22, "FB_kr700pa_FEEDFORWARD").first, line_at(text_, fb),
+                 "function block named 'FB_kr700pa_FEEDFORWARD', expected 'FB_KR700PA_FEEDFORWARD'");
+  // missing END_VAR
+  const size_t ev = find(text_, "END_VAR\nVAR_OUTPUT");
+  expect_problem(edit(ev, 8, "").first, line_at(text_, ev), "missing END_VAR");
+  // missing ';'
+  const size_t semi = find(text_, ";\n", body_start(text_));
+  expect_problem(edit(semi, 1, "").first, line_at(text_, semi) + 1, "';' missing at the end of the statement");
+  // non-standard operator characters, VAR sections in the wrong order
+  expect_problem(edit(semi, 0, " # 2.0").first, line_at(text_, semi), "unexpected character '#'");
+  const size_t in = find(text_, "VAR_INPUT");
+  expect_problem(edit(in, 9, "VAR_IN_OUT").first, line_at(text_, in), "VAR_IN_OUT section not expected");
+}
+
+TEST_F(StCheckerFails, OnLrealInRealText) {
+  const EmitOptions o32 = options_for(kRobot, true);
+  const std::string t32 = codegen::emit_st(*p_, o32);
+  Problems ok;
+  check_st(t32, *p_, o32, ok);
+  ASSERT_TRUE(ok.empty()) << ok.str();
+  const size_t at = find(t32, "OF REAL;");
+  std::string t = t32;
+  t.replace(at, 8, "OF LREAL;");
+  expect_problem(t, line_at(t32, at), "element type LREAL, expected REAL", p_, &o32);
+  // and the LREAL text checked as REAL fails on every declaration
+  expect_problem(text_, line_at(text_, find(text_, "q : ARRAY")), "element type LREAL, expected REAL", p_, &o32);
+}
+
+TEST(StCheckerFailsOnIf, WhenABranchIsMissing) {
+  // the four-bar's passive kinematics has ATAN quadrant IFs (atan2 is not standard)
+  const std::string robot = "robots/fourbar.yaml";
+  const Program& p = generated(robot).program("passive");
+  const EmitOptions o = options_for(robot, false);
+  const std::string text = codegen::emit_st(p, o);
+  Problems ok;
+  check_st(text, p, o, ok);
+  ASSERT_TRUE(ok.empty()) << ok.str();
+  const size_t if_at = find(text, "\n  IF ") + 1;
+  const size_t else_at = find(text, "\n  ELSE ", if_at) + 1;
+  const size_t eol = find(text, "\n", else_at) + 1;
+  std::string t = text;
+  t.erase(else_at, eol - else_at);
+  Problems pr;
+  check_st(t, p, o, pr);
+  EXPECT_TRUE(pr.has(line_at(text, if_at), "IF without ELSE assigns variables on some paths only")) << pr.str();
+  // a branch that assigns another temporary
+  const size_t elsif = find(text, "\n  ELSIF ", if_at) + 1;
+  const size_t assign = find(text, ":= ", elsif);
+  const size_t name = text.rfind(" t", assign - 2) + 1;
+  std::string t2 = text;
+  t2.replace(name, assign - 1 - name, "t1");
+  Problems pr2;
+  check_st(t2, p, o, pr2);
+  EXPECT_TRUE(pr2.has(line_at(text, elsif), "'t1' assigned twice")) << pr2.str();
+  EXPECT_TRUE(pr2.has(line_at(text, if_at), "the branches of this IF assign different variables")) << pr2.str();
+  // a condition that is not boolean, an empty branch
+  std::string t3 = text;
+  const size_t gt = find(t3, " > 0.0 THEN", if_at);
+  t3.replace(gt, 6, " + 0.0");
+  Problems pr3;
+  check_st(t3, p, o, pr3);
+  EXPECT_TRUE(pr3.has(line_at(text, if_at), "the condition is not a boolean expression")) << pr3.str();
+}
+
+}  // namespace
+}  // namespace loopdyn::test
