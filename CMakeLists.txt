@@ -46,7 +46,7 @@ target_compile_options(loopdyn PRIVATE -Wall -Wextra)
 target_compile_definitions(loopdyn PRIVATE LOOPDYN_VERSION_STRING="${PROJECT_VERSION}")
 
 add_executable(loopdyn_cli tools/loopdyn.cpp tools/report.cpp tools/codegen_command.cpp tools/compare_command.cpp
-  tools/html_report.cpp tools/owned_files.cpp)
+  tools/html_report.cpp tools/svg_plot.cpp tools/owned_files.cpp)
 set_target_properties(loopdyn_cli PROPERTIES OUTPUT_NAME loopdyn)
 target_link_libraries(loopdyn_cli PRIVATE loopdyn nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_options(loopdyn_cli PRIVATE -Wall -Wextra)

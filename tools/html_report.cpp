@@ -1,16 +1,16 @@
 #include "html_report.hpp"
 
 #include "owned_files.hpp"
+#include "svg_plot.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <limits>
-#include <random>
+#include <optional>
 #include <set>
 #include <string_view>
 #include <system_error>
@@ -25,9 +25,10 @@ namespace {
 namespace fs = std::filesystem;
 using study::CompareResult;
 using study::VariantResult;
+using svg::esc;
+using svg::sig3;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// No "--" inside: XML does not allow it in a comment.
 const std::string& marker_line() {
@@ -39,361 +40,15 @@ const std::string& marker_line() {
 // ---------------------------------------------------------------------------------------------
 // Text
 
-/// Escapes text for HTML and XML (content and attribute values); control characters that XML
-/// does not allow become spaces.
-std::string esc(std::string_view s) {
-  std::string o;
-  o.reserve(s.size() + 8);
-  for (const char c : s) {
-    switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      case '\'': o += "&#39;"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t')
-          o += ' ';
-        else
-          o += c;
-    }
-  }
-  return o;
-}
-
-/// Three significant digits, plain notation between 1e-3 and 1e6; "–" for a non-finite value.
-std::string sig3(double v) {
-  if (!std::isfinite(v)) return "–";
-  if (v == 0) return "0";
-  int e = static_cast<int>(std::floor(std::log10(std::abs(v))));
-  double scale = std::pow(10.0, e - 2);
-  const double rv = std::round(v / scale) * scale;
-  e = static_cast<int>(std::floor(std::log10(std::abs(rv))));
-  if (e < -3 || e >= 6) return fmt::format("{:.2e}", rv);
-  return fmt::format("{:.{}f}", rv, std::max(0, 2 - e));
-}
-
 std::string pct(double fraction) { return sig3(100 * fraction); }
 
 /// Up to four significant digits without trailing zeros (settings: 1.2, 10, 0.01).
 std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.4g}", v) : std::string("–"); }
 
-/// Approximate width of `s` in pixels at font size `fs` (UTF-8 code points x 0.6 em).
-double text_w(std::string_view s, double fs = 12) {
-  int n = 0;
-  for (const char c : s)
-    if ((static_cast<unsigned char>(c) & 0xC0) != 0x80) ++n;
-  return 0.6 * fs * n;
-}
-
 std::string join(const std::vector<std::string>& v, std::string_view sep) {
   std::string s;
   for (size_t i = 0; i < v.size(); ++i) s += (i ? std::string(sep) : "") + v[i];
   return s;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Axes
-
-struct Axis {
-  double lo = 0, hi = 1;  ///< data range shown (log: positive)
-  bool log = false;
-  double p0 = 0, p1 = 1;  ///< pixel positions of lo and hi
-  double step = 1;        ///< linear: tick spacing
-  std::vector<double> major, minor;
-
-  double map(double v) const {
-    double t = 0;
-    if (log) {
-      const double a = std::log10(lo), b = std::log10(hi);
-      t = (std::log10(std::max(v, lo)) - a) / (b - a);
-    } else {
-      t = (v - lo) / (hi - lo);
-    }
-    if (!std::isfinite(t)) t = 0;
-    t = std::clamp(t, -0.05, 1.05);
-    return p0 + t * (p1 - p0);
-  }
-  /// Whether v lies below the range of a logarithmic axis (drawn on its lower edge).
-  bool below(double v) const { return log && v < lo * (1 - 1e-12); }
-
-  std::string label(double v) const {
-    if (log) {
-      const int k = static_cast<int>(std::lround(std::log10(v)));
-      if (k >= 0 && k <= 5) return fmt::format("{:.0f}", std::pow(10.0, k));
-      if (k < 0 && k >= -4) return fmt::format("{:.{}f}", std::pow(10.0, k), -k);
-      return fmt::format("1e{}", k);
-    }
-    if (std::abs(v) < 1e-9 * step) return "0";
-    if (std::abs(v) >= 1e6 || step < 1e-5) return fmt::format("{:g}", v);
-    const int dec = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
-    return fmt::format("{:.{}f}", v, dec);
-  }
-  double max_label_w() const {
-    double w = 0;
-    for (const double v : major) w = std::max(w, text_w(label(v)));
-    return w;
-  }
-};
-
-double nice_step(double raw) {
-  if (!(raw > 0) || !std::isfinite(raw)) return 1;
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  const double f = raw / mag;
-  return (f < 1.5 ? 1 : f < 3 ? 2 : f < 7 ? 5 : 10) * mag;
-}
-
-/// A linear axis over [lo, hi] widened by `pad` of the range (not below zero for non-negative
-/// data), with nice ticks; constant data get +-10 % (or +-1 around zero).
-Axis linear_axis(double lo, double hi, double pad, int n_ticks) {
-  Axis a;
-  if (!std::isfinite(lo) || !std::isfinite(hi) || lo > hi) lo = 0, hi = 1;
-  const double big = std::max(std::abs(lo), std::abs(hi));
-  if (hi - lo <= 1e-12 * big || hi == lo) {
-    const double d = big > 0 ? 0.1 * big : 1;
-    lo -= d;
-    hi += d;
-  } else {
-    const double d = pad * (hi - lo);
-    lo = (lo >= 0 && lo - d < 0) ? 0 : lo - d;
-    hi += d;
-  }
-  a.step = nice_step((hi - lo) / n_ticks);
-  const double i0 = std::floor(lo / a.step + 1e-9), i1 = std::ceil(hi / a.step - 1e-9);
-  a.lo = i0 * a.step;
-  a.hi = std::max(i1, i0 + 1) * a.step;
-  for (double i = i0; i <= i1 + 0.5 && a.major.size() < 60; ++i) a.major.push_back(i * a.step);
-  return a;
-}
-
-/// A logarithmic axis over whole decades around [lo, hi] (lo > 0), with minor ticks at 2..9 when
-/// it spans at most six decades and at most about eight labelled decades.
-Axis log_axis(double lo, double hi) {
-  Axis a;
-  a.log = true;
-  const int d0 = static_cast<int>(std::floor(std::log10(lo) + 1e-9));
-  int d1 = static_cast<int>(std::ceil(std::log10(hi) - 1e-9));
-  if (d1 <= d0) d1 = d0 + 1;
-  a.lo = std::pow(10.0, d0);
-  a.hi = std::pow(10.0, d1);
-  const int every = (d1 - d0 + 7) / 8;
-  for (int k = d0; k <= d1; ++k) {
-    if ((k - d0) % every == 0) a.major.push_back(std::pow(10.0, k));
-    if (k < d1 && d1 - d0 <= 6)
-      for (int m = 2; m <= 9; ++m) a.minor.push_back(m * std::pow(10.0, k));
-  }
-  return a;
-}
-
-/// The axis for the finite `values`: logarithmic when `allow_log` and the positive values span
-/// more than two decades (at most eight decades are shown; smaller values sit on the lower edge),
-/// else linear.
-Axis data_axis(const std::vector<double>& values, bool allow_log, double pad, int n_ticks = 6) {
-  double lo = kInf, hi = -kInf, minpos = kInf;
-  for (const double v : values) {
-    if (!std::isfinite(v)) continue;
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
-    if (v > 0) minpos = std::min(minpos, v);
-  }
-  if (lo > hi) return linear_axis(0, 1, 0, n_ticks);
-  if (allow_log && std::isfinite(minpos) && hi / minpos > 100) return log_axis(std::max(minpos, hi * 1e-8), hi);
-  return linear_axis(lo, hi, pad, n_ticks);
-}
-
-// ---------------------------------------------------------------------------------------------
-// SVG
-
-const char* const kPalette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
-                                "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#7f7f7f"};
-
-struct Style {
-  std::string colour = "#000000";
-  std::string dash;  ///< stroke-dasharray, empty: solid
-};
-
-std::string dash_attr(const Style& s) {
-  return s.dash.empty() ? std::string() : fmt::format(" stroke-dasharray=\"{}\"", s.dash);
-}
-
-class Svg {
- public:
-  double w = 800, h = 400;
-
-  template <typename... T>
-  void add(fmt::format_string<T...> f, T&&... args) {
-    fmt::format_to(std::back_inserter(body_), f, std::forward<T>(args)...);
-  }
-  void text(double x, double y, std::string_view s, std::string_view attrs = "") {
-    add("<text x=\"{:.1f}\" y=\"{:.1f}\"{}{}>{}</text>\n", x, y, attrs.empty() ? "" : " ", attrs, esc(s));
-  }
-  void line(double x1, double y1, double x2, double y2, std::string_view stroke, double width,
-            std::string_view extra = "") {
-    add("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" stroke-width=\"{:g}\"{}/>\n", x1,
-        y1, x2, y2, stroke, width, extra);
-  }
-  void title(std::string_view s) { text(w / 2, 24, s, "text-anchor=\"middle\" font-size=\"15\" font-weight=\"bold\""); }
-  void notes(const std::vector<std::string>& lines, double y) {
-    for (const std::string& l : lines) {
-      text(12, y, l, "font-size=\"11\" fill=\"#555\"");
-      y += 15;
-    }
-  }
-  std::string str() const {
-    return marker_line() + "\n" +
-           fmt::format(
-               "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0:.0f}\" height=\"{1:.0f}\" "
-               "viewBox=\"0 0 {0:.0f} {1:.0f}\" font-family=\"DejaVu Sans, Arial, Helvetica, sans-serif\" "
-               "font-size=\"12\">\n<rect x=\"0\" y=\"0\" width=\"{0:.0f}\" height=\"{1:.0f}\" fill=\"#ffffff\"/>\n",
-               w, h) +
-           body_ + "</svg>\n";
-  }
-
- private:
-  std::string body_;
-};
-
-/// Grid, frame, ticks and labels of the plot area [x.p0, x.p1] x [y.p1, y.p0]; the x axis only
-/// when `x_numeric`. Also defines the clip path "plotarea".
-void draw_axes(Svg& s, const Axis& x, const Axis& y, std::string_view xlabel, std::string_view ylabel,
-               bool x_numeric = true) {
-  const double L = x.p0, R = x.p1, B = y.p0, T = y.p1;
-  s.add(
-      "<defs><clipPath id=\"plotarea\"><rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" "
-      "height=\"{:.1f}\"/></clipPath></defs>\n",
-      L, T, R - L, B - T);
-  for (const double v : y.major) s.line(L, y.map(v), R, y.map(v), "#dddddd", 1);
-  if (x_numeric) {
-    for (const double v : x.major) s.line(x.map(v), T, x.map(v), B, "#dddddd", 1);
-  }
-  s.add(
-      "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"none\" stroke=\"#444444\" "
-      "stroke-width=\"1\"/>\n",
-      L, T, R - L, B - T);
-  for (const double v : y.minor) s.line(L - 3, y.map(v), L, y.map(v), "#444444", 1);
-  for (const double v : y.major) {
-    s.line(L - 5, y.map(v), L, y.map(v), "#444444", 1);
-    s.text(L - 8, y.map(v) + 4, y.label(v), "text-anchor=\"end\"");
-  }
-  if (x_numeric) {
-    for (const double v : x.minor) s.line(x.map(v), B, x.map(v), B + 3, "#444444", 1);
-    for (const double v : x.major) {
-      s.line(x.map(v), B, x.map(v), B + 5, "#444444", 1);
-      s.text(x.map(v), B + 18, x.label(v), "text-anchor=\"middle\"");
-    }
-    s.text((L + R) / 2, B + 38, xlabel, "text-anchor=\"middle\"");
-  }
-  const double yx = L - 8 - y.max_label_w() - 12;
-  s.add("<text transform=\"translate({:.1f},{:.1f}) rotate(-90)\" text-anchor=\"middle\">{}</text>\n", yx, (T + B) / 2,
-        esc(ylabel));
-}
-
-struct Series {
-  std::string name;
-  Style style;
-  double width = 1.5;
-  std::vector<double> x, y;  ///< non-finite: a gap
-};
-
-/// One polyline per run of finite points; runs with more points than pixel columns are reduced
-/// to first, minimum, maximum and last per column (the shape is kept).
-void draw_series(Svg& s, const Axis& x, const Axis& y, const Series& se) {
-  std::vector<std::pair<double, double>> run;
-  auto flush = [&] {
-    if (run.size() == 1) {
-      s.add("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"{:g}\" fill=\"{}\"/>\n", run[0].first, run[0].second,
-            std::max(1.5, se.width), se.style.colour);
-    } else if (run.size() > 1) {
-      std::vector<size_t> keep;
-      if (run.size() > 2 * static_cast<size_t>(std::abs(x.p1 - x.p0))) {
-        for (size_t i = 0; i < run.size();) {
-          const double col = std::floor(run[i].first);
-          size_t j = i, imin = i, imax = i;
-          for (; j < run.size() && std::floor(run[j].first) == col; ++j) {
-            if (run[j].second < run[imin].second) imin = j;
-            if (run[j].second > run[imax].second) imax = j;
-          }
-          size_t pick[4] = {i, std::min(imin, imax), std::max(imin, imax), j - 1};
-          for (const size_t p : pick)
-            if (keep.empty() || keep.back() < p) keep.push_back(p);
-          i = j;
-        }
-      } else {
-        for (size_t i = 0; i < run.size(); ++i) keep.push_back(i);
-      }
-      std::string pts;
-      for (const size_t i : keep)
-        fmt::format_to(std::back_inserter(pts), "{}{:.1f},{:.1f}", pts.empty() ? "" : " ", run[i].first, run[i].second);
-      s.add("<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"{:g}\" stroke-linejoin=\"round\"{} points=\"{}\"/>\n",
-            se.style.colour, se.width, dash_attr(se.style), pts);
-    }
-    run.clear();
-  };
-  const size_t n = std::min(se.x.size(), se.y.size());
-  for (size_t k = 0; k < n; ++k) {
-    if (std::isfinite(se.x[k]) && std::isfinite(se.y[k]))
-      run.emplace_back(x.map(se.x[k]), y.map(se.y[k]));
-    else
-      flush();
-  }
-  flush();
-}
-
-/// Time series with a legend on the right and notes below.
-std::string line_plot(const std::string& title, const std::string& xlabel, const std::string& ylabel,
-                      const std::vector<Series>& series, std::vector<std::string> notes, bool zero_line,
-                      const std::vector<double>& x_hint) {
-  double xlo = kInf, xhi = -kInf, ylo = kInf, yhi = -kInf;
-  for (const Series& se : series)
-    for (size_t k = 0; k < std::min(se.x.size(), se.y.size()); ++k)
-      if (std::isfinite(se.x[k]) && std::isfinite(se.y[k])) {
-        xlo = std::min(xlo, se.x[k]);
-        xhi = std::max(xhi, se.x[k]);
-        ylo = std::min(ylo, se.y[k]);
-        yhi = std::max(yhi, se.y[k]);
-      }
-  if (xlo > xhi) {
-    notes.push_back("No data to plot.");
-    xlo = 0, xhi = 1, ylo = -1, yhi = 1;
-    for (const double t : x_hint)  // the time range all the same
-      if (std::isfinite(t)) xlo = std::min(xlo, t), xhi = std::max(xhi, t);
-  }
-  if (zero_line) ylo = std::min(ylo, 0.0), yhi = std::max(yhi, 0.0);
-  Axis x = linear_axis(xlo, xhi, 0, 8);
-  Axis y = linear_axis(ylo, yhi, 0.04, 6);
-
-  double name_w = 0;
-  for (const Series& se : series) name_w = std::max(name_w, text_w(se.name));
-  const double left = 16 + 12 + y.max_label_w() + 12, top = 44, plot_w = 700, plot_h = 320;
-  const double legend_x = left + plot_w + 16, legend_w = 44 + name_w, legend_h = 10 + 18.0 * series.size();
-  Svg s;
-  s.w = legend_x + legend_w + 12;
-  const double bottom = top + plot_h;
-  s.h = std::max(bottom + 56 + 15.0 * notes.size(), top + legend_h + 12);
-  x.p0 = left, x.p1 = left + plot_w;
-  y.p0 = bottom, y.p1 = top;
-  s.title(title);
-  draw_axes(s, x, y, xlabel, ylabel);
-  s.add("<g clip-path=\"url(#plotarea)\">\n");
-  if (zero_line && y.lo < 0 && y.hi > 0) s.line(x.p0, y.map(0), x.p1, y.map(0), "#888888", 1);
-  for (const Series& se : series) draw_series(s, x, y, se);
-  s.add("</g>\n");
-  // legend
-  if (!series.empty()) {
-    s.add(
-        "<g class=\"legend\">\n<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"#ffffff\" "
-        "stroke=\"#bbbbbb\"/>\n",
-        legend_x, top, legend_w, legend_h);
-    for (size_t i = 0; i < series.size(); ++i) {
-      const double ly = top + 14 + 18.0 * i;
-      s.line(legend_x + 8, ly, legend_x + 32, ly, series[i].style.colour, std::max(series[i].width, 2.0),
-             dash_attr(series[i].style));
-      s.text(legend_x + 38, ly + 4, series[i].name);
-    }
-    s.add("</g>\n");
-  }
-  s.notes(notes, bottom + 58);
-  return s.str();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -410,19 +65,13 @@ bool any_finite(const std::vector<std::vector<double>>& tau, size_t j) {
   return false;
 }
 
-/// Type-7 quantile of sorted data (linear interpolation).
-double quantile(const std::vector<double>& sorted, double p) {
-  if (sorted.empty()) return kNaN;
-  const double h = (static_cast<double>(sorted.size()) - 1) * p;
-  const size_t i = static_cast<size_t>(std::floor(h));
-  if (i + 1 >= sorted.size()) return sorted.back();
-  return sorted[i] + (h - static_cast<double>(i)) * (sorted[i + 1] - sorted[i]);
-}
+// ---------------------------------------------------------------------------------------------
+// The report: one object per CompareResult, one method per file
 
 struct Report {
   const CompareResult& r;
   size_t full = 0;                                     ///< index of the full model's variant
-  std::vector<Style> styles;                           ///< per variant
+  std::vector<svg::Style> styles;                      ///< per variant
   std::vector<std::string> torque_files, error_files;  ///< per joint
   std::vector<std::string> torque_notes, error_notes;  ///< per joint (for the captions)
   std::string sensitivity_note, cost_note;
@@ -436,9 +85,9 @@ struct Report {
       }
     size_t k = 0;
     for (size_t i = 0; i < r.variants.size(); ++i) {
-      Style st;
+      svg::Style st;
       if (i != full) {
-        st.colour = kPalette[k % 10];
+        st.colour = svg::kPalette[k % 10];
         if (k >= 10) st.dash = k >= 20 ? "2 2" : "6 3";
         ++k;
       }
@@ -490,11 +139,11 @@ struct Report {
   std::string torque_svg(size_t j, bool error) {
     bool is_time = true;
     const std::vector<double> t = times(is_time);
-    std::vector<Series> series;
+    std::vector<svg::Series> series;
     std::vector<std::string> skipped;
     const bool have_full = any_finite(r.tau_full, j);
     if (!error) {
-      Series f;
+      svg::Series f;
       f.name = full_name();
       f.width = 3;
       f.x = t;
@@ -511,7 +160,7 @@ struct Report {
         skipped.push_back(v.name);
         continue;
       }
-      Series se;
+      svg::Series se;
       se.name = v.name;
       se.style = styles[i];
       se.width = 1.5;
@@ -528,24 +177,19 @@ struct Report {
       (error ? error_notes : torque_notes)[j] = note;
     }
     const std::string& name = r.joints[j];
-    return error ? line_plot(fmt::format("joint {}: variant − {}, palletizing cycle", name, full_name()),
-                             is_time ? "time (s)" : "sample", "torque error (N m)", series, notes, true, t)
-                 : line_plot(fmt::format("joint {}: palletizing cycle", name), is_time ? "time (s)" : "sample",
-                             "torque (N m)", series, notes, false, t);
+    const svg::PlotText text{error ? fmt::format("joint {}: variant − {}, palletizing cycle", name, full_name())
+                                   : fmt::format("joint {}: palletizing cycle", name),
+                             is_time ? "time (s)" : "sample", error ? "torque error (N m)" : "torque (N m)", notes};
+    return svg::line_plot(text, series, error, t).str(marker_line());
   }
 
   std::string sensitivity_svg() {
-    struct Box {
-      size_t v;
-      double q1, med, q3, wlo, whi, p95;
-      std::vector<double> beyond;
-      size_t n;
-    };
-    std::vector<Box> boxes;
+    std::vector<svg::BoxCategory> categories;
     std::vector<std::string> skipped;
     std::vector<double> all;
     size_t nonfinite = 0;
     for (size_t i = 0; i < r.variants.size(); ++i) {
+      svg::BoxCategory c{r.variants[i].name, styles[i].colour, std::nullopt};
       std::vector<double> d;
       for (const double x : r.variants[i].sensitivity)
         if (std::isfinite(x))
@@ -554,30 +198,14 @@ struct Report {
           ++nonfinite;
       if (d.empty()) {
         skipped.push_back(r.variants[i].name);
-        continue;
-      }
-      std::sort(d.begin(), d.end());
-      Box b{i,
-            quantile(d, 0.25),
-            quantile(d, 0.5),
-            quantile(d, 0.75),
-            quantile(d, 0.025),
-            quantile(d, 0.975),
-            quantile(d, 0.95),
-            {},
-            d.size()};
-      std::vector<double> out;
-      for (const double x : d)
-        if (x < b.wlo || x > b.whi) out.push_back(x);
-      if (out.size() > 200) {
-        for (size_t k = 0; k < 200; ++k) b.beyond.push_back(out[(k * (out.size() - 1) + 99) / 199]);
       } else {
-        b.beyond = out;
+        std::sort(d.begin(), d.end());
+        c.box = svg::box_stats(d);
+        all.insert(all.end(), d.begin(), d.end());
       }
-      all.insert(all.end(), d.begin(), d.end());
-      boxes.push_back(std::move(b));
+      categories.push_back(std::move(c));
     }
-    Axis y = data_axis(all, true, 0.05);
+    const svg::Axis y = svg::data_axis(all, true, 0.05);
     sensitivity_log = y.log;
     std::vector<std::string> notes;
     if (!skipped.empty()) notes.push_back(fmt::format("Not shown (no Monte Carlo samples): {}.", join(skipped, ", ")));
@@ -585,104 +213,14 @@ struct Report {
     if (y.log && std::any_of(all.begin(), all.end(), [&](double v) { return y.below(v); }))
       notes.push_back("Samples below the axis range are drawn on its lower edge.");
     sensitivity_note = join(notes, " ");
-
-    const size_t n = r.variants.size();
-    double name_w = 0;
-    for (const VariantResult& v : r.variants) name_w = std::max(name_w, text_w(v.name));
-    double slot = std::clamp(name_w + 16, 70.0, 150.0);
-    const double plot_w = std::max(slot * std::max<size_t>(n, 1), 620.0);
-    slot = plot_w / static_cast<double>(std::max<size_t>(n, 1));
-    const bool rotate = name_w > slot - 8;
-    const double label_h = rotate ? 0.6 * name_w + 24 : 26;
-    const double left = 16 + 12 + y.max_label_w() + 12, top = 70, plot_h = 340;
-    Svg s;
-    s.w = left + plot_w + 20;
-    const double bottom = top + plot_h;
-    s.h = bottom + label_h + 12 + 15.0 * notes.size();
-    Axis x;  // categorical: only its pixels are used
-    x.p0 = left, x.p1 = left + plot_w;
-    y.p0 = bottom, y.p1 = top;
-    s.title(fmt::format("Sensitivity to parameter uncertainty (Monte Carlo, {} samples)", r.options.samples));
-    // symbol legend
-    {
-      double lx = left;
-      const double ly = 48;
-      s.add("<g class=\"legend\">\n");
-      s.add(
-          "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"14\" height=\"10\" fill=\"#888888\" fill-opacity=\"0.25\" "
-          "stroke=\"#444444\"/>\n",
-          lx, ly - 9);
-      s.text(lx + 19, ly, "quartiles");
-      lx += 19 + text_w("quartiles") + 16;
-      s.line(lx, ly - 4, lx + 16, ly - 4, "#000000", 2.5);
-      s.text(lx + 21, ly, "median");
-      lx += 21 + text_w("median") + 16;
-      s.line(lx + 6, ly - 10, lx + 6, ly + 2, "#444444", 1.2);
-      s.line(lx + 2, ly - 10, lx + 10, ly - 10, "#444444", 1.2);
-      s.line(lx + 2, ly + 2, lx + 10, ly + 2, "#444444", 1.2);
-      s.text(lx + 16, ly, "whiskers: 2.5th–97.5th percentile");
-      lx += 16 + text_w("whiskers: 2.5th–97.5th percentile") + 16;
-      s.add(
-          "<polygon points=\"{:.1f},{:.1f} {:.1f},{:.1f} {:.1f},{:.1f} {:.1f},{:.1f}\" fill=\"#ffffff\" "
-          "stroke=\"#000000\" stroke-width=\"1.3\"/>\n",
-          lx + 5, ly - 9, lx + 10, ly - 4, lx + 5, ly + 1, lx, ly - 4);
-      s.text(lx + 15, ly, "p95");
-      lx += 15 + text_w("p95") + 16;
-      s.add("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"2\" fill=\"#444444\"/>\n", lx + 3, ly - 4);
-      s.text(lx + 10, ly, "beyond the whiskers");
-      s.add("</g>\n");
-    }
-    draw_axes(s, x, y, "", y.log ? "relative RMS prediction error (%), log scale" : "relative RMS prediction error (%)",
-              false);
-    for (size_t i = 0; i < n; ++i) {
-      const double cx = left + slot * (static_cast<double>(i) + 0.5);
-      s.line(cx, bottom, cx, bottom + 5, "#444444", 1);
-      if (rotate)
-        s.add("<text transform=\"translate({:.1f},{:.1f}) rotate(-35)\" text-anchor=\"end\">{}</text>\n", cx + 4,
-              bottom + 16, esc(r.variants[i].name));
-      else
-        s.text(cx, bottom + 18, r.variants[i].name, "text-anchor=\"middle\"");
-    }
-    s.add("<g clip-path=\"url(#plotarea)\">\n");
-    for (const Box& b : boxes) {
-      const double cx = left + slot * (static_cast<double>(b.v) + 0.5), bw = std::min(0.5 * slot, 60.0);
-      const std::string& c = styles[b.v].colour;
-      s.line(cx, y.map(b.wlo), cx, y.map(b.q1), c, 1.3);
-      s.line(cx, y.map(b.q3), cx, y.map(b.whi), c, 1.3);
-      s.line(cx - bw / 4, y.map(b.wlo), cx + bw / 4, y.map(b.wlo), c, 1.3);
-      s.line(cx - bw / 4, y.map(b.whi), cx + bw / 4, y.map(b.whi), c, 1.3);
-      const double yt = y.map(b.q3), yb = y.map(b.q1);
-      s.add(
-          "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"{}\" fill-opacity=\"0.25\" "
-          "stroke=\"{}\" stroke-width=\"1.5\"/>\n",
-          cx - bw / 2, yt, bw, std::max(yb - yt, 0.5), c, c);
-      s.line(cx - bw / 2, y.map(b.med), cx + bw / 2, y.map(b.med), "#000000", 2.5);
-      for (size_t k = 0; k < b.beyond.size(); ++k) {
-        const double jitter = (std::fmod(static_cast<double>(k) * 0.618034, 1.0) - 0.5) * bw * 0.5;
-        s.add("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"1.8\" fill=\"{}\" fill-opacity=\"0.7\"/>\n", cx + jitter,
-              y.map(b.beyond[k]), c);
-      }
-      const double py = y.map(b.p95);
-      s.add(
-          "<polygon points=\"{:.1f},{:.1f} {:.1f},{:.1f} {:.1f},{:.1f} {:.1f},{:.1f}\" fill=\"#ffffff\" "
-          "stroke=\"#000000\" stroke-width=\"1.3\"><title>p95 {} %</title></polygon>\n",
-          cx, py - 5, cx + 5, py, cx, py + 5, cx - 5, py, sig3(b.p95));
-    }
-    s.add("</g>\n");
-    for (size_t i = 0; i < n; ++i)
-      if (std::none_of(boxes.begin(), boxes.end(), [&](const Box& b) { return b.v == i; }))
-        s.text(left + slot * (static_cast<double>(i) + 0.5), (top + bottom) / 2, "no samples",
-               "text-anchor=\"middle\" fill=\"#888888\" font-style=\"italic\"");
-    s.notes(notes, bottom + label_h + 14);
-    return s.str();
+    const svg::PlotText text{
+        fmt::format("Sensitivity to parameter uncertainty (Monte Carlo, {} samples)", r.options.samples), "",
+        y.log ? "relative RMS prediction error (%), log scale" : "relative RMS prediction error (%)", notes};
+    return svg::box_plot(text, "%", categories, y).str(marker_line());
   }
 
   std::string cost_svg() {
-    struct Pt {
-      size_t v;
-      double x, ys, ym;
-    };
-    std::vector<Pt> pts;
+    std::vector<svg::PairedPoint> pts;
     std::vector<double> xs, ys;
     std::vector<std::string> skipped;
     for (size_t i = 0; i < r.variants.size(); ++i) {
@@ -693,13 +231,13 @@ struct Report {
         skipped.push_back(v.name);
         continue;
       }
-      pts.push_back({i, x, a, b});
+      pts.push_back({v.name, styles[i].colour, x, a, b});
       xs.push_back(x);
       if (std::isfinite(a)) ys.push_back(a);
       if (std::isfinite(b)) ys.push_back(b);
     }
-    Axis x = data_axis(xs, true, 0.08, 6);
-    Axis y = data_axis(ys, true, 0.08, 6);
+    const svg::Axis x = svg::data_axis(xs, true, 0.08, 6);
+    const svg::Axis y = svg::data_axis(ys, true, 0.08, 6);
     cost_log_x = x.log;
     cost_log_y = y.log;
     std::vector<std::string> notes;
@@ -709,117 +247,13 @@ struct Report {
     if (x.log && std::any_of(xs.begin(), xs.end(), [&](double v) { return x.below(v); }))
       notes.push_back("Operation counts below the axis range are drawn on its left edge.");
     cost_note = join(notes, " ");
-
-    const double left = 16 + 12 + y.max_label_w() + 12, top = 80, plot_w = 680, plot_h = 380;
-    Svg s;
-    s.w = left + plot_w + 30;
-    const double bottom = top + plot_h;
-    s.h = bottom + 56 + 15.0 * notes.size();
-    x.p0 = left, x.p1 = left + plot_w;
-    y.p0 = bottom, y.p1 = top;
-    s.title("Cost vs accuracy");
-    {
-      const double lx = left, ly = 46;
-      s.add("<g class=\"legend\">\n");
-      s.add("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"4.5\" fill=\"#666666\"/>\n", lx + 5.5, ly - 4);
-      s.text(lx + 17, ly, "sensitivity median: relative RMS prediction error under parameter uncertainty");
-      s.add(
-          "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"11\" height=\"11\" fill=\"#ffffff\" stroke=\"#666666\" "
-          "stroke-width=\"2\"/>\n",
-          lx, ly + 16 - 9.5);
-      s.text(lx + 17, ly + 16, "model error: RMS error / RMS torque after the fit to the full model");
-      s.add("</g>\n");
-    }
-    draw_axes(s, x, y,
-              x.log ? "feedforward operations (additions + multiplications), log scale"
-                    : "feedforward operations (additions + multiplications)",
-              y.log ? "relative RMS error (%), log scale" : "relative RMS error (%)");
-    struct Box {
-      double x0, y0, x1, y1;
-    };
-    std::vector<Box> placed;
-    auto overlap = [](const Box& a, const Box& b) {
-      return std::max(0.0, std::min(a.x1, b.x1) - std::max(a.x0, b.x0)) *
-             std::max(0.0, std::min(a.y1, b.y1) - std::max(a.y0, b.y0));
-    };
-    struct Mark {
-      size_t v;
-      double px, py;
-      bool circle;
-    };
-    std::vector<Mark> marks;
-    for (const Pt& p : pts) {
-      const double px = x.map(p.x);
-      const bool hs = std::isfinite(p.ys), hm = std::isfinite(p.ym);
-      if (hs && hm)
-        s.line(px, y.map(p.ys), px, y.map(p.ym), styles[p.v].colour, 1,
-               " stroke-dasharray=\"3 3\" stroke-opacity=\"0.6\"");
-      if (hs) marks.push_back({p.v, px, y.map(p.ys), true});
-      if (hm) marks.push_back({p.v, px, y.map(p.ym), false});
-    }
-    for (const bool circles : {false, true})  // the filled circles on top, framed by a coinciding square
-      for (const Mark& m : marks) {
-        if (m.circle != circles) continue;
-        const std::string& c = styles[m.v].colour;
-        if (m.circle)
-          s.add("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"4.5\" fill=\"{}\"/>\n", m.px, m.py, c);
-        else
-          s.add(
-              "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"11\" height=\"11\" fill=\"#ffffff\" stroke=\"{}\" "
-              "stroke-width=\"2\"/>\n",
-              m.px - 5.5, m.py - 5.5, c);
-        placed.push_back({m.px - 7, m.py - 7, m.px + 7, m.py + 7});
-      }
-    // labels: one per marker (one per variant where its two markers nearly coincide), at the first
-    // candidate place that overlaps nothing, else at the least overlapping one; a label placed away
-    // from its marker gets a thin leader line
-    struct Cand {
-      double dx, dy;
-      int anchor;  // -1 end, 0 middle, 1 start
-    };
-    std::vector<Cand> cands = {{9, 4, 1},  {-9, 4, -1}, {0, -10, 0},  {0, 19, 0},
-                               {8, -8, 1}, {8, 16, 1},  {-8, -8, -1}, {-8, 16, -1}};
-    for (const double d : {22.0, 36.0, 50.0, 64.0}) {
-      for (const Cand c : {Cand{10, 4 - d, 1}, Cand{10, 4 + d, 1}, Cand{-10, 4 - d, -1}, Cand{-10, 4 + d, -1},
-                           Cand{0, -d, 0}, Cand{0, d + 9, 0}})
-        cands.push_back(c);
-    }
-    for (const Mark& m : marks) {
-      if (!m.circle && std::any_of(marks.begin(), marks.end(), [&](const Mark& o) {
-            return o.v == m.v && o.circle && std::hypot(o.px - m.px, o.py - m.py) < 12;
-          }))
-        continue;
-      const std::string& name = r.variants[m.v].name;
-      const double w = text_w(name);
-      double best = kInf;
-      Box best_box{};
-      Cand best_c = cands[0];
-      for (const Cand& c : cands) {
-        const double tx = m.px + c.dx, ty = m.py + c.dy;
-        const double x0 = c.anchor == 1 ? tx : c.anchor == 0 ? tx - w / 2 : tx - w;
-        const Box b{x0, ty - 10, x0 + w, ty + 2};
-        double o = 0;
-        for (const Box& q : placed) o += overlap(b, q);
-        if (b.x0 < x.p0 + 2 || b.x1 > x.p1 - 2 || b.y0 < y.p1 + 2 || b.y1 > y.p0 - 2) o += 1e6;
-        if (o < best) best = o, best_box = b, best_c = c;
-        if (o == 0) break;
-      }
-      placed.push_back(best_box);
-      const double tx = m.px + best_c.dx, ty = m.py + best_c.dy;
-      if (std::abs(best_c.dy) > 20) {
-        const double ex = best_c.anchor == 1 ? tx - 2 : best_c.anchor == -1 ? tx + 2 : tx;
-        const double ey = best_c.anchor != 0 ? ty - 4 : ty > m.py ? ty - 12 : ty + 3;
-        s.line(m.px, m.py, ex, ey, "#999999", 0.8);
-      }
-      s.text(tx, ty, name,
-             fmt::format("text-anchor=\"{}\" fill=\"{}\"",
-                         best_c.anchor == 1   ? "start"
-                         : best_c.anchor == 0 ? "middle"
-                                              : "end",
-                         styles[m.v].colour));
-    }
-    s.notes(notes, bottom + 58);
-    return s.str();
+    const svg::PlotText text{"Cost vs accuracy",
+                             x.log ? "feedforward operations (additions + multiplications), log scale"
+                                   : "feedforward operations (additions + multiplications)",
+                             y.log ? "relative RMS error (%), log scale" : "relative RMS error (%)", notes};
+    return svg::paired_scatter(text, "sensitivity median: relative RMS prediction error under parameter uncertainty",
+                               "model error: RMS error / RMS torque after the fit to the full model", pts, x, y)
+        .str(marker_line());
   }
 
   // -------------------------------------------------------------------------------------------

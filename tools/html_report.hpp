@@ -2,7 +2,8 @@
 /// \file html_report.hpp
 /// The HTML report of `loopdyn compare --report DIR`: index.html with the study's settings and
 /// tables, and standalone hand-written SVG plots (torque traces and errors per joint, box plots of
-/// the Monte Carlo sensitivity, cost versus accuracy). Standard library and fmt only.
+/// the Monte Carlo sensitivity, cost versus accuracy) drawn with svg_plot.hpp. Standard library
+/// and fmt only.
 
 #include <string>
 #include <vector>
