@@ -53,8 +53,10 @@ target_compile_definitions(generated_c_test PRIVATE "LOOPDYN_GENERATED_ROBOTS=${
 
 loopdyn_test(study_test study/trajectories_test.cpp study/compare_test.cpp)
 
-loopdyn_test(html_report_test study/html_report_test.cpp ${PROJECT_SOURCE_DIR}/tools/html_report.cpp
-  ${PROJECT_SOURCE_DIR}/tools/svg_plot.cpp ${PROJECT_SOURCE_DIR}/tools/owned_files.cpp)
+# The report of `loopdyn compare --report` and its SVG plotting (tools/).
+loopdyn_test(html_report_test study/html_report_test.cpp study/svg_plot_test.cpp
+  ${PROJECT_SOURCE_DIR}/tools/html_report.cpp ${PROJECT_SOURCE_DIR}/tools/svg_plot.cpp
+  ${PROJECT_SOURCE_DIR}/tools/owned_files.cpp)
 target_include_directories(html_report_test PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 
 loopdyn_test(cli_test cli/cli_test.cpp)
