@@ -150,10 +150,11 @@ struct PlotText {
 };
 
 /// A 700 x 320 px line plot of `series` with their legend on the right (a short line in each
-/// series' style and its name, in order) and the notes below. The x axis (8 ticks) covers the
-/// finite points, the y axis (6 ticks) them with 4 % margins, and also zero with a grey zero line
-/// when `zero_line`. Without any finite point the note "No data to plot." is added and the axes
-/// cover the finite entries of `x_hint` (and 0..1) by -1..1.
+/// series' style and its name, in order) and the notes below. The x axis (linear_axis, about 8
+/// intervals) covers the finite points, the y axis (about 6) them with 4 % margins, and also zero
+/// when `zero_line`, with a grey line at zero when it lies inside. Without any finite point the
+/// note "No data to plot." is added and the axes cover [0, 1] and the finite entries of `x_hint`
+/// by [-1, 1].
 Svg line_plot(const PlotText& text, const std::vector<Series>& series, bool zero_line,
               const std::vector<double>& x_hint);
 
@@ -185,8 +186,8 @@ struct BoxCategory {
 
 /// Box plots side by side, one slot per category (at least 620 px in all, 70..150 px per slot by
 /// the longest name; names rotated when they do not fit), on the axis `y` (its pixels are set
-/// here); a symbol legend under the title and the notes below. The diamond's tooltip gives the
-/// 95th percentile (sig3) followed by `unit`.
+/// here); a symbol legend under the title and the notes below (text.xlabel is not used). The
+/// diamond's tooltip gives the 95th percentile (sig3) followed by `unit`.
 Svg box_plot(const PlotText& text, std::string_view unit, const std::vector<BoxCategory>& categories, Axis y);
 
 // ---------------------------------------------------------------------------------------------
