@@ -22,7 +22,7 @@ loopdyn_test(kinematics_test
 loopdyn_test(build_test build/load_model_test.cpp build/build_model_test.cpp)
 loopdyn_test(dynamics_test dynamics/rnea_test.cpp dynamics/closed_chain_test.cpp)
 loopdyn_test(regressor_test regressor/base_parameters_test.cpp)
-loopdyn_test(codegen_test codegen/generate_test.cpp)
+loopdyn_test(codegen_test codegen/expr_test.cpp codegen/generate_test.cpp)
 # The readers of the emitted Structured Text and Octave text (tests/support/*_reader.*), compiled
 # once for the text tests of both languages.
 add_library(loopdyn_test_readers STATIC support/code_reader.cpp support/st_reader.cpp support/octave_reader.cpp)
@@ -63,7 +63,9 @@ target_compile_definitions(generated_c_test PRIVATE "LOOPDYN_GENERATED_ROBOTS=${
 
 loopdyn_test(study_test study/trajectories_test.cpp study/compare_test.cpp)
 
-loopdyn_test(html_report_test study/html_report_test.cpp ${PROJECT_SOURCE_DIR}/tools/html_report.cpp
+# The report of `loopdyn compare --report` and its SVG plotting (tools/).
+loopdyn_test(html_report_test study/html_report_test.cpp study/svg_plot_test.cpp
+  ${PROJECT_SOURCE_DIR}/tools/html_report.cpp ${PROJECT_SOURCE_DIR}/tools/svg_plot.cpp
   ${PROJECT_SOURCE_DIR}/tools/owned_files.cpp)
 target_include_directories(html_report_test PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 
