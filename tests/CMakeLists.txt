@@ -20,7 +20,7 @@ loopdyn_test(kinematics_test
   kinematics/robots_crosscheck_test.cpp)
 loopdyn_test(io_test io/load_model_test.cpp model/build_model_test.cpp)
 loopdyn_test(dynamics_test dynamics/rnea_test.cpp dynamics/closed_chain_test.cpp)
-loopdyn_test(regressor_test regressor/base_parameters_test.cpp)
+loopdyn_test(regressor_test regressor/base_parameters_test.cpp regressor/parallelogram_stack_test.cpp)
 loopdyn_test(codegen_test codegen/generate_test.cpp)
 loopdyn_test(codegen_text_test codegen/st_octave_text_test.cpp)
 # The generated C of every shipped robot (and the KR 700 PA in single precision), compiled as
