@@ -2,7 +2,8 @@
 /// What the benchmark programs share: the random sample states (active coordinates within the
 /// model's limits, with their rates and accelerations), the per-model fixture that builds its
 /// samples once and caches them, the reporter that prints the console table followed by every
-/// benchmark's CPU time relative to a baseline benchmark of the same fixture, and main().
+/// benchmark's CPU time relative to a baseline benchmark of the same fixture, and main() (with
+/// that reporter, or with a program's own: run_main_with).
 ///
 /// A program defines its own sample struct (say `ModelCase`) and `make_case(relative_path)`,
 /// derives one fixture per model from `CaseFixture<ModelCase, make_case>`, registers its
@@ -193,9 +194,12 @@ inline std::string flag_value(int argc, char** argv, const std::string& name, co
   return v;
 }
 
-/// The body of main(): runs the registered benchmarks with a RatioReporter for `table`, or with
-/// the library's own reporter under --benchmark_format=json|csv (no ratio section then).
-inline int run_main(int argc, char** argv, const RatioTable& table) {
+/// The body of main() with the program's own console reporter: `make(options)` returns it (a
+/// benchmark::ConsoleReporter with its summary in Finalize(), e.g. RatioReporter), built with the
+/// colour options of --benchmark_color; under --benchmark_format=json|csv the library's own
+/// reporter runs instead (no summary then).
+template <class MakeReporter>
+int run_main_with(int argc, char** argv, MakeReporter&& make) {
   const bool console = flag_value(argc, argv, "benchmark_format", "console") == "console";
   const std::string color = flag_value(argc, argv, "benchmark_color", "auto");
   const bool use_color = color == "auto" ? isatty(fileno(stdout)) != 0
@@ -203,15 +207,22 @@ inline int run_main(int argc, char** argv, const RatioTable& table) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   if (console) {
-    RatioReporter reporter(use_color ? benchmark::ConsoleReporter::OO_ColorTabular
-                                     : benchmark::ConsoleReporter::OO_Tabular,
-                           table);
+    auto reporter = make(use_color ? benchmark::ConsoleReporter::OO_ColorTabular
+                                   : benchmark::ConsoleReporter::OO_Tabular);
     benchmark::RunSpecifiedBenchmarks(&reporter);
   } else {
     benchmark::RunSpecifiedBenchmarks();
   }
   benchmark::Shutdown();
   return 0;
+}
+
+/// The body of main(): runs the registered benchmarks with a RatioReporter for `table`, or with
+/// the library's own reporter under --benchmark_format=json|csv (no ratio section then).
+inline int run_main(int argc, char** argv, const RatioTable& table) {
+  return run_main_with(argc, argv, [&](benchmark::ConsoleReporter::OutputOptions options) {
+    return RatioReporter(options, table);
+  });
 }
 
 }  // namespace loopdyn::bench
