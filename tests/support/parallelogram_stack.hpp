@@ -5,7 +5,7 @@
 /// bench/scaling_bench.cpp).
 ///
 /// Stage k (k = 1..N) is the parallelogram of robots/parallelogram.yaml (seed 2.5.1) with the
-/// ground pivots A_k, D_k on the coupler of stage k-1 (stage 1: on the base):
+/// ground pivots A_k, D_k on the coupler of stage k-1 (stage 1: on the base); not to scale:
 ///
 ///              B2 o================o C2         coupler 2 (frame 7) carries stage 3, ...
 ///                /                /
@@ -19,7 +19,7 @@
 ///  A1                                D1
 ///
 /// Frames of stage k, ids 5(k-1)+1 .. 5k, on the coupler frame P of stage k-1 (P = 0 for k = 1):
-///   crank   AB_k: pred P, revolute, active phi_k, a: OA_k (A_k on the coupler of stage k-1)
+///   crank   AB_k: pred P, revolute, active phi_k, a: OA_k (A_k on the coupler of stage k-1; no a for k = 1)
 ///   coupler BC_k: pred crank, rho_k, offset pi, a: AB_k (origin B_k, x axis from B_k to C_k)
 ///   rocker  DC_k: pred P, eta_k, a: OA_k + AD_k (origin D_k)
 ///   cut frame C_k on the coupler: pred coupler, xi_k, a: BC_k
@@ -34,8 +34,9 @@
 /// with the coupler of stage k-1 (a translation), coupler k translates with the tip of crank k.
 /// Kinetic and potential energy are thus those of a planar serial chain of N links in absolute
 /// angles phi_k (link k: crank k and rocker k moved to A_k, coupler k and every later stage as
-/// masses at B_k), which has 3 base parameters per link (ZZR_k, MXR_k, MYR_k); each stage's crank
-/// alone already spans its 3, so the count is exactly 3N.
+/// masses at B_k). With gravity in the plane such a chain has exactly 3 base parameters per link
+/// (ZZR_k, MXR_k, MYR_k), and none of them vanishes here (ZZ, MX, MY of crank k enter those of
+/// link k alone), so the count is 3N; the tests confirm it numerically and symbolically.
 ///
 /// Geometry (m), chosen so that no length repeats within a stage and every stage is centred on
 /// the coupler below it: AD_k = BC_k = 0.80 - 0.02 (k-1), AB_k = DC_k = 0.25, 0.30, 0.35 (cyclic),
