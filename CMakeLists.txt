@@ -42,6 +42,8 @@ add_library(loopdyn
   src/regressor/symbolic_base.cpp
   src/codegen/expr.cpp
   src/codegen/emit.cpp
+  src/codegen/tracer.cpp
+  src/codegen/programs.cpp
   src/codegen/generate.cpp
   src/assumptions/assumptions.cpp
   src/study/trajectories.cpp

@@ -43,8 +43,9 @@ target_compile_options(loopdyn_bench_codegen PRIVATE -Wall -Wextra)
 
 # Growth with the robot's size, on the generated stack of N parallelograms (N loops, 3N base
 # parameters; tests/support/parallelogram_stack.hpp): symbolic_base_parameters and generate_code
-# (the CLI's search over all 3^N loop formulations, and one fixed formulation) against N.
-# Run: ./build/bench/loopdyn_bench_scaling (about a minute; prints the usual table, then per
+# (the CLI's search for the cheapest loop formulation, with and without the base parameters, and one
+# fixed formulation) against N.
+# Run: ./build/bench/loopdyn_bench_scaling (about two minutes; prints the usual table, then per
 # benchmark and N the time per call with t(N)/t(N-1), t(N)/t(N/2) and log2 t(N)/t(N/2)).
 add_executable(loopdyn_bench_scaling scaling_bench.cpp)
 target_link_libraries(loopdyn_bench_scaling PRIVATE loopdyn::loopdyn benchmark::benchmark)

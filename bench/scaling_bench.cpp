@@ -8,16 +8,18 @@
 ///   BaseParameters      symbolic_base_parameters(model, GravityCase::File): tree and closed-loop
 ///                       rules with GiNaC, including the numeric method; N = 1, 2, 4, 8, 16
 ///   GenerateCode        codegen::generate_code(model) as `loopdyn codegen` calls it: the
-///                       base parameters computed inside, every one of the 3^N loop formulations
-///                       traced for the cheapest; N = 1 to 5 (N = 5 about 25 s per call, N = 6
-///                       would take minutes)
-///   GenerateIdentities  the same with one fixed formulation, every loop by its identities (as
-///                       `--loops identities`): no search, the floor a linear search approaches;
-///                       N = 1, 2, 4, 8 (N = 16 takes about 2 minutes and 10 GB of memory)
+///                       base parameters computed inside, the cheapest loop formulation searched
+///                       (every one of the 3^N combinations for N <= 3, else loop by loop);
+///                       N = 1, 2, 3, 4, 8, 16
+///   GenerateSearch      the same with the base parameters given (CodegenOptions::base): the
+///                       generation and its search alone; N = 1, 2, 3, 4, 8, 16
+///   GenerateIdentities  one fixed formulation, every loop by its identities (as
+///                       `--loops identities`), base parameters given: no search, the floor a
+///                       linear search approaches; N = 1, 2, 4, 8, 16
 ///
 /// Every benchmark runs a fixed, small number of calls (milliseconds) and then checks its last
 /// result: 3N base parameters that agree with the numeric rank; for the generation also all seven
-/// programs and 3^N traced formulations (none when fixed). A failed check turns the line into an
+/// programs and the traced formulations: 3^N for N <= 3, at most 4N + 1 beyond (none when fixed). A failed check turns the line into an
 /// error. The counters show the base-parameter count and the formulations traced.
 ///
 /// After the usual table, the program prints per benchmark and N the CPU time per call with the
@@ -96,33 +98,40 @@ void BM_BaseParameters(benchmark::State& state) {
                             .c_str());
 }
 
-/// The generation for the benchmark's N; `search`: the cheapest of all formulations (the CLI's
-/// default), else every loop by its identities.
-void generate(benchmark::State& state, bool search) {
+/// The generation for the benchmark's N; `search`: the cheapest formulation (the CLI's default),
+/// else every loop by its identities; `base`: the base parameters given (computed once, outside
+/// the timing), else computed in every call.
+void generate(benchmark::State& state, bool search, bool base) {
   const StackCase* s = stack_of(state);
   if (!s) return;
   const int n = s->model.n_active;
   loopdyn::codegen::CodegenOptions options;
   if (!search) options.loops.assign(static_cast<size_t>(n), LoopMethod::Identities);
+  const loopdyn::BaseParameterSet given =
+      base ? loopdyn::symbolic_base_parameters(s->model, GravityCase::File) : loopdyn::BaseParameterSet{};
+  if (base) options.base = &given;
   loopdyn::codegen::GeneratedCode g;
   for (auto _ : state) {
     g = loopdyn::codegen::generate_code(s->model, options);
     benchmark::DoNotOptimize(g);
   }
-  const int traced = search ? static_cast<int>(std::lround(std::pow(3.0, n))) : 0;
+  const int exhaustive = static_cast<int>(std::lround(std::pow(3.0, n)));
+  const bool traced_ok = !search ? g.combinations == 0
+                                 : (n <= 3 ? g.combinations == exhaustive : g.combinations <= 4 * n + 1);
   state.counters["base"] = static_cast<double>(g.base.parameters.size());
   state.counters["traced"] = g.combinations;
   if (g.programs.size() != 7 || !g.base.agree || g.base.parameters.size() != static_cast<size_t>(3 * n) ||
-      g.combinations != traced)
+      !traced_ok)
     state.SkipWithError(fmt::format("{} stages: {} programs, {} base parameters (agree {}), {} formulations traced; "
                                     "expected 7, {}, true, {}",
                                     n, g.programs.size(), g.base.parameters.size(), g.base.agree, g.combinations,
-                                    3 * n, traced)
+                                    3 * n, !search ? "0" : (n <= 3 ? std::to_string(exhaustive) : "at most 4N + 1"))
                             .c_str());
 }
 
-void BM_GenerateCode(benchmark::State& state) { generate(state, true); }
-void BM_GenerateIdentities(benchmark::State& state) { generate(state, false); }
+void BM_GenerateCode(benchmark::State& state) { generate(state, true, false); }
+void BM_GenerateSearch(benchmark::State& state) { generate(state, true, true); }
+void BM_GenerateIdentities(benchmark::State& state) { generate(state, false, true); }
 
 /// One size of a benchmark and its number of calls.
 struct Size {
@@ -190,8 +199,9 @@ class ScalingReporter : public benchmark::ConsoleReporter {
 
 int main(int argc, char** argv) {
   register_sizes("BaseParameters", BM_BaseParameters, {{1, 5}, {2, 5}, {4, 3}, {8, 2}, {16, 1}});
-  register_sizes("GenerateIdentities", BM_GenerateIdentities, {{1, 5}, {2, 5}, {4, 3}, {8, 2}});
-  register_sizes("GenerateCode", BM_GenerateCode, {{1, 5}, {2, 3}, {3, 2}, {4, 2}, {5, 1}});
+  register_sizes("GenerateCode", BM_GenerateCode, {{1, 5}, {2, 3}, {3, 2}, {4, 2}, {8, 1}, {16, 1}});
+  register_sizes("GenerateSearch", BM_GenerateSearch, {{1, 5}, {2, 3}, {3, 2}, {4, 2}, {8, 1}, {16, 1}});
+  register_sizes("GenerateIdentities", BM_GenerateIdentities, {{1, 5}, {2, 5}, {4, 3}, {8, 2}, {16, 1}});
   return loopdyn::bench::run_main_with(
       argc, argv, [](benchmark::ConsoleReporter::OutputOptions options) { return ScalingReporter(options); });
 }

@@ -12,6 +12,7 @@
 #include "loopdyn/dynamics/closed_chain.hpp"
 #include "loopdyn/kinematics/explicit_constraints.hpp"
 #include "codegen/library_check.hpp"
+#include "support/parallelogram_stack.hpp"
 #include "support/test_support.hpp"
 
 namespace loopdyn::test {
@@ -100,6 +101,39 @@ TEST_P(Codegen, ChosenFormulationIsTheCheapestTraced) {
   EXPECT_GE(g.combinations, static_cast<int>(g.variants.size()) - 1);
 }
 
+/// The op counts of every generated function.
+std::vector<codegen::OpCount> counts(const GeneratedCode& g) {
+  std::vector<codegen::OpCount> c;
+  for (const codegen::Program& p : g.programs) c.push_back(codegen::count_ops(p));
+  return c;
+}
+
+void expect_same_counts(const GeneratedCode& local, const GeneratedCode& all, const std::string& what) {
+  const auto a = counts(local), b = counts(all);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].add_mul(), b[k].add_mul()) << what << " " << local.programs[k].function;
+    EXPECT_EQ(a[k].fcn, b[k].fcn) << what << " " << local.programs[k].function;
+    EXPECT_EQ(a[k].div, b[k].div) << what << " " << local.programs[k].function;
+  }
+}
+
+// The loop-by-loop search (forced with exhaustive_limit 0) reaches the optimum of tracing every
+// combination, for every function, on every robot; it traces at most 4 per loop + 1.
+TEST_P(Codegen, LocalSearchFindsTheExhaustiveOptimum) {
+  codegen::CodegenOptions local, all;
+  local.base = all.base = &base_;
+  local.exhaustive_limit = 0;
+  all.exhaustive_limit = 1 << 20;
+  const GeneratedCode a = codegen::generate_code(model_, local), b = codegen::generate_code(model_, all);
+  expect_same_counts(a, b, GetParam());
+  const auto loops = static_cast<int>(model_.loops.size());
+  EXPECT_LE(a.combinations, 4 * loops + 1);
+  int product = 1;
+  for (const Loop& l : model_.loops) product *= l.plan.kind == ExplicitPlan::Kind::Parallelogram ? 3 : (l.planar ? 2 : 1);
+  EXPECT_LE(b.combinations, product);
+}
+
 TEST_P(Codegen, GenerationIsDeterministic) {
   const GeneratedCode a = generate({}), b = generate({});
   codegen::EmitOptions o;
@@ -126,6 +160,25 @@ TEST(CodegenErrors, IdentitiesOnANonParallelogramAreRefused) {
   const std::string msg =
       input_error_of([&] { codegen::generate_code(load_model(source_path("robots/fourbar.yaml")), o); }, "identities on a four-bar");
   EXPECT_NE(msg.find("not a parallelogram"), std::string::npos) << msg;
+}
+
+// The stack of N parallelograms: beyond 27 combinations (N = 4: 81) the default generation searches
+// loop by loop; it reaches the exhaustive optimum and traces far fewer formulations.
+TEST(CodegenSearch, StackOfParallelogramsSearchedLoopByLoop) {
+  for (int n = 2; n <= 4; ++n) {
+    const Model m = load_model_from_string(parallelogram_stack_yaml(n), fmt::format("stack_{}.yaml", n));
+    const BaseParameterSet base = symbolic_base_parameters(m, GravityCase::File);
+    codegen::CodegenOptions dflt, all;
+    dflt.base = all.base = &base;
+    all.exhaustive_limit = 1 << 20;
+    const GeneratedCode a = codegen::generate_code(m, dflt), b = codegen::generate_code(m, all);
+    expect_same_counts(a, b, fmt::format("stack of {}", n));
+    const int exhaustive = n == 2 ? 9 : (n == 3 ? 27 : 81);
+    EXPECT_EQ(b.combinations, exhaustive);
+    if (n <= 3) EXPECT_EQ(a.combinations, exhaustive) << "at most 27 combinations are all traced";
+    else EXPECT_LE(a.combinations, 4 * n + 1) << "loop by loop";
+    for (LoopMethod l : a.loops) EXPECT_EQ(l, LoopMethod::Identities) << "stack of " << n;
+  }
 }
 
 TEST(CodegenOps, Kr700paFeedforwardWithinTheGoal) {

@@ -14,9 +14,13 @@
 ///   circles:    circle intersection, rates by exact jets of it (theta' = c s' - s c');
 ///   implicit:   positions as above, rates from h(q) = 0: J_u qd_u = -J_k qd_k and
 ///               J_u qdd_u = -(J_k qdd_k + Jdot qd), J_u inverted by its adjugate.
-/// By default every combination is traced and, for each generated function, the one with the
-/// fewest additions and multiplications is used (the base-parameter map has no kinematics); the
-/// feedforward counts of all uniform variants are kept.
+/// By default, for each generated function, the formulation with the fewest additions and
+/// multiplications is used (the base-parameter map has no kinematics): every combination is
+/// traced when there are at most CodegenOptions::exhaustive_limit of them, else a local search
+/// changes one loop's formulation at a time (from the cheapest uniform one for the feedforward,
+/// from the feedforward's for the other functions) while that lowers the cost, so the number of
+/// traces grows linearly with the number of loops. The feedforward counts of all uniform variants
+/// are kept.
 
 #include <string>
 #include <vector>
@@ -37,6 +41,9 @@ struct CodegenOptions {
   /// The base parameters to use (from symbolic_base_parameters of the same model, file
   /// gravity); computed when null.
   const BaseParameterSet* base = nullptr;
+  /// Trace every combination of the loops' formulations when there are at most this many (27:
+  /// three loops with three formulations each), else search locally, loop by loop.
+  int exhaustive_limit = 27;
 };
 
 /// Operation counts of one formulation.
@@ -55,7 +62,7 @@ struct GeneratedCode {
   std::vector<Variant> variants;  ///< uniform formulations (those available) and the one used
   BaseParameterSet base;          ///< the base parameters (xb order = base.parameters)
   std::vector<double> base_values;  ///< xb with the file's inertial data
-  int combinations = 0;           ///< formulations traced to choose the cheapest
+  int combinations = 0;           ///< formulations traced to choose the cheapest feedforward
 
   const Program& program(const std::string& function) const;
 };

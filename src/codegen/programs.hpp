@@ -1,0 +1,74 @@
+#pragma once
+// The generated functions as straight-line programs: the feedforward (base or standard
+// parameters, or a linear parametrization), the minimal regressor, M, c, g, the passive
+// kinematics and the standard-to-base map, each traced through the closed-chain kinematics of a
+// Tracer (tracer.hpp). Internal to code generation (src/codegen/).
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "loopdyn/codegen/generate.hpp"
+#include "loopdyn/codegen/program.hpp"
+#include "loopdyn/model/parameters.hpp"
+#include "tracer.hpp"
+
+namespace loopdyn::codegen::detail {
+
+/// What the generator knows about the model and its base parameters.
+struct Context {
+  const Model& m;
+  const BaseParameterSet& base;
+  const std::vector<double>& xb_values;
+  const ParameterSet& standard;
+  std::string coord_list, passive_list, base_list;
+};
+
+/// The standard parameter vector with the base parameters at their columns, 0 elsewhere.
+struct SplitX {
+  Vec bodies;                 ///< 10 per body
+  std::vector<Sym> ia, fv, fc;  ///< per active coordinate (0 without a drive or when regrouped)
+};
+
+class ProgramBuilder {
+ public:
+  ProgramBuilder(const Context& cx, const Tracer& tr) : cx(cx), tr(tr) {}
+
+  /// The feedforward tau = Y_b xb; with `standard`, tau = Y x in all standard parameters (for
+  /// comparing op counts with tools that do not reduce to the base parameters; counted, not
+  /// emitted).
+  Program feedforward(bool standard = false) const;
+
+  /// The feedforward for a linear parametrization X = A theta (inputs q, qd, qdd, theta).
+  Program feedforward_linear(const Eigen::MatrixXd& A, const std::vector<double>& theta_values) const;
+
+  Program regressor() const;
+
+  enum class Term { Mass, Coriolis, Gravity };
+  /// M, c (with drive friction) or g of the closed chain.
+  Program term(Term t) const;
+
+  Program passive() const;
+
+  Program base_parameters() const;
+
+ private:
+  /// q, qd, qdd as the program's first inputs (trace values: the reference, nonzero rates).
+  struct Trajectory {
+    Vec q, qd, qdd;
+  };
+
+  Program start(std::shared_ptr<Graph>& g, const std::string& fn, const std::string& doc) const;
+  std::string q_doc() const { return "active coordinates " + cx.coord_list + " (rad or m)"; }
+  std::string xb_doc() const { return "base parameters (order of loopdyn base-params): " + cx.base_list; }
+  Trajectory trajectory_inputs(Graph& g, Program& p) const;
+  /// tau = W^T RNEA(X) + drive terms along the trajectory inputs: the feedforward's body.
+  Program finish_feedforward(Program p, const std::shared_ptr<Graph>& g, const Trajectory& t, const SplitX& X) const;
+
+  const Context& cx;
+  const Tracer& tr;
+};
+
+}  // namespace loopdyn::codegen::detail
