@@ -28,10 +28,12 @@ add_library(loopdyn
   src/model/errors.cpp
   src/model/parameters.cpp
   src/model/symbolic_geometry.cpp
+  src/model/version.cpp
   src/description/parse.cpp
   src/kinematics/implicit_constraints.cpp
   src/kinematics/assembly.cpp
   src/kinematics/explicit_constraints.cpp
+  src/kinematics/solve_point.cpp
   src/build/build_model.cpp
   src/build/topology.cpp
   src/build/reference.cpp
@@ -53,14 +55,16 @@ add_library(loopdyn::loopdyn ALIAS loopdyn)
 target_include_directories(loopdyn PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(loopdyn PUBLIC Eigen3::Eigen PkgConfig::GINAC fmt::fmt PRIVATE yaml-cpp ${CMAKE_DL_LIBS})
+target_link_libraries(loopdyn PUBLIC Eigen3::Eigen PkgConfig::GINAC fmt::fmt PRIVATE yaml-cpp)
 target_compile_options(loopdyn PRIVATE -Wall -Wextra)
 target_compile_definitions(loopdyn PRIVATE LOOPDYN_VERSION_STRING="${PROJECT_VERSION}")
 
-add_executable(loopdyn_cli tools/loopdyn.cpp tools/report.cpp tools/codegen_command.cpp tools/compare_command.cpp
-  tools/assume_option.cpp tools/html_report.cpp tools/svg_plot.cpp tools/owned_files.cpp)
+add_executable(loopdyn_cli tools/loopdyn.cpp tools/cli_common.cpp tools/report.cpp
+  tools/check_command.cpp tools/kinematics_command.cpp tools/trajectory_command.cpp tools/invdyn_command.cpp
+  tools/regressor_command.cpp tools/base_params_command.cpp tools/codegen_command.cpp tools/compare_command.cpp
+  tools/assume_option.cpp tools/compiled_timer.cpp tools/html_report.cpp tools/svg_plot.cpp tools/owned_files.cpp)
 set_target_properties(loopdyn_cli PROPERTIES OUTPUT_NAME loopdyn)
-target_link_libraries(loopdyn_cli PRIVATE loopdyn nlohmann_json::nlohmann_json CLI11::CLI11)
+target_link_libraries(loopdyn_cli PRIVATE loopdyn nlohmann_json::nlohmann_json CLI11::CLI11 ${CMAKE_DL_LIBS})
 target_compile_options(loopdyn_cli PRIVATE -Wall -Wextra)
 
 # Installed package: find_package(loopdyn) gives loopdyn::loopdyn (tests/consumer checks it)

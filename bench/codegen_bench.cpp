@@ -134,7 +134,7 @@ std::unique_ptr<ModelCase> make_case(const std::string& relative_path) {
     const auto prev = loopdyn::explicit_solution(m, q1_prev, loopdyn::ExplicitMode::DE);
     const auto te = loopdyn::closed_state(m, q1, qd1, qdd1, KinematicsMethod::TE);
     const auto de = loopdyn::closed_state(m, q1, qd1, qdd1, KinematicsMethod::DE);
-    const auto ic = loopdyn::closed_state(m, q1, qd1, qdd1, KinematicsMethod::IC, &prev.q);
+    const auto ic = loopdyn::closed_state(m, q1, qd1, qdd1, KinematicsMethod::IC, prev.q);
     const Eigen::VectorXd tau_te = loopdyn::inverse_dynamics(m, c->X, te, qd1, qdd1);
     const Eigen::VectorXd tau_de = loopdyn::inverse_dynamics(m, c->X, de, qd1, qdd1);
     const Eigen::VectorXd tau_ic = loopdyn::inverse_dynamics(m, c->X, ic, qd1, qdd1);
@@ -197,7 +197,7 @@ class Mpl800 : public CodegenFixture {
   BENCHMARK_F(Fixture, BM_LibraryInvDynIC)(benchmark::State & state) {                                \
     for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kStates - 1)) {                      \
       const auto s = loopdyn::closed_state(c_->model, c_->q1[k], c_->qd1[k], c_->qdd1[k],             \
-                                           KinematicsMethod::IC, &c_->q_prev[k]);                     \
+                                           KinematicsMethod::IC, c_->q_prev[k]);                     \
       benchmark::DoNotOptimize(loopdyn::inverse_dynamics(c_->model, c_->X, s, c_->qd1[k], c_->qdd1[k])); \
     }                                                                                                 \
   }                                                                                                   \

@@ -16,9 +16,9 @@
 ///                            Newton solve from the reference is no valid method here: on some
 ///                            poses within the limits it converges to the other assembly mode.)
 ///   RatesExplicitTE          q2, qd2, qdd2 by evaluating TE on second-order jets:
-///                            explicit_solution(model, q1, TE, &qd1, &qdd1)
+///                            explicit_solution(model, q1, qd1, qdd1, TE)
 ///   RatesImplicit            qd2 = B qd1, qdd2 = B qdd1 + Bdot qd1 at a known closed q:
-///                            implicit_rates(model, q, &qd1, &qdd1) (no position solve)
+///                            implicit_rates(model, q, qd1, &qdd1) (no position solve)
 ///   RatesImplicitWithNewton  the full implicit pipeline comparable to RatesExplicitTE:
 ///                            newton_passive from the previous cycle, then implicit_rates
 ///
@@ -38,6 +38,7 @@
 #include <fmt/format.h>
 
 #include "bench_support.hpp"
+#include "loopdyn/math/span.hpp"
 #include "loopdyn/kinematics/assembly.hpp"
 #include "loopdyn/kinematics/explicit_constraints.hpp"
 #include "loopdyn/kinematics/implicit_constraints.hpp"
@@ -130,19 +131,18 @@ class FourBar : public KinematicsFixture {
   }                                                                                                 \
   BENCHMARK_F(Fixture, RatesExplicitTE)(benchmark::State & state) {                                 \
     for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1))                    \
-      benchmark::DoNotOptimize(loopdyn::explicit_solution(c_->model, c_->q1[k],                    \
-                                                          loopdyn::ExplicitMode::TE, &c_->qd1[k],  \
-                                                          &c_->qdd1[k]));                          \
+      benchmark::DoNotOptimize(loopdyn::explicit_solution(c_->model, c_->q1[k], c_->qd1[k],        \
+                                                          c_->qdd1[k], loopdyn::ExplicitMode::TE)); \
   }                                                                                                 \
   BENCHMARK_F(Fixture, RatesImplicit)(benchmark::State & state) {                                   \
     for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1))                    \
       benchmark::DoNotOptimize(                                                                     \
-          loopdyn::implicit_rates(c_->model, c_->q[k], &c_->qd1_e[k], &c_->qdd1_e[k]));            \
+          loopdyn::implicit_rates(c_->model, c_->q[k], loopdyn::as_span(c_->qd1_e[k]), loopdyn::as_span(c_->qdd1_e[k])));            \
   }                                                                                                 \
   BENCHMARK_F(Fixture, RatesImplicitWithNewton)(benchmark::State & state) {                         \
     for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1)) {                  \
       const auto q = loopdyn::newton_passive(c_->model, c_->q1[k], c_->q_prev[k]);                 \
-      benchmark::DoNotOptimize(loopdyn::implicit_rates(c_->model, q, &c_->qd1_e[k], &c_->qdd1_e[k])); \
+      benchmark::DoNotOptimize(loopdyn::implicit_rates(c_->model, q, loopdyn::as_span(c_->qd1_e[k]), loopdyn::as_span(c_->qdd1_e[k]))); \
     }                                                                                               \
   }
 

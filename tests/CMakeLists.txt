@@ -12,12 +12,13 @@ function(loopdyn_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 endfunction()
 
-loopdyn_test(architecture_test architecture/layers_test.cpp)
+loopdyn_test(architecture_test architecture/layers_test.cpp architecture/checked_entries_test.cpp)
 loopdyn_test(kinematics_test
   kinematics/forward_kinematics_test.cpp
   kinematics/implicit_constraints_test.cpp
   kinematics/assembly_test.cpp
   kinematics/explicit_constraints_test.cpp
+  kinematics/solve_point_test.cpp
   kinematics/robots_crosscheck_test.cpp)
 loopdyn_test(build_test build/load_model_test.cpp build/build_model_test.cpp)
 loopdyn_test(dynamics_test dynamics/rnea_test.cpp dynamics/closed_chain_test.cpp)

@@ -3,8 +3,8 @@
 
 #include "codegen_command.hpp"
 
+#include "cli_common.hpp"
 #include "owned_files.hpp"
-#include "report.hpp"
 
 #include <chrono>
 #include <filesystem>
@@ -15,7 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "loopdyn/codegen/generate.hpp"
-#include "loopdyn/dynamics/closed_chain.hpp"
+#include "loopdyn/model/parameters.hpp"
 #include "loopdyn/build/load_model.hpp"
 
 using nlohmann::json;
@@ -48,14 +48,24 @@ std::vector<LoopMethod> parse_loops(const std::string& text, size_t n) {
   for (const std::string& w : split_list(text)) {
     if (w == "identities") r.push_back(LoopMethod::Identities);
     else if (w == "circles") r.push_back(LoopMethod::Circles);
-    else if (w == "implicit") r.push_back(LoopMethod::Implicit);
-    else
-      throw InputError(fmt::format("error: --loops: '{}' is not a formulation; use identities, circles or implicit, one "
-                                   "per loop (comma-separated)",
-                                   w));
+    else r.push_back(LoopMethod::Implicit);  // the validator let nothing else through
   }
   if (r.size() == 1 && n > 1) r.assign(n, r[0]);
   return r;
+}
+
+/// --loops: each comma-separated entry a formulation.
+CLI::Validator formulation_list() {
+  return CLI::Validator(
+      [](std::string& v) -> std::string {
+        for (const std::string& w : split_list(v))
+          if (w != "identities" && w != "circles" && w != "implicit")
+            return fmt::format("'{}' is not a formulation; use identities, circles or implicit, one per loop "
+                               "(comma-separated)",
+                               w);
+        return "";
+      },
+      "", "formulations");
 }
 
 json ops_json(const OpCount& c) {
@@ -72,12 +82,29 @@ std::string methods_text(const std::vector<LoopMethod>& m) {
 
 }  // namespace
 
+CLI::App* add_codegen_command(CLI::App& app, CodegenArgs& cg) {
+  CLI::App* gen = app.add_subcommand(
+      "codegen", "Generate code for the minimal-parameter model: feedforward tau = Y_b xb, regressor Y_b, M, c, g, "
+                 "passive kinematics and the standard-to-base map, as C99, IEC 61131-3 Structured Text or Octave");
+  gen->add_option("ROBOT", cg.file, "description file (YAML, see docs/format.md)")->required();
+  gen->add_option("--lang", cg.lang, "c (header + source per function), st (FUNCTION_BLOCK per function), octave "
+                                     "(function file per function) or all (default c)")
+      ->check(one_of({"c", "st", "octave", "all"}, "target"));
+  gen->add_option("--out", cg.out, "directory for the files (created when missing)")->required();
+  gen->add_option("--name", cg.name, "prefix of the generated names (default: the file's base name)");
+  gen->add_flag("--real32", cg.real32, "single precision (float / REAL) instead of double / LREAL");
+  gen->add_option("--loops", cg.loops, "formulation per loop: identities, circles or implicit, comma-separated (one "
+                                       "value for all loops); default: for each function the cheapest")
+      ->check(formulation_list());
+  gen->add_flag("--force", cg.force, "overwrite files that loopdyn did not generate (its own are always regenerated)");
+  gen->add_flag("--json", cg.as_json, "machine-readable output (op counts under 'ops')");
+  return gen;
+}
+
 int run_codegen(const CodegenArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<std::string> langs;
-  if (a.lang == "all") langs = {"c", "st", "octave"};
-  else if (a.lang == "c" || a.lang == "st" || a.lang == "octave") langs = {a.lang};
-  else throw InputError(fmt::format("error: --lang: '{}' is not a target; use c, st, octave or all", a.lang));
+  const std::vector<std::string> langs =
+      a.lang == "all" ? std::vector<std::string>{"c", "st", "octave"} : std::vector<std::string>{a.lang};
   if (a.real32 && a.lang == "octave")
     throw InputError("error: --real32 applies to C and Structured Text; Octave computes in double");
   const std::string id = a.name.empty() ? default_id(a.file) : a.name;
@@ -90,6 +117,16 @@ int run_codegen(const CodegenArgs& a) {
   if (!options.loops.empty() && options.loops.size() != model.loops.size())
     throw InputError(fmt::format("error: --loops: {} formulations given, {} has {} loops", options.loops.size(),
                                  a.file, model.loops.size()));
+  for (size_t i = 0; i < options.loops.size(); ++i) {
+    const Loop& l = model.loops[i];
+    if (options.loops[i] == LoopMethod::Identities && model.has_explicit && l.plan.kind != ExplicitPlan::Kind::Parallelogram)
+      throw InputError(fmt::format("error: loop {} is not a parallelogram: it has no identities; use circles or implicit",
+                                   i + 1));
+    if (options.loops[i] == LoopMethod::Implicit && model.has_explicit && (!l.planar || l.solves.size() != 3))
+      throw InputError(fmt::format("error: loop {}: the implicit formulation is generated for planar loops with three "
+                                   "passive joints only; use identities or circles",
+                                   i + 1));
+  }
   const GeneratedCode g = generate_code(model, options);
 
   // files to write, checked before anything is written

@@ -4,12 +4,17 @@
 
 #include <string>
 
+#include <CLI/CLI.hpp>
+
 namespace loopdyn::cli {
 
 struct CodegenArgs {
   std::string file, lang = "c", out, name, loops;
   bool real32 = false, force = false, as_json = false;
 };
+
+/// Adds `loopdyn codegen` to `app`; its options fill `args`.
+CLI::App* add_codegen_command(CLI::App& app, CodegenArgs& args);
 
 /// Generates and writes the files; returns the exit code (throws InputError / NumericalError).
 int run_codegen(const CodegenArgs& args);

@@ -13,8 +13,9 @@
 #include <nlohmann/json.hpp>
 
 #include "assume_option.hpp"
+#include "compiled_timer.hpp"
+#include "cli_common.hpp"
 #include "html_report.hpp"
-#include "report.hpp"
 #include "loopdyn/build/load_model.hpp"
 #include "loopdyn/assumptions/assumptions.hpp"
 #include "loopdyn/study/compare.hpp"
@@ -46,13 +47,51 @@ json trajectory_json(const study::Trajectory& t) {
           {"duration", t.t.empty() ? 0.0 : t.t.back() - t.t.front()}};
 }
 
+/// --samples: 1 to 1000000 (the message names the option itself).
+CLI::Validator sample_count() {
+  return CLI::Validator(
+      [](std::string& v) -> std::string {
+        try {
+          size_t used = 0;
+          const long n = std::stol(v, &used);
+          if (used != v.size()) return "";  // CLI11's conversion says what is wrong
+          if (n < 1) return fmt::format("--samples {}: need at least 1", n);
+          if (n > 1000000) return fmt::format("--samples {}: at most 1000000", n);
+        } catch (const std::exception&) {
+        }
+        return "";
+      },
+      "", "sample count");
+}
+
 }  // namespace
 
+CLI::App* add_compare_command(CLI::App& app, CompareArgs& cmp) {
+  CLI::App* compare = app.add_subcommand(
+      "compare", "Compare simplifying assumptions (assume: in the description): base parameters, cost of the generated "
+                 "feedforward, model error and sensitivity to parameter uncertainty (Monte Carlo)");
+  compare->add_option("ROBOT", cmp.file, "description file (YAML, see docs/format.md)")->required();
+  compare->add_option("--variants", cmp.variants, "comma-separated: full, thin-plates, slender-rods, point-masses, "
+                                                   "massless-rods, symmetric, com-on-axis, or kinds joined by '+' "
+                                                   "(default: full and every kind the file declares)");
+  compare->add_option("--assume", cmp.assume, "more declarations FRAME:KIND (KIND symmetric, massless_rod, point_mass, "
+                                             "com_on_axis=x|y|z), comma-separated or repeated");
+  compare->add_option("--samples", cmp.samples, "Monte Carlo samples (default 1000)")->check(sample_count());
+  compare->add_option("--seed", cmp.seed, "seed of the Fourier trajectory, perturbations and noise (default 1)");
+  compare->add_option("--payload-mass", cmp.payload_mass, "payload carried at the flange during the study, kg (default 0)")
+      ->check(not_negative("--payload-mass must not be negative"));
+  compare->add_option("--payload-offset", cmp.payload_offset, "its centre of mass below the flange origin, m (default 0.3)");
+  compare->add_option("--noise", cmp.noise, "torque noise, std. deviation as a fraction of each joint's RMS torque "
+                                           "(default 0.01)")
+      ->check(not_negative("--noise must not be negative"));
+  compare->add_option("--report", cmp.report, "write an HTML report with SVG plots into this directory");
+  compare->add_flag("--force", cmp.force, "let --report overwrite files loopdyn did not write");
+  compare->add_flag("--no-timing", cmp.no_timing, "do not compile and time the generated feedforwards");
+  compare->add_flag("--json", cmp.as_json, "machine-readable output");
+  return compare;
+}
+
 int run_compare(const CompareArgs& a) {
-  if (a.samples < 1) throw InputError(fmt::format("error: --samples {}: need at least 1", a.samples));
-  if (a.samples > 1000000) throw InputError(fmt::format("error: --samples {}: at most 1000000", a.samples));
-  if (!(a.noise >= 0)) throw InputError("error: --noise must not be negative");
-  if (!(a.payload_mass >= 0)) throw InputError("error: --payload-mass must not be negative");
   Model model = load_model(a.file);
   for (const std::string& s : a.assume) {
     for (const std::string& one : split(s)) {
@@ -73,6 +112,7 @@ int run_compare(const CompareArgs& a) {
   o.payload_offset = a.payload_offset;
   o.noise = a.noise;
   o.time_calls = !a.no_timing;
+  o.time_feedforward = time_compiled;
   const bool bar = ::isatty(fileno(stderr)) != 0;
   o.progress = [&](int done, int total) {
     if (!bar) return;
@@ -90,7 +130,8 @@ int run_compare(const CompareArgs& a) {
   if (o.payload_mass > 0 && model.payload)
     throw InputError("error: --payload-mass: the description already has a payload; remove one of them");
   check_variants_declared(model, o.variants);
-  const study::CompareResult r = study::compare_variants(model, o);
+  study::CompareResult r = study::compare_variants(model, o);
+  if (a.no_timing) r.timing_note = "not measured (--no-timing)";
   std::vector<std::string> written;
   if (!a.report.empty()) written = write_html_report(r, a.report, a.force);
 

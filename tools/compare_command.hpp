@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 namespace loopdyn::cli {
 
 struct CompareArgs {
@@ -16,6 +18,9 @@ struct CompareArgs {
   double payload_mass = 0, payload_offset = 0.3, noise = 0.01;
   bool no_timing = false, force = false, as_json = false;
 };
+
+/// Adds `loopdyn compare` to `app`; its options fill `args`.
+CLI::App* add_compare_command(CLI::App& app, CompareArgs& args);
 
 /// Runs the study and prints it; returns the exit code (throws InputError / NumericalError).
 int run_compare(const CompareArgs& args);

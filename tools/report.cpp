@@ -286,13 +286,4 @@ nlohmann::json check_json(const Model& m, const ExplicitOptions& eo) {
   return j;
 }
 
-std::vector<std::string> split_list(const std::string& text) {
-  std::vector<std::string> parts(1);
-  for (char ch : text) {
-    if (ch == ',') parts.emplace_back();
-    else if (ch != ' ') parts.back() += ch;
-  }
-  return parts;
-}
-
 }  // namespace loopdyn::cli

@@ -23,10 +23,6 @@ std::string loop_joints(const Model& model, const Loop& loop);
 std::string loop_class_name(const Loop& loop);
 std::string explicit_description(const Model& model, const Loop& loop, const ExplicitOptions& options = {});
 
-/// "a, b,c" -> {"a", "b", "c"}: comma-separated command-line lists, spaces dropped, empty entries
-/// kept (so that "1,,2" counts three values).
-std::vector<std::string> split_list(const std::string& text);
-
 /// 4x4 homogeneous matrix, row-major.
 std::vector<double> row_major(const Pose<double>& T);
 

@@ -138,12 +138,12 @@ ExplicitPlan triangle_plan(const BuildContext& ctx, const Loop& L, const std::ve
 /// The explicit solution at the reference reproduces the reference (a self-check of the plans).
 void check_plans_at_reference(const Model& m, const ExplicitOptions& options) {
   const std::vector<double> q1(m.q_ref.begin(), m.q_ref.begin() + m.n_active);
-  const auto st = solve_explicit(m, q1, ExplicitMode::DE, nullptr, options);
+  const auto st = solve_explicit(m, q1, ExplicitMode::DE, {}, options);
   for (int c = m.n_active; c < m.n(); ++c)
-    if (std::abs(st[c].x - m.q_ref[c]) > 1e-8)
-      throw std::logic_error(fmt::format("explicit solution ({}) misses the reference at {}: {} vs {}",
-                                         options.parallelogram_identities ? "identities" : "circles", m.coord_name[c],
-                                         st[c].x, m.q_ref[c]));
+    LOOPDYN_ASSERT(std::abs(st[c].x - m.q_ref[c]) <= 1e-8,
+                   fmt::format("the explicit solution ({}) misses the reference at {}: {} vs {}",
+                               options.parallelogram_identities ? "identities" : "circles", m.coord_name[c], st[c].x,
+                               m.q_ref[c]));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "loopdyn/codegen/program.hpp"
+#include "loopdyn/model/errors.hpp"
 
 namespace loopdyn::codegen {
 
@@ -152,13 +153,13 @@ struct Printer {
       case Op::Cos: return fn("cos") + "(" + ref(n.a, true) + ")";
       case Op::Sqrt: return fn("sqrt") + "(" + ref(n.a, true) + ")";
       case Op::Atan2:
-        if (t == Target::ST) throw std::logic_error("atan2 is a statement in ST");
+        LOOPDYN_ASSERT(t != Target::ST, "atan2 is a statement in ST, not an expression");
         return fn("atan2") + "(" + ref(n.a, true) + ", " + ref(n.b, true) + ")";
       case Op::Sign:
-        if (t == Target::ST) throw std::logic_error("sign is a statement in ST");
+        LOOPDYN_ASSERT(t != Target::ST, "sign is a statement in ST, not an expression");
         if (t == Target::Octave) return "sign(" + ref(n.a, true) + ")";
         return fmt::format("({})(({} > 0) - ({} < 0))", real32 ? "float" : "double", ref(n.a, true), ref(n.a, true));
-      default: throw std::logic_error("not an operation");
+      default: assertion_failed(__FILE__, __LINE__, "op", "not an operation");
     }
   }
 

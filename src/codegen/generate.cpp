@@ -200,12 +200,13 @@ GeneratedCode generate_code(const Model& model, const CodegenOptions& options) {
                                  model.loops.size()));
   for (size_t i = 0; i < options.loops.size(); ++i)
     if (options.loops[i] == LoopMethod::Identities && model.loops[i].plan.kind != ExplicitPlan::Kind::Parallelogram)
-      throw InputError(fmt::format("error: loop {} is not a parallelogram: it has no identities; use circles or implicit",
+      throw InputError(fmt::format("error: loop {} is not a parallelogram: it has no identities "
+                                   "(LoopMethod::Identities); use LoopMethod::Circles or LoopMethod::Implicit",
                                    i + 1));
     else if (options.loops[i] != LoopMethod::Identities &&
              explicit_plan(model.loops[i], ExplicitOptions{false}).kind == ExplicitPlan::Kind::None)
-      throw InputError(fmt::format("error: loop {} has no circle-intersection form ({}); use identities", i + 1,
-                                   model.loops[i].circle_plan.reason));
+      throw InputError(fmt::format("error: loop {} has no circle-intersection form ({}); use LoopMethod::Identities",
+                                   i + 1, model.loops[i].circle_plan.reason));
 
   GeneratedCode out;
   out.base = options.base ? *options.base : symbolic_base_parameters(model, GravityCase::File);

@@ -133,7 +133,7 @@ void Tracer::implicit_rates(const Loop& loop, const CoordState<Sym>& st, Channel
   const std::vector<int>& u = loop.solves;
   if (!loop.planar || u.size() != 3)
     throw InputError(fmt::format("error: loop {}: the implicit formulation is generated for planar loops with three "
-                                 "passive joints only; use identities or circles",
+                                 "passive joints only; use LoopMethod::Identities or LoopMethod::Circles",
                                  loop.index + 1));
   // J_u (3 x 3) column by column: d1 = e_u
   Sym A[3][3];

@@ -171,7 +171,7 @@ class Reader {
   }
 
   void add_constant(const Constant& c, const ConstantSymbol& s) {
-    if (table_.count(c.name)) throw std::logic_error("duplicate");
+    LOOPDYN_ASSERT(!table_.count(c.name), "constant '" + c.name + "' added twice (checked by the caller)");
     table_[c.name] = s.symbol;
     values_.append(s.symbol == c.value);
   }

@@ -11,39 +11,33 @@
 
 namespace loopdyn {
 
-const char* method_name(KinematicsMethod m) {
-  switch (m) {
-    case KinematicsMethod::TE: return "te";
-    case KinematicsMethod::DE: return "de";
-    default: return "ic";
-  }
-}
-
-ClosedState closed_state(const Model& model, const std::vector<double>& q1, const std::vector<double>& qd1,
-                         const std::vector<double>& qdd1, KinematicsMethod method, const std::vector<double>* previous,
+ClosedState closed_state(const Model& model, std::span<const double> q1, std::span<const double> qd1,
+                         std::span<const double> qdd1, KinematicsMethod method, std::span<const double> previous,
                          const ExplicitOptions& options) {
   const int n1 = model.n_active, n = model.n();
+  check_size("closed_state", "q1", q1.size(), static_cast<size_t>(n1), "active coordinates");
+  check_size("closed_state", "qd1", qd1.size(), static_cast<size_t>(n1), "active coordinates");
+  check_size("closed_state", "qdd1", qdd1.size(), static_cast<size_t>(n1), "active coordinates");
+  check_size("closed_state", "previous", previous.size(), static_cast<size_t>(n), "coordinates", true);
   ClosedState s;
   s.W = Eigen::MatrixXd::Zero(n, n1);
   if (method == KinematicsMethod::IC) {
     s.q = assemble(model, q1, previous);
-    const Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(qd1.data(), n1);
-    const Eigen::VectorXd a = Eigen::Map<const Eigen::VectorXd>(qdd1.data(), n1);
-    const ImplicitRates r = implicit_rates(model, s.q, &v, &a);
+    const ImplicitRates r = implicit_rates(model, s.q, qd1, qdd1);
     s.W.topRows(n1).setIdentity();
     s.W.bottomRows(model.n_passive) = r.B;
     s.Wd_qd1 = Eigen::VectorXd::Zero(n);
     s.Wd_qd1.tail(model.n_passive) = r.bias;
   } else {
     const ExplicitMode mode = method == KinematicsMethod::TE ? ExplicitMode::TE : ExplicitMode::DE;
-    const ExplicitSolution e = explicit_solution(model, q1, mode, &qd1, &qdd1, previous, options);
+    const ExplicitSolution e = explicit_solution(model, q1, qd1, qdd1, mode, options, previous);
     s.q = e.q;
     // W column k: the rate of all coordinates for qd1 = e_k (first-order jets)
     std::vector<double> ek(static_cast<size_t>(n1), 0.0), zero(static_cast<size_t>(n1), 0.0);
     for (int k = 0; k < n1; ++k) {
       ek.assign(static_cast<size_t>(n1), 0.0);
       ek[k] = 1;
-      const ExplicitSolution ck = explicit_solution(model, q1, mode, &ek, &zero, &e.q, options);
+      const ExplicitSolution ck = explicit_solution(model, q1, ek, zero, mode, options, e.q);
       for (int i = 0; i < n; ++i) s.W(i, k) = ck.qd[i];
     }
     // Wdot qd1 = qdd - W qdd1 (the jets of the first solve already carry qdd)
@@ -66,25 +60,39 @@ namespace {
 
 Eigen::VectorXd tree_tau(const Model& model, const std::vector<double>& Xb, const std::vector<double>& q,
                          const std::vector<double>& qd, const std::vector<double>& qdd, const Vec3<double>& g) {
-  const auto tau = tree_rnea(model, Xb, state_from_coordinates(model, q), qd, qdd, g);
+  const auto tau = tree_rnea(model, Xb, state_from_coordinates<double>(model, q), qd, qdd, g);
   return Eigen::Map<const Eigen::VectorXd>(tau.data(), static_cast<Eigen::Index>(tau.size()));
 }
 
-std::vector<double> body_part(const Model& model, const Eigen::VectorXd& X) {
+std::vector<double> body_part(const char* function, const Model& model, const Eigen::VectorXd& X) {
   const auto nb = static_cast<Eigen::Index>(10 * model.bodies.size());
-  if (X.size() != nb + 3 * static_cast<Eigen::Index>(model.drives.size()))
-    throw std::invalid_argument(fmt::format("parameter vector has {} entries, the model needs {}", X.size(),
-                                            nb + 3 * static_cast<Eigen::Index>(model.drives.size())));
+  check_size(function, "X", static_cast<size_t>(X.size()), static_cast<size_t>(standard_parameter_count(model)),
+             "standard parameters");
   return std::vector<double>(X.data(), X.data() + nb);
 }
 
 double sign(double x) { return x > 0 ? 1.0 : (x < 0 ? -1.0 : 0.0); }
 
+/// The closed state fits the model (a ClosedState from closed_state of the same model).
+void check_state(const char* function, const Model& model, const ClosedState& s) {
+  const auto n = static_cast<size_t>(model.n());
+  check_size(function, "s.q", s.q.size(), n, "coordinates");
+  check_size(function, "s.qd", s.qd.size(), n, "coordinates");
+  check_size(function, "s.qdd", s.qdd.size(), n, "coordinates");
+  if (s.W.rows() != model.n() || s.W.cols() != model.n_active)
+    throw std::invalid_argument(fmt::format("{}: s.W is {} x {}, the model needs {} x {} (coordinates x active "
+                                            "coordinates)",
+                                            function, s.W.rows(), s.W.cols(), model.n(), model.n_active));
+}
+
 }  // namespace
 
 Eigen::VectorXd inverse_dynamics(const Model& model, const Eigen::VectorXd& X, const ClosedState& s,
-                                 const std::vector<double>& qd1, const std::vector<double>& qdd1) {
-  const std::vector<double> Xb = body_part(model, X);
+                                 std::span<const double> qd1, std::span<const double> qdd1) {
+  check_state("inverse_dynamics", model, s);
+  check_size("inverse_dynamics", "qd1", qd1.size(), static_cast<size_t>(model.n_active), "active coordinates");
+  check_size("inverse_dynamics", "qdd1", qdd1.size(), static_cast<size_t>(model.n_active), "active coordinates");
+  const std::vector<double> Xb = body_part("inverse_dynamics", model, X);
   Eigen::VectorXd tau = s.W.transpose() * tree_tau(model, Xb, s.q, s.qd, s.qdd, model.gravity);
   const auto nb = static_cast<Eigen::Index>(10 * model.bodies.size());
   for (size_t d = 0; d < model.drives.size(); ++d) {
@@ -95,9 +103,12 @@ Eigen::VectorXd inverse_dynamics(const Model& model, const Eigen::VectorXd& X, c
   return tau;
 }
 
-TreeTerms tree_terms(const Model& model, const Eigen::VectorXd& X, const std::vector<double>& q,
-                     const std::vector<double>& qd) {
-  const std::vector<double> Xb = body_part(model, X);
+TreeTerms tree_terms(const Model& model, const Eigen::VectorXd& X, std::span<const double> q_in,
+                     std::span<const double> qd_in) {
+  check_size("tree_terms", "q", q_in.size(), static_cast<size_t>(model.n()), "coordinates");
+  check_size("tree_terms", "qd", qd_in.size(), static_cast<size_t>(model.n()), "coordinates");
+  const std::vector<double> Xb = body_part("tree_terms", model, X);
+  const std::vector<double> q(q_in.begin(), q_in.end()), qd(qd_in.begin(), qd_in.end());
   const int n = model.n();
   const std::vector<double> zero(static_cast<size_t>(n), 0.0);
   const Vec3<double> nog{0, 0, 0};
@@ -116,7 +127,11 @@ TreeTerms tree_terms(const Model& model, const Eigen::VectorXd& X, const std::ve
 }
 
 DynamicsTerms dynamics_terms(const Model& model, const Eigen::VectorXd& X, const ClosedState& s,
-                             const std::vector<double>& qd1) {
+                             std::span<const double> qd1) {
+  check_state("dynamics_terms", model, s);
+  check_size("dynamics_terms", "qd1", qd1.size(), static_cast<size_t>(model.n_active), "active coordinates");
+  check_size("dynamics_terms", "X", static_cast<size_t>(X.size()), static_cast<size_t>(standard_parameter_count(model)),
+             "standard parameters");
   const int n = model.n();
   const TreeTerms o = tree_terms(model, X, s.q, s.qd);
   DynamicsTerms t;
@@ -135,9 +150,12 @@ DynamicsTerms dynamics_terms(const Model& model, const Eigen::VectorXd& X, const
   return t;
 }
 
-Eigen::MatrixXd regressor(const Model& model, const ClosedState& s, const std::vector<double>& qd1,
-                          const std::vector<double>& qdd1) {
-  const auto Yo = tree_regressor(model, state_from_coordinates(model, s.q), s.qd, s.qdd, model.gravity);
+Eigen::MatrixXd regressor(const Model& model, const ClosedState& s, std::span<const double> qd1,
+                          std::span<const double> qdd1) {
+  check_state("regressor", model, s);
+  check_size("regressor", "qd1", qd1.size(), static_cast<size_t>(model.n_active), "active coordinates");
+  check_size("regressor", "qdd1", qdd1.size(), static_cast<size_t>(model.n_active), "active coordinates");
+  const auto Yo = tree_regressor(model, state_from_coordinates<double>(model, s.q), s.qd, s.qdd, model.gravity);
   const int n = model.n(), n1 = model.n_active;
   const auto nb = static_cast<Eigen::Index>(10 * model.bodies.size());
   Eigen::MatrixXd Yt(n, nb);
@@ -155,10 +173,13 @@ Eigen::MatrixXd regressor(const Model& model, const ClosedState& s, const std::v
   return Y;
 }
 
-EnergyRegressor energy_regressor(const Model& model, const std::vector<double>& q, const std::vector<double>& qd) {
+EnergyRegressor energy_regressor(const Model& model, std::span<const double> q_in, std::span<const double> qd_in) {
+  check_size("energy_regressor", "q", q_in.size(), static_cast<size_t>(model.n()), "coordinates");
+  check_size("energy_regressor", "qd", qd_in.size(), static_cast<size_t>(model.n()), "coordinates");
+  const std::vector<double> q(q_in.begin(), q_in.end()), qd(qd_in.begin(), qd_in.end());
   const std::vector<double> zero(q.size(), 0.0);
   const Vec3<double> nog{0, 0, 0};
-  const auto mo = tree_motion(model, state_from_coordinates(model, q), qd, zero, nog);
+  const auto mo = tree_motion(model, state_from_coordinates<double>(model, q), qd, zero, nog);
   const auto T0 = forward_kinematics(model, q);
   const auto nb = static_cast<Eigen::Index>(10 * model.bodies.size());
   const auto p = nb + 3 * static_cast<Eigen::Index>(model.drives.size());
@@ -179,7 +200,9 @@ EnergyRegressor energy_regressor(const Model& model, const std::vector<double>& 
   return h;
 }
 
-Energy energy(const Model& model, const Eigen::VectorXd& X, const std::vector<double>& q, const std::vector<double>& qd) {
+Energy energy(const Model& model, const Eigen::VectorXd& X, std::span<const double> q, std::span<const double> qd) {
+  check_size("energy", "X", static_cast<size_t>(X.size()), static_cast<size_t>(standard_parameter_count(model)),
+             "standard parameters");
   const EnergyRegressor h = energy_regressor(model, q, qd);
   Energy e{h.kinetic.dot(X), h.potential.dot(X)};
   const auto nb = static_cast<Eigen::Index>(10 * model.bodies.size());
@@ -191,7 +214,9 @@ Energy energy(const Model& model, const Eigen::VectorXd& X, const std::vector<do
 }
 
 Eigen::VectorXd forward_dynamics(const Model& model, const Eigen::VectorXd& X, const ClosedState& s,
-                                 const std::vector<double>& qd1, const Eigen::VectorXd& tau1) {
+                                 std::span<const double> qd1, const Eigen::VectorXd& tau1) {
+  check_size("forward_dynamics", "tau1", static_cast<size_t>(tau1.size()), static_cast<size_t>(model.n_active),
+             "active coordinates");
   const DynamicsTerms t = dynamics_terms(model, X, s, qd1);
   const Eigen::LLT<Eigen::MatrixXd> llt(t.M);
   if (llt.info() != Eigen::Success)

@@ -64,11 +64,17 @@ std::optional<Eigen::MatrixXd> range_basis(const Model& model, const std::vector
 
 }  // namespace
 
-int passive_jacobian_sign(const Model& model, const std::vector<double>& q) { return projected_sign(model, q, nullptr); }
+int passive_jacobian_sign(const Model& model, std::span<const double> q) {
+  check_size("passive_jacobian_sign", "q", q.size(), static_cast<size_t>(model.n()), "coordinates");
+  return projected_sign(model, std::vector<double>(q.begin(), q.end()), nullptr);
+}
 
-std::vector<double> newton_passive(const Model& model, const std::vector<double>& q1, std::vector<double> q,
+std::vector<double> newton_passive(const Model& model, std::span<const double> q1, std::span<const double> q_start,
                                    NewtonReport* report) {
   const int n1 = model.n_active, n2 = model.n_passive;
+  check_size("newton_passive", "q1", q1.size(), static_cast<size_t>(n1), "active coordinates");
+  check_size("newton_passive", "q_start", q_start.size(), static_cast<size_t>(model.n()), "coordinates");
+  std::vector<double> q(q_start.begin(), q_start.end());
   for (int i = 0; i < n1; ++i) q[i] = q1[i];
   if (n2 == 0) return q;
   const std::vector<double> start = q;
@@ -106,7 +112,8 @@ std::vector<double> newton_passive(const Model& model, const std::vector<double>
         "error: loop {} (frame {} closes frame {}) cannot close at q1 = ({}): residual {:.3g} after {} Newton "
         "iterations; this pose is outside the loop's workspace (or beyond a singular pose). Choose active values "
         "within the limits",
-        loop->index + 1, loop->closing, loop->target, format_vector(q1, static_cast<size_t>(n1)), r, it));
+        loop->index + 1, loop->closing, loop->target,
+        format_vector(std::vector<double>(q1.begin(), q1.end()), static_cast<size_t>(n1)), r, it));
   }
   // revolute passives: the representative nearest the start (Newton may step across 2 pi)
   for (int i = n1; i < n1 + n2; ++i)
@@ -114,10 +121,14 @@ std::vector<double> newton_passive(const Model& model, const std::vector<double>
   return q;
 }
 
-std::vector<double> assemble(const Model& model, const std::vector<double>& q1, const std::vector<double>* q_from,
+std::vector<double> assemble(const Model& model, std::span<const double> q1_in, std::span<const double> q_from,
                              double max_step, NewtonReport* report) {
   const int n1 = model.n_active;
-  std::vector<double> q = q_from ? *q_from : model.q_ref;
+  check_size("assemble", "q1", q1_in.size(), static_cast<size_t>(n1), "active coordinates");
+  check_size("assemble", "q_from", q_from.size(), static_cast<size_t>(model.n()), "coordinates", true);
+  if (!(max_step > 0)) throw std::invalid_argument(fmt::format("assemble: max_step {} must be positive", max_step));
+  const std::vector<double> q1(q1_in.begin(), q1_in.end());
+  std::vector<double> q = q_from.empty() ? model.q_ref : std::vector<double>(q_from.begin(), q_from.end());
   double dist = 0;
   for (int i = 0; i < n1; ++i) dist = std::max(dist, std::abs(q1[i] - q[i]));
   const int steps = std::max(1, static_cast<int>(std::ceil(dist / max_step)));

@@ -39,29 +39,51 @@ std::vector<std::string> model_warnings(const Model& model, const ExplicitOption
   return w;
 }
 
-ExplicitSolution explicit_solution(const Model& model, const std::vector<double>& q1, ExplicitMode mode,
-                                   const std::vector<double>* qd1, const std::vector<double>* qdd1,
-                                   const std::vector<double>* hint, const ExplicitOptions& options) {
+namespace {
+
+ExplicitSolution solution(const Model& model, std::span<const double> q1, std::span<const double> qd1,
+                          std::span<const double> qdd1, ExplicitMode mode, const ExplicitOptions& options,
+                          std::span<const double> hint) {
   using J2d = Jet2<double>;
   const int n1 = model.n_active, n = model.n();
-  const std::vector<double>& h = hint ? *hint : model.q_ref;
+  const std::span<const double> h = hint.empty() ? std::span<const double>(model.q_ref) : hint;
+  const bool rates = !qd1.empty(), accelerations = !qdd1.empty();
   std::vector<J2d> q1j(static_cast<size_t>(n1));
-  for (int i = 0; i < n1; ++i)
-    q1j[i] = J2d(q1[i], qd1 ? (*qd1)[i] : 0.0, qdd1 ? (*qdd1)[i] : 0.0);
-  const CoordState<J2d> st = solve_explicit(model, q1j, mode, &h, options);
+  for (int i = 0; i < n1; ++i) q1j[i] = J2d(q1[i], rates ? qd1[i] : 0.0, accelerations ? qdd1[i] : 0.0);
+  const CoordState<J2d> st = solve_explicit(model, q1j, mode, h, options);
   ExplicitSolution r;
   r.q.resize(n);
-  if (qd1) r.qd.resize(n);
-  if (qdd1) r.qdd.resize(n);
+  if (rates) r.qd.resize(n);
+  if (accelerations) r.qdd.resize(n);
   for (int i = 0; i < n; ++i) {
     J2d x = st[i].x;
     if (i >= n1 && model.is_revolute(i) && mode == ExplicitMode::TE)
       x = detail::unwrap_to(atan2(st[i].s, st[i].c), h[static_cast<size_t>(i)]);  // angle of the TE (cos, sin)
     r.q[i] = x.v;
-    if (qd1) r.qd[i] = x.d1;
-    if (qdd1) r.qdd[i] = x.d2;
+    if (rates) r.qd[i] = x.d1;
+    if (accelerations) r.qdd[i] = x.d2;
   }
   return r;
+}
+
+}  // namespace
+
+ExplicitSolution explicit_solution(const Model& model, std::span<const double> q1, ExplicitMode mode,
+                                   const ExplicitOptions& options, std::span<const double> hint) {
+  check_size("explicit_solution", "q1", q1.size(), static_cast<size_t>(model.n_active), "active coordinates");
+  check_size("explicit_solution", "hint", hint.size(), static_cast<size_t>(model.n()), "coordinates", true);
+  return solution(model, q1, {}, {}, mode, options, hint);
+}
+
+ExplicitSolution explicit_solution(const Model& model, std::span<const double> q1, std::span<const double> qd1,
+                                   std::span<const double> qdd1, ExplicitMode mode, const ExplicitOptions& options,
+                                   std::span<const double> hint) {
+  const auto n1 = static_cast<size_t>(model.n_active);
+  check_size("explicit_solution", "q1", q1.size(), n1, "active coordinates");
+  check_size("explicit_solution", "qd1", qd1.size(), n1, "active coordinates");
+  check_size("explicit_solution", "qdd1", qdd1.size(), n1, "active coordinates", true);
+  check_size("explicit_solution", "hint", hint.size(), static_cast<size_t>(model.n()), "coordinates", true);
+  return solution(model, q1, qd1, qdd1, mode, options, hint);
 }
 
 }  // namespace loopdyn

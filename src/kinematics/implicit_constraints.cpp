@@ -8,13 +8,24 @@
 
 namespace loopdyn {
 
-Eigen::VectorXd constraint_residual(const Model& model, const std::vector<double>& q) {
-  const auto h = constraint_residual(model, state_from_coordinates(model, q));
+CoordState<double> state_from_coordinates(const Model& model, std::span<const double> q) {
+  check_size("state_from_coordinates", "q", q.size(), static_cast<size_t>(model.n()), "coordinates");
+  return state_from_coordinates(model, std::vector<double>(q.begin(), q.end()));
+}
+
+std::vector<Pose<double>> forward_kinematics(const Model& model, std::span<const double> q) {
+  check_size("forward_kinematics", "q", q.size(), static_cast<size_t>(model.n()), "coordinates");
+  return forward_kinematics(model, state_from_coordinates(model, std::vector<double>(q.begin(), q.end())));
+}
+
+Eigen::VectorXd constraint_residual(const Model& model, std::span<const double> q) {
+  check_size("constraint_residual", "q", q.size(), static_cast<size_t>(model.n()), "coordinates");
+  const auto h = constraint_residual(model, state_from_coordinates(model, std::vector<double>(q.begin(), q.end())));
   return Eigen::Map<const Eigen::VectorXd>(h.data(), static_cast<Eigen::Index>(h.size()));
 }
 
 double loop_closure_error(const Model& model, const Loop& loop, const std::vector<Pose<double>>& T0) {
-  (void)model;
+  check_size("loop_closure_error", "T0", T0.size(), model.frames.size(), "frames");
   const Pose<double> Ta = T0[loop.closing], Tb = T0[loop.target];
   const Vec3<double> dp = Ta.p - Tb.p;
   const Mat3<double> Re = Tb.R.transpose() * Ta.R;
@@ -30,7 +41,8 @@ Vec3<double> to_anc(const Mat3<double>& Rt, const Vec3<double>& v) { return Rt *
 
 }  // namespace
 
-Eigen::MatrixXd constraint_jacobian(const Model& model, const std::vector<double>& q) {
+Eigen::MatrixXd constraint_jacobian(const Model& model, std::span<const double> q) {
+  check_size("constraint_jacobian", "q", q.size(), static_cast<size_t>(model.n()), "coordinates");
   const auto T0 = forward_kinematics(model, q);
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(model.n_constraint_eq, model.n());
   int row = 0;
@@ -80,7 +92,9 @@ Eigen::MatrixXd constraint_jacobian(const Model& model, const std::vector<double
   return J;
 }
 
-Eigen::VectorXd constraint_bias(const Model& model, const std::vector<double>& q, const std::vector<double>& qd) {
+Eigen::VectorXd constraint_bias(const Model& model, std::span<const double> q, std::span<const double> qd) {
+  check_size("constraint_bias", "q", q.size(), static_cast<size_t>(model.n()), "coordinates");
+  check_size("constraint_bias", "qd", qd.size(), static_cast<size_t>(model.n()), "coordinates");
   using J2d = Jet2<double>;
   std::vector<J2d> qj(q.size());
   for (size_t i = 0; i < q.size(); ++i) qj[i] = J2d(q[i], qd[i], 0.0);
@@ -90,7 +104,8 @@ Eigen::VectorXd constraint_bias(const Model& model, const std::vector<double>& q
   return b;
 }
 
-std::string most_singular_loop(const Model& model, const std::vector<double>& q) {
+std::string most_singular_loop(const Model& model, std::span<const double> q) {
+  check_size("most_singular_loop", "q", q.size(), static_cast<size_t>(model.n()), "coordinates");
   const Eigen::MatrixXd J2 = constraint_jacobian(model, q).rightCols(model.n_passive);
   const int n1 = model.n_active;
   std::string where;
@@ -115,9 +130,18 @@ std::string most_singular_loop(const Model& model, const std::vector<double>& q)
   return where;
 }
 
-ImplicitRates implicit_rates(const Model& model, const std::vector<double>& q, const Eigen::VectorXd* qd1,
-                             const Eigen::VectorXd* qdd1) {
+ImplicitRates implicit_rates(const Model& model, std::span<const double> q, std::span<const double> qd1_in,
+                             std::span<const double> qdd1_in) {
   const int n1 = model.n_active, n2 = model.n_passive;
+  check_size("implicit_rates", "q", q.size(), static_cast<size_t>(model.n()), "coordinates");
+  check_size("implicit_rates", "qd1", qd1_in.size(), static_cast<size_t>(n1), "active coordinates", true);
+  check_size("implicit_rates", "qdd1", qdd1_in.size(), static_cast<size_t>(n1), "active coordinates", true);
+  if (qd1_in.empty() && !qdd1_in.empty())
+    throw std::invalid_argument("implicit_rates: qdd1 is given without qd1 (the passive accelerations need both)");
+  const Eigen::Map<const Eigen::VectorXd> qd1v(qd1_in.data(), static_cast<Eigen::Index>(qd1_in.size()));
+  const Eigen::Map<const Eigen::VectorXd> qdd1v(qdd1_in.data(), static_cast<Eigen::Index>(qdd1_in.size()));
+  const auto* qd1 = qd1_in.empty() ? nullptr : &qd1v;
+  const auto* qdd1 = qdd1_in.empty() ? nullptr : &qdd1v;
   ImplicitRates r;
   const Eigen::MatrixXd J = constraint_jacobian(model, q);
   r.J1 = J.leftCols(n1);

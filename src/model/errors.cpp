@@ -9,4 +9,22 @@ std::string located_message(const std::string& file, SourceLoc loc, const std::s
   return fmt::format("{}: error: {}", file, message);
 }
 
+void check_size(const char* function, const char* argument, size_t size, size_t expected, const char* what,
+                bool may_be_empty) {
+  if (size == expected || (may_be_empty && size == 0)) return;
+  throw std::invalid_argument(fmt::format("{}: {} has {} entr{}, the model has {} {}{}", function, argument, size,
+                                          size == 1 ? "y" : "ies", expected, what,
+                                          may_be_empty ? " (or give none)" : ""));
+}
+
+void assertion_failed(const char* file, int line, const char* condition, const std::string& message) {
+  std::string where = file;  // from the source tree's src/ or include/ on
+  for (const char* top : {"/src/", "/include/", "/tools/"})
+    if (const auto at = where.rfind(top); at != std::string::npos) {
+      where = where.substr(at + 1);
+      break;
+    }
+  throw std::logic_error(fmt::format("internal error: {}:{}: {} ({})", where, line, message, condition));
+}
+
 }  // namespace loopdyn

@@ -70,7 +70,7 @@ Eigen::MatrixXd stacked_regressor(const Model& model, GravityCase gravity, int s
       qd1[i] = rate(rng);
       qdd1[i] = rate(rng);
     }
-    const ClosedState cs = closed_state(m, q1, qd1, qdd1, km, nullptr, options);
+    const ClosedState cs = closed_state(m, q1, qd1, qdd1, km, {}, options);
     W.middleRows(static_cast<Eigen::Index>(s) * n1, n1) = regressor(m, cs, qd1, qdd1);
   }
   return W;

@@ -98,7 +98,7 @@ ex component(const Inertia& b, int k) {
 /// Evaluates an expression in the standard parameters and the geometry.
 double evaluate(const ex& e, const GiNaC::lst& subs) {
   const ex v = GiNaC::evalf(e.subs(subs));
-  if (!GiNaC::is_a<GiNaC::numeric>(v)) throw std::logic_error("base parameter does not evaluate to a number");
+  LOOPDYN_ASSERT(GiNaC::is_a<GiNaC::numeric>(v), "a base parameter does not evaluate to a number");
   return GiNaC::ex_to<GiNaC::numeric>(v).to_double();
 }
 
@@ -518,7 +518,7 @@ BaseParameterSet symbolic_base_parameters(const Model& model, GravityCase gravit
     for (int j = model.frames[model.bodies[b].frame].pred; j > 0; j = model.frames[j].pred)
       if (body_of[static_cast<size_t>(j)] < 0)
         throw InputError(fmt::format(
-            "error: base-params: frame {} carries no body but lies between body '{}' and the base; the regrouping "
+            "error: symbolic base parameters: frame {} carries no body but lies between body '{}' and the base; the regrouping "
             "rules need a body there to receive parameters: add '{{frame: {}, standard: [0, 0, 0, 0, 0, 0, 0, 0, 0, 0]}}'",
             j, model.bodies[b].name, j));
 
@@ -712,14 +712,14 @@ Eigen::MatrixXd base_coefficients(const Model& model, const BaseParameterSet& b)
       const GiNaC::symbol& sym = b.symbols[static_cast<size_t>(j)];
       const GiNaC::ex cf = e.coeff(sym, 1);
       const GiNaC::ex v = GiNaC::evalf(cf);
-      if (!GiNaC::is_a<GiNaC::numeric>(v))
-        throw std::logic_error("base parameter " + bp.name + " is not linear in the standard parameters");
+      LOOPDYN_ASSERT(GiNaC::is_a<GiNaC::numeric>(v), "base parameter " + bp.name +
+                                                          " is not linear in the standard parameters");
       B(static_cast<Eigen::Index>(i), j) = GiNaC::ex_to<GiNaC::numeric>(v).to_double();
       rest = rest - cf * sym;
     }
     const GiNaC::ex r = GiNaC::evalf(GiNaC::expand(rest));
-    if (!GiNaC::is_a<GiNaC::numeric>(r) || std::abs(GiNaC::ex_to<GiNaC::numeric>(r).to_double()) > 1e-12)
-      throw std::logic_error("base parameter " + bp.name + " is not linear in the standard parameters");
+    LOOPDYN_ASSERT(GiNaC::is_a<GiNaC::numeric>(r) && std::abs(GiNaC::ex_to<GiNaC::numeric>(r).to_double()) <= 1e-12,
+                   "base parameter " + bp.name + " is not linear in the standard parameters");
   }
   return B;
 }

@@ -1,20 +1,15 @@
 #include "loopdyn/study/compare.hpp"
 
-#include <dlfcn.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <random>
 
 #include <fmt/format.h>
 
 #include "loopdyn/codegen/generate.hpp"
 #include "loopdyn/dynamics/closed_chain.hpp"
+#include "loopdyn/kinematics/explicit_constraints.hpp"
 #include "loopdyn/kinematics/forward_kinematics.hpp"
 #include "loopdyn/assumptions/assumptions.hpp"
 #include "loopdyn/model/inertia.hpp"
@@ -24,8 +19,6 @@
 namespace loopdyn::study {
 
 namespace {
-
-namespace fs = std::filesystem;
 
 /// The regressor stacked along a trajectory: rows n1 per sample, sample-major.
 Eigen::MatrixXd stack(const Model& m, const Trajectory& t) {
@@ -92,10 +85,11 @@ Eigen::VectorXd perturb(const Model& m, const Eigen::VectorXd& X, const CompareO
 void add_payload(Model& m, const CompareOptions& o) {
   if (!(o.payload_mass > 0)) return;
   if (m.payload)
-    throw InputError("error: --payload-mass: the description already has a payload; remove one of them");
+    throw InputError("error: CompareOptions::payload_mass: the model already has a payload; remove one of them");
   const int frame = o.payload_frame > 0 ? o.payload_frame : m.coord_frame[static_cast<size_t>(m.n_active - 1)];
   if (frame <= 0 || frame >= static_cast<int>(m.frames.size()))
-    throw InputError(fmt::format("error: --payload-frame {} does not exist", frame));
+    throw InputError(fmt::format("error: CompareOptions::payload_frame {} does not exist (moving frames are 1..{})",
+                                 frame, m.frames.size() - 1));
   if (std::none_of(m.bodies.begin(), m.bodies.end(), [&](const Body& b) { return b.frame == frame; }))
     throw InputError(fmt::format("error: the payload frame {} has no body; give it one in the description", frame));
   const auto T0 = forward_kinematics(m, m.q_ref);
@@ -114,70 +108,37 @@ void add_payload(Model& m, const CompareOptions& o) {
   m.payload = p;
 }
 
-using Feedforward = void (*)(const double*, const double*, const double*, const double*, double*);
+}  // namespace
 
-/// Time per call of a generated feedforward: compiled with the system's C compiler (cc -O2) into
-/// a shared object and called along the cycle; without a compiler, the straight-line program
-/// interpreted (codegen::evaluate). Returns ns per call and says which in `how`.
-double time_per_call(const codegen::Program& p, const Trajectory& cyc, const std::vector<double>& theta,
-                     std::string& how) {
-  const size_t n = cyc.t.size();
-  std::vector<double> tau(cyc.q.empty() ? 0 : cyc.q[0].size());
-  auto measure = [&](auto&& call) {
-    double best = 1e300;
-    for (int rep = 0; rep < 3; ++rep) {
-      size_t calls = 0;
-      const auto t0 = std::chrono::steady_clock::now();
-      double el = 0;
-      do {
-        for (size_t k = 0; k < n; ++k) call(k);
-        calls += n;
-        el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      } while (el < 0.02);
-      best = std::min(best, el / static_cast<double>(calls) * 1e9);
-    }
-    return best;
-  };
-  char tmpl[] = "/tmp/loopdyn_compare_XXXXXX";
-  const char* dir = ::mkdtemp(tmpl);
-  if (dir) {
-    const fs::path d(dir);
-    codegen::EmitOptions eo;
-    eo.id = "variant";
-    std::ofstream(d / "variant_feedforward.h") << codegen::emit_c_header(p, eo);
-    std::ofstream(d / "variant_feedforward.c") << codegen::emit_c_source(p, eo);
-    const std::string cmd = fmt::format("cc -std=c99 -O2 -shared -fPIC -o '{0}/v.so' '{0}/variant_feedforward.c' -lm "
-                                        ">'{0}/cc.log' 2>&1",
-                                        d.string());
-    void* lib = nullptr;
-    if (std::system(cmd.c_str()) == 0) lib = ::dlopen((d / "v.so").c_str(), RTLD_NOW | RTLD_LOCAL);
-    if (lib) {
-      auto f = reinterpret_cast<Feedforward>(::dlsym(lib, "variant_feedforward"));
-      double ns = 0;
-      if (f) ns = measure([&](size_t k) { f(cyc.q[k].data(), cyc.qd[k].data(), cyc.qdd[k].data(), theta.data(), tau.data()); });
-      ::dlclose(lib);
-      std::error_code ec;
-      fs::remove_all(d, ec);
-      if (f) {
-        how = "generated C compiled with cc -O2 (shared object), called along the palletizing cycle; best of 3";
-        return ns;
-      }
-    }
-    std::error_code ec;
-    fs::remove_all(d, ec);
+double best_time_per_call(size_t samples, const std::function<void(size_t)>& call) {
+  double best = 1e300;
+  for (int rep = 0; rep < 3; ++rep) {
+    size_t calls = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    double el = 0;
+    do {
+      for (size_t k = 0; k < samples; ++k) call(k);
+      calls += samples;
+      el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    } while (el < 0.02 && samples > 0);
+    if (calls) best = std::min(best, el / static_cast<double>(calls) * 1e9);
   }
-  how = "no C compiler (cc) found: the straight-line program interpreted by codegen::evaluate along the cycle";
-  return measure([&](size_t k) { (void)codegen::evaluate(p, {cyc.q[k], cyc.qd[k], cyc.qdd[k], theta}); });
+  return samples ? best : 0.0;
 }
 
-}  // namespace
+double time_interpreted(const codegen::Program& p, const Trajectory& cyc, const std::vector<double>& theta,
+                        std::string& how) {
+  how = "the straight-line program interpreted by codegen::evaluate along the palletizing cycle; best of 3";
+  return best_time_per_call(cyc.t.size(),
+                            [&](size_t k) { (void)codegen::evaluate(p, {cyc.q[k], cyc.qd[k], cyc.qdd[k], theta}); });
+}
 
 CompareResult compare_variants(const Model& model_in, const CompareOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
-  if (o.samples < 1) throw InputError(fmt::format("error: --samples {}: need at least 1", o.samples));
+  if (o.samples < 1) throw InputError(fmt::format("error: CompareOptions::samples {}: need at least 1", o.samples));
   if (!model_in.has_explicit)
-    throw InputError("error: compare needs an explicit solution of every loop (it generates each variant's "
-                     "feedforward); this robot has a loop without one (loopdyn check shows which)");
+    throw InputError("error: compare_variants needs an explicit solution of every loop (it generates each "
+                     "variant's feedforward): " + explicit_form_problem(model_in));
   Model m = model_in;
   add_payload(m, o);
   const int n1 = m.n_active;
@@ -265,7 +226,9 @@ CompareResult compare_variants(const Model& model_in, const CompareOptions& o) {
     vr.ops_mul = ops.mul;
     vr.ops_div = ops.div;
     vr.ops_fcn = ops.fcn;
-    if (o.time_calls) vr.time_ns = time_per_call(ff, r.cycle, theta, r.timing_note);
+    if (o.time_calls)
+      vr.time_ns = o.time_feedforward ? o.time_feedforward(ff, r.cycle, theta, r.timing_note)
+                                      : time_interpreted(ff, r.cycle, theta, r.timing_note);
     prep.push_back({Phi.cols() ? Eigen::MatrixXd(cod.pseudoInverse()) : Eigen::MatrixXd(0, Phi.rows()), Z});
     r.variants.push_back(std::move(vr));
   }
@@ -274,7 +237,7 @@ CompareResult compare_variants(const Model& model_in, const CompareOptions& o) {
     vr.ops_ratio = static_cast<double>(vr.ops_add + vr.ops_mul) / std::max(1, full.ops_add + full.ops_mul);
     vr.time_ratio = full.time_ns > 0 ? vr.time_ns / full.time_ns : 0;
   }
-  if (!o.time_calls) r.timing_note = "not measured (--no-timing)";
+  if (!o.time_calls) r.timing_note = "not measured (CompareOptions::time_calls is false)";
 
   // Monte Carlo: perturbed robots, identified from noisy torques on the exciting trajectory,
   // predicting the palletizing cycle

@@ -266,9 +266,9 @@ TEST(BuildModel, VirtualFrameNumberedEarlyGivesTheSameMechanism) {
   std::uniform_real_distribution<double> u(-3.1, 3.1);
   for (int k = 0; k < 200; ++k) {
     const double phi = k == 0 ? ref.q_ref[0] : u(rng);
-    const ExplicitSolution a = explicit_solution(ref, {phi}, ExplicitMode::TE);
-    const ExplicitSolution b = explicit_solution(m, {phi}, ExplicitMode::TE);
-    const std::vector<double> bic = newton_passive(m, {phi}, b.q);
+    const ExplicitSolution a = explicit_solution(ref, std::vector<double>{phi}, ExplicitMode::TE);
+    const ExplicitSolution b = explicit_solution(m, std::vector<double>{phi}, ExplicitMode::TE);
+    const std::vector<double> bic = newton_passive(m, std::vector<double>{phi}, b.q);
     for (int i = 0; i < ref.n(); ++i) {
       ASSERT_NEAR(std::remainder(a.q[i] - b.q[map[i]], 2 * M_PI), 0, 1e-12) << ref.coord_name[i] << " at " << phi;
       ASSERT_NEAR(std::remainder(a.q[i] - bic[map[i]], 2 * M_PI), 0, 1e-12) << ref.coord_name[i] << " at " << phi;

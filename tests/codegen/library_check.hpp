@@ -85,7 +85,7 @@ inline std::array<double, 7> check_against_library(const Model& model, const Bas
     worst[4] = std::max(worst[4], rel_err(eval("gravity", {q1, vec(xb)})[0], t.g, max_abs(t.M) * 1e-3));
     // (a) passive kinematics (angles modulo 2 pi), relative to max(1, |rates|)
     const auto pk = eval("passive", {q1, qd1, qdd1});
-    const ExplicitSolution e = explicit_solution(model, q1, ExplicitMode::DE, &qd1, &qdd1);
+    const ExplicitSolution e = explicit_solution(model, q1, qd1, qdd1, ExplicitMode::DE);
     double ev = 0, sv = 1;
     for (int i = 0; i < n2; ++i) {
       const int c = n1 + i;

@@ -101,7 +101,7 @@ Eigen::VectorXd drive_friction(const Model& m, const Eigen::VectorXd& X, const s
 
 double lagrangian(const Model& m, const Eigen::VectorXd& X, const std::vector<double>& q1, const std::vector<double>& qd1) {
   const std::vector<double> zero(q1.size(), 0.0);
-  const ExplicitSolution s = explicit_solution(m, q1, ExplicitMode::TE, &qd1, &zero);
+  const ExplicitSolution s = explicit_solution(m, q1, qd1, zero, ExplicitMode::TE);
   const EnergyJet e = fk_energy(m, X, s.q, s.qd, std::vector<double>(s.q.size(), 0.0));
   return e.T - e.U;
 }
@@ -244,7 +244,7 @@ TEST_P(ClosedChain, PowerBalanceAlongASimulation) {
   bool kink = false;
   for (size_t k = 0; k < traj.size(); ++k) {
     const SimulationSample& s = traj[k];
-    const ClosedState cs = closed_state(m, s.q1, s.qd1, s.qdd1, km, &s.q);
+    const ClosedState cs = closed_state(m, s.q1, s.qd1, s.qdd1, km, s.q);
     const EnergyJet e = fk_energy(m, P.values, cs.q, cs.qd, cs.qdd);
     const Eigen::VectorXd tau = law(s.t, s.q1, s.qd1) - drive_friction(m, P.values, s.qd1);
     double power = 0;
@@ -297,7 +297,7 @@ TEST(ClosedChainKr700, RemovableZeroOverZeroPosesAreFinite) {
     for (const ExplicitOptions eo : {ExplicitOptions{true}, ExplicitOptions{false}})
       for (KinematicsMethod km : {KinematicsMethod::TE, KinematicsMethod::DE}) {
         const Eigen::VectorXd t =
-            inverse_dynamics(mi, P.values, closed_state(mi, q1, qd1, qdd1, km, nullptr, eo), qd1, qdd1);
+            inverse_dynamics(mi, P.values, closed_state(mi, q1, qd1, qdd1, km, {}, eo), qd1, qdd1);
         ASSERT_TRUE(t.allFinite());
         EXPECT_LT(rel(t, t_ic), 1e-10) << t.transpose() << "\n" << t_ic.transpose();
       }
@@ -327,7 +327,7 @@ TEST(ClosedChainFourBar, MatchesHandDerivedEquationOfMotion) {
   for (int it = 0; it < 200; ++it) {
     const std::vector<double> q1{M_PI * u(rng)};
     const double w2 = u(rng), al2 = u(rng);
-    const ClosedState s = closed_state(m, q1, {w2}, {al2}, KinematicsMethod::IC);
+    const ClosedState s = closed_state(m, q1, std::vector<double>{w2}, std::vector<double>{al2}, KinematicsMethod::IC);
     // positions: from the loop solution (checked elsewhere), as link angles
     const double th2 = q1[0], th3 = q1[0] + M_PI + s.q[static_cast<size_t>(m.coord_index("rho"))];
     const double th4 = s.q[static_cast<size_t>(m.coord_index("eta"))];
@@ -366,7 +366,7 @@ TEST(ClosedChainFourBar, MatchesHandDerivedEquationOfMotion) {
                          links[2].mass * (a3 - g).dot(v3) + links[2].Izz * al4 * w4;
     if (std::abs(w2) < 0.05) continue;  // tau = power / w2
     const double tau_hand = power / w2;
-    const Eigen::VectorXd tau = inverse_dynamics(m, P.values, s, {w2}, {al2});
+    const Eigen::VectorXd tau = inverse_dynamics(m, P.values, s, std::vector<double>{w2}, std::vector<double>{al2});
     EXPECT_NEAR(tau[0], tau_hand, 1e-9 * (1 + std::abs(tau_hand))) << "phi = " << q1[0];
   }
 }

@@ -121,7 +121,7 @@ TEST_P(AssemblyRobot, PassiveJacobianSignConstantInsideLimits) {
     for (int k = 1; k <= N; ++k) {
       const std::vector<double> q1 = path_point(a, b, k, N);
       try {
-        q = assemble(m, q1, &q);
+        q = assemble(m, q1, q);
       } catch (const NumericalError& e) {
         ADD_FAILURE() << "path " << show(a) << " -> " << show(b) << " inside the limits fails at " << show(q1) << ": "
                       << e.what();
@@ -147,7 +147,7 @@ TEST_P(AssemblyRobot, ContinuationStaysOnExplicitBranch) {
     for (int k = 1; k <= N; ++k) {
       const std::vector<double> q1 = path_point(a, b, k, N);
       try {
-        q = assemble(m, q1, &q);
+        q = assemble(m, q1, q);
       } catch (const NumericalError& e) {
         // a reported branch change is acceptable here (tested above); a silent one is not
         break;
@@ -175,8 +175,8 @@ TEST(AssemblyFourBar, RockerStaysOnItsBranchOverAFullCrankTurn) {
   const int sign0 = passive_jacobian_sign(m, m.q_ref);
   for (int k = 1; k <= 180; ++k) {
     const double phi = phi0 + 2 * M_PI * k / 180.0;
-    q = assemble(m, {phi}, &q);
-    const ExplicitSolution te = explicit_solution(m, {phi}, ExplicitMode::TE);
+    q = assemble(m, std::vector<double>{phi}, q);
+    const ExplicitSolution te = explicit_solution(m, std::vector<double>{phi}, ExplicitMode::TE);
     ASSERT_LT(max_coord_diff(m, q, te.q), 1e-10) << "phi = " << phi << "\nIC " << show(q) << "\nTE " << show(te.q);
     ASSERT_EQ(passive_jacobian_sign(m, q), sign0) << "phi = " << phi;
   }
@@ -186,8 +186,8 @@ TEST(AssemblyFourBar, RockerStaysOnItsBranchOverAFullCrankTurn) {
   EXPECT_NEAR(q[3], m.q_ref[3], 1e-10);
   EXPECT_NEAR(std::remainder(q[1] - m.q_ref[1], 2 * M_PI), 0, 1e-10);
   // one call across a long range
-  const std::vector<double> far = assemble(m, {-3.0});
-  const ExplicitSolution te = explicit_solution(m, {-3.0}, ExplicitMode::TE);
+  const std::vector<double> far = assemble(m, std::vector<double>{-3.0});
+  const ExplicitSolution te = explicit_solution(m, std::vector<double>{-3.0}, ExplicitMode::TE);
   EXPECT_LT(max_coord_diff(m, far, te.q), 1e-10) << "IC " << show(far) << "\nTE " << show(te.q);
 }
 
@@ -239,7 +239,7 @@ TEST(AssemblyFourBar, HandSolvedGeometryMatchesNewton) {
   const Model m = load_model_from_string(fourbar_with(2, 5, 3, 3.5), "nongrashof.yaml");
   EXPECT_EQ(m.loops.at(0).grashof, GrashofClass::NonGrashof) << m.loops[0].grashof_detail;
   for (double phi : {-2.2, -1.0, 0.0, 1.0, 2.0, 2.25}) {
-    const std::vector<double> q = assemble(m, {phi});
+    const std::vector<double> q = assemble(m, std::vector<double>{phi});
     const FourBarPose h = solve_fourbar(2, 5, 3, 3.5, phi);
     EXPECT_NEAR(std::remainder(q[1] - h.rho, 2 * M_PI), 0, 1e-10) << "phi = " << phi;
     EXPECT_NEAR(std::remainder(q[2] - h.eta, 2 * M_PI), 0, 1e-10) << "phi = " << phi;
@@ -256,28 +256,28 @@ TEST(AssemblyFourBar, PoseOutsideWorkspaceThrowsNamingTheLoop) {
   ASSERT_NEAR(phi_max, 2.29495, 1e-5);
   for (double phi : {M_PI, 2.5, phi_max + 0.02, -2.6}) {
     try {
-      newton_passive(m, {phi}, m.q_ref);
+      newton_passive(m, std::vector<double>{phi}, m.q_ref);
       ADD_FAILURE() << "newton_passive closed the loop at phi = " << phi << ", outside the workspace";
     } catch (const NumericalError& e) {
       EXPECT_NE(std::string(e.what()).find("loop 1 (frame 5 closes frame 4)"), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find("cannot close"), std::string::npos) << e.what();
     }
     try {
-      assemble(m, {phi});
+      assemble(m, std::vector<double>{phi});
       ADD_FAILURE() << "assemble closed the loop at phi = " << phi << ", outside the workspace";
     } catch (const NumericalError& e) {
       EXPECT_NE(std::string(e.what()).find("loop 1"), std::string::npos) << e.what();
     }
     try {
-      explicit_solution(m, {phi}, ExplicitMode::TE);
+      explicit_solution(m, std::vector<double>{phi}, ExplicitMode::TE);
       ADD_FAILURE() << "TE closed the loop at phi = " << phi << ", outside the workspace";
     } catch (const NumericalError& e) {
       EXPECT_NE(std::string(e.what()).find("loop 1 (frame 5 closes frame 4)"), std::string::npos) << e.what();
     }
   }
   // just inside the workspace it closes, by both methods
-  const std::vector<double> q = assemble(m, {phi_max - 0.02});
-  const ExplicitSolution te = explicit_solution(m, {phi_max - 0.02}, ExplicitMode::TE);
+  const std::vector<double> q = assemble(m, std::vector<double>{phi_max - 0.02});
+  const ExplicitSolution te = explicit_solution(m, std::vector<double>{phi_max - 0.02}, ExplicitMode::TE);
   EXPECT_LT(max_coord_diff(m, q, te.q), 1e-9) << show(q) << " vs " << show(te.q);
 }
 
@@ -293,7 +293,7 @@ TEST(AssemblyParallelogram, ChangePointIsReportedOrPassedOnTheParallelBranch) {
     for (double target : {-0.5, -1.5707963267948966, -0.02}) {
       std::vector<double> q;
       try {
-        q = assemble(m, {target}, nullptr, step);
+        q = assemble(m, std::vector<double>{target}, {}, step);
       } catch (const NumericalError& e) {
         EXPECT_NE(std::string(e.what()).find("singular"), std::string::npos) << e.what();
         continue;
@@ -351,7 +351,7 @@ TEST(AssemblyBennett, NewtonMatchesBennettClosedForm) {
     std::vector<double> q = m.q_ref;
     for (int s = 1; s <= 126; ++s) {
       const double th1 = m.q_ref[0] + dir * 0.05 * s;
-      q = assemble(m, {th1}, &q);
+      q = assemble(m, std::vector<double>{th1}, q);
       check(q, th1);
       const auto sv = Eigen::JacobiSVD<Eigen::MatrixXd>(constraint_jacobian(m, q).rightCols(3)).singularValues();
       worst = std::min(worst, sv(2) / sv(0));
@@ -368,7 +368,7 @@ TEST(AssemblyBennett, AssembleInOneCallReachesTheWholeRange) {
   const Model m = load_model(path);
   for (double th1 : {3.0, 2.0, 1.0, 0.0, -0.5, -1.0, -2.0, -3.0}) {
     try {
-      const std::vector<double> q = assemble(m, {th1});
+      const std::vector<double> q = assemble(m, std::vector<double>{th1});
       EXPECT_NEAR(std::remainder(q[2] + th1, 2 * M_PI), 0, 1e-10) << show(q);
       EXPECT_LT(max_abs(constraint_residual(m, q)), 1e-12);
     } catch (const NumericalError& e) {
@@ -389,9 +389,9 @@ frames:
                                          "open.yaml");
   EXPECT_EQ(m.n_passive, 0);
   EXPECT_EQ(passive_jacobian_sign(m, m.q_ref), 0);
-  const std::vector<double> q = newton_passive(m, {0.4, 0.2}, m.q_ref);
+  const std::vector<double> q = newton_passive(m, std::vector<double>{0.4, 0.2}, m.q_ref);
   EXPECT_EQ(q, (std::vector<double>{0.4, 0.2}));
-  EXPECT_EQ(assemble(m, {0.7, -0.1}), (std::vector<double>{0.7, -0.1}));
+  EXPECT_EQ(assemble(m, std::vector<double>{0.7, -0.1}), (std::vector<double>{0.7, -0.1}));
 }
 
 }  // namespace

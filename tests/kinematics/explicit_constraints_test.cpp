@@ -19,6 +19,7 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
+#include "loopdyn/math/span.hpp"
 #include "loopdyn/build/load_model.hpp"
 #include "loopdyn/kinematics/assembly.hpp"
 #include "loopdyn/kinematics/explicit_constraints.hpp"
@@ -78,14 +79,14 @@ TEST_P(ExplicitRobot, TeDeAndImplicitAgreeAtRandomPoses) {
     for (int i = 0; i < n1; ++i) { qd1[i] = u(rng); qdd1[i] = u(rng); }
     ExplicitSolution te, de;
     try {
-      te = explicit_solution(m, q1, ExplicitMode::TE, &qd1, &qdd1);
+      te = explicit_solution(m, q1, qd1, qdd1, ExplicitMode::TE);
     } catch (const NumericalError& e) {
       // no assembly here: then Newton must not find one either
       ++a.outside;
       EXPECT_THROW(newton_passive(m, q1, m.q_ref), NumericalError) << "TE says " << e.what() << " at " << show(q1);
       continue;
     }
-    de = explicit_solution(m, q1, ExplicitMode::DE, &qd1, &qdd1);
+    de = explicit_solution(m, q1, qd1, qdd1, ExplicitMode::DE);
     ++a.samples;
     const std::string where = "q1 = " + show(q1);
 
@@ -128,7 +129,7 @@ TEST_P(ExplicitRobot, TeDeAndImplicitAgreeAtRandomPoses) {
     // implicit form at the TE solution
     const Eigen::Map<const Eigen::VectorXd> qd1v(qd1.data(), n1), qdd1v(qdd1.data(), n1);
     const Eigen::VectorXd qd1e = qd1v, qdd1e = qdd1v;
-    const ImplicitRates r = implicit_rates(m, te.q, &qd1e, &qdd1e);
+    const ImplicitRates r = implicit_rates(m, te.q, as_span(qd1e), as_span(qdd1e));
     const double jb = max_abs(r.J1 + r.J2 * r.B) / std::max(1.0, max_abs(r.J1));
     a.jb = std::max(a.jb, jb);
     ASSERT_LT(jb, 1e-12) << where << "\nJ1 + J2 B =\n" << r.J1 + r.J2 * r.B;
@@ -189,10 +190,10 @@ TEST_P(ExplicitRobot, DeUnwrapsTowardsHintAndTeCarriesCosSin) {
   std::vector<double> hint = m.q_ref;
   for (int i = m.n_active; i < m.n(); ++i)
     if (m.is_revolute(i)) hint[i] += 2 * M_PI * (i % 2 ? 1 : -1);
-  const CoordState<double> de = solve_explicit(m, q1, ExplicitMode::DE, &hint);
+  const CoordState<double> de = solve_explicit(m, q1, ExplicitMode::DE, hint);
   const CoordState<double> te = solve_explicit(m, q1, ExplicitMode::TE);
-  const ExplicitSolution se = explicit_solution(m, q1, ExplicitMode::DE, nullptr, nullptr, &hint);
-  const ExplicitSolution st = explicit_solution(m, q1, ExplicitMode::TE, nullptr, nullptr, &hint);
+  const ExplicitSolution se = explicit_solution(m, q1, ExplicitMode::DE, {}, hint);
+  const ExplicitSolution st = explicit_solution(m, q1, ExplicitMode::TE, {}, hint);
   for (int i = m.n_active; i < m.n(); ++i) {
     if (!m.is_revolute(i)) {
       EXPECT_NEAR(de[i].x, te[i].x, 1e-12) << m.coord_name[i];
@@ -243,7 +244,7 @@ TEST_P(Kr700Type, ZeroPoseAndNeighboursAreFiniteAndCorrect) {
     for (const auto& q1 : poses) {
       const std::vector<double> qd1 = {0.3, -0.7, 0.5, 0.2}, qdd1 = {-0.4, 0.6, 0.9, -0.1};
       for (ExplicitMode mode : {ExplicitMode::TE, ExplicitMode::DE}) {
-        const ExplicitSolution s = explicit_solution(*m, q1, mode, &qd1, &qdd1, nullptr, eo);
+        const ExplicitSolution s = explicit_solution(*m, q1, qd1, qdd1, mode, eo);
         for (int i = 0; i < m->n(); ++i) {
           ASSERT_TRUE(std::isfinite(s.q[i]) && std::isfinite(s.qd[i]) && std::isfinite(s.qdd[i]))
               << m->coord_name[i] << " at " << show(q1);
@@ -253,7 +254,7 @@ TEST_P(Kr700Type, ZeroPoseAndNeighboursAreFiniteAndCorrect) {
         EXPECT_LT(max_coord_diff(*m, s.q, ic), 1e-12) << show(s.q) << " vs " << show(ic);
         const Eigen::VectorXd a = Eigen::Map<const Eigen::VectorXd>(qd1.data(), 4);
         const Eigen::VectorXd b = Eigen::Map<const Eigen::VectorXd>(qdd1.data(), 4);
-        const ImplicitRates r = implicit_rates(*m, s.q, &a, &b);
+        const ImplicitRates r = implicit_rates(*m, s.q, as_span(a), as_span(b));
         for (int i = 0; i < m->n_passive; ++i) {
           EXPECT_NEAR(s.qd[4 + i], r.qd2[i], 1e-10 * std::max(1.0, std::abs(r.qd2[i]))) << show(q1);
           EXPECT_NEAR(s.qdd[4 + i], r.qdd2[i], 1e-10 * std::max(1.0, std::abs(r.qdd2[i]))) << show(q1);
@@ -277,8 +278,8 @@ TEST_P(Kr700Type, ParallelogramIdentitiesEqualCircleIntersection) {
   for (int k = 0; k < 1000; ++k) {
     const std::vector<double> q1 = sample_q1(model_, rng);
     const std::vector<double> qd1 = {u(rng), u(rng), u(rng), u(rng)}, qdd1 = {u(rng), u(rng), u(rng), u(rng)};
-    const ExplicitSolution a = explicit_solution(model_, q1, ExplicitMode::TE, &qd1, &qdd1);
-    const ExplicitSolution b = explicit_solution(model_, q1, ExplicitMode::TE, &qd1, &qdd1, nullptr, circles);
+    const ExplicitSolution a = explicit_solution(model_, q1, qd1, qdd1, ExplicitMode::TE);
+    const ExplicitSolution b = explicit_solution(model_, q1, qd1, qdd1, ExplicitMode::TE, circles);
     worst = std::max(worst, max_coord_diff(model_, a.q, b.q));
     ASSERT_LT(max_coord_diff(model_, a.q, b.q), 1e-12) << "q1 = " << show(q1) << "\nidentities " << show(a.q)
                                                        << "\ncircles    " << show(b.q);

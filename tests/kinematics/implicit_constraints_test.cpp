@@ -19,6 +19,7 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
+#include "loopdyn/math/span.hpp"
 #include "loopdyn/build/load_model.hpp"
 #include "loopdyn/kinematics/assembly.hpp"
 #include "loopdyn/kinematics/implicit_constraints.hpp"
@@ -221,7 +222,7 @@ TEST_P(ImplicitRobot, RatesMatchFiniteDifferencesOfNewtonTrajectory) {
   for (const auto& q : closed_samples(15, 37)) {
     Eigen::VectorXd qd1(n1), qdd1(n1);
     for (int i = 0; i < n1; ++i) { qd1[i] = u(rng); qdd1[i] = u(rng); }
-    const ImplicitRates r = implicit_rates(model_, q, &qd1, &qdd1);
+    const ImplicitRates r = implicit_rates(model_, q, as_span(qd1), as_span(qdd1));
     ASSERT_EQ(r.qd2.size(), n2);
     ASSERT_EQ(r.qdd2.size(), n2);
     auto q2_at = [&](double t) {

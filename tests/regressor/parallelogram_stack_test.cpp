@@ -101,7 +101,7 @@ TEST_P(ParallelogramStack, TeDeIcAndCirclesAgreeWithTheIdentities) {
     const ExplicitSolution te = explicit_solution(m, q1, ExplicitMode::TE);
     const ExplicitSolution de = explicit_solution(m, q1, ExplicitMode::DE);
     const ExplicitSolution circles =
-        explicit_solution(m, q1, ExplicitMode::TE, nullptr, nullptr, nullptr, ExplicitOptions{false});
+        explicit_solution(m, q1, ExplicitMode::TE, ExplicitOptions{false});
     const std::vector<double> ic = assemble(m, q1);  // Newton, continued from the reference
     // hand-derived: the parallel mode of stage k, q2 = (rho_k, eta_k, xi_k) per stage
     std::vector<double> expected = q1;

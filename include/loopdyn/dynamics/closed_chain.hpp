@@ -10,21 +10,17 @@
 /// results must agree (seed 3.3). Drive terms (reflected rotor inertia, viscous and Coulomb
 /// friction per active coordinate) add linear parameters; they act on the active coordinates.
 
+#include <span>
 #include <string>
 #include <vector>
 
 #include <Eigen/Dense>
 
 #include "loopdyn/model/model.hpp"
-#include "loopdyn/kinematics/explicit_constraints.hpp"
+#include "loopdyn/kinematics/solve_point.hpp"
 #include "loopdyn/model/parameters.hpp"
 
 namespace loopdyn {
-
-enum class KinematicsMethod { IC, TE, DE };
-
-/// "ic", "te", "de".
-const char* method_name(KinematicsMethod m);
 
 /// Closed-chain kinematic state: all coordinates with their rates and W = dq/dq1 (n x n1).
 struct ClosedState {
@@ -33,16 +29,17 @@ struct ClosedState {
   Eigen::VectorXd Wd_qd1;  ///< Wdot qd1 (n)
 };
 
-/// Solves the loops at (q1, qd1, qdd1). IC continues from `previous` (or the reference); TE/DE
-/// use the explicit form (hint: previous; parallelogram plans per `options`). Throws
-/// NumericalError at singular poses.
-ClosedState closed_state(const Model& model, const std::vector<double>& q1, const std::vector<double>& qd1,
-                         const std::vector<double>& qdd1, KinematicsMethod method,
-                         const std::vector<double>* previous = nullptr, const ExplicitOptions& options = {});
+/// Solves the loops at (q1, qd1, qdd1) (n1 entries each). IC continues from `previous` (all n
+/// coordinates; empty: the reference); TE/DE use the explicit form (hint: previous; parallelogram
+/// plans per `options`). Throws NumericalError at singular poses.
+ClosedState closed_state(const Model& model, std::span<const double> q1, std::span<const double> qd1,
+                         std::span<const double> qdd1, KinematicsMethod method, std::span<const double> previous = {},
+                         const ExplicitOptions& options = {});
 
-/// Active-coordinate forces tau1 = Y X (bodies, payload and drives), n1 entries.
+/// Active-coordinate forces tau1 = Y X (bodies, payload and drives), n1 entries; X has 10 entries
+/// per body and 3 per drive (standard_parameters), s is the closed state at (q1, qd1, qdd1).
 Eigen::VectorXd inverse_dynamics(const Model& model, const Eigen::VectorXd& X, const ClosedState& s,
-                                 const std::vector<double>& qd1, const std::vector<double>& qdd1);
+                                 std::span<const double> qd1, std::span<const double> qdd1);
 
 /// M (n1 x n1), c, g (n1) of the closed chain, drives included (rotor inertia in M, friction
 /// in c). tau1 = M qdd1 + c + g.
@@ -51,7 +48,7 @@ struct DynamicsTerms {
   Eigen::VectorXd c, g;
 };
 DynamicsTerms dynamics_terms(const Model& model, const Eigen::VectorXd& X, const ClosedState& s,
-                             const std::vector<double>& qd1);
+                             std::span<const double> qd1);
 
 /// Open-tree terms (every joint free, n = n1 + n2 coordinates): tau_o = M_o qdd + c_o + g_o.
 /// Only the body part of X is used (drives act on the closed chain).
@@ -59,30 +56,30 @@ struct TreeTerms {
   Eigen::MatrixXd M;
   Eigen::VectorXd c, g;
 };
-TreeTerms tree_terms(const Model& model, const Eigen::VectorXd& X, const std::vector<double>& q,
-                     const std::vector<double>& qd);
+TreeTerms tree_terms(const Model& model, const Eigen::VectorXd& X, std::span<const double> q,
+                     std::span<const double> qd);
 
 /// Regressor Y (n1 x p): tau1 = Y X.
-Eigen::MatrixXd regressor(const Model& model, const ClosedState& s, const std::vector<double>& qd1,
-                          const std::vector<double>& qdd1);
+Eigen::MatrixXd regressor(const Model& model, const ClosedState& s, std::span<const double> qd1,
+                          std::span<const double> qdd1);
 
 /// Kinetic and potential energy of the bodies and drive rotors (rotor: 1/2 IA qd1^2) at a
 /// closed state; used for energy balances.
 struct Energy {
   double kinetic = 0, potential = 0;
 };
-Energy energy(const Model& model, const Eigen::VectorXd& X, const std::vector<double>& q, const std::vector<double>& qd);
+Energy energy(const Model& model, const Eigen::VectorXd& X, std::span<const double> q, std::span<const double> qd);
 
 /// Energy regressors of the bodies (rows of 10 nb, drive columns zero): T = h_T X, U = h_U X,
 /// with T = sum 1/2 w'Jw + MS.(v x w) + 1/2 M v'v and U = -sum g'(M p + R MS) (seed eq. 2.64).
 struct EnergyRegressor {
   Eigen::RowVectorXd kinetic, potential;
 };
-EnergyRegressor energy_regressor(const Model& model, const std::vector<double>& q, const std::vector<double>& qd);
+EnergyRegressor energy_regressor(const Model& model, std::span<const double> q, std::span<const double> qd);
 
 /// Forward dynamics qdd1 = M^-1 (tau1 - c - g).
 Eigen::VectorXd forward_dynamics(const Model& model, const Eigen::VectorXd& X, const ClosedState& s,
-                                 const std::vector<double>& qd1, const Eigen::VectorXd& tau1);
+                                 std::span<const double> qd1, const Eigen::VectorXd& tau1);
 
 /// Classical Runge-Kutta 4 integration of the closed chain under a torque law tau1(t, q1, qd1).
 struct SimulationSample {
@@ -90,9 +87,11 @@ struct SimulationSample {
   std::vector<double> q1, qd1, qdd1;
   std::vector<double> q;  ///< all coordinates
 };
+/// From (q1, qd1) (n1 entries each), `steps` steps of `dt`; the law gets (t, q1, qd1) as
+/// std::vector<double> and returns n1 forces (Eigen::VectorXd).
 template <class TorqueLaw>
-std::vector<SimulationSample> simulate(const Model& model, const Eigen::VectorXd& X, std::vector<double> q1,
-                                       std::vector<double> qd1, double dt, int steps, KinematicsMethod method,
+std::vector<SimulationSample> simulate(const Model& model, const Eigen::VectorXd& X, std::span<const double> q1,
+                                       std::span<const double> qd1, double dt, int steps, KinematicsMethod method,
                                        TorqueLaw&& tau_law);
 
 }  // namespace loopdyn

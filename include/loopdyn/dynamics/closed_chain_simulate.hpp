@@ -1,20 +1,26 @@
 #pragma once
 // Implementation of loopdyn::simulate (included from closed_chain.hpp).
 
+#include <span>
+#include <stdexcept>
 #include <vector>
 
 namespace loopdyn {
 
 template <class TorqueLaw>
-std::vector<SimulationSample> simulate(const Model& model, const Eigen::VectorXd& X, std::vector<double> q1,
-                                       std::vector<double> qd1, double dt, int steps, KinematicsMethod method,
+std::vector<SimulationSample> simulate(const Model& model, const Eigen::VectorXd& X, std::span<const double> q1_start,
+                                       std::span<const double> qd1_start, double dt, int steps, KinematicsMethod method,
                                        TorqueLaw&& tau_law) {
   const auto n1 = static_cast<size_t>(model.n_active);
+  check_size("simulate", "q1", q1_start.size(), n1, "active coordinates");
+  check_size("simulate", "qd1", qd1_start.size(), n1, "active coordinates");
+  if (!(dt > 0) || steps < 0) throw std::invalid_argument("simulate: dt must be positive and steps not negative");
+  std::vector<double> q1(q1_start.begin(), q1_start.end()), qd1(qd1_start.begin(), qd1_start.end());
   std::vector<double> prev = model.q_ref;
   // state derivative (qd1, qdd1) at (t, q1, qd1); remembers the passive solution for continuation
   auto deriv = [&](double t, const std::vector<double>& q, const std::vector<double>& v, std::vector<double>* qall) {
     const std::vector<double> zero(n1, 0.0);
-    const ClosedState s = closed_state(model, q, v, zero, method, &prev);
+    const ClosedState s = closed_state(model, q, v, zero, method, prev);
     const Eigen::VectorXd tau = tau_law(t, q, v);
     const Eigen::VectorXd a = forward_dynamics(model, X, s, v, tau);
     if (qall) *qall = s.q;

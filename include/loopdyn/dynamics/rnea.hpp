@@ -26,10 +26,14 @@ struct FrameMotion {
   Vec3<S> v;          ///< linear velocity of the origin
 };
 
-/// Forward pass. qd, qdd have one entry per coordinate.
+/// Forward pass. st, qd, qdd have one entry per coordinate (checked).
 template <class S>
 std::vector<FrameMotion<S>> tree_motion(const Model& model, const CoordState<S>& st, const std::vector<S>& qd,
                                         const std::vector<S>& qdd, const Vec3<double>& gravity) {
+  const auto n = static_cast<size_t>(model.n());
+  check_size("tree_motion", "st", st.size(), n, "coordinates");
+  check_size("tree_motion", "qd", qd.size(), n, "coordinates");
+  check_size("tree_motion", "qdd", qdd.size(), n, "coordinates");
   std::vector<FrameMotion<S>> m(model.frames.size());
   m[0].w = {S(0), S(0), S(0)};
   m[0].wd = {S(0), S(0), S(0)};
@@ -76,6 +80,7 @@ Vec3<S> inertia_times(const P* X, const Vec3<S>& v) {  // J v, J from XX XY XZ Y
 template <class S, class P>
 std::vector<S> tree_rnea(const Model& model, const std::vector<P>& X, const CoordState<S>& st,
                          const std::vector<S>& qd, const std::vector<S>& qdd, const Vec3<double>& gravity) {
+  check_size("tree_rnea", "X", X.size(), 10 * model.bodies.size(), "body parameters (10 per body)");
   const auto mo = tree_motion(model, st, qd, qdd, gravity);
   const size_t nf = model.frames.size();
   std::vector<Vec3<S>> f(nf, Vec3<S>{S(0), S(0), S(0)}), n(nf, Vec3<S>{S(0), S(0), S(0)});

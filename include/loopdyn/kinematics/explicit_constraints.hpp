@@ -18,6 +18,7 @@
 /// Direct elimination (DE): angles from TE by atan2, unwrapped towards a hint.
 
 #include <cmath>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -253,21 +254,26 @@ Jet2<T> unwrap_to(const Jet2<T>& x, double hint) {
 
 }  // namespace detail
 
-/// Explicit solution of all loops. `q1` holds the active coordinates. In TE mode the passive
-/// revolute entries carry (c, s) only (x is left 0); in DE mode x is the angle, unwrapped
-/// towards `hint` (full coordinate vector, e.g. the reference or the previous solution).
-/// Throws NumericalError if a loop cannot close, InputError if the model has no explicit form.
+/// Explicit solution of all loops. `q1` holds the active coordinates (n1 entries). In TE mode the
+/// passive revolute entries carry (c, s) only (x is left 0); in DE mode x is the angle, unwrapped
+/// towards `hint` (all n coordinates, e.g. the previous solution; empty: the reference).
+/// Throws NumericalError if a loop cannot close, InputError if the model has no explicit form
+/// under `options`.
 template <class S>
 CoordState<S> solve_explicit(const Model& model, const std::vector<S>& q1, ExplicitMode mode,
-                             const std::vector<double>* hint = nullptr, const ExplicitOptions& options = {}) {
+                             std::span<const double> hint = {}, const ExplicitOptions& options = {}) {
   using std::atan2;
   using std::cos;
   using std::sin;
+  check_size("solve_explicit", "q1", q1.size(), static_cast<size_t>(model.n_active), "active coordinates");
+  check_size("solve_explicit", "hint", hint.size(), static_cast<size_t>(model.n()), "coordinates", true);
   if (!model.has_explicit || !options.parallelogram_identities) {
     const std::string why = explicit_form_problem(model, options);
-    if (!why.empty()) throw InputError("error: --method te/de: no explicit form: " + why + "; use --method ic");
+    if (!why.empty())
+      throw InputError("error: solve_explicit (KinematicsMethod::TE/DE): no explicit form: " + why +
+                       "; use KinematicsMethod::IC");
   }
-  const std::vector<double>& h = hint ? *hint : model.q_ref;
+  const std::span<const double> h = hint.empty() ? std::span<const double>(model.q_ref) : hint;
   CoordState<S> st(static_cast<size_t>(model.n()));
   for (int i = 0; i < model.n_active; ++i) {
     st[i].x = q1[i];
@@ -306,11 +312,17 @@ CoordState<S> solve_explicit(const Model& model, const std::vector<S>& q1, Expli
 /// of the explicit formulas (independent of the implicit B = -J2^-1 J1).
 struct ExplicitSolution {
   std::vector<double> q;         ///< all coordinates (passive angles by atan2 of the TE values)
-  std::vector<double> qd, qdd;   ///< all coordinates (when rates were given)
+  std::vector<double> qd, qdd;   ///< all coordinates (empty when the rates were not given)
 };
 
-ExplicitSolution explicit_solution(const Model& model, const std::vector<double>& q1, ExplicitMode mode,
-                                   const std::vector<double>* qd1 = nullptr, const std::vector<double>* qdd1 = nullptr,
-                                   const std::vector<double>* hint = nullptr, const ExplicitOptions& options = {});
+/// Positions only: q1 (n1 entries); `hint` (all n coordinates, empty: the reference) selects the
+/// representative of the passive angles.
+ExplicitSolution explicit_solution(const Model& model, std::span<const double> q1, ExplicitMode mode,
+                                   const ExplicitOptions& options = {}, std::span<const double> hint = {});
+
+/// Positions and rates: qd1 (n1 entries), qdd1 (n1 entries, or empty: no accelerations).
+ExplicitSolution explicit_solution(const Model& model, std::span<const double> q1, std::span<const double> qd1,
+                                   std::span<const double> qdd1, ExplicitMode mode, const ExplicitOptions& options = {},
+                                   std::span<const double> hint = {});
 
 }  // namespace loopdyn

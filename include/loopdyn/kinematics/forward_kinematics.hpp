@@ -8,6 +8,7 @@
 /// without any atan2; `state_from_coordinates` builds the state from plain angles (IC, DE).
 
 #include <cmath>
+#include <span>
 #include <vector>
 
 #include "loopdyn/model/model.hpp"
@@ -72,9 +73,10 @@ std::vector<Pose<S>> forward_kinematics(const Model& model, const CoordState<S>&
   return T;
 }
 
-/// Convenience: T_0_j from coordinate values in double.
-inline std::vector<Pose<double>> forward_kinematics(const Model& model, const std::vector<double>& q) {
-  return forward_kinematics(model, state_from_coordinates(model, q));
-}
+/// State from all coordinate values q (n = n1 + n2 entries, checked).
+CoordState<double> state_from_coordinates(const Model& model, std::span<const double> q);
+
+/// T_0_j for every frame from all coordinate values q (n entries, checked).
+std::vector<Pose<double>> forward_kinematics(const Model& model, std::span<const double> q);
 
 }  // namespace loopdyn

@@ -13,11 +13,13 @@
 /// Bdot qd1 = -J2^-1 (Jdot qd).
 
 #include <cmath>
+#include <span>
 #include <string>
 #include <vector>
 
 #include <Eigen/Dense>
 
+#include "loopdyn/math/span.hpp"
 #include "loopdyn/kinematics/forward_kinematics.hpp"
 
 namespace loopdyn {
@@ -59,20 +61,21 @@ std::vector<S> constraint_residual(const Model& model, const CoordState<S>& st) 
   return h;
 }
 
-Eigen::VectorXd constraint_residual(const Model& model, const std::vector<double>& q);
+/// h(q) in double; q holds all n coordinates.
+Eigen::VectorXd constraint_residual(const Model& model, std::span<const double> q);
 
 /// Full 6-D closure error of one loop (max of |dp| and the rotation angle), for diagnostics.
 double loop_closure_error(const Model& model, const Loop& loop, const std::vector<Pose<double>>& T0);
 
 /// Analytic Jacobian J = dh/dq (n_eq x n), from the geometric Jacobians of both loop branches.
-Eigen::MatrixXd constraint_jacobian(const Model& model, const std::vector<double>& q);
+Eigen::MatrixXd constraint_jacobian(const Model& model, std::span<const double> q);
 
-/// Jdot * qd (exact, by second-order Taylor propagation of h along q + t qd).
-Eigen::VectorXd constraint_bias(const Model& model, const std::vector<double>& q, const std::vector<double>& qd);
+/// Jdot * qd (exact, by second-order Taylor propagation of h along q + t qd); q, qd: n entries.
+Eigen::VectorXd constraint_bias(const Model& model, std::span<const double> q, std::span<const double> qd);
 
 /// The loop whose own constraint block is nearest to singular at q, e.g. "loop 2 (frame 12 closes
 /// frame 10)" (for messages at singular poses).
-std::string most_singular_loop(const Model& model, const std::vector<double>& q);
+std::string most_singular_loop(const Model& model, std::span<const double> q);
 
 /// Passive rates from the implicit form at a closed configuration q.
 struct ImplicitRates {
@@ -81,8 +84,10 @@ struct ImplicitRates {
   Eigen::VectorXd bias;         ///< Bdot qd1 = -J2^-1 Jdot qd
 };
 
-/// Throws NumericalError when J2 is singular here (names the loop and the singular value).
-ImplicitRates implicit_rates(const Model& model, const std::vector<double>& q, const Eigen::VectorXd* qd1 = nullptr,
-                             const Eigen::VectorXd* qdd1 = nullptr);
+/// At the closed configuration q (n entries); qd1 and qdd1 (n1 entries each) may be empty: then
+/// qd2, bias (and qdd2) are not computed; qdd1 needs qd1. Throws NumericalError when J2 is
+/// singular here (names the loop and the singular value).
+ImplicitRates implicit_rates(const Model& model, std::span<const double> q, std::span<const double> qd1 = {},
+                             std::span<const double> qdd1 = {});
 
 }  // namespace loopdyn

@@ -1,12 +1,16 @@
 #pragma once
 /// \file errors.hpp
-/// The two kinds of failure loopdyn reports.
+/// The kinds of failure loopdyn reports, and how it checks its own invariants.
 ///
 /// `InputError`: the user's file or command line is wrong (exit code 2). The message is
 /// complete and already carries its place, e.g. `robots/x.yaml:12:7: error: ...` or
 /// `error: --q: expected 4 values, got 3`.
 /// `NumericalError`: the input is well-formed but the computation cannot succeed here, e.g. a
 /// loop that cannot close at the requested pose or a singular constraint Jacobian (exit 1).
+/// `std::invalid_argument`: a library function was called with arguments that do not fit the
+/// model (e.g. a state vector of the wrong size): a programming error of the caller; the message
+/// names the function and the argument.
+/// `std::logic_error` (from LOOPDYN_ASSERT): an internal invariant does not hold, a bug of loopdyn.
 
 #include <stdexcept>
 #include <string>
@@ -30,4 +34,20 @@ struct SourceLoc {
 /// Formats `FILE:LINE:COL: error: MESSAGE` (or `FILE: error: MESSAGE` without a position).
 std::string located_message(const std::string& file, SourceLoc loc, const std::string& message);
 
+/// Checks the size of a vector argument of a public function: throws std::invalid_argument
+/// "FUNCTION: ARGUMENT has N entries, the model has M WHAT" (e.g. "closed_state: qd1 has 3
+/// entries, the model has 4 active coordinates") unless size == expected, or size == 0 when
+/// `may_be_empty` (an argument that is not given).
+void check_size(const char* function, const char* argument, size_t size, size_t expected, const char* what,
+                bool may_be_empty = false);
+
+/// Throws std::logic_error "internal error: FILE:LINE: MESSAGE (CONDITION)"; used by LOOPDYN_ASSERT.
+[[noreturn]] void assertion_failed(const char* file, int line, const char* condition, const std::string& message);
+
 }  // namespace loopdyn
+
+/// An internal invariant: when `condition` is false, throws std::logic_error naming the place, the
+/// condition and `message` (a std::string or literal). Always checked (also in release builds):
+/// the cost is negligible where it is used, and a violated invariant must not go on silently.
+#define LOOPDYN_ASSERT(condition, message) \
+  ((condition) ? static_cast<void>(0) : ::loopdyn::assertion_failed(__FILE__, __LINE__, #condition, (message)))

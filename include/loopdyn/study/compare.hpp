@@ -10,10 +10,26 @@
 #include <string>
 #include <vector>
 
+#include "loopdyn/codegen/program.hpp"
 #include "loopdyn/model/model.hpp"
 #include "loopdyn/study/trajectories.hpp"
 
 namespace loopdyn::study {
+
+/// How long one call of a generated feedforward takes: `feedforward` has the inputs q, qd, qdd,
+/// theta (codegen::generate_linear_feedforward); it is called along `cycle` with `theta`.
+/// Returns nanoseconds per call and says in `how` how they were measured.
+using FeedforwardTimer = std::function<double(const codegen::Program& feedforward, const Trajectory& cycle,
+                                              const std::vector<double>& theta, std::string& how)>;
+
+/// The library's timer: the straight-line program interpreted by codegen::evaluate along the
+/// cycle (no compiler, no files), best of 3 runs of at least 20 ms.
+double time_interpreted(const codegen::Program& feedforward, const Trajectory& cycle, const std::vector<double>& theta,
+                        std::string& how);
+
+/// Calls `call(k)` for every sample k of `samples` samples, repeated for at least 20 ms, three
+/// times; the best time per call in nanoseconds (for FeedforwardTimer implementations).
+double best_time_per_call(size_t samples, const std::function<void(size_t)>& call);
 
 struct CompareOptions {
   std::vector<std::string> variants;  ///< empty: "full" and one per assumption kind declared in the file
@@ -30,6 +46,9 @@ struct CompareOptions {
   double inertia_spread = 0.20;       ///< uniform +-20 % per body (the inertia about the centre of mass, scaled)
   double drive_spread = 0.20;         ///< uniform +-20 % per drive parameter (IA, FV, FC)
   bool time_calls = true;             ///< measure the generated feedforward's time per call
+  /// How to measure it (e.g. compiled with a C compiler, as `loopdyn compare` does); empty:
+  /// time_interpreted.
+  FeedforwardTimer time_feedforward;
   /// Called with (done, total) during the Monte Carlo (progress bar).
   std::function<void(int, int)> progress;
 };

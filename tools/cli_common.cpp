@@ -1,0 +1,203 @@
+#include "cli_common.hpp"
+
+#include <cctype>
+#include <cmath>
+#include <iostream>
+
+#include <fmt/format.h>
+#include <ginac/ginac.h>
+
+namespace loopdyn::cli {
+
+using nlohmann::json;
+
+CLI::App* add_robot_command(CLI::App& app, const char* name, const char* help, RobotArgs& args) {
+  CLI::App* c = app.add_subcommand(name, help);
+  c->add_option("ROBOT", args.file, "description file (YAML, see docs/format.md)")->required();
+  c->add_flag("--json", args.as_json, "machine-readable output");
+  c->add_flag("--circles", args.circles,
+              "solve parallelograms by circle intersection like general four-bars instead of by their identities (a "
+              "cross-check of both explicit forms)");
+  return c;
+}
+
+namespace {
+
+std::string listing(const std::vector<std::string>& values) {
+  std::string s;
+  for (size_t i = 0; i < values.size(); ++i)
+    s += (i == 0 ? "" : (i + 1 == values.size() ? " or " : ", ")) + values[i];
+  return s;
+}
+
+}  // namespace
+
+CLI::Validator one_of(const std::vector<std::string>& values, const std::string& what) {
+  return CLI::Validator(
+      [values, what](std::string& v) -> std::string {
+        for (const std::string& ok : values)
+          if (v == ok) return "";
+        return fmt::format("'{}' is not a {}; use {}", v, what, listing(values));
+      },
+      "", "one of");
+}
+
+CLI::Validator at_least(int min) {
+  return CLI::Validator(
+      [min](std::string& v) -> std::string {
+        try {
+          size_t used = 0;
+          const long x = std::stol(v, &used);
+          if (used == v.size() && x < min) return fmt::format("must be at least {}, got {}", min, x);
+        } catch (const std::exception&) {
+        }
+        return "";  // not an integer: CLI11's conversion says so
+      },
+      "", "at least");
+}
+
+CLI::Validator positive(const std::string& unit) {
+  return CLI::Validator(
+      [unit](std::string& v) -> std::string {
+        try {
+          size_t used = 0;
+          const double x = std::stod(v, &used);
+          if (used == v.size() && (!(x > 0) || !std::isfinite(x)))
+            return fmt::format("must be a positive number of {}, got {}", unit, x);
+        } catch (const std::exception&) {
+        }
+        return "";
+      },
+      "", "positive");
+}
+
+CLI::Validator not_negative(const std::string& text) {
+  return CLI::Validator(
+      [text](std::string& v) -> std::string {
+        try {
+          size_t used = 0;
+          const double x = std::stod(v, &used);
+          if (used == v.size() && !(x >= 0)) return text;
+        } catch (const std::exception&) {
+        }
+        return "";
+      },
+      "", "not negative");
+}
+
+KinematicsMethod MethodArg::resolve(const Model& model, const ExplicitOptions& options) const {
+  if (text == "te") return KinematicsMethod::TE;
+  if (text == "de") return KinematicsMethod::DE;
+  if (text == "ic") return KinematicsMethod::IC;
+  return default_method(model, options);
+}
+
+void add_method_option(CLI::App* command, MethodArg& method) {
+  command
+      ->add_option("--method", method.text,
+                   "te (trigonometric elimination), de (direct elimination, atan2) or ic (implicit, Newton); default te "
+                   "when every loop has an explicit form, else ic")
+      ->check(one_of({"te", "de", "ic"}, "method"));
+}
+
+void require_explicit(const Model& model, KinematicsMethod method, const ExplicitOptions& options) {
+  if (method == KinematicsMethod::IC) return;
+  const std::string why = explicit_form_problem(model, options);
+  if (!why.empty()) throw InputError("error: --method te/de: no explicit form: " + why + "; use --method ic");
+}
+
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> parts(1);
+  for (char ch : text) {
+    if (ch == ',') parts.emplace_back();
+    else if (ch != ' ') parts.back() += ch;
+  }
+  return parts;
+}
+
+std::vector<double> parse_vector(const std::string& text, size_t n, const std::string& flag) {
+  const std::vector<std::string> parts = split_list(text);
+  if (parts.size() != n)
+    throw InputError(fmt::format("error: {}: expected {} values, got {} (comma-separated, e.g. {} 0,1.2,1.3,0)", flag, n,
+                                 parts.size(), flag));
+  std::vector<double> v;
+  GiNaC::symtab table;
+  table["pi"] = GiNaC::Pi;
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const std::string& p = parts[i];
+    std::string lower;
+    for (char ch : p) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    if (lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos)
+      throw InputError(fmt::format("error: {}: value {} is '{}': NaN and Inf are not allowed", flag, i + 1, p));
+    double x = NAN;
+    try {
+      GiNaC::parser reader(table, true);
+      const GiNaC::ex e = GiNaC::evalf(reader(p));
+      if (GiNaC::is_a<GiNaC::numeric>(e) && GiNaC::ex_to<GiNaC::numeric>(e).is_real())
+        x = GiNaC::ex_to<GiNaC::numeric>(e).to_double();
+    } catch (const std::exception&) {
+    }
+    if (!std::isfinite(x))
+      throw InputError(fmt::format("error: {}: value {} '{}' is not a number (numbers or expressions like pi/2)", flag,
+                                   i + 1, p));
+    v.push_back(x);
+  }
+  return v;
+}
+
+void add_state_options(CLI::App* command, StateArgs& state, MethodArg& method, const char* rates_help) {
+  command->add_option("--q", state.q, "active coordinates, comma-separated (rad, m)")->required();
+  command->add_option("--qd", state.qd, std::string("active velocities ") + rates_help);
+  command->add_option("--qdd", state.qdd, std::string("active accelerations ") + rates_help);
+  add_method_option(command, method);
+}
+
+ActiveState read_state(const Model& model, const StateArgs& state) {
+  const auto n1 = static_cast<size_t>(model.n_active);
+  ActiveState in;
+  in.q1 = parse_vector(state.q, n1, "--q");
+  in.qd1 = state.qd.empty() ? std::vector<double>(n1, 0.0) : parse_vector(state.qd, n1, "--qd");
+  in.qdd1 = state.qdd.empty() ? std::vector<double>(n1, 0.0) : parse_vector(state.qdd, n1, "--qdd");
+  return in;
+}
+
+std::vector<std::string> limit_warnings(const Model& model, const std::vector<double>& q1) {
+  std::vector<std::string> w;
+  for (int i = 0; i < model.n_active; ++i)
+    if (model.limits[i] && (q1[i] < (*model.limits[i])[0] || q1[i] > (*model.limits[i])[1]))
+      w.push_back(fmt::format("{} = {:.6g} lies outside its limits [{:.6g}, {:.6g}]", model.coord_name[i], q1[i],
+                              (*model.limits[i])[0], (*model.limits[i])[1]));
+  return w;
+}
+
+json named(const Model& model, const std::vector<double>& v, bool passive) {
+  json j = json::object();
+  if (v.empty()) return j;
+  for (int i = passive ? model.n_active : 0; i < (passive ? model.n() : model.n_active); ++i) j[model.coord_name[i]] = v[i];
+  return j;
+}
+
+json matrix_json(const Eigen::MatrixXd& A) {
+  json rows = json::array();
+  for (Eigen::Index i = 0; i < A.rows(); ++i) {
+    json r = json::array();
+    for (Eigen::Index j = 0; j < A.cols(); ++j) r.push_back(A(i, j));
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+std::string fmt_num(double v, double scale) {
+  if (std::abs(v) < 5e-16 || std::abs(v) < 1e-13 * scale) v = 0;  // rounding noise of a sum of large terms
+  return fmt::format("{:.12g}", v);
+}
+
+double scale_of(const Eigen::MatrixXd& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
+
+std::string unit_of(const Model& model, int coord) { return model.is_revolute(coord) ? "N m" : "N"; }
+
+void print_warnings(const std::vector<std::string>& warnings) {
+  for (const auto& w : warnings) std::cerr << "warning: " << w << "\n";
+}
+
+}  // namespace loopdyn::cli

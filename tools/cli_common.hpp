@@ -1,0 +1,97 @@
+#pragma once
+/// \file cli_common.hpp
+/// What the commands of the `loopdyn` tool share: the options every robot command has (ROBOT,
+/// --json, --circles), option validators whose messages name the option, state vectors from the
+/// command line, the kinematics method, and number formatting.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+
+#include "loopdyn/kinematics/solve_point.hpp"
+#include "loopdyn/model/model.hpp"
+
+namespace loopdyn::cli {
+
+/// ROBOT, --json and --circles: the options of every command that reads one description file.
+struct RobotArgs {
+  std::string file;
+  bool as_json = false;
+  bool circles = false;
+  /// The explicit solution's choice: parallelograms by circle intersection with --circles.
+  ExplicitOptions explicit_options() const { return ExplicitOptions{!circles}; }
+};
+
+/// Adds a subcommand with ROBOT, --json and --circles.
+CLI::App* add_robot_command(CLI::App& app, const char* name, const char* help, RobotArgs& args);
+
+// Validators. Their message follows the option's name ("--method: 'x' is not a method; ...");
+// a message that begins with an option name itself ("--samples 0: need at least 1") is printed
+// as it is (main).
+/// One of `values`; else "'X' is not a WHAT; use a, b or c".
+CLI::Validator one_of(const std::vector<std::string>& values, const std::string& what);
+/// An integer >= `min`; else "must be at least MIN, got X" (non-integers are left to CLI11's conversion).
+CLI::Validator at_least(int min);
+/// A positive finite number; else "must be a positive number of UNIT, got X".
+CLI::Validator positive(const std::string& unit);
+/// A number >= 0 (not NaN); else the message `text` as it is (it names the option).
+CLI::Validator not_negative(const std::string& text);
+
+/// --method: te, de or ic; empty: the model's default (TE with an explicit form, else IC).
+struct MethodArg {
+  std::string text;
+  KinematicsMethod resolve(const Model& model, const ExplicitOptions& options) const;
+};
+/// Adds --method with its validator.
+void add_method_option(CLI::App* command, MethodArg& method);
+
+/// Throws the command line's InputError when TE/DE is asked for a model without an explicit form
+/// (under the options), naming the loops.
+void require_explicit(const Model& model, KinematicsMethod method, const ExplicitOptions& options);
+
+/// "a,b,c" (numbers or expressions such as pi/2) into exactly n values; `flag` names the option.
+std::vector<double> parse_vector(const std::string& text, size_t n, const std::string& flag);
+
+/// "a, b,c" -> {"a", "b", "c"}: comma-separated command-line lists, spaces dropped, empty entries
+/// kept (so that "1,,2" counts three values).
+std::vector<std::string> split_list(const std::string& text);
+
+/// --q, --qd, --qdd of a state (--qd, --qdd default to 0).
+struct StateArgs {
+  std::string q, qd, qdd;
+};
+/// Adds --q (required), --qd, --qdd and --method.
+void add_state_options(CLI::App* command, StateArgs& state, MethodArg& method, const char* rates_help);
+
+/// The active state from the command line (qd1, qdd1 zero when not given).
+struct ActiveState {
+  std::vector<double> q1, qd1, qdd1;
+};
+ActiveState read_state(const Model& model, const StateArgs& state);
+
+/// "q1 = 4 lies outside its limits [...]" for each coordinate of q1 outside its limits.
+std::vector<std::string> limit_warnings(const Model& model, const std::vector<double>& q1);
+
+/// {name: value} of the active (or passive) entries of v (all coordinates); {} when v is empty.
+nlohmann::json named(const Model& model, const std::vector<double>& v, bool passive);
+
+/// A matrix as a list of rows.
+nlohmann::json matrix_json(const Eigen::MatrixXd& A);
+
+/// 12 significant digits; rounding noise (|v| < 5e-16, or below 1e-13 of `scale`) printed as 0.
+std::string fmt_num(double v, double scale = 0);
+
+/// The largest |entry| (0 for an empty matrix).
+double scale_of(const Eigen::MatrixXd& v);
+
+/// "N m" for a revolute coordinate, "N" for a prismatic one.
+std::string unit_of(const Model& model, int coord);
+
+/// Prints "warning: W" for each warning to stderr.
+void print_warnings(const std::vector<std::string>& warnings);
+
+}  // namespace loopdyn::cli

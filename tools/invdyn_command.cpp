@@ -1,0 +1,75 @@
+#include "invdyn_command.hpp"
+
+#include <iostream>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "loopdyn/build/load_model.hpp"
+#include "loopdyn/dynamics/closed_chain.hpp"
+
+namespace loopdyn::cli {
+
+using nlohmann::json;
+
+CLI::App* add_invdyn_command(CLI::App& app, InvdynArgs& args) {
+  CLI::App* c = add_robot_command(app, "invdyn",
+                                  "Closed-chain inverse dynamics: generalized forces tau of the active coordinates "
+                                  "(bodies, payload, drives)",
+                                  args);
+  add_state_options(c, args.state, args.method, "(default 0)");
+  c->add_flag("--terms", args.terms,
+              "also the mass matrix M, Coriolis/centrifugal c and gravity g (tau = M qdd + c + g)");
+  return c;
+}
+
+int run_invdyn(const InvdynArgs& a) {
+  const Model model = load_model(a.file);
+  const ExplicitOptions eo = a.explicit_options();
+  const KinematicsMethod method = a.method.resolve(model, eo);
+  const ActiveState in = read_state(model, a.state);
+  require_explicit(model, method, eo);
+  const ParameterSet P = standard_parameters(model);
+  const ClosedState s = closed_state(model, in.q1, in.qd1, in.qdd1, method, {}, eo);
+  const Eigen::VectorXd tau = inverse_dynamics(model, P.values, s, in.qd1, in.qdd1);
+  if (!tau.allFinite()) throw NumericalError("error: the torques are not finite here (singular pose)");
+  std::optional<DynamicsTerms> t;
+  if (a.terms) t = dynamics_terms(model, P.values, s, in.qd1);
+  const std::vector<std::string> warnings = limit_warnings(model, in.q1);
+  if (a.as_json) {
+    json j;
+    j["robot"] = model.name;
+    j["method"] = method_name(method);
+    j["coordinates"] = std::vector<std::string>(model.coord_name.begin(), model.coord_name.begin() + model.n_active);
+    j["tau"] = std::vector<double>(tau.data(), tau.data() + tau.size());
+    if (t) {
+      j["M"] = matrix_json(t->M);
+      j["c"] = std::vector<double>(t->c.data(), t->c.data() + t->c.size());
+      j["g"] = std::vector<double>(t->g.data(), t->g.data() + t->g.size());
+    }
+    j["warnings"] = warnings;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << fmt::format("{}: closed-chain inverse dynamics by {} (generalized forces of the active coordinates)\n\n",
+                             model.name, method_name(method));
+    std::cout << fmt::format("  {:<8} {:>16} {:>16} {:>16} {:>18} {:<4}{}\n", "coord", "q", "qd", "qdd", "tau", "unit",
+                             t ? fmt::format(" {:>18} {:>18}", "c", "g") : "");
+    const double st = scale_of(tau), sc = t ? scale_of(t->c) : 0, sg = t ? scale_of(t->g) : 0;
+    for (int i = 0; i < model.n_active; ++i)
+      std::cout << fmt::format("  {:<8} {:>16} {:>16} {:>16} {:>18} {:<4}{}\n", model.coord_name[i], fmt_num(in.q1[i]),
+                               fmt_num(in.qd1[i]), fmt_num(in.qdd1[i]), fmt_num(tau[i], st), unit_of(model, i),
+                               t ? fmt::format(" {:>18} {:>18}", fmt_num(t->c[i], sc), fmt_num(t->g[i], sg)) : "");
+    if (t) {
+      std::cout << "\n  M (mass matrix of the closed chain):\n";
+      for (Eigen::Index i = 0; i < t->M.rows(); ++i) {
+        std::string row = "   ";
+        for (Eigen::Index k = 0; k < t->M.cols(); ++k) row += fmt::format(" {:>16}", fmt_num(t->M(i, k), scale_of(t->M)));
+        std::cout << row << "\n";
+      }
+    }
+  }
+  print_warnings(warnings);
+  return 0;
+}
+
+}  // namespace loopdyn::cli
