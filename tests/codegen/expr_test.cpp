@@ -2,8 +2,8 @@
 // simplification the header promises, checked on the nodes it leaves (ids, operations, operands,
 // node counts, values); hash-consing and the order of operands of + and *; snapping of
 // constants; that the values at the trace point are those of the same formula in double (random
-// expressions); GraphScope and input arrays. Three DISABLED_ tests show where the code does not
-// do what the header says or implies (snapping relative above 1, tiny constants, the sign of zero).
+// expressions); GraphScope and input arrays; the limits expr.hpp states (relative snapping, tiny
+// constants, the sign of zero).
 
 #include "loopdyn/codegen/expr.hpp"
 
@@ -254,31 +254,30 @@ TEST_F(Expr, ConstantsNearAnIntegerSnap) {
   EXPECT_EQ((x * x).value(), (1 + 1e-15) * (1 + 1e-15));
 }
 
-// The header promises snapping "within 1e-14 of an integer"; the code snaps within 1e-14
-// *relative* above magnitude 1 (src/codegen/expr.cpp, snap()), so 1000 + 5e-12, which is 5e-12
-// away from 1000, becomes 1000. Disabled until the header or the code is changed.
-TEST_F(Expr, DISABLED_SnapsOnlyWithinAbsolute1e14) {
-  EXPECT_EQ(node(Sym(1000 + 5e-12)).c, 1000 + 5e-12);
-  EXPECT_EQ(node(Sym(3 + 2e-14)).c, 3 + 2e-14);
+// Snapping is within 1e-14 * max(1, |c|) of an integer: relative above magnitude 1.
+TEST_F(Expr, SnapsRelativeAboveOne) {
+  EXPECT_EQ(node(Sym(1000 + 5e-12)).c, 1000.0);         // 5e-12 < 1e-11
+  EXPECT_EQ(node(Sym(1000 + 2e-11)).c, 1000 + 2e-11);   // 2e-11 > 1e-11: kept
+  EXPECT_EQ(node(Sym(3 + 2e-14)).c, 3.0);               // 2e-14 < 3e-14
+  EXPECT_EQ(node(Sym(3 + 8e-14)).c, 3 + 8e-14);         // kept
 }
 
-// Snapping is absolute near zero, so every constant of magnitude <= 1e-14 is the structural
-// zero, and x / c with |c| >= 1e14 becomes x * (1/c) = x * 0 = 0: the value 0.7e-15 is lost
-// (and x / 1e-15 throws "division by a structural zero"). Disabled: the header does not exclude
-// it, but "constants are folded" should not change a value by 100 %.
-TEST_F(Expr, DISABLED_DivisionByALargeConstantKeepsItsValue) {
-  const Sym y = a / Sym(1e15);
-  EXPECT_NE(y.id, Graph::kZero);
-  EXPECT_NEAR(y.value(), 0.7e-15, 1e-30);
+// A constant of magnitude below 1e-14 is the structural zero, so x / c with |c| > 1e14 is 0 (the
+// generator's constants are far from that scale; expr.hpp says so).
+TEST_F(Expr, TinyConstantsAreTheStructuralZero) {
+  EXPECT_EQ(Sym(1e-15).id, Graph::kZero);
+  EXPECT_EQ((a / Sym(1e15)).id, Graph::kZero);
+  EXPECT_EQ((a * Sym(1e-15)).id, Graph::kZero);
+  EXPECT_NE(Sym(1e-13).id, Graph::kZero);
 }
 
-// The structural zero is +0, so x * 0 (and x - x, -(0)) is +0 in the graph where the same
-// formula in double gives -0 for a negative x; atan2 tells the two apart: atan2(b * 0, b) with
-// b = -1.3 is pi in the graph (and in the generated code) but -pi in double. Disabled until it is
-// decided whether the library and the generated code must agree there.
-TEST_F(Expr, DISABLED_Atan2OfANegativeZeroAsInDouble) {
-  const double zero = b.value() * 0.0;  // -0
-  EXPECT_EQ(atan2(b * Sym(0.0), b).value(), std::atan2(zero, b.value()));
+// Signs of zero are not tracked: the structural zero is +0, so atan2(b * 0, b) with b < 0 is +pi
+// (double gives -pi for -0 * ...: the same angle).
+TEST_F(Expr, TheStructuralZeroIsPositive) {
+  ASSERT_LT(b.value(), 0);
+  EXPECT_EQ((b * Sym(0.0)).id, Graph::kZero);
+  EXPECT_EQ(atan2(b * Sym(0.0), b).value(), std::numbers::pi);
+  EXPECT_EQ(std::atan2(b.value() * 0.0, b.value()), -std::numbers::pi);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -450,7 +449,7 @@ double recompute(const Graph& g, const Node& n) {
 /// value is exactly the double one, except where a constant was folded (it may snap:
 /// sqrt(1.5)^2 + 0.5 is 2) or a division by a constant became x * (1/c) (the last bit): there
 /// within 1e-15 (relative; absolute below 1), and the double side continues from the graph's
-/// value. atan2 of a zero is left out: see DISABLED_Atan2OfANegativeZeroAsInDouble.
+/// value. atan2 of a zero is left out: see TheStructuralZeroIsPositive.
 TEST(ExprValues, RandomExpressionsKeepTheirValue) {
   struct Term {
     Sym s;

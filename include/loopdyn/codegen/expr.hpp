@@ -8,9 +8,11 @@
 /// that is computed twice (the same operation on the same operands) is one node: common
 /// subexpressions, and sin/cos of each coordinate, are shared by construction. While
 /// tracing, the graph simplifies locally:
-///   - constants are folded; constants within 1e-14 of an integer become that integer (the
-///     rounding of cos(pi/2) = 6.1e-17 in the frame transforms, so that structural zeros of
-///     the modified-DH geometry propagate);
+///   - constants are folded; a constant within 1e-14 * max(1, |c|) of an integer becomes that
+///     integer (the rounding of cos(pi/2) = 6.1e-17 in the frame transforms, so that structural
+///     zeros of the modified-DH geometry propagate). So a constant of magnitude below 1e-14 is the
+///     structural zero (and x / c with |c| > 1e14 is 0): the generator's constants are geometry,
+///     its rounding noise and small integers, far from that scale;
 ///   - x + 0, x * 1, x * 0, x / 1, x - x, -(-x) are removed, x / c becomes x * (1/c);
 ///   - negations are pulled out of products and absorbed by sums (a + (-b) = a - b), and
 ///     constant factors are kept positive, so that a sign change rarely costs an operation;
@@ -18,6 +20,8 @@
 /// Every node also carries its value at the trace point (the inputs' values given when the
 /// graph was made), so the algorithms' numeric checks (e.g. that a loop closes at the reference)
 /// run while tracing, and the straight-line program can be checked against its own trace.
+/// Signs of zero are not tracked: the structural zero is +0, so atan2(0, x) with x < 0 is +pi
+/// where double arithmetic might give -pi (the same angle).
 ///
 /// This is deliberately not GiNaC's `ex`: GiNaC flattens and re-sorts sums and products when
 /// it builds them, which discards the sharing of intermediate results that a straight-line
