@@ -173,7 +173,7 @@ class EmittedText : public RobotFileTest {
  protected:
   void SetUp() override {
     RobotFileTest::SetUp();
-    if (IsSkipped()) return;
+    if (HasFatalFailure() || IsSkipped()) return;
     if (!model_.has_explicit) GTEST_SKIP() << "no explicit form: generate_code refuses it";
   }
 

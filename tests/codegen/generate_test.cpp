@@ -24,7 +24,7 @@ class Codegen : public RobotFileTest {
  protected:
   void SetUp() override {
     RobotFileTest::SetUp();
-    if (IsSkipped()) return;
+    if (HasFatalFailure() || IsSkipped()) return;
     if (!model_.has_explicit) GTEST_SKIP() << "no explicit form (see NoExplicitFormIsAnInputError)";
     base_ = symbolic_base_parameters(model_, GravityCase::File);
   }

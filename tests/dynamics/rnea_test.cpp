@@ -14,6 +14,7 @@
 namespace {
 
 using namespace loopdyn;
+using loopdyn::test::file_exists;
 using loopdyn::test::param_name;
 using loopdyn::test::robot_files;
 using loopdyn::test::source_path;
@@ -98,7 +99,7 @@ bodies:
 class RneaRobot : public testing::TestWithParam<std::string> {};
 
 TEST_P(RneaRobot, RegressorTimesParametersIsRnea) {
-  if (!std::filesystem::exists(source_path(GetParam()))) GTEST_SKIP() << "fixture missing";
+  ASSERT_TRUE(file_exists(GetParam()));
   const Model m = load_model(source_path(GetParam()));
   const size_t n = static_cast<size_t>(m.n()), p = 10 * m.bodies.size();
   std::mt19937_64 rng(11);
@@ -118,7 +119,7 @@ TEST_P(RneaRobot, RegressorTimesParametersIsRnea) {
 }
 
 TEST_P(RneaRobot, TreeMassMatrixSymmetricAndVelocityTermsQuadratic) {
-  if (!std::filesystem::exists(source_path(GetParam()))) GTEST_SKIP() << "fixture missing";
+  ASSERT_TRUE(file_exists(GetParam()));
   const Model m = load_model(source_path(GetParam()));
   const ParameterSet P = standard_parameters(m);
   std::mt19937_64 rng(5);

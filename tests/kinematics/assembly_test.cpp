@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <random>
 #include <string>
 #include <vector>
@@ -26,7 +25,6 @@ namespace {
 
 using namespace loopdyn;
 using namespace loopdyn::test;
-namespace fs = std::filesystem;
 
 // this file's messages print 15 significant digits (hides test::show)
 std::string show(const std::vector<double>& v) { return test::show(v, 15); }
@@ -35,7 +33,7 @@ class AssemblyRobot : public loopdyn::test::RobotFileTest {
  protected:
   void SetUp() override {
     RobotFileTest::SetUp();
-    if (IsSkipped()) return;
+    if (HasFatalFailure() || IsSkipped()) return;
     if (model_.loops.empty()) GTEST_SKIP() << "open chain";
   }
 };
@@ -287,7 +285,7 @@ TEST(AssemblyFourBar, PoseOutsideWorkspaceThrowsNamingTheLoop) {
 // silently return the crossed mode.
 TEST(AssemblyParallelogram, ChangePointIsReportedOrPassedOnTheParallelBranch) {
   const std::string path = source_path("robots/parallelogram.yaml");
-  if (!fs::exists(path)) GTEST_SKIP() << "robots/parallelogram.yaml does not exist (yet)";
+  ASSERT_TRUE(file_exists("robots/parallelogram.yaml"));
   const Model m = load_model(path);
   for (double step : {0.05, 0.013, 0.1}) {
     for (double target : {-0.5, -1.5707963267948966, -0.02}) {
@@ -307,7 +305,7 @@ TEST(AssemblyParallelogram, ChangePointIsReportedOrPassedOnTheParallelBranch) {
 
 TEST(AssemblyParallelogram, DetJ2VanishesAtTheChangePoint) {
   const std::string path = source_path("robots/parallelogram.yaml");
-  if (!fs::exists(path)) GTEST_SKIP() << "robots/parallelogram.yaml does not exist (yet)";
+  ASSERT_TRUE(file_exists("robots/parallelogram.yaml"));
   const Model m = load_model(path);
   // exactly at phi = 0 on the parallel branch J2 is singular: implicit rates must refuse
   const std::vector<double> q0 = {0.0, M_PI, 0.0, 0.0};
@@ -329,7 +327,7 @@ TEST(AssemblyParallelogram, DetJ2VanishesAtTheChangePoint) {
 // (sin((alpha2 + alpha1)/2) / sin((alpha2 - alpha1)/2) with alpha1 = pi/6, alpha2 = pi/2).
 TEST(AssemblyBennett, NewtonMatchesBennettClosedForm) {
   const std::string path = source_path("tests/data/bennett.yaml");
-  if (!fs::exists(path)) GTEST_SKIP() << "tests/data/bennett.yaml does not exist (yet)";
+  ASSERT_TRUE(file_exists("tests/data/bennett.yaml"));
   const Model m = load_model(path);
   ASSERT_EQ(m.n_active, 1);
   ASSERT_EQ(m.n_passive, 3);
@@ -364,7 +362,7 @@ TEST(AssemblyBennett, NewtonMatchesBennettClosedForm) {
 // the reference must therefore reach any theta1 (its internal continuation takes the steps).
 TEST(AssemblyBennett, AssembleInOneCallReachesTheWholeRange) {
   const std::string path = source_path("tests/data/bennett.yaml");
-  if (!fs::exists(path)) GTEST_SKIP() << "tests/data/bennett.yaml does not exist (yet)";
+  ASSERT_TRUE(file_exists("tests/data/bennett.yaml"));
   const Model m = load_model(path);
   for (double th1 : {3.0, 2.0, 1.0, 0.0, -0.5, -1.0, -2.0, -3.0}) {
     try {

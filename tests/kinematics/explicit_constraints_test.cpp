@@ -11,7 +11,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <random>
 #include <string>
 #include <vector>
@@ -29,7 +28,6 @@ namespace {
 
 using namespace loopdyn;
 using namespace loopdyn::test;
-namespace fs = std::filesystem;
 
 /// Smallest singular value of J2 relative to the largest (distance from a singular pose).
 double j2_conditioning(const Model& m, const std::vector<double>& q) {
@@ -47,7 +45,7 @@ class ExplicitRobot : public loopdyn::test::RobotFileTest {
  protected:
   void SetUp() override {
     RobotFileTest::SetUp();
-    if (IsSkipped()) return;
+    if (HasFatalFailure() || IsSkipped()) return;
     if (model_.loops.empty()) GTEST_SKIP() << "open chain";
     if (!model_.has_explicit) GTEST_SKIP() << "no explicit form";
   }
@@ -224,7 +222,7 @@ class Kr700Type : public testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
     path_ = source_path(GetParam());
-    if (!fs::exists(path_)) GTEST_SKIP() << GetParam() << " does not exist (yet)";
+    ASSERT_TRUE(file_exists(GetParam()));
     model_ = load_model(path_);
   }
   std::string path_;
@@ -363,7 +361,7 @@ TEST(ExplicitConstraints, SpatialLoopHasNoExplicitForm) {
 
 TEST(ExplicitConstraints, SpatialFixtureHasNoExplicitForm) {
   const std::string path = source_path("tests/data/bennett.yaml");
-  if (!fs::exists(path)) GTEST_SKIP() << "tests/data/bennett.yaml does not exist (yet)";
+  ASSERT_TRUE(file_exists("tests/data/bennett.yaml"));
   const Model m = load_model(path);
   ASSERT_FALSE(m.loops.empty());
   const Loop& L = m.loops[0];

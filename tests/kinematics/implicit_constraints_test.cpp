@@ -11,7 +11,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <random>
 #include <string>
 #include <vector>
@@ -28,7 +27,6 @@ namespace {
 
 using namespace loopdyn;
 using namespace loopdyn::test;
-namespace fs = std::filesystem;
 
 const char* const kSpatial = "generated:spatial7r";
 
@@ -46,7 +44,7 @@ class ImplicitRobot : public testing::TestWithParam<std::string> {
       model_ = load_model_from_string(spatial_7r_yaml(), "spatial7r.yaml");
     } else {
       const std::string path = source_path(GetParam());
-      if (!fs::exists(path)) GTEST_SKIP() << GetParam() << " does not exist (yet)";
+      ASSERT_TRUE(file_exists(GetParam()));
       model_ = load_model(path);
     }
     if (model_.loops.empty()) GTEST_SKIP() << "open chain";

@@ -97,7 +97,7 @@ class RobotFile : public testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
     path_ = source_path(GetParam());
-    if (!fs::exists(path_)) GTEST_SKIP() << GetParam() << " does not exist (yet)";
+    ASSERT_TRUE(file_exists(GetParam()));
   }
   std::string path_;
 };

@@ -45,7 +45,8 @@ inline std::string slurp(const std::filesystem::path& p) {
 
 /// robots/*.yaml as found now, sorted; with `with_fixtures` then the fixtures: every
 /// tests/data/*.yaml (broken ones live in tests/data/bad/), and the expected ones even when
-/// missing (their tests skip), sorted. Paths relative to the source directory.
+/// missing (their tests fail: RobotFileTest, file_exists), sorted. Paths relative to the source
+/// directory.
 inline std::vector<std::string> robot_files(bool with_fixtures = true) {
   namespace fs = std::filesystem;
   std::vector<std::string> v;
@@ -269,14 +270,24 @@ inline void expect_error(const std::string& text, const std::string& where, cons
   EXPECT_EQ(msg.find('\n'), std::string::npos) << "one line expected: " << msg;
 }
 
-/// Tests parametrized over robot files: loads the model, skips a fixture that is missing.
-/// Derived fixtures that skip further call RobotFileTest::SetUp() first and return if IsSkipped().
+/// Success when the file at `rel` (relative to the source directory) exists, else a failure that
+/// names it. Tests write ASSERT_TRUE(file_exists(rel)): a deleted or renamed robot file or
+/// fixture fails the tests that need it instead of skipping them.
+inline testing::AssertionResult file_exists(const std::string& rel) {
+  const std::string path = source_path(rel);
+  if (std::filesystem::exists(path)) return testing::AssertionSuccess();
+  return testing::AssertionFailure() << rel << " is missing (" << path
+                                     << "): restore it, or take it out of the test's file list";
+}
+
+/// Tests parametrized over robot files: loads the model; a file that is missing is a failure of
+/// that parameter's tests. Derived fixtures that skip further call RobotFileTest::SetUp() first
+/// and return if HasFatalFailure() || IsSkipped().
 class RobotFileTest : public testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
-    const std::string path = source_path(GetParam());
-    if (!std::filesystem::exists(path)) GTEST_SKIP() << GetParam() << " does not exist (yet)";
-    model_ = load_model(path);
+    ASSERT_TRUE(file_exists(GetParam()));
+    model_ = load_model(source_path(GetParam()));
   }
   Model model_;
 };
