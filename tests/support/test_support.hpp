@@ -43,27 +43,42 @@ inline std::string slurp(const std::filesystem::path& p) {
   return ss.str();
 }
 
-/// robots/*.yaml as found now, sorted; with `with_fixtures` then the fixtures: every
-/// tests/data/*.yaml (broken ones live in tests/data/bad/), and the expected ones even when
-/// missing (their tests fail: RobotFileTest, file_exists), sorted. Paths relative to the source
-/// directory.
+/// The robot files and fixtures the parameterised suites expect, relative to the source
+/// directory: robot_files() lists them even when they are missing, so that deleting or renaming
+/// one fails its tests (RobotFileTest, file_exists) instead of dropping them. A new file in
+/// robots/ or tests/data/ needs no entry here: the directory scan finds it.
+inline const std::vector<std::string>& expected_robot_files() {
+  static const std::vector<std::string> files = {
+      // robots/
+      "robots/fourbar.yaml", "robots/fourbar_rotating_base.yaml", "robots/kr700pa.yaml", "robots/kr700pa_table.yaml",
+      "robots/lifting_fourbar.yaml", "robots/mpl800.yaml", "robots/parallelogram.yaml",
+      // tests/data/
+      "tests/data/bennett.yaml", "tests/data/mpl800_dc_domain.yaml", "tests/data/prismatic_fourbar.yaml",
+      "tests/data/slider_crank.yaml"};
+  return files;
+}
+
+/// robots/*.yaml as found now and the expected robots, sorted; with `with_fixtures` then the
+/// fixtures: every tests/data/*.yaml (broken ones live in tests/data/bad/) and the expected ones,
+/// sorted. A missing expected file stays in the list (its tests fail). Paths relative to the
+/// source directory.
 inline std::vector<std::string> robot_files(bool with_fixtures = true) {
   namespace fs = std::filesystem;
-  std::vector<std::string> v;
-  const fs::path dir = fs::path(LOOPDYN_SOURCE_DIR) / "robots";
-  if (fs::is_directory(dir))
-    for (const auto& e : fs::directory_iterator(dir))
-      if (e.path().extension() == ".yaml") v.push_back("robots/" + e.path().filename().string());
-  std::sort(v.begin(), v.end());
+  // the *.yaml files of `rel` (a directory of the source tree) and the expected ones under it
+  const auto scan = [](const std::string& rel) {
+    std::vector<std::string> v;
+    const fs::path dir = fs::path(LOOPDYN_SOURCE_DIR) / rel;
+    if (fs::is_directory(dir))
+      for (const auto& e : fs::directory_iterator(dir))
+        if (e.is_regular_file() && e.path().extension() == ".yaml") v.push_back(rel + "/" + e.path().filename().string());
+    for (const std::string& f : expected_robot_files())
+      if (f.rfind(rel + "/", 0) == 0 && std::find(v.begin(), v.end(), f) == v.end()) v.push_back(f);
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  std::vector<std::string> v = scan("robots");
   if (!with_fixtures) return v;
-  std::vector<std::string> data;
-  const fs::path ddir = fs::path(LOOPDYN_SOURCE_DIR) / "tests" / "data";
-  if (fs::is_directory(ddir))
-    for (const auto& e : fs::directory_iterator(ddir))
-      if (e.is_regular_file() && e.path().extension() == ".yaml") data.push_back("tests/data/" + e.path().filename().string());
-  for (const char* f : {"tests/data/prismatic_fourbar.yaml", "tests/data/slider_crank.yaml", "tests/data/bennett.yaml"})
-    if (std::find(data.begin(), data.end(), f) == data.end()) data.push_back(f);
-  std::sort(data.begin(), data.end());
+  const std::vector<std::string> data = scan("tests/data");
   v.insert(v.end(), data.begin(), data.end());
   return v;
 }
