@@ -11,7 +11,8 @@ endif()
 option(LOOPDYN_BUILD_TESTS "Build the GoogleTest suite" ON)
 include(cmake/LoopdynCodegen.cmake)
 
-option(LOOPDYN_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# Off by default: scripts/bench.sh turns it on to run them, scripts/test.sh to check that they compile.
+option(LOOPDYN_BUILD_BENCH "Build the Google Benchmark programs (bench/)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)

@@ -1,5 +1,9 @@
 find_package(benchmark REQUIRED)
 
+# All benchmark programs at once: cmake --build build --target loopdyn_benchmarks (scripts/bench.sh
+# builds it, then runs every build/bench/loopdyn_bench_*).
+add_custom_target(loopdyn_benchmarks)
+
 # Loop-closure kinematics timings per robot model: explicit solution (TE, DE) against the
 # implicit one (Newton on h(q1, q2) = 0), and passive rates by jets against B = -J2^-1 J1.
 # Run: ./build/bench/loopdyn_bench_kinematics (prints the usual table, then ratios).
@@ -51,3 +55,12 @@ target_link_libraries(loopdyn_bench_scaling PRIVATE loopdyn::loopdyn benchmark::
 target_include_directories(loopdyn_bench_scaling PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(loopdyn_bench_scaling PRIVATE LOOPDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(loopdyn_bench_scaling PRIVATE -Wall -Wextra)
+
+# loopdyn_benchmarks builds every program of this directory (a new one needs no entry here).
+get_property(bench_targets DIRECTORY PROPERTY BUILDSYSTEM_TARGETS)
+foreach(t IN LISTS bench_targets)
+  get_target_property(type ${t} TYPE)
+  if(type STREQUAL "EXECUTABLE")
+    add_dependencies(loopdyn_benchmarks ${t})
+  endif()
+endforeach()

@@ -1,6 +1,14 @@
 # shellcheck shell=bash
-# Shared by scripts/test.sh and scripts/demo.sh (source it, do not run it): installs the
-# Debian 12 build dependencies when they are missing, then configures and builds loopdyn.
+# Shared by scripts/test.sh, demo.sh, study.sh and bench.sh (source it, do not run it): installs
+# the Debian 12 build dependencies when they are missing, then configures and builds loopdyn.
+#
+#   loopdyn_install_dependencies
+#   loopdyn_build [-DNAME=VALUE ...] [TARGET ...]
+#
+# loopdyn_build passes its -D arguments to the configure step (e.g. -DLOOPDYN_BUILD_BENCH=ON:
+# the benchmarks are off by default) and builds the targets that follow (default: all).
+# CMake keeps -D values in build/CMakeCache.txt, so an option turned on by one script stays on
+# for the next one that uses the same build directory.
 #
 # After sourcing, the working directory is the repository root, whatever the caller's cwd.
 
@@ -50,10 +58,17 @@ loopdyn_install_dependencies() {
   apt-get install -y --no-install-recommends "${missing[@]}"
 }
 
-# Configures (Release) and builds in ./build; optional arguments are targets to build
-# (default: everything, including tests and benchmarks).
+# Configures (Release) and builds in ./build. Arguments: first any CMake cache options
+# (-DNAME=VALUE, given to the configure step), then the targets to build (default: everything
+# the configuration enables: the library, the tool and the tests; the benchmarks only with
+# -DLOOPDYN_BUILD_BENCH=ON).
 loopdyn_build() {
   local cache="$LOOPDYN_BUILD_DIR/CMakeCache.txt" home
+  local cmake_options=()
+  while (($# > 0)) && [[ "$1" == -D* ]]; do
+    cmake_options+=("$1")
+    shift
+  done
   # A cache made for another source tree (e.g. a build directory copied or committed from
   # elsewhere) makes cmake refuse to configure: start that build directory afresh.
   if [[ -f "$cache" ]]; then
@@ -65,8 +80,8 @@ loopdyn_build() {
   fi
   local jobs
   jobs="$(nproc)"
-  echo "== configure: cmake -S . -B $LOOPDYN_BUILD_DIR -DCMAKE_BUILD_TYPE=Release"
-  cmake -S . -B "$LOOPDYN_BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
+  echo "== configure: cmake -S . -B $LOOPDYN_BUILD_DIR -DCMAKE_BUILD_TYPE=Release ${cmake_options[*]}"
+  cmake -S . -B "$LOOPDYN_BUILD_DIR" -DCMAKE_BUILD_TYPE=Release "${cmake_options[@]}"
   local target_args=()
   if (($# > 0)); then
     target_args=(--target "$@")
