@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "loopdyn/model/version.hpp"
 #include "support/test_support.hpp"
 
 namespace {
@@ -74,6 +75,39 @@ TEST(Cli, NoCommandOrUnknownFlagIsAnInputError) {
   r = run("kinematics robots/kr700pa.yaml");
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.err, "--q")) << r.err;
+}
+
+// The options' validators (tools/cli_common.cpp) answer with one line that names the option,
+// the value and what to use, exit code 2; TE/DE without an explicit form names the loop.
+TEST(Cli, BadOptionValuesAreOneLineInputErrors) {
+  const std::string out = " --out '" + (temp_dir() / "validators").string() + "'";
+  const struct {
+    std::string args, message;
+  } cases[] = {
+      {"kinematics robots/kr700pa.yaml --q 0,1.2,1.3,0 --method xyz", "error: --method: 'xyz' is not a method; use te, de or ic"},
+      {"trajectory robots/kr700pa.yaml --to 0,1,1,0 --steps 0", "error: --steps: must be at least 1, got 0"},
+      {"trajectory robots/kr700pa.yaml --to 0,1,1,0 --duration -2", "error: --duration: must be a positive number of seconds, got -2"},
+      {"base-params robots/kr700pa.yaml --gravity sideways", "error: --gravity: 'sideways' is not a gravity case; use file or general"},
+      {"base-params robots/kr700pa.yaml --method guess", "error: --method: 'guess' is not a method; use numeric, symbolic or both"},
+      {"codegen robots/kr700pa.yaml --lang java" + out, "error: --lang: 'java' is not a target; use c, st, octave or all"},
+      {"codegen robots/kr700pa.yaml --loops circles,ellipses" + out, "error: --loops: 'ellipses' is not a formulation"},
+      {"compare robots/kr700pa.yaml --samples 0", "error: --samples 0: need at least 1"},
+      {"compare robots/kr700pa.yaml --samples 2000000", "error: --samples 2000000: at most 1000000"},
+      {"compare robots/kr700pa.yaml --noise -0.5", "error: --noise must not be negative"},
+      {"compare robots/kr700pa.yaml --payload-mass -5", "error: --payload-mass must not be negative"},
+      {"kinematics tests/data/bennett.yaml --q 0.3 --method te",
+       "error: --method te/de: no explicit form: loop 1 (frame 5 closes frame 0): a spatial loop"},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = run(c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
+    EXPECT_EQ(r.err.rfind(c.message, 0), 0u) << c.args << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.args << "\n" << r.err;
+    EXPECT_TRUE(r.out.empty()) << c.args << "\n" << r.out;
+  }
+  const CliRun v = run("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_EQ(v.out, std::string("loopdyn ") + loopdyn::version() + "\n");
 }
 
 TEST(Cli, CheckDescribesTheKr700) {
