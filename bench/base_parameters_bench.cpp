@@ -33,8 +33,8 @@ namespace {
 
 using loopdyn::GravityCase;
 
-constexpr int kSymbolicIterations = 5;   // calls per run of Symbolic (about 0.1 to 1 s each)
-constexpr int kNumericIterations = 20;   // calls per run of Numeric and StackedRegressor
+constexpr int kSymbolicIterations = 5;  // calls per run of Symbolic (about 0.1 to 1 s each)
+constexpr int kNumericIterations = 20;  // calls per run of Numeric and StackedRegressor
 
 /// One robot model, checked once; shared by its benchmarks.
 struct ModelCase {
@@ -73,21 +73,20 @@ class Mpl800 : public BaseFixture {
 };
 
 // The same benchmarks for every model fixture. `c_` is null when SetUp skipped the run.
-#define LOOPDYN_BASE_PARAMETER_BENCHMARKS(Fixture)                                                        \
-  BENCHMARK_DEFINE_F(Fixture, Symbolic)(benchmark::State & state) {                                       \
-    while (c_ && state.KeepRunning())                                                                     \
-      benchmark::DoNotOptimize(loopdyn::symbolic_base_parameters(c_->model, GravityCase::File));         \
-  }                                                                                                       \
-  BENCHMARK_REGISTER_F(Fixture, Symbolic)->Unit(benchmark::kMillisecond)->Iterations(kSymbolicIterations); \
-  BENCHMARK_DEFINE_F(Fixture, Numeric)(benchmark::State & state) {                                        \
-    while (c_ && state.KeepRunning())                                                                     \
-      benchmark::DoNotOptimize(loopdyn::numeric_base_parameters(c_->model));                              \
-  }                                                                                                       \
-  BENCHMARK_REGISTER_F(Fixture, Numeric)->Unit(benchmark::kMillisecond)->Iterations(kNumericIterations);  \
-  BENCHMARK_DEFINE_F(Fixture, StackedRegressor)(benchmark::State & state) {                               \
-    while (c_ && state.KeepRunning())                                                                     \
-      benchmark::DoNotOptimize(loopdyn::stacked_regressor(c_->model, GravityCase::File, c_->samples, 1)); \
-  }                                                                                                       \
+#define LOOPDYN_BASE_PARAMETER_BENCHMARKS(Fixture)                                                           \
+  BENCHMARK_DEFINE_F(Fixture, Symbolic)(benchmark::State & state) {                                          \
+    while (c_ && state.KeepRunning())                                                                        \
+      benchmark::DoNotOptimize(loopdyn::symbolic_base_parameters(c_->model, GravityCase::File));             \
+  }                                                                                                          \
+  BENCHMARK_REGISTER_F(Fixture, Symbolic)->Unit(benchmark::kMillisecond)->Iterations(kSymbolicIterations);   \
+  BENCHMARK_DEFINE_F(Fixture, Numeric)(benchmark::State & state) {                                           \
+    while (c_ && state.KeepRunning()) benchmark::DoNotOptimize(loopdyn::numeric_base_parameters(c_->model)); \
+  }                                                                                                          \
+  BENCHMARK_REGISTER_F(Fixture, Numeric)->Unit(benchmark::kMillisecond)->Iterations(kNumericIterations);     \
+  BENCHMARK_DEFINE_F(Fixture, StackedRegressor)(benchmark::State & state) {                                  \
+    while (c_ && state.KeepRunning())                                                                        \
+      benchmark::DoNotOptimize(loopdyn::stacked_regressor(c_->model, GravityCase::File, c_->samples, 1));    \
+  }                                                                                                          \
   BENCHMARK_REGISTER_F(Fixture, StackedRegressor)->Unit(benchmark::kMillisecond)->Iterations(kNumericIterations);
 
 LOOPDYN_BASE_PARAMETER_BENCHMARKS(Kr700pa)

@@ -41,8 +41,8 @@
 
 namespace loopdyn::bench {
 
-inline constexpr size_t kSamples = 1024;              // power of two: index wraps with a mask
-inline constexpr double kPreviousStep = 0.002;        // |q1 - q1_prev| per coordinate (rad or m)
+inline constexpr size_t kSamples = 1024;                // power of two: index wraps with a mask
+inline constexpr double kPreviousStep = 0.002;          // |q1 - q1_prev| per coordinate (rad or m)
 inline constexpr std::uint64_t kSampleSeed = 20260214;  // the same samples on every run
 
 /// The robot file `relative_path` of the source tree (e.g. "robots/kr700pa.yaml").
@@ -156,8 +156,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
     for (const std::string& name : order_) {
       const std::string fixture = name.substr(0, name.find('/'));
       const auto base = times_.find(fixture + "/" + table_.baseline);
-      if (base == times_.end())
-        out << fmt::format("  {:<{}} {:>12.1f} ns\n", name, table_.name_width, times_[name]);
+      if (base == times_.end()) out << fmt::format("  {:<{}} {:>12.1f} ns\n", name, table_.name_width, times_[name]);
       else
         out << fmt::format("  {:<{}} {:>12.1f} ns  {:>8.2f} x\n", name, table_.name_width, times_[name],
                            times_[name] / base->second);
@@ -207,8 +206,8 @@ int run_main_with(int argc, char** argv, MakeReporter&& make) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   if (console) {
-    auto reporter = make(use_color ? benchmark::ConsoleReporter::OO_ColorTabular
-                                   : benchmark::ConsoleReporter::OO_Tabular);
+    auto reporter =
+        make(use_color ? benchmark::ConsoleReporter::OO_ColorTabular : benchmark::ConsoleReporter::OO_Tabular);
     benchmark::RunSpecifiedBenchmarks(&reporter);
   } else {
     benchmark::RunSpecifiedBenchmarks();
@@ -220,9 +219,8 @@ int run_main_with(int argc, char** argv, MakeReporter&& make) {
 /// The body of main(): runs the registered benchmarks with a RatioReporter for `table`, or with
 /// the library's own reporter under --benchmark_format=json|csv (no ratio section then).
 inline int run_main(int argc, char** argv, const RatioTable& table) {
-  return run_main_with(argc, argv, [&](benchmark::ConsoleReporter::OutputOptions options) {
-    return RatioReporter(options, table);
-  });
+  return run_main_with(
+      argc, argv, [&](benchmark::ConsoleReporter::OutputOptions options) { return RatioReporter(options, table); });
 }
 
 }  // namespace loopdyn::bench

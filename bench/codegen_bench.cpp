@@ -88,9 +88,9 @@ struct ModelCase {
   loopdyn::Model model;
   loopdyn::BaseParameterSet base;
   GeneratedC gen{};
-  Eigen::VectorXd X;        ///< standard parameters (bodies, payload, drives)
-  std::vector<double> xb;   ///< base parameters of X, in the order of base.parameters
-  size_t n1 = 0, nb = 0;    ///< active coordinates, base parameters
+  Eigen::VectorXd X;                               ///< standard parameters (bodies, payload, drives)
+  std::vector<double> xb;                          ///< base parameters of X, in the order of base.parameters
+  size_t n1 = 0, nb = 0;                           ///< active coordinates, base parameters
   std::vector<std::vector<double>> q1, qd1, qdd1;  ///< active coordinates, rates, accelerations
   std::vector<std::vector<double>> q_prev;         ///< closed configuration one control cycle before
 };
@@ -184,68 +184,64 @@ class Mpl800 : public CodegenFixture {
 // The same benchmarks for every model fixture. `c_` is null when SetUp skipped the run. The
 // generated functions write into buffers allocated once per run; the library returns new
 // Eigen objects (its interface), so their allocation is part of its time.
-#define LOOPDYN_CODEGEN_BENCHMARKS(Fixture)                                                           \
-  BENCHMARK_F(Fixture, BM_GeneratedFeedforward)(benchmark::State & state) {                           \
-    std::vector<double> tau(c_ ? c_->n1 : 0);                                                         \
-    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kStates - 1)) {                      \
-      c_->gen.feedforward(c_->q1[k].data(), c_->qd1[k].data(), c_->qdd1[k].data(), c_->xb.data(),     \
-                          tau.data());                                                                \
-      benchmark::DoNotOptimize(tau.data());                                                           \
-      benchmark::ClobberMemory();                                                                     \
-    }                                                                                                 \
-  }                                                                                                   \
-  BENCHMARK_F(Fixture, BM_LibraryInvDynIC)(benchmark::State & state) {                                \
-    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kStates - 1)) {                      \
-      const auto s = loopdyn::closed_state(c_->model, c_->q1[k], c_->qd1[k], c_->qdd1[k],             \
-                                           KinematicsMethod::IC, c_->q_prev[k]);                     \
-      benchmark::DoNotOptimize(loopdyn::inverse_dynamics(c_->model, c_->X, s, c_->qd1[k], c_->qdd1[k])); \
-    }                                                                                                 \
-  }                                                                                                   \
-  BENCHMARK_F(Fixture, BM_LibraryInvDynTE)(benchmark::State & state) {                                \
-    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kStates - 1)) {                      \
-      const auto s = loopdyn::closed_state(c_->model, c_->q1[k], c_->qd1[k], c_->qdd1[k],             \
-                                           KinematicsMethod::TE);                                     \
-      benchmark::DoNotOptimize(loopdyn::inverse_dynamics(c_->model, c_->X, s, c_->qd1[k], c_->qdd1[k])); \
-    }                                                                                                 \
-  }                                                                                                   \
-  BENCHMARK_F(Fixture, BM_LibraryInvDynDE)(benchmark::State & state) {                                \
-    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kStates - 1)) {                      \
-      const auto s = loopdyn::closed_state(c_->model, c_->q1[k], c_->qd1[k], c_->qdd1[k],             \
-                                           KinematicsMethod::DE);                                     \
-      benchmark::DoNotOptimize(loopdyn::inverse_dynamics(c_->model, c_->X, s, c_->qd1[k], c_->qdd1[k])); \
-    }                                                                                                 \
-  }                                                                                                   \
-  BENCHMARK_F(Fixture, BM_GeneratedRegressor)(benchmark::State & state) {                             \
-    std::vector<double> Y(c_ ? c_->n1 * c_->nb : 0);                                                  \
-    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kStates - 1)) {                      \
-      c_->gen.regressor(c_->q1[k].data(), c_->qd1[k].data(), c_->qdd1[k].data(), Y.data());           \
-      benchmark::DoNotOptimize(Y.data());                                                             \
-      benchmark::ClobberMemory();                                                                     \
-    }                                                                                                 \
-  }                                                                                                   \
-  BENCHMARK_F(Fixture, BM_LibraryRegressorTE)(benchmark::State & state) {                             \
-    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kStates - 1)) {                      \
-      const auto s = loopdyn::closed_state(c_->model, c_->q1[k], c_->qd1[k], c_->qdd1[k],             \
-                                           KinematicsMethod::TE);                                     \
-      benchmark::DoNotOptimize(                                                                       \
-          loopdyn::base_regressor(c_->base, loopdyn::regressor(c_->model, s, c_->qd1[k], c_->qdd1[k]))); \
-    }                                                                                                 \
-  }                                                                                                   \
-  BENCHMARK_F(Fixture, BM_GeneratedMass)(benchmark::State & state) {                                  \
-    std::vector<double> M(c_ ? c_->n1 * c_->n1 : 0);                                                  \
-    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kStates - 1)) {                      \
-      c_->gen.mass(c_->q1[k].data(), c_->xb.data(), M.data());                                        \
-      benchmark::DoNotOptimize(M.data());                                                             \
-      benchmark::ClobberMemory();                                                                     \
-    }                                                                                                 \
-  }                                                                                                   \
-  BENCHMARK_F(Fixture, BM_GeneratedGravity)(benchmark::State & state) {                               \
-    std::vector<double> g(c_ ? c_->n1 : 0);                                                           \
-    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kStates - 1)) {                      \
-      c_->gen.gravity(c_->q1[k].data(), c_->xb.data(), g.data());                                     \
-      benchmark::DoNotOptimize(g.data());                                                             \
-      benchmark::ClobberMemory();                                                                     \
-    }                                                                                                 \
+#define LOOPDYN_CODEGEN_BENCHMARKS(Fixture)                                                                          \
+  BENCHMARK_F(Fixture, BM_GeneratedFeedforward)(benchmark::State & state) {                                          \
+    std::vector<double> tau(c_ ? c_->n1 : 0);                                                                        \
+    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kStates - 1)) {                                     \
+      c_->gen.feedforward(c_->q1[k].data(), c_->qd1[k].data(), c_->qdd1[k].data(), c_->xb.data(), tau.data());       \
+      benchmark::DoNotOptimize(tau.data());                                                                          \
+      benchmark::ClobberMemory();                                                                                    \
+    }                                                                                                                \
+  }                                                                                                                  \
+  BENCHMARK_F(Fixture, BM_LibraryInvDynIC)(benchmark::State & state) {                                               \
+    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kStates - 1)) {                                     \
+      const auto s =                                                                                                 \
+          loopdyn::closed_state(c_->model, c_->q1[k], c_->qd1[k], c_->qdd1[k], KinematicsMethod::IC, c_->q_prev[k]); \
+      benchmark::DoNotOptimize(loopdyn::inverse_dynamics(c_->model, c_->X, s, c_->qd1[k], c_->qdd1[k]));             \
+    }                                                                                                                \
+  }                                                                                                                  \
+  BENCHMARK_F(Fixture, BM_LibraryInvDynTE)(benchmark::State & state) {                                               \
+    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kStates - 1)) {                                     \
+      const auto s = loopdyn::closed_state(c_->model, c_->q1[k], c_->qd1[k], c_->qdd1[k], KinematicsMethod::TE);     \
+      benchmark::DoNotOptimize(loopdyn::inverse_dynamics(c_->model, c_->X, s, c_->qd1[k], c_->qdd1[k]));             \
+    }                                                                                                                \
+  }                                                                                                                  \
+  BENCHMARK_F(Fixture, BM_LibraryInvDynDE)(benchmark::State & state) {                                               \
+    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kStates - 1)) {                                     \
+      const auto s = loopdyn::closed_state(c_->model, c_->q1[k], c_->qd1[k], c_->qdd1[k], KinematicsMethod::DE);     \
+      benchmark::DoNotOptimize(loopdyn::inverse_dynamics(c_->model, c_->X, s, c_->qd1[k], c_->qdd1[k]));             \
+    }                                                                                                                \
+  }                                                                                                                  \
+  BENCHMARK_F(Fixture, BM_GeneratedRegressor)(benchmark::State & state) {                                            \
+    std::vector<double> Y(c_ ? c_->n1 * c_->nb : 0);                                                                 \
+    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kStates - 1)) {                                     \
+      c_->gen.regressor(c_->q1[k].data(), c_->qd1[k].data(), c_->qdd1[k].data(), Y.data());                          \
+      benchmark::DoNotOptimize(Y.data());                                                                            \
+      benchmark::ClobberMemory();                                                                                    \
+    }                                                                                                                \
+  }                                                                                                                  \
+  BENCHMARK_F(Fixture, BM_LibraryRegressorTE)(benchmark::State & state) {                                            \
+    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kStates - 1)) {                                     \
+      const auto s = loopdyn::closed_state(c_->model, c_->q1[k], c_->qd1[k], c_->qdd1[k], KinematicsMethod::TE);     \
+      benchmark::DoNotOptimize(                                                                                      \
+          loopdyn::base_regressor(c_->base, loopdyn::regressor(c_->model, s, c_->qd1[k], c_->qdd1[k])));             \
+    }                                                                                                                \
+  }                                                                                                                  \
+  BENCHMARK_F(Fixture, BM_GeneratedMass)(benchmark::State & state) {                                                 \
+    std::vector<double> M(c_ ? c_->n1 * c_->n1 : 0);                                                                 \
+    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kStates - 1)) {                                     \
+      c_->gen.mass(c_->q1[k].data(), c_->xb.data(), M.data());                                                       \
+      benchmark::DoNotOptimize(M.data());                                                                            \
+      benchmark::ClobberMemory();                                                                                    \
+    }                                                                                                                \
+  }                                                                                                                  \
+  BENCHMARK_F(Fixture, BM_GeneratedGravity)(benchmark::State & state) {                                              \
+    std::vector<double> g(c_ ? c_->n1 : 0);                                                                          \
+    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kStates - 1)) {                                     \
+      c_->gen.gravity(c_->q1[k].data(), c_->xb.data(), g.data());                                                    \
+      benchmark::DoNotOptimize(g.data());                                                                            \
+      benchmark::ClobberMemory();                                                                                    \
+    }                                                                                                                \
   }
 
 LOOPDYN_CODEGEN_BENCHMARKS(Kr700pa)
@@ -265,8 +261,9 @@ BENCHMARK(BM_GenerateCode)->Unit(benchmark::kMillisecond)->Iterations(kGenerateI
 }  // namespace
 
 int main(int argc, char** argv) {
-  loopdyn::bench::RatioTable table{"BM_GeneratedFeedforward",
-                                   "CPU time per call, and as a ratio to the same fixture's BM_GeneratedFeedforward:", 32};
+  loopdyn::bench::RatioTable table{
+      "BM_GeneratedFeedforward",
+      "CPU time per call, and as a ratio to the same fixture's BM_GeneratedFeedforward:", 32};
   table.pairs = {{"BM_LibraryInvDynIC", "BM_GeneratedFeedforward"},
                  {"BM_LibraryInvDynTE", "BM_GeneratedFeedforward"},
                  {"BM_LibraryInvDynDE", "BM_GeneratedFeedforward"},

@@ -45,13 +45,13 @@ namespace {
 using loopdyn::KinematicsMethod;
 
 using loopdyn::bench::kSamples;
-constexpr double kTolerance = 1e-8;      // relative agreement required by the checks
+constexpr double kTolerance = 1e-8;  // relative agreement required by the checks
 
 /// One robot model with its sample states; built once per model and shared by its benchmarks.
 struct ModelCase {
   loopdyn::Model model;
-  Eigen::VectorXd X;        ///< standard parameters (bodies, payload, drives)
-  std::vector<double> Xb;   ///< the body part of X (what tree_rnea takes)
+  Eigen::VectorXd X;                               ///< standard parameters (bodies, payload, drives)
+  std::vector<double> Xb;                          ///< the body part of X (what tree_rnea takes)
   std::vector<std::vector<double>> q1, qd1, qdd1;  ///< active coordinates, rates, accelerations
   std::vector<std::vector<double>> q_prev;         ///< closed configuration one control cycle before
   std::vector<std::vector<double>> q, qd, qdd;     ///< closed state, all coordinates (from TE)
@@ -128,61 +128,57 @@ class Mpl800 : public DynamicsFixture {
 };
 
 // The same benchmarks for every model fixture. `c_` is null when SetUp skipped the run.
-#define LOOPDYN_DYNAMICS_BENCHMARKS(Fixture)                                                          \
-  BENCHMARK_F(Fixture, InvDynIC)(benchmark::State & state) {                                          \
-    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1)) {                     \
-      const auto s = loopdyn::closed_state(c_->model, c_->q1[k], c_->qd1[k], c_->qdd1[k],             \
-                                           KinematicsMethod::IC, c_->q_prev[k]);                     \
-      benchmark::DoNotOptimize(loopdyn::inverse_dynamics(c_->model, c_->X, s, c_->qd1[k], c_->qdd1[k])); \
-    }                                                                                                 \
-  }                                                                                                   \
-  BENCHMARK_F(Fixture, InvDynTE)(benchmark::State & state) {                                          \
-    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1)) {                     \
-      const auto s = loopdyn::closed_state(c_->model, c_->q1[k], c_->qd1[k], c_->qdd1[k],             \
-                                           KinematicsMethod::TE);                                     \
-      benchmark::DoNotOptimize(loopdyn::inverse_dynamics(c_->model, c_->X, s, c_->qd1[k], c_->qdd1[k])); \
-    }                                                                                                 \
-  }                                                                                                   \
-  BENCHMARK_F(Fixture, InvDynDE)(benchmark::State & state) {                                          \
-    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1)) {                     \
-      const auto s = loopdyn::closed_state(c_->model, c_->q1[k], c_->qd1[k], c_->qdd1[k],             \
-                                           KinematicsMethod::DE);                                     \
-      benchmark::DoNotOptimize(loopdyn::inverse_dynamics(c_->model, c_->X, s, c_->qd1[k], c_->qdd1[k])); \
-    }                                                                                                 \
-  }                                                                                                   \
-  BENCHMARK_F(Fixture, RegressorIC)(benchmark::State & state) {                                       \
-    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1)) {                     \
-      const auto s = loopdyn::closed_state(c_->model, c_->q1[k], c_->qd1[k], c_->qdd1[k],             \
-                                           KinematicsMethod::IC, c_->q_prev[k]);                     \
-      benchmark::DoNotOptimize(loopdyn::regressor(c_->model, s, c_->qd1[k], c_->qdd1[k]));            \
-    }                                                                                                 \
-  }                                                                                                   \
-  BENCHMARK_F(Fixture, RegressorTE)(benchmark::State & state) {                                       \
-    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1)) {                     \
-      const auto s = loopdyn::closed_state(c_->model, c_->q1[k], c_->qd1[k], c_->qdd1[k],             \
-                                           KinematicsMethod::TE);                                     \
-      benchmark::DoNotOptimize(loopdyn::regressor(c_->model, s, c_->qd1[k], c_->qdd1[k]));            \
-    }                                                                                                 \
-  }                                                                                                   \
-  BENCHMARK_F(Fixture, TermsTE)(benchmark::State & state) {                                           \
-    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1)) {                     \
-      const auto s = loopdyn::closed_state(c_->model, c_->q1[k], c_->qd1[k], c_->qdd1[k],             \
-                                           KinematicsMethod::TE);                                     \
-      benchmark::DoNotOptimize(loopdyn::dynamics_terms(c_->model, c_->X, s, c_->qd1[k]));             \
-    }                                                                                                 \
-  }                                                                                                   \
-  BENCHMARK_F(Fixture, TreeRNEA)(benchmark::State & state) {                                          \
-    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1))                       \
-      benchmark::DoNotOptimize(loopdyn::tree_rnea(c_->model, c_->Xb,                                  \
-                                                  loopdyn::state_from_coordinates(c_->model, c_->q[k]), \
-                                                  c_->qd[k], c_->qdd[k], c_->model.gravity));         \
-  }                                                                                                   \
-  BENCHMARK_F(Fixture, ForwardTE)(benchmark::State & state) {                                         \
-    const std::vector<double> zero(c_ ? static_cast<size_t>(c_->model.n_active) : 0, 0.0);            \
-    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1)) {                     \
-      const auto s = loopdyn::closed_state(c_->model, c_->q1[k], c_->qd1[k], zero, KinematicsMethod::TE); \
-      benchmark::DoNotOptimize(loopdyn::forward_dynamics(c_->model, c_->X, s, c_->qd1[k], c_->tau[k])); \
-    }                                                                                                 \
+#define LOOPDYN_DYNAMICS_BENCHMARKS(Fixture)                                                                         \
+  BENCHMARK_F(Fixture, InvDynIC)(benchmark::State & state) {                                                         \
+    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1)) {                                    \
+      const auto s =                                                                                                 \
+          loopdyn::closed_state(c_->model, c_->q1[k], c_->qd1[k], c_->qdd1[k], KinematicsMethod::IC, c_->q_prev[k]); \
+      benchmark::DoNotOptimize(loopdyn::inverse_dynamics(c_->model, c_->X, s, c_->qd1[k], c_->qdd1[k]));             \
+    }                                                                                                                \
+  }                                                                                                                  \
+  BENCHMARK_F(Fixture, InvDynTE)(benchmark::State & state) {                                                         \
+    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1)) {                                    \
+      const auto s = loopdyn::closed_state(c_->model, c_->q1[k], c_->qd1[k], c_->qdd1[k], KinematicsMethod::TE);     \
+      benchmark::DoNotOptimize(loopdyn::inverse_dynamics(c_->model, c_->X, s, c_->qd1[k], c_->qdd1[k]));             \
+    }                                                                                                                \
+  }                                                                                                                  \
+  BENCHMARK_F(Fixture, InvDynDE)(benchmark::State & state) {                                                         \
+    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1)) {                                    \
+      const auto s = loopdyn::closed_state(c_->model, c_->q1[k], c_->qd1[k], c_->qdd1[k], KinematicsMethod::DE);     \
+      benchmark::DoNotOptimize(loopdyn::inverse_dynamics(c_->model, c_->X, s, c_->qd1[k], c_->qdd1[k]));             \
+    }                                                                                                                \
+  }                                                                                                                  \
+  BENCHMARK_F(Fixture, RegressorIC)(benchmark::State & state) {                                                      \
+    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1)) {                                    \
+      const auto s =                                                                                                 \
+          loopdyn::closed_state(c_->model, c_->q1[k], c_->qd1[k], c_->qdd1[k], KinematicsMethod::IC, c_->q_prev[k]); \
+      benchmark::DoNotOptimize(loopdyn::regressor(c_->model, s, c_->qd1[k], c_->qdd1[k]));                           \
+    }                                                                                                                \
+  }                                                                                                                  \
+  BENCHMARK_F(Fixture, RegressorTE)(benchmark::State & state) {                                                      \
+    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1)) {                                    \
+      const auto s = loopdyn::closed_state(c_->model, c_->q1[k], c_->qd1[k], c_->qdd1[k], KinematicsMethod::TE);     \
+      benchmark::DoNotOptimize(loopdyn::regressor(c_->model, s, c_->qd1[k], c_->qdd1[k]));                           \
+    }                                                                                                                \
+  }                                                                                                                  \
+  BENCHMARK_F(Fixture, TermsTE)(benchmark::State & state) {                                                          \
+    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1)) {                                    \
+      const auto s = loopdyn::closed_state(c_->model, c_->q1[k], c_->qd1[k], c_->qdd1[k], KinematicsMethod::TE);     \
+      benchmark::DoNotOptimize(loopdyn::dynamics_terms(c_->model, c_->X, s, c_->qd1[k]));                            \
+    }                                                                                                                \
+  }                                                                                                                  \
+  BENCHMARK_F(Fixture, TreeRNEA)(benchmark::State & state) {                                                         \
+    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1))                                      \
+      benchmark::DoNotOptimize(loopdyn::tree_rnea(c_->model, c_->Xb,                                                 \
+                                                  loopdyn::state_from_coordinates(c_->model, c_->q[k]), c_->qd[k],   \
+                                                  c_->qdd[k], c_->model.gravity));                                   \
+  }                                                                                                                  \
+  BENCHMARK_F(Fixture, ForwardTE)(benchmark::State & state) {                                                        \
+    const std::vector<double> zero(c_ ? static_cast<size_t>(c_->model.n_active) : 0, 0.0);                           \
+    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1)) {                                    \
+      const auto s = loopdyn::closed_state(c_->model, c_->q1[k], c_->qd1[k], zero, KinematicsMethod::TE);            \
+      benchmark::DoNotOptimize(loopdyn::forward_dynamics(c_->model, c_->X, s, c_->qd1[k], c_->tau[k]));              \
+    }                                                                                                                \
   }
 
 LOOPDYN_DYNAMICS_BENCHMARKS(Kr700pa)
@@ -192,6 +188,6 @@ LOOPDYN_DYNAMICS_BENCHMARKS(Mpl800)
 
 // After the table: CPU time per call and as a ratio to the same fixture's InvDynTE.
 int main(int argc, char** argv) {
-  return loopdyn::bench::run_main(argc, argv,
-                                  {"InvDynTE", "CPU time per call, and as a ratio to the same fixture's InvDynTE:", 24});
+  return loopdyn::bench::run_main(
+      argc, argv, {"InvDynTE", "CPU time per call, and as a ratio to the same fixture's InvDynTE:", 24});
 }

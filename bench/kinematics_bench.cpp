@@ -38,10 +38,10 @@
 #include <fmt/format.h>
 
 #include "bench_support.hpp"
-#include "loopdyn/math/span.hpp"
 #include "loopdyn/kinematics/assembly.hpp"
 #include "loopdyn/kinematics/explicit_constraints.hpp"
 #include "loopdyn/kinematics/implicit_constraints.hpp"
+#include "loopdyn/math/span.hpp"
 
 namespace {
 
@@ -110,40 +110,39 @@ class FourBar : public KinematicsFixture {
 };
 
 // The same benchmarks for every model fixture. `c_` is null when SetUp skipped the run.
-#define LOOPDYN_KINEMATICS_BENCHMARKS(Fixture)                                                     \
-  BENCHMARK_F(Fixture, PassiveTE)(benchmark::State & state) {                                       \
-    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1))                    \
-      benchmark::DoNotOptimize(loopdyn::solve_explicit<double>(c_->model, c_->q1[k],               \
-                                                               loopdyn::ExplicitMode::TE));        \
-  }                                                                                                 \
-  BENCHMARK_F(Fixture, PassiveDE)(benchmark::State & state) {                                       \
-    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1))                    \
-      benchmark::DoNotOptimize(loopdyn::solve_explicit<double>(c_->model, c_->q1[k],               \
-                                                               loopdyn::ExplicitMode::DE));        \
-  }                                                                                                 \
-  BENCHMARK_F(Fixture, PassiveNewtonPrevious)(benchmark::State & state) {                           \
-    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1))                    \
-      benchmark::DoNotOptimize(loopdyn::newton_passive(c_->model, c_->q1[k], c_->q_prev[k]));      \
-  }                                                                                                 \
-  BENCHMARK_F(Fixture, PassiveAssembleReference)(benchmark::State & state) {                        \
-    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1))                    \
-      benchmark::DoNotOptimize(loopdyn::assemble(c_->model, c_->q1[k]));                           \
-  }                                                                                                 \
-  BENCHMARK_F(Fixture, RatesExplicitTE)(benchmark::State & state) {                                 \
-    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1))                    \
-      benchmark::DoNotOptimize(loopdyn::explicit_solution(c_->model, c_->q1[k], c_->qd1[k],        \
-                                                          c_->qdd1[k], loopdyn::ExplicitMode::TE)); \
-  }                                                                                                 \
-  BENCHMARK_F(Fixture, RatesImplicit)(benchmark::State & state) {                                   \
-    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1))                    \
-      benchmark::DoNotOptimize(                                                                     \
-          loopdyn::implicit_rates(c_->model, c_->q[k], loopdyn::as_span(c_->qd1_e[k]), loopdyn::as_span(c_->qdd1_e[k])));            \
-  }                                                                                                 \
-  BENCHMARK_F(Fixture, RatesImplicitWithNewton)(benchmark::State & state) {                         \
-    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1)) {                  \
-      const auto q = loopdyn::newton_passive(c_->model, c_->q1[k], c_->q_prev[k]);                 \
-      benchmark::DoNotOptimize(loopdyn::implicit_rates(c_->model, q, loopdyn::as_span(c_->qd1_e[k]), loopdyn::as_span(c_->qdd1_e[k]))); \
-    }                                                                                               \
+#define LOOPDYN_KINEMATICS_BENCHMARKS(Fixture)                                                                     \
+  BENCHMARK_F(Fixture, PassiveTE)(benchmark::State & state) {                                                      \
+    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1))                                    \
+      benchmark::DoNotOptimize(loopdyn::solve_explicit<double>(c_->model, c_->q1[k], loopdyn::ExplicitMode::TE));  \
+  }                                                                                                                \
+  BENCHMARK_F(Fixture, PassiveDE)(benchmark::State & state) {                                                      \
+    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1))                                    \
+      benchmark::DoNotOptimize(loopdyn::solve_explicit<double>(c_->model, c_->q1[k], loopdyn::ExplicitMode::DE));  \
+  }                                                                                                                \
+  BENCHMARK_F(Fixture, PassiveNewtonPrevious)(benchmark::State & state) {                                          \
+    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1))                                    \
+      benchmark::DoNotOptimize(loopdyn::newton_passive(c_->model, c_->q1[k], c_->q_prev[k]));                      \
+  }                                                                                                                \
+  BENCHMARK_F(Fixture, PassiveAssembleReference)(benchmark::State & state) {                                       \
+    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1))                                    \
+      benchmark::DoNotOptimize(loopdyn::assemble(c_->model, c_->q1[k]));                                           \
+  }                                                                                                                \
+  BENCHMARK_F(Fixture, RatesExplicitTE)(benchmark::State & state) {                                                \
+    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1))                                    \
+      benchmark::DoNotOptimize(                                                                                    \
+          loopdyn::explicit_solution(c_->model, c_->q1[k], c_->qd1[k], c_->qdd1[k], loopdyn::ExplicitMode::TE));   \
+  }                                                                                                                \
+  BENCHMARK_F(Fixture, RatesImplicit)(benchmark::State & state) {                                                  \
+    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1))                                    \
+      benchmark::DoNotOptimize(loopdyn::implicit_rates(c_->model, c_->q[k], loopdyn::as_span(c_->qd1_e[k]),        \
+                                                       loopdyn::as_span(c_->qdd1_e[k])));                          \
+  }                                                                                                                \
+  BENCHMARK_F(Fixture, RatesImplicitWithNewton)(benchmark::State & state) {                                        \
+    for (size_t k = 0; c_ && state.KeepRunning(); k = (k + 1) & (kSamples - 1)) {                                  \
+      const auto q = loopdyn::newton_passive(c_->model, c_->q1[k], c_->q_prev[k]);                                 \
+      benchmark::DoNotOptimize(                                                                                    \
+          loopdyn::implicit_rates(c_->model, q, loopdyn::as_span(c_->qd1_e[k]), loopdyn::as_span(c_->qdd1_e[k]))); \
+    }                                                                                                              \
   }
 
 LOOPDYN_KINEMATICS_BENCHMARKS(Kr700pa)
@@ -153,6 +152,5 @@ LOOPDYN_KINEMATICS_BENCHMARKS(FourBar)
 
 // After the table: CPU time per call and as a ratio to the same fixture's PassiveTE.
 int main(int argc, char** argv) {
-  return loopdyn::bench::run_main(argc, argv,
-                                  {"PassiveTE", "Ratios (CPU time / the same fixture's PassiveTE):", 36});
+  return loopdyn::bench::run_main(argc, argv, {"PassiveTE", "Ratios (CPU time / the same fixture's PassiveTE):", 36});
 }

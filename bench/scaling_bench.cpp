@@ -19,8 +19,8 @@
 ///
 /// Every benchmark runs a fixed, small number of calls (milliseconds) and then checks its last
 /// result: 3N base parameters that agree with the numeric rank; for the generation also all seven
-/// programs and the traced formulations: 3^N for N <= 3, at most 4N + 1 beyond (none when fixed). A failed check turns the line into an
-/// error. The counters show the base-parameter count and the formulations traced.
+/// programs and the traced formulations: 3^N for N <= 3, at most 4N + 1 beyond (none when fixed). A failed check turns
+/// the line into an error. The counters show the base-parameter count and the formulations traced.
 ///
 /// After the usual table, the program prints per benchmark and N the CPU time per call with the
 /// ratios t(N)/t(N-1) and t(N)/t(N/2) (where those sizes ran) and log2 t(N)/t(N/2): about p for a
@@ -42,8 +42,8 @@
 #include <fmt/format.h>
 
 #include "bench_support.hpp"
-#include "loopdyn/codegen/generate.hpp"
 #include "loopdyn/build/load_model.hpp"
+#include "loopdyn/codegen/generate.hpp"
 #include "loopdyn/regressor/symbolic_base.hpp"
 #include "parallelogram_stack.hpp"
 
@@ -93,8 +93,8 @@ void BM_BaseParameters(benchmark::State& state) {
   }
   state.counters["base"] = b.base;
   if (!b.agree || b.base != 3 * n)
-    state.SkipWithError(fmt::format("{} stages: {} base parameters (numeric rank {}, agree {}), expected {}", n,
-                                    b.base, b.numeric.rank, b.agree, 3 * n)
+    state.SkipWithError(fmt::format("{} stages: {} base parameters (numeric rank {}, agree {}), expected {}", n, b.base,
+                                    b.numeric.rank, b.agree, 3 * n)
                             .c_str());
 }
 
@@ -116,16 +116,15 @@ void generate(benchmark::State& state, bool search, bool base) {
     benchmark::DoNotOptimize(g);
   }
   const int exhaustive = static_cast<int>(std::lround(std::pow(3.0, n)));
-  const bool traced_ok = !search ? g.combinations == 0
-                                 : (n <= 3 ? g.combinations == exhaustive : g.combinations <= 4 * n + 1);
+  const bool traced_ok =
+      !search ? g.combinations == 0 : (n <= 3 ? g.combinations == exhaustive : g.combinations <= 4 * n + 1);
   state.counters["base"] = static_cast<double>(g.base.parameters.size());
   state.counters["traced"] = g.combinations;
-  if (g.programs.size() != 7 || !g.base.agree || g.base.parameters.size() != static_cast<size_t>(3 * n) ||
-      !traced_ok)
+  if (g.programs.size() != 7 || !g.base.agree || g.base.parameters.size() != static_cast<size_t>(3 * n) || !traced_ok)
     state.SkipWithError(fmt::format("{} stages: {} programs, {} base parameters (agree {}), {} formulations traced; "
                                     "expected 7, {}, true, {}",
-                                    n, g.programs.size(), g.base.parameters.size(), g.base.agree, g.combinations,
-                                    3 * n, !search ? "0" : (n <= 3 ? std::to_string(exhaustive) : "at most 4N + 1"))
+                                    n, g.programs.size(), g.base.parameters.size(), g.base.agree, g.combinations, 3 * n,
+                                    !search ? "0" : (n <= 3 ? std::to_string(exhaustive) : "at most 4N + 1"))
                             .c_str());
 }
 

@@ -24,7 +24,8 @@ void add_assume_option(Model& m, const std::string& spec) {
   }
   const auto body = std::find_if(m.bodies.begin(), m.bodies.end(), [&](const Body& b) { return b.frame == frame; });
   if (body == m.bodies.end())
-    throw InputError(fmt::format("error: --assume '{}': no body on frame '{}'; {}", spec, spec.substr(0, colon), usage));
+    throw InputError(
+        fmt::format("error: --assume '{}': no body on frame '{}'; {}", spec, spec.substr(0, colon), usage));
   const std::string kind = spec.substr(colon + 1);
   Assumption a;
   if (kind == "symmetric") {
@@ -63,12 +64,14 @@ void check_variants_declared(const Model& m, const std::vector<std::string>& var
       {
         const Kind k = *kind;
         const bool declared = std::any_of(m.bodies.begin(), m.bodies.end(), [&](const Body& b) {
-          return std::any_of(b.assumptions.begin(), b.assumptions.end(), [&](const Assumption& a) { return a.kind == k; });
+          return std::any_of(b.assumptions.begin(), b.assumptions.end(),
+                             [&](const Assumption& a) { return a.kind == k; });
         });
         if (!declared)
-          throw InputError(fmt::format("error: variant '{}': no body declares '{}'; add 'assume: {{{}: ...}}' to a body "
-                                       "in the description, or --assume FRAME:{}",
-                                       spec, part, assumption_key(k), assumption_key(k)));
+          throw InputError(
+              fmt::format("error: variant '{}': no body declares '{}'; add 'assume: {{{}: ...}}' to a body "
+                          "in the description, or --assume FRAME:{}",
+                          spec, part, assumption_key(k), assumption_key(k)));
       }
     }
   }

@@ -14,11 +14,12 @@ namespace loopdyn::cli {
 using nlohmann::json;
 
 CLI::App* add_base_params_command(CLI::App& app, BaseParamsArgs& args) {
-  CLI::App* c = add_robot_command(app, "base-params",
-                                  "Base (minimal) inertial parameters: numeric rank (SVD of a stacked regressor, QR for "
-                                  "the regrouping) and symbolic regrouping (Khalil & Bennis, GiNaC), checked against "
-                                  "each other",
-                                  args);
+  CLI::App* c =
+      add_robot_command(app, "base-params",
+                        "Base (minimal) inertial parameters: numeric rank (SVD of a stacked regressor, QR for "
+                        "the regrouping) and symbolic regrouping (Khalil & Bennis, GiNaC), checked against "
+                        "each other",
+                        args);
   c->add_option("--gravity", args.gravity, "file (the description's gravity) or general (any direction)")
       ->check(one_of({"file", "general"}, "gravity case"));
   c->add_option("--method", args.method, "numeric, symbolic or both (default both)")
@@ -69,7 +70,8 @@ int run_base_params(const BaseParamsArgs& a) {
   };
   std::vector<Row> rows;
   if (symbolic) {
-    for (const BaseParameter& b : sym.parameters) rows.push_back({b.name, expression_text(sym, b), b.value, b.position, b.numeric});
+    for (const BaseParameter& b : sym.parameters)
+      rows.push_back({b.name, expression_text(sym, b), b.value, b.position, b.numeric});
   } else {
     const Eigen::VectorXd xb = base_values(num, P.values);
     for (size_t i = 0; i < num.base.size(); ++i) {
@@ -101,8 +103,11 @@ int run_base_params(const BaseParamsArgs& a) {
     }
     json ps = json::array();
     for (const Row& r : rows)
-      ps.push_back({{"name", r.name}, {"expression", r.expression}, {"value", r.value},
-                    {"standard_column", P.names[static_cast<size_t>(r.position)]}, {"numeric_coefficients", r.numeric}});
+      ps.push_back({{"name", r.name},
+                    {"expression", r.expression},
+                    {"value", r.value},
+                    {"standard_column", P.names[static_cast<size_t>(r.position)]},
+                    {"numeric_coefficients", r.numeric}});
     j["parameters"] = ps;
     j["notes"] = notes;
     j["warnings"] = warnings;
@@ -136,8 +141,8 @@ int run_base_params(const BaseParamsArgs& a) {
                              agree ? "yes" : "NO", sym.torque_check);
   std::cout << "\n";
   for (const Row& r : rows)
-    std::cout << fmt::format("  {:<7} = {}{}\n           = {}\n", r.name, r.expression, r.numeric && symbolic ? "   [numeric loop coefficients]" : "",
-                             fmt_num(r.value));
+    std::cout << fmt::format("  {:<7} = {}{}\n           = {}\n", r.name, r.expression,
+                             r.numeric && symbolic ? "   [numeric loop coefficients]" : "", fmt_num(r.value));
   if (!notes.empty()) {
     std::cout << "\nnotes:\n";
     for (const auto& n : notes) std::cout << "  " << n << "\n";

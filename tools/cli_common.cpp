@@ -25,8 +25,7 @@ namespace {
 
 std::string listing(const std::vector<std::string>& values) {
   std::string s;
-  for (size_t i = 0; i < values.size(); ++i)
-    s += (i == 0 ? "" : (i + 1 == values.size() ? " or " : ", ")) + values[i];
+  for (size_t i = 0; i < values.size(); ++i) s += (i == 0 ? "" : (i + 1 == values.size() ? " or " : ", ")) + values[i];
   return s;
 }
 
@@ -94,9 +93,10 @@ KinematicsMethod MethodArg::resolve(const Model& model, const ExplicitOptions& o
 
 void add_method_option(CLI::App* command, MethodArg& method) {
   command
-      ->add_option("--method", method.text,
-                   "te (trigonometric elimination), de (direct elimination, atan2) or ic (implicit, Newton); default te "
-                   "when every loop has an explicit form, else ic")
+      ->add_option(
+          "--method", method.text,
+          "te (trigonometric elimination), de (direct elimination, atan2) or ic (implicit, Newton); default te "
+          "when every loop has an explicit form, else ic")
       ->check(one_of({"te", "de", "ic"}, "method"));
 }
 
@@ -118,8 +118,8 @@ std::vector<std::string> split_list(const std::string& text) {
 std::vector<double> parse_vector(const std::string& text, size_t n, const std::string& flag) {
   const std::vector<std::string> parts = split_list(text);
   if (parts.size() != n)
-    throw InputError(fmt::format("error: {}: expected {} values, got {} (comma-separated, e.g. {} 0,1.2,1.3,0)", flag, n,
-                                 parts.size(), flag));
+    throw InputError(fmt::format("error: {}: expected {} values, got {} (comma-separated, e.g. {} 0,1.2,1.3,0)", flag,
+                                 n, parts.size(), flag));
   std::vector<double> v;
   GiNaC::symtab table;
   table["pi"] = GiNaC::Pi;
@@ -138,8 +138,8 @@ std::vector<double> parse_vector(const std::string& text, size_t n, const std::s
     } catch (const std::exception&) {
     }
     if (!std::isfinite(x))
-      throw InputError(fmt::format("error: {}: value {} '{}' is not a number (numbers or expressions like pi/2)", flag,
-                                   i + 1, p));
+      throw InputError(
+          fmt::format("error: {}: value {} '{}' is not a number (numbers or expressions like pi/2)", flag, i + 1, p));
     v.push_back(x);
   }
   return v;
@@ -173,7 +173,8 @@ std::vector<std::string> limit_warnings(const Model& model, const std::vector<do
 json named(const Model& model, const std::vector<double>& v, bool passive) {
   json j = json::object();
   if (v.empty()) return j;
-  for (int i = passive ? model.n_active : 0; i < (passive ? model.n() : model.n_active); ++i) j[model.coord_name[i]] = v[i];
+  for (int i = passive ? model.n_active : 0; i < (passive ? model.n() : model.n_active); ++i)
+    j[model.coord_name[i]] = v[i];
   return j;
 }
 

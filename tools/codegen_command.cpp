@@ -14,9 +14,9 @@
 #include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
+#include "loopdyn/build/load_model.hpp"
 #include "loopdyn/codegen/generate.hpp"
 #include "loopdyn/model/parameters.hpp"
-#include "loopdyn/build/load_model.hpp"
 
 using nlohmann::json;
 
@@ -69,7 +69,7 @@ CLI::Validator formulation_list() {
 }
 
 json ops_json(const OpCount& c) {
-  return {{"add", c.add}, {"mul", c.mul}, {"div", c.div}, {"fcn", c.fcn}, {"sin", c.sin},
+  return {{"add", c.add}, {"mul", c.mul},   {"div", c.div},     {"fcn", c.fcn},  {"sin", c.sin},
           {"cos", c.cos}, {"sqrt", c.sqrt}, {"atan2", c.atan2}, {"sign", c.sign}};
 }
 
@@ -79,7 +79,6 @@ std::string methods_text(const std::vector<LoopMethod>& m) {
   return s.empty() ? "no loops" : s;
 }
 
-
 }  // namespace
 
 CLI::App* add_codegen_command(CLI::App& app, CodegenArgs& cg) {
@@ -87,14 +86,16 @@ CLI::App* add_codegen_command(CLI::App& app, CodegenArgs& cg) {
       "codegen", "Generate code for the minimal-parameter model: feedforward tau = Y_b xb, regressor Y_b, M, c, g, "
                  "passive kinematics and the standard-to-base map, as C99, IEC 61131-3 Structured Text or Octave");
   gen->add_option("ROBOT", cg.file, "description file (YAML, see docs/format.md)")->required();
-  gen->add_option("--lang", cg.lang, "c (header + source per function), st (FUNCTION_BLOCK per function), octave "
-                                     "(function file per function) or all (default c)")
+  gen->add_option("--lang", cg.lang,
+                  "c (header + source per function), st (FUNCTION_BLOCK per function), octave "
+                  "(function file per function) or all (default c)")
       ->check(one_of({"c", "st", "octave", "all"}, "target"));
   gen->add_option("--out", cg.out, "directory for the files (created when missing)")->required();
   gen->add_option("--name", cg.name, "prefix of the generated names (default: the file's base name)");
   gen->add_flag("--real32", cg.real32, "single precision (float / REAL) instead of double / LREAL");
-  gen->add_option("--loops", cg.loops, "formulation per loop: identities, circles or implicit, comma-separated (one "
-                                       "value for all loops); default: for each function the cheapest")
+  gen->add_option("--loops", cg.loops,
+                  "formulation per loop: identities, circles or implicit, comma-separated (one "
+                  "value for all loops); default: for each function the cheapest")
       ->check(formulation_list());
   gen->add_flag("--force", cg.force, "overwrite files that loopdyn did not generate (its own are always regenerated)");
   gen->add_flag("--json", cg.as_json, "machine-readable output (op counts under 'ops')");
@@ -115,13 +116,14 @@ int run_codegen(const CodegenArgs& a) {
   CodegenOptions options;
   options.loops = parse_loops(a.loops, model.loops.size());
   if (!options.loops.empty() && options.loops.size() != model.loops.size())
-    throw InputError(fmt::format("error: --loops: {} formulations given, {} has {} loops", options.loops.size(),
-                                 a.file, model.loops.size()));
+    throw InputError(fmt::format("error: --loops: {} formulations given, {} has {} loops", options.loops.size(), a.file,
+                                 model.loops.size()));
   for (size_t i = 0; i < options.loops.size(); ++i) {
     const Loop& l = model.loops[i];
-    if (options.loops[i] == LoopMethod::Identities && model.has_explicit && l.plan.kind != ExplicitPlan::Kind::Parallelogram)
-      throw InputError(fmt::format("error: loop {} is not a parallelogram: it has no identities; use circles or implicit",
-                                   i + 1));
+    if (options.loops[i] == LoopMethod::Identities && model.has_explicit &&
+        l.plan.kind != ExplicitPlan::Kind::Parallelogram)
+      throw InputError(
+          fmt::format("error: loop {} is not a parallelogram: it has no identities; use circles or implicit", i + 1));
     if (options.loops[i] == LoopMethod::Implicit && model.has_explicit && (!l.planar || l.solves.size() != 3))
       throw InputError(fmt::format("error: loop {}: the implicit formulation is generated for planar loops with three "
                                    "passive joints only; use identities or circles",
@@ -148,7 +150,8 @@ int run_codegen(const CodegenArgs& a) {
         "This function: {} additions, {} multiplications, {} divisions, {} function calls.\n"
         "Base parameter order (as loopdyn base-params prints them):{}",
         model.name, fs::path(a.file).filename().string(), model.n_active, model.n_passive, g.base.parameters.size(),
-        p.function == "base_parameters" ? "none (no kinematics)" : methods_text(g.program_loops[k]), c.add, c.mul, c.div, c.fcn, xb_order);
+        p.function == "base_parameters" ? "none (no kinematics)" : methods_text(g.program_loops[k]), c.add, c.mul,
+        c.div, c.fcn, xb_order);
     const std::string stem = id + "_" + p.function;
     for (const std::string& l : langs) {
       if (l == "c") {
@@ -178,7 +181,8 @@ int run_codegen(const CodegenArgs& a) {
     for (const BaseParameter& b : g.base.parameters) names.push_back(b.name);
     j["base_parameters"] = names;
     json loops = json::array();
-    for (size_t i = 0; i < g.loops.size(); ++i) loops.push_back({{"loop", i + 1}, {"method", loop_method_name(g.loops[i])}});
+    for (size_t i = 0; i < g.loops.size(); ++i)
+      loops.push_back({{"loop", i + 1}, {"method", loop_method_name(g.loops[i])}});
     j["loops"] = loops;
     json per = json::object();
     for (size_t k = 0; k < g.programs.size(); ++k) {
@@ -195,7 +199,9 @@ int run_codegen(const CodegenArgs& a) {
     for (const Variant& v : g.variants) {
       json lm = json::array();
       for (LoopMethod m : v.loops) lm.push_back(loop_method_name(m));
-      vs.push_back({{"name", v.name}, {"loops", lm}, {"feedforward", ops_json(v.feedforward)},
+      vs.push_back({{"name", v.name},
+                    {"loops", lm},
+                    {"feedforward", ops_json(v.feedforward)},
                     {"regressor", ops_json(v.regressor)},
                     {"feedforward_standard_parameters", ops_json(v.feedforward_standard)}});
     }
@@ -210,11 +216,11 @@ int run_codegen(const CodegenArgs& a) {
   }
   std::cout << fmt::format("{}: generated code '{}' ({}, {} base parameters)\n", model.name, id,
                            a.real32 ? "single precision" : "double precision", g.base.parameters.size());
-  std::cout << fmt::format("loop formulation of the feedforward: {}{}\n\n", methods_text(g.loops),
-                           options.loops.empty()
-                               ? fmt::format(" (the cheapest of {} traced; each function uses its cheapest)",
-                                             g.combinations)
-                               : "");
+  std::cout << fmt::format(
+      "loop formulation of the feedforward: {}{}\n\n", methods_text(g.loops),
+      options.loops.empty()
+          ? fmt::format(" (the cheapest of {} traced; each function uses its cheapest)", g.combinations)
+          : "");
   std::cout << fmt::format("  {:<16} {:>6} {:>6} {:>5} {:>5} {:>8}  {}\n", "function", "add", "mul", "div", "fcn",
                            "add+mul", "formulation");
   for (size_t k = 0; k < g.programs.size(); ++k) {

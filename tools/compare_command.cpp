@@ -13,11 +13,11 @@
 #include <nlohmann/json.hpp>
 
 #include "assume_option.hpp"
-#include "compiled_timer.hpp"
 #include "cli_common.hpp"
+#include "compiled_timer.hpp"
 #include "html_report.hpp"
-#include "loopdyn/build/load_model.hpp"
 #include "loopdyn/assumptions/assumptions.hpp"
+#include "loopdyn/build/load_model.hpp"
 #include "loopdyn/study/compare.hpp"
 
 using nlohmann::json;
@@ -71,18 +71,24 @@ CLI::App* add_compare_command(CLI::App& app, CompareArgs& cmp) {
       "compare", "Compare simplifying assumptions (assume: in the description): base parameters, cost of the generated "
                  "feedforward, model error and sensitivity to parameter uncertainty (Monte Carlo)");
   compare->add_option("ROBOT", cmp.file, "description file (YAML, see docs/format.md)")->required();
-  compare->add_option("--variants", cmp.variants, "comma-separated: full, thin-plates, slender-rods, point-masses, "
-                                                   "massless-rods, symmetric, com-on-axis, or kinds joined by '+' "
-                                                   "(default: full and every kind the file declares)");
-  compare->add_option("--assume", cmp.assume, "more declarations FRAME:KIND (KIND symmetric, massless_rod, point_mass, "
-                                             "com_on_axis=x|y|z), comma-separated or repeated");
+  compare->add_option("--variants", cmp.variants,
+                      "comma-separated: full, thin-plates, slender-rods, point-masses, "
+                      "massless-rods, symmetric, com-on-axis, or kinds joined by '+' "
+                      "(default: full and every kind the file declares)");
+  compare->add_option("--assume", cmp.assume,
+                      "more declarations FRAME:KIND (KIND symmetric, massless_rod, point_mass, "
+                      "com_on_axis=x|y|z), comma-separated or repeated");
   compare->add_option("--samples", cmp.samples, "Monte Carlo samples (default 1000)")->check(sample_count());
   compare->add_option("--seed", cmp.seed, "seed of the Fourier trajectory, perturbations and noise (default 1)");
-  compare->add_option("--payload-mass", cmp.payload_mass, "payload carried at the flange during the study, kg (default 0)")
+  compare
+      ->add_option("--payload-mass", cmp.payload_mass, "payload carried at the flange during the study, kg (default 0)")
       ->check(not_negative("--payload-mass must not be negative"));
-  compare->add_option("--payload-offset", cmp.payload_offset, "its centre of mass below the flange origin, m (default 0.3)");
-  compare->add_option("--noise", cmp.noise, "torque noise, std. deviation as a fraction of each joint's RMS torque "
-                                           "(default 0.01)")
+  compare->add_option("--payload-offset", cmp.payload_offset,
+                      "its centre of mass below the flange origin, m (default 0.3)");
+  compare
+      ->add_option("--noise", cmp.noise,
+                   "torque noise, std. deviation as a fraction of each joint's RMS torque "
+                   "(default 0.01)")
       ->check(not_negative("--noise must not be negative"));
   compare->add_option("--report", cmp.report, "write an HTML report with SVG plots into this directory");
   compare->add_flag("--force", cmp.force, "let --report overwrite files loopdyn did not write");
@@ -144,7 +150,8 @@ int run_compare(const CompareArgs& a) {
     j["payload_mass"] = o.payload_mass;
     j["payload_offset"] = o.payload_offset;
     j["noise"] = o.noise;
-    j["spreads"] = {{"mass", o.mass_spread}, {"com", o.com_spread}, {"inertia", o.inertia_spread}, {"drives", o.drive_spread}};
+    j["spreads"] = {
+        {"mass", o.mass_spread}, {"com", o.com_spread}, {"inertia", o.inertia_spread}, {"drives", o.drive_spread}};
     j["trajectories"] = {{"cycle", trajectory_json(r.cycle)}, {"exciting", trajectory_json(r.exciting)}};
     j["timing"] = r.timing_note;
     j["rms_torque"] = r.rms_torque;
@@ -197,7 +204,8 @@ int run_compare(const CompareArgs& a) {
         "  {:<{}} {:>6} {:>5} {:>5} {:>7} {:>6.2f} {:>8.0f} {:>6.2f} {:>8.3f}% {:>7.1f}Nm {:>7.2f}% {:>7.2f}% {:>9.3g}\n",
         v.name, w, v.parameters, v.base, v.base_symbolic, v.ops_add + v.ops_mul, v.ops_ratio, v.time_ns, v.time_ratio,
         100 * v.rms_relative, max_of(v.max_error), 100 * v.sensitivity_median, 100 * v.sensitivity_p95, v.condition);
-  std::cout << "\n  model error per joint on the cycle, RMS / max (N m), after a least-squares fit to the full model:\n";
+  std::cout
+      << "\n  model error per joint on the cycle, RMS / max (N m), after a least-squares fit to the full model:\n";
   std::cout << fmt::format("  {:<{}}", "variant", w);
   for (const std::string& jn : r.joints) std::cout << fmt::format(" {:>19}", jn);
   std::cout << "\n";

@@ -148,10 +148,8 @@ struct Report {
       f.width = 3;
       f.x = t;
       for (size_t k = 0; k < t.size(); ++k) f.y.push_back(at(r.tau_full, k, j));
-      if (have_full)
-        series.push_back(std::move(f));
-      else
-        skipped.push_back(full_name() + " (tau_full)");
+      if (have_full) series.push_back(std::move(f));
+      else skipped.push_back(full_name() + " (tau_full)");
     }
     for (size_t i = 0; i < r.variants.size(); ++i) {
       if (i == full) continue;
@@ -192,10 +190,8 @@ struct Report {
       svg::BoxCategory c{r.variants[i].name, styles[i].colour, std::nullopt};
       std::vector<double> d;
       for (const double x : r.variants[i].sensitivity)
-        if (std::isfinite(x))
-          d.push_back(100 * x);
-        else
-          ++nonfinite;
+        if (std::isfinite(x)) d.push_back(100 * x);
+        else ++nonfinite;
       if (d.empty()) {
         skipped.push_back(r.variants[i].name);
       } else {
@@ -282,8 +278,7 @@ struct Report {
         "vertical-align:baseline}\n"
         "</style>\n</head>\n<body>\n");
     add(fmt::format("<h1>loopdyn compare: {}</h1>\n", esc(r.robot)));
-    add(
-        fmt::format("<p>{} variants of the dynamic model compared on {} active joints ({}). The full model is "
+    add(fmt::format("<p>{} variants of the dynamic model compared on {} active joints ({}). The full model is "
                     "<b>{}</b>; every other variant is fitted to it by least squares.</p>\n",
                     r.variants.size(), r.joints.size(), esc(join(r.joints, ", ")), esc(full_name())));
 
@@ -301,8 +296,7 @@ struct Report {
                                      num(o.payload_box.z), num(o.payload_offset),
                                      o.payload_frame < 0 ? std::string("the frame of the last active coordinate")
                                                          : fmt::format("frame {}", o.payload_frame))));
-    else
-      row("Payload", "none");
+    else row("Payload", "none");
     row("Torque noise", esc(fmt::format("standard deviation {} % of each joint's RMS torque", num(100 * o.noise))));
     row("Parameter spreads (uniform)",
         esc(fmt::format("mass ±{} % per body, centre of mass ±{} mm per axis and body, inertia ±{} % per body",
@@ -384,8 +378,7 @@ struct Report {
     add("<h2>Base parameters</h2>\n");
     for (const VariantResult& v : r.variants) {
       add(fmt::format("<details><summary><b>{}</b>: {} base parameters</summary>\n", esc(v.name), v.base_names.size()));
-      if (v.base_names.empty())
-        add("<p class=\"note\">(none listed)</p>\n");
+      if (v.base_names.empty()) add("<p class=\"note\">(none listed)</p>\n");
       else {
         add("<ol class=\"names\">\n");
         for (const std::string& b : v.base_names) add(fmt::format("<li>{}</li>\n", esc(b)));

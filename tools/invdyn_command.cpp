@@ -50,8 +50,9 @@ int run_invdyn(const InvdynArgs& a) {
     j["warnings"] = warnings;
     std::cout << j.dump(2) << "\n";
   } else {
-    std::cout << fmt::format("{}: closed-chain inverse dynamics by {} (generalized forces of the active coordinates)\n\n",
-                             model.name, method_name(method));
+    std::cout << fmt::format(
+        "{}: closed-chain inverse dynamics by {} (generalized forces of the active coordinates)\n\n", model.name,
+        method_name(method));
     std::cout << fmt::format("  {:<8} {:>16} {:>16} {:>16} {:>18} {:<4}{}\n", "coord", "q", "qd", "qdd", "tau", "unit",
                              t ? fmt::format(" {:>18} {:>18}", "c", "g") : "");
     const double st = scale_of(tau), sc = t ? scale_of(t->c) : 0, sg = t ? scale_of(t->g) : 0;
@@ -63,7 +64,8 @@ int run_invdyn(const InvdynArgs& a) {
       std::cout << "\n  M (mass matrix of the closed chain):\n";
       for (Eigen::Index i = 0; i < t->M.rows(); ++i) {
         std::string row = "   ";
-        for (Eigen::Index k = 0; k < t->M.cols(); ++k) row += fmt::format(" {:>16}", fmt_num(t->M(i, k), scale_of(t->M)));
+        for (Eigen::Index k = 0; k < t->M.cols(); ++k)
+          row += fmt::format(" {:>16}", fmt_num(t->M(i, k), scale_of(t->M)));
         std::cout << row << "\n";
       }
     }

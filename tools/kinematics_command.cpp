@@ -14,7 +14,8 @@ using nlohmann::json;
 
 CLI::App* add_kinematics_command(CLI::App& app, KinematicsArgs& args) {
   CLI::App* c = add_robot_command(
-      app, "kinematics", "Passive coordinates (and rates), loop residual and all frame poses at one configuration", args);
+      app, "kinematics", "Passive coordinates (and rates), loop residual and all frame poses at one configuration",
+      args);
   add_state_options(c, args.state, args.method, "(optional; --qdd needs --qd)");
   return c;
 }
@@ -70,7 +71,8 @@ int run_kinematics(const KinematicsArgs& a) {
     std::cout << fmt::format("  {:<8} {:>18} {:>18} {:>18}\n", model.coord_name[i], fmt_num(p.q[i]),
                              rates ? fmt_num(p.qd[i]) : "", accelerations ? fmt_num(p.qdd[i]) : "");
   }
-  std::cout << fmt::format("\nloop residual max|h| = {:.3g}\n\nframe poses T_0_j (rotation rows | origin):\n", p.residual);
+  std::cout << fmt::format("\nloop residual max|h| = {:.3g}\n\nframe poses T_0_j (rotation rows | origin):\n",
+                           p.residual);
   for (size_t k = 1; k < T0.size(); ++k) {
     const auto& T = T0[k];
     for (int r = 0; r < 3; ++r)

@@ -26,9 +26,10 @@
 
 int main(int argc, char** argv) {
   using namespace loopdyn::cli;
-  CLI::App app{"loopdyn: exact kinematics and dynamics of serial-hybrid robots with closed loops (four-bars, parallelograms)\n"
-               "from modified Denavit-Hartenberg description files. Exit codes: 0 ok, 2 input error,\n"
-               "1 numerical failure. Vectors are comma-separated; --flag=-0.5,... for a leading minus."};
+  CLI::App app{
+      "loopdyn: exact kinematics and dynamics of serial-hybrid robots with closed loops (four-bars, parallelograms)\n"
+      "from modified Denavit-Hartenberg description files. Exit codes: 0 ok, 2 input error,\n"
+      "1 numerical failure. Vectors are comma-separated; --flag=-0.5,... for a leading minus."};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("loopdyn ") + loopdyn::version());
 

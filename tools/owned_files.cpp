@@ -35,8 +35,8 @@ std::vector<std::string> write_owned_files(const std::string& option, const std:
   const fs::path d(dir.empty() ? std::string(".") : dir);
   std::error_code ec;
   if (fs::exists(d, ec) && !fs::is_directory(d, ec))
-    throw InputError(fmt::format("error: {} {}: exists and is not a directory; choose another {} directory", option,
-                                 dir, option));
+    throw InputError(
+        fmt::format("error: {} {}: exists and is not a directory; choose another {} directory", option, dir, option));
   std::vector<std::string> foreign;
   for (const auto& [name, text] : files) {
     const fs::path p = d / name;
@@ -67,8 +67,8 @@ std::vector<std::string> write_owned_files(const std::string& option, const std:
         out << text;
         out.close();
         if (!out)
-          throw InputError(fmt::format("error: {} {}: cannot write {}; choose a writable directory", option, dir,
-                                       tmp.string()));
+          throw InputError(
+              fmt::format("error: {} {}: cannot write {}; choose a writable directory", option, dir, tmp.string()));
       }
       fs::rename(tmp, p);
       tmp.clear();

@@ -45,11 +45,11 @@ int run_regressor(const RegressorArgs& a) {
     std::cout << j.dump(2) << "\n";
     return 0;
   }
-  std::cout << fmt::format("{}: regressor tau1 = Y X by {}: {} x {} ({} standard parameters of {} bodies{}; columns that "
-                           "are zero here are omitted)\n\n",
-                           model.name, method_name(method), Y.rows(), Y.cols(), 10 * model.bodies.size(),
-                           model.bodies.size(),
-                           model.drives.empty() ? "" : fmt::format(", {} drive parameters", 3 * model.drives.size()));
+  std::cout << fmt::format(
+      "{}: regressor tau1 = Y X by {}: {} x {} ({} standard parameters of {} bodies{}; columns that "
+      "are zero here are omitted)\n\n",
+      model.name, method_name(method), Y.rows(), Y.cols(), 10 * model.bodies.size(), model.bodies.size(),
+      model.drives.empty() ? "" : fmt::format(", {} drive parameters", 3 * model.drives.size()));
   std::string head = fmt::format("  {:<6} {:>14}", "param", "value");
   for (int i = 0; i < model.n_active; ++i) head += fmt::format(" {:>14}", "Y:" + model.coord_name[i]);
   std::cout << head << "\n";

@@ -1,7 +1,7 @@
 #include "report.hpp"
 
-#include <iterator>
 #include <cmath>
+#include <iterator>
 
 #include <fmt/format.h>
 
@@ -38,7 +38,8 @@ std::string vertex_list(const Model& model, const Loop& loop) {
   for (size_t i = 0; i < loop.vertices.size(); ++i) {
     std::string fr;
     // (appended piecewise: "literal" + std::string&& trips GCC 12's -Wrestrict false positive)
-    for (int f : loop.vertices[i].frames) fmt::format_to(std::back_inserter(fr), "{}{} {}", fr.empty() ? "" : "+", f, model.frames[f].var);
+    for (int f : loop.vertices[i].frames)
+      fmt::format_to(std::back_inserter(fr), "{}{} {}", fr.empty() ? "" : "+", f, model.frames[f].var);
     fmt::format_to(std::back_inserter(s), "{}V{} [{}]", i ? ", " : "", i + 1, fr);
   }
   return s;
@@ -60,8 +61,9 @@ std::string affine_text(const Model& model, const ExplicitPlan& p, size_t u) {
     if (e == 0) continue;
     const std::string name = model.coord_name[p.known_coords[k]];
     if (s.empty()) s += e == 1 ? name : (e == -1 ? "-" + name : fmt::format("{}*{}", e, name));
-    else s += e > 0 ? (e == 1 ? " + " + name : fmt::format(" + {}*{}", e, name))
-                    : (e == -1 ? " - " + name : fmt::format(" - {}*{}", -e, name));
+    else
+      s += e > 0 ? (e == 1 ? " + " + name : fmt::format(" + {}*{}", e, name))
+                 : (e == -1 ? " - " + name : fmt::format(" - {}*{}", -e, name));
   }
   const double c = p.c[u];
   if (s.empty()) return num(c);
@@ -143,7 +145,8 @@ std::string check_text(const Model& m, const ExplicitOptions& eo) {
   double mass = 0;
   for (const Body& b : m.bodies) mass += b.standard[9];
   if (m.payload) mass += m.payload->standard[9];
-  o += fmt::format("\nbodies: {} (total mass {} kg{})\n", m.bodies.size(), num(mass), m.payload ? ", payload included" : "");
+  o += fmt::format("\nbodies: {} (total mass {} kg{})\n", m.bodies.size(), num(mass),
+                   m.payload ? ", payload included" : "");
   for (const Body& b : m.bodies) {
     const auto& X = b.standard;
     const double M = X[9];
@@ -154,8 +157,8 @@ std::string check_text(const Model& m, const ExplicitOptions& eo) {
     const auto& X = m.payload->standard;
     const double M = X[9];
     o += fmt::format("  payload '{}' on frame {}: m = {} kg  com = [{}, {}, {}] m (added to that frame's body)\n",
-                     m.payload->name, m.payload->frame, num(M), M > 0 ? num(X[6] / M) : "-", M > 0 ? num(X[7] / M) : "-",
-                     M > 0 ? num(X[8] / M) : "-");
+                     m.payload->name, m.payload->frame, num(M), M > 0 ? num(X[6] / M) : "-",
+                     M > 0 ? num(X[7] / M) : "-", M > 0 ? num(X[8] / M) : "-");
   }
   if (!m.drives.empty()) {
     o += fmt::format("\ndrives: {}\n", m.drives.size());
@@ -165,22 +168,24 @@ std::string check_text(const Model& m, const ExplicitOptions& eo) {
                        num(d.gear_ratio * d.gear_ratio * d.rotor_inertia), num(d.viscous), num(d.coulomb));
   }
   std::string q1, q2;
-  for (int i = 0; i < m.n(); ++i) (i < m.n_active ? q1 : q2) += (((i < m.n_active ? q1 : q2).empty()) ? "" : ", ") + m.coord_name[i];
+  for (int i = 0; i < m.n(); ++i)
+    (i < m.n_active ? q1 : q2) += (((i < m.n_active ? q1 : q2).empty()) ? "" : ", ") + m.coord_name[i];
   o += fmt::format("\ncoordinates: {} active q1 = ({}), {} passive q2 = ({})\n", m.n_active, q1, m.n_passive, q2);
   o += fmt::format("\nloops: {}\n", m.loops.size());
   for (const Loop& L : m.loops) {
     o += fmt::format("  {}: ancestor frame {}\n", loop_title(L), L.ancestor);
     o += fmt::format("    joints: {}\n", loop_joints(m, L));
     if (L.planar)
-      o += fmt::format("    planar: all revolute axes parallel to n = [{}, {}, {}] (frame {}), 3 equations h_tx, h_ty, h_r\n",
-                       num(L.normal.x), num(L.normal.y), num(L.normal.z), L.ancestor);
-    else
-      o += "    spatial: joint axes not all parallel, 6 equations (position, orientation)\n";
+      o += fmt::format(
+          "    planar: all revolute axes parallel to n = [{}, {}, {}] (frame {}), 3 equations h_tx, h_ty, h_r\n",
+          num(L.normal.x), num(L.normal.y), num(L.normal.z), L.ancestor);
+    else o += "    spatial: joint axes not all parallel, 6 equations (position, orientation)\n";
     o += fmt::format("    type: {}", loop_class_name(L));
     if (!L.vertices.empty()) o += fmt::format("; pivots {}", vertex_list(m, L));
     o += "\n";
     if (!L.sides.empty()) {
-      o += fmt::format("    sides: {}, {}, {}, {} m", num(L.sides[0]), num(L.sides[1]), num(L.sides[2]), num(L.sides[3]));
+      o += fmt::format("    sides: {}, {}, {}, {} m", num(L.sides[0]), num(L.sides[1]), num(L.sides[2]),
+                       num(L.sides[3]));
       if (L.cls == LoopClass::Parallelogram)
         o += fmt::format(" (opposite sides equal within {:.2g} m)", L.parallelogram_mismatch);
       o += fmt::format("\n    Grashof: {}\n", L.grashof_detail);
@@ -189,16 +194,20 @@ std::string check_text(const Model& m, const ExplicitOptions& eo) {
   }
   if (!m.loops.empty()) {
     const int dof = m.n() - m.constraint_rank;
-    o += fmt::format("\nmobility: {} constraint equations, {} independent (rank J), {} passive coordinates (rank J2 = {})"
-                     " -> {} degrees of freedom for {} active coordinates: {}\n",
-                     m.n_constraint_eq, m.constraint_rank, m.n_passive, m.passive_rank, dof, m.n_active,
-                     dof == m.n_active ? "ok" : "MISMATCH");
-    o += fmt::format("explicit form (TE/DE): {}\n", explicit_form_problem(m, eo).empty() ? "available for every loop" : "not available (use --method ic)");
+    o += fmt::format(
+        "\nmobility: {} constraint equations, {} independent (rank J), {} passive coordinates (rank J2 = {})"
+        " -> {} degrees of freedom for {} active coordinates: {}\n",
+        m.n_constraint_eq, m.constraint_rank, m.n_passive, m.passive_rank, dof, m.n_active,
+        dof == m.n_active ? "ok" : "MISMATCH");
+    o += fmt::format("explicit form (TE/DE): {}\n", explicit_form_problem(m, eo).empty()
+                                                        ? "available for every loop"
+                                                        : "not available (use --method ic)");
     o += "\nreference (closed by Newton):\n";
     for (int i = 0; i < m.n(); ++i) {
       const double dev = m.q_ref[i] - m.q_ref_given[i];
-      o += fmt::format("  {:<8} = {:>16}{}\n", m.coord_name[i], num(m.q_ref[i]),
-                       std::abs(dev) > 1e-7 ? fmt::format("   (file: {}, difference {:.2g})", num(m.q_ref_given[i]), dev) : "");
+      o += fmt::format(
+          "  {:<8} = {:>16}{}\n", m.coord_name[i], num(m.q_ref[i]),
+          std::abs(dev) > 1e-7 ? fmt::format("   (file: {}, difference {:.2g})", num(m.q_ref_given[i]), dev) : "");
     }
   }
   std::string unused;
@@ -235,7 +244,8 @@ nlohmann::json check_json(const Model& m, const ExplicitOptions& eo) {
   json bodies = json::array();
   for (const Body& b : m.bodies) bodies.push_back({{"frame", b.frame}, {"name", b.name}, {"standard", b.standard}});
   j["bodies"] = bodies;
-  if (m.payload) j["payload"] = {{"frame", m.payload->frame}, {"name", m.payload->name}, {"standard", m.payload->standard}};
+  if (m.payload)
+    j["payload"] = {{"frame", m.payload->frame}, {"name", m.payload->name}, {"standard", m.payload->standard}};
   json drives = json::array();
   for (const Drive& d : m.drives)
     drives.push_back({{"coord", m.coord_name[d.coord]},
@@ -268,12 +278,10 @@ nlohmann::json check_json(const Model& m, const ExplicitOptions& eo) {
     loops.push_back(lj);
   }
   j["loops"] = loops;
-  j["mobility"] = {{"equations", m.n_constraint_eq},
-                   {"rank", m.constraint_rank},
-                   {"passive", m.n_passive},
-                   {"passive_rank", m.passive_rank},
-                   {"dof", m.n() - m.constraint_rank},
-                   {"ok", m.loops.empty() || m.n() - m.constraint_rank == m.n_active}};
+  j["mobility"] = {
+      {"equations", m.n_constraint_eq},   {"rank", m.constraint_rank},
+      {"passive", m.n_passive},           {"passive_rank", m.passive_rank},
+      {"dof", m.n() - m.constraint_rank}, {"ok", m.loops.empty() || m.n() - m.constraint_rank == m.n_active}};
   j["explicit"] = explicit_form_problem(m, eo).empty();
   json ref = json::object();
   for (int i = 0; i < m.n(); ++i) ref[m.coord_name[i]] = m.q_ref[i];

@@ -29,10 +29,8 @@ std::string esc(std::string_view s) {
       case '"': o += "&quot;"; break;
       case '\'': o += "&#39;"; break;
       default:
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t')
-          o += ' ';
-        else
-          o += c;
+        if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t') o += ' ';
+        else o += c;
     }
   }
   return o;
@@ -185,21 +183,18 @@ std::string Svg::str(std::string_view first_line) const {
          body_ + "</svg>\n";
 }
 
-void draw_axes(Svg& s, const Axis& x, const Axis& y, std::string_view xlabel, std::string_view ylabel,
-               bool x_numeric) {
+void draw_axes(Svg& s, const Axis& x, const Axis& y, std::string_view xlabel, std::string_view ylabel, bool x_numeric) {
   const double L = x.p0, R = x.p1, B = y.p0, T = y.p1;
-  s.add(
-      "<defs><clipPath id=\"plotarea\"><rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" "
-      "height=\"{:.1f}\"/></clipPath></defs>\n",
-      L, T, R - L, B - T);
+  s.add("<defs><clipPath id=\"plotarea\"><rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" "
+        "height=\"{:.1f}\"/></clipPath></defs>\n",
+        L, T, R - L, B - T);
   for (const double v : y.major) s.line(L, y.map(v), R, y.map(v), "#dddddd", 1);
   if (x_numeric) {
     for (const double v : x.major) s.line(x.map(v), T, x.map(v), B, "#dddddd", 1);
   }
-  s.add(
-      "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"none\" stroke=\"#444444\" "
-      "stroke-width=\"1\"/>\n",
-      L, T, R - L, B - T);
+  s.add("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"none\" stroke=\"#444444\" "
+        "stroke-width=\"1\"/>\n",
+        L, T, R - L, B - T);
   for (const double v : y.minor) s.line(L - 3, y.map(v), L, y.map(v), "#444444", 1);
   for (const double v : y.major) {
     s.line(L - 5, y.map(v), L, y.map(v), "#444444", 1);
@@ -252,10 +247,8 @@ void draw_series(Svg& s, const Axis& x, const Axis& y, const Series& se) {
   };
   const size_t n = std::min(se.x.size(), se.y.size());
   for (size_t k = 0; k < n; ++k) {
-    if (std::isfinite(se.x[k]) && std::isfinite(se.y[k]))
-      run.emplace_back(x.map(se.x[k]), y.map(se.y[k]));
-    else
-      flush();
+    if (std::isfinite(se.x[k]) && std::isfinite(se.y[k])) run.emplace_back(x.map(se.x[k]), y.map(se.y[k]));
+    else flush();
   }
   flush();
 }
@@ -300,10 +293,9 @@ Svg line_plot(const PlotText& text, const std::vector<Series>& series, bool zero
   s.add("</g>\n");
   // legend
   if (!series.empty()) {
-    s.add(
-        "<g class=\"legend\">\n<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"#ffffff\" "
-        "stroke=\"#bbbbbb\"/>\n",
-        legend_x, top, legend_w, legend_h);
+    s.add("<g class=\"legend\">\n<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"#ffffff\" "
+          "stroke=\"#bbbbbb\"/>\n",
+          legend_x, top, legend_w, legend_h);
     for (size_t i = 0; i < series.size(); ++i) {
       const double ly = top + 14 + 18.0 * i;
       s.line(legend_x + 8, ly, legend_x + 32, ly, series[i].style.colour, std::max(series[i].width, 2.0),
@@ -370,10 +362,9 @@ Svg box_plot(const PlotText& text, std::string_view unit, const std::vector<BoxC
     double lx = left;
     const double ly = 48;
     s.add("<g class=\"legend\">\n");
-    s.add(
-        "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"14\" height=\"10\" fill=\"#888888\" fill-opacity=\"0.25\" "
-        "stroke=\"#444444\"/>\n",
-        lx, ly - 9);
+    s.add("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"14\" height=\"10\" fill=\"#888888\" fill-opacity=\"0.25\" "
+          "stroke=\"#444444\"/>\n",
+          lx, ly - 9);
     s.text(lx + 19, ly, "quartiles");
     lx += 19 + text_width("quartiles") + 16;
     s.line(lx, ly - 4, lx + 16, ly - 4, "#000000", 2.5);
@@ -384,10 +375,9 @@ Svg box_plot(const PlotText& text, std::string_view unit, const std::vector<BoxC
     s.line(lx + 2, ly + 2, lx + 10, ly + 2, "#444444", 1.2);
     s.text(lx + 16, ly, "whiskers: 2.5th–97.5th percentile");
     lx += 16 + text_width("whiskers: 2.5th–97.5th percentile") + 16;
-    s.add(
-        "<polygon points=\"{:.1f},{:.1f} {:.1f},{:.1f} {:.1f},{:.1f} {:.1f},{:.1f}\" fill=\"#ffffff\" "
-        "stroke=\"#000000\" stroke-width=\"1.3\"/>\n",
-        lx + 5, ly - 9, lx + 10, ly - 4, lx + 5, ly + 1, lx, ly - 4);
+    s.add("<polygon points=\"{:.1f},{:.1f} {:.1f},{:.1f} {:.1f},{:.1f} {:.1f},{:.1f}\" fill=\"#ffffff\" "
+          "stroke=\"#000000\" stroke-width=\"1.3\"/>\n",
+          lx + 5, ly - 9, lx + 10, ly - 4, lx + 5, ly + 1, lx, ly - 4);
     s.text(lx + 15, ly, "p95");
     lx += 15 + text_width("p95") + 16;
     s.add("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"2\" fill=\"#444444\"/>\n", lx + 3, ly - 4);
@@ -401,8 +391,7 @@ Svg box_plot(const PlotText& text, std::string_view unit, const std::vector<BoxC
     if (rotate)
       s.add("<text transform=\"translate({:.1f},{:.1f}) rotate(-35)\" text-anchor=\"end\">{}</text>\n", cx + 4,
             bottom + 16, esc(categories[i].name));
-    else
-      s.text(cx, bottom + 18, categories[i].name, "text-anchor=\"middle\"");
+    else s.text(cx, bottom + 18, categories[i].name, "text-anchor=\"middle\"");
   }
   s.add("<g clip-path=\"url(#plotarea)\">\n");
   for (size_t i = 0; i < n; ++i) {
@@ -415,10 +404,9 @@ Svg box_plot(const PlotText& text, std::string_view unit, const std::vector<BoxC
     s.line(cx - bw / 4, y.map(b.whisker_lo), cx + bw / 4, y.map(b.whisker_lo), c, 1.3);
     s.line(cx - bw / 4, y.map(b.whisker_hi), cx + bw / 4, y.map(b.whisker_hi), c, 1.3);
     const double yt = y.map(b.q3), yb = y.map(b.q1);
-    s.add(
-        "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"{}\" fill-opacity=\"0.25\" "
-        "stroke=\"{}\" stroke-width=\"1.5\"/>\n",
-        cx - bw / 2, yt, bw, std::max(yb - yt, 0.5), c, c);
+    s.add("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"{}\" fill-opacity=\"0.25\" "
+          "stroke=\"{}\" stroke-width=\"1.5\"/>\n",
+          cx - bw / 2, yt, bw, std::max(yb - yt, 0.5), c, c);
     s.line(cx - bw / 2, y.map(b.median), cx + bw / 2, y.map(b.median), "#000000", 2.5);
     for (size_t k = 0; k < b.beyond.size(); ++k) {
       const double jitter = (std::fmod(static_cast<double>(k) * 0.618034, 1.0) - 0.5) * bw * 0.5;
@@ -426,10 +414,9 @@ Svg box_plot(const PlotText& text, std::string_view unit, const std::vector<BoxC
             y.map(b.beyond[k]), c);
     }
     const double py = y.map(b.p95);
-    s.add(
-        "<polygon points=\"{:.1f},{:.1f} {:.1f},{:.1f} {:.1f},{:.1f} {:.1f},{:.1f}\" fill=\"#ffffff\" "
-        "stroke=\"#000000\" stroke-width=\"1.3\"><title>p95 {}{}{}</title></polygon>\n",
-        cx, py - 5, cx + 5, py, cx, py + 5, cx - 5, py, sig3(b.p95), unit.empty() ? "" : " ", esc(unit));
+    s.add("<polygon points=\"{:.1f},{:.1f} {:.1f},{:.1f} {:.1f},{:.1f} {:.1f},{:.1f}\" fill=\"#ffffff\" "
+          "stroke=\"#000000\" stroke-width=\"1.3\"><title>p95 {}{}{}</title></polygon>\n",
+          cx, py - 5, cx + 5, py, cx, py + 5, cx - 5, py, sig3(b.p95), unit.empty() ? "" : " ", esc(unit));
   }
   s.add("</g>\n");
   for (size_t i = 0; i < n; ++i)
@@ -458,10 +445,9 @@ Svg paired_scatter(const PlotText& text, std::string_view filled_legend, std::st
     s.add("<g class=\"legend\">\n");
     s.add("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"4.5\" fill=\"#666666\"/>\n", lx + 5.5, ly - 4);
     s.text(lx + 17, ly, filled_legend);
-    s.add(
-        "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"11\" height=\"11\" fill=\"#ffffff\" stroke=\"#666666\" "
-        "stroke-width=\"2\"/>\n",
-        lx, ly + 16 - 9.5);
+    s.add("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"11\" height=\"11\" fill=\"#ffffff\" stroke=\"#666666\" "
+          "stroke-width=\"2\"/>\n",
+          lx, ly + 16 - 9.5);
     s.text(lx + 17, ly + 16, open_legend);
     s.add("</g>\n");
   }
@@ -493,13 +479,11 @@ Svg paired_scatter(const PlotText& text, std::string_view filled_legend, std::st
     for (const Mark& m : marks) {
       if (m.circle != circles) continue;
       const std::string& c = points[m.p].colour;
-      if (m.circle)
-        s.add("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"4.5\" fill=\"{}\"/>\n", m.px, m.py, c);
+      if (m.circle) s.add("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"4.5\" fill=\"{}\"/>\n", m.px, m.py, c);
       else
-        s.add(
-            "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"11\" height=\"11\" fill=\"#ffffff\" stroke=\"{}\" "
-            "stroke-width=\"2\"/>\n",
-            m.px - 5.5, m.py - 5.5, c);
+        s.add("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"11\" height=\"11\" fill=\"#ffffff\" stroke=\"{}\" "
+              "stroke-width=\"2\"/>\n",
+              m.px - 5.5, m.py - 5.5, c);
       placed.push_back({m.px - 7, m.py - 7, m.px + 7, m.py + 7});
     }
   // labels: one per marker (one per point where its two markers nearly coincide), at the first

@@ -42,9 +42,9 @@ int run_trajectory(const TrajectoryArgs& a) {
   const auto n1 = static_cast<size_t>(model.n_active);
   const int steps = a.steps;
   const double duration = a.duration;
-  const std::vector<double> qa =
-      a.from.empty() ? std::vector<double>(model.q_ref.begin(), model.q_ref.begin() + model.n_active)
-                     : parse_vector(a.from, n1, "--from");
+  const std::vector<double> qa = a.from.empty()
+                                     ? std::vector<double>(model.q_ref.begin(), model.q_ref.begin() + model.n_active)
+                                     : parse_vector(a.from, n1, "--from");
   const std::vector<double> qb = parse_vector(a.to, n1, "--to");
   std::vector<std::string> warnings = limit_warnings(model, qa);
   for (const auto& w : limit_warnings(model, qb)) warnings.push_back(w);
@@ -104,8 +104,11 @@ int run_trajectory(const TrajectoryArgs& a) {
     }
   }
   if (a.as_json) {
-    std::cout << json({{"robot", model.name}, {"method", method_name(method)}, {"duration", duration},
-                       {"points", points}, {"warnings", warnings}})
+    std::cout << json({{"robot", model.name},
+                       {"method", method_name(method)},
+                       {"duration", duration},
+                       {"points", points},
+                       {"warnings", warnings}})
                      .dump(2)
               << "\n";
   }

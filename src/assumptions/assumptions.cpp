@@ -14,8 +14,8 @@ namespace {
 
 using Kind = Assumption::Kind;
 
-constexpr Kind kKinds[] = {Kind::ThinPlate, Kind::SlenderRod, Kind::PointMass, Kind::MasslessRod, Kind::Symmetric,
-                           Kind::ComOnAxis};
+constexpr Kind kKinds[] = {Kind::ThinPlate,   Kind::SlenderRod, Kind::PointMass,
+                           Kind::MasslessRod, Kind::Symmetric,  Kind::ComOnAxis};
 
 bool geometric(Kind k) {
   return k == Kind::ThinPlate || k == Kind::SlenderRod || k == Kind::PointMass || k == Kind::MasslessRod;
@@ -104,8 +104,8 @@ ModelVariant parse_variant(const Model& m, const std::string& spec) {
     for (const Kind& k : kKinds)
       if (part == assumption_variant(k)) kind = &k;
     if (!kind)
-      throw InputError(fmt::format("error: variant '{}': '{}' is not a variant; use full or {} (joined by '+')", spec,
-                                   part, known));
+      throw InputError(
+          fmt::format("error: variant '{}': '{}' is not a variant; use full or {} (joined by '+')", spec, part, known));
     std::vector<int> frames;
     for (size_t b = 0; b < m.bodies.size(); ++b)
       for (const Assumption& a : m.bodies[b].assumptions)
@@ -143,9 +143,10 @@ ParameterMap parameter_map(const Model& m, const ModelVariant& v) {
     const std::vector<Assumption>& as = v.per_body.empty() ? std::vector<Assumption>{} : v.per_body[b];
     const auto o = static_cast<Eigen::Index>(10 * b);
     if (!as.empty() && m.payload && m.payload->frame == body.frame)
-      throw InputError(fmt::format("error: variant '{}': body '{}' (frame {}) carries the payload; an assumption on its "
-                                   "shape does not hold for body and payload together",
-                                   v.name, body.name, body.frame));
+      throw InputError(
+          fmt::format("error: variant '{}': body '{}' (frame {}) carries the payload; an assumption on its "
+                      "shape does not hold for body and payload together",
+                      v.name, body.name, body.frame));
     const Assumption* shape = nullptr;
     std::set<int> zero;
     for (const Assumption& a : as) {
@@ -208,7 +209,8 @@ ParameterMap parameter_map(const Model& m, const ModelVariant& v) {
   for (size_t r = 0; r < order.size(); ++r) rank_of[static_cast<size_t>(order[r])] = static_cast<int>(r);
   for (size_t k = 0; k < cols.size(); ++k) out.preference.push_back(static_cast<int>(k));
   std::stable_sort(out.preference.begin(), out.preference.end(), [&](int a, int b) {
-    return rank_of[static_cast<size_t>(rep[static_cast<size_t>(a)])] < rank_of[static_cast<size_t>(rep[static_cast<size_t>(b)])];
+    return rank_of[static_cast<size_t>(rep[static_cast<size_t>(a)])] <
+           rank_of[static_cast<size_t>(rep[static_cast<size_t>(b)])];
   });
   out.theta = out.A.cols() ? Eigen::VectorXd(out.A.colPivHouseholderQr().solve(P.values)) : Eigen::VectorXd();
   return out;
@@ -217,12 +219,12 @@ ParameterMap parameter_map(const Model& m, const ModelVariant& v) {
 void add_assumption(Model& m, int frame, const Assumption& a) {
   auto body = std::find_if(m.bodies.begin(), m.bodies.end(), [&](const Body& b) { return b.frame == frame; });
   if (body == m.bodies.end())
-    throw InputError(fmt::format("error: add_assumption: no body on frame {} (the model's bodies sit on frames {})",
-                                 frame, [&] {
-                                   std::string f;
-                                   for (const Body& b : m.bodies) f += (f.empty() ? "" : ", ") + std::to_string(b.frame);
-                                   return f.empty() ? std::string("none") : f;
-                                 }()));
+    throw InputError(
+        fmt::format("error: add_assumption: no body on frame {} (the model's bodies sit on frames {})", frame, [&] {
+          std::string f;
+          for (const Body& b : m.bodies) f += (f.empty() ? "" : ", ") + std::to_string(b.frame);
+          return f.empty() ? std::string("none") : f;
+        }()));
   body->assumptions.erase(std::remove_if(body->assumptions.begin(), body->assumptions.end(),
                                          [&](const Assumption& x) { return x.kind == a.kind; }),
                           body->assumptions.end());

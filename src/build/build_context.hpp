@@ -23,10 +23,22 @@ struct BuildContext {
   [[noreturn]] void fail(SourceLoc loc, const std::string& msg) const;
 };
 
-inline Pose<double> rz(double a) { Pose<double> t; t.R = rot_z(std::cos(a), std::sin(a)); return t; }
-inline Pose<double> rx(double a) { Pose<double> t; t.R = rot_x(std::cos(a), std::sin(a)); return t; }
+inline Pose<double> rz(double a) {
+  Pose<double> t;
+  t.R = rot_z(std::cos(a), std::sin(a));
+  return t;
+}
+inline Pose<double> rx(double a) {
+  Pose<double> t;
+  t.R = rot_x(std::cos(a), std::sin(a));
+  return t;
+}
 inline Pose<double> tz(double d) { return trans_z(d); }
-inline Pose<double> tx(double a) { Pose<double> t; t.p.x = a; return t; }
+inline Pose<double> tx(double a) {
+  Pose<double> t;
+  t.p.x = a;
+  return t;
+}
 inline double norm(const Vec3<double>& v) { return std::sqrt(dot(v, v)); }
 inline Vec3<double> unit(const Vec3<double>& v) { return (1.0 / norm(v)) * v; }
 

@@ -9,8 +9,8 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
-#include "loopdyn/kinematics/explicit_constraints.hpp"
 #include "build_context.hpp"
+#include "loopdyn/kinematics/explicit_constraints.hpp"
 
 namespace loopdyn::build_detail {
 
@@ -140,10 +140,10 @@ void check_plans_at_reference(const Model& m, const ExplicitOptions& options) {
   const std::vector<double> q1(m.q_ref.begin(), m.q_ref.begin() + m.n_active);
   const auto st = solve_explicit(m, q1, ExplicitMode::DE, {}, options);
   for (int c = m.n_active; c < m.n(); ++c)
-    LOOPDYN_ASSERT(std::abs(st[c].x - m.q_ref[c]) <= 1e-8,
-                   fmt::format("the explicit solution ({}) misses the reference at {}: {} vs {}",
-                               options.parallelogram_identities ? "identities" : "circles", m.coord_name[c], st[c].x,
-                               m.q_ref[c]));
+    LOOPDYN_ASSERT(
+        std::abs(st[c].x - m.q_ref[c]) <= 1e-8,
+        fmt::format("the explicit solution ({}) misses the reference at {}: {} vs {}",
+                    options.parallelogram_identities ? "identities" : "circles", m.coord_name[c], st[c].x, m.q_ref[c]));
 }
 
 }  // namespace
@@ -166,13 +166,15 @@ void classify_loops(BuildContext& ctx) {
     const size_t k = piv.size();
     size_t start = 0;
     for (size_t i = 0; i < k; ++i)
-      if (norm(piv[i].second - piv[(i + k - 1) % k].second) > kPointTol) { start = i; break; }
+      if (norm(piv[i].second - piv[(i + k - 1) % k].second) > kPointTol) {
+        start = i;
+        break;
+      }
     for (size_t r = 0; r < k; ++r) {
       const auto& pv = piv[(start + r) % k];
       if (!L.vertices.empty() && norm(L.vertices.back().position - pv.second) <= kPointTol)
         L.vertices.back().frames.push_back(pv.first);
-      else
-        L.vertices.push_back({{pv.first}, pv.second});
+      else L.vertices.push_back({{pv.first}, pv.second});
     }
     if (L.vertices.size() != 4) continue;
     L.cls = LoopClass::FourBar;

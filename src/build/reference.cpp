@@ -9,9 +9,9 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
+#include "build_context.hpp"
 #include "loopdyn/kinematics/assembly.hpp"
 #include "loopdyn/kinematics/implicit_constraints.hpp"
-#include "build_context.hpp"
 
 namespace loopdyn::build_detail {
 
@@ -45,11 +45,12 @@ void planarity(const BuildContext& ctx, Loop& L, const std::vector<Pose<double>>
     const Vec3<double> na = Ta.R.transpose() * n, nb = Tb.R.transpose() * n;
     const double tilt = norm(na - nb);
     if (off > kPointTol || tilt > 1e-9)
-      ctx.fail(ctx.m.frames[L.closing].loc,
-           fmt::format("loop {} (frame {} closes frame {}) can never close: all its joints move in one plane, but the "
-                       "two frames are {:.6g} m apart across that plane and tilted by {:.3g} rad out of it; check "
-                       "b, d and alpha along the loop",
-                       L.index + 1, L.closing, L.target, off, tilt));
+      ctx.fail(
+          ctx.m.frames[L.closing].loc,
+          fmt::format("loop {} (frame {} closes frame {}) can never close: all its joints move in one plane, but the "
+                      "two frames are {:.6g} m apart across that plane and tilted by {:.3g} rad out of it; check "
+                      "b, d and alpha along the loop",
+                      L.index + 1, L.closing, L.target, off, tilt));
   }
   L.planar = planar;
   L.n_eq = planar ? 3 : 6;
@@ -78,25 +79,27 @@ void refine_reference(BuildContext& ctx) {
     q = newton_passive(ctx.m, q1, ctx.m.q_ref);
   } catch (const NumericalError& e) {
     ctx.fail(ctx.d.reference_loc, fmt::format("the reference is not consistent: starting from its passive values, {}",
-                                       std::string(e.what()).substr(7)));
+                                              std::string(e.what()).substr(7)));
   }
   for (int c = ctx.m.n_active; c < ctx.m.n(); ++c) {
     const double dev = std::abs(q[c] - ctx.m.q_ref[c]);
     if (dev > 0.01)
-      ctx.fail(ctx.d.reference_loc,
-           fmt::format("the reference is not consistent: the loops close with {} = {:.6g}, not at the given {:.6g} "
-                       "(difference {:.4g} > 0.01); correct reference.passive (the given values select the assembly "
-                       "mode and must lie within 0.01 of the closed configuration)",
-                       ctx.m.coord_name[c], q[c], ctx.m.q_ref[c], dev));
+      ctx.fail(
+          ctx.d.reference_loc,
+          fmt::format("the reference is not consistent: the loops close with {} = {:.6g}, not at the given {:.6g} "
+                      "(difference {:.4g} > 0.01); correct reference.passive (the given values select the assembly "
+                      "mode and must lie within 0.01 of the closed configuration)",
+                      ctx.m.coord_name[c], q[c], ctx.m.q_ref[c], dev));
   }
   ctx.m.q_ref = q;
   const auto T = forward_kinematics(ctx.m, q);
   for (const Loop& L : ctx.m.loops) {
     const double err = loop_closure_error(ctx.m, L, T);
     if (err > 1e-9)
-      ctx.fail(ctx.d.reference_loc, fmt::format("loop {} (frame {} closes frame {}) does not close at the reference: 6-D "
-                                         "closure error {:.3g} after solving its constraints",
-                                         L.index + 1, L.closing, L.target, err));
+      ctx.fail(ctx.d.reference_loc,
+               fmt::format("loop {} (frame {} closes frame {}) does not close at the reference: 6-D "
+                           "closure error {:.3g} after solving its constraints",
+                           L.index + 1, L.closing, L.target, err));
   }
 }
 
@@ -113,12 +116,13 @@ void check_mobility(BuildContext& ctx) {
   ctx.m.constraint_rank = rank(J);
   ctx.m.passive_rank = rank(J.rightCols(ctx.m.n_passive));
   if (ctx.m.passive_rank < ctx.m.n_passive)
-    ctx.fail(ctx.d.reference_loc,
-         fmt::format("mobility check failed: the {} independent loop-closure equations determine only {} of the {} "
-                     "passive coordinates at the reference (rank J2 = {}); the mechanism has more degrees of freedom "
-                     "than active coordinates (or the reference is a singular pose): make a joint active or close "
-                     "another loop",
-                     ctx.m.constraint_rank, ctx.m.passive_rank, ctx.m.n_passive, ctx.m.passive_rank));
+    ctx.fail(
+        ctx.d.reference_loc,
+        fmt::format("mobility check failed: the {} independent loop-closure equations determine only {} of the {} "
+                    "passive coordinates at the reference (rank J2 = {}); the mechanism has more degrees of freedom "
+                    "than active coordinates (or the reference is a singular pose): make a joint active or close "
+                    "another loop",
+                    ctx.m.constraint_rank, ctx.m.passive_rank, ctx.m.n_passive, ctx.m.passive_rank));
 }
 
 void warn_nearly_parallel_axes(BuildContext& ctx) {

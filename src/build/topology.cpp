@@ -41,9 +41,10 @@ void check_physical(BuildContext& ctx, const std::string& name, int frame, const
   const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I - M * Sc).eigenvalues();
   const double tol = 1e-9 * std::max(1.0, ev.cwiseAbs().maxCoeff());
   if (ev(0) < -tol || ev(0) + ev(1) < ev(2) - tol)
-    ctx.m.warnings.push_back(fmt::format("body '{}' (frame {}): the inertia about its centre of mass (principal moments "
-                                      "{:.4g}, {:.4g}, {:.4g}) is not physically possible",
-                                      name, frame, ev(0), ev(1), ev(2)));
+    ctx.m.warnings.push_back(
+        fmt::format("body '{}' (frame {}): the inertia about its centre of mass (principal moments "
+                    "{:.4g}, {:.4g}, {:.4g}) is not physically possible",
+                    name, frame, ev(0), ev(1), ev(2)));
 }
 
 std::string active_names(const BuildContext& ctx) {
@@ -70,30 +71,34 @@ void read_frames(BuildContext& ctx) {
   for (const auto& spec : ctx.d.frames) {
     Frame f = spec.frame;
     if (f.pred < 0 || f.pred >= f.id)
-      ctx.fail(spec.pred_loc, fmt::format("frame {} 'pred: {}' names no earlier frame (a predecessor is 0 or an earlier "
-                                      "frame: 0..{})",
-                                      f.id, f.pred, f.id - 1));
+      ctx.fail(spec.pred_loc,
+               fmt::format("frame {} 'pred: {}' names no earlier frame (a predecessor is 0 or an earlier "
+                           "frame: 0..{})",
+                           f.id, f.pred, f.id - 1));
     if (f.type == JointType::Fixed) {
-      if (f.active) ctx.fail(spec.active_loc, fmt::format("frame {} is fixed and cannot be active; remove 'active'", f.id));
+      if (f.active)
+        ctx.fail(spec.active_loc, fmt::format("frame {} is fixed and cannot be active; remove 'active'", f.id));
       if (!f.var.empty())
         ctx.fail(spec.var_loc, fmt::format("frame {} is fixed and has no coordinate; remove 'var: {}'", f.id, f.var));
       if (!spec.expressions.offset.is_zero())
         ctx.fail(f.loc, fmt::format("frame {} is fixed and has no coordinate to offset; put a constant angle into "
-                                "'theta' (or a distance into 'd') instead of 'offset'",
-                                f.id));
+                                    "'theta' (or a distance into 'd') instead of 'offset'",
+                                    f.id));
     } else {
       if (f.var.empty())
         ctx.fail(f.loc, fmt::format("frame {} is a {} joint and needs 'var: NAME' (its coordinate)", f.id,
-                                f.type == JointType::Revolute ? "revolute" : "prismatic"));
+                                    f.type == JointType::Revolute ? "revolute" : "prismatic"));
       if (vars.count(f.var))
-        ctx.fail(spec.var_loc, fmt::format("coordinate '{}' of frame {} is already the coordinate of frame {}; names must "
-                                       "be unique",
-                                       f.var, f.id, vars[f.var]));
+        ctx.fail(spec.var_loc,
+                 fmt::format("coordinate '{}' of frame {} is already the coordinate of frame {}; names must "
+                             "be unique",
+                             f.var, f.id, vars[f.var]));
       vars[f.var] = f.id;
       if (f.closes >= 0)
-        ctx.fail(spec.closes_loc, fmt::format("frame {} closes a loop and must be 'joint: fixed' (a virtual frame), not a "
-                                          "moving joint",
-                                          f.id));
+        ctx.fail(spec.closes_loc,
+                 fmt::format("frame {} closes a loop and must be 'joint: fixed' (a virtual frame), not a "
+                             "moving joint",
+                             f.id));
     }
     // T = Rz(beta) Tz(b) Rx(alpha) Tx(a) Rz(theta) Tz(d) = pre * Motion * post
     const Pose<double> K = rz(f.beta.value) * tz(f.b.value) * rx(f.alpha.value) * tx(f.a.value);
@@ -113,7 +118,7 @@ void read_frames(BuildContext& ctx) {
     const Frame& f = spec.frame;
     if (f.closes != -1 && (f.closes < 0 || f.closes == f.id || f.closes >= static_cast<int>(ctx.m.frames.size())))
       ctx.fail(spec.closes_loc, fmt::format("frame {} 'closes: {}' names no other frame ({})", f.id, f.closes,
-                                        f.closes == f.id ? "a frame cannot close onto itself" : frame_range(ctx)));
+                                            f.closes == f.id ? "a frame cannot close onto itself" : frame_range(ctx)));
   }
   // coordinates: active in frame order, then passive in frame order
   for (int pass = 0; pass < 2; ++pass)
@@ -124,8 +129,9 @@ void read_frames(BuildContext& ctx) {
         ctx.m.coord_name.push_back(f.var);
         (pass == 0 ? ctx.m.n_active : ctx.m.n_passive)++;
       }
-  if (ctx.m.n_active == 0) ctx.fail(ctx.d.frames.front().frame.loc, "no frame is 'active: true': a robot needs at least one "
-                                                          "active (minimal) coordinate");
+  if (ctx.m.n_active == 0)
+    ctx.fail(ctx.d.frames.front().frame.loc, "no frame is 'active: true': a robot needs at least one "
+                                             "active (minimal) coordinate");
 }
 
 void read_bodies(BuildContext& ctx) {
@@ -133,12 +139,13 @@ void read_bodies(BuildContext& ctx) {
   for (size_t i = 0; i < ctx.d.bodies.size(); ++i) {
     const Body& b = ctx.d.bodies[i];
     if (b.frame < 1 || b.frame >= static_cast<int>(ctx.m.frames.size()))
-      ctx.fail(ctx.d.body_frame_locs[i], fmt::format("body '{}' sits on frame {}, which does not exist (moving frames are "
-                                              "1..{})",
-                                              b.name, b.frame, ctx.m.frames.size() - 1));
+      ctx.fail(ctx.d.body_frame_locs[i],
+               fmt::format("body '{}' sits on frame {}, which does not exist (moving frames are "
+                           "1..{})",
+                           b.name, b.frame, ctx.m.frames.size() - 1));
     if (seen.count(b.frame))
       ctx.fail(b.loc, fmt::format("frame {} already carries body '{}'; one body per frame (merge their inertial data)",
-                              b.frame, ctx.d.bodies[seen[b.frame]].name));
+                                  b.frame, ctx.d.bodies[seen[b.frame]].name));
     seen[b.frame] = i;
     check_physical(ctx, b.name, b.frame, b.standard);
     ctx.m.bodies.push_back(b);
@@ -151,26 +158,29 @@ void read_drives(BuildContext& ctx) {
   if (ctx.m.payload) check_physical(ctx, ctx.m.payload->name, ctx.m.payload->frame, ctx.m.payload->standard);
   if (ctx.m.payload && (ctx.m.payload->frame < 1 || ctx.m.payload->frame >= static_cast<int>(ctx.m.frames.size())))
     ctx.fail(ctx.d.payload_frame_loc, fmt::format("payload.frame {} does not exist (moving frames are 1..{})",
-                                           ctx.m.payload->frame, ctx.m.frames.size() - 1));
+                                                  ctx.m.payload->frame, ctx.m.frames.size() - 1));
   if (ctx.m.payload) {
     // a payload on a frame without a body: give the frame a body (zero parameters of its own),
     // so the payload's columns exist in the regressor
-    const bool has = std::any_of(ctx.m.bodies.begin(), ctx.m.bodies.end(), [&](const Body& b) { return b.frame == ctx.m.payload->frame; });
+    const bool has = std::any_of(ctx.m.bodies.begin(), ctx.m.bodies.end(),
+                                 [&](const Body& b) { return b.frame == ctx.m.payload->frame; });
     if (!has) {
       Body b;
       b.frame = ctx.m.payload->frame;
       b.name = "payload carrier";
       b.loc = ctx.m.payload->loc;
       ctx.m.bodies.push_back(b);
-      std::sort(ctx.m.bodies.begin(), ctx.m.bodies.end(), [](const Body& x, const Body& y) { return x.frame < y.frame; });
+      std::sort(ctx.m.bodies.begin(), ctx.m.bodies.end(),
+                [](const Body& x, const Body& y) { return x.frame < y.frame; });
     }
   }
   std::vector<bool> seen(static_cast<size_t>(ctx.m.n_active), false);
   for (const auto& spec : ctx.d.drives) {
     const int c = ctx.m.coord_index(spec.coord);
     if (c < 0 || c >= ctx.m.n_active)
-      ctx.fail(spec.drive.loc, fmt::format("drives: '{}' is no active coordinate (drives act on active coordinates: {})",
-                                       spec.coord, active_names(ctx)));
+      ctx.fail(spec.drive.loc,
+               fmt::format("drives: '{}' is no active coordinate (drives act on active coordinates: {})", spec.coord,
+                           active_names(ctx)));
     if (seen[c]) ctx.fail(spec.drive.loc, fmt::format("drives: coordinate '{}' has two drives", spec.coord));
     seen[c] = true;
     Drive dr = spec.drive;
@@ -190,9 +200,18 @@ void find_loops(BuildContext& ctx) {
     const auto ca = chain(ctx, L.closing), cb = chain(ctx, L.target);
     const std::set<int> sa(ca.begin(), ca.end());
     for (int j : cb)
-      if (sa.count(j)) { L.ancestor = j; break; }
-    for (int j : ca) { if (j == L.ancestor) break; L.path_a.insert(L.path_a.begin(), j); }
-    for (int j : cb) { if (j == L.ancestor) break; L.path_b.insert(L.path_b.begin(), j); }
+      if (sa.count(j)) {
+        L.ancestor = j;
+        break;
+      }
+    for (int j : ca) {
+      if (j == L.ancestor) break;
+      L.path_a.insert(L.path_a.begin(), j);
+    }
+    for (int j : cb) {
+      if (j == L.ancestor) break;
+      L.path_b.insert(L.path_b.begin(), j);
+    }
     // closure cycle: down path a, then up path b
     auto push_const = [&](const Pose<double>& T) {
       if (is_identity(T)) return;
@@ -219,8 +238,8 @@ void find_loops(BuildContext& ctx) {
     }
     if (L.joint_frames.empty())
       ctx.fail(f.loc, fmt::format("frame {} 'closes: {}': no joint moves between the two frames, so this is no loop; "
-                              "remove 'closes' or make a joint on the way passive",
-                              L.closing, L.target));
+                                  "remove 'closes' or make a joint on the way passive",
+                                  L.closing, L.target));
     ctx.m.loops.push_back(L);
   }
   // every passive coordinate must sit in a loop
@@ -230,9 +249,10 @@ void find_loops(BuildContext& ctx) {
     for (const Loop& L : ctx.m.loops)
       found = found || std::find(L.joint_frames.begin(), L.joint_frames.end(), fr) != L.joint_frames.end();
     if (!found)
-      ctx.fail(ctx.m.frames[fr].loc, fmt::format("passive coordinate '{}' (frame {}) lies in no closed loop, so nothing "
-                                          "determines it: make it 'active: true' or close a loop through it",
-                                          ctx.m.coord_name[c], fr));
+      ctx.fail(ctx.m.frames[fr].loc,
+               fmt::format("passive coordinate '{}' (frame {}) lies in no closed loop, so nothing "
+                           "determines it: make it 'active: true' or close a loop through it",
+                           ctx.m.coord_name[c], fr));
   }
 }
 
@@ -241,7 +261,7 @@ void read_reference(BuildContext& ctx) {
   if (!ctx.d.has_reference) {
     if (!ctx.m.loops.empty())
       ctx.fail({}, "missing 'reference: {q: [...], passive: {...}}': a robot with closed loops needs one consistent "
-               "configuration that selects the assembly mode of every loop");
+                   "configuration that selects the assembly mode of every loop");
     ctx.m.q_ref_given = ctx.m.q_ref;
     return;
   }
@@ -249,7 +269,7 @@ void read_reference(BuildContext& ctx) {
     std::string names;
     for (int i = 0; i < ctx.m.n_active; ++i) names += (i ? ", " : "") + ctx.m.coord_name[i];
     ctx.fail(ctx.d.reference_q_loc, fmt::format("reference.q: expected {} values ({}), got {}", ctx.m.n_active, names,
-                                         ctx.d.reference_q.size()));
+                                                ctx.d.reference_q.size()));
   }
   for (int i = 0; i < ctx.m.n_active; ++i) ctx.m.q_ref[i] = ctx.d.reference_q[i];
   std::vector<bool> given(static_cast<size_t>(ctx.m.n()), false);
@@ -266,8 +286,8 @@ void read_reference(BuildContext& ctx) {
     if (!given[c]) missing += (missing.empty() ? "" : ", ") + ctx.m.coord_name[c];
   if (!missing.empty())
     ctx.fail(ctx.d.reference_loc, fmt::format("reference.passive misses {}: give every passive coordinate at the "
-                                       "reference (approximate values select the assembly mode)",
-                                       missing));
+                                              "reference (approximate values select the assembly mode)",
+                                              missing));
   ctx.m.q_ref_given = ctx.m.q_ref;
 }
 
@@ -277,11 +297,11 @@ void read_limits(BuildContext& ctx) {
     const int c = ctx.m.coord_index(l.name);
     if (c < 0 || c >= ctx.m.n_active)
       ctx.fail(l.loc, fmt::format("limits: '{}' is no active coordinate (limits are given for active coordinates{})",
-                              l.name, c >= 0 ? "; it is passive" : ""));
+                                  l.name, c >= 0 ? "; it is passive" : ""));
     ctx.m.limits[c] = std::array<double, 2>{l.lo, l.hi};
     if (ctx.m.q_ref[c] < l.lo || ctx.m.q_ref[c] > l.hi)
       ctx.m.warnings.push_back(fmt::format("reference {} = {:.6g} lies outside its limits [{:.6g}, {:.6g}]", l.name,
-                                        ctx.m.q_ref[c], l.lo, l.hi));
+                                           ctx.m.q_ref[c], l.lo, l.hi));
   }
 }
 

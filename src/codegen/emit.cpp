@@ -106,7 +106,8 @@ struct Printer {
     const ArraySpec& a = specs[static_cast<size_t>(array)];
     const int r = index / a.cols, c = index % a.cols;
     if (t == Target::C) return fmt::format("{}[{}]", a.name, index);
-    if (a.cols == 1) return t == Target::ST ? fmt::format("{}[{}]", a.name, r + 1) : fmt::format("{}({})", a.name, r + 1);
+    if (a.cols == 1)
+      return t == Target::ST ? fmt::format("{}[{}]", a.name, r + 1) : fmt::format("{}({})", a.name, r + 1);
     return t == Target::ST ? fmt::format("{}[{}, {}]", a.name, r + 1, c + 1)
                            : fmt::format("{}({}, {})", a.name, r + 1, c + 1);
   }
@@ -173,8 +174,8 @@ struct Printer {
       const std::string name = fmt::format("t{}", s.temp[static_cast<size_t>(id)]);
       if (t == Target::ST && n.op == Op::Sign) {
         const std::string a = ref(n.a, true);
-        out += fmt::format("{}IF {} > 0.0 THEN {} := 1.0; ELSIF {} < 0.0 THEN {} := -1.0; ELSE {} := 0.0; END_IF;\n", ind,
-                           a, name, a, name, name);
+        out += fmt::format("{}IF {} > 0.0 THEN {} := 1.0; ELSIF {} < 0.0 THEN {} := -1.0; ELSE {} := 0.0; END_IF;\n",
+                           ind, a, name, a, name, name);
         continue;
       }
       if (t == Target::ST && n.op == Op::Atan2) {
@@ -182,7 +183,8 @@ struct Printer {
         const std::string y = ref(n.a, true), x = ref(n.b, true);
         const std::string pi = literal(M_PI, real32, t), hpi = literal(M_PI / 2, real32, t);
         out += fmt::format("{}IF {} > 0.0 THEN {} := ATAN({} / {});\n", ind, x, name, y, x);
-        out += fmt::format("{}ELSIF {} < 0.0 AND {} >= 0.0 THEN {} := ATAN({} / {}) + {};\n", ind, x, y, name, y, x, pi);
+        out +=
+            fmt::format("{}ELSIF {} < 0.0 AND {} >= 0.0 THEN {} := ATAN({} / {}) + {};\n", ind, x, y, name, y, x, pi);
         out += fmt::format("{}ELSIF {} < 0.0 THEN {} := ATAN({} / {}) - {};\n", ind, x, name, y, x, pi);
         out += fmt::format("{}ELSIF {} > 0.0 THEN {} := {};\n", ind, y, name, hpi);
         out += fmt::format("{}ELSIF {} < 0.0 THEN {} := -{};\n", ind, y, name, hpi);
@@ -277,14 +279,31 @@ OpCount count_ops(const Program& p) {
   for (size_t i = 0; i < nodes.size(); ++i) {
     if (!s.reachable[i]) continue;
     switch (nodes[i].op) {
-      case Op::Add: case Op::Sub: case Op::Neg: ++c.add; break;
+      case Op::Add:
+      case Op::Sub:
+      case Op::Neg: ++c.add; break;
       case Op::Mul: ++c.mul; break;
       case Op::Div: ++c.div; break;
-      case Op::Sin: ++c.fcn; ++c.sin; break;
-      case Op::Cos: ++c.fcn; ++c.cos; break;
-      case Op::Sqrt: ++c.fcn; ++c.sqrt; break;
-      case Op::Atan2: ++c.fcn; ++c.atan2; break;
-      case Op::Sign: ++c.fcn; ++c.sign; break;
+      case Op::Sin:
+        ++c.fcn;
+        ++c.sin;
+        break;
+      case Op::Cos:
+        ++c.fcn;
+        ++c.cos;
+        break;
+      case Op::Sqrt:
+        ++c.fcn;
+        ++c.sqrt;
+        break;
+      case Op::Atan2:
+        ++c.fcn;
+        ++c.atan2;
+        break;
+      case Op::Sign:
+        ++c.fcn;
+        ++c.sign;
+        break;
       default: break;
     }
   }
@@ -293,8 +312,8 @@ OpCount count_ops(const Program& p) {
 
 std::vector<std::vector<double>> evaluate(const Program& p, const std::vector<std::vector<double>>& inputs) {
   if (inputs.size() != p.inputs.size())
-    throw std::invalid_argument(fmt::format("{}: {} input arrays given, {} expected", p.function, inputs.size(),
-                                            p.inputs.size()));
+    throw std::invalid_argument(
+        fmt::format("{}: {} input arrays given, {} expected", p.function, inputs.size(), p.inputs.size()));
   for (size_t a = 0; a < inputs.size(); ++a)
     if (static_cast<int>(inputs[a].size()) != p.inputs[a].size())
       throw std::invalid_argument(fmt::format("{}: input {} has {} entries, {} expected", p.function, p.inputs[a].name,

@@ -121,7 +121,8 @@ class Search {
     if (best_.traced == 0)
       throw NumericalError(asked == 1 ? why_
                                       : "error: no loop formulation can be generated at the reference configuration; "
-                                        "the last one: " + why_);
+                                        "the last one: " +
+                                            why_);
     return std::move(best_);
   }
 
@@ -217,8 +218,7 @@ GeneratedCode generate_code(const Model& model, const CodegenOptions& options) {
   for (int i = 0; i < model.n(); ++i)
     (i < model.n_active ? cx.coord_list : cx.passive_list) +=
         ((i == 0 || i == model.n_active) ? "" : ", ") + model.coord_name[static_cast<size_t>(i)];
-  for (size_t j = 0; j < out.base.parameters.size(); ++j)
-    cx.base_list += (j ? ", " : "") + out.base.parameters[j].name;
+  for (size_t j = 0; j < out.base.parameters.size(); ++j) cx.base_list += (j ? ", " : "") + out.base.parameters[j].name;
 
   auto ops_of = [&](const Formulation& methods) {
     const Tracer tr(model, methods);

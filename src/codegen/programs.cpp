@@ -31,8 +31,6 @@ std::vector<int> ids(const Vec& v) {
   return r;
 }
 
-
-
 SplitX split_x(const Context& cx, const Vec& xb) {
   const Model& m = cx.m;
   SplitX s;
@@ -118,14 +116,14 @@ ProgramBuilder::Trajectory ProgramBuilder::trajectory_inputs(Graph& g, Program& 
   return t;
 }
 
-Program ProgramBuilder::finish_feedforward(Program p, const std::shared_ptr<Graph>& g, const Trajectory& t, const SplitX& X) const {
+Program ProgramBuilder::finish_feedforward(Program p, const std::shared_ptr<Graph>& g, const Trajectory& t,
+                                           const SplitX& X) const {
   const Model& m = cx.m;
   const int n1 = m.n_active;
   const Kinematics k = tr.kinematics(t.q, channels(m, {Channel{t.qd, t.qdd}}));
   const Vec tau_o = tree_rnea(m, X.bodies, k.st, k.channels[0].d1, k.channels[0].d2, m.gravity);
   Vec tau = project(k, tau_o, n1, 1);
-  for (int a = 0; a < n1; ++a)
-    tau[a] = tau[a] + X.ia[a] * t.qdd[a] + X.fv[a] * t.qd[a] + X.fc[a] * sign(t.qd[a]);
+  for (int a = 0; a < n1; ++a) tau[a] = tau[a] + X.ia[a] * t.qdd[a] + X.fv[a] * t.qd[a] + X.fc[a] * sign(t.qd[a]);
   p.outputs = {arr("tau", n1, 1, "joint forces of the active joints (N m or N)")};
   p.output_nodes = {ids(tau)};
   p.graph = g;
@@ -142,8 +140,8 @@ Program ProgramBuilder::feedforward(bool standard) const {
   SplitX X;
   if (standard) {
     const auto np = static_cast<int>(cx.standard.names.size());
-    const Vec x = syms(g->add_input_array(
-        "x", std::vector<double>(cx.standard.values.data(), cx.standard.values.data() + np)));
+    const Vec x =
+        syms(g->add_input_array("x", std::vector<double>(cx.standard.values.data(), cx.standard.values.data() + np)));
     p.inputs.push_back(arr("x", np, 1, "standard parameters"));
     X = split_standard(m, x);
   } else {
@@ -165,7 +163,8 @@ Program ProgramBuilder::feedforward_linear(const Eigen::MatrixXd& A, const std::
   Vec x(static_cast<size_t>(A.rows()), Sym(0));
   for (Eigen::Index i = 0; i < A.rows(); ++i)
     for (Eigen::Index k = 0; k < A.cols(); ++k)
-      if (A(i, k) != 0) x[static_cast<size_t>(i)] = x[static_cast<size_t>(i)] + Sym(A(i, k)) * theta[static_cast<size_t>(k)];
+      if (A(i, k) != 0)
+        x[static_cast<size_t>(i)] = x[static_cast<size_t>(i)] + Sym(A(i, k)) * theta[static_cast<size_t>(k)];
   const SplitX X = split_standard(m, x);
   return finish_feedforward(std::move(p), g, t, X);
 }
@@ -287,8 +286,8 @@ Program ProgramBuilder::base_parameters() const {
   const Vec x = syms(g->add_input_array("x", xv));
   std::string names;
   for (int i = 0; i < np; ++i) names += (i ? ", " : "") + cx.standard.names[static_cast<size_t>(i)];
-  p.inputs = {arr("x", np, 1, "standard parameters (XX XY XZ YY YZ ZZ MX MY MZ M per body, IA FV FC per drive): " +
-                                  names)};
+  p.inputs = {
+      arr("x", np, 1, "standard parameters (XX XY XZ YY YZ ZZ MX MY MZ M per body, IA FV FC per drive): " + names)};
   const Eigen::MatrixXd B = base_coefficients(m, cx.base);
   Vec xb;
   for (Eigen::Index i = 0; i < B.rows(); ++i) {

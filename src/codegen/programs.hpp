@@ -28,7 +28,7 @@ struct Context {
 
 /// The standard parameter vector with the base parameters at their columns, 0 elsewhere.
 struct SplitX {
-  Vec bodies;                 ///< 10 per body
+  Vec bodies;                   ///< 10 per body
   std::vector<Sym> ia, fv, fc;  ///< per active coordinate (0 without a drive or when regrouped)
 };
 

@@ -117,7 +117,8 @@ std::vector<J> Tracer::residual(const Loop& loop, const CoordState<Sym>& st, con
   for (int end : {loop.ancestor, loop.closing, loop.target})
     for (int j = end; j > 0 && !frame[static_cast<size_t>(j)]; j = m_.frames[static_cast<size_t>(j)].pred) {
       frame[static_cast<size_t>(j)] = true;
-      if (m_.frames[static_cast<size_t>(j)].coord >= 0) coord[static_cast<size_t>(m_.frames[static_cast<size_t>(j)].coord)] = true;
+      if (m_.frames[static_cast<size_t>(j)].coord >= 0)
+        coord[static_cast<size_t>(m_.frames[static_cast<size_t>(j)].coord)] = true;
     }
   const CoordState<J> js = jet_state(st, c, coord);
   std::vector<Pose<J>> T0(m_.frames.size(), Pose<J>::identity());

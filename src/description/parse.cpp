@@ -76,7 +76,8 @@ class Reader {
     std::string lower = text;
     std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
     for (const char* bad : {"nan", ".nan", "inf", ".inf", "-.inf", "+.inf", "-inf", "+inf", "infinity"})
-      if (lower == bad) fail(n, fmt::format("{} is '{}': NaN and Inf are not allowed; give a finite number", what, text));
+      if (lower == bad)
+        fail(n, fmt::format("{} is '{}': NaN and Inf are not allowed; give a finite number", what, text));
     if (text.find("**") != std::string::npos)
       fail(n, fmt::format("{}: '{}': write powers with ^ (e.g. AB^2), not **", what, text));
     for (char ch : text)
@@ -229,8 +230,7 @@ std::vector<Assumption> read_assumptions(const Reader& r, const YAML::Node& n, c
   std::vector<Assumption> out;
   auto flag = [&](const YAML::Node& v, const std::string& what) {
     const std::string s = r.scalar(v, what);
-    if (s != "true")
-      r.fail(v, fmt::format("{} is '{}'; write 'true' (or leave the assumption out)", what, s));
+    if (s != "true") r.fail(v, fmt::format("{} is '{}'; write 'true' (or leave the assumption out)", what, s));
   };
   for (const auto& kv : n) {
     const std::string key = kv.first.as<std::string>();
@@ -349,11 +349,12 @@ Description parse_description(const std::string& text, const std::string& file) 
     throw InputError(located_message(file, {e.mark.line + 1, e.mark.column + 1}, "malformed YAML: " + e.msg));
   }
   if (!root.IsMap())
-    throw InputError(located_message(file, loc_of(root), "a description file is a YAML mapping starting with "
-                                                         "'loopdyn: 1'; see docs/format.md"));
-  r.check_keys(root,
-               {"loopdyn", "name", "gravity", "constants", "frames", "bodies", "reference", "limits", "drives", "payload"},
-               "the top level");
+    throw InputError(located_message(file, loc_of(root),
+                                     "a description file is a YAML mapping starting with "
+                                     "'loopdyn: 1'; see docs/format.md"));
+  r.check_keys(
+      root, {"loopdyn", "name", "gravity", "constants", "frames", "bodies", "reference", "limits", "drives", "payload"},
+      "the top level");
   Description d;
   d.file = file;
   if (!root["loopdyn"]) r.fail(root, "missing 'loopdyn: 1' (the format version) at the top level");
@@ -394,8 +395,8 @@ Description parse_description(const std::string& text, const std::string& file) 
   const YAML::Node fs = root["frames"];
   r.require_seq(fs, "frames");
   if (fs.size() == 0) r.fail(fs, "'frames' is empty; a robot needs at least one frame");
-  const std::vector<std::string> frame_keys = {"id", "pred", "joint", "active", "var", "offset", "beta",
-                                               "b", "alpha", "a", "theta", "d", "closes"};
+  const std::vector<std::string> frame_keys = {"id", "pred",  "joint", "active", "var", "offset", "beta",
+                                               "b",  "alpha", "a",     "theta",  "d",   "closes"};
   for (size_t i = 0; i < fs.size(); ++i) {
     const YAML::Node fn = fs[i];
     const std::string where = fmt::format("frames[{}]", i);
@@ -506,8 +507,8 @@ Description parse_description(const std::string& text, const std::string& file) 
     if (const YAML::Node p = ref["passive"]) {
       r.require_map(p, "reference.passive");
       for (const auto& kv : p)
-        d.reference_passive.push_back({kv.first.Scalar(), r.number(kv.second, "reference.passive." + kv.first.Scalar()),
-                                       loc_of(kv.first)});
+        d.reference_passive.push_back(
+            {kv.first.Scalar(), r.number(kv.second, "reference.passive." + kv.first.Scalar()), loc_of(kv.first)});
     }
   }
 
@@ -518,7 +519,8 @@ Description parse_description(const std::string& text, const std::string& file) 
         const std::string nm = kv.first.Scalar();
         const auto v = r.vector(kv.second, 2, "limits." + nm);
         if (!(v[0] < v[1]))
-          r.fail(kv.second, fmt::format("limits.{}: the lower limit {} must be below the upper limit {}", nm, v[0], v[1]));
+          r.fail(kv.second,
+                 fmt::format("limits.{}: the lower limit {} must be below the upper limit {}", nm, v[0], v[1]));
         d.limits.push_back({nm, v[0], v[1], loc_of(kv.first)});
       }
     }

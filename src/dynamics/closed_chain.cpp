@@ -41,8 +41,8 @@ ClosedState closed_state(const Model& model, std::span<const double> q1, std::sp
       for (int i = 0; i < n; ++i) s.W(i, k) = ck.qd[i];
     }
     // Wdot qd1 = qdd - W qdd1 (the jets of the first solve already carry qdd)
-    s.Wd_qd1 = Eigen::Map<const Eigen::VectorXd>(e.qdd.data(), n) -
-               s.W * Eigen::Map<const Eigen::VectorXd>(qdd1.data(), n1);
+    s.Wd_qd1 =
+        Eigen::Map<const Eigen::VectorXd>(e.qdd.data(), n) - s.W * Eigen::Map<const Eigen::VectorXd>(qdd1.data(), n1);
   }
   const Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(qd1.data(), n1);
   const Eigen::VectorXd a = Eigen::Map<const Eigen::VectorXd>(qdd1.data(), n1);
@@ -191,8 +191,8 @@ EnergyRegressor energy_regressor(const Model& model, std::span<const double> q_i
     const Vec3<double>& v = mo[j].v;
     const Vec3<double> vxw = cross(v, w);
     const auto o = static_cast<Eigen::Index>(10 * b);
-    h.kinetic.segment(o, 10) << 0.5 * w.x * w.x, w.x * w.y, w.x * w.z, 0.5 * w.y * w.y, w.y * w.z, 0.5 * w.z * w.z, vxw.x,
-        vxw.y, vxw.z, 0.5 * dot(v, v);
+    h.kinetic.segment(o, 10) << 0.5 * w.x * w.x, w.x * w.y, w.x * w.z, 0.5 * w.y * w.y, w.y * w.z, 0.5 * w.z * w.z,
+        vxw.x, vxw.y, vxw.z, 0.5 * dot(v, v);
     // U = -g . (M p + R MS)
     const Vec3<double> gR = T0[j].R.transpose() * g;
     h.potential.segment(o + 6, 4) << -gR.x, -gR.y, -gR.z, -dot(g, T0[j].p);

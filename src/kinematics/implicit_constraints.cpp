@@ -116,7 +116,8 @@ std::string most_singular_loop(const Model& model, std::span<const double> q) {
     for (int f : loop.joint_frames)
       if (!model.frames[f].active) cols.push_back(model.frames[f].coord - n1);
     Eigen::MatrixXd blk(loop.n_eq, static_cast<Eigen::Index>(cols.size()));
-    for (size_t k = 0; k < cols.size(); ++k) blk.col(static_cast<Eigen::Index>(k)) = J2.block(row, cols[k], loop.n_eq, 1);
+    for (size_t k = 0; k < cols.size(); ++k)
+      blk.col(static_cast<Eigen::Index>(k)) = J2.block(row, cols[k], loop.n_eq, 1);
     const auto bs = Eigen::JacobiSVD<Eigen::MatrixXd>(blk).singularValues();
     // a loop block has rank min(n_eq, passives); its smallest nonzero-expected singular value
     const Eigen::Index r = std::min<Eigen::Index>(bs.size(), loop.planar ? 3 : bs.size());

@@ -42,7 +42,6 @@ std::vector<double> sample_active(const Model& m, std::mt19937_64& rng) {
   return q1;
 }
 
-
 Eigen::MatrixXd stacked_regressor(const Model& model, GravityCase gravity, int samples, std::uint64_t seed,
                                   const ExplicitOptions& options) {
   const int n1 = model.n_active;
@@ -159,8 +158,8 @@ NumericBase analyse_columns(const Model& model, const Eigen::MatrixXd& W, const 
     }
   }
   if (static_cast<int>(nb.base.size()) != r)
-    nb.warnings.push_back(fmt::format("the greedy column choice found {} independent columns for rank {}",
-                                      nb.base.size(), r));
+    nb.warnings.push_back(
+        fmt::format("the greedy column choice found {} independent columns for rank {}", nb.base.size(), r));
   // K from W_1 K = W_2 (least squares, exact up to rounding)
   Eigen::MatrixXd W1(W.rows(), static_cast<Eigen::Index>(nb.base.size()));
   Eigen::MatrixXd W2(W.rows(), static_cast<Eigen::Index>(nb.dependent.size()));
@@ -184,8 +183,8 @@ NumericBase analyse_columns(const Model& model, const Eigen::MatrixXd& W, const 
 
 NumericBase numeric_base_parameters(const Model& model, const NumericBaseOptions& opt) {
   const int samples = opt.samples > 0 ? opt.samples : default_samples(model);
-  NumericBase nb = analyse_columns(model, stacked_regressor(model, opt.gravity, samples, opt.seed, opt.explicit_options),
-                                   preference_order(model));
+  NumericBase nb = analyse_columns(
+      model, stacked_regressor(model, opt.gravity, samples, opt.seed, opt.explicit_options), preference_order(model));
   nb.samples = samples;
   return nb;
 }

@@ -31,9 +31,15 @@ struct Inertia {
 
 Mat3<ex> skew(const Vec3<ex>& a) {
   Mat3<ex> S;
-  S(0, 0) = 0; S(0, 1) = -a.z; S(0, 2) = a.y;
-  S(1, 0) = a.z; S(1, 1) = 0; S(1, 2) = -a.x;
-  S(2, 0) = -a.y; S(2, 1) = a.x; S(2, 2) = 0;
+  S(0, 0) = 0;
+  S(0, 1) = -a.z;
+  S(0, 2) = a.y;
+  S(1, 0) = a.z;
+  S(1, 1) = 0;
+  S(1, 2) = -a.x;
+  S(2, 0) = -a.y;
+  S(2, 1) = a.x;
+  S(2, 2) = 0;
   return S;
 }
 
@@ -66,10 +72,26 @@ void accumulate(Inertia& a, const Inertia& b) {
   a.M = a.M + b.M;
 }
 
-Pose<ex> rz(const ex& a) { Pose<ex> t; t.R = rot_z<ex>(GiNaC::cos(a), GiNaC::sin(a)); return t; }
-Pose<ex> rx(const ex& a) { Pose<ex> t; t.R = rot_x<ex>(GiNaC::cos(a), GiNaC::sin(a)); return t; }
-Pose<ex> tz(const ex& d) { Pose<ex> t; t.p.z = d; return t; }
-Pose<ex> tx(const ex& a) { Pose<ex> t; t.p.x = a; return t; }
+Pose<ex> rz(const ex& a) {
+  Pose<ex> t;
+  t.R = rot_z<ex>(GiNaC::cos(a), GiNaC::sin(a));
+  return t;
+}
+Pose<ex> rx(const ex& a) {
+  Pose<ex> t;
+  t.R = rot_x<ex>(GiNaC::cos(a), GiNaC::sin(a));
+  return t;
+}
+Pose<ex> tz(const ex& d) {
+  Pose<ex> t;
+  t.p.z = d;
+  return t;
+}
+Pose<ex> tx(const ex& a) {
+  Pose<ex> t;
+  t.p.x = a;
+  return t;
+}
 
 /// T(pred -> j) at q_j = 0, in the geometric symbols.
 Pose<ex> constant_transform(const Model& m, const Frame& f) {
@@ -102,8 +124,6 @@ double evaluate(const ex& e, const GiNaC::lst& subs) {
   return GiNaC::ex_to<GiNaC::numeric>(v).to_double();
 }
 
-
-
 /// Zero symbolically, or numerically at the file's geometry (trigonometric identities GiNaC does
 /// not apply); 1e-12 relative to the magnitude of the terms.
 bool is_zero_ex(const ex& e, const GiNaC::lst& geo) {
@@ -128,9 +148,15 @@ std::vector<ex> tree_group(const Model& model, const std::vector<ex>& X) {
   for (size_t b = 0; b < nb; ++b) {
     Inertia& I = acc[static_cast<size_t>(model.bodies[b].frame)];
     const size_t o = 10 * b;
-    I.J(0, 0) = X[o + 0]; I.J(0, 1) = X[o + 1]; I.J(0, 2) = X[o + 2];
-    I.J(1, 0) = X[o + 1]; I.J(1, 1) = X[o + 3]; I.J(1, 2) = X[o + 4];
-    I.J(2, 0) = X[o + 2]; I.J(2, 1) = X[o + 4]; I.J(2, 2) = X[o + 5];
+    I.J(0, 0) = X[o + 0];
+    I.J(0, 1) = X[o + 1];
+    I.J(0, 2) = X[o + 2];
+    I.J(1, 0) = X[o + 1];
+    I.J(1, 1) = X[o + 3];
+    I.J(1, 2) = X[o + 4];
+    I.J(2, 0) = X[o + 2];
+    I.J(2, 1) = X[o + 4];
+    I.J(2, 2) = X[o + 5];
     I.MS = {X[o + 6], X[o + 7], X[o + 8]};
     I.M = X[o + 9];
   }
@@ -161,7 +187,8 @@ std::vector<ex> tree_group(const Model& model, const std::vector<ex>& X) {
   }
   std::vector<ex> g(X.size(), ex(0));
   for (size_t b = 0; b < nb; ++b)
-    for (int k = 0; k < 10; ++k) g[10 * b + k] = GiNaC::expand(component(acc[static_cast<size_t>(model.bodies[b].frame)], k));
+    for (int k = 0; k < 10; ++k)
+      g[10 * b + k] = GiNaC::expand(component(acc[static_cast<size_t>(model.bodies[b].frame)], k));
   for (size_t d = 10 * nb; d < X.size(); ++d) g[d] = X[d];
   return g;
 }
@@ -182,17 +209,34 @@ void add_point_terms(std::vector<ex>& X, int body, const Vec3<ex>& r, const Vec3
   // point r(t) = r + t z: J = |r|^2 E - r r^T, MS = r, M = 1, expanded in t (order 0, 1, 2)
   ex J[6], MS[3], M = 0;
   if (order == 0) {
-    J[0] = r.y * r.y + r.z * r.z; J[1] = -r.x * r.y; J[2] = -r.x * r.z;
-    J[3] = r.x * r.x + r.z * r.z; J[4] = -r.y * r.z; J[5] = r.x * r.x + r.y * r.y;
-    MS[0] = r.x; MS[1] = r.y; MS[2] = r.z; M = 1;
+    J[0] = r.y * r.y + r.z * r.z;
+    J[1] = -r.x * r.y;
+    J[2] = -r.x * r.z;
+    J[3] = r.x * r.x + r.z * r.z;
+    J[4] = -r.y * r.z;
+    J[5] = r.x * r.x + r.y * r.y;
+    MS[0] = r.x;
+    MS[1] = r.y;
+    MS[2] = r.z;
+    M = 1;
   } else if (order == 1) {
     const ex rz = 2 * (r.x * z.x + r.y * z.y + r.z * z.z);
-    J[0] = rz - 2 * r.x * z.x; J[1] = -(r.x * z.y + z.x * r.y); J[2] = -(r.x * z.z + z.x * r.z);
-    J[3] = rz - 2 * r.y * z.y; J[4] = -(r.y * z.z + z.y * r.z); J[5] = rz - 2 * r.z * z.z;
-    MS[0] = z.x; MS[1] = z.y; MS[2] = z.z;
+    J[0] = rz - 2 * r.x * z.x;
+    J[1] = -(r.x * z.y + z.x * r.y);
+    J[2] = -(r.x * z.z + z.x * r.z);
+    J[3] = rz - 2 * r.y * z.y;
+    J[4] = -(r.y * z.z + z.y * r.z);
+    J[5] = rz - 2 * r.z * z.z;
+    MS[0] = z.x;
+    MS[1] = z.y;
+    MS[2] = z.z;
   } else {
-    J[0] = 1 - z.x * z.x; J[1] = -z.x * z.y; J[2] = -z.x * z.z;
-    J[3] = 1 - z.y * z.y; J[4] = -z.y * z.z; J[5] = 1 - z.z * z.z;
+    J[0] = 1 - z.x * z.x;
+    J[1] = -z.x * z.y;
+    J[2] = -z.x * z.z;
+    J[3] = 1 - z.y * z.y;
+    J[4] = -z.y * z.z;
+    J[5] = 1 - z.z * z.z;
     MS[0] = MS[1] = MS[2] = 0;
   }
   const size_t o = 10 * static_cast<size_t>(body);
@@ -228,7 +272,6 @@ std::vector<std::vector<ex>> cut_joint_directions(const Model& m, const Loop& lo
   return dirs;
 }
 
-
 /// Two bodies whose relative orientation never changes (opposite links of a parallelogram, a
 /// rocker kept parallel to the ground): a pure rotational inertia may sit on either.
 struct ParallelPair {
@@ -245,7 +288,8 @@ std::vector<std::vector<Pose<double>>> sample_poses(const Model& m, int count) {
   for (int k = 0; k < count; ++k) {
     const std::vector<double> q1 = sample_active(m, rng);
     const std::vector<double> z(q1.size(), 0.0);
-    poses.push_back(forward_kinematics(m, closed_state(m, q1, z, z, m.has_explicit ? KinematicsMethod::TE : KinematicsMethod::IC).q));
+    poses.push_back(forward_kinematics(
+        m, closed_state(m, q1, z, z, m.has_explicit ? KinematicsMethod::TE : KinematicsMethod::IC).q));
   }
   return poses;
 }
@@ -486,9 +530,8 @@ ex tidy(const ex& e, const std::vector<GiNaC::symbol>& syms, const GiNaC::lst& g
   for (const GiNaC::symbol& x : syms) {
     // sin(u)^2 -> 1 - cos(u)^2, then normalize: removes sin^2 + cos^2 pairs
     const GiNaC::wildcard w(0);
-    const ex c = GiNaC::normal(
-        GiNaC::expand(e.coeff(x, 1).subs(GiNaC::pow(GiNaC::sin(w), 2) == 1 - GiNaC::pow(GiNaC::cos(w), 2),
-                                          GiNaC::subs_options::algebraic)));
+    const ex c = GiNaC::normal(GiNaC::expand(e.coeff(x, 1).subs(
+        GiNaC::pow(GiNaC::sin(w), 2) == 1 - GiNaC::pow(GiNaC::cos(w), 2), GiNaC::subs_options::algebraic)));
     if (c.is_zero() || is_zero_ex(c, geo)) continue;
     out += c * x;
   }
@@ -524,7 +567,8 @@ BaseParameterSet symbolic_base_parameters(const Model& model, GravityCase gravit
 
   const std::vector<ex> Xs(out.symbols.begin(), out.symbols.end());
   std::vector<ex> grouped = tree_group(model, Xs);
-  out.after_tree_rules = static_cast<int>(std::count_if(grouped.begin(), grouped.end(), [](const ex& e) { return !e.is_zero(); }));
+  out.after_tree_rules =
+      static_cast<int>(std::count_if(grouped.begin(), grouped.end(), [](const ex& e) { return !e.is_zero(); }));
 
   // closed-loop rules at each revolute cut joint (symbolic directions of zero torque)
   const GiNaC::lst geo0 = geometry_values(model);
@@ -595,8 +639,8 @@ BaseParameterSet symbolic_base_parameters(const Model& model, GravityCase gravit
     if (!grouped[static_cast<size_t>(k)].is_zero()) order.push_back(k);
 
   if (rejected)
-    out.notes.push_back(fmt::format("{} candidate loop-rule directions did not have zero torque and were not used",
-                                    rejected));
+    out.notes.push_back(
+        fmt::format("{} candidate loop-rule directions did not have zero torque and were not used", rejected));
   // numeric side: the same stacked regressor decides rank, zero columns and loop dependencies
   out.numeric = analyse_columns(model, W, preference_order(model));
   out.numeric.samples = samples;
@@ -686,13 +730,15 @@ Eigen::VectorXd base_values(const Model& model, const BaseParameterSet& b, const
   GiNaC::lst subs = geometry_values(model);
   for (size_t k = 0; k < b.symbols.size(); ++k) subs.append(b.symbols[k] == X[static_cast<Eigen::Index>(k)]);
   Eigen::VectorXd xb(static_cast<Eigen::Index>(b.parameters.size()));
-  for (size_t i = 0; i < b.parameters.size(); ++i) xb[static_cast<Eigen::Index>(i)] = evaluate(b.parameters[i].expression, subs);
+  for (size_t i = 0; i < b.parameters.size(); ++i)
+    xb[static_cast<Eigen::Index>(i)] = evaluate(b.parameters[i].expression, subs);
   return xb;
 }
 
 Eigen::MatrixXd base_regressor(const BaseParameterSet& b, const Eigen::MatrixXd& Y) {
   Eigen::MatrixXd Yb(Y.rows(), static_cast<Eigen::Index>(b.parameters.size()));
-  for (size_t i = 0; i < b.parameters.size(); ++i) Yb.col(static_cast<Eigen::Index>(i)) = Y.col(b.parameters[i].position);
+  for (size_t i = 0; i < b.parameters.size(); ++i)
+    Yb.col(static_cast<Eigen::Index>(i)) = Y.col(b.parameters[i].position);
   return Yb;
 }
 
@@ -712,8 +758,8 @@ Eigen::MatrixXd base_coefficients(const Model& model, const BaseParameterSet& b)
       const GiNaC::symbol& sym = b.symbols[static_cast<size_t>(j)];
       const GiNaC::ex cf = e.coeff(sym, 1);
       const GiNaC::ex v = GiNaC::evalf(cf);
-      LOOPDYN_ASSERT(GiNaC::is_a<GiNaC::numeric>(v), "base parameter " + bp.name +
-                                                          " is not linear in the standard parameters");
+      LOOPDYN_ASSERT(GiNaC::is_a<GiNaC::numeric>(v),
+                     "base parameter " + bp.name + " is not linear in the standard parameters");
       B(static_cast<Eigen::Index>(i), j) = GiNaC::ex_to<GiNaC::numeric>(v).to_double();
       rest = rest - cf * sym;
     }

@@ -7,11 +7,11 @@
 
 #include <fmt/format.h>
 
+#include "loopdyn/assumptions/assumptions.hpp"
 #include "loopdyn/codegen/generate.hpp"
 #include "loopdyn/dynamics/closed_chain.hpp"
 #include "loopdyn/kinematics/explicit_constraints.hpp"
 #include "loopdyn/kinematics/forward_kinematics.hpp"
-#include "loopdyn/assumptions/assumptions.hpp"
 #include "loopdyn/model/inertia.hpp"
 #include "loopdyn/regressor/base_parameters.hpp"
 #include "loopdyn/regressor/symbolic_base.hpp"
@@ -76,7 +76,8 @@ Eigen::VectorXd perturb(const Model& m, const Eigen::VectorXd& X, const CompareO
     for (int i = 0; i < 3; ++i) c2[i] += o.com_spread * u(rng);
     Y.segment(k, 10) = standard_from_com(m2, c2, p.Jc * (1 + o.inertia_spread * u(rng)));
   }
-  for (Eigen::Index i = static_cast<Eigen::Index>(10 * m.bodies.size()); i < X.size(); ++i) Y[i] *= 1 + o.drive_spread * u(rng);
+  for (Eigen::Index i = static_cast<Eigen::Index>(10 * m.bodies.size()); i < X.size(); ++i)
+    Y[i] *= 1 + o.drive_spread * u(rng);
   return Y;
 }
 
@@ -129,8 +130,9 @@ double best_time_per_call(size_t samples, const std::function<void(size_t)>& cal
 double time_interpreted(const codegen::Program& p, const Trajectory& cyc, const std::vector<double>& theta,
                         std::string& how) {
   how = "the straight-line program interpreted by codegen::evaluate along the palletizing cycle; best of 3";
-  return best_time_per_call(cyc.t.size(),
-                            [&](size_t k) { (void)codegen::evaluate(p, {cyc.q[k], cyc.qd[k], cyc.qdd[k], theta}); });
+  return best_time_per_call(cyc.t.size(), [&](size_t k) {
+    (void)codegen::evaluate(p, {cyc.q[k], cyc.qd[k], cyc.qdd[k], theta});
+  });
 }
 
 CompareResult compare_variants(const Model& model_in, const CompareOptions& o) {
@@ -138,7 +140,8 @@ CompareResult compare_variants(const Model& model_in, const CompareOptions& o) {
   if (o.samples < 1) throw InputError(fmt::format("error: CompareOptions::samples {}: need at least 1", o.samples));
   if (!model_in.has_explicit)
     throw InputError("error: compare_variants needs an explicit solution of every loop (it generates each "
-                     "variant's feedforward): " + explicit_form_problem(model_in));
+                     "variant's feedforward): " +
+                     explicit_form_problem(model_in));
   Model m = model_in;
   add_payload(m, o);
   const int n1 = m.n_active;

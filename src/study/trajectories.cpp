@@ -182,9 +182,9 @@ Trajectory palletizing_cycle(const Model& m, const PalletizingOptions& o) {
     // candidates of the lifting coordinates: a grid of fractions of their ranges
     const int nm = n - 2;
     int k = 8;
-    while (k > 2 && std::pow(static_cast<double>(k), nm) > 256) --k;  // at most 256 points, 65536 pairs
+    while (k > 2 && std::pow(static_cast<double>(k), nm) > 256) --k;   // at most 256 points, 65536 pairs
     const bool diagonal = std::pow(static_cast<double>(k), nm) > 256;  // many lifting coordinates:
-    if (diagonal) k = 8;                                                // the same fraction for all
+    if (diagonal) k = 8;                                               // the same fraction for all
     std::vector<double> fr(static_cast<size_t>(k));
     for (int j = 0; j < k; ++j) fr[j] = 0.15 + 0.7 * j / (k - 1);
     const long count = diagonal ? k : static_cast<long>(std::lround(std::pow(static_cast<double>(k), nm)));
@@ -235,8 +235,8 @@ Trajectory palletizing_cycle(const Model& m, const PalletizingOptions& o) {
       const std::vector<double> H = full(col_place, cands[p.high].mid, fl_place);
       const std::vector<double> D = full(col_place, cands[p.low].mid, fl_place);
       if (!line_closes(m, P, L) || !line_closes(m, L, H) || !line_closes(m, H, D)) continue;
-      pieces = {{P, P, dwell_steps}, {P, L, septic_steps(P, L, o)}, {L, H, septic_steps(L, H, o)},
-                {H, D, septic_steps(H, D, o)}, {D, D, dwell_steps}, {D, H, septic_steps(D, H, o)},
+      pieces = {{P, P, dwell_steps},           {P, L, septic_steps(P, L, o)}, {L, H, septic_steps(L, H, o)},
+                {H, D, septic_steps(H, D, o)}, {D, D, dwell_steps},           {D, H, septic_steps(D, H, o)},
                 {H, L, septic_steps(H, L, o)}, {L, P, septic_steps(L, P, o)}};
       what = fmt::format("pick {} -> lift {} -> turn -> {} -> lower -> place {} -> back; flange {:.3g} m higher "
                          "in transfer",
@@ -294,8 +294,8 @@ Trajectory palletizing_cycle(const Model& m, const PalletizingOptions& o) {
       if (q[i] < lo + margin || q[i] > hi - margin)
         throw NumericalError(fmt::format("error: palletizing cycle: coordinate {} = {} leaves its limits [{}, {}] "
                                          "(internal error)",
-                                         m.coord_name.size() > static_cast<size_t>(i) ? m.coord_name[i] : "?", q[i],
-                                         lo, hi));
+                                         m.coord_name.size() > static_cast<size_t>(i) ? m.coord_name[i] : "?", q[i], lo,
+                                         hi));
     }
 
   const bool any_prismatic = [&] {

@@ -19,14 +19,14 @@ namespace {
 namespace fs = std::filesystem;
 
 /// The areas, lowest first: an area may include itself and the areas before it.
-const std::vector<std::string> kLayers = {"math",    "model",     "description", "kinematics", "build", "dynamics",
-                                          "regressor", "codegen", "assumptions", "study"};
+const std::vector<std::string> kLayers = {"math",     "model",     "description", "kinematics",  "build",
+                                          "dynamics", "regressor", "codegen",     "assumptions", "study"};
 
 /// Public headers that may include GiNaC (symbolic results, the parsed description); every other
 /// public header, and everything it includes, must not.
-const std::set<std::string> kSymbolicHeaders = {
-    "model/symbolic_geometry.hpp", "description/description.hpp", "description/parse.hpp",
-    "build/build_model.hpp",       "regressor/symbolic_base.hpp", "codegen/generate.hpp"};
+const std::set<std::string> kSymbolicHeaders = {"model/symbolic_geometry.hpp", "description/description.hpp",
+                                                "description/parse.hpp",       "build/build_model.hpp",
+                                                "regressor/symbolic_base.hpp", "codegen/generate.hpp"};
 
 const fs::path kRoot = LOOPDYN_SOURCE_DIR;
 
@@ -92,8 +92,8 @@ TEST(Layers, NoAreaIncludesAHigherOne) {
       ++checked;
       EXPECT_GE(target, 0) << fs::relative(path, kRoot) << ":" << inc.line << " includes " << inc.target
                            << " from an unknown area";
-      EXPECT_LE(target, own) << fs::relative(path, kRoot) << ":" << inc.line << " (area " << area
-                             << ") includes " << inc.target << " (area " << target_area
+      EXPECT_LE(target, own) << fs::relative(path, kRoot) << ":" << inc.line << " (area " << area << ") includes "
+                             << inc.target << " (area " << target_area
                              << ", a higher layer); the order is math < model < description < kinematics < build < "
                                 "dynamics < regressor < codegen < assumptions < study";
     }

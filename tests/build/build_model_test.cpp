@@ -83,8 +83,8 @@ TEST(BuildModel, ClosesNamingNoFrame) {
   const std::string t = with(kFourBar, "closes: 4}", "closes: 9}");
   expect_error(t, place(t, "9}"), {"frame 5 'closes: 9' names no other frame (frames are 0..5)"});
   const std::string self = with(kFourBar, "closes: 4}", "closes: 5}");
-  expect_error(self, place(self, "5}", "closes"), {"frame 5 'closes: 5' names no other frame",
-                                                    "a frame cannot close onto itself"});
+  expect_error(self, place(self, "5}", "closes"),
+               {"frame 5 'closes: 5' names no other frame", "a frame cannot close onto itself"});
 }
 
 TEST(BuildModel, ClosesNegativeIsRejected) {
@@ -139,7 +139,8 @@ frames:
   - {id: 6, pred: 4, joint: fixed, a: 1, closes: 5}
 reference: {q: [1.5707963267948966], passive: {q2: -1.5707963267948966, q3: 1.5707963267948966, q4: 1.5707963267948966, q5: 3.141592653589793}}
 )";
-  expect_error(t, place(t, "{q: [1.57"), {"mobility check failed", "determine only 3 of the 4 passive coordinates", "rank J2 = 3"});
+  expect_error(t, place(t, "{q: [1.57"),
+               {"mobility check failed", "determine only 3 of the 4 passive coordinates", "rank J2 = 3"});
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -172,8 +173,9 @@ TEST(BuildModel, ReferenceNotConsistent) {
   expect_error(t, place(t, "{q: [1.57"), {"the reference is not consistent"});
   // 0.02 off: the loops close with the right values, which differ by more than 0.01
   const std::string s = with(kFourBar, "xi: 1.5395412383", "xi: 1.5595412383");
-  expect_error(s, place(s, "{q: [1.57"), {"the reference is not consistent: the loops close with xi = 1.53954, "
-                                           "not at the given 1.55954"});
+  expect_error(s, place(s, "{q: [1.57"),
+               {"the reference is not consistent: the loops close with xi = 1.53954, "
+                "not at the given 1.55954"});
 }
 
 TEST(BuildModel, ReferenceWithinToleranceIsRefined) {
@@ -217,7 +219,8 @@ TEST(BuildModel, TwoBodiesOnOneFrame) {
 
 TEST(BuildModel, BodyOnNonexistentFrame) {
   const std::string t = with(kFourBar, "{frame: 2, name: coupler,", "{frame: 9, name: coupler,");
-  expect_error(t, place(t, "9, name"), {"body 'coupler' sits on frame 9, which does not exist (moving frames are 1..5)"});
+  expect_error(t, place(t, "9, name"),
+               {"body 'coupler' sits on frame 9, which does not exist (moving frames are 1..5)"});
   const std::string z = with(kFourBar, "{frame: 2, name: coupler,", "{frame: 0, name: coupler,");
   expect_error(z, place(z, "0, name"), {"body 'coupler' sits on frame 0"});
 }

@@ -8,8 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <array>
-#include <map>
 #include <cmath>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -128,7 +128,8 @@ TEST(LoadModel, UnknownKeysInNestedMappings) {
   expect_error(r, place(r, "qq"), {"unknown key 'qq' in reference", "allowed keys: q, passive"});
   const std::string t = with(kFourBar, "com: [1.0, 0.02, 0.05], inertia_com: {}}",
                              "com: [1.0, 0.02, 0.05], inertia_com: {xx: 1, ixy: 2}}");
-  expect_error(t, place(t, "ixy"), {"unknown key 'ixy' in bodies[0].inertia_com", "allowed keys: xx, yy, zz, xy, xz, yz"});
+  expect_error(t, place(t, "ixy"),
+               {"unknown key 'ixy' in bodies[0].inertia_com", "allowed keys: xx, yy, zz, xy, xz, yz"});
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -184,8 +185,8 @@ TEST(LoadModel, MissingRequiredFrameKeys) {
 
 TEST(LoadModel, UnresolvedConstantIsNamed) {
   const std::string t = with(kFourBar, "a: BC}", "a: BCC}");
-  expect_error(t, place(t, "BCC"), {"frame 4.a", "'BCC' names no constant defined before this point",
-                                    "defined: AB, AD, BC, DC"});
+  expect_error(t, place(t, "BCC"),
+               {"frame 4.a", "'BCC' names no constant defined before this point", "defined: AB, AD, BC, DC"});
   // a constant may only use constants defined above it
   const std::string later = with(kFourBar, "  AB: 2\n", "  AB: 2*DC\n");
   expect_error(later, place(later, "2*DC"), {"constant AB", "'DC' names no constant defined before this point"});
@@ -246,11 +247,11 @@ TEST(LoadModel, ConstantsAsExpressionsEvaluate) {
     ADD_FAILURE() << "no constant " << n;
     return std::nan("");
   };
-  EXPECT_NEAR(value("DA"), 0.8, 1e-15);                     // sqrt(0.64^2 + 0.48^2) = 0.8
+  EXPECT_NEAR(value("DA"), 0.8, 1e-15);  // sqrt(0.64^2 + 0.48^2) = 0.8
   EXPECT_NEAR(value("phi1"), std::atan2(0.48, 0.64), 1e-15);
-  EXPECT_NEAR(value("phi1"), std::asin(0.6), 1e-15);         // 3-4-5 triangle
+  EXPECT_NEAR(value("phi1"), std::asin(0.6), 1e-15);  // 3-4-5 triangle
   EXPECT_NEAR(value("half"), M_PI / 2 - std::asin(0.6), 1e-15);
-  EXPECT_NEAR(value("mix"), 1.0, 1e-15);                     // 2 sin^2 + cos 2x = 1
+  EXPECT_NEAR(value("mix"), 1.0, 1e-15);  // 2 sin^2 + cos 2x = 1
   EXPECT_EQ(value("AB"), 2.0);
   // frame parameters keep the expression and its value
   const Frame& f2 = m.frames[2];
@@ -324,8 +325,7 @@ TEST(LoadModel, VectorsOfWrongLength) {
 TEST(LoadModel, NegativeMassRejected) {
   const std::string t = with(kFourBar, "mass: 70", "mass: -70");
   expect_error(t, place(t, "-70"), {"bodies[2].mass is -70; a mass must not be negative"});
-  const std::string s =
-      with(kFourBar, kCrank, "standard: [1, 0, 0, 1, 0, 1, 0, 0, 0, -2]");
+  const std::string s = with(kFourBar, kCrank, "standard: [1, 0, 0, 1, 0, 1, 0, 0, 0, -2]");
   expect_error(s, place(s, "[1, 0, 0, 1, 0, 1, 0, 0, 0, -2]"), {"the mass M (10th value) must not be negative"});
 }
 
@@ -353,13 +353,12 @@ TEST(LoadModel, InertiaFormsGiveTheSameStandardParameters) {
   Eigen::Matrix3d Ic;  // tensor entries; off-diagonals are -integral(x y dm)
   Ic << 0.5, -0.12, 0.06, -0.12, 41.6, 0.02, 0.06, 0.02, 41.8;
   const auto X = steiner(m, c, Ic);
-  const std::string body_com =
-      "{frame: 2, name: coupler, mass: 55, com: [1.45, -0.03, 0.08], "
-      "inertia_com: {xx: 0.5, yy: 41.6, zz: 41.8, xy: -0.12, xz: 0.06, yz: 0.02}}";
-  const std::string body_origin = fmt::format(
-      "{{frame: 2, name: coupler, mass: 55, com: [1.45, -0.03, 0.08], "
-      "inertia_origin: {{xx: {:.17g}, yy: {:.17g}, zz: {:.17g}, xy: {:.17g}, xz: {:.17g}, yz: {:.17g}}}}}",
-      X[0], X[3], X[5], X[1], X[2], X[4]);
+  const std::string body_com = "{frame: 2, name: coupler, mass: 55, com: [1.45, -0.03, 0.08], "
+                               "inertia_com: {xx: 0.5, yy: 41.6, zz: 41.8, xy: -0.12, xz: 0.06, yz: 0.02}}";
+  const std::string body_origin =
+      fmt::format("{{frame: 2, name: coupler, mass: 55, com: [1.45, -0.03, 0.08], "
+                  "inertia_origin: {{xx: {:.17g}, yy: {:.17g}, zz: {:.17g}, xy: {:.17g}, xz: {:.17g}, yz: {:.17g}}}}}",
+                  X[0], X[3], X[5], X[1], X[2], X[4]);
   std::string body_std = "{frame: 2, name: coupler, standard: [";
   for (int i = 0; i < 10; ++i) body_std += fmt::format("{}{:.17g}", i ? ", " : "", X[i]);
   body_std += "]}";
@@ -391,9 +390,8 @@ TEST(LoadModel, InertiaFormsGiveTheSameStandardParameters) {
 }
 
 TEST(LoadModel, BodiesSortedByFrameWithDefaultNames) {
-  const std::string t = with(kFourBar,
-                             "  - {frame: 1, name: crank, mass: 40, com: [1.0, 0.02, 0.05], inertia_com: {}}\n",
-                             "");
+  const std::string t =
+      with(kFourBar, "  - {frame: 1, name: crank, mass: 40, com: [1.0, 0.02, 0.05], inertia_com: {}}\n", "");
   const std::string u = with(t, "reference:", "  - {frame: 1, mass: 40}\nreference:");
   const Model m = load_model_from_string(u, "sorted.yaml");
   ASSERT_EQ(m.bodies.size(), 3u);

@@ -57,7 +57,8 @@ fs::path write_file(const std::string& name, const std::string& text) {
 bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 TEST(Cli, HelpForEveryCommand) {
-  for (const char* c : {"--help", "check --help", "kinematics --help", "trajectory --help", "codegen --help", "compare --help"}) {
+  for (const char* c :
+       {"--help", "check --help", "kinematics --help", "trajectory --help", "codegen --help", "compare --help"}) {
     const CliRun r = run(c);
     EXPECT_EQ(r.code, 0) << c << "\n" << r.err;
     EXPECT_TRUE(contains(r.out, "--json") || std::string(c) == "--help") << c << "\n" << r.out;
@@ -84,12 +85,17 @@ TEST(Cli, BadOptionValuesAreOneLineInputErrors) {
   const struct {
     std::string args, message;
   } cases[] = {
-      {"kinematics robots/kr700pa.yaml --q 0,1.2,1.3,0 --method xyz", "error: --method: 'xyz' is not a method; use te, de or ic"},
+      {"kinematics robots/kr700pa.yaml --q 0,1.2,1.3,0 --method xyz",
+       "error: --method: 'xyz' is not a method; use te, de or ic"},
       {"trajectory robots/kr700pa.yaml --to 0,1,1,0 --steps 0", "error: --steps: must be at least 1, got 0"},
-      {"trajectory robots/kr700pa.yaml --to 0,1,1,0 --duration -2", "error: --duration: must be a positive number of seconds, got -2"},
-      {"base-params robots/kr700pa.yaml --gravity sideways", "error: --gravity: 'sideways' is not a gravity case; use file or general"},
-      {"base-params robots/kr700pa.yaml --method guess", "error: --method: 'guess' is not a method; use numeric, symbolic or both"},
-      {"codegen robots/kr700pa.yaml --lang java" + out, "error: --lang: 'java' is not a target; use c, st, octave or all"},
+      {"trajectory robots/kr700pa.yaml --to 0,1,1,0 --duration -2",
+       "error: --duration: must be a positive number of seconds, got -2"},
+      {"base-params robots/kr700pa.yaml --gravity sideways",
+       "error: --gravity: 'sideways' is not a gravity case; use file or general"},
+      {"base-params robots/kr700pa.yaml --method guess",
+       "error: --method: 'guess' is not a method; use numeric, symbolic or both"},
+      {"codegen robots/kr700pa.yaml --lang java" + out,
+       "error: --lang: 'java' is not a target; use c, st, octave or all"},
       {"codegen robots/kr700pa.yaml --loops circles,ellipses" + out, "error: --loops: 'ellipses' is not a formulation"},
       {"compare robots/kr700pa.yaml --samples 0", "error: --samples 0: need at least 1"},
       {"compare robots/kr700pa.yaml --samples 2000000", "error: --samples 2000000: at most 1000000"},
@@ -129,7 +135,8 @@ TEST(Cli, CheckDescribesTheKr700) {
 }
 
 TEST(Cli, KinematicsJsonMethodsAgree) {
-  const std::string base = "kinematics robots/kr700pa.yaml --q 0.3,1.2,1.3,0.5 --qd 0.5,0.2,-0.3,1 --qdd 0,0.1,0.2,0 --json";
+  const std::string base =
+      "kinematics robots/kr700pa.yaml --q 0.3,1.2,1.3,0.5 --qd 0.5,0.2,-0.3,1 --qdd 0,0.1,0.2,0 --json";
   nlohmann::json te, de, ic;
   for (auto [m, doc] : {std::pair<const char*, nlohmann::json*>{"te", &te}, {"de", &de}, {"ic", &ic}}) {
     const CliRun r = run(base + " --method " + m);
@@ -177,9 +184,9 @@ TEST(Cli, MissingAndMalformedFiles) {
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.err, bad.string() + ":")) << r.err;
   EXPECT_TRUE(contains(r.err, "malformed YAML")) << r.err;
-  const fs::path unknown = write_file("unknown.yaml",
-                                      "loopdyn: 1\nframes:\n  - {id: 1, pred: 0, joint: revolute, active: true, var: q1, "
-                                      "lenght: 2}\n");
+  const fs::path unknown =
+      write_file("unknown.yaml", "loopdyn: 1\nframes:\n  - {id: 1, pred: 0, joint: revolute, active: true, var: q1, "
+                                 "lenght: 2}\n");
   r = run("check '" + unknown.string() + "'");
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.err, unknown.string() + ":3:")) << r.err;
@@ -225,7 +232,8 @@ reference: {q: [1.2, 1.9], passive: {p2: -0.0311221, p3: -2.3027352, p5: -3.0338
   ASSERT_EQ(te.code, 0) << te.err;
   ASSERT_EQ(ic.code, 0) << ic.err;
   const auto a = nlohmann::json::parse(te.out), b = nlohmann::json::parse(ic.out);
-  for (auto& [name, v] : a["passive"].items()) EXPECT_NEAR(v.get<double>(), b["passive"][name].get<double>(), 1e-10) << name;
+  for (auto& [name, v] : a["passive"].items())
+    EXPECT_NEAR(v.get<double>(), b["passive"][name].get<double>(), 1e-10) << name;
 }
 
 TEST(Cli, TrajectoryJson) {
@@ -246,7 +254,8 @@ TEST(Cli, TrajectoryJson) {
 namespace {
 
 TEST(CliDynamics, InvdynJsonAgreesAcrossMethodsAndTermsAddUp) {
-  const std::string base = "invdyn robots/kr700pa.yaml --q 0.3,1.2,1.3,0.5 --qd 0.5,0.2,-0.3,1 --qdd 0,0.1,0.2,0 --json";
+  const std::string base =
+      "invdyn robots/kr700pa.yaml --q 0.3,1.2,1.3,0.5 --qd 0.5,0.2,-0.3,1 --qdd 0,0.1,0.2,0 --json";
   nlohmann::json te, ic;
   for (auto [m, doc] : {std::pair<const char*, nlohmann::json*>{"te", &te}, {"ic", &ic}}) {
     const CliRun r = run(base + " --terms --method " + m);
@@ -303,7 +312,8 @@ TEST(CliDynamics, DrivesAddParameterNamesAndBadInputIsReported) {
 }
 
 TEST(CliDynamics, TrajectoryWithTorques) {
-  const CliRun r = run("trajectory robots/kr700pa.yaml --from 0,1.2,1.3,0 --to 1.57,0.9,1.0,1.0 --steps 4 --torques --json");
+  const CliRun r =
+      run("trajectory robots/kr700pa.yaml --from 0,1.2,1.3,0 --to 1.57,0.9,1.0,1.0 --steps 4 --torques --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto doc = nlohmann::json::parse(r.out);
   ASSERT_EQ(doc["points"][2]["tau"].size(), 4u);
@@ -365,7 +375,8 @@ TEST(CliBaseParams, FourBarTableAndExpressions) {
   const CliRun r = run("base-params robots/fourbar.yaml");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(contains(r.out, "30 standard -> 8 base parameters")) << r.out;
-  for (const char* n : {"ZZR1", "MXR1", "MY1", "ZZR2", "MXR2", "MY2", "ZZR3", "MY3"}) EXPECT_TRUE(contains(r.out, n)) << n;
+  for (const char* n : {"ZZR1", "MXR1", "MY1", "ZZR2", "MXR2", "MY2", "ZZR3", "MY3"})
+    EXPECT_TRUE(contains(r.out, n)) << n;
   // the rocker's first moment regrouped through the cut joint (GiNaC orders factors freely)
   EXPECT_TRUE(contains(r.out, "DC*MX3") || contains(r.out, "MX3*DC")) << r.out;
 }
@@ -382,7 +393,6 @@ TEST(CliBaseParams, BadOptionsAndNearlyDegenerateGeometry) {
   EXPECT_TRUE(contains(r.out, "NOT CLEAR")) << r.out;
   EXPECT_TRUE(contains(r.err, "tolerance-dependent")) << r.err;
 }
-
 
 // ---------------------------------------------------------------------------------------------
 // loopdyn codegen
@@ -473,7 +483,6 @@ TEST(CliCodegen, FormulationsByLoopAndDefaultName) {
   EXPECT_TRUE(found) << r.out;
 }
 
-
 // ---------------------------------------------------------------------------------------------
 // loopdyn compare
 
@@ -487,8 +496,8 @@ TEST(CliCompare, JsonKeysReportAndReproducibility) {
   const auto d = nlohmann::json::parse(r.out);
   ASSERT_EQ(d["variants"].size(), 2u);
   for (const auto& v : d["variants"])
-    for (const char* k : {"name", "base", "ops", "rms_error", "max_error", "sensitivity_median", "sensitivity_p95",
-                          "condition"})
+    for (const char* k :
+         {"name", "base", "ops", "rms_error", "max_error", "sensitivity_median", "sensitivity_p95", "condition"})
       EXPECT_TRUE(v.contains(k)) << k;
   EXPECT_EQ(d["variants"][0]["name"], "full");
   EXPECT_EQ(d["variants"][0]["base"], 22);
@@ -530,7 +539,8 @@ TEST(CliCompare, TableAndBadInput) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "index.html") << "<p>mine</p>\n";
-  const CliRun f = run("compare robots/kr700pa.yaml --variants full --samples 5 --no-timing --report '" + dir.string() + "'");
+  const CliRun f =
+      run("compare robots/kr700pa.yaml --variants full --samples 5 --no-timing --report '" + dir.string() + "'");
   EXPECT_EQ(f.code, 2) << f.err;
   EXPECT_EQ(slurp(dir / "index.html"), "<p>mine</p>\n");
 }

@@ -39,7 +39,10 @@ inline const codegen::GeneratedCode& generated(const std::string& rel) {
   static std::map<std::string, std::unique_ptr<codegen::GeneratedCode>> cache;
   auto it = cache.find(rel);
   if (it == cache.end())
-    it = cache.emplace(rel, std::make_unique<codegen::GeneratedCode>(codegen::generate_code(load_model(source_path(rel))))).first;
+    it = cache
+             .emplace(rel,
+                      std::make_unique<codegen::GeneratedCode>(codegen::generate_code(load_model(source_path(rel)))))
+             .first;
   return *it->second;
 }
 
@@ -53,8 +56,7 @@ inline std::string robot_id(const std::string& rel) {
 }
 
 /// A banner with comment delimiters in it: the emitter must neutralise them inside its comments.
-inline constexpr const char* kBanner =
-    "Banner (* with a nested opener *) and a closer *), xb[1] = 2*3\nsecond line (*";
+inline constexpr const char* kBanner = "Banner (* with a nested opener *) and a closer *), xb[1] = 2*3\nsecond line (*";
 
 /// The options of the texts under test: id robot_id(rel), kBanner, REAL when `real32`.
 inline codegen::EmitOptions options_for(const std::string& rel, bool real32) {
@@ -69,8 +71,7 @@ inline codegen::EmitOptions options_for(const std::string& rel, bool real32) {
 // Random inputs and comparison
 
 /// Random inputs of `p`: active coordinates q within the limits of `m`, all else in [-1, 1].
-inline std::vector<std::vector<double>> random_inputs(const codegen::Program& p, const Model& m,
-                                                      std::mt19937_64& rng) {
+inline std::vector<std::vector<double>> random_inputs(const codegen::Program& p, const Model& m, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<std::vector<double>> in;
   for (const codegen::ArraySpec& a : p.inputs) {
@@ -194,8 +195,8 @@ class EmittedText : public RobotFileTest {
       const Worst w = compare_with_evaluate(c, p, model_, rng, kSamples, kTol, what);
       if (w.error >= worst.error) worst = w;
     }
-    std::cout << fmt::format("[ worst    ] {} {} vs evaluate: {:.3g} ({})\n", robot_id(GetParam()), what,
-                             worst.error, worst.where);
+    std::cout << fmt::format("[ worst    ] {} {} vs evaluate: {:.3g} ({})\n", robot_id(GetParam()), what, worst.error,
+                             worst.where);
     RecordProperty(property, fmt::format("{:.3g}", worst.error));
   }
 };
@@ -230,11 +231,10 @@ inline void expect_standard_precedence(const std::string& text, ReadText read, d
   Problems pr;
   const Code c = read(text, p, o, pr);
   ASSERT_TRUE(pr.empty()) << pr.str();
-  for (const std::vector<double>& a : {std::vector<double>{0.7, -1.3}, std::vector<double>{-0.4, 2.5},
-                                       std::vector<double>{0.2, 0.9}}) {
+  for (const std::vector<double>& a :
+       {std::vector<double>{0.7, -1.3}, std::vector<double>{-0.4, 2.5}, std::vector<double>{0.2, 0.9}}) {
     const double a1 = a[0], a2 = a[1];
-    const std::vector<double> common = {a1 + a2 * 3.0 - 4.0 / a2, (-a1) * a2 + 2.0, (a1 - a2) - 1.0,
-                                        (8.0 / a2) / 2.0};
+    const std::vector<double> common = {a1 + a2 * 3.0 - 4.0 / a2, (-a1) * a2 + 2.0, (a1 - a2) - 1.0, (8.0 / a2) / 2.0};
     const auto y = run(c, p, {a})[0];
     for (size_t k = 0; k < 4; ++k) EXPECT_DOUBLE_EQ(y[k], common[k]) << what << " y[" << k << "]";
     EXPECT_DOUBLE_EQ(y[4], y22(a1, a2)) << what << " y[4]";

@@ -170,8 +170,8 @@ TEST_F(Expr, SymBasics) {
 
 TEST(ExprGraph, OperationNames) {
   const std::vector<std::pair<Op, std::string>> names = {
-      {Op::Const, "const"}, {Op::Input, "input"}, {Op::Add, "add"}, {Op::Sub, "sub"},
-      {Op::Mul, "mul"},     {Op::Div, "div"},     {Op::Neg, "neg"}, {Op::Sin, "sin"},
+      {Op::Const, "const"}, {Op::Input, "input"}, {Op::Add, "add"},     {Op::Sub, "sub"},
+      {Op::Mul, "mul"},     {Op::Div, "div"},     {Op::Neg, "neg"},     {Op::Sin, "sin"},
       {Op::Cos, "cos"},     {Op::Sqrt, "sqrt"},   {Op::Atan2, "atan2"}, {Op::Sign, "sign"}};
   for (const auto& [op, name] : names) EXPECT_EQ(op_name(op), name);
 }
@@ -256,10 +256,10 @@ TEST_F(Expr, ConstantsNearAnIntegerSnap) {
 
 // Snapping is within 1e-14 * max(1, |c|) of an integer: relative above magnitude 1.
 TEST_F(Expr, SnapsRelativeAboveOne) {
-  EXPECT_EQ(node(Sym(1000 + 5e-12)).c, 1000.0);         // 5e-12 < 1e-11
-  EXPECT_EQ(node(Sym(1000 + 2e-11)).c, 1000 + 2e-11);   // 2e-11 > 1e-11: kept
-  EXPECT_EQ(node(Sym(3 + 2e-14)).c, 3.0);               // 2e-14 < 3e-14
-  EXPECT_EQ(node(Sym(3 + 8e-14)).c, 3 + 8e-14);         // kept
+  EXPECT_EQ(node(Sym(1000 + 5e-12)).c, 1000.0);        // 5e-12 < 1e-11
+  EXPECT_EQ(node(Sym(1000 + 2e-11)).c, 1000 + 2e-11);  // 2e-11 > 1e-11: kept
+  EXPECT_EQ(node(Sym(3 + 2e-14)).c, 3.0);              // 2e-14 < 3e-14
+  EXPECT_EQ(node(Sym(3 + 8e-14)).c, 3 + 8e-14);        // kept
 }
 
 // A constant of magnitude below 1e-14 is the structural zero, so x / c with |c| > 1e14 is 0 (the
@@ -475,16 +475,17 @@ TEST(ExprValues, RandomExpressionsKeepTheirValue) {
     for (int step = 0; step < 60; ++step) {
       Term x = pick(), y = pick();
       const double r = u(rng);
-      if (r < 0.15) y = x;                            // x op x
-      else if (r < 0.3) y = {-x.s, -x.d, x.pure};     // x op -x
-      else if (r < 0.4) x = {-x.s, -x.d, x.pure};     // (-x) op y
+      if (r < 0.15) y = x;                         // x op x
+      else if (r < 0.3) y = {-x.s, -x.d, x.pure};  // x op -x
+      else if (r < 0.4) x = {-x.s, -x.d, x.pure};  // (-x) op y
       const size_t before = g.nodes().size();
       bool binary = true, by_constant = false;
       Term t{};
       switch (static_cast<int>(u(rng) * 10)) {
         case 0: t = {x.s + y.s, x.d + y.d}; break;
         case 1: t = {x.s - y.s, x.d - y.d}; break;
-        case 2: case 3: t = {x.s * y.s, x.d * y.d}; break;
+        case 2:
+        case 3: t = {x.s * y.s, x.d * y.d}; break;
         case 4:
           if (std::abs(y.d) < 0.3) continue;
           t = {x.s / y.s, x.d / y.d};

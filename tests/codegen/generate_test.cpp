@@ -8,10 +8,10 @@
 #include <algorithm>
 #include <random>
 
+#include "codegen/library_check.hpp"
 #include "loopdyn/codegen/generate.hpp"
 #include "loopdyn/dynamics/closed_chain.hpp"
 #include "loopdyn/kinematics/explicit_constraints.hpp"
-#include "codegen/library_check.hpp"
 #include "support/parallelogram_stack.hpp"
 #include "support/test_support.hpp"
 
@@ -37,7 +37,8 @@ class Codegen : public RobotFileTest {
       std::vector<LoopMethod> m;
       bool ok = true;
       for (const Loop& l : model_.loops) {
-        if (u == LoopMethod::Identities && l.plan.kind != ExplicitPlan::Kind::Parallelogram) m.push_back(LoopMethod::Circles);
+        if (u == LoopMethod::Identities && l.plan.kind != ExplicitPlan::Kind::Parallelogram)
+          m.push_back(LoopMethod::Circles);
         else m.push_back(u);
         if (u == LoopMethod::Implicit && !(l.planar && l.solves.size() == 3)) ok = false;
       }
@@ -86,7 +87,8 @@ TEST_P(Codegen, TracePointValuesReproduceTheEvaluation) {
     const auto out = codegen::evaluate(p, inputs);
     for (size_t o = 0; o < out.size(); ++o)
       for (size_t k = 0; k < out[o].size(); ++k)
-        EXPECT_EQ(out[o][k], p.graph->node(p.output_nodes[o][k]).value) << p.function << " output " << o << "[" << k << "]";
+        EXPECT_EQ(out[o][k], p.graph->node(p.output_nodes[o][k]).value)
+            << p.function << " output " << o << "[" << k << "]";
   }
 }
 
@@ -130,7 +132,8 @@ TEST_P(Codegen, LocalSearchFindsTheExhaustiveOptimum) {
   const auto loops = static_cast<int>(model_.loops.size());
   EXPECT_LE(a.combinations, 4 * loops + 1);
   int product = 1;
-  for (const Loop& l : model_.loops) product *= l.plan.kind == ExplicitPlan::Kind::Parallelogram ? 3 : (l.planar ? 2 : 1);
+  for (const Loop& l : model_.loops)
+    product *= l.plan.kind == ExplicitPlan::Kind::Parallelogram ? 3 : (l.planar ? 2 : 1);
   EXPECT_LE(b.combinations, product);
 }
 
@@ -148,8 +151,9 @@ TEST_P(Codegen, GenerationIsDeterministic) {
 INSTANTIATE_TEST_SUITE_P(Robots, Codegen, testing::ValuesIn(robot_files()), param_name);
 
 TEST(CodegenErrors, NoExplicitFormIsAnInputError) {
-  const std::string msg = input_error_of([] { codegen::generate_code(load_model(source_path("tests/data/bennett.yaml"))); },
-                                         "code generation for the Bennett linkage");
+  const std::string msg =
+      input_error_of([] { codegen::generate_code(load_model(source_path("tests/data/bennett.yaml"))); },
+                     "code generation for the Bennett linkage");
   EXPECT_NE(msg.find("explicit solution"), std::string::npos) << msg;
   EXPECT_NE(msg.find("loop 1"), std::string::npos) << msg;
 }
@@ -157,8 +161,8 @@ TEST(CodegenErrors, NoExplicitFormIsAnInputError) {
 TEST(CodegenErrors, IdentitiesOnANonParallelogramAreRefused) {
   codegen::CodegenOptions o;
   o.loops = {LoopMethod::Identities};
-  const std::string msg =
-      input_error_of([&] { codegen::generate_code(load_model(source_path("robots/fourbar.yaml")), o); }, "identities on a four-bar");
+  const std::string msg = input_error_of(
+      [&] { codegen::generate_code(load_model(source_path("robots/fourbar.yaml")), o); }, "identities on a four-bar");
   EXPECT_NE(msg.find("not a parallelogram"), std::string::npos) << msg;
 }
 

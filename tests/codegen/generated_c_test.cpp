@@ -23,8 +23,8 @@ struct GeneratedC {
   void (*base_parameters)(const double*, double*);
 };
 
-#define X(id, file)                                                                                                   \
-  {file, GeneratedC{id##_feedforward, id##_regressor, id##_mass, id##_coriolis, id##_gravity, id##_passive,           \
+#define X(id, file)                                                                                         \
+  {file, GeneratedC{id##_feedforward, id##_regressor, id##_mass, id##_coriolis, id##_gravity, id##_passive, \
                     id##_base_parameters}},
 const std::map<std::string, GeneratedC> kGenerated = {LOOPDYN_GENERATED_ROBOTS};
 #undef X
@@ -99,8 +99,8 @@ TEST(GeneratedCSinglePrecision, Kr700paFeedforwardError) {
   for (int k = 0; k < states; ++k) {
     const std::vector<double> q1 = sample_q1(m, rng), qd1 = uniform(static_cast<size_t>(m.n_active), 1.0, rng),
                               qdd1 = uniform(static_cast<size_t>(m.n_active), 2.0, rng);
-    const Eigen::VectorXd tau = inverse_dynamics(m, standard.values, closed_state(m, q1, qd1, qdd1, KinematicsMethod::TE),
-                                                 qd1, qdd1);
+    const Eigen::VectorXd tau =
+        inverse_dynamics(m, standard.values, closed_state(m, q1, qd1, qdd1, KinematicsMethod::TE), qd1, qdd1);
     std::vector<float> qf(q1.begin(), q1.end()), qdf(qd1.begin(), qd1.end()), qddf(qdd1.begin(), qdd1.end()), tf(4);
     kr700pa_f32_feedforward(qf.data(), qdf.data(), qddf.data(), xbf.data(), tf.data());
     const double e = rel_err(std::vector<double>(tf.begin(), tf.end()), tau);

@@ -19,7 +19,7 @@ namespace loopdyn::test {
 
 /// Calls generated function `fn` ("feedforward", ...) on input arrays; returns its outputs.
 using Evaluate = std::function<std::vector<std::vector<double>>(const std::string& fn,
-                                                               const std::vector<std::vector<double>>& inputs)>;
+                                                                const std::vector<std::vector<double>>& inputs)>;
 
 inline std::vector<double> vec(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
@@ -56,7 +56,8 @@ inline std::array<double, 7> check_against_library(const Model& model, const Bas
   int done = 0;
   for (int k = 0; k < states; ++k) {
     const std::vector<double> q1 = sample_q1(model, rng);
-    const std::vector<double> qd1 = uniform(static_cast<size_t>(n1), 1.0, rng), qdd1 = uniform(static_cast<size_t>(n1), 2.0, rng);
+    const std::vector<double> qd1 = uniform(static_cast<size_t>(n1), 1.0, rng),
+                              qdd1 = uniform(static_cast<size_t>(n1), 2.0, rng);
     Eigen::VectorXd X = Eigen::Map<const Eigen::VectorXd>(uniform(static_cast<size_t>(p), 1.0, rng).data(), p);
     X += standard.values;
     ClosedState s;

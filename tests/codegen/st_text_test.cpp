@@ -153,8 +153,7 @@ class StCheckerFails : public testing::Test {
     check_st(text, p ? *p : *p_, o ? *o : o_, pr);
     EXPECT_FALSE(pr.empty()) << "the checker accepted a modified text (expected '" << part << "' on line " << line
                              << ")";
-    EXPECT_TRUE(pr.has(line, part)) << "expected a problem on line " << line << " mentioning '" << part
-                                    << "', got:\n"
+    EXPECT_TRUE(pr.has(line, part)) << "expected a problem on line " << line << " mentioning '" << part << "', got:\n"
                                     << pr.str();
   }
   const Program* p_ = nullptr;
@@ -187,7 +186,8 @@ TEST_F(StCheckerFails, OnAMalformedRealLiteral) {
   size_t len = 0;
   const size_t at = first_body_literal(text_, &len);
   const std::string lit = text_.substr(at, len);
-  for (const std::string& bad : {lit + "E", lit + "E+", std::string("1e-05"), std::string(".5"), lit.substr(0, lit.find('.') + 1)}) {
+  for (const std::string& bad :
+       {lit + "E", lit + "E+", std::string("1e-05"), std::string(".5"), lit.substr(0, lit.find('.') + 1)}) {
     SCOPED_TRACE(lit + " -> " + bad);
     const auto [t, line] = edit(at, len, bad);
     expect_problem(t, line, "malformed real literal '" + bad + "'");
@@ -218,7 +218,8 @@ TEST_F(StCheckerFails, OnBadIdentifiersAndKeywords) {
   const int line = line_at(text_, temp);
   expect_problem(edit(temp, 0, "  bad__name : LREAL;\n").first, line, "contains \"__\"");
   expect_problem(edit(temp, 0, "  trailing_ : LREAL;\n").first, line, "ends with '_'");
-  expect_problem(edit(temp, 0, "  _ok1, 9lives : LREAL;\n").first, line, "'9lives' is neither a number nor an identifier");
+  expect_problem(edit(temp, 0, "  _ok1, 9lives : LREAL;\n").first, line,
+                 "'9lives' is neither a number nor an identifier");
   expect_problem(edit(temp, 0, "  TIME : LREAL;\n").first, line, "'TIME' is a keyword");
   expect_problem(edit(temp, 0, "  Sin : LREAL;\n").first, line, "'Sin' shadows a standard function");
   expect_problem(edit(temp, 0, "  T5 : LREAL;\n").first, line_at(text_, find(text_, " t5,", temp)) + 1,

@@ -2,8 +2,8 @@
 // two methods and prints the largest difference (the caller checks it).
 #include <cstdio>
 
-#include "loopdyn/dynamics/closed_chain.hpp"
 #include "loopdyn/build/load_model.hpp"
+#include "loopdyn/dynamics/closed_chain.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <random>
 
-#include "loopdyn/dynamics/closed_chain.hpp"
 #include "loopdyn/build/load_model.hpp"
+#include "loopdyn/dynamics/closed_chain.hpp"
 #include "loopdyn/kinematics/explicit_constraints.hpp"
 #include "support/test_support.hpp"
 
@@ -99,7 +99,8 @@ Eigen::VectorXd drive_friction(const Model& m, const Eigen::VectorXd& X, const s
   return f;
 }
 
-double lagrangian(const Model& m, const Eigen::VectorXd& X, const std::vector<double>& q1, const std::vector<double>& qd1) {
+double lagrangian(const Model& m, const Eigen::VectorXd& X, const std::vector<double>& q1,
+                  const std::vector<double>& qd1) {
   const std::vector<double> zero(q1.size(), 0.0);
   const ExplicitSolution s = explicit_solution(m, q1, qd1, zero, ExplicitMode::TE);
   const EnergyJet e = fk_energy(m, X, s.q, s.qd, std::vector<double>(s.q.size(), 0.0));
@@ -202,7 +203,10 @@ TEST_P(ClosedChain, LagrangeEquationsThroughExplicitConstraints) {
     const auto q1 = sample_q1(m, rng);
     const auto qd1 = uniform(n1, 1.0, rng), qdd1 = uniform(n1, 1.0, rng);
     auto L = [&](const std::vector<double>& q, const std::vector<double>& v) { return lagrangian(m, P.values, q, v); };
-    auto shifted = [](std::vector<double> v, size_t k, double d) { v[k] += d; return v; };
+    auto shifted = [](std::vector<double> v, size_t k, double d) {
+      v[k] += d;
+      return v;
+    };
     auto along = [](std::vector<double> v, const std::vector<double>& dir, double d) {
       for (size_t i = 0; i < v.size(); ++i) v[i] += d * dir[i];
       return v;
@@ -264,8 +268,9 @@ TEST_P(ClosedChain, PowerBalanceAlongASimulation) {
   // reversal under Coulomb friction makes the power jump (trapezoid error O(dt)), so there only
   // the pointwise balance above applies
   if (!kink) EXPECT_NEAR(Eend - E0, work, 1e-4 * (1 + std::abs(work)));
-  else std::printf("[ %s ] a driven velocity reverses under Coulomb friction: pointwise balance only\n",
-                   GetParam().c_str());
+  else
+    std::printf("[ %s ] a driven velocity reverses under Coulomb friction: pointwise balance only\n",
+                GetParam().c_str());
 }
 
 TEST_P(ClosedChain, ForwardDynamicsInvertsInverseDynamics) {
@@ -290,10 +295,11 @@ TEST(ClosedChainKr700, RemovableZeroOverZeroPosesAreFinite) {
   const Model mi = load_model(source_path("robots/kr700pa.yaml"));
   const ParameterSet P = standard_parameters(mi);
   const std::vector<double> qd1{0.3, -0.2, 0.4, 1.0}, qdd1{0.1, 0.2, -0.3, 0.5};
-  for (const std::vector<double>& q1 : {std::vector<double>{0.2, M_PI / 2, M_PI / 2, 0.1},
-                                        std::vector<double>{0.2, M_PI / 2, 1.2, 0.1},
-                                        std::vector<double>{0.2, 1.0, M_PI / 2, 0.1}}) {
-    const Eigen::VectorXd t_ic = inverse_dynamics(mi, P.values, closed_state(mi, q1, qd1, qdd1, KinematicsMethod::IC), qd1, qdd1);
+  for (const std::vector<double>& q1 :
+       {std::vector<double>{0.2, M_PI / 2, M_PI / 2, 0.1}, std::vector<double>{0.2, M_PI / 2, 1.2, 0.1},
+        std::vector<double>{0.2, 1.0, M_PI / 2, 0.1}}) {
+    const Eigen::VectorXd t_ic =
+        inverse_dynamics(mi, P.values, closed_state(mi, q1, qd1, qdd1, KinematicsMethod::IC), qd1, qdd1);
     for (const ExplicitOptions eo : {ExplicitOptions{true}, ExplicitOptions{false}})
       for (KinematicsMethod km : {KinematicsMethod::TE, KinematicsMethod::DE}) {
         const Eigen::VectorXd t =
@@ -361,9 +367,8 @@ TEST(ClosedChainFourBar, MatchesHandDerivedEquationOfMotion) {
     com(links[1], th3, w3, al3, vB, aB, v2, a2);
     com(links[2], th4, w4, al4, zero, zero, v3, a3);
     const Eigen::Vector2d g(m.gravity.x, m.gravity.y);
-    const double power = links[0].mass * (a1 - g).dot(v1) + links[0].Izz * al2 * w2 +
-                         links[1].mass * (a2 - g).dot(v2) + links[1].Izz * al3 * w3 +
-                         links[2].mass * (a3 - g).dot(v3) + links[2].Izz * al4 * w4;
+    const double power = links[0].mass * (a1 - g).dot(v1) + links[0].Izz * al2 * w2 + links[1].mass * (a2 - g).dot(v2) +
+                         links[1].Izz * al3 * w3 + links[2].mass * (a3 - g).dot(v3) + links[2].Izz * al4 * w4;
     if (std::abs(w2) < 0.05) continue;  // tau = power / w2
     const double tau_hand = power / w2;
     const Eigen::VectorXd tau = inverse_dynamics(m, P.values, s, std::vector<double>{w2}, std::vector<double>{al2});
@@ -374,24 +379,28 @@ TEST(ClosedChainFourBar, MatchesHandDerivedEquationOfMotion) {
 TEST(ClosedChainData, InertiaFormsDrivesAndPayload) {
   // the same body given by inertia_com, inertia_origin or standard gives the same torques; a
   // drive adds IA qdd + FV qd + FC sign(qd); a payload equals adding its parameters to the body
-  const std::string head = R"(loopdyn: 1
+  const std::string head =
+      R"(loopdyn: 1
 gravity: [0, -9.81, 0]
 constants: {AB: 2, AD: 4.5, BC: 3, DC: 4}
-)" + loopdyn::test::kFourBarFrames + R"(reference: {q: [1.5707963267948966], passive: {rho: 2.0999374560, eta: 2.0686823675, xi: 1.5395412383}}
+)" + loopdyn::test::kFourBarFrames +
+      R"(reference: {q: [1.5707963267948966], passive: {rho: 2.0999374560, eta: 2.0686823675, xi: 1.5395412383}}
 bodies:
   - {frame: 3, mass: 70, com: [2.1, 0.04, -0.06], inertia_com: {xx: 0.7, yy: 93.8, zz: 94.1, xy: 0.2, xz: -0.1, yz: 0.03}}
 )";
   // inertia about the origin by Steiner, written out by hand
   const double mm = 70, cx = 2.1, cy = 0.04, cz = -0.06;
-  const double XX = 0.7 + mm * (cy * cy + cz * cz), YY = 93.8 + mm * (cx * cx + cz * cz), ZZ = 94.1 + mm * (cx * cx + cy * cy);
+  const double XX = 0.7 + mm * (cy * cy + cz * cz), YY = 93.8 + mm * (cx * cx + cz * cz),
+               ZZ = 94.1 + mm * (cx * cx + cy * cy);
   const double XY = 0.2 - mm * cx * cy, XZ = -0.1 - mm * cx * cz, YZ = 0.03 - mm * cy * cz;
-  const std::string bodies_std = fmt::format("  - {{frame: 1, standard: [{}, {}, {}, {}, {}, {}, {}, {}, {}, {}]}}\n", XX,
-                                             XY, XZ, YY, YZ, ZZ, mm * cx, mm * cy, mm * cz, mm);
+  const std::string bodies_std = fmt::format("  - {{frame: 1, standard: [{}, {}, {}, {}, {}, {}, {}, {}, {}, {}]}}\n",
+                                             XX, XY, XZ, YY, YZ, ZZ, mm * cx, mm * cy, mm * cz, mm);
   const std::string bodies_org = fmt::format(
       "  - {{frame: 1, mass: {}, com: [{}, {}, {}], inertia_origin: {{xx: {}, yy: {}, zz: {}, xy: {}, xz: {}, yz: {}}}}}\n",
       mm, cx, cy, cz, XX, YY, ZZ, XY, XZ, YZ);
-  const std::string bodies_com = "  - {frame: 1, mass: 70, com: [2.1, 0.04, -0.06], inertia_com: {xx: 0.7, yy: 93.8, zz: "
-                                 "94.1, xy: 0.2, xz: -0.1, yz: 0.03}}\n";
+  const std::string bodies_com =
+      "  - {frame: 1, mass: 70, com: [2.1, 0.04, -0.06], inertia_com: {xx: 0.7, yy: 93.8, zz: "
+      "94.1, xy: 0.2, xz: -0.1, yz: 0.03}}\n";
   const std::vector<double> q1{1.2}, qd1{0.7}, qdd1{-0.4};
   auto tau = [&](const std::string& text) {
     const Model m = load_model_from_string(text);
@@ -406,8 +415,9 @@ bodies:
       tau(head + bodies_com + "drives: [{coord: phi, gear_ratio: 50, rotor_inertia: 0.002, viscous: 3, coulomb: 7}]\n");
   EXPECT_NEAR(t_drive[0] - t_com[0], 2500 * 0.002 * qdd1[0] + 3 * qd1[0] + 7, 1e-10);
   // payload on frame 1 == adding it to body 1 (here: twice the same body)
-  const Eigen::VectorXd t_two = tau(head + "  - {frame: 1, mass: 140, com: [2.1, 0.04, -0.06], inertia_com: {xx: 1.4, yy: "
-                                           "187.6, zz: 188.2, xy: 0.4, xz: -0.2, yz: 0.06}}\n");
+  const Eigen::VectorXd t_two =
+      tau(head + "  - {frame: 1, mass: 140, com: [2.1, 0.04, -0.06], inertia_com: {xx: 1.4, yy: "
+                 "187.6, zz: 188.2, xy: 0.4, xz: -0.2, yz: 0.06}}\n");
   const Eigen::VectorXd t_pay = tau(head + bodies_com +
                                     "payload: {frame: 1, mass: 70, com: [2.1, 0.04, -0.06], inertia_com: {xx: 0.7, yy: "
                                     "93.8, zz: 94.1, xy: 0.2, xz: -0.1, yz: 0.03}}\n");

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <random>
 
+#include "loopdyn/build/load_model.hpp"
 #include "loopdyn/dynamics/closed_chain.hpp"
 #include "loopdyn/dynamics/rnea.hpp"
-#include "loopdyn/build/load_model.hpp"
 #include "support/test_support.hpp"
 
 namespace {
@@ -43,8 +43,8 @@ bodies:
 )");
   for (double q : {-2.0, -0.3, 0.0, 0.7, 2.9}) {
     const double qd = 0.8, qdd = -1.3;
-    const Eigen::VectorXd t = tau_of(m, std::vector<double>(m.bodies[0].standard.begin(), m.bodies[0].standard.end()),
-                                     {q}, {qd}, {qdd});
+    const Eigen::VectorXd t =
+        tau_of(m, std::vector<double>(m.bodies[0].standard.begin(), m.bodies[0].standard.end()), {q}, {qd}, {qdd});
     const double expected = 2.5 * qdd + 9.81 * (1.2 * std::cos(q) - (-0.4) * std::sin(q));
     EXPECT_NEAR(t[0], expected, 1e-12 * std::abs(expected) + 1e-13) << "q = " << q;
   }
@@ -124,7 +124,8 @@ TEST_P(RneaRobot, TreeMassMatrixSymmetricAndVelocityTermsQuadratic) {
   const ParameterSet P = standard_parameters(m);
   std::mt19937_64 rng(5);
   for (int it = 0; it < 50; ++it) {
-    const auto q = random_vector(static_cast<size_t>(m.n()), rng, 3), qd = random_vector(static_cast<size_t>(m.n()), rng, 2);
+    const auto q = random_vector(static_cast<size_t>(m.n()), rng, 3),
+               qd = random_vector(static_cast<size_t>(m.n()), rng, 2);
     const TreeTerms t = tree_terms(m, P.values, q, qd);
     EXPECT_LT((t.M - t.M.transpose()).cwiseAbs().maxCoeff(), 1e-12 * (1 + t.M.cwiseAbs().maxCoeff()));
     std::vector<double> qd2 = qd;

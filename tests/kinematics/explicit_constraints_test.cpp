@@ -18,11 +18,11 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
-#include "loopdyn/math/span.hpp"
 #include "loopdyn/build/load_model.hpp"
 #include "loopdyn/kinematics/assembly.hpp"
 #include "loopdyn/kinematics/explicit_constraints.hpp"
 #include "loopdyn/kinematics/implicit_constraints.hpp"
+#include "loopdyn/math/span.hpp"
 #include "support/test_support.hpp"
 
 namespace {
@@ -74,7 +74,10 @@ TEST_P(ExplicitRobot, TeDeAndImplicitAgreeAtRandomPoses) {
   for (int k = 0; k < 1000; ++k) {
     const std::vector<double> q1 = sample_q1(m, rng);
     std::vector<double> qd1(static_cast<size_t>(n1)), qdd1(static_cast<size_t>(n1));
-    for (int i = 0; i < n1; ++i) { qd1[i] = u(rng); qdd1[i] = u(rng); }
+    for (int i = 0; i < n1; ++i) {
+      qd1[i] = u(rng);
+      qdd1[i] = u(rng);
+    }
     ExplicitSolution te, de;
     try {
       te = explicit_solution(m, q1, qd1, qdd1, ExplicitMode::TE);
@@ -172,8 +175,8 @@ TEST_P(ExplicitRobot, AssembleFromReferenceReachesTeSolution) {
       continue;  // continuation through a singular pose is reported; covered in assembly_test
     }
     const ExplicitSolution te = explicit_solution(m, q1, ExplicitMode::TE);
-    ASSERT_LT(max_coord_diff(m, te.q, ic), 1e-10) << "q1 = " << show(q1) << "\nTE " << show(te.q) << "\nIC "
-                                                  << show(ic);
+    ASSERT_LT(max_coord_diff(m, te.q, ic), 1e-10)
+        << "q1 = " << show(q1) << "\nTE " << show(te.q) << "\nIC " << show(ic);
     ++tested;
   }
   EXPECT_GE(tested, 25);
@@ -210,7 +213,8 @@ TEST_P(ExplicitRobot, DeUnwrapsTowardsHintAndTeCarriesCosSin) {
                    "branch 'continue's before the DE unwrap): "
                  : "")
         << "DE angle of " << m.coord_name[i] << " (loop " << loop + 1 << ") ignores the hint";
-    EXPECT_NEAR(se.q[i], st.q[i], 1e-9) << "explicit_solution DE vs TE for " << m.coord_name[i] << " with the same hint";
+    EXPECT_NEAR(se.q[i], st.q[i], 1e-9) << "explicit_solution DE vs TE for " << m.coord_name[i]
+                                        << " with the same hint";
   }
 }
 
@@ -267,8 +271,10 @@ TEST_P(Kr700Type, ParallelogramIdentitiesEqualCircleIntersection) {
   const ExplicitOptions circles{false};
   ASSERT_TRUE(model_.has_explicit);
   ASSERT_EQ(explicit_form_problem(model_, circles), "");
-  for (const Loop& L : model_.loops) EXPECT_EQ(L.plan.kind, ExplicitPlan::Kind::Parallelogram) << "loop " << L.index + 1;
-  for (const Loop& L : model_.loops) EXPECT_EQ(L.circle_plan.kind, ExplicitPlan::Kind::CircleCircle) << "loop " << L.index + 1;
+  for (const Loop& L : model_.loops)
+    EXPECT_EQ(L.plan.kind, ExplicitPlan::Kind::Parallelogram) << "loop " << L.index + 1;
+  for (const Loop& L : model_.loops)
+    EXPECT_EQ(L.circle_plan.kind, ExplicitPlan::Kind::CircleCircle) << "loop " << L.index + 1;
   for (const Loop& L : model_.loops) EXPECT_EQ(&explicit_plan(L, circles), &L.circle_plan);
   std::mt19937_64 rng(53);
   std::uniform_real_distribution<double> u(-1, 1);
@@ -279,8 +285,8 @@ TEST_P(Kr700Type, ParallelogramIdentitiesEqualCircleIntersection) {
     const ExplicitSolution a = explicit_solution(model_, q1, qd1, qdd1, ExplicitMode::TE);
     const ExplicitSolution b = explicit_solution(model_, q1, qd1, qdd1, ExplicitMode::TE, circles);
     worst = std::max(worst, max_coord_diff(model_, a.q, b.q));
-    ASSERT_LT(max_coord_diff(model_, a.q, b.q), 1e-12) << "q1 = " << show(q1) << "\nidentities " << show(a.q)
-                                                       << "\ncircles    " << show(b.q);
+    ASSERT_LT(max_coord_diff(model_, a.q, b.q), 1e-12)
+        << "q1 = " << show(q1) << "\nidentities " << show(a.q) << "\ncircles    " << show(b.q);
     for (int i = 0; i < model_.n(); ++i) {
       worst_rate = std::max({worst_rate, std::abs(a.qd[i] - b.qd[i]), std::abs(a.qdd[i] - b.qdd[i])});
       ASSERT_NEAR(a.qd[i], b.qd[i], 1e-12 * std::max(1.0, std::abs(a.qd[i]))) << model_.coord_name[i];

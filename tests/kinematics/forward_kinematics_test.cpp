@@ -287,7 +287,10 @@ TEST_P(FkRobot, JetDerivativesMatchFiniteDifferences) {
   for (int k = 0; k < 20; ++k) {
     const std::vector<double> q = random_q(m, rng);
     std::vector<double> qd(q.size()), qdd(q.size());
-    for (size_t i = 0; i < q.size(); ++i) { qd[i] = u(rng); qdd[i] = u(rng); }
+    for (size_t i = 0; i < q.size(); ++i) {
+      qd[i] = u(rng);
+      qdd[i] = u(rng);
+    }
     std::vector<J2d> qj(q.size());
     for (size_t i = 0; i < q.size(); ++i) qj[i] = J2d(q[i], qd[i], qdd[i]);
     const auto TJ = forward_kinematics(m, state_from_coordinates(m, qj));

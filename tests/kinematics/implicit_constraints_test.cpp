@@ -18,10 +18,10 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
-#include "loopdyn/math/span.hpp"
 #include "loopdyn/build/load_model.hpp"
 #include "loopdyn/kinematics/assembly.hpp"
 #include "loopdyn/kinematics/implicit_constraints.hpp"
+#include "loopdyn/math/span.hpp"
 #include "support/test_support.hpp"
 
 namespace {
@@ -165,7 +165,10 @@ TEST_P(ImplicitRobot, BiasMatchesFiniteDifferenceOfJacobianTimesRate) {
     const Eigen::Map<const Eigen::VectorXd> qdv(qd.data(), static_cast<Eigen::Index>(qd.size()));
     const double t = 1e-6;
     std::vector<double> qp = q, qm = q;
-    for (size_t i = 0; i < q.size(); ++i) { qp[i] += t * qd[i]; qm[i] -= t * qd[i]; }
+    for (size_t i = 0; i < q.size(); ++i) {
+      qp[i] += t * qd[i];
+      qm[i] -= t * qd[i];
+    }
     const Eigen::VectorXd F = (constraint_jacobian(model_, qp) - constraint_jacobian(model_, qm)) * qdv / (2 * t);
     const Eigen::VectorXd b = constraint_bias(model_, q, qd);
     const double err = max_abs(b - F), scale = std::max(1.0, max_abs(F));
@@ -219,7 +222,10 @@ TEST_P(ImplicitRobot, RatesMatchFiniteDifferencesOfNewtonTrajectory) {
   int tested = 0;
   for (const auto& q : closed_samples(15, 37)) {
     Eigen::VectorXd qd1(n1), qdd1(n1);
-    for (int i = 0; i < n1; ++i) { qd1[i] = u(rng); qdd1[i] = u(rng); }
+    for (int i = 0; i < n1; ++i) {
+      qd1[i] = u(rng);
+      qdd1[i] = u(rng);
+    }
     const ImplicitRates r = implicit_rates(model_, q, as_span(qd1), as_span(qdd1));
     ASSERT_EQ(r.qd2.size(), n2);
     ASSERT_EQ(r.qdd2.size(), n2);

@@ -73,8 +73,7 @@ const std::map<std::string, Expected>& expectations() {
       // MPL800 type: 4 active, 9 passive, 3 parallelograms
       {"mpl800", {4, 9, {para, para, para}}},
       // domain.md's DC: loop A-B-C-D becomes a non-Grashof four-bar (sides 0.67, 0.67, 1.1, 0.67)
-      {"mpl800_dc_domain",
-       {4, 9, {{LoopClass::FourBar, GrashofClass::NonGrashof, true, K::CircleCircle}, para, para}}},
+      {"mpl800_dc_domain", {4, 9, {{LoopClass::FourBar, GrashofClass::NonGrashof, true, K::CircleCircle}, para, para}}},
       // one prismatic joint in the loop: no four pivots, circle-circle (active s) / circle-line
       {"prismatic_fourbar", {1, 3, {{LoopClass::General, GrashofClass::NotApplicable, true, K::CircleCircle}}}},
       {"slider_crank", {1, 3, {{LoopClass::General, GrashofClass::NotApplicable, true, K::CircleLine}}}},
@@ -164,8 +163,7 @@ TEST_P(RobotFile, FourBarSidesAreTheTableLengths) {
     // AB = ML = DC = 1.1 (HybrDyn's value of DC), DA = BC = AM = BL = 0.3 sqrt(5), BE = GP = 0.2 sqrt(2)
     const double r5 = 0.3 * std::sqrt(5.0), r2 = 0.2 * std::sqrt(2.0);
     expected = {{r5, r5, 1.1, 1.1}, {r5, r5, 1.1, 1.1}, {r2, r2, 1.2, 1.2}};
-  }
-  else GTEST_SKIP() << "no side lengths on record for " << GetParam();
+  } else GTEST_SKIP() << "no side lengths on record for " << GetParam();
   ASSERT_EQ(m.loops.size(), expected.size());
   for (size_t i = 0; i < expected.size(); ++i) {
     std::vector<double> got = m.loops[i].sides;
@@ -213,8 +211,7 @@ TEST_P(RobotFile, ReferenceClosesAfterRefinement) {
     EXPECT_LT(err, 1e-12) << "loop " << L.index + 1 << " (frame " << L.closing << " closes frame " << L.target << ")";
   }
   // the refinement stays within the documented 0.01 of what the file says
-  for (int c = m.n_active; c < m.n(); ++c)
-    EXPECT_LE(std::abs(m.q_ref[c] - m.q_ref_given[c]), 0.01) << m.coord_name[c];
+  for (int c = m.n_active; c < m.n(); ++c) EXPECT_LE(std::abs(m.q_ref[c] - m.q_ref_given[c]), 0.01) << m.coord_name[c];
   for (int c = 0; c < m.n_active; ++c) EXPECT_EQ(m.q_ref[c], m.q_ref_given[c]) << m.coord_name[c];
 }
 

@@ -7,8 +7,8 @@
 #include <map>
 #include <random>
 
-#include "loopdyn/dynamics/closed_chain.hpp"
 #include "loopdyn/build/load_model.hpp"
+#include "loopdyn/dynamics/closed_chain.hpp"
 #include "loopdyn/regressor/symbolic_base.hpp"
 #include "support/test_support.hpp"
 
@@ -125,19 +125,22 @@ TEST(BaseParamsFourBar, HandDerivedRegrouping) {
   std::normal_distribution<double> nrm(0.0, 1.0);
   Eigen::VectorXd X(P.values.size());
   for (Eigen::Index k = 0; k < X.size(); ++k) X[k] = nrm(rng);
-  auto x = [&](const std::string& n) {
-    return X[std::find(P.names.begin(), P.names.end(), n) - P.names.begin()];
-  };
+  auto x = [&](const std::string& n) { return X[std::find(P.names.begin(), P.names.end(), n) - P.names.begin()]; };
   const double mC = x("MX3") / DC;
-  const std::map<std::string, double> expected = {
-      {"ZZR1", x("ZZ1") + AB * AB * (x("M2") + mC)}, {"MXR1", x("MX1") + AB * (x("M2") + mC)}, {"MY1", x("MY1")},
-      {"ZZR2", x("ZZ2") + BC * BC * mC},          {"MXR2", x("MX2") + BC * mC},           {"MY2", x("MY2")},
-      {"ZZR3", x("ZZ3") - DC * x("MX3")},         {"MY3", x("MY3")}};
+  const std::map<std::string, double> expected = {{"ZZR1", x("ZZ1") + AB * AB * (x("M2") + mC)},
+                                                  {"MXR1", x("MX1") + AB * (x("M2") + mC)},
+                                                  {"MY1", x("MY1")},
+                                                  {"ZZR2", x("ZZ2") + BC * BC * mC},
+                                                  {"MXR2", x("MX2") + BC * mC},
+                                                  {"MY2", x("MY2")},
+                                                  {"ZZR3", x("ZZ3") - DC * x("MX3")},
+                                                  {"MY3", x("MY3")}};
   const Eigen::VectorXd xb = base_values(m, b, X);
   for (size_t i = 0; i < b.parameters.size(); ++i) {
     const auto it = expected.find(b.parameters[i].name);
     ASSERT_NE(it, expected.end()) << b.parameters[i].name;
-    EXPECT_NEAR(xb[static_cast<Eigen::Index>(i)], it->second, 1e-12) << it->first << " = " << b.parameters[i].expression;
+    EXPECT_NEAR(xb[static_cast<Eigen::Index>(i)], it->second, 1e-12)
+        << it->first << " = " << b.parameters[i].expression;
     EXPECT_FALSE(b.parameters[i].numeric) << it->first;  // fully symbolic in the geometry
   }
 }

@@ -18,8 +18,8 @@
 
 #include <fmt/format.h>
 
-#include "loopdyn/dynamics/closed_chain.hpp"
 #include "loopdyn/build/load_model.hpp"
+#include "loopdyn/dynamics/closed_chain.hpp"
 #include "loopdyn/kinematics/assembly.hpp"
 #include "loopdyn/kinematics/explicit_constraints.hpp"
 #include "loopdyn/regressor/symbolic_base.hpp"
@@ -100,19 +100,18 @@ TEST_P(ParallelogramStack, TeDeIcAndCirclesAgreeWithTheIdentities) {
     const std::string where = "q1 = " + show(q1);
     const ExplicitSolution te = explicit_solution(m, q1, ExplicitMode::TE);
     const ExplicitSolution de = explicit_solution(m, q1, ExplicitMode::DE);
-    const ExplicitSolution circles =
-        explicit_solution(m, q1, ExplicitMode::TE, ExplicitOptions{false});
+    const ExplicitSolution circles = explicit_solution(m, q1, ExplicitMode::TE, ExplicitOptions{false});
     const std::vector<double> ic = assemble(m, q1);  // Newton, continued from the reference
     // hand-derived: the parallel mode of stage k, q2 = (rho_k, eta_k, xi_k) per stage
     std::vector<double> expected = q1;
     for (int k = 0; k < n_; ++k)
       for (double v : {M_PI - q1[k], q1[k], q1[k]}) expected.push_back(v);
-    for (const auto& [name, q] : {std::pair{"TE", &te.q}, std::pair{"DE", &de.q}, std::pair{"circles", &circles.q},
-                                  std::pair{"IC", &ic}}) {
+    for (const auto& [name, q] :
+         {std::pair{"TE", &te.q}, std::pair{"DE", &de.q}, std::pair{"circles", &circles.q}, std::pair{"IC", &ic}}) {
       const double e = max_coord_diff(m, *q, expected);
       worst = std::max(worst, e);
-      ASSERT_LT(e, 1e-10) << name << " at " << where << "\n" << name << " " << show(*q) << "\nexpected "
-                          << show(expected);
+      ASSERT_LT(e, 1e-10) << name << " at " << where << "\n"
+                          << name << " " << show(*q) << "\nexpected " << show(expected);
     }
     for (int i = 0; i < m.n(); ++i) ASSERT_LT(std::abs(coord_diff(m, i, te.q[i], de.q[i])), 1e-12) << where;
   }

@@ -6,8 +6,8 @@
 
 #include <algorithm>
 
-#include "loopdyn/dynamics/closed_chain.hpp"
 #include "loopdyn/assumptions/assumptions.hpp"
+#include "loopdyn/dynamics/closed_chain.hpp"
 #include "loopdyn/study/compare.hpp"
 #include "support/test_support.hpp"
 
@@ -23,9 +23,10 @@ std::string lifting(const std::string& assume, const std::string& rocker = "") {
   std::string y = slurp(source_path("robots/lifting_fourbar.yaml"));
   const std::string old = "  - {frame: 3, name: rocker DC, mass: 14, com: [0.22, -0.01, 0.0],\n"
                           "     inertia_com: {xx: 0.01, yy: 0.24, zz: 0.245, xy: -0.002, xz: 0.0, yz: 0.0}}";
-  const std::string body = rocker.empty() ? "mass: 14, com: [0.22, -0.01, 0.0],\n     inertia_com: {xx: 0.01, yy: 0.24, "
-                                            "zz: 0.245, xy: -0.002, xz: 0.0, yz: 0.0}"
-                                          : rocker;
+  const std::string body = rocker.empty()
+                               ? "mass: 14, com: [0.22, -0.01, 0.0],\n     inertia_com: {xx: 0.01, yy: 0.24, "
+                                 "zz: 0.245, xy: -0.002, xz: 0.0, yz: 0.0}"
+                               : rocker;
   return with(y, old, "  - {frame: 3, name: rocker DC, " + body + ",\n     assume: " + assume + "}");
 }
 
@@ -67,9 +68,10 @@ int column_named(const ParameterMap& pm, const std::string& name) {
 TEST(Assumptions, ThinPlateAndSlenderRodEqualIntegrationOverTheShape) {
   // midpoint rule on an n x n grid (n points on a line): second moments are exact up to the
   // relative -1/n^2 term of the midpoint rule (n = 400: 6e-6), hence 1e-5
-  const Model m = load_model_from_string(no_payload(
-      lifting("{thin_plate: {size: [0.45, 0.08], normal: y, centre: [0.2, 0.03, -0.01]}, slender_rod: {from: [0.05, "
-              "0.0, 0.02], to: [0.4, 0.1, -0.03]}}")),
+  const Model m = load_model_from_string(
+      no_payload(lifting(
+          "{thin_plate: {size: [0.45, 0.08], normal: y, centre: [0.2, 0.03, -0.01]}, slender_rod: {from: [0.05, "
+          "0.0, 0.02], to: [0.4, 0.1, -0.03]}}")),
       "plate.yaml");
   const int n = 400;
   {
@@ -94,7 +96,8 @@ TEST(Assumptions, ThinPlateAndSlenderRodEqualIntegrationOverTheShape) {
 }
 
 TEST(Assumptions, ZeroConstraintsAndMasslessRemoveColumns) {
-  const Model m = load_model_from_string(no_payload(lifting("{symmetric: true, com_on_axis: x, massless_rod: true}")), "z.yaml");
+  const Model m =
+      load_model_from_string(no_payload(lifting("{symmetric: true, com_on_axis: x, massless_rod: true}")), "z.yaml");
   const ParameterSet P = standard_parameters(m);
   const ParameterMap full = parameter_map(m, parse_variant(m, "full"));
   EXPECT_EQ(full.A, Eigen::MatrixXd::Identity(P.values.size(), P.values.size()));
@@ -125,12 +128,14 @@ TEST(Assumptions, BadDeclarationsAndVariantsAreInputErrors) {
   EXPECT_NE(load_error(lifting("{thin_plate: {centre: [0, 0, 0]}}")).find("needs 'size"), std::string::npos);
   EXPECT_NE(load_error(lifting("{massless_rod: false}")).find("write 'true'"), std::string::npos);
   EXPECT_NE(load_error(lifting("{com_on_axis: w}")).find("x, y or z"), std::string::npos);
-  EXPECT_NE(load_error(lifting("{thin_plate: {size: [-1, 1], centre: [0, 0, 0]}}")).find("negative"), std::string::npos);
+  EXPECT_NE(load_error(lifting("{thin_plate: {size: [-1, 1], centre: [0, 0, 0]}}")).find("negative"),
+            std::string::npos);
   const Model m = load_model_from_string(y, "ok.yaml");
   auto err = [&](auto&& f) { return input_error_of(f, "the call"); };
   EXPECT_NE(err([&] { parse_variant(m, "ellipsoids"); }).find("not a variant"), std::string::npos);
   EXPECT_NE(err([&] { parse_variant(m, "massless-rods"); }).find("no body declares"), std::string::npos);
-  const Model both = load_model_from_string(lifting("{thin_plate: {size: [1, 1], centre: [0, 0, 0]}, massless_rod: true}"));
+  const Model both =
+      load_model_from_string(lifting("{thin_plate: {size: [1, 1], centre: [0, 0, 0]}, massless_rod: true}"));
   EXPECT_NE(err([&] { parse_variant(both, "thin-plates+massless-rods"); }).find("both"), std::string::npos);
   Model c = m;
   Assumption on_x;
@@ -157,8 +162,10 @@ CompareOptions quick(int samples = 40) {
 TEST(Compare, ExactAssumptionHasNoModelErrorAndNoiseFreeIdentificationIsExact) {
   // the rocker IS a slender rod from 0 to DC (14 kg, centre of mass at DC/2, J_C = m L^2/12 across)
   const double L = 0.45, I = 14 * L * L / 12;
-  const std::string rocker = fmt::format("mass: 14, com: [{}, 0, 0],\n     inertia_com: {{yy: {:.17g}, zz: {:.17g}}}", L / 2, I, I);
-  const std::string y = no_payload(lifting("{slender_rod: {from: [0, 0, 0], to: [DC, 0, 0]}, massless_rod: true}", rocker));
+  const std::string rocker =
+      fmt::format("mass: 14, com: [{}, 0, 0],\n     inertia_com: {{yy: {:.17g}, zz: {:.17g}}}", L / 2, I, I);
+  const std::string y =
+      no_payload(lifting("{slender_rod: {from: [0, 0, 0], to: [DC, 0, 0]}, massless_rod: true}", rocker));
   const Model m = load_model_from_string(y, "rod.yaml");
   CompareOptions o = quick();
   o.noise = 0;
@@ -185,7 +192,7 @@ TEST(Compare, PalletizerVariantsRanksAgreeAndFullMatchesBaseParams) {
   o.payload_mass = 630;
   const CompareResult r = study::compare_variants(m, o);
   ASSERT_EQ(r.variants.front().name, "full");
-  EXPECT_EQ(r.variants.front().base, 22);  // loopdyn base-params robots/kr700pa.yaml
+  EXPECT_EQ(r.variants.front().base, 22);                                   // loopdyn base-params robots/kr700pa.yaml
   EXPECT_EQ(r.variants.front().ops_add + r.variants.front().ops_mul, 514);  // loopdyn codegen
   for (const auto& v : r.variants) {
     EXPECT_EQ(v.base, v.base_symbolic) << v.name;

@@ -91,7 +91,7 @@ TEST(SvgText, ThreeSignificantDigits) {
   EXPECT_EQ(svg::sig3(1), "1.00");
   EXPECT_EQ(svg::sig3(-2.5), "-2.50");
   EXPECT_EQ(svg::sig3(0.0012345), "0.00123");
-  EXPECT_EQ(svg::sig3(999.6), "1000");      // rounding carries into the next decade
+  EXPECT_EQ(svg::sig3(999.6), "1000");       // rounding carries into the next decade
   EXPECT_EQ(svg::sig3(999999), "1.00e+06");  // ... and out of the plain range
   EXPECT_EQ(svg::sig3(0.000999), "9.99e-04");
   EXPECT_EQ(svg::sig3(123456), "123000");
@@ -384,10 +384,11 @@ TEST(SvgDocument, AxesDrawGridTicksAndLabels) {
             std::string::npos);
   EXPECT_EQ(count(doc, "stroke=\"#dddddd\""), 6u + 3u);  // grid: one line per major tick
   EXPECT_NE(doc.find("<line x1=\"200.0\" y1=\"50.0\" x2=\"200.0\" y2=\"300.0\" stroke=\"#dddddd\""), std::string::npos);
-  EXPECT_NE(doc.find("<line x1=\"100.0\" y1=\"175.0\" x2=\"600.0\" y2=\"175.0\" stroke=\"#dddddd\""), std::string::npos);
+  EXPECT_NE(doc.find("<line x1=\"100.0\" y1=\"175.0\" x2=\"600.0\" y2=\"175.0\" stroke=\"#dddddd\""),
+            std::string::npos);
   const std::vector<std::string> t = texts(doc);
-  const std::vector<std::string> expected = {"0",   "0.5", "1.0", "0",  "2",        "4",
-                                             "6",   "8",   "10",  "time (s)", "torque &lt;N m&gt;"};
+  const std::vector<std::string> expected = {
+      "0", "0.5", "1.0", "0", "2", "4", "6", "8", "10", "time (s)", "torque &lt;N m&gt;"};
   EXPECT_EQ(t, expected);
   // x labels 18 px below the bottom, y labels 8 px left of the axis
   EXPECT_NE(doc.find("<text x=\"600.0\" y=\"318.0\" text-anchor=\"middle\">10</text>"), std::string::npos);
@@ -585,8 +586,8 @@ TEST(SvgBoxPlot, AtMostTwoHundredSamplesBeyondTheWhiskers) {
   // 500 beyond (0..249, 9751..10000), thinned to 200 evenly: index (k 499 + 99) / 199
   ASSERT_EQ(b.beyond.size(), 200u);
   EXPECT_EQ(b.beyond.front(), 0);
-  EXPECT_EQ(b.beyond[1], 3);      // (499 + 99) / 199 = 3
-  EXPECT_EQ(b.beyond[99], 248);   // (49401 + 99) / 199 = 248
+  EXPECT_EQ(b.beyond[1], 3);       // (499 + 99) / 199 = 3
+  EXPECT_EQ(b.beyond[99], 248);    // (49401 + 99) / 199 = 248
   EXPECT_EQ(b.beyond[100], 9752);  // 251 -> the second above
   EXPECT_EQ(b.beyond.back(), 10000);
   for (size_t k = 1; k < b.beyond.size(); ++k) EXPECT_LT(b.beyond[k - 1], b.beyond[k]);
@@ -615,7 +616,7 @@ TEST(SvgBoxPlot, BoxesOnTheAxisAndEmptySlots) {
                       "stroke-width=\"2.5\"/>"),
             std::string::npos);  // the median at 50
   EXPECT_NE(plot.find("<line x1=\"216.6\" y1=\"401.5\" x2=\"216.6\" y2=\"325.0\" stroke=\"#ff0000\""),
-            std::string::npos);  // the lower whisker from 2.5 to q1
+            std::string::npos);             // the lower whisker from 2.5 to q1
   EXPECT_EQ(count(plot, "r=\"1.8\""), 6u);  // 0, 1, 2 and 98, 99, 100 beyond the whiskers
   EXPECT_NE(plot.find("<title>p95 95.0 %</title>"), std::string::npos);
   EXPECT_EQ(count(doc, ">no samples</text>"), 1u);
@@ -639,28 +640,25 @@ TEST(SvgBoxPlot, BoxesOnTheAxisAndEmptySlots) {
 
 TEST(SvgScatter, MarkersJoinedAndLabelledOnce) {
   const Axis x = axis(0, 100, 0, 1), y = axis(0, 10, 0, 1);
-  std::vector<svg::PairedPoint> pts = {{"apart", "#ff0000", 20, 2, 8},
-                                       {"together", "#0000ff", 80, 5, 5.05},
-                                       {"only-open", "#00ff00", 50, kNaN, 3}};
-  const std::string doc = svg::paired_scatter({"cost", "ops", "error", {}}, "filled: median", "open: model <err>", pts,
-                                              x, y)
-                              .str("");
+  std::vector<svg::PairedPoint> pts = {
+      {"apart", "#ff0000", 20, 2, 8}, {"together", "#0000ff", 80, 5, 5.05}, {"only-open", "#00ff00", 50, kNaN, 3}};
+  const std::string doc =
+      svg::paired_scatter({"cost", "ops", "error", {}}, "filled: median", "open: model <err>", pts, x, y).str("");
   EXPECT_EQ(texts(legend(doc)), (std::vector<std::string>{"filled: median", "open: model &lt;err&gt;"}));
   EXPECT_EQ(count(doc, "stroke-dasharray=\"3 3\""), 2u);  // the points with both markers
   EXPECT_EQ(count(doc, "r=\"4.5\" fill=\"#ff0000\""), 1u);
   EXPECT_EQ(count(doc, "fill=\"#ffffff\" stroke=\"#00ff00\""), 1u);
   EXPECT_EQ(count(doc, "r=\"4.5\" fill=\"#00ff00\""), 0u);
-  EXPECT_EQ(count(doc, ">apart</text>"), 2u);      // one label per marker
-  EXPECT_EQ(count(doc, ">together</text>"), 1u);   // markers 1.9 px apart: one label
+  EXPECT_EQ(count(doc, ">apart</text>"), 2u);     // one label per marker
+  EXPECT_EQ(count(doc, ">together</text>"), 1u);  // markers 1.9 px apart: one label
   EXPECT_EQ(count(doc, ">only-open</text>"), 1u);
   // left = 16 + 12 + 0 (no tick labels) + 12 = 40, the plot 680 x 380 from y = 80: "apart" at
   // x = 40 + 0.2 * 680 = 176, its circle at y = 460 - 0.2 * 380 = 384, its square at 156
   EXPECT_NE(doc.find("<line x1=\"176.0\" y1=\"384.0\" x2=\"176.0\" y2=\"156.0\" stroke=\"#ff0000\""),
             std::string::npos);
   EXPECT_NE(doc.find("<circle cx=\"176.0\" cy=\"384.0\" r=\"4.5\" fill=\"#ff0000\"/>"), std::string::npos);
-  EXPECT_NE(
-      doc.find("<rect x=\"170.5\" y=\"150.5\" width=\"11\" height=\"11\" fill=\"#ffffff\" stroke=\"#ff0000\""),
-      std::string::npos);
+  EXPECT_NE(doc.find("<rect x=\"170.5\" y=\"150.5\" width=\"11\" height=\"11\" fill=\"#ffffff\" stroke=\"#ff0000\""),
+            std::string::npos);
   // nothing near: each label at the first candidate place, 9 px right and 4 px below its marker,
   // in the point's colour
   EXPECT_NE(doc.find("<text x=\"185.0\" y=\"388.0\" text-anchor=\"start\" fill=\"#ff0000\">apart</text>"),

@@ -124,10 +124,14 @@ double peak(const std::vector<std::vector<double>>& x, int i) {
 
 TEST(Septic, PeakConstantsOfTheNormalizedProfile) {
   // derivatives of the polynomial by its coefficients (no factored forms)
-  auto d1 = [](double t) { return 140 * std::pow(t, 3) - 420 * std::pow(t, 4) + 420 * std::pow(t, 5) - 140 * std::pow(t, 6); };
+  auto d1 = [](double t) {
+    return 140 * std::pow(t, 3) - 420 * std::pow(t, 4) + 420 * std::pow(t, 5) - 140 * std::pow(t, 6);
+  };
   auto d2 = [](double t) { return 420 * t * t - 1680 * std::pow(t, 3) + 2100 * std::pow(t, 4) - 840 * std::pow(t, 5); };
   auto d3 = [](double t) { return 840 * t - 5040 * t * t + 8400 * std::pow(t, 3) - 4200 * std::pow(t, 4); };
-  auto s = [](double t) { return 35 * std::pow(t, 4) - 84 * std::pow(t, 5) + 70 * std::pow(t, 6) - 20 * std::pow(t, 7); };
+  auto s = [](double t) {
+    return 35 * std::pow(t, 4) - 84 * std::pow(t, 5) + 70 * std::pow(t, 6) - 20 * std::pow(t, 7);
+  };
   EXPECT_NEAR(s(0), 0, 1e-15);
   EXPECT_NEAR(s(1), 1, 1e-15);
   for (double t : {0.0, 1.0}) {
@@ -146,7 +150,7 @@ TEST(Septic, PeakConstantsOfTheNormalizedProfile) {
   EXPECT_NEAR(p1, 2.1875, 1e-9);  // at t = 1/2: 140/64
   EXPECT_NEAR(p2, 7.5132, 1e-4);  // 84/(5 sqrt 5) = 7.51319 at t = 1/2 -+ sqrt(5)/10
   EXPECT_NEAR(p2, 84 / (5 * std::sqrt(5.0)), 1e-8);
-  EXPECT_NEAR(p3, 52.5, 1e-9);    // at t = 1/2
+  EXPECT_NEAR(p3, 52.5, 1e-9);  // at t = 1/2
   // the displacement is monotone: s' >= 0 (no overshoot of the waypoints)
   for (int k = 0; k <= 1000; ++k) EXPECT_GE(d1(k / 1000.0), 0);
 }
@@ -169,7 +173,8 @@ TEST_P(Cycle, ConsistentWithinLimitsDerivativesBoundsPeriodic) {
     EXPECT_LE(peak(tr.qd, i), o.v_max * (1 + 1e-12)) << m.coord_name[i];
     EXPECT_LE(peak(tr.qdd, i), o.a_max * (1 + 1e-12)) << m.coord_name[i];
     double jerk = 0;  // forward differences of qdd = q''' somewhere in between
-    for (size_t k = 0; k + 1 < tr.qdd.size(); ++k) jerk = std::max(jerk, std::abs(tr.qdd[k + 1][i] - tr.qdd[k][i]) / o.dt);
+    for (size_t k = 0; k + 1 < tr.qdd.size(); ++k)
+      jerk = std::max(jerk, std::abs(tr.qdd[k + 1][i] - tr.qdd[k][i]) / o.dt);
     EXPECT_LE(jerk, o.j_max * (1 + 1e-9)) << m.coord_name[i];
     ratio = std::max({ratio, peak(tr.qd, i) / o.v_max, peak(tr.qdd, i) / o.a_max, jerk / o.j_max});
   }
@@ -344,7 +349,8 @@ TEST_P(Fourier, ConsistentWithinRangeDerivativesBoundsPeriodic) {
     const auto [lo, hi] = limits_of(m, i);
     double qmin = 1e9, qmax = -1e9;
     for (const auto& q : tr.q) qmin = std::min(qmin, q[i]), qmax = std::max(qmax, q[i]);
-    const double used = std::max({(qmax - qmin) / (o.range * (hi - lo)), peak(tr.qd, i) / o.v_max, peak(tr.qdd, i) / o.a_max});
+    const double used =
+        std::max({(qmax - qmin) / (o.range * (hi - lo)), peak(tr.qd, i) / o.v_max, peak(tr.qdd, i) / o.a_max});
     EXPECT_GT(used, 0.99) << m.coord_name[i];
     EXPECT_NEAR(0.5 * (qmin + qmax), 0.5 * (lo + hi), 0.01 * (hi - lo)) << "centred";
     // periodic: the last sample (t = period) repeats the first

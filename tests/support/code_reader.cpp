@@ -90,8 +90,7 @@ void exec(const std::vector<Stmt>& body, std::vector<double>& m) {
 std::vector<std::vector<double>> run(const Code& c, const codegen::Program& p,
                                      const std::vector<std::vector<double>>& in) {
   std::vector<double> m(static_cast<size_t>(c.memory), std::numeric_limits<double>::quiet_NaN());
-  for (size_t k = 0; k < p.inputs.size(); ++k)
-    std::copy(in[k].begin(), in[k].end(), m.begin() + c.input_offset[k]);
+  for (size_t k = 0; k < p.inputs.size(); ++k) std::copy(in[k].begin(), in[k].end(), m.begin() + c.input_offset[k]);
   exec(c.body, m);
   std::vector<std::vector<double>> out;
   for (size_t k = 0; k < p.outputs.size(); ++k)

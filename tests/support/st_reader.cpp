@@ -91,17 +91,17 @@ std::string iec_identifier_issue(const std::string& s) {
 const std::set<std::string>& st_keywords() {
   static const std::set<std::string> k = {
       // iec_flex.ll (MatIEC)
-      "EN", "ENO", "TRUE", "FALSE", "TIME", "TIME_OF_DAY", "TOD", "DATE", "DATE_AND_TIME", "DT", "BOOL", "BYTE",
-      "WORD", "DWORD", "LWORD", "SINT", "INT", "DINT", "LINT", "USINT", "UINT", "UDINT", "ULINT", "REAL", "LREAL",
-      "WSTRING", "STRING", "ANY", "ANY_DERIVED", "ANY_ELEMENTARY", "ANY_MAGNITUDE", "ANY_NUM", "ANY_REAL", "ANY_INT",
-      "ANY_BIT", "ANY_STRING", "ANY_DATE", "TYPE", "END_TYPE", "ARRAY", "OF", "STRUCT", "END_STRUCT", "VAR_INPUT",
-      "VAR_OUTPUT", "VAR_IN_OUT", "VAR_EXTERNAL", "VAR_GLOBAL", "END_VAR", "RETAIN", "NON_RETAIN", "R_EDGE", "F_EDGE",
-      "AT", "FUNCTION", "END_FUNCTION", "VAR", "CONSTANT", "FUNCTION_BLOCK", "END_FUNCTION_BLOCK", "VAR_TEMP",
-      "PROGRAM", "END_PROGRAM", "ACTION", "END_ACTION", "TRANSITION", "END_TRANSITION", "FROM", "TO", "INITIAL_STEP",
-      "STEP", "END_STEP", "CONFIGURATION", "END_CONFIGURATION", "TASK", "RESOURCE", "ON", "END_RESOURCE",
-      "VAR_CONFIG", "VAR_ACCESS", "WITH", "READ_WRITE", "READ_ONLY", "AND", "MOD", "OR", "XOR", "NOT", "RETURN", "IF",
-      "THEN", "ELSIF", "ELSE", "END_IF", "CASE", "END_CASE", "FOR", "BY", "DO", "END_FOR", "WHILE", "END_WHILE",
-      "REPEAT", "UNTIL", "END_REPEAT", "EXIT",
+      "EN", "ENO", "TRUE", "FALSE", "TIME", "TIME_OF_DAY", "TOD", "DATE", "DATE_AND_TIME", "DT", "BOOL", "BYTE", "WORD",
+      "DWORD", "LWORD", "SINT", "INT", "DINT", "LINT", "USINT", "UINT", "UDINT", "ULINT", "REAL", "LREAL", "WSTRING",
+      "STRING", "ANY", "ANY_DERIVED", "ANY_ELEMENTARY", "ANY_MAGNITUDE", "ANY_NUM", "ANY_REAL", "ANY_INT", "ANY_BIT",
+      "ANY_STRING", "ANY_DATE", "TYPE", "END_TYPE", "ARRAY", "OF", "STRUCT", "END_STRUCT", "VAR_INPUT", "VAR_OUTPUT",
+      "VAR_IN_OUT", "VAR_EXTERNAL", "VAR_GLOBAL", "END_VAR", "RETAIN", "NON_RETAIN", "R_EDGE", "F_EDGE", "AT",
+      "FUNCTION", "END_FUNCTION", "VAR", "CONSTANT", "FUNCTION_BLOCK", "END_FUNCTION_BLOCK", "VAR_TEMP", "PROGRAM",
+      "END_PROGRAM", "ACTION", "END_ACTION", "TRANSITION", "END_TRANSITION", "FROM", "TO", "INITIAL_STEP", "STEP",
+      "END_STEP", "CONFIGURATION", "END_CONFIGURATION", "TASK", "RESOURCE", "ON", "END_RESOURCE", "VAR_CONFIG",
+      "VAR_ACCESS", "WITH", "READ_WRITE", "READ_ONLY", "AND", "MOD", "OR", "XOR", "NOT", "RETURN", "IF", "THEN",
+      "ELSIF", "ELSE", "END_IF", "CASE", "END_CASE", "FOR", "BY", "DO", "END_FOR", "WHILE", "END_WHILE", "REPEAT",
+      "UNTIL", "END_REPEAT", "EXIT",
       // iec_flex.ll, marked "Keyword in IEC 61131-3 v3"
       "REF", "DREF", "REF_TO", "NULL",
       // 3rd edition keywords not in MatIEC (from the standard's keyword table)
@@ -114,12 +114,11 @@ const std::set<std::string>& st_keywords() {
 /// standard_function_names.c (MatIEC), the non-conversion part: a variable of that name would
 /// shadow a standard function.
 const std::set<std::string>& st_standard_functions() {
-  static const std::set<std::string> k = {"ABS",  "SQRT", "LN",    "LOG",   "EXP",    "SIN",    "COS",    "TAN",
-                                          "ASIN", "ACOS", "ATAN",  "ADD",   "MUL",    "SUB",    "DIV",    "EXPT",
-                                          "MOVE", "SHL",  "SHR",   "ROR",   "ROL",    "SEL",    "MAX",    "MIN",
-                                          "LIMIT", "MUX", "GT",    "GE",    "EQ",     "LT",     "LE",     "NE",
-                                          "LEN",  "LEFT", "RIGHT", "MID",   "CONCAT", "INSERT", "DELETE", "REPLACE",
-                                          "FIND", "TRUNC"};
+  static const std::set<std::string> k = {
+      "ABS",  "SQRT",  "LN",    "LOG",    "EXP",    "SIN",    "COS",     "TAN",  "ASIN", "ACOS", "ATAN",
+      "ADD",  "MUL",   "SUB",   "DIV",    "EXPT",   "MOVE",   "SHL",     "SHR",  "ROR",  "ROL",  "SEL",
+      "MAX",  "MIN",   "LIMIT", "MUX",    "GT",     "GE",     "EQ",      "LT",   "LE",   "NE",   "LEN",
+      "LEFT", "RIGHT", "MID",   "CONCAT", "INSERT", "DELETE", "REPLACE", "FIND", "TRUNC"};
   return k;
 }
 
@@ -274,7 +273,7 @@ class StReader {
   static bool sym(const Token& t, const char* s) { return t.kind == Tk::Sym && t.text == s; }
   static bool keyword(const Token& t) { return t.kind == Tk::Ident && st_keywords().count(upper(t.text)) > 0; }
   static bool var_section(const Token& t) {
-    static const std::set<std::string> k = {"VAR",        "VAR_INPUT",  "VAR_OUTPUT", "VAR_IN_OUT", "VAR_TEMP",
+    static const std::set<std::string> k = {"VAR",        "VAR_INPUT",    "VAR_OUTPUT", "VAR_IN_OUT", "VAR_TEMP",
                                             "VAR_GLOBAL", "VAR_EXTERNAL", "VAR_ACCESS", "VAR_CONFIG"};
     return t.kind == Tk::Ident && k.count(upper(t.text)) > 0;
   }
@@ -312,7 +311,8 @@ class StReader {
       Var::Kind kind = Var::Temp;
       if (section == "VAR_INPUT") kind = Var::Input;
       else if (section == "VAR_OUTPUT") kind = Var::Output;
-      else if (section != "VAR_TEMP") pr_.add(line, fmt::format("{} section not expected in the generated block", section));
+      else if (section != "VAR_TEMP")
+        pr_.add(line, fmt::format("{} section not expected in the generated block", section));
       order.push_back(section);
       if (kw(tok(), "END_VAR")) pr_.add(line, section + " END_VAR without declarations");
       declarations(kind);
@@ -395,7 +395,8 @@ class StReader {
     }
     if (st_standard_functions().count(upper(t.text)))
       pr_.add(t.line, fmt::format("'{}' shadows a standard function", t.text));
-    if (kind != Var::Temp && dims.empty()) pr_.add(t.line, fmt::format("interface variable '{}' is not an array", t.text));
+    if (kind != Var::Temp && dims.empty())
+      pr_.add(t.line, fmt::format("interface variable '{}' is not an array", t.text));
     if (kind == Var::Temp && !dims.empty()) pr_.add(t.line, fmt::format("temporary '{}' is not a scalar", t.text));
     Var v;
     v.kind = kind;
@@ -457,7 +458,8 @@ class StReader {
     s.line = line;
     const Token name = toks_[pos_++];
     const Var* v = lookup(name);
-    if (v && v->kind == Var::Input) pr_.add(line, fmt::format("input '{}' is assigned (inputs are read-only)", name.text));
+    if (v && v->kind == Var::Input)
+      pr_.add(line, fmt::format("input '{}' is assigned (inputs are read-only)", name.text));
     const int slot = v ? indices(*v, line) : (skip_indices(), -1);
     expect_sym(":=");
     s.rhs = expression(assigned);
@@ -648,7 +650,8 @@ class StReader {
     ++pos_;
     if (tok().kind == Tk::Real || tok().kind == Tk::Int) {
       if (tok().kind == Tk::Int)
-        pr_.add(line, fmt::format("integer literal {} outside an array index (a real literal needs a '.')", tok().text));
+        pr_.add(line,
+                fmt::format("integer literal {} outside an array index (a real literal needs a '.')", tok().text));
       const double v = toks_[pos_++].real;
       return num(minus ? -v : v);
     }
@@ -732,7 +735,6 @@ class StReader {
     return e;
   }
 };
-
 
 }  // namespace
 

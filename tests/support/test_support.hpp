@@ -70,7 +70,8 @@ inline std::vector<std::string> robot_files(bool with_fixtures = true) {
     const fs::path dir = fs::path(LOOPDYN_SOURCE_DIR) / rel;
     if (fs::is_directory(dir))
       for (const auto& e : fs::directory_iterator(dir))
-        if (e.is_regular_file() && e.path().extension() == ".yaml") v.push_back(rel + "/" + e.path().filename().string());
+        if (e.is_regular_file() && e.path().extension() == ".yaml")
+          v.push_back(rel + "/" + e.path().filename().string());
     for (const std::string& f : expected_robot_files())
       if (f.rfind(rel + "/", 0) == 0 && std::find(v.begin(), v.end(), f) == v.end()) v.push_back(f);
     std::sort(v.begin(), v.end());

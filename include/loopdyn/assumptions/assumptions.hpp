@@ -35,9 +35,9 @@ const char* assumption_variant(Assumption::Kind k);
 
 /// Which assumption applies to which body (index into model.bodies).
 struct ModelVariant {
-  std::string name;                                  ///< "full", "thin-plates+massless-rods", ...
-  std::vector<std::vector<Assumption>> per_body;     ///< applied assumptions, one list per body
-  std::string description;                           ///< e.g. "thin plate: bodies 6, 8"
+  std::string name;                               ///< "full", "thin-plates+massless-rods", ...
+  std::vector<std::vector<Assumption>> per_body;  ///< applied assumptions, one list per body
+  std::string description;                        ///< e.g. "thin plate: bodies 6, 8"
 };
 
 /// "full", or variant names joined by '+'. Each kind applies to every body that declares it.

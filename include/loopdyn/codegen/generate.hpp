@@ -57,12 +57,12 @@ struct Variant {
 struct GeneratedCode {
   /// feedforward, regressor, mass, coriolis, gravity, passive, base_parameters (in this order).
   std::vector<Program> programs;
-  std::vector<LoopMethod> loops;  ///< the formulation of the feedforward
+  std::vector<LoopMethod> loops;                       ///< the formulation of the feedforward
   std::vector<std::vector<LoopMethod>> program_loops;  ///< the formulation of each program
-  std::vector<Variant> variants;  ///< uniform formulations (those available) and the one used
-  BaseParameterSet base;          ///< the base parameters (xb order = base.parameters)
-  std::vector<double> base_values;  ///< xb with the file's inertial data
-  int combinations = 0;           ///< formulations traced to choose the cheapest feedforward
+  std::vector<Variant> variants;                       ///< uniform formulations (those available) and the one used
+  BaseParameterSet base;                               ///< the base parameters (xb order = base.parameters)
+  std::vector<double> base_values;                     ///< xb with the file's inertial data
+  int combinations = 0;                                ///< formulations traced to choose the cheapest feedforward
 
   const Program& program(const std::string& function) const;
 };
@@ -74,7 +74,7 @@ GeneratedCode generate_code(const Model& model, const CodegenOptions& options = 
 /// The feedforward tau = Y(q, qd, qdd) A theta for a linear parametrization X = A theta of the
 /// standard parameters (a simplified model, model/assumptions.hpp; inputs q, qd, qdd, theta),
 /// in the cheapest loop formulation unless options.loops fixes one. `theta` gives the trace values.
-Program generate_linear_feedforward(const Model& model, const Eigen::MatrixXd& A,
-                                    const std::vector<double>& theta, const CodegenOptions& options = {});
+Program generate_linear_feedforward(const Model& model, const Eigen::MatrixXd& A, const std::vector<double>& theta,
+                                    const CodegenOptions& options = {});
 
 }  // namespace loopdyn::codegen

@@ -35,9 +35,9 @@ struct ArraySpec {
 };
 
 struct Program {
-  std::string function;  ///< e.g. "feedforward" (the generated name is <id>_<function>)
-  std::string doc;       ///< what it computes, one paragraph
-  std::vector<ArraySpec> inputs;   ///< the graph's input arrays, in order
+  std::string function;           ///< e.g. "feedforward" (the generated name is <id>_<function>)
+  std::string doc;                ///< what it computes, one paragraph
+  std::vector<ArraySpec> inputs;  ///< the graph's input arrays, in order
   std::vector<ArraySpec> outputs;
   std::vector<std::vector<int>> output_nodes;  ///< per output, size() node ids (row-major)
   std::shared_ptr<const Graph> graph;
@@ -50,9 +50,9 @@ OpCount count_ops(const Program& p);
 std::vector<std::vector<double>> evaluate(const Program& p, const std::vector<std::vector<double>>& inputs);
 
 struct EmitOptions {
-  std::string id;        ///< prefix of the generated names (a C and IEC identifier)
-  bool real32 = false;   ///< float / REAL instead of double / LREAL
-  std::string banner;    ///< comment lines at the top (model, version, base-parameter order)
+  std::string id;       ///< prefix of the generated names (a C and IEC identifier)
+  bool real32 = false;  ///< float / REAL instead of double / LREAL
+  std::string banner;   ///< comment lines at the top (model, version, base-parameter order)
 };
 
 /// The first line of every generated file (also how loopdyn recognises its own files).

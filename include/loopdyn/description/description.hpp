@@ -22,7 +22,7 @@ struct Description {
   std::vector<ConstantSymbol> constant_symbols;  ///< one per constant
 
   struct FrameSpec {
-    Frame frame;  ///< id, pred, type, active, var, parameters, closes (coord and poses unset)
+    Frame frame;                   ///< id, pred, type, active, var, parameters, closes (coord and poses unset)
     FrameExpressions expressions;  ///< the parameters as written
     SourceLoc pred_loc, closes_loc, active_loc, var_loc;
   };

@@ -16,8 +16,8 @@
 
 #include <Eigen/Dense>
 
-#include "loopdyn/model/model.hpp"
 #include "loopdyn/kinematics/solve_point.hpp"
+#include "loopdyn/model/model.hpp"
 #include "loopdyn/model/parameters.hpp"
 
 namespace loopdyn {

@@ -78,8 +78,8 @@ Vec3<S> inertia_times(const P* X, const Vec3<S>& v) {  // J v, J from XX XY XZ Y
 /// Joint forces of the open tree, tau_o (one per coordinate), by RNEA. `X` holds 10 parameters
 /// per entry of model.bodies, in that order.
 template <class S, class P>
-std::vector<S> tree_rnea(const Model& model, const std::vector<P>& X, const CoordState<S>& st,
-                         const std::vector<S>& qd, const std::vector<S>& qdd, const Vec3<double>& gravity) {
+std::vector<S> tree_rnea(const Model& model, const std::vector<P>& X, const CoordState<S>& st, const std::vector<S>& qd,
+                         const std::vector<S>& qdd, const Vec3<double>& gravity) {
   check_size("tree_rnea", "X", X.size(), 10 * model.bodies.size(), "body parameters (10 per body)");
   const auto mo = tree_motion(model, st, qd, qdd, gravity);
   const size_t nf = model.frames.size();
@@ -123,7 +123,8 @@ std::vector<std::vector<S>> tree_regressor(const Model& model, const CoordState<
       e[static_cast<size_t>(col)] = 1.0;
       const Vec3<S> MS{S(e[6]), S(e[7]), S(e[8])};
       Vec3<S> f = S(e[9]) * m.vd + cross(m.wd, MS) + cross(m.w, cross(m.w, MS));
-      Vec3<S> n = detail::inertia_times(e.data(), m.wd) + cross(m.w, detail::inertia_times(e.data(), m.w)) + cross(MS, m.vd);
+      Vec3<S> n =
+          detail::inertia_times(e.data(), m.wd) + cross(m.w, detail::inertia_times(e.data(), m.w)) + cross(MS, m.vd);
       // walk to the root, projecting on each joint axis
       for (int j = k; j > 0; j = model.frames[j].pred) {
         const Frame& fr = model.frames[j];

@@ -79,7 +79,9 @@ void z_angle(const Mat3<S>& M, S& c, S& s) {
 
 inline double disc_value(double x) { return x; }
 template <class T>
-double disc_value(const Jet2<T>& x) { return disc_value(x.v); }
+double disc_value(const Jet2<T>& x) {
+  return disc_value(x.v);
+}
 
 /// A discriminant that is negative by rounding only (|disc| <= 1e-14 scale, a singular pose)
 /// is set to zero; a clearly negative one means the loop cannot close.
@@ -87,7 +89,9 @@ inline void clamp_rounding(double& disc, double scale) {
   if (disc < 0 && disc >= -1e-14 * scale) disc = 0;
 }
 template <class T>
-void clamp_rounding(Jet2<T>& disc, double scale) { clamp_rounding(disc.v, scale); }
+void clamp_rounding(Jet2<T>& disc, double scale) {
+  clamp_rounding(disc.v, scale);
+}
 
 [[noreturn]] void throw_no_intersection(const Loop& loop, const char* what, double disc);
 
@@ -130,7 +134,11 @@ void solve_triangle(const Model& model, const Loop& loop, const ExplicitPlan& P,
 
   // Rotations of the unknown joints (identity for a prismatic one), (cos, sin) of revolute ones.
   S c[3], s[3], t[3];  // t: prismatic displacement
-  for (int i = 0; i < 3; ++i) { c[i] = S(1); s[i] = S(0); t[i] = S(0); }
+  for (int i = 0; i < 3; ++i) {
+    c[i] = S(1);
+    s[i] = S(0);
+    t[i] = S(0);
+  }
 
   const Vec3<S> a1 = A1.p;
   const Vec3<S> w = A2inv.p;  // F2 origin in F3
@@ -311,8 +319,8 @@ CoordState<S> solve_explicit(const Model& model, const std::vector<S>& q1, Expli
 /// solution is evaluated on second-order jets, so qd2 and qdd2 are the exact time derivatives
 /// of the explicit formulas (independent of the implicit B = -J2^-1 J1).
 struct ExplicitSolution {
-  std::vector<double> q;         ///< all coordinates (passive angles by atan2 of the TE values)
-  std::vector<double> qd, qdd;   ///< all coordinates (empty when the rates were not given)
+  std::vector<double> q;        ///< all coordinates (passive angles by atan2 of the TE values)
+  std::vector<double> qd, qdd;  ///< all coordinates (empty when the rates were not given)
 };
 
 /// Positions only: q1 (n1 entries); `hint` (all n coordinates, empty: the reference) selects the

@@ -19,8 +19,8 @@
 
 #include <Eigen/Dense>
 
-#include "loopdyn/math/span.hpp"
 #include "loopdyn/kinematics/forward_kinematics.hpp"
+#include "loopdyn/math/span.hpp"
 
 namespace loopdyn {
 
@@ -43,8 +43,12 @@ void loop_residual(const Loop& loop, const std::vector<Pose<S>>& T0, S* h) {
     h[1] = dot(e2, dp);
     h[2] = atan2(dot(m, w), (Re(0, 0) + Re(1, 1) + Re(2, 2) - S(1)) / S(2));
   } else {
-    h[0] = dp.x; h[1] = dp.y; h[2] = dp.z;
-    h[3] = w.x; h[4] = w.y; h[5] = w.z;
+    h[0] = dp.x;
+    h[1] = dp.y;
+    h[2] = dp.z;
+    h[3] = w.x;
+    h[4] = w.y;
+    h[5] = w.z;
   }
 }
 
@@ -79,9 +83,9 @@ std::string most_singular_loop(const Model& model, std::span<const double> q);
 
 /// Passive rates from the implicit form at a closed configuration q.
 struct ImplicitRates {
-  Eigen::MatrixXd J1, J2, B;    ///< B = -J2^-1 J1 (least squares when equations are redundant)
-  Eigen::VectorXd qd2, qdd2;    ///< filled when qd1 (and qdd1) are given
-  Eigen::VectorXd bias;         ///< Bdot qd1 = -J2^-1 Jdot qd
+  Eigen::MatrixXd J1, J2, B;  ///< B = -J2^-1 J1 (least squares when equations are redundant)
+  Eigen::VectorXd qd2, qdd2;  ///< filled when qd1 (and qdd1) are given
+  Eigen::VectorXd bias;       ///< Bdot qd1 = -J2^-1 Jdot qd
 };
 
 /// At the closed configuration q (n entries); qd1 and qdd1 (n1 entries each) may be empty: then

@@ -25,9 +25,9 @@ KinematicsMethod default_method(const Model& model, const ExplicitOptions& optio
 
 /// The solution at one point: all coordinates.
 struct PointSolution {
-  std::vector<double> q;         ///< all n coordinates
-  std::vector<double> qd, qdd;   ///< all n coordinates, or empty when qd1 (qdd1) was not given
-  double residual = 0;           ///< max |h| of the loop-closure equations at q (0 without loops)
+  std::vector<double> q;        ///< all n coordinates
+  std::vector<double> qd, qdd;  ///< all n coordinates, or empty when qd1 (qdd1) was not given
+  double residual = 0;          ///< max |h| of the loop-closure equations at q (0 without loops)
 };
 
 /// Solves the loops at q1 (n1 entries) by `method`; qd1 and qdd1 (n1 entries each) may be empty

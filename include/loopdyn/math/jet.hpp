@@ -23,10 +23,26 @@ struct Jet2 {
   Jet2(T value) : v(value), d1(0), d2(0) {}  // NOLINT: implicit promotion of constants
   Jet2(T value, T first, T second) : v(value), d1(first), d2(second) {}
 
-  Jet2& operator+=(const Jet2& o) { v += o.v; d1 += o.d1; d2 += o.d2; return *this; }
-  Jet2& operator-=(const Jet2& o) { v -= o.v; d1 -= o.d1; d2 -= o.d2; return *this; }
-  Jet2& operator*=(const Jet2& o) { *this = *this * o; return *this; }
-  Jet2& operator/=(const Jet2& o) { *this = *this / o; return *this; }
+  Jet2& operator+=(const Jet2& o) {
+    v += o.v;
+    d1 += o.d1;
+    d2 += o.d2;
+    return *this;
+  }
+  Jet2& operator-=(const Jet2& o) {
+    v -= o.v;
+    d1 -= o.d1;
+    d2 -= o.d2;
+    return *this;
+  }
+  Jet2& operator*=(const Jet2& o) {
+    *this = *this * o;
+    return *this;
+  }
+  Jet2& operator/=(const Jet2& o) {
+    *this = *this / o;
+    return *this;
+  }
 
   friend Jet2 operator+(Jet2 a, const Jet2& b) { return a += b; }
   friend Jet2 operator-(Jet2 a, const Jet2& b) { return a -= b; }
@@ -79,6 +95,8 @@ Jet2<T> atan2(const Jet2<T>& y, const Jet2<T>& x) {
 /// Value of a scalar, for double and jets alike (used by diagnostics only).
 inline double value_of(double x) { return x; }
 template <class T>
-double value_of(const Jet2<T>& x) { return value_of(x.v); }
+double value_of(const Jet2<T>& x) {
+  return value_of(x.v);
+}
 
 }  // namespace loopdyn

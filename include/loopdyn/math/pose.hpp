@@ -23,7 +23,9 @@ struct Vec3 {
 };
 
 template <class S>
-S dot(const Vec3<S>& a, const Vec3<S>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+S dot(const Vec3<S>& a, const Vec3<S>& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
 template <class S>
 Vec3<S> cross(const Vec3<S>& a, const Vec3<S>& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
@@ -63,16 +65,20 @@ struct Mat3 {
 template <class S>
 Mat3<S> rot_z(const S& c, const S& s) {
   Mat3<S> r = Mat3<S>::identity();
-  r.m[0][0] = c; r.m[0][1] = -s;
-  r.m[1][0] = s; r.m[1][1] = c;
+  r.m[0][0] = c;
+  r.m[0][1] = -s;
+  r.m[1][0] = s;
+  r.m[1][1] = c;
   return r;
 }
 /// Rotation about x by the angle with cosine c and sine s.
 template <class S>
 Mat3<S> rot_x(const S& c, const S& s) {
   Mat3<S> r = Mat3<S>::identity();
-  r.m[1][1] = c; r.m[1][2] = -s;
-  r.m[2][1] = s; r.m[2][2] = c;
+  r.m[1][1] = c;
+  r.m[1][2] = -s;
+  r.m[2][1] = s;
+  r.m[2][2] = c;
   return r;
 }
 

@@ -52,8 +52,8 @@ struct Frame {
   bool active = false;
   std::string var;  ///< coordinate name (empty for fixed frames)
   Param offset, beta, b, alpha, a, theta, d;
-  int closes = -1;  ///< for a virtual frame: the id of the frame it must coincide with
-  int coord = -1;   ///< index into q = [q1; q2], -1 for fixed frames
+  int closes = -1;         ///< for a virtual frame: the id of the frame it must coincide with
+  int coord = -1;          ///< index into q = [q1; q2], -1 for fixed frames
   Pose<double> pre, post;  ///< T(pred->j) = pre * Motion(q) * post
   SourceLoc loc;
 };
@@ -119,14 +119,14 @@ struct Vertex {
 struct ExplicitPlan {
   enum class Kind { None, CircleCircle, CircleLine, Parallelogram };
   Kind kind = Kind::None;
-  std::string reason;           ///< why there is no explicit form (Kind::None)
-  std::string warning;          ///< e.g. a reference (nearly) at a singular pose of the intersection
-  std::array<int, 3> elem{};    ///< cycle indices of the three unknown joints U1, U2, U3
-  int prismatic = -1;           ///< which of U1..U3 is prismatic (CircleLine), else -1
-  int rotation = 1;             ///< which of U1..U3 follows from the rotation closure
-  int branch = 1;               ///< sign of the intersection chosen at the reference
+  std::string reason;               ///< why there is no explicit form (Kind::None)
+  std::string warning;              ///< e.g. a reference (nearly) at a singular pose of the intersection
+  std::array<int, 3> elem{};        ///< cycle indices of the three unknown joints U1, U2, U3
+  int prismatic = -1;               ///< which of U1..U3 is prismatic (CircleLine), else -1
+  int rotation = 1;                 ///< which of U1..U3 follows from the rotation closure
+  int branch = 1;                   ///< sign of the intersection chosen at the reference
   Vec3<double> normal_f1{0, 0, 1};  ///< loop normal in the frame F1 before U1
-  double branch_margin = 0;     ///< distance between the two intersection points at the reference
+  double branch_margin = 0;         ///< distance between the two intersection points at the reference
   // Parallelogram identities: q_u = c_u + sum_k S(u,k) q_k, S integer.
   std::vector<int> unknown_coords, known_coords;
   std::vector<std::vector<int>> S;
@@ -135,23 +135,23 @@ struct ExplicitPlan {
 
 struct Loop {
   int index = 0;
-  int closing = 0;   ///< the virtual frame with `closes:`
-  int target = 0;    ///< the frame it must coincide with
-  int ancestor = 0;  ///< nearest common predecessor of both
+  int closing = 0;                  ///< the virtual frame with `closes:`
+  int target = 0;                   ///< the frame it must coincide with
+  int ancestor = 0;                 ///< nearest common predecessor of both
   std::vector<int> path_a, path_b;  ///< frames from the ancestor (exclusive) to closing / target
   std::vector<CycleElement> cycle;  ///< T_anc->closing * (T_anc->target)^-1 = I when closed
   std::vector<int> joint_frames;    ///< moving joints of the loop in cycle order
   bool planar = false;
-  int n_eq = 6;                     ///< 3 (planar: h_tx, h_ty, h_r) or 6 (spatial)
-  Vec3<double> normal, e1, e2;      ///< plane normal and in-plane basis, ancestor frame
+  int n_eq = 6;                 ///< 3 (planar: h_tx, h_ty, h_r) or 6 (spatial)
+  Vec3<double> normal, e1, e2;  ///< plane normal and in-plane basis, ancestor frame
   LoopClass cls = LoopClass::General;
-  std::vector<Vertex> vertices;     ///< planar revolute loops: distinct pivots in cycle order
-  std::vector<double> sides;        ///< |V1V2|, |V2V3|, ... (four-bars)
+  std::vector<Vertex> vertices;       ///< planar revolute loops: distinct pivots in cycle order
+  std::vector<double> sides;          ///< |V1V2|, |V2V3|, ... (four-bars)
   double parallelogram_mismatch = 0;  ///< max | |opposite side| difference | (parallelograms)
   GrashofClass grashof = GrashofClass::NotApplicable;
   std::string grashof_detail;
   std::vector<int> solves;  ///< passive coordinates this loop determines (explicit order)
-  ExplicitPlan plan;         ///< the explicit plan (a parallelogram's identities where it has them)
+  ExplicitPlan plan;        ///< the explicit plan (a parallelogram's identities where it has them)
   /// A parallelogram solved by its identities (plan.kind == Parallelogram) can also be solved by
   /// circle intersection like any four-bar: that plan, computed once with the model (Kind::None
   /// with a reason when the intersection does not reproduce the reference). Unused otherwise.
@@ -166,12 +166,12 @@ struct Model {
   std::vector<Constant> constants;
   std::vector<Frame> frames;  ///< frames[j] has id j; frames[0] is the base
   std::vector<Body> bodies;
-  std::vector<Drive> drives;        ///< in active-coordinate order
+  std::vector<Drive> drives;  ///< in active-coordinate order
   std::optional<Payload> payload;
   std::vector<int> coord_frame;         ///< coordinate index -> frame id
   std::vector<std::string> coord_name;  ///< coordinate index -> name
   int n_active = 0, n_passive = 0;
-  std::vector<double> q_ref;  ///< consistent reference, all coordinates (refined by Newton)
+  std::vector<double> q_ref;        ///< consistent reference, all coordinates (refined by Newton)
   std::vector<double> q_ref_given;  ///< passive values as written in the file
   std::vector<std::optional<std::array<double, 2>>> limits;  ///< per active coordinate
   std::vector<Loop> loops;

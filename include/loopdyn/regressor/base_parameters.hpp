@@ -31,22 +31,22 @@ enum class GravityCase {
 
 struct NumericBaseOptions {
   GravityCase gravity = GravityCase::File;
-  int samples = 0;          ///< random states; 0: enough for 5 rows per parameter
-  std::uint64_t seed = 1;   ///< sampling seed (the result must not depend on it)
+  int samples = 0;                   ///< random states; 0: enough for 5 rows per parameter
+  std::uint64_t seed = 1;            ///< sampling seed (the result must not depend on it)
   ExplicitOptions explicit_options;  ///< the parallelogram plans of the explicit solution (TE)
 };
 
 struct NumericBase {
-  int standard = 0;                  ///< number of standard parameters p
-  int rank = 0;                      ///< numeric rank r = number of base parameters
+  int standard = 0;                     ///< number of standard parameters p
+  int rank = 0;                         ///< numeric rank r = number of base parameters
   std::vector<double> singular_values;  ///< of the column-scaled stacked regressor, descending
-  double gap = 0;                    ///< sigma_r / sigma_{r+1} (infinity when r = p)
-  bool clear = true;                 ///< gap >= 1e6 and sigma_r / sigma_1 >= 1e-8
-  std::vector<int> base;             ///< indices of the base columns (order of X_b)
-  std::vector<int> dependent;        ///< the other nonzero columns
-  std::vector<int> zero;             ///< columns that are identically zero (no effect)
-  Eigen::MatrixXd K;                 ///< r x |dependent|: X_b = X(base) + K X(dependent)
-  double fit_residual = 0;           ///< max |W_1 K - W_2| relative to the column norms
+  double gap = 0;                       ///< sigma_r / sigma_{r+1} (infinity when r = p)
+  bool clear = true;                    ///< gap >= 1e6 and sigma_r / sigma_1 >= 1e-8
+  std::vector<int> base;                ///< indices of the base columns (order of X_b)
+  std::vector<int> dependent;           ///< the other nonzero columns
+  std::vector<int> zero;                ///< columns that are identically zero (no effect)
+  Eigen::MatrixXd K;                    ///< r x |dependent|: X_b = X(base) + K X(dependent)
+  double fit_residual = 0;              ///< max |W_1 K - W_2| relative to the column norms
   std::vector<std::string> warnings;
   int samples = 0;
 };

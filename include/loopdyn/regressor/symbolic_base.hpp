@@ -26,24 +26,24 @@
 namespace loopdyn {
 
 struct BaseParameter {
-  std::string name;        ///< e.g. "ZZR1" (R: regrouped), "MX2"
-  GiNaC::ex expression;    ///< in the standard parameters XX1 ... and the geometric constants
-  double value = 0;        ///< with the file's inertial data
-  int position = 0;        ///< the standard parameter (regressor column) it stands at
-  bool numeric = false;    ///< carries numeric (loop) coefficients
+  std::string name;      ///< e.g. "ZZR1" (R: regrouped), "MX2"
+  GiNaC::ex expression;  ///< in the standard parameters XX1 ... and the geometric constants
+  double value = 0;      ///< with the file's inertial data
+  int position = 0;      ///< the standard parameter (regressor column) it stands at
+  bool numeric = false;  ///< carries numeric (loop) coefficients
 };
 
 struct BaseParameterSet {
-  int standard = 0;          ///< p
-  int after_tree_rules = 0;  ///< parameters left by the symbolic tree rules (nonzero expression)
-  int loop_rule_eliminations = 0;  ///< parameters removed by the closed-loop (cut-joint) rules
-  int after_elimination = 0; ///< ... and with a nonzero regressor column
-  int base = 0;              ///< final count (= numeric rank when the methods agree)
-  NumericBase numeric;       ///< the independent numeric result (Gautier)
+  int standard = 0;                       ///< p
+  int after_tree_rules = 0;               ///< parameters left by the symbolic tree rules (nonzero expression)
+  int loop_rule_eliminations = 0;         ///< parameters removed by the closed-loop (cut-joint) rules
+  int after_elimination = 0;              ///< ... and with a nonzero regressor column
+  int base = 0;                           ///< final count (= numeric rank when the methods agree)
+  NumericBase numeric;                    ///< the independent numeric result (Gautier)
   std::vector<BaseParameter> parameters;  ///< the order of X_b everywhere (codegen, identification)
   std::vector<GiNaC::symbol> symbols;     ///< the standard parameters' symbols used in the expressions
-  bool agree = false;        ///< symbolic count == numeric rank and both reproduce Y X
-  double torque_check = 0;   ///< max relative |Y_b X_b - Y X| at fresh random states and parameters
+  bool agree = false;                     ///< symbolic count == numeric rank and both reproduce Y X
+  double torque_check = 0;                ///< max relative |Y_b X_b - Y X| at fresh random states and parameters
   std::vector<std::string> notes;
 };
 

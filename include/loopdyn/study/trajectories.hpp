@@ -20,12 +20,12 @@ struct Trajectory {
 };
 
 struct PalletizingOptions {
-  double dt = 0.01;           ///< sample period (s)
-  double turn = 150.0;        ///< rotation of the first (column) axis between pick and place (degrees)
-  double v_max = 1.5;         ///< joint speed limit (rad/s or m/s) used to time the segments
-  double a_max = 4.0;         ///< joint acceleration limit (rad/s^2 or m/s^2)
-  double j_max = 30.0;        ///< joint jerk limit (rad/s^3 or m/s^3)
-  double dwell = 0.3;         ///< rest at pick and at place (s)
+  double dt = 0.01;     ///< sample period (s)
+  double turn = 150.0;  ///< rotation of the first (column) axis between pick and place (degrees)
+  double v_max = 1.5;   ///< joint speed limit (rad/s or m/s) used to time the segments
+  double a_max = 4.0;   ///< joint acceleration limit (rad/s^2 or m/s^2)
+  double j_max = 30.0;  ///< joint jerk limit (rad/s^3 or m/s^3)
+  double dwell = 0.3;   ///< rest at pick and at place (s)
 };
 
 /// A palletizing cycle within the active limits: pick (low) -> lift -> turn the column by
@@ -58,12 +58,12 @@ struct PalletizingOptions {
 Trajectory palletizing_cycle(const Model& m, const PalletizingOptions& o = {});
 
 struct FourierOptions {
-  double dt = 0.01;        ///< sample period (s)
-  double period = 10.0;    ///< fundamental period = duration (s)
-  int harmonics = 5;       ///< number of harmonics per coordinate
-  double range = 0.8;      ///< fraction of each coordinate's limit range the motion may use
-  double v_max = 1.5;      ///< scaled down so that no speed exceeds this (rad/s or m/s)
-  double a_max = 6.0;      ///< ... and no acceleration this
+  double dt = 0.01;      ///< sample period (s)
+  double period = 10.0;  ///< fundamental period = duration (s)
+  int harmonics = 5;     ///< number of harmonics per coordinate
+  double range = 0.8;    ///< fraction of each coordinate's limit range the motion may use
+  double v_max = 1.5;    ///< scaled down so that no speed exceeds this (rad/s or m/s)
+  double a_max = 6.0;    ///< ... and no acceleration this
 };
 
 /// An exciting trajectory: per active coordinate a finite Fourier series (Swevers et al. 1997)
