@@ -190,6 +190,7 @@ NumericBase numeric_base_parameters(const Model& model, const NumericBaseOptions
 }
 
 Eigen::VectorXd base_values(const NumericBase& b, const Eigen::VectorXd& X) {
+  check_size("base_values", "X", static_cast<size_t>(X.size()), static_cast<size_t>(b.standard), "standard parameters");
   Eigen::VectorXd x1(static_cast<Eigen::Index>(b.base.size())), x2(static_cast<Eigen::Index>(b.dependent.size()));
   for (size_t i = 0; i < b.base.size(); ++i) x1[static_cast<Eigen::Index>(i)] = X[b.base[i]];
   for (size_t i = 0; i < b.dependent.size(); ++i) x2[static_cast<Eigen::Index>(i)] = X[b.dependent[i]];
@@ -197,6 +198,8 @@ Eigen::VectorXd base_values(const NumericBase& b, const Eigen::VectorXd& X) {
 }
 
 Eigen::MatrixXd base_regressor(const NumericBase& b, const Eigen::MatrixXd& Y) {
+  check_size("base_regressor", "Y (columns)", static_cast<size_t>(Y.cols()), static_cast<size_t>(b.standard),
+             "standard parameters");
   Eigen::MatrixXd Yb(Y.rows(), static_cast<Eigen::Index>(b.base.size()));
   for (size_t i = 0; i < b.base.size(); ++i) Yb.col(static_cast<Eigen::Index>(i)) = Y.col(b.base[i]);
   return Yb;

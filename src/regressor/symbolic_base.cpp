@@ -727,6 +727,7 @@ std::string expression_text(const BaseParameterSet& b, const BaseParameter& p) {
 }
 
 Eigen::VectorXd base_values(const Model& model, const BaseParameterSet& b, const Eigen::VectorXd& X) {
+  check_size("base_values", "X", static_cast<size_t>(X.size()), b.symbols.size(), "standard parameters");
   GiNaC::lst subs = geometry_values(model);
   for (size_t k = 0; k < b.symbols.size(); ++k) subs.append(b.symbols[k] == X[static_cast<Eigen::Index>(k)]);
   Eigen::VectorXd xb(static_cast<Eigen::Index>(b.parameters.size()));
@@ -736,6 +737,8 @@ Eigen::VectorXd base_values(const Model& model, const BaseParameterSet& b, const
 }
 
 Eigen::MatrixXd base_regressor(const BaseParameterSet& b, const Eigen::MatrixXd& Y) {
+  check_size("base_regressor", "Y (columns)", static_cast<size_t>(Y.cols()), static_cast<size_t>(b.standard),
+             "standard parameters");
   Eigen::MatrixXd Yb(Y.rows(), static_cast<Eigen::Index>(b.parameters.size()));
   for (size_t i = 0; i < b.parameters.size(); ++i)
     Yb.col(static_cast<Eigen::Index>(i)) = Y.col(b.parameters[i].position);

@@ -13,6 +13,7 @@
 #include "loopdyn/kinematics/assembly.hpp"
 #include "loopdyn/kinematics/implicit_constraints.hpp"
 #include "loopdyn/kinematics/solve_point.hpp"
+#include "loopdyn/regressor/base_parameters.hpp"
 #include "support/test_support.hpp"
 
 namespace loopdyn::test {
@@ -85,6 +86,10 @@ TEST(CheckedEntries, WrongSizesAreInvalidArguments) {
          tree_motion(m, state_from_coordinates(m, std::span<const double>(q)), short_qd, zero, m.gravity);
        },
        "tree_motion: qd has 3 entries"},
+      {[&] { base_values(numeric_base_parameters(m), Eigen::VectorXd::Zero(79)); },
+       "base_values: X has 79 entries, the model has 80 standard parameters"},
+      {[&] { base_regressor(numeric_base_parameters(m), Eigen::MatrixXd::Zero(4, 81)); },
+       "base_regressor: Y (columns) has 81 entries"},
       {[&] {
          simulate(m, X, three, q1, 1e-3, 1, KinematicsMethod::TE,
                   [](double, const std::vector<double>&, const std::vector<double>&) { return Eigen::VectorXd(); });
