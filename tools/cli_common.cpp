@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <functional>
 #include <iostream>
 
 #include <fmt/format.h>
@@ -55,33 +56,36 @@ CLI::Validator at_least(int min) {
       "", "at least");
 }
 
-CLI::Validator positive(const std::string& unit) {
+namespace {
+
+/// A validator of a number: `problem(x)` says what is wrong with it ("" when nothing); text that
+/// is no number is left to CLI11's conversion.
+CLI::Validator number_check(std::function<std::string(double)> problem, const std::string& name) {
   return CLI::Validator(
-      [unit](std::string& v) -> std::string {
+      [problem](std::string& v) -> std::string {
         try {
           size_t used = 0;
           const double x = std::stod(v, &used);
-          if (used == v.size() && (!(x > 0) || !std::isfinite(x)))
-            return fmt::format("must be a positive number of {}, got {}", unit, x);
+          if (used == v.size()) return problem(x);
         } catch (const std::exception&) {
         }
         return "";
       },
-      "", "positive");
+      "", name);
+}
+
+}  // namespace
+
+CLI::Validator positive(const std::string& unit) {
+  return number_check(
+      [unit](double x) {
+        return x > 0 && std::isfinite(x) ? "" : fmt::format("must be a positive number of {}, got {}", unit, x);
+      },
+      "positive");
 }
 
 CLI::Validator not_negative(const std::string& text) {
-  return CLI::Validator(
-      [text](std::string& v) -> std::string {
-        try {
-          size_t used = 0;
-          const double x = std::stod(v, &used);
-          if (used == v.size() && !(x >= 0)) return text;
-        } catch (const std::exception&) {
-        }
-        return "";
-      },
-      "", "not negative");
+  return number_check([text](double x) { return x >= 0 ? std::string() : text; }, "not negative");
 }
 
 KinematicsMethod MethodArg::resolve(const Model& model, const ExplicitOptions& options) const {
@@ -159,6 +163,16 @@ ActiveState read_state(const Model& model, const StateArgs& state) {
   in.qd1 = state.qd.empty() ? std::vector<double>(n1, 0.0) : parse_vector(state.qd, n1, "--qd");
   in.qdd1 = state.qdd.empty() ? std::vector<double>(n1, 0.0) : parse_vector(state.qdd, n1, "--qdd");
   return in;
+}
+
+StateSolution solve_state(const Model& model, const RobotArgs& robot, const StateArgs& state, const MethodArg& method) {
+  const ExplicitOptions eo = robot.explicit_options();
+  StateSolution r;
+  r.method = method.resolve(model, eo);
+  r.in = read_state(model, state);
+  require_explicit(model, r.method, eo);
+  r.s = closed_state(model, r.in.q1, r.in.qd1, r.in.qdd1, r.method, {}, eo);
+  return r;
 }
 
 std::vector<std::string> limit_warnings(const Model& model, const std::vector<double>& q1) {

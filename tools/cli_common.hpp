@@ -12,6 +12,7 @@
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
+#include "loopdyn/dynamics/closed_chain.hpp"
 #include "loopdyn/kinematics/solve_point.hpp"
 #include "loopdyn/model/model.hpp"
 
@@ -72,6 +73,15 @@ struct ActiveState {
   std::vector<double> q1, qd1, qdd1;
 };
 ActiveState read_state(const Model& model, const StateArgs& state);
+
+/// The closed chain at the command line's state, by its method: what invdyn and regressor
+/// start from.
+struct StateSolution {
+  ActiveState in;
+  KinematicsMethod method = KinematicsMethod::TE;
+  ClosedState s;
+};
+StateSolution solve_state(const Model& model, const RobotArgs& robot, const StateArgs& state, const MethodArg& method);
 
 /// "q1 = 4 lies outside its limits [...]" for each coordinate of q1 outside its limits.
 std::vector<std::string> limit_warnings(const Model& model, const std::vector<double>& q1);

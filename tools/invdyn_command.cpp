@@ -25,12 +25,8 @@ CLI::App* add_invdyn_command(CLI::App& app, InvdynArgs& args) {
 
 int run_invdyn(const InvdynArgs& a) {
   const Model model = load_model(a.file);
-  const ExplicitOptions eo = a.explicit_options();
-  const KinematicsMethod method = a.method.resolve(model, eo);
-  const ActiveState in = read_state(model, a.state);
-  require_explicit(model, method, eo);
+  const auto [in, method, s] = solve_state(model, a, a.state, a.method);
   const ParameterSet P = standard_parameters(model);
-  const ClosedState s = closed_state(model, in.q1, in.qd1, in.qdd1, method, {}, eo);
   const Eigen::VectorXd tau = inverse_dynamics(model, P.values, s, in.qd1, in.qdd1);
   if (!tau.allFinite()) throw NumericalError("error: the torques are not finite here (singular pose)");
   std::optional<DynamicsTerms> t;

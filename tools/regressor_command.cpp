@@ -19,12 +19,8 @@ CLI::App* add_regressor_command(CLI::App& app, RegressorArgs& args) {
 
 int run_regressor(const RegressorArgs& a) {
   const Model model = load_model(a.file);
-  const ExplicitOptions eo = a.explicit_options();
-  const KinematicsMethod method = a.method.resolve(model, eo);
-  const ActiveState in = read_state(model, a.state);
-  require_explicit(model, method, eo);
+  const auto [in, method, s] = solve_state(model, a, a.state, a.method);
   const ParameterSet P = standard_parameters(model);
-  const ClosedState s = closed_state(model, in.q1, in.qd1, in.qdd1, method, {}, eo);
   const Eigen::MatrixXd Y = regressor(model, s, in.qd1, in.qdd1);
   if (!Y.allFinite()) throw NumericalError("error: the regressor is not finite here (singular pose)");
   const std::vector<std::string> warnings = limit_warnings(model, in.q1);
