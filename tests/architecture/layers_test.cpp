@@ -19,8 +19,9 @@ namespace {
 namespace fs = std::filesystem;
 
 /// The areas, lowest first: an area may include itself and the areas before it.
-const std::vector<std::string> kLayers = {"math",     "model",     "description", "kinematics",  "build",
-                                          "dynamics", "regressor", "codegen",     "assumptions", "study"};
+const std::vector<std::string> kLayers = {"math",        "model",    "description",   "kinematics",
+                                          "build",       "dynamics", "regressor",     "codegen",
+                                          "assumptions", "study",    "identification"};
 
 /// Public headers that may include GiNaC (symbolic results, the parsed description); every other
 /// public header, and everything it includes, must not.
@@ -95,7 +96,7 @@ TEST(Layers, NoAreaIncludesAHigherOne) {
       EXPECT_LE(target, own) << fs::relative(path, kRoot) << ":" << inc.line << " (area " << area << ") includes "
                              << inc.target << " (area " << target_area
                              << ", a higher layer); the order is math < model < description < kinematics < build < "
-                                "dynamics < regressor < codegen < assumptions < study";
+                                "dynamics < regressor < codegen < assumptions < study < identification";
     }
   }
   EXPECT_GT(checked, 60);
