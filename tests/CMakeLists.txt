@@ -83,3 +83,6 @@ set_tests_properties(study_both_palletizers PROPERTIES LABELS long)
 # The installed package (find_package(loopdyn), loopdyn::loopdyn) in a user's project.
 add_test(NAME installed_package_consumer
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+
+# Identification: measurement files, preprocessing, estimators, excitation design.
+loopdyn_test(identification_test identification/parametrization_test.cpp)
