@@ -27,9 +27,9 @@ struct BaseParameterSet;  // regressor/symbolic_base.hpp
 
 /// The friction terms identified per active coordinate.
 struct FrictionTerms {
-  bool viscous = true;   ///< FVk qd_k
-  bool coulomb = true;   ///< FCk sign(qd_k)
-  bool offset = false;   ///< FOk (a constant torque: gravity compensation error, sensor offset)
+  bool viscous = true;  ///< FVk qd_k
+  bool coulomb = true;  ///< FCk sign(qd_k)
+  bool offset = false;  ///< FOk (a constant torque: gravity compensation error, sensor offset)
   int count() const { return (viscous ? 1 : 0) + (coulomb ? 1 : 0) + (offset ? 1 : 0); }
 };
 
