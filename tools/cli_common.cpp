@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 
@@ -210,6 +211,20 @@ std::string fmt_num(double v, double scale) {
 double scale_of(const Eigen::MatrixXd& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
 
 std::string unit_of(const Model& model, int coord) { return model.is_revolute(coord) ? "N m" : "N"; }
+
+std::string default_id(const std::string& file) {
+  std::string stem = std::filesystem::path(file).stem().string(), id;
+  for (char ch : stem) {
+    const char c = std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
+    if (c == '_' && (id.empty() || id.back() == '_')) continue;
+    id += c;
+  }
+  while (!id.empty() && id.back() == '_') id.pop_back();
+  if (id.empty() || !std::isalpha(static_cast<unsigned char>(id[0]))) id = "robot" + (id.empty() ? "" : "_" + id);
+  if (id.size() > 40) id.resize(40);
+  while (!id.empty() && id.back() == '_') id.pop_back();
+  return id;
+}
 
 void print_warnings(const std::vector<std::string>& warnings) {
   for (const auto& w : warnings) std::cerr << "warning: " << w << "\n";

@@ -101,6 +101,10 @@ double scale_of(const Eigen::MatrixXd& v);
 /// "N m" for a revolute coordinate, "N" for a prismatic one.
 std::string unit_of(const Model& model, int coord);
 
+/// A default prefix of generated names from a file name: letters, digits and single '_' (an IEC
+/// 61131-3 identifier), "robot_..." when it does not start with a letter, at most 40 characters.
+std::string default_id(const std::string& file);
+
 /// Prints "warning: W" for each warning to stderr.
 void print_warnings(const std::vector<std::string>& warnings);
 

@@ -27,21 +27,6 @@ using namespace loopdyn::codegen;
 
 namespace {
 
-/// A default id from the file name: letters, digits and single '_' (IEC 61131-3 identifier).
-std::string default_id(const std::string& file) {
-  std::string stem = fs::path(file).stem().string(), id;
-  for (char ch : stem) {
-    const char c = std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
-    if (c == '_' && (id.empty() || id.back() == '_')) continue;
-    id += c;
-  }
-  while (!id.empty() && id.back() == '_') id.pop_back();
-  if (id.empty() || !std::isalpha(static_cast<unsigned char>(id[0]))) id = "robot" + (id.empty() ? "" : "_" + id);
-  if (id.size() > 40) id.resize(40);
-  while (!id.empty() && id.back() == '_') id.pop_back();
-  return id;
-}
-
 std::vector<LoopMethod> parse_loops(const std::string& text, size_t n) {
   std::vector<LoopMethod> r;
   if (text.empty()) return r;

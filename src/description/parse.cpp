@@ -284,6 +284,29 @@ std::vector<Assumption> read_assumptions(const Reader& r, const YAML::Node& n, c
   return out;
 }
 
+/// A range [lo, hi] with lo <= hi (and lo >= 0 for a mass).
+std::array<double, 2> read_range(const Reader& r, const YAML::Node& n, const std::string& what, bool mass) {
+  const auto v = r.vector(n, 2, what);
+  if (!(v[0] <= v[1]))
+    r.fail(n, fmt::format("{}: the lower bound {} must not exceed the upper bound {}", what, v[0], v[1]));
+  if (mass && v[0] < 0) r.fail(n, fmt::format("{}: a mass cannot be negative (lower bound {})", what, v[0]));
+  return {v[0], v[1]};
+}
+
+/// `bounds: {mass: [lo, hi], com: {x: [lo, hi], y: [...], z: [...]}}` for the consistent identification.
+void read_bounds(const Reader& r, const YAML::Node& n, const std::string& where, Body& b) {
+  r.require_map(n, where);
+  r.check_keys(n, {"mass", "com"}, where);
+  if (n["mass"]) b.mass_bounds = read_range(r, n["mass"], where + ".mass", true);
+  if (const YAML::Node c = n["com"]) {
+    r.require_map(c, where + ".com");
+    r.check_keys(c, {"x", "y", "z"}, where + ".com");
+    const char* axes[3] = {"x", "y", "z"};
+    for (size_t a = 0; a < 3; ++a)
+      if (c[axes[a]]) b.com_bounds[a] = read_range(r, c[axes[a]], where + ".com." + axes[a], false);
+  }
+}
+
 /// `point_mass: true` stands at the body's centre of mass.
 void place_point_masses(const Reader& r, const YAML::Node& n, const std::string& where, Body& b) {
   for (Assumption& a : b.assumptions)
@@ -298,10 +321,12 @@ void place_point_masses(const Reader& r, const YAML::Node& n, const std::string&
 
 Body read_body(const Reader& r, const YAML::Node& n, const std::string& where) {
   r.require_map(n, where);
-  r.check_keys(n, {"frame", "name", "mass", "com", "inertia_com", "inertia_origin", "standard", "assume"}, where);
+  r.check_keys(n, {"frame", "name", "mass", "com", "inertia_com", "inertia_origin", "standard", "assume", "bounds"},
+               where);
   Body b;
   b.loc = loc_of(n);
   if (n["assume"]) b.assumptions = read_assumptions(r, n["assume"], where + ".assume");
+  if (n["bounds"]) read_bounds(r, n["bounds"], where + ".bounds", b);
   if (!n["frame"]) r.fail(n, where + " needs 'frame: ID' (the frame the body sits on)");
   b.frame = r.integer(n["frame"], where + ".frame");
   b.name = n["name"] ? r.scalar(n["name"], where + ".name") : fmt::format("body{}", b.frame);

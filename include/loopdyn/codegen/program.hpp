@@ -50,13 +50,15 @@ OpCount count_ops(const Program& p);
 std::vector<std::vector<double>> evaluate(const Program& p, const std::vector<std::vector<double>>& inputs);
 
 struct EmitOptions {
-  std::string id;       ///< prefix of the generated names (a C and IEC identifier)
-  bool real32 = false;  ///< float / REAL instead of double / LREAL
-  std::string banner;   ///< comment lines at the top (model, version, base-parameter order)
+  std::string id;                           ///< prefix of the generated names (a C and IEC identifier)
+  bool real32 = false;                      ///< float / REAL instead of double / LREAL
+  std::string banner;                       ///< comment lines at the top (model, version, base-parameter order)
+  std::string command = "loopdyn codegen";  ///< what generated it (constant arrays: the first line)
 };
 
-/// The first line of every generated file (also how loopdyn recognises its own files).
-std::string generated_marker();
+/// The first line of every generated file (also how loopdyn recognises its own files): "Generated
+/// by loopdyn VERSION (COMMAND); do not edit, regenerate instead."
+std::string generated_marker(const std::string& command = "loopdyn codegen");
 
 /// C99: header (<id>_<function>.h) and source (<id>_<function>.c).
 std::string emit_c_header(const Program& p, const EmitOptions& o);
@@ -65,6 +67,16 @@ std::string emit_c_source(const Program& p, const EmitOptions& o);
 std::string emit_st(const Program& p, const EmitOptions& o);
 /// Octave/MATLAB function file <id>_<function>.m.
 std::string emit_octave(const Program& p, const EmitOptions& o);
+
+/// A constant array for the generated code, e.g. identified base parameters xb: one value per
+/// entry with a comment each (`entry_docs`, same length), the banner of `o` on top.
+///   C99: a header defining ID_NAME_COUNT and `static const double ID_NAME[]` (float with real32);
+///   IEC 61131-3: VAR_GLOBAL CONSTANT ID_NAME : ARRAY[1..n] OF LREAL := [...]; END_VAR (REAL).
+/// `name` is appended to o.id ("xb" -> kr700pa_xb); values must be finite (std::invalid_argument).
+std::string emit_c_constant_array(const std::string& name, const std::vector<double>& values,
+                                  const std::vector<std::string>& entry_docs, const EmitOptions& o);
+std::string emit_st_constant_array(const std::string& name, const std::vector<double>& values,
+                                   const std::vector<std::string>& entry_docs, const EmitOptions& o);
 
 /// Whether `id` can name generated code: [A-Za-z][A-Za-z0-9_]*, no "__", no trailing "_"
 /// (IEC 61131-3 identifiers), not longer than 40 characters. Returns the reason, or "".

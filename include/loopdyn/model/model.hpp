@@ -78,6 +78,10 @@ struct Body {
   std::string name;
   std::array<double, 10> standard{};
   std::vector<Assumption> assumptions;  ///< declared (not applied) simplifications
+  /// Bounds for the physically consistent identification (`bounds:` in the file): the mass range
+  /// (kg) and per axis of the body frame a range of the centre of mass (m); none when not given.
+  std::optional<std::array<double, 2>> mass_bounds;
+  std::array<std::optional<std::array<double, 2>>, 3> com_bounds;
   SourceLoc loc;
 };
 
