@@ -21,6 +21,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)  # MATLAB .mat recordings (identification/recording)
 
 # The library, area by area in layer order (tests/architecture/layers_test.cpp checks that no area
 # includes a later one; README.md "Architecture").
@@ -51,12 +52,13 @@ add_library(loopdyn
   src/assumptions/assumptions.cpp
   src/study/trajectories.cpp
   src/study/compare.cpp
+  src/identification/recording.cpp
 )
 add_library(loopdyn::loopdyn ALIAS loopdyn)
 target_include_directories(loopdyn PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(loopdyn PUBLIC Eigen3::Eigen PkgConfig::GINAC fmt::fmt PRIVATE yaml-cpp)
+target_link_libraries(loopdyn PUBLIC Eigen3::Eigen PkgConfig::GINAC fmt::fmt PRIVATE yaml-cpp PkgConfig::MATIO)
 target_compile_options(loopdyn PRIVATE -Wall -Wextra)
 target_compile_definitions(loopdyn PRIVATE LOOPDYN_VERSION_STRING="${PROJECT_VERSION}")
 

@@ -1,0 +1,763 @@
+#include "loopdyn/identification/recording.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <memory>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <fmt/format.h>
+#include <matio.h>
+
+#include "loopdyn/model/errors.hpp"
+
+namespace loopdyn {
+
+double Recording::sample_period() const {
+  const Eigen::Index n = t.size();
+  return n < 2 ? 0.0 : (t[n - 1] - t[0]) / static_cast<double>(n - 1);
+}
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Column names and their meaning (both formats)
+
+enum class Role { Time, Position, Velocity, Acceleration, Force, Passive, Ignored };
+
+struct ColumnRole {
+  Role role = Role::Ignored;
+  int coord = -1;  ///< active coordinate index (Position ... Force), coordinate index (Passive)
+};
+
+/// Whether a column of this role is read into the Recording.
+bool is_used(Role r) { return r != Role::Passive && r != Role::Ignored; }
+
+/// Every name the model gives a meaning: t, <var>, qd_<var>, qdd_<var>, tau_<var> of the active
+/// coordinates and the same of the passive ones (ignored with a note). Coordinate names that make
+/// one column name mean two things (an active coordinate `t`, or `x` and `qd_x`) are an error of
+/// the description (only between passive coordinates they are harmless: both ignored).
+std::map<std::string, ColumnRole> expected_names(const Model& m) {
+  std::map<std::string, ColumnRole> names;
+  const auto add = [&](const std::string& name, ColumnRole role) {
+    const auto [it, fresh] = names.emplace(name, role);
+    if (!fresh && !(role.role == Role::Passive && it->second.role == Role::Passive))
+      throw InputError(located_message(
+          m.file, {},
+          fmt::format("the coordinate names make the recording column '{}' ambiguous (it would name two "
+                      "quantities); rename a coordinate so that no name is 't' or another's name with qd_, qdd_ "
+                      "or tau_ before it",
+                      name)));
+  };
+  add("t", {Role::Time, -1});
+  for (int i = 0; i < m.n(); ++i) {
+    const std::string& v = m.coord_name[static_cast<size_t>(i)];
+    if (i < m.n_active) {
+      add(v, {Role::Position, i});
+      add("qd_" + v, {Role::Velocity, i});
+      add("qdd_" + v, {Role::Acceleration, i});
+      add("tau_" + v, {Role::Force, i});
+    } else {
+      for (const char* prefix : {"", "qd_", "qdd_", "tau_"}) add(prefix + v, {Role::Passive, i});
+    }
+  }
+  return names;
+}
+
+/// The required names in the order of the message: t, the positions, the forces.
+std::vector<std::string> required_names(const Model& m) {
+  std::vector<std::string> v{"t"};
+  for (int i = 0; i < m.n_active; ++i) v.push_back(m.coord_name[static_cast<size_t>(i)]);
+  for (int i = 0; i < m.n_active; ++i) v.push_back("tau_" + m.coord_name[static_cast<size_t>(i)]);
+  return v;
+}
+
+std::string quoted_list(const std::vector<std::string>& names) {
+  std::string s;
+  for (const std::string& n : names) s += fmt::format("{}'{}'", s.empty() ? "" : ", ", n);
+  return s;
+}
+
+std::string plain_list(const std::vector<std::string>& names) {
+  std::string s;
+  for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s.empty() ? "nothing" : s;
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+/// The role of each of `names` (file order). Throws InputError at `where` when a required name is
+/// missing: every missing one, what is needed, and what the file has. `kind`: "column" or
+/// "variable".
+std::vector<ColumnRole> classify(const Model& m, const std::vector<std::string>& names, const std::string& file,
+                                 SourceLoc where, const std::string& kind) {
+  const std::map<std::string, ColumnRole> expected = expected_names(m);
+  std::vector<ColumnRole> roles;
+  for (const std::string& n : names) {
+    const auto it = expected.find(n);
+    roles.push_back(it == expected.end() ? ColumnRole{} : it->second);
+  }
+  std::vector<std::string> missing;
+  for (const std::string& r : required_names(m))
+    if (std::find(names.begin(), names.end(), r) == names.end()) missing.push_back(r);
+  if (missing.empty()) return roles;
+  // names are case-sensitive: point at a name that differs only in case
+  std::string hints;
+  for (const std::string& r : missing)
+    for (const std::string& n : names)
+      if (lower(n) == lower(r) && n != r) hints += fmt::format("; '{}' is not '{}' (names are case-sensitive)", n, r);
+  throw InputError(located_message(
+      file, where,
+      fmt::format("missing {}{} {}{}: a recording of '{}' needs {} (optional: qd_<var>, qdd_<var>, for <var> in {}); "
+                  "the file has {}",
+                  kind, missing.size() == 1 ? "" : "s", quoted_list(missing), hints, m.name,
+                  plain_list(required_names(m)),
+                  plain_list(std::vector<std::string>(m.coord_name.begin(), m.coord_name.begin() + m.n_active)),
+                  plain_list(names))));
+}
+
+// ---------------------------------------------------------------------------------------------
+// What a reader hands to the checks shared by both formats
+
+/// Where sample k is, for messages: a CSV line and the column of its t field, or (a .mat file)
+/// element k + 1 of the variable t.
+struct SamplePlaces {
+  std::string file;
+  std::vector<int> line, col;  ///< CSV only: per sample, the line and the t field's column
+
+  bool csv() const { return !line.empty(); }
+  std::string name(Eigen::Index k) const {
+    return csv() ? fmt::format("line {}", line[static_cast<size_t>(k)]) : fmt::format("element {}", k + 1);
+  }
+  /// The message `msg` located at sample k's time stamp.
+  std::string error(Eigen::Index k, const std::string& msg) const {
+    if (csv()) return located_message(file, {line[static_cast<size_t>(k)], col[static_cast<size_t>(k)]}, msg);
+    return located_message(file, {}, "variable 't': " + msg);
+  }
+};
+
+/// The columns a reader found, in file order, with one value per sample for the used ones.
+struct Columns {
+  std::vector<std::string> names;
+  std::vector<ColumnRole> roles;
+  std::vector<std::vector<double>> values;  ///< per column; empty for ignored and passive ones
+  SamplePlaces places;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Resampling
+
+/// The not-a-knot cubic spline through (x_k, Y(k, :)), every column of Y at once, evaluated at
+/// the increasing points xs (within [x_0, x_last], up to rounding). With 2 samples it is the line,
+/// with 3 the parabola through them.
+///
+/// Second derivatives M_k at the knots, h_k = x_{k+1} - x_k, d_k = (y_{k+1} - y_k) / h_k:
+///   h_{k-1} M_{k-1} + 2 (h_{k-1} + h_k) M_k + h_k M_{k+1} = 6 (d_k - d_{k-1}),  k = 1 ... n-2,
+/// not-a-knot: the third derivative is continuous at x_1 and x_{n-2},
+///   M_0 = ((h_0 + h_1) M_1 - h_0 M_2) / h_1,  M_{n-1} = ((h_{n-3} + h_{n-2}) M_{n-2} - h_{n-2} M_{n-3}) / h_{n-3},
+/// substituted into the first and last rows; the tridiagonal system (diagonally dominant) is solved
+/// by elimination (Thomas). On [x_k, x_{k+1}], with a = x_{k+1} - x, b = x - x_k:
+///   S(x) = (M_k a^3 + M_{k+1} b^3) / (6 h_k) + (y_k / h_k - M_k h_k / 6) a + (y_{k+1} / h_k - M_{k+1} h_k / 6) b.
+Eigen::MatrixXd spline_resample(const Eigen::VectorXd& x, const Eigen::MatrixXd& Y, const Eigen::VectorXd& xs) {
+  const Eigen::Index n = x.size(), c = Y.cols();
+  LOOPDYN_ASSERT(n >= 2 && Y.rows() == n, "spline_resample needs at least 2 samples, one row of Y each");
+  const Eigen::VectorXd h = x.tail(n - 1) - x.head(n - 1);
+  Eigen::MatrixXd d(n - 1, c);
+  for (Eigen::Index k = 0; k + 1 < n; ++k) d.row(k) = (Y.row(k + 1) - Y.row(k)) / h[k];
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, c);
+  if (n == 3) {
+    // the parabola: constant second derivative 2 f[x0, x1, x2]
+    const Eigen::RowVectorXd m2 = 2 * (d.row(1) - d.row(0)) / (x[2] - x[0]);
+    for (Eigen::Index k = 0; k < 3; ++k) M.row(k) = m2;
+  } else if (n >= 4) {
+    const Eigen::Index m = n - 2;  // unknowns M_1 ... M_{n-2}
+    Eigen::VectorXd a(m), b(m), cc(m);
+    Eigen::MatrixXd r(m, c);
+    for (Eigen::Index k = 1; k <= m; ++k) {
+      a[k - 1] = h[k - 1];
+      b[k - 1] = 2 * (h[k - 1] + h[k]);
+      cc[k - 1] = h[k];
+      r.row(k - 1) = 6 * (d.row(k) - d.row(k - 1));
+    }
+    // not-a-knot at x_1 (eliminates M_0 from the first row) and at x_{n-2} (M_{n-1} from the last)
+    b[0] += h[0] * (h[0] + h[1]) / h[1];
+    cc[0] -= h[0] * h[0] / h[1];
+    b[m - 1] += h[n - 2] * (h[n - 3] + h[n - 2]) / h[n - 3];
+    a[m - 1] -= h[n - 2] * h[n - 2] / h[n - 3];
+    // forward elimination, back substitution
+    for (Eigen::Index k = 1; k < m; ++k) {
+      const double w = a[k] / b[k - 1];
+      b[k] -= w * cc[k - 1];
+      r.row(k) -= w * r.row(k - 1);
+    }
+    M.row(m) = r.row(m - 1) / b[m - 1];
+    for (Eigen::Index k = m - 2; k >= 0; --k) M.row(k + 1) = (r.row(k) - cc[k] * M.row(k + 2)) / b[k];
+    M.row(0) = ((h[0] + h[1]) * M.row(1) - h[0] * M.row(2)) / h[1];
+    M.row(n - 1) = ((h[n - 3] + h[n - 2]) * M.row(n - 2) - h[n - 2] * M.row(n - 3)) / h[n - 3];
+  }
+  Eigen::MatrixXd out(xs.size(), c);
+  Eigen::Index k = 0;
+  for (Eigen::Index j = 0; j < xs.size(); ++j) {
+    while (k + 2 < n && xs[j] > x[k + 1]) ++k;
+    const double hk = h[k], aa = x[k + 1] - xs[j], bb = xs[j] - x[k];
+    out.row(j) = (M.row(k) * (aa * aa * aa) + M.row(k + 1) * (bb * bb * bb)) / (6 * hk) +
+                 (Y.row(k) / hk - M.row(k) * (hk / 6)) * aa + (Y.row(k + 1) / hk - M.row(k + 1) * (hk / 6)) * bb;
+  }
+  return out;
+}
+
+double median(std::vector<double> v) {
+  LOOPDYN_ASSERT(!v.empty(), "median of nothing");
+  const size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
+  const double upper = v[mid];
+  if (v.size() % 2 == 1) return upper;
+  return 0.5 * (*std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid)) + upper);
+}
+
+/// A time step for notes and messages, in ms below 1 s: "1 ms", "0.25 ms", "2 s".
+std::string show_step(double dt) { return dt < 1 ? fmt::format("{:.4g} ms", dt * 1e3) : fmt::format("{:.4g} s", dt); }
+
+// ---------------------------------------------------------------------------------------------
+// The checks shared by both formats
+
+void check_options(const RecordingOptions& o) {
+  if (o.min_samples < 0)
+    throw std::invalid_argument(
+        fmt::format("read_recording: RecordingOptions::min_samples is {}, expected 0 or more", o.min_samples));
+  if (!(o.uniform_tolerance >= 0 && o.uniform_tolerance < 0.5))
+    throw std::invalid_argument(fmt::format(
+        "read_recording: RecordingOptions::uniform_tolerance is {}, expected within [0, 0.5)", o.uniform_tolerance));
+  if (!(o.max_step > 1 + o.uniform_tolerance) || !std::isfinite(o.max_step))
+    throw std::invalid_argument(
+        fmt::format("read_recording: RecordingOptions::max_step is {}, expected a finite number above 1 + "
+                    "uniform_tolerance ({})",
+                    o.max_step, 1 + o.uniform_tolerance));
+}
+
+/// The Recording from the columns: t strictly increasing, the sampling policy (RecordingOptions),
+/// the number of samples, the notes.
+Recording assemble(const Model& m, Columns cols, const RecordingOptions& o, const std::string& kind) {
+  const SamplePlaces& at = cols.places;
+  Recording r;
+  r.file = at.file;
+  const int na = m.n_active;
+  Eigen::Index n = -1;
+  for (size_t j = 0; j < cols.names.size(); ++j)
+    if (is_used(cols.roles[j].role)) {
+      LOOPDYN_ASSERT(n < 0 || static_cast<Eigen::Index>(cols.values[j].size()) == n, "columns of unequal length");
+      n = static_cast<Eigen::Index>(cols.values[j].size());
+    }
+  LOOPDYN_ASSERT(n >= 1, "a reader hands over at least one sample");
+  r.t.resize(n);
+  r.q = r.qd = r.qdd = r.tau = Eigen::MatrixXd::Zero(n, na);
+  r.has_qd.assign(static_cast<size_t>(na), false);
+  r.has_qdd.assign(static_cast<size_t>(na), false);
+  std::vector<std::string> passive;
+  for (size_t j = 0; j < cols.names.size(); ++j) {
+    const ColumnRole cr = cols.roles[j];
+    const auto values = [&] { return Eigen::Map<const Eigen::VectorXd>(cols.values[j].data(), n); };
+    switch (cr.role) {
+      case Role::Time: r.t = values(); break;
+      case Role::Position: r.q.col(cr.coord) = values(); break;
+      case Role::Velocity:
+        r.qd.col(cr.coord) = values();
+        r.has_qd[static_cast<size_t>(cr.coord)] = true;
+        break;
+      case Role::Acceleration:
+        r.qdd.col(cr.coord) = values();
+        r.has_qdd[static_cast<size_t>(cr.coord)] = true;
+        break;
+      case Role::Force: r.tau.col(cr.coord) = values(); break;
+      case Role::Passive:
+        passive.push_back(cols.names[j]);
+        r.ignored_columns.push_back(cols.names[j]);
+        break;
+      case Role::Ignored: r.ignored_columns.push_back(cols.names[j]); break;
+    }
+  }
+  if (!passive.empty())
+    r.notes.push_back(fmt::format("{} {} {} ignored: the passive coordinates follow from the active ones by "
+                                  "the loop closure",
+                                  kind + (passive.size() == 1 ? "" : "s"), quoted_list(passive),
+                                  passive.size() == 1 ? "names a passive coordinate," : "name passive coordinates,"));
+
+  // t strictly increasing
+  for (Eigen::Index k = 1; k < n; ++k)
+    if (!(r.t[k] > r.t[k - 1]))
+      throw InputError(at.error(k, fmt::format("t must increase strictly: t = {} at {} follows t = {} at {}", r.t[k],
+                                               at.name(k), r.t[k - 1], at.name(k - 1))));
+  if (n < 2)
+    throw InputError(
+        at.error(0, fmt::format("only one sample ({}): a recording needs at least 2 (a sample period)", at.name(0))));
+
+  // the sampling policy on the steps and their median h
+  std::vector<double> dt(static_cast<size_t>(n - 1));
+  for (Eigen::Index k = 0; k + 1 < n; ++k) dt[static_cast<size_t>(k)] = r.t[k + 1] - r.t[k];
+  const double h = median(dt);
+  const auto [lo, hi] = std::minmax_element(dt.begin(), dt.end());
+  const double jitter = std::max(h - *lo, *hi - h) / h;  // the largest relative deviation from h
+  if (jitter > o.uniform_tolerance) {
+    const auto gap = std::find_if(dt.begin(), dt.end(), [&](double s) { return s > o.max_step * h; });
+    if (gap != dt.end()) {
+      const Eigen::Index k = gap - dt.begin();
+      const auto more = std::count_if(gap + 1, dt.end(), [&](double s) { return s > o.max_step * h; });
+      throw InputError(at.error(
+          k + 1,
+          fmt::format("samples lost: from t = {} at {} to t = {} at {} the step is {}, {:.3g} times the median "
+                      "step {}{} (steps up to {:g} median steps are resampled, longer ones are gaps): split "
+                      "the recording at the gap",
+                      r.t[k], at.name(k), r.t[k + 1], at.name(k + 1), show_step(*gap), *gap / h, show_step(h),
+                      more ? fmt::format("; {} more gap{} after it", more, more == 1 ? "" : "s") : "", o.max_step)));
+    }
+    const Eigen::Index n_out = static_cast<Eigen::Index>(std::floor((r.t[n - 1] - r.t[0]) / h + 1e-6)) + 1;
+    Eigen::VectorXd grid(n_out);
+    for (Eigen::Index k = 0; k < n_out; ++k) grid[k] = r.t[0] + static_cast<double>(k) * h;
+    Eigen::MatrixXd all(n, 4 * na);
+    all.leftCols(na) = r.q;
+    all.middleCols(na, na) = r.qd;
+    all.middleCols(2 * na, na) = r.qdd;
+    all.rightCols(na) = r.tau;
+    const Eigen::MatrixXd res = spline_resample(r.t, all, grid);
+    r.q = res.leftCols(na);
+    r.qd = res.middleCols(na, na);
+    r.qdd = res.middleCols(2 * na, na);
+    r.tau = res.rightCols(na);
+    r.t = grid;
+    r.notes.push_back(fmt::format(
+        "resampled to a uniform grid of {} (the median step) by cubic spline interpolation: the steps range over "
+        "{} ... {} (up to {:.3g} % off the median, above the {:g} % treated as uniform); {} samples -> {}",
+        show_step(h), show_step(*lo), show_step(*hi), 100 * jitter, 100 * o.uniform_tolerance, n, n_out));
+  } else if (jitter > 1e-6) {
+    r.notes.push_back(fmt::format("time stamps jitter up to {:.3g} % of the median step {}: kept as measured "
+                                  "(within the {:g} % treated as uniform)",
+                                  100 * jitter, show_step(h), 100 * o.uniform_tolerance));
+  }
+
+  // enough samples
+  const Eigen::Index have = r.t.size();
+  if (have < o.min_samples)
+    throw InputError(
+        located_message(at.file, {},
+                        fmt::format("the recording has {} samples{}, at least {} are needed{}", have,
+                                    have != n ? fmt::format(" after resampling ({} in the file)", n) : "",
+                                    o.min_samples, o.min_samples_reason.empty() ? "" : ": " + o.min_samples_reason)));
+  return r;
+}
+
+// ---------------------------------------------------------------------------------------------
+// CSV
+
+/// One field of a line: its text (without the padding spaces) and the 1-based column where it
+/// starts (for an empty field: the column after its delimiter).
+struct Field {
+  std::string_view text;
+  int col = 0;
+};
+
+std::string_view trim(std::string_view s, size_t& offset) {
+  offset = 0;
+  while (offset < s.size() && (s[offset] == ' ' || s[offset] == '\t')) ++offset;
+  size_t end = s.size();
+  while (end > offset && (s[end - 1] == ' ' || s[end - 1] == '\t')) --end;
+  return s.substr(offset, end - offset);
+}
+
+/// Splits a line at `delim`; a tab delimiter is not trimmed away as padding.
+std::vector<Field> split(std::string_view line, char delim) {
+  std::vector<Field> fields;
+  size_t start = 0;
+  while (true) {
+    const size_t end = std::min(line.find(delim, start), line.size());
+    std::string_view raw = line.substr(start, end - start);
+    size_t off = 0;
+    while (off < raw.size() && (raw[off] == ' ' || (raw[off] == '\t' && delim != '\t'))) ++off;
+    size_t stop = raw.size();
+    while (stop > off && (raw[stop - 1] == ' ' || (raw[stop - 1] == '\t' && delim != '\t'))) --stop;
+    // an empty field is placed right after its delimiter, a value at its first character
+    fields.push_back({raw.substr(off, stop - off), static_cast<int>(start + (stop > off ? off : 0)) + 1});
+    if (end == line.size()) break;
+    start = end + 1;
+  }
+  return fields;
+}
+
+/// A field as a finite double ('.' decimal point, optional sign and exponent), or the reason it
+/// is not one.
+struct Number {
+  double value = 0;
+  std::string problem;  ///< empty when the field is a number
+};
+
+Number parse_number(std::string_view s) {
+  if (s.empty()) return {0, "empty"};
+  std::string_view digits = s;
+  if (digits.front() == '+') digits.remove_prefix(1);
+  double v = 0;
+  const auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
+  const bool whole = ptr == digits.data() + digits.size() && !digits.empty() && digits.front() != '+';
+  if (ec == std::errc::result_out_of_range && whole) return {0, fmt::format("'{}' is out of the range of a double", s)};
+  if (ec != std::errc() || !whole) return {0, fmt::format("'{}' is not a number", s)};
+  if (!std::isfinite(v))
+    return {0, fmt::format("'{}' is not a finite number (NaN and infinities are not measurements)", s)};
+  return {v, ""};
+}
+
+struct Line {
+  std::string_view text;
+  int number = 0;
+};
+
+/// The lines that are neither blank nor comments, with their 1-based numbers; `comments_only` is
+/// set when there are lines but all are comments or blank.
+std::vector<Line> content_lines(std::string_view text, bool& comments_only) {
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // UTF-8 byte-order mark
+  std::vector<Line> lines;
+  comments_only = false;
+  int number = 0;
+  size_t start = 0;
+  while (start < text.size()) {
+    const size_t nl = std::min(text.find('\n', start), text.size());
+    std::string_view l = text.substr(start, nl - start);
+    ++number;
+    start = nl + 1;
+    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+    size_t off = 0;
+    const std::string_view t = trim(l, off);
+    if (t.empty()) continue;
+    if (t.front() == '#') {
+      comments_only = true;
+      continue;
+    }
+    lines.push_back({l, number});
+  }
+  if (!lines.empty()) comments_only = false;
+  return lines;
+}
+
+/// The delimiter of a header line: the most frequent of ',' ';' and tab in it.
+char detect_delimiter(const std::string& file, const Line& header) {
+  const std::pair<char, const char*> candidates[] = {{',', "','"}, {';', "';'"}, {'\t', "tab"}};
+  char best = 0;
+  long best_count = 0;
+  std::string tie;
+  for (const auto& [c, name] : candidates) {
+    const long count = std::count(header.text.begin(), header.text.end(), c);
+    if (count > best_count) {
+      best = c;
+      best_count = count;
+      tie.clear();
+    } else if (count == best_count && count > 0) {
+      tie = name;
+    }
+  }
+  if (best == 0) {
+    size_t off = 0;
+    const bool spaces = trim(header.text, off).find(' ') != std::string_view::npos;
+    throw InputError(located_message(
+        file, {header.number, 1},
+        fmt::format("the header '{}' has no delimiter: the columns must be separated by ',', ';' or a tab{}",
+                    header.text, spaces ? " (spaces are not delimiters)" : "")));
+  }
+  if (!tie.empty())
+    throw InputError(located_message(file, {header.number, 1},
+                                     fmt::format("the header has as many {} as '{}' ({} each): which one separates the "
+                                                 "columns? Use one of ',', ';' or tab",
+                                                 tie, best == '\t' ? "tab" : std::string(1, best), best_count)));
+  return best;
+}
+
+std::string csv_example(const Model& m) { return plain_list(required_names(m)); }
+
+}  // namespace
+
+Recording parse_recording_csv(const Model& m, const std::string& text, const std::string& file,
+                              const RecordingOptions& o) {
+  check_options(o);
+  bool comments_only = false;
+  const std::vector<Line> lines = content_lines(text, comments_only);
+  if (lines.empty())
+    throw InputError(
+        located_message(file, {},
+                        fmt::format("{}: expected a header line of column names ({}), then one line "
+                                    "per sample",
+                                    comments_only ? "the file has only comments and blank lines" : "the file is empty",
+                                    csv_example(m))));
+  // the header
+  const Line& header = lines.front();
+  const char delim = detect_delimiter(file, header);
+  const std::vector<Field> head = split(header.text, delim);
+  Columns cols;
+  cols.places.file = file;
+  std::map<std::string, size_t> seen;
+  for (size_t j = 0; j < head.size(); ++j) {
+    std::string_view name = head[j].text;
+    if (name.size() >= 2 && name.front() == '"' && name.back() == '"') name = name.substr(1, name.size() - 2);
+    if (name.empty())
+      throw InputError(located_message(file, {header.number, head[j].col},
+                                       fmt::format("field {} of the header is empty: every column needs a name{}",
+                                                   j + 1, j + 1 == head.size() ? " (a delimiter at the end?)" : "")));
+    const auto [it, fresh] = seen.emplace(std::string(name), j);
+    if (!fresh)
+      throw InputError(located_message(file, {header.number, head[j].col},
+                                       fmt::format("column '{}' (field {}) appears twice: field {} has the same name",
+                                                   name, j + 1, it->second + 1)));
+    cols.names.emplace_back(name);
+  }
+  cols.roles = classify(m, cols.names, file, {header.number, 1}, "column");
+  if (lines.size() == 1)
+    throw InputError(located_message(file, {header.number, 1},
+                                     "no samples: no line after the header holds values (every line after it is blank "
+                                     "or a comment)"));
+  const size_t nf = head.size();
+  size_t t_field = 0;
+  for (size_t j = 0; j < nf; ++j)
+    if (cols.roles[j].role == Role::Time) t_field = j;
+  cols.values.assign(nf, {});
+  for (size_t j = 0; j < nf; ++j)
+    if (is_used(cols.roles[j].role)) cols.values[j].reserve(lines.size() - 1);
+
+  // the samples
+  for (size_t li = 1; li < lines.size(); ++li) {
+    const Line& line = lines[li];
+    const std::vector<Field> f = split(line.text, delim);
+    if (f.size() < nf)
+      throw InputError(located_message(
+          file, {line.number, static_cast<int>(line.text.size()) + 1},
+          fmt::format("the line has {} field{}, the header (line {}) has {}: no field for column '{}' (field {}){}",
+                      f.size(), f.size() == 1 ? "" : "s", header.number, nf, cols.names[f.size()], f.size() + 1,
+                      f.size() + 1 < nf ? " and the ones after it" : "")));
+    if (f.size() > nf)
+      throw InputError(located_message(
+          file, {line.number, f[nf].col},
+          fmt::format("the line has {} fields, the header (line {}) has {}: field {} has no column{}", f.size(),
+                      header.number, nf, nf + 1,
+                      f.size() == nf + 1 && f[nf].text.empty() ? " (a delimiter at the end of the line?)" : "")));
+    for (size_t j = 0; j < nf; ++j) {
+      if (!is_used(cols.roles[j].role)) continue;
+      const Number num = parse_number(f[j].text);
+      if (!num.problem.empty()) {
+        std::string problem = num.problem == "empty" ? "is empty" : num.problem;
+        if (delim != ',' && f[j].text.find(',') != std::string_view::npos) {
+          std::string dotted(f[j].text);
+          std::replace(dotted.begin(), dotted.end(), ',', '.');
+          if (parse_number(dotted).problem.empty())
+            problem = fmt::format("'{}' has a decimal comma: the decimal point must be '.' ({})", f[j].text, dotted);
+        }
+        throw InputError(located_message(file, {line.number, f[j].col},
+                                         fmt::format("column '{}' (field {}){}{}", cols.names[j], j + 1,
+                                                     num.problem == "empty" ? " " : ": ", problem)));
+      }
+      cols.values[j].push_back(num.value);
+    }
+    cols.places.line.push_back(line.number);
+    cols.places.col.push_back(f[t_field].col);
+  }
+  return assemble(m, std::move(cols), o, "column");
+}
+
+// ---------------------------------------------------------------------------------------------
+// MATLAB .mat (libmatio)
+
+namespace {
+
+struct MatCloser {
+  void operator()(mat_t* f) const { Mat_Close(f); }
+};
+struct VarFreer {
+  void operator()(matvar_t* v) const { Mat_VarFree(v); }
+};
+using MatFile = std::unique_ptr<mat_t, MatCloser>;
+using MatVar = std::unique_ptr<matvar_t, VarFreer>;
+
+std::string class_name(const matvar_t& v) {
+  if (v.isLogical) return "logical";
+  switch (v.class_type) {
+    case MAT_C_EMPTY: return "empty";
+    case MAT_C_CELL: return "a cell array";
+    case MAT_C_STRUCT: return "a struct";
+    case MAT_C_OBJECT: return "an object";
+    case MAT_C_CHAR: return "char (text)";
+    case MAT_C_SPARSE: return "sparse";
+    case MAT_C_DOUBLE: return "double";
+    case MAT_C_SINGLE: return "single";
+    case MAT_C_INT8: return "int8";
+    case MAT_C_UINT8: return "uint8";
+    case MAT_C_INT16: return "int16";
+    case MAT_C_UINT16: return "uint16";
+    case MAT_C_INT32: return "int32";
+    case MAT_C_UINT32: return "uint32";
+    case MAT_C_INT64: return "int64";
+    case MAT_C_UINT64: return "uint64";
+    case MAT_C_FUNCTION: return "a function handle";
+    case MAT_C_OPAQUE: return "opaque";
+  }
+  return "of an unknown class";
+}
+
+std::string dims_text(const matvar_t& v) {
+  std::string s;
+  for (int i = 0; i < v.rank; ++i) s += fmt::format("{}{}", i ? "x" : "", v.dims[i]);
+  return s;
+}
+
+/// The values of the real double vector `name` (row or column), checked: class, shape, length
+/// `n` (when n >= 0), finite values.
+std::vector<double> read_mat_vector(mat_t* mat, const std::string& file, const std::string& name, long n) {
+  const auto fail = [&](const std::string& msg) {
+    return InputError(located_message(file, {}, fmt::format("variable '{}' {}", name, msg)));
+  };
+  const MatVar v(Mat_VarRead(mat, name.c_str()));
+  if (!v) throw fail("cannot be read (libmatio failed on it)");
+  if (v->class_type != MAT_C_DOUBLE || v->isLogical || v->isComplex)
+    throw fail(fmt::format("is {}{}, expected a real double vector{}", v->isComplex ? "complex " : "", class_name(*v),
+                           v->class_type == MAT_C_DOUBLE || v->isComplex ? " (real part: real(" + name + "))"
+                                                                         : " (convert it: double(" + name + "))"));
+  size_t len = 1, longer_than_one = 0;
+  for (int i = 0; i < v->rank; ++i) {
+    len *= v->dims[i];
+    if (v->dims[i] > 1) ++longer_than_one;
+  }
+  if (len == 0) throw fail(fmt::format("is empty ({})", dims_text(*v)));
+  if (longer_than_one > 1)
+    throw fail(fmt::format("is a {} matrix, expected a vector (1xN or Nx1) with one value per sample", dims_text(*v)));
+  if (n >= 0 && static_cast<long>(len) != n)
+    throw fail(fmt::format("has {} value{}, 't' has {}: every variable needs one value per sample", len,
+                           len == 1 ? "" : "s", n));
+  if (v->data_type != MAT_T_DOUBLE || v->data == nullptr) throw fail("holds no double data (libmatio)");
+  const double* data = static_cast<const double*>(v->data);
+  std::vector<double> values(data, data + len);
+  for (size_t k = 0; k < len; ++k)
+    if (!std::isfinite(values[k]))
+      throw fail(fmt::format("element {} is {} (NaN and infinities are not measurements)", k + 1, values[k]));
+  return values;
+}
+
+Recording read_recording_mat(const Model& m, const std::string& path, const RecordingOptions& o) {
+  const MatFile mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
+  if (!mat)
+    throw InputError(located_message(path, {},
+                                     "not a MATLAB .mat file that libmatio can read (versions 4, 5 and 7.3 are "
+                                     "read; save it with save(..., '-v7') or '-v7.3')"));
+  Columns cols;
+  cols.places.file = path;
+  while (const MatVar v{Mat_VarReadNextInfo(mat.get())})
+    if (v->name != nullptr) cols.names.emplace_back(v->name);
+  cols.roles = classify(m, cols.names, path, {}, "variable");
+  cols.values.assign(cols.names.size(), {});
+  const size_t t_index = static_cast<size_t>(std::find(cols.names.begin(), cols.names.end(), "t") - cols.names.begin());
+  cols.values[t_index] = read_mat_vector(mat.get(), path, "t", -1);
+  const long n = static_cast<long>(cols.values[t_index].size());
+  for (size_t j = 0; j < cols.names.size(); ++j)
+    if (j != t_index && is_used(cols.roles[j].role))
+      cols.values[j] = read_mat_vector(mat.get(), path, cols.names[j], n);
+  return assemble(m, std::move(cols), o, "variable");
+}
+
+}  // namespace
+
+Recording read_recording(const Model& m, const std::string& path, const RecordingOptions& o) {
+  check_options(o);
+  namespace fs = std::filesystem;
+  const std::string ext = lower(fs::path(path).extension().string());
+  if (ext != ".csv" && ext != ".txt" && ext != ".mat")
+    throw InputError(located_message(
+        path, {},
+        fmt::format("cannot tell the format from the extension '{}': a recording is .csv or .txt (CSV) or .mat "
+                    "(MATLAB)",
+                    ext)));
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw InputError(located_message(path, {}, "cannot read: this is a directory"));
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(located_message(path, {}, "cannot open the file: no such file or not readable"));
+  if (ext == ".mat") {
+    if (in.peek() == std::ifstream::traits_type::eof())
+      throw InputError(located_message(path, {}, "the file is empty: expected a MATLAB .mat file"));
+    in.close();
+    return read_recording_mat(m, path, o);
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw InputError(located_message(path, {}, "cannot read the file (read error)"));
+  return parse_recording_csv(m, ss.str(), path, o);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Writing
+
+void write_recording_csv(const Model& m, const Recording& r, std::ostream& out, bool with_rates) {
+  const char* fn = "write_recording_csv";
+  const size_t na = static_cast<size_t>(m.n_active);
+  const Eigen::Index n = r.t.size();
+  for (const auto& [name, mat] : {std::pair<const char*, const Eigen::MatrixXd*>{"r.q", &r.q},
+                                  {"r.qd", &r.qd},
+                                  {"r.qdd", &r.qdd},
+                                  {"r.tau", &r.tau}}) {
+    const bool rates = mat == &r.qd || mat == &r.qdd;
+    if (rates && !with_rates) continue;
+    check_size(fn, fmt::format("{} (columns)", name).c_str(), static_cast<size_t>(mat->cols()), na,
+               "active coordinates");
+    if (mat->rows() != n)
+      throw std::invalid_argument(fmt::format("{}: {} has {} rows, r.t has {} samples", fn, name, mat->rows(), n));
+  }
+  if (with_rates) {
+    check_size(fn, "r.has_qd", r.has_qd.size(), na, "active coordinates");
+    check_size(fn, "r.has_qdd", r.has_qdd.size(), na, "active coordinates");
+  }
+  // the columns: t, q, (qd, qdd where present), tau
+  std::vector<std::string> names{"t"};
+  std::vector<const double*> data{r.t.data()};  // the columns' first values (column-major)
+  for (size_t i = 0; i < na; ++i) {
+    names.push_back(m.coord_name[i]);
+    data.push_back(r.q.col(static_cast<Eigen::Index>(i)).data());
+  }
+  if (with_rates) {
+    for (size_t i = 0; i < na; ++i)
+      if (r.has_qd[i]) {
+        names.push_back("qd_" + m.coord_name[i]);
+        data.push_back(r.qd.col(static_cast<Eigen::Index>(i)).data());
+      }
+    for (size_t i = 0; i < na; ++i)
+      if (r.has_qdd[i]) {
+        names.push_back("qdd_" + m.coord_name[i]);
+        data.push_back(r.qdd.col(static_cast<Eigen::Index>(i)).data());
+      }
+  }
+  for (size_t i = 0; i < na; ++i) {
+    names.push_back("tau_" + m.coord_name[i]);
+    data.push_back(r.tau.col(static_cast<Eigen::Index>(i)).data());
+  }
+  for (size_t c = 0; c < names.size(); ++c)
+    for (Eigen::Index k = 0; k < n; ++k)
+      if (!std::isfinite(data[c][k]))
+        throw std::invalid_argument(fmt::format(
+            "{}: column '{}' sample {} is {}: not written (it could not be read back)", fn, names[c], k, data[c][k]));
+  fmt::memory_buffer buf;
+  fmt::format_to(std::back_inserter(buf), "# loopdyn recording: {}\n", m.name);
+  fmt::format_to(std::back_inserter(buf),
+                 "# t in s; <var> in rad or m, qd_ and qdd_ per s and s^2, tau_<var> in N m or N (revolute or "
+                 "prismatic)\n");
+  for (size_t c = 0; c < names.size(); ++c) fmt::format_to(std::back_inserter(buf), "{}{}", c ? "," : "", names[c]);
+  buf.push_back('\n');
+  for (Eigen::Index k = 0; k < n; ++k) {
+    for (size_t c = 0; c < names.size(); ++c)
+      fmt::format_to(std::back_inserter(buf), "{}{:.17g}", c ? "," : "", data[c][k]);
+    buf.push_back('\n');
+  }
+  out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
+}
+
+}  // namespace loopdyn
