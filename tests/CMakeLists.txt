@@ -64,6 +64,10 @@ target_compile_definitions(generated_c_test PRIVATE "LOOPDYN_GENERATED_ROBOTS=${
 
 loopdyn_test(study_test study/trajectories_test.cpp study/compare_test.cpp)
 
+# Identification from measured data (recordings, ...); needs libmatio for the .mat test files.
+loopdyn_test(identification_test identification/recording_test.cpp)
+target_link_libraries(identification_test PRIVATE PkgConfig::MATIO)
+
 # The report of `loopdyn compare --report` and its SVG plotting (tools/).
 loopdyn_test(html_report_test study/html_report_test.cpp study/svg_plot_test.cpp
   ${PROJECT_SOURCE_DIR}/tools/html_report.cpp ${PROJECT_SOURCE_DIR}/tools/svg_plot.cpp

@@ -1,0 +1,823 @@
+// Reading and writing recordings of measured joint data (include/loopdyn/identification/recording.hpp).
+//
+// Oracles: the writer and the reader against each other bit for bit (17 significant digits); the
+// same samples in every delimiter, in any column order and as a .mat file written here with
+// libmatio itself (v5 and v7.3); every error's place found in the test text by searching for the
+// offending token (test_support.hpp, place()), independently of the reader's field splitting;
+// for the resampling, polynomials up to degree 3 (which a not-a-knot cubic spline reproduces
+// exactly) and a sine against its exact values, with the error of linear interpolation on the same
+// samples as the yardstick.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <matio.h>
+
+#include "loopdyn/identification/recording.hpp"
+#include "support/test_support.hpp"
+
+namespace {
+
+using namespace loopdyn;
+using namespace loopdyn::test;
+namespace fs = std::filesystem;
+
+const Model& kr700pa() {
+  static const Model m = load_model(source_path("robots/kr700pa.yaml"));
+  return m;
+}
+
+/// The active coordinates' names of the model.
+std::vector<std::string> active_names(const Model& m) {
+  return std::vector<std::string>(m.coord_name.begin(), m.coord_name.begin() + m.n_active);
+}
+
+/// True when both matrices have the same shape and the same bits.
+bool same_bits(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<size_t>(a.size())) == 0;
+}
+
+void expect_same_recording(const Recording& a, const Recording& b) {
+  EXPECT_TRUE(same_bits(a.t, b.t));
+  EXPECT_TRUE(same_bits(a.q, b.q));
+  EXPECT_TRUE(same_bits(a.qd, b.qd));
+  EXPECT_TRUE(same_bits(a.qdd, b.qdd));
+  EXPECT_TRUE(same_bits(a.tau, b.tau));
+  EXPECT_EQ(a.has_qd, b.has_qd);
+  EXPECT_EQ(a.has_qdd, b.has_qdd);
+}
+
+/// A recording of the model with `n` samples of random values over many magnitudes (and a -0),
+/// t = t0 + k dt; rates where has_qd / has_qdd, zero elsewhere.
+Recording random_recording(const Model& m, int n, double t0, double dt, std::mt19937_64& rng,
+                           const std::vector<bool>& has_qd, const std::vector<bool>& has_qdd) {
+  std::uniform_real_distribution<double> u(-1, 1), e(-8, 8);
+  const auto value = [&] { return u(rng) * std::pow(10.0, e(rng)); };
+  const int na = m.n_active;
+  Recording r;
+  r.t.resize(n);
+  for (int k = 0; k < n; ++k) r.t[k] = t0 + k * dt;
+  r.q = r.qd = r.qdd = r.tau = Eigen::MatrixXd::Zero(n, na);
+  for (int k = 0; k < n; ++k)
+    for (int i = 0; i < na; ++i) {
+      r.q(k, i) = value();
+      r.tau(k, i) = value();
+      if (has_qd[i]) r.qd(k, i) = value();
+      if (has_qdd[i]) r.qdd(k, i) = value();
+    }
+  r.q(1, 0) = -0.0;
+  r.has_qd = has_qd;
+  r.has_qdd = has_qdd;
+  return r;
+}
+
+std::string to_csv(const Model& m, const Recording& r, bool with_rates) {
+  std::ostringstream out;
+  write_recording_csv(m, r, out, with_rates);
+  return out.str();
+}
+
+/// A small CSV text of the model: header t, <var>..., tau_<var>...; sample k at t = k ms, position
+/// i = 0.1 (i + 1) + 0.001 k, force i = 10 (i + 1) + 0.1 k; with the delimiter `d`.
+std::string small_csv(const Model& m, int n = 5, const std::string& d = ",") {
+  std::string s = "t";
+  for (const std::string& v : active_names(m)) s += d + v;
+  for (const std::string& v : active_names(m)) s += d + "tau_" + v;
+  s += "\n";
+  for (int k = 0; k < n; ++k) {
+    s += fmt::format("{:.3f}", 0.001 * k);
+    for (int i = 0; i < m.n_active; ++i) s += fmt::format("{}{:.4f}", d, 0.1 * (i + 1) + 0.001 * k);
+    for (int i = 0; i < m.n_active; ++i) s += fmt::format("{}{:.1f}", d, 10.0 * (i + 1) + 0.1 * k);
+    s += "\n";
+  }
+  return s;
+}
+
+/// The lines of a text, and a text from lines.
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> v;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) v.push_back(l);
+  return v;
+}
+std::string joined(const std::vector<std::string>& lines) {
+  std::string s;
+  for (const std::string& l : lines) s += l + "\n";
+  return s;
+}
+
+std::string csv_error(const std::string& text, const RecordingOptions& o = {}) {
+  return input_error_of([&] { parse_recording_csv(kr700pa(), text, "rec.csv", o); }, "the text\n" + text);
+}
+
+/// "LINE:COL" moved `by` columns to the right.
+std::string shifted(const std::string& where, int by) {
+  const size_t colon = where.find(':');
+  return where.substr(0, colon + 1) + std::to_string(std::stoi(where.substr(colon + 1)) + by);
+}
+
+/// Asserts the one-line message "rec.csv:WHERE: error: ..." (WHERE "" : "rec.csv: error: ...")
+/// with every one of `parts`.
+void expect_csv_error(const std::string& text, const std::string& where, const std::vector<std::string>& parts,
+                      const RecordingOptions& o = {}) {
+  const std::string msg = csv_error(text, o);
+  const std::string prefix = where.empty() ? "rec.csv: error: " : "rec.csv:" + where + ": error: ";
+  EXPECT_EQ(msg.substr(0, prefix.size()), prefix) << "message: " << msg;
+  for (const std::string& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "missing '" << p << "' in: " << msg;
+  EXPECT_EQ(msg.find('\n'), std::string::npos) << "one line expected: " << msg;
+}
+
+/// A fresh directory for the files of one test, removed afterwards.
+class TempDir : public testing::Test {
+ protected:
+  void SetUp() override {
+    std::random_device rd;
+    dir_ = fs::temp_directory_path() /
+           fmt::format("loopdyn_recording_{}_{}", testing::UnitTest::GetInstance()->current_test_info()->name(), rd());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Writing and reading back
+
+TEST(Recording, RoundTripIsBitwise) {
+  const Model& m = kr700pa();
+  ASSERT_EQ(m.n_active, 4);
+  std::mt19937_64 rng(20261217);
+  const std::vector<bool> has_qd{true, false, true, true}, has_qdd{false, true, false, false};
+  const Recording r = random_recording(m, 200, 12.345, 0.004, rng, has_qd, has_qdd);
+  const std::string text = to_csv(m, r, true);
+  EXPECT_EQ(text.rfind("# loopdyn recording: " + m.name + "\n", 0), 0u) << text.substr(0, 200);
+
+  const Recording back = parse_recording_csv(m, text, "rt.csv");
+  expect_same_recording(r, back);
+  EXPECT_EQ(back.file, "rt.csv");
+  EXPECT_TRUE(back.ignored_columns.empty());
+  EXPECT_TRUE(back.notes.empty()) << back.notes.front();
+  EXPECT_NEAR(back.sample_period(), 0.004, 1e-15);
+  EXPECT_EQ(to_csv(m, back, true), text);  // and writing it again gives the same text
+
+  // without the rates: positions and forces only, every rate to be computed
+  const Recording bare = parse_recording_csv(m, to_csv(m, r, false), "rt.csv");
+  EXPECT_TRUE(same_bits(bare.q, r.q));
+  EXPECT_TRUE(same_bits(bare.tau, r.tau));
+  EXPECT_EQ(bare.has_qd, std::vector<bool>(4, false));
+  EXPECT_EQ(bare.has_qdd, std::vector<bool>(4, false));
+  EXPECT_EQ(bare.qd, Eigen::MatrixXd::Zero(200, 4));
+  EXPECT_EQ(bare.qdd, Eigen::MatrixXd::Zero(200, 4));
+}
+
+TEST(Recording, HeaderOfTheWrittenFile) {
+  const Model& m = kr700pa();
+  std::mt19937_64 rng(1);
+  const Recording r = random_recording(m, 3, 0, 0.01, rng, {false, true, false, false}, {false, true, false, true});
+  const std::vector<std::string> lines = lines_of(to_csv(m, r, true));
+  ASSERT_EQ(lines.size(), 6u);
+  EXPECT_EQ(lines[0], "# loopdyn recording: KR 700 PA type");
+  EXPECT_EQ(lines[1][0], '#');
+  EXPECT_EQ(lines[2], "t,q1,q2,q3,q4,qd_q2,qdd_q2,qdd_q4,tau_q1,tau_q2,tau_q3,tau_q4");
+  EXPECT_EQ(lines[3].substr(0, 2), "0,");
+  EXPECT_EQ(lines_of(to_csv(m, r, false))[2], "t,q1,q2,q3,q4,tau_q1,tau_q2,tau_q3,tau_q4");
+}
+
+TEST_F(TempDir, ReadsCsvAndTxtFiles) {
+  const Model& m = kr700pa();
+  std::mt19937_64 rng(7);
+  const Recording r = random_recording(m, 50, 0, 0.001, rng, {true, true, true, true}, {true, true, true, true});
+  for (const std::string name : {"a.csv", "b.txt", "C.CSV"}) {
+    {
+      std::ofstream out(path(name));
+      write_recording_csv(m, r, out, true);
+    }
+    const Recording back = read_recording(m, path(name));
+    expect_same_recording(r, back);
+    EXPECT_EQ(back.file, path(name));
+  }
+}
+
+TEST(Recording, WriterChecksItsArgument) {
+  const Model& m = kr700pa();
+  std::mt19937_64 rng(3);
+  Recording r = random_recording(m, 10, 0, 0.01, rng, {true, true, true, true}, {true, true, true, true});
+  std::ostringstream out;
+  Recording wrong = r;
+  wrong.tau.conservativeResize(10, 3);
+  EXPECT_THROW(write_recording_csv(m, wrong, out, false), std::invalid_argument);
+  wrong = r;
+  wrong.q.conservativeResize(9, 4);
+  try {
+    write_recording_csv(m, wrong, out, false);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("write_recording_csv: r.q has 9 rows, r.t has 10 samples"), std::string::npos)
+        << e.what();
+  }
+  wrong = r;
+  wrong.has_qdd.pop_back();
+  EXPECT_THROW(write_recording_csv(m, wrong, out, true), std::invalid_argument);
+  EXPECT_NO_THROW(write_recording_csv(m, wrong, out, false));  // rates not written, not needed
+  wrong = r;
+  wrong.qd(4, 2) = std::nan("");
+  try {
+    write_recording_csv(m, wrong, out, true);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("column 'qd_q3' sample 4 is nan"), std::string::npos) << e.what();
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The format: delimiters, comments, column order
+
+TEST(Recording, EveryDelimiterReadsTheSame) {
+  const Model& m = kr700pa();
+  const Recording comma = parse_recording_csv(m, small_csv(m, 5, ","), "a.csv");
+  ASSERT_EQ(comma.samples(), 5);
+  EXPECT_EQ(comma.t[3], 0.003);
+  EXPECT_EQ(comma.q(3, 1), 0.203);
+  EXPECT_EQ(comma.tau(4, 3), 40.4);
+  for (const std::string d : {";", "\t", " ; ", " ,", "\t "}) {
+    SCOPED_TRACE("delimiter '" + d + "'");
+    expect_same_recording(comma, parse_recording_csv(m, small_csv(m, 5, d), "a.csv"));
+  }
+}
+
+TEST(Recording, CommentsBlankLinesAndLineEnds) {
+  const Model& m = kr700pa();
+  const Recording plain = parse_recording_csv(m, small_csv(m), "a.csv");
+  std::vector<std::string> l = lines_of(small_csv(m));
+  l.insert(l.begin() + 3, "# a comment between samples, with, commas; and semicolons");
+  l.insert(l.begin() + 2, "");
+  l.insert(l.begin() + 1, "   ");
+  l.insert(l.begin(), "  # indented comment before the header");
+  l.insert(l.begin(), "");
+  l.insert(l.begin(), "# recorded on the test bench");
+  const Recording commented = parse_recording_csv(m, joined(l), "a.csv");
+  expect_same_recording(plain, commented);
+  // CRLF line ends, a UTF-8 byte-order mark, no newline at the end
+  std::string crlf = "\xEF\xBB\xBF";
+  for (const std::string& line : l) crlf += line + "\r\n";
+  crlf.resize(crlf.size() - 2);
+  expect_same_recording(plain, parse_recording_csv(m, crlf, "a.csv"));
+}
+
+TEST(Recording, ColumnsInAnyOrderExtraColumnsListed) {
+  const Model& m = kr700pa();
+  const Recording plain = parse_recording_csv(m, small_csv(m), "a.csv");
+  const std::vector<std::string> v = active_names(m);
+  // header: a shuffled order with quoted names, optional rates of two coordinates, an extra
+  // text column, a passive coordinate and another passive one's rate
+  std::string header = fmt::format("tau_{3},status,\"{1}\",qd_{2},tau_{0},{0},t,xi34,tau_{2},{3},qdd_{0},tau_{1},"
+                                   "qd_eta16,{2},notes",
+                                   v[0], v[1], v[2], v[3]);
+  std::string text = "# shuffled\n" + header + "\n";
+  for (int k = 0; k < 5; ++k) {
+    const auto q = [&](int i) { return fmt::format("{:.4f}", 0.1 * (i + 1) + 0.001 * k); };
+    const auto tau = [&](int i) { return fmt::format("{:.1f}", 10.0 * (i + 1) + 0.1 * k); };
+    text += fmt::format("{},OK,{},{},{},{},{:.3f},0.5,{},{},{},{},n/a,{},free text; here\n", tau(3), q(1), 100 + k,
+                        tau(0), q(0), 0.001 * k, tau(2), q(3), -k, tau(1), q(2));
+  }
+  const Recording r = parse_recording_csv(m, text, "a.csv");
+  EXPECT_TRUE(same_bits(r.t, plain.t));
+  EXPECT_TRUE(same_bits(r.q, plain.q));
+  EXPECT_TRUE(same_bits(r.tau, plain.tau));
+  EXPECT_EQ(r.has_qd, (std::vector<bool>{false, false, true, false}));
+  EXPECT_EQ(r.has_qdd, (std::vector<bool>{true, false, false, false}));
+  EXPECT_EQ(r.qd(4, 2), 104);
+  EXPECT_EQ(r.qdd(3, 0), -3);
+  EXPECT_EQ(r.qd.col(0), Eigen::VectorXd::Zero(5));
+  EXPECT_EQ(r.ignored_columns, (std::vector<std::string>{"status", "xi34", "qd_eta16", "notes"}));
+  ASSERT_EQ(r.notes.size(), 1u);
+  EXPECT_NE(r.notes[0].find("columns 'xi34', 'qd_eta16' name passive coordinates"), std::string::npos) << r.notes[0];
+}
+
+// Every shipped robot and test fixture: its own column names read, and round-trip.
+class RecordingOfRobot : public RobotFileTest {};
+
+TEST_P(RecordingOfRobot, ReadsItsOwnColumns) {
+  const Model& m = model_;
+  const Recording r = parse_recording_csv(m, small_csv(m), "a.csv");
+  ASSERT_EQ(r.samples(), 5);
+  ASSERT_EQ(r.q.cols(), m.n_active);
+  for (int i = 0; i < m.n_active; ++i) {
+    EXPECT_EQ(r.q(2, i), std::stod(fmt::format("{:.4f}", 0.1 * (i + 1) + 0.002))) << m.coord_name[i];
+    EXPECT_EQ(r.tau(2, i), std::stod(fmt::format("{:.1f}", 10.0 * (i + 1) + 0.2))) << m.coord_name[i];
+  }
+  expect_same_recording(r, parse_recording_csv(m, to_csv(m, r, true), "b.csv"));
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, RecordingOfRobot, testing::ValuesIn(robot_files()), param_name);
+
+// A coordinate named t, or x beside qd_x: the column names would mean two things.
+TEST(Recording, AmbiguousCoordinateNamesAreRefused) {
+  for (const std::string& vars : {"t, var2: q", "x, var2: qd_x"}) {
+    const std::string yaml =
+        "loopdyn: 1\nframes:\n  - {id: 1, pred: 0, joint: revolute, active: true, var: " +
+        with(vars, ", var2: ", "}\n  - {id: 2, pred: 1, joint: revolute, active: true, a: 1, var: ") + "}\n";
+    const Model m = load_model_from_string(yaml, "two.yaml");
+    ASSERT_EQ(m.n_active, 2);
+    const std::string msg = input_error_of([&] { parse_recording_csv(m, "t,x\n0,0\n", "a.csv"); }, yaml);
+    EXPECT_EQ(msg.rfind("two.yaml: error: the coordinate names make the recording column '", 0), 0u) << msg;
+    EXPECT_NE(msg.find("ambiguous"), std::string::npos) << msg;
+  }
+}
+
+TEST(Recording, ReadOptionsAreChecked) {
+  const Model& m = kr700pa();
+  const std::string text = small_csv(m);
+  RecordingOptions o;
+  o.min_samples = -1;
+  EXPECT_THROW(parse_recording_csv(m, text, "a.csv", o), std::invalid_argument);
+  o = {};
+  o.uniform_tolerance = 0.5;
+  EXPECT_THROW(parse_recording_csv(m, text, "a.csv", o), std::invalid_argument);
+  o = {};
+  o.max_step = 1.005;
+  EXPECT_THROW(parse_recording_csv(m, text, "a.csv", o), std::invalid_argument);
+  o.uniform_tolerance = 0;
+  EXPECT_NO_THROW(parse_recording_csv(m, text, "a.csv", o));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Errors, each at its place
+
+TEST(RecordingErrors, MissingColumnsAreAllListed) {
+  const Model& m = kr700pa();
+  std::vector<std::string> l = lines_of(small_csv(m));
+  // drop tau_q3 and tau_q4 (the last two columns) and rename q2 to Q2
+  for (std::string& line : l) line = line.substr(0, line.rfind(',', line.rfind(',') - 1));
+  l[0] = with(l[0], ",q2,", ",Q2,");
+  const std::string text = "# two comment lines\n#\n" + joined(l);
+  expect_csv_error(
+      text, "3:1",
+      {"missing columns 'q2', 'tau_q3', 'tau_q4'", "'Q2' is not 'q2' (names are case-sensitive)",
+       "needs t, q1, q2, q3, q4, tau_q1, tau_q2, tau_q3, tau_q4", "the file has t, q1, Q2, q3, q4, tau_q1, tau_q2"});
+  expect_csv_error("t;q1\n0;0\n", "1:1", {"missing columns 'q2', 'q3', 'q4', 'tau_q1'", "the file has t, q1"});
+}
+
+TEST(RecordingErrors, DuplicateColumn) {
+  const Model& m = kr700pa();
+  const std::string text = with(small_csv(m), "tau_q2,", "q3,tau_q2,");
+  expect_csv_error(text, place(text, "q3,tau_q2"), {"column 'q3' (field 7) appears twice: field 4 has the same name"});
+}
+
+TEST(RecordingErrors, EmptyColumnName) {
+  const Model& m = kr700pa();
+  const std::string text = with(small_csv(m), "tau_q4\n", "tau_q4, \n");
+  expect_csv_error(text, "1:" + std::to_string(text.find('\n')),
+                   {"field 10 of the header is empty", "a delimiter at the end?"});
+  const std::string middle = with(small_csv(m), ",tau_q1,", ",,tau_q1,");
+  expect_csv_error(middle, "1:" + std::to_string(middle.find(",,") + 2), {"field 6 of the header is empty"});
+}
+
+TEST(RecordingErrors, RowWithTooManyOrTooFewFields) {
+  const Model& m = kr700pa();
+  const std::string base = small_csv(m);
+  std::vector<std::string> l = lines_of(base);
+  l[3] += ",99.5";  // sample 2 (line 4): one field too many
+  std::string text = joined(l);
+  expect_csv_error(text, place(text, "99.5"),
+                   {"the line has 10 fields, the header (line 1) has 9: field 10 has no column"});
+  l = lines_of(base);
+  l[3] += ",";
+  text = joined(l);
+  expect_csv_error(text, "4:" + std::to_string(l[3].size() + 1), {"field 10 has no column", "delimiter at the end"});
+  l = lines_of(base);
+  l[4] = l[4].substr(0, l[4].rfind(','));  // sample 3 (line 5): no tau_q4
+  text = joined(l);
+  expect_csv_error(text, "5:" + std::to_string(l[4].size() + 1),
+                   {"the line has 8 fields, the header (line 1) has 9: no field for column 'tau_q4' (field 9)"});
+  l = lines_of(base);
+  l[2] = "0.001";
+  text = joined(l);
+  expect_csv_error(text, "3:6",
+                   {"the line has 1 field, the header (line 1) has 9", "column 'q1' (field 2) and the ones after it"});
+}
+
+TEST(RecordingErrors, ValuesThatAreNotFiniteNumbers) {
+  const Model& m = kr700pa();
+  const std::string base = small_csv(m);
+  const struct {
+    std::string from, to, token, column, problem;
+  } cases[] = {
+      {"0.002,0.1020", "0.002,abc", "abc", "column 'q1' (field 2)", "'abc' is not a number"},
+      {"0.2020", "nan", "nan", "column 'q2' (field 3)", "'nan' is not a finite number"},
+      {"0.3030", "-inf", "-inf", "column 'q3' (field 4)", "'-inf' is not a finite number"},
+      {"0.4040", "Infinity", "Infinity", "column 'q4' (field 5)", "'Infinity' is not a finite number"},
+      {"20.3", "1e999", "1e999", "column 'tau_q2' (field 7)", "'1e999' is out of the range of a double"},
+      {"30.4", "3.0.4", "3.0.4", "column 'tau_q3' (field 8)", "'3.0.4' is not a number"},
+      {"10.1", "1 0.1", "1 0.1", "column 'tau_q1' (field 6)", "'1 0.1' is not a number"},
+      {"0.004,", "0x4,", "0x4", "column 't' (field 1)", "'0x4' is not a number"},
+      {"40.1", "++40.1", "++40.1", "column 'tau_q4' (field 9)", "'++40.1' is not a number"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.to);
+    const std::string text = with(base, c.from, c.to);
+    expect_csv_error(text, place(text, c.token), {c.column + ": " + c.problem});
+  }
+  // an empty field: at the column right after its delimiter
+  const std::string text = with(base, ",0.2030,", ",  ,");
+  expect_csv_error(text, shifted(place(text, ",  ,"), 1), {"column 'q2' (field 3) is empty"});
+  // signs and exponents are numbers; an ignored column is not interpreted
+  const Recording r = parse_recording_csv(m, with(with(base, "0.1030", "+1.03e-1"), "0.2040", "2.04E-1"), "a.csv");
+  EXPECT_EQ(r.q(3, 0), 0.103);
+  EXPECT_EQ(r.q(4, 1), 0.204);
+}
+
+TEST(RecordingErrors, TimeMustIncreaseStrictly) {
+  const Model& m = kr700pa();
+  std::vector<std::string> l = lines_of(small_csv(m));
+  l.insert(l.begin() + 4, "# a comment line");
+  l[5] = with(l[5], "0.003,", "0.002,");  // sample 3 (line 6) repeats the time of sample 2 (line 4)
+  std::string text = joined(l);
+  expect_csv_error(text, "6:1", {"t must increase strictly: t = 0.002 at line 6 follows t = 0.002 at line 4"});
+  // t in another column than the first: the place is its field
+  l = lines_of(small_csv(m));
+  for (std::string& line : l) {
+    const size_t c = line.find(',');
+    line = line.substr(c + 1, line.find(',', c + 1) - c - 1) + "," + line.substr(0, c) +
+           line.substr(line.find(',', c + 1));
+  }
+  l[3] = with(l[3], ",0.002,", ",0.001,");
+  text = joined(l);
+  expect_csv_error(text, place(text, "0.001", "0.1020"), {"t = 0.001 at line 4 follows t = 0.001 at line 3"});
+}
+
+TEST(RecordingErrors, TooFewSamples) {
+  const Model& m = kr700pa();
+  RecordingOptions o;
+  o.min_samples = 22;
+  o.min_samples_reason = "at least one per base parameter (22)";
+  expect_csv_error(small_csv(m, 5), "",
+                   {"the recording has 5 samples, at least 22 are needed: at least one per base parameter (22)"}, o);
+  o.min_samples_reason.clear();
+  expect_csv_error(small_csv(m, 21), "", {"the recording has 21 samples, at least 22 are needed"}, o);
+  EXPECT_EQ(parse_recording_csv(m, small_csv(m, 22), "a.csv", o).samples(), 22);
+  // one sample has no period
+  const std::string one = "# one\n" + small_csv(m, 1);
+  expect_csv_error(one, "3:1", {"only one sample (line 3): a recording needs at least 2"});
+}
+
+TEST(RecordingErrors, HeaderWithoutDelimiter) {
+  expect_csv_error("# a recording\nt q1 q2 q3 q4 tau_q1 tau_q2 tau_q3 tau_q4\n0 1 2 3 4 5 6 7 8\n", "2:1",
+                   {"the header 't q1 q2 q3 q4 tau_q1 tau_q2 tau_q3 tau_q4' has no delimiter",
+                    "separated by ',', ';' or a tab", "spaces are not delimiters"});
+  expect_csv_error("time\n0\n", "1:1", {"the header 'time' has no delimiter"});
+  expect_csv_error("t,q1;q2\n", "1:1", {"as many ';' as ','"});
+}
+
+TEST(RecordingErrors, EmptyFileAndHeaderOnly) {
+  expect_csv_error("", "", {"the file is empty: expected a header line of column names (t, q1, q2, q3, q4, tau_q1"});
+  expect_csv_error("\n  \n\r\n", "", {"the file is empty"});
+  expect_csv_error("# only\n\n# comments\n", "", {"the file has only comments and blank lines"});
+  const std::string header_only = "# header only\n" + lines_of(small_csv(kr700pa()))[0] + "\n# no data\n\n";
+  expect_csv_error(header_only, "2:1", {"no samples: no line after the header holds values"});
+}
+
+TEST(RecordingErrors, DecimalComma) {
+  const Model& m = kr700pa();
+  std::string text = small_csv(m, 5, ";");
+  text = with(text, "0.2030", "0,2030");
+  expect_csv_error(text, place(text, "0,2030"),
+                   {"column 'q2' (field 3): '0,2030' has a decimal comma: the decimal point must be '.' (0.2030)"});
+  text = with(small_csv(m, 5, "\t"), "\n0.001\t", "\n0,001\t");
+  expect_csv_error(text, place(text, "0,001"), {"column 't' (field 1): '0,001' has a decimal comma"});
+}
+
+TEST_F(TempDir, FilesThatCannotBeRead) {
+  const Model& m = kr700pa();
+  const auto error = [&](const std::string& p) { return input_error_of([&] { read_recording(m, p); }, "'" + p + "'"); };
+  EXPECT_EQ(error(path("missing.csv")),
+            path("missing.csv") + ": error: cannot open the file: no such file or not readable");
+  fs::create_directories(path("dir.csv"));
+  EXPECT_EQ(error(path("dir.csv")), path("dir.csv") + ": error: cannot read: this is a directory");
+  std::ofstream(path("rec.xlsx")) << small_csv(m);
+  EXPECT_EQ(error(path("rec.xlsx")),
+            path("rec.xlsx") + ": error: cannot tell the format from the extension '.xlsx': a recording is .csv or "
+                               ".txt (CSV) or .mat (MATLAB)");
+  std::ofstream(path("empty.csv")).flush();
+  EXPECT_EQ(error(path("empty.csv")).rfind(path("empty.csv") + ": error: the file is empty", 0), 0u);
+  // the file name in the messages of the text
+  std::ofstream(path("bad.csv")) << with(small_csv(m), "0.3020", "x");
+  EXPECT_EQ(error(path("bad.csv")).rfind(path("bad.csv") + ":4:", 0), 0u) << error(path("bad.csv"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Uneven sampling
+
+/// A recording of `f` (position i: f(t) + i, force i: 10 f(t) - i) at the times t.
+Recording recording_of(const Model& m, const std::vector<double>& t, double (*f)(double)) {
+  const int n = static_cast<int>(t.size()), na = m.n_active;
+  Recording r;
+  r.t = Eigen::Map<const Eigen::VectorXd>(t.data(), n);
+  r.q = r.qd = r.qdd = r.tau = Eigen::MatrixXd::Zero(n, na);
+  r.has_qd.assign(na, true);
+  r.has_qdd.assign(na, false);
+  for (int k = 0; k < n; ++k)
+    for (int i = 0; i < na; ++i) {
+      r.q(k, i) = f(t[k]) + i;
+      r.qd(k, i) = 2 * f(t[k]);
+      r.tau(k, i) = 10 * f(t[k]) - i;
+    }
+  return r;
+}
+
+/// n times from 0 with step h, each but the first shifted by up to `jitter` h (uniform, seeded).
+std::vector<double> jittered(int n, double h, double jitter, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-jitter, jitter);
+  std::vector<double> t(n);
+  for (int k = 0; k < n; ++k) t[k] = k * h + (k == 0 ? 0 : u(rng) * h);
+  return t;
+}
+
+double cubic(double t) { return 2 - 3 * t + 40 * t * t - 700 * t * t * t; }
+double parabola(double t) { return 1 + 5 * t - 30 * t * t; }
+double wave(double t) { return std::sin(2 * M_PI * 5 * t); }
+
+TEST(RecordingSampling, SmallJitterIsKeptAsMeasured) {
+  const Model& m = kr700pa();
+  const std::vector<double> t = jittered(400, 1e-3, 0.004, 11);  // steps within 0.8 % of 1 ms
+  const Recording r = recording_of(m, t, wave);
+  const Recording back = parse_recording_csv(m, to_csv(m, r, true), "a.csv");
+  expect_same_recording(r, back);
+  ASSERT_EQ(back.notes.size(), 1u);
+  EXPECT_NE(back.notes[0].find("time stamps jitter up to 0."), std::string::npos) << back.notes[0];
+  EXPECT_NE(back.notes[0].find("% of the median step "), std::string::npos) << back.notes[0];
+  EXPECT_NE(back.notes[0].find(" ms: kept as measured (within the 1 % treated as uniform)"), std::string::npos)
+      << back.notes[0];
+  // with a tighter tolerance the same samples are resampled
+  RecordingOptions o;
+  o.uniform_tolerance = 0.001;
+  EXPECT_EQ(parse_recording_csv(m, to_csv(m, r, true), "a.csv", o).notes[0].rfind("resampled", 0), 0u);
+}
+
+TEST(RecordingSampling, LargeJitterIsResampledByCubicSpline) {
+  const Model& m = kr700pa();
+  const double h = 1e-3;
+  const std::vector<double> t = jittered(500, h, 0.2, 12);  // steps 0.6 ... 1.4 ms
+  // a cubic is reproduced exactly by the not-a-knot spline, in every column
+  const Recording r = parse_recording_csv(m, to_csv(m, recording_of(m, t, cubic), true), "a.csv");
+  ASSERT_EQ(r.notes.size(), 1u);
+  EXPECT_EQ(r.notes[0].rfind("resampled to a uniform grid of ", 0), 0u) << r.notes[0];
+  EXPECT_NE(r.notes[0].find("by cubic spline interpolation"), std::string::npos) << r.notes[0];
+  EXPECT_NE(r.notes[0].find("500 samples -> "), std::string::npos) << r.notes[0];
+  std::vector<double> dt(t.size() - 1);
+  for (size_t k = 0; k + 1 < t.size(); ++k) dt[k] = t[k + 1] - t[k];
+  std::sort(dt.begin(), dt.end());
+  ASSERT_EQ(dt.size() % 2, 1u);
+  const double med = dt[dt.size() / 2];  // the median step (an odd number of steps)
+  EXPECT_GT(dt.front(), 0.6 * h);
+  EXPECT_LT(dt.back(), 1.4 * h);
+  EXPECT_NE(r.notes[0].find(fmt::format("grid of {:.4g} ms", med * 1e3)), std::string::npos) << r.notes[0];
+  const int n_out = static_cast<int>(std::floor((t.back() - t.front()) / med + 1e-6)) + 1;
+  ASSERT_EQ(r.samples(), n_out);
+  EXPECT_NEAR(r.sample_period(), med, 1e-15);
+  double worst = 0;
+  for (int k = 0; k < r.samples(); ++k) {
+    EXPECT_NEAR(r.t[k], k * med, 1e-15);
+    for (int i = 0; i < m.n_active; ++i) {
+      worst = std::max({worst, std::abs(r.q(k, i) - (cubic(r.t[k]) + i)), std::abs(r.qd(k, i) - 2 * cubic(r.t[k])),
+                        std::abs(r.tau(k, i) - (10 * cubic(r.t[k]) - i)) / 10});
+      EXPECT_EQ(r.qdd(k, i), 0);  // a zero column (not in the file) stays zero
+    }
+  }
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_EQ(r.has_qd, std::vector<bool>(4, true));
+  EXPECT_EQ(r.has_qdd, std::vector<bool>(4, false));
+
+  // a sine: far better than linear interpolation on the same samples
+  const Recording s = parse_recording_csv(m, to_csv(m, recording_of(m, t, wave), true), "a.csv");
+  double spline_err = 0, linear_err = 0;
+  for (int k = 0; k < s.samples(); ++k) {
+    const double tk = s.t[k];
+    spline_err = std::max(spline_err, std::abs(s.q(k, 0) - wave(tk)));
+    const auto hi = std::upper_bound(t.begin(), t.end(), tk);
+    if (hi == t.begin() || hi == t.end()) continue;
+    const double t0 = *(hi - 1), t1 = *hi;
+    linear_err = std::max(linear_err, std::abs(wave(t0) + (wave(t1) - wave(t0)) * (tk - t0) / (t1 - t0) - wave(tk)));
+  }
+  EXPECT_LT(spline_err, 1e-6);
+  EXPECT_GT(linear_err, 100 * spline_err) << "spline " << spline_err << ", linear " << linear_err;
+}
+
+TEST(RecordingSampling, FewSamplesAreResampledExactly) {
+  const Model& m = kr700pa();
+  // 3 samples: the parabola through them; 4: the cubic
+  for (const auto& [t, f] : {std::pair<std::vector<double>, double (*)(double)>{{0, 0.0008, 0.002}, parabola},
+                             {{0, 0.0012, 0.002, 0.0031}, cubic},
+                             {{0, 0.0009, 0.002, 0.0028, 0.0041}, cubic}}) {
+    const Recording r = parse_recording_csv(m, to_csv(m, recording_of(m, t, f), true), "a.csv");
+    ASSERT_EQ(r.notes.size(), 1u);
+    EXPECT_EQ(r.notes[0].rfind("resampled", 0), 0u);
+    for (int k = 0; k < r.samples(); ++k) EXPECT_NEAR(r.q(k, 2), f(r.t[k]) + 2, 1e-13) << "k = " << k;
+  }
+}
+
+TEST(RecordingSampling, LostSamplesAreRefused) {
+  const Model& m = kr700pa();
+  std::vector<std::string> l = lines_of(small_csv(m, 12));
+  // samples 5 and 6 (lines 7, 8) lost: from t = 4 ms at line 6 to 7 ms at line 9 (now line 7)
+  l.erase(l.begin() + 6, l.begin() + 8);
+  l.back() = with(l.back(), "0.011,", "0.012,");  // and a second gap, of 2 ms
+  const std::string text = joined(l);
+  expect_csv_error(text, "7:1",
+                   {"samples lost: from t = 0.004 at line 6 to t = 0.007 at line 7 the step is 3 ms, 3 times the "
+                    "median step 1 ms; 1 more gap after it",
+                    "steps up to 1.5 median steps are resampled", "split the recording at the gap"});
+  RecordingOptions o;
+  o.max_step = 3.5;
+  const Recording r = parse_recording_csv(m, text, "a.csv", o);
+  EXPECT_EQ(r.notes[0].rfind("resampled", 0), 0u);
+}
+
+TEST(RecordingSampling, MinSamplesCountsTheResampledGrid) {
+  const Model& m = kr700pa();
+  // steps 1.2, 0.8, 1.1 ms: median 1.1 ms, a grid of 3 samples over the 3.1 ms
+  const std::string text = to_csv(m, recording_of(m, {0, 0.0012, 0.002, 0.0031}, cubic), true);
+  RecordingOptions o;
+  o.min_samples = 3;
+  EXPECT_EQ(parse_recording_csv(m, text, "rec.csv", o).samples(), 3);
+  o.min_samples = 4;
+  o.min_samples_reason = "a test";
+  expect_csv_error(text, "",
+                   {"the recording has 3 samples after resampling (4 in the file), at least 4 are needed: a test"}, o);
+}
+
+// ---------------------------------------------------------------------------------------------
+// MATLAB .mat files
+
+/// A variable for write_mat: double or int32 values (rows x cols, column-major), or text.
+struct MatVarSpec {
+  std::string name;
+  std::vector<double> values;
+  size_t rows = 0, cols = 1;
+  enum Kind { Double, Int32, Text, Complex } kind = Double;
+};
+
+void write_mat(const std::string& path, const std::vector<MatVarSpec>& vars, mat_ft version) {
+  mat_t* mat = Mat_CreateVer(path.c_str(), nullptr, version);
+  ASSERT_NE(mat, nullptr) << path;
+  for (const MatVarSpec& v : vars) {
+    size_t dims[2] = {v.rows, v.cols};
+    std::vector<int32_t> ints(v.values.begin(), v.values.end());
+    std::string text = v.name + " is text";
+    std::vector<double> im(v.values.size(), 1.0);
+    mat_complex_split_t split{const_cast<double*>(v.values.data()), im.data()};
+    matvar_t* var = nullptr;
+    switch (v.kind) {
+      case MatVarSpec::Double:
+        var =
+            Mat_VarCreate(v.name.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, const_cast<double*>(v.values.data()), 0);
+        break;
+      case MatVarSpec::Int32:
+        var = Mat_VarCreate(v.name.c_str(), MAT_C_INT32, MAT_T_INT32, 2, dims, ints.data(), 0);
+        break;
+      case MatVarSpec::Text:
+        dims[0] = 1;
+        dims[1] = text.size();
+        var = Mat_VarCreate(v.name.c_str(), MAT_C_CHAR, MAT_T_UINT8, 2, dims, text.data(), 0);
+        break;
+      case MatVarSpec::Complex:
+        var = Mat_VarCreate(v.name.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, &split, MAT_F_COMPLEX);
+        break;
+    }
+    ASSERT_NE(var, nullptr) << v.name;
+    EXPECT_EQ(Mat_VarWrite(mat, var, MAT_COMPRESSION_NONE), 0) << v.name;
+    Mat_VarFree(var);
+  }
+  Mat_Close(mat);
+}
+
+/// The variables of a recording: t as a column, positions as rows, the rest as columns; with an
+/// extra text variable and a passive coordinate's variable.
+std::vector<MatVarSpec> mat_vars(const Model& m, const Recording& r) {
+  const size_t n = static_cast<size_t>(r.samples());
+  const auto col = [&](const Eigen::MatrixXd& a, int i) {
+    return std::vector<double>(a.col(i).data(), a.col(i).data() + n);
+  };
+  std::vector<MatVarSpec> v{{"t", std::vector<double>(r.t.data(), r.t.data() + n), n, 1}};
+  v.push_back({"comment", {}, 0, 0, MatVarSpec::Text});
+  for (int i = 0; i < m.n_active; ++i) {
+    const std::string& name = m.coord_name[i];
+    v.push_back({name, col(r.q, i), 1, n});
+    v.push_back({"tau_" + name, col(r.tau, i), n, 1});
+    if (r.has_qd[i]) v.push_back({"qd_" + name, col(r.qd, i), n, 1});
+    if (r.has_qdd[i]) v.push_back({"qdd_" + name, col(r.qdd, i), 1, n});
+  }
+  v.push_back({"xi34", col(r.q, 0), n, 1});
+  return v;
+}
+
+std::vector<MatVarSpec> without(std::vector<MatVarSpec> v, const std::string& name) {
+  v.erase(std::remove_if(v.begin(), v.end(), [&](const MatVarSpec& s) { return s.name == name; }), v.end());
+  return v;
+}
+
+std::vector<MatVarSpec> replaced(std::vector<MatVarSpec> v, const MatVarSpec& by) {
+  for (MatVarSpec& s : v)
+    if (s.name == by.name) s = by;
+  return v;
+}
+
+TEST_F(TempDir, MatFilesReadLikeCsv) {
+  const Model& m = kr700pa();
+  std::mt19937_64 rng(5);
+  const Recording r = random_recording(m, 120, 3.5, 0.002, rng, {true, false, false, true}, {false, false, true, true});
+  for (const mat_ft version : {MAT_FT_MAT5, MAT_FT_MAT73}) {
+    SCOPED_TRACE(version == MAT_FT_MAT5 ? "v5" : "v7.3");
+    const std::string p = path(version == MAT_FT_MAT5 ? "rec.mat" : "rec73.MAT");
+    write_mat(p, mat_vars(m, r), version);
+    const Recording back = read_recording(m, p);
+    expect_same_recording(r, back);
+    EXPECT_EQ(back.file, p);
+    // the other variables, in the order the file lists them (v7.3: HDF5 lists them by name)
+    std::vector<std::string> ignored = back.ignored_columns;
+    std::sort(ignored.begin(), ignored.end());
+    EXPECT_EQ(ignored, (std::vector<std::string>{"comment", "xi34"}));
+    if (version == MAT_FT_MAT5) EXPECT_EQ(back.ignored_columns, (std::vector<std::string>{"comment", "xi34"}));
+    ASSERT_EQ(back.notes.size(), 1u);
+    EXPECT_EQ(back.notes[0], "variable 'xi34' names a passive coordinate, ignored: the passive coordinates follow from "
+                             "the active ones by the loop closure");
+    // and the same as its CSV
+    expect_same_recording(back, parse_recording_csv(m, to_csv(m, r, true), "a.csv"));
+  }
+}
+
+TEST_F(TempDir, MatFilesWithWrongVariables) {
+  const Model& m = kr700pa();
+  std::mt19937_64 rng(6);
+  const Recording r =
+      random_recording(m, 100, 0, 0.0078125, rng, {true, true, true, true}, {false, false, false, false});
+  const std::vector<MatVarSpec> good = mat_vars(m, r);
+  std::vector<double> q2(r.q.col(1).data(), r.q.col(1).data() + 100);
+  std::vector<double> two(200, 1.0), t_back(r.t.data(), r.t.data() + 100);
+  t_back[7] = t_back[6];
+  std::vector<double> nan_qd = q2;
+  nan_qd[16] = std::nan("");
+  const struct {
+    std::vector<MatVarSpec> vars;
+    std::string message;
+  } cases[] = {
+      {replaced(good, {"q2", q2, 100, 1, MatVarSpec::Int32}),
+       "variable 'q2' is int32, expected a real double vector (convert it: double(q2))"},
+      {replaced(good, {"tau_q1", two, 100, 2}),
+       "variable 'tau_q1' is a 100x2 matrix, expected a vector (1xN or Nx1) with one value per sample"},
+      {replaced(good, {"qd_q3", std::vector<double>(99, 0.0), 1, 99}),
+       "variable 'qd_q3' has 99 values, 't' has 100: every variable needs one value per sample"},
+      {replaced(good, {"t", std::vector<double>(r.t.data(), r.t.data() + 100), 100, 1, MatVarSpec::Complex}),
+       "variable 't' is complex double, expected a real double vector (real part: real(t))"},
+      {replaced(good, {"q4", {}, 0, 0}), "variable 'q4' is empty (0x0)"},
+      {replaced(good, {"q4", {}, 0, 0, MatVarSpec::Text}), "variable 'q4' is char (text), expected a real double"},
+      {replaced(good, {"qd_q2", nan_qd, 100, 1}), "variable 'qd_q2' element 17 is nan"},
+      {replaced(good, {"t", t_back, 100, 1}),
+       "variable 't': t must increase strictly: t = 0.046875 at element 8 follows t = 0.046875 at element 7"},
+      {without(without(good, "tau_q4"), "q1"),
+       "missing variables 'q1', 'tau_q4': a recording of 'KR 700 PA type' needs t, q1, q2, q3, q4, tau_q1"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.message);
+    const std::string p = path("bad.mat");
+    write_mat(p, c.vars, MAT_FT_MAT5);
+    const std::string msg = input_error_of([&] { read_recording(m, p); }, p);
+    EXPECT_EQ(msg.rfind(p + ": error: ", 0), 0u) << msg;
+    EXPECT_NE(msg.find(c.message), std::string::npos) << msg;
+    fs::remove(p);
+  }
+  // what is in the file: the variables listed
+  write_mat(path("few.mat"), {{"t", {0, 1}, 2, 1}, {"q1", {0, 1}, 2, 1}}, MAT_FT_MAT73);
+  const std::string few = input_error_of([&] { read_recording(m, path("few.mat")); }, "few.mat");
+  EXPECT_NE(few.find("missing variables 'q2', 'q3', 'q4', 'tau_q1'"), std::string::npos) << few;
+  EXPECT_NE(few.find("the file has q1, t"), std::string::npos) << few;  // HDF5 lists the names sorted
+}
+
+TEST_F(TempDir, FilesThatAreNoMatFiles) {
+  const Model& m = kr700pa();
+  std::ofstream(path("text.mat")) << small_csv(m);
+  EXPECT_EQ(input_error_of([&] { read_recording(m, path("text.mat")); }, "text.mat"),
+            path("text.mat") + ": error: not a MATLAB .mat file that libmatio can read (versions 4, 5 and 7.3 are "
+                               "read; save it with save(..., '-v7') or '-v7.3')");
+  std::ofstream(path("empty.mat")).flush();
+  EXPECT_EQ(input_error_of([&] { read_recording(m, path("empty.mat")); }, "empty.mat"),
+            path("empty.mat") + ": error: the file is empty: expected a MATLAB .mat file");
+  EXPECT_EQ(input_error_of([&] { read_recording(m, path("none.mat")); }, "none.mat"),
+            path("none.mat") + ": error: cannot open the file: no such file or not readable");
+}
+
+}  // namespace
