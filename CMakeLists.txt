@@ -51,6 +51,7 @@ add_library(loopdyn
   src/assumptions/assumptions.cpp
   src/study/trajectories.cpp
   src/study/compare.cpp
+  src/identification/filter.cpp
 )
 add_library(loopdyn::loopdyn ALIAS loopdyn)
 target_include_directories(loopdyn PUBLIC

@@ -1,0 +1,139 @@
+#pragma once
+/// \file filter.hpp
+/// Preprocessing of measured joint signals for identification: a zero-phase Butterworth
+/// low-pass, derivatives by finite differences, decimation, and a data-derived default cutoff.
+///
+/// The usual chain of robot identification (Gautier 1997; Swevers et al. 1997; Khalil & Dombre
+/// 2002, ch. 12): the measured positions q are low-pass filtered forward and backward
+/// (`filtfilt`, no phase lag), qd and qdd are central differences of the filtered q
+/// (`derivative`, `second_derivative`), the *same* filter is applied to the measured torques and
+/// to every column of the stacked regressor ("parallel filtering": tau = Y X is linear, so
+/// filtering both sides keeps the identity and removes the same band from both), and then the
+/// signals are decimated and the ends, where the filter's transients live, are dropped
+/// (`choose_decimation`, `kept_samples`, `decimate`).
+///
+/// Conventions: a signal is an Eigen vector of n samples at the sample rate `sample_hz` (Hz);
+/// a matrix holds one signal per column (rows = samples, n x channels). Frequencies are in Hz.
+/// A stacked regressor ordered joint by joint (all samples of joint 1, then joint 2, ...) is
+/// filtered block by block: `filtfilt_columns(f, Y.middleRows(j * n, n))`.
+///
+/// References: S. Butterworth, "On the theory of filter amplifiers", Wireless Engineer 7, 1930;
+/// A. V. Oppenheim, R. W. Schafer, Discrete-Time Signal Processing, 3rd ed., 2010, sec. 7.2
+/// (bilinear transform, prewarping); R. H. Middleton, G. C. Goodwin, Digital Control and
+/// Estimation: A Unified Approach, 1990 (the delta operator); F. Gustafsson, "Determining the
+/// initial states in forward-backward filtering", IEEE Trans. Signal Processing 44(4), 1996;
+/// M. Gautier, "Dynamic identification of robots with power model", ICRA 1997; J. Swevers et al.,
+/// "Optimal robot excitation and identification", IEEE Trans. Robotics and Automation 13(5),
+/// 1997; W. Khalil, E. Dombre, Modeling, Identification and Control of Robots, 2002.
+
+#include <array>
+#include <complex>
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace loopdyn::identification {
+
+// ---------------------------------------------------------------------------------------------
+// Butterworth low-pass
+
+/// One section of a Butterworth cascade: a complex-conjugate pole pair (degree 2) or, for an odd
+/// order, the real pole (degree 1). Both zeros lie at z = -1 and the gain at DC is exactly 1.
+///
+/// The section is stored twice. `b`, `a` are the usual coefficients in z^-1,
+///   H(z) = (b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2)   (b2 = a2 = 0 for degree 1),
+/// for export and comparison. The filter runs in the shift q = z - 1 (delta operator):
+///   degree 2: H = g + (r1 q + r0) / (q^2 + c1 q + c0),   degree 1: H = g + r0 / (q + c0),
+/// as the state-space recursion (observable form; u input, y output)
+///   y = x1 + g u,  x1 += -c1 x1 + x2 + r1 u,  x2 += -c0 x1 + r0 u      (degree 1: x1 += -c0 x1 + r0 u).
+/// At a low cutoff the poles crowd z = 1: a1 ~ -2, a2 ~ 1 and 1 + a1 + a2 = 4 K^2 / a0 (K below)
+/// cancels, so the z^-1 form loses about log10(1 / K^2) digits in its DC gain and in the
+/// recursion; c0, c1, g, r0, r1 are all O(K) or O(K^2) and computed without cancellation, and the
+/// states change by small increments, so the delta form keeps full precision (at a cutoff of
+/// 2e-4 of the sample rate, order 8: 3e-14 against 3e-11 for the z^-1 form in direct form II
+/// transposed, both measured against extended precision in tests/identification).
+struct FilterSection {
+  int degree = 2;                                ///< 2 (pole pair) or 1 (real pole)
+  std::array<double, 3> b{};                     ///< numerator in z^-1
+  std::array<double, 3> a{};                     ///< denominator in z^-1, a[0] = 1
+  double g = 0, r1 = 0, r0 = 0, c1 = 0, c0 = 0;  ///< the delta form (r1 = c1 = 0 for degree 1)
+  double s1 = 0, s2 = 0;  ///< the states (x1, x2) at rest under a unit input: the steady-state initial condition
+};
+
+/// A digital Butterworth low-pass as a cascade of sections (order / 2 pole pairs, and one real
+/// pole first when the order is odd), never as one polynomial: the N poles cluster within about K
+/// of z = 1, so rounding the polynomial's coefficients moves them by about eps / K^(N-1), eps / K^N
+/// relative to their distance from 1; at order 8 and a cutoff of 1e-3 of the sample rate no digit
+/// of the DC gain sum(b) / sum(a) is left (tests/identification).
+struct Butterworth {
+  int order = 0;
+  double cutoff_hz = 0;  ///< -3 dB frequency (Hz)
+  double sample_hz = 0;  ///< sample rate (Hz)
+  std::vector<FilterSection> sections;
+};
+
+/// The digital Butterworth low-pass of `order` (1..8) with its -3 dB point at `cutoff_hz`, for
+/// samples at `sample_hz`: the analog prototype by the bilinear transform with prewarping
+/// (Oppenheim & Schafer 7.2). With K = tan(pi cutoff_hz / sample_hz) (the prewarped cutoff) and
+/// s = (z - 1) / (K (z + 1)) in the normalized prototype 1 / prod_k (s^2 + alpha_k s + 1) (times
+/// 1 / (s + 1) for an odd order), alpha_k = 2 sin(pi (2k + 1) / (2 order)), k = 0 .. order/2 - 1:
+///   a0 = 1 + alpha K + K^2,  b = K^2 / a0 (1, 2, 1),  a = (1, 2 (K^2 - 1) / a0, (1 - alpha K + K^2) / a0),
+///   g = K^2 / a0,  c1 = 2 K (alpha + 2 K) / a0,  c0 = 4 K^2 / a0,  r1 = g (4 + 2 alpha K) / a0,
+///   r0 = 4 g (1 + alpha K) / a0,  s1 = 1 - g,  s2 = 2 alpha K / a0;
+/// the real pole: b = K / (1 + K) (1, 1), a = (1, (K - 1) / (K + 1)), g = K / (1 + K),
+///   c0 = 2 K / (1 + K), r0 = 2 g / (1 + K), s1 = 1 / (1 + K).
+/// Then |H(e^jw)|^2 = 1 / (1 + (tan(w / 2) / K)^(2 order)): 1 at DC, 1/2 at the cutoff, monotonic,
+/// 0 at the Nyquist frequency; every pole inside the unit circle.
+/// Throws std::invalid_argument naming the argument when the order is not 1..8, sample_hz is not
+/// positive and finite, or cutoff_hz is not in (0, sample_hz / 2).
+Butterworth butterworth_lowpass(int order, double cutoff_hz, double sample_hz);
+
+/// H(e^{j 2 pi frequency_hz / sample_hz}) of the cascade, evaluated in the delta form with
+/// q = z - 1 = -2 sin^2(w/2) + j sin w and z + 1 = 2 cos^2(w/2) + j sin w (full relative precision
+/// near DC and near the Nyquist frequency).
+std::complex<double> frequency_response(const Butterworth& f, double frequency_hz);
+
+/// The pole of the cascade closest to the unit circle: its radius r < 1 as ln r (< 0); a mode
+/// decays by e^(ln r) per sample. ln r = log1p(-2 alpha K / a0) / 2 for a pole pair (r^2 = a2),
+/// log|(1 - K) / (1 + K)| for the real pole.
+double slowest_pole_log_radius(const Butterworth& f);
+
+/// One causal pass of the filter over x (lag and phase of H), started at rest at the level x[0]
+/// (every section in its steady state for the constant input x[0]).
+Eigen::VectorXd filter(const Butterworth& f, const Eigen::Ref<const Eigen::VectorXd>& x);
+
+/// The default padding of filtfilt at each end: max(3 (order + 1), ceil(ln(1e-14) / ln r)), r the
+/// slowest pole's radius (`slowest_pole_log_radius`): the initial-condition transients of both
+/// passes have decayed to 1e-14 of their size within the padding, so a constant and a ramp come
+/// through unchanged to rounding (the customary 3 (order + 1) alone is far too short at low
+/// cutoffs: 5e-3 of a ramp's size at its ends for fc = 0.01 fs, order 4, tests/identification).
+/// Roughly 3.3 order / (fc / fs) samples for order >= 2 (fc / fs = 0.01, order 4: 1342).
+Eigen::Index padding_length(const Butterworth& f);
+
+/// Zero-phase forward-backward filtering (filtfilt): x is extended at both ends by odd reflection,
+///   x[-k] = 2 x[0] - x[k],  x[n-1+k] = 2 x[n-1] - x[n-1-k],  k = 1 .. padding,
+/// filtered forward from rest at the first padded value (`filter`), the result filtered backward
+/// from rest at its last value, and the padding cut off. The response is |H(e^jw)|^2, real: no
+/// phase shift, the amplitude squared of one pass, -6 dB at the cutoff. The odd reflection
+/// continues value and slope (a ramp exactly), so the ends are not pulled towards a constant.
+/// padding = -1: `padding_length(f)`. Throws std::invalid_argument when x has fewer than
+/// padding + 1 samples (the message gives both and the remedies) or padding < -1.
+Eigen::VectorXd filtfilt(const Butterworth& f, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Index padding = -1);
+
+/// `filtfilt` of each column (rows = samples).
+Eigen::MatrixXd filtfilt_columns(const Butterworth& f, const Eigen::Ref<const Eigen::MatrixXd>& X,
+                                 Eigen::Index padding = -1);
+
+/// The number m of samples after which the single pass's impulse response h has an l1 tail
+/// sum_{k >= m} |h[k]| <= tolerance (0 < tolerance < 1; the gain at DC is 1, so this is relative
+/// to a unit step). A disturbance e at an end of the signal (the odd reflection is not the true
+/// continuation: it flips the sign of the second derivative, and turns a fast component's value at
+/// the end, such as the noise of the last sample, into a step of twice that value) reaches the
+/// filtfilt output at m or
+/// more samples from that end with at most |e| ||h||_1 tolerance, since the forward-backward
+/// kernel h * h(-.) has tail sum_{|k| >= m} <= ||h||_1 sum_{k >= m} |h[k]| (||h||_1 is 1 to 1.75
+/// for orders 1..8 up to fc = 0.1 fs, up to 3.3 near the Nyquist frequency). h is computed by
+/// running the cascade on a unit impulse.
+Eigen::Index settling_samples(const Butterworth& f, double tolerance);
+
+}  // namespace loopdyn::identification

@@ -1,0 +1,212 @@
+#include "loopdyn/identification/filter.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "loopdyn/model/errors.hpp"
+
+namespace loopdyn::identification {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// "FUNCTION: ARGUMENT is VALUE, MESSAGE" as std::invalid_argument.
+[[noreturn]] void invalid(const char* function, const char* argument, double value, const std::string& message) {
+  throw std::invalid_argument(fmt::format("{}: {} is {}, {}", function, argument, value, message));
+}
+
+void check_rate(const char* function, double sample_hz) {
+  if (!(sample_hz > 0) || !std::isfinite(sample_hz))
+    invalid(function, "sample_hz", sample_hz, "expected a positive, finite sample rate (Hz)");
+}
+
+/// The section of the pole pair s^2 + alpha s + 1 of the prototype, at the prewarped cutoff K.
+FilterSection pair_section(double alpha, double K) {
+  const double a0 = 1 + alpha * K + K * K;
+  FilterSection s;
+  s.degree = 2;
+  s.g = K * K / a0;
+  s.b = {s.g, 2 * s.g, s.g};
+  s.a = {1, 2 * (K * K - 1) / a0, (1 - alpha * K + K * K) / a0};
+  s.c1 = 2 * K * (alpha + 2 * K) / a0;
+  s.c0 = 4 * K * K / a0;
+  s.r1 = s.g * (4 + 2 * alpha * K) / a0;
+  s.r0 = 4 * s.g * (1 + alpha * K) / a0;
+  s.s1 = 1 - s.g;
+  s.s2 = 2 * alpha * K / a0;
+  return s;
+}
+
+/// The section of the real pole s + 1 of an odd-order prototype.
+FilterSection real_section(double K) {
+  FilterSection s;
+  s.degree = 1;
+  s.g = K / (1 + K);
+  s.b = {s.g, s.g, 0};
+  s.a = {1, (K - 1) / (K + 1), 0};
+  s.c0 = 2 * K / (1 + K);
+  s.r0 = 2 * s.g / (1 + K);
+  s.s1 = 1 / (1 + K);
+  return s;
+}
+
+/// Runs one section over y in place, starting from its states at rest under the input `level`.
+void run_section(const FilterSection& s, Eigen::Ref<Eigen::VectorXd> y, double level) {
+  double x1 = s.s1 * level, x2 = s.s2 * level;
+  const Eigen::Index n = y.size();
+  if (s.degree == 2) {
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const double u = y[k];
+      y[k] = x1 + s.g * u;
+      const double d1 = (x2 - s.c1 * x1) + s.r1 * u;  // q x1 = -c1 x1 + x2 + r1 u
+      const double d2 = s.r0 * u - s.c0 * x1;         // q x2 = -c0 x1 + r0 u
+      x1 += d1;
+      x2 += d2;
+    }
+  } else {
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const double u = y[k];
+      y[k] = x1 + s.g * u;
+      x1 += s.r0 * u - s.c0 * x1;  // q x1 = -c0 x1 + r0 u
+    }
+  }
+}
+
+/// The cascade over y in place, from rest at `level` (every section has DC gain 1, so each one's
+/// input rests at the same level).
+void run_cascade(const Butterworth& f, Eigen::Ref<Eigen::VectorXd> y, double level) {
+  for (const FilterSection& s : f.sections) run_section(s, y, level);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Butterworth low-pass
+
+Butterworth butterworth_lowpass(int order, double cutoff_hz, double sample_hz) {
+  constexpr const char* fn = "butterworth_lowpass";
+  if (order < 1 || order > 8) invalid(fn, "order", order, "expected 1..8");
+  check_rate(fn, sample_hz);
+  if (!(cutoff_hz > 0) || !(cutoff_hz < sample_hz / 2))
+    throw std::invalid_argument(
+        fmt::format("{}: cutoff_hz is {} Hz, expected a frequency in (0, {}) Hz, below the Nyquist frequency "
+                    "sample_hz / 2 (sample_hz = {} Hz)",
+                    fn, cutoff_hz, sample_hz / 2, sample_hz));
+
+  Butterworth f;
+  f.order = order;
+  f.cutoff_hz = cutoff_hz;
+  f.sample_hz = sample_hz;
+  const double K = std::tan(kPi * cutoff_hz / sample_hz);  // prewarped cutoff of the prototype
+  if (order % 2) f.sections.push_back(real_section(K));
+  // pole pairs by increasing quality factor 1 / alpha_k
+  for (int k = order / 2 - 1; k >= 0; --k)
+    f.sections.push_back(pair_section(2 * std::sin(kPi * (2 * k + 1) / (2.0 * order)), K));
+  return f;
+}
+
+std::complex<double> frequency_response(const Butterworth& f, double frequency_hz) {
+  const double w = 2 * kPi * frequency_hz / f.sample_hz;
+  const double sh = std::sin(w / 2), ch = std::cos(w / 2), sw = std::sin(w);
+  const std::complex<double> q(-2 * sh * sh, sw);  // z - 1
+  const std::complex<double> p(2 * ch * ch, sw);   // z + 1
+  std::complex<double> H = 1;
+  for (const FilterSection& s : f.sections) {
+    // N(q) = g (q + 2)^degree, D(q) = q^2 + c1 q + c0 (degree 2) or q + c0 (degree 1)
+    if (s.degree == 2) H *= s.g * p * p / (q * q + s.c1 * q + s.c0);
+    else H *= s.g * p / (q + s.c0);
+  }
+  return H;
+}
+
+double slowest_pole_log_radius(const Butterworth& f) {
+  LOOPDYN_ASSERT(!f.sections.empty(), "a Butterworth filter without sections");
+  double slowest = -std::numeric_limits<double>::infinity();
+  for (const FilterSection& s : f.sections) {
+    double log_r;
+    if (s.degree == 2) {
+      // r^2 = a2, and 1 - a2 = 2 alpha K / a0 = s2 without cancellation
+      log_r = 0.5 * std::log1p(-s.s2);
+    } else {
+      // the pole z = 1 - c0 = (1 - K) / (1 + K); at K = 1 it is 0 (a pure delay, no transient)
+      log_r = s.c0 < 1 ? std::log1p(-s.c0) : std::log(s.c0 - 1);
+    }
+    slowest = std::max(slowest, log_r);
+  }
+  LOOPDYN_ASSERT(slowest < 0, "a Butterworth pole on or outside the unit circle");
+  return slowest;
+}
+
+Eigen::VectorXd filter(const Butterworth& f, const Eigen::Ref<const Eigen::VectorXd>& x) {
+  Eigen::VectorXd y = x;
+  if (y.size() > 0) run_cascade(f, y, y[0]);
+  return y;
+}
+
+Eigen::Index padding_length(const Butterworth& f) {
+  const double decay = std::log(1e-14) / slowest_pole_log_radius(f);
+  return std::max<Eigen::Index>(3 * (f.order + 1), static_cast<Eigen::Index>(std::ceil(decay)));
+}
+
+Eigen::VectorXd filtfilt(const Butterworth& f, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Index padding) {
+  constexpr const char* fn = "filtfilt";
+  if (padding < -1)
+    invalid(fn, "padding", static_cast<double>(padding), "expected -1 (the default, padding_length) or >= 0");
+  const Eigen::Index P = padding == -1 ? padding_length(f) : padding;
+  const Eigen::Index n = x.size();
+  if (n < P + 1)
+    throw std::invalid_argument(fmt::format(
+        "{}: x has {} samples, the order-{} Butterworth at {} Hz of {} Hz pads each end with {} (its transient) and "
+        "needs at least {}: give a longer signal, a shorter padding or a higher cutoff",
+        fn, n, f.order, f.cutoff_hz, f.sample_hz, P, P + 1));
+
+  // odd reflection: x[-k] = 2 x[0] - x[k], x[n-1+k] = 2 x[n-1] - x[n-1-k]
+  Eigen::VectorXd y(n + 2 * P);
+  for (Eigen::Index k = 1; k <= P; ++k) {
+    y[P - k] = 2 * x[0] - x[k];
+    y[P + n - 1 + k] = 2 * x[n - 1] - x[n - 1 - k];
+  }
+  y.segment(P, n) = x;
+
+  // forward from rest at the first value, backward from rest at the last forward output
+  run_cascade(f, y, y[0]);
+  y.reverseInPlace();
+  run_cascade(f, y, y[0]);
+  y.reverseInPlace();
+  return y.segment(P, n);
+}
+
+Eigen::MatrixXd filtfilt_columns(const Butterworth& f, const Eigen::Ref<const Eigen::MatrixXd>& X,
+                                 Eigen::Index padding) {
+  Eigen::MatrixXd Y(X.rows(), X.cols());
+  for (Eigen::Index j = 0; j < X.cols(); ++j) Y.col(j) = filtfilt(f, X.col(j), padding);
+  return Y;
+}
+
+Eigen::Index settling_samples(const Butterworth& f, double tolerance) {
+  if (!(tolerance > 0 && tolerance < 1)) invalid("settling_samples", "tolerance", tolerance, "expected (0, 1)");
+  // Length of h to compute: beyond L the modes have decayed to 1e-6 tolerance (1 - r), so the
+  // neglected tail (a geometric series) is far below tolerance.
+  const double log_r = slowest_pole_log_radius(f);
+  const double one_minus_r = -std::expm1(log_r);
+  const auto L = static_cast<Eigen::Index>(std::ceil(std::log(1e-6 * tolerance * one_minus_r) / log_r)) + 1;
+  Eigen::VectorXd h = Eigen::VectorXd::Zero(L);
+  h[0] = 1;
+  run_cascade(f, h, 0.0);
+  double tail = 0;
+  for (Eigen::Index m = L - 1; m >= 0; --m) {
+    tail += std::abs(h[m]);
+    if (tail > tolerance) return m + 1;
+  }
+  return 0;
+}
+
+}  // namespace loopdyn::identification
