@@ -209,4 +209,86 @@ Eigen::Index settling_samples(const Butterworth& f, double tolerance) {
   return 0;
 }
 
+// ---------------------------------------------------------------------------------------------
+// Derivatives
+
+Eigen::VectorXd derivative(const Eigen::Ref<const Eigen::VectorXd>& x, double dt) {
+  const Eigen::Index n = x.size();
+  if (n < 3) invalid("derivative", "x.size()", static_cast<double>(n), "expected at least 3 samples");
+  if (!(dt > 0) || !std::isfinite(dt)) invalid("derivative", "dt", dt, "expected a positive step (s)");
+  Eigen::VectorXd v(n);
+  const double h2 = 2 * dt;
+  v[0] = (-3 * x[0] + 4 * x[1] - x[2]) / h2;
+  for (Eigen::Index k = 1; k + 1 < n; ++k) v[k] = (x[k + 1] - x[k - 1]) / h2;
+  v[n - 1] = (3 * x[n - 1] - 4 * x[n - 2] + x[n - 3]) / h2;
+  return v;
+}
+
+Eigen::VectorXd second_derivative(const Eigen::Ref<const Eigen::VectorXd>& x, double dt) {
+  const Eigen::Index n = x.size();
+  if (n < 4) invalid("second_derivative", "x.size()", static_cast<double>(n), "expected at least 4 samples");
+  if (!(dt > 0) || !std::isfinite(dt)) invalid("second_derivative", "dt", dt, "expected a positive step (s)");
+  Eigen::VectorXd a(n);
+  const double dt2 = dt * dt;
+  a[0] = (2 * x[0] - 5 * x[1] + 4 * x[2] - x[3]) / dt2;
+  for (Eigen::Index k = 1; k + 1 < n; ++k) a[k] = (x[k + 1] - 2 * x[k] + x[k - 1]) / dt2;
+  a[n - 1] = (2 * x[n - 1] - 5 * x[n - 2] + 4 * x[n - 3] - x[n - 4]) / dt2;
+  return a;
+}
+
+Eigen::MatrixXd derivative_columns(const Eigen::Ref<const Eigen::MatrixXd>& X, double dt) {
+  Eigen::MatrixXd V(X.rows(), X.cols());
+  for (Eigen::Index j = 0; j < X.cols(); ++j) V.col(j) = derivative(X.col(j), dt);
+  return V;
+}
+
+Eigen::MatrixXd second_derivative_columns(const Eigen::Ref<const Eigen::MatrixXd>& X, double dt) {
+  Eigen::MatrixXd A(X.rows(), X.cols());
+  for (Eigen::Index j = 0; j < X.cols(); ++j) A.col(j) = second_derivative(X.col(j), dt);
+  return A;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Decimation
+
+Decimation choose_decimation(const Butterworth& f, double samples_per_cutoff_period, double trim_tolerance) {
+  constexpr const char* fn = "choose_decimation";
+  if (!(samples_per_cutoff_period >= 2))
+    invalid(fn, "samples_per_cutoff_period", samples_per_cutoff_period,
+            "expected at least 2 (the Nyquist rate of the cutoff; 5 to 10 keep the filtered band)");
+  if (!(trim_tolerance > 0 && trim_tolerance < 1)) invalid(fn, "trim_tolerance", trim_tolerance, "expected (0, 1)");
+  Decimation d;
+  d.factor = std::max(1, static_cast<int>(std::floor(f.sample_hz / (samples_per_cutoff_period * f.cutoff_hz))));
+  d.trim = settling_samples(f, trim_tolerance);
+  return d;
+}
+
+std::vector<Eigen::Index> kept_samples(Eigen::Index n, const Decimation& d) {
+  constexpr const char* fn = "kept_samples";
+  if (d.factor < 1) invalid(fn, "factor", d.factor, "expected >= 1");
+  if (d.trim < 0) invalid(fn, "trim", static_cast<double>(d.trim), "expected >= 0");
+  if (n <= 2 * d.trim)
+    throw std::invalid_argument(
+        fmt::format("{}: {} samples, trimming {} at each end leaves none: give a longer signal (more than {} samples)",
+                    fn, n, d.trim, 2 * d.trim));
+  std::vector<Eigen::Index> kept;
+  kept.reserve(static_cast<size_t>((n - 2 * d.trim - 1) / d.factor + 1));
+  for (Eigen::Index k = d.trim; k <= n - 1 - d.trim; k += d.factor) kept.push_back(k);
+  return kept;
+}
+
+Eigen::VectorXd decimate(const Eigen::Ref<const Eigen::VectorXd>& x, int factor, Eigen::Index trim) {
+  const std::vector<Eigen::Index> kept = kept_samples(x.size(), {factor, trim});
+  Eigen::VectorXd y(static_cast<Eigen::Index>(kept.size()));
+  for (size_t i = 0; i < kept.size(); ++i) y[static_cast<Eigen::Index>(i)] = x[kept[i]];
+  return y;
+}
+
+Eigen::MatrixXd decimate_rows(const Eigen::Ref<const Eigen::MatrixXd>& X, int factor, Eigen::Index trim) {
+  const std::vector<Eigen::Index> kept = kept_samples(X.rows(), {factor, trim});
+  Eigen::MatrixXd Y(static_cast<Eigen::Index>(kept.size()), X.cols());
+  for (size_t i = 0; i < kept.size(); ++i) Y.row(static_cast<Eigen::Index>(i)) = X.row(kept[i]);
+  return Y;
+}
+
 }  // namespace loopdyn::identification

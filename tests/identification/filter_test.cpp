@@ -432,4 +432,191 @@ TEST(Filter, SettlingIsTheImpulseResponseTail) {
   EXPECT_MESSAGE(settling_samples(butterworth_lowpass(2, 10, 1000), 0), "settling_samples: tolerance is 0");
 }
 
+// ---------------------------------------------------------------------------------------------
+// Derivatives
+
+// The samples below lie on a dyadic grid (dt = 1/128) and the polynomials have dyadic coefficients,
+// so every sample, difference and quotient is exact in double: the formulas are checked without
+// rounding, with equality.
+
+// Exact for a quadratic (first derivative) and a cubic (second derivative), ends included.
+TEST(Derivative, ExactOnLowDegreePolynomials) {
+  const double dt = 1.0 / 128;
+  const Eigen::Index n = 257;
+  Eigen::VectorXd quad(n), dquad(n), cubic(n), ddcubic(n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double t = dt * static_cast<double>(k - 128);
+    quad[k] = 0.75 - 1.25 * t + 2.5 * t * t;
+    dquad[k] = -1.25 + 5 * t;
+    cubic[k] = 0.375 + t * (0.875 + t * (-1.5 + 0.625 * t));
+    ddcubic[k] = -3.0 + 3.75 * t;
+  }
+  EXPECT_EQ(derivative(quad, dt), dquad);
+  EXPECT_EQ(second_derivative(cubic, dt), ddcubic);
+}
+
+// The leading error terms, exactly: x = t^3 (x''' = 6) gives +dt^2 inside and -2 dt^2 at both ends;
+// x = t^4 (x'''' = 24) gives +2 dt^2 inside and -22 dt^2 at both ends for the second derivative.
+TEST(Derivative, LeadingErrorTermsOnCubicAndQuartic) {
+  const double dt = 1.0 / 128;
+  const Eigen::Index n = 257;
+  Eigen::VectorXd x3(n), x4(n), d3(n), dd4(n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double t = dt * static_cast<double>(k - 128);
+    x3[k] = t * t * t;
+    x4[k] = t * t * t * t;
+    d3[k] = 3 * t * t;
+    dd4[k] = 12 * t * t;
+  }
+  const Eigen::VectorXd e1 = derivative(x3, dt) - d3, e2 = second_derivative(x4, dt) - dd4;
+  const double h2 = dt * dt;
+  EXPECT_EQ(e1[0], -2 * h2);
+  EXPECT_EQ(e1[n - 1], -2 * h2);
+  EXPECT_EQ(e2[0], -22 * h2);
+  EXPECT_EQ(e2[n - 1], -22 * h2);
+  for (Eigen::Index k = 1; k + 1 < n; ++k) {
+    ASSERT_EQ(e1[k], h2) << k;
+    ASSERT_EQ(e2[k], 2 * h2) << k;
+  }
+}
+
+// O(dt^2) on a sum of sines: halving dt divides the largest error (ends included) by 4.
+TEST(Derivative, SecondOrderConvergence) {
+  auto x = [](double t) { return std::sin(2 * t) + 0.5 * std::cos(5.3 * t + 1) + 0.2 * std::sin(11 * t); };
+  auto v = [](double t) { return 2 * std::cos(2 * t) - 2.65 * std::sin(5.3 * t + 1) + 2.2 * std::cos(11 * t); };
+  auto a = [](double t) { return -4 * std::sin(2 * t) - 14.045 * std::cos(5.3 * t + 1) - 24.2 * std::sin(11 * t); };
+  auto errors = [&](double dt) {
+    const auto n = static_cast<Eigen::Index>(std::lround(2 / dt)) + 1;
+    Eigen::VectorXd s(n), sv(n), sa(n);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const double t = dt * static_cast<double>(k);
+      s[k] = x(t);
+      sv[k] = v(t);
+      sa[k] = a(t);
+    }
+    return std::pair{(derivative(s, dt) - sv).cwiseAbs().maxCoeff(),
+                     (second_derivative(s, dt) - sa).cwiseAbs().maxCoeff()};
+  };
+  const auto [v1, a1] = errors(2e-3);
+  const auto [v2, a2] = errors(1e-3);
+  const double order_v = std::log2(v1 / v2), order_a = std::log2(a1 / a2);
+  EXPECT_NEAR(order_v, 2, 0.02);
+  EXPECT_NEAR(order_a, 2, 0.02);
+  std::printf("[ measured ] derivative errors at dt = 2e-3 / 1e-3: velocity %.3g / %.3g (order %.4f), "
+              "acceleration %.3g / %.3g (order %.4f)\n",
+              v1, v2, order_v, a1, a2, order_a);
+}
+
+// The identification chain on a measured sine: 1 Hz, 1 rad, sampled at 1 kHz and quantised to
+// 1e-4 rad, filtfilt at 10 Hz (order 4), central differences, the trimmed ends dropped.
+// Predicted noise (quantisation: white, sigma = 1e-4 / sqrt 12 = 2.9e-5 rad over 0..500 Hz):
+// velocity sigma_v ~ sigma sqrt(2 / fs int_0^fc (2 pi f)^2 df) = 1.5e-4 rad/s, acceleration
+// sigma_a ~ sigma sqrt(2 / fs int_0^fc (2 pi f)^4 df) = 7e-3 rad/s^2; the bounds are about 4 sigma.
+// Without noise what is left is the difference truncation, w^3 dt^2 / 6 = 4.1e-5 rad/s and
+// w^4 dt^2 / 12 = 1.3e-4 rad/s^2, and the end effects of the reflection beyond the trim.
+TEST(Derivative, NoisySineThroughTheChain) {
+  const double fs = 1000, dt = 1 / fs, w = 2 * kPi, phi = 0.3;
+  const Eigen::Index n = 10001;
+  Eigen::VectorXd q(n), qd(n), qdd(n), measured(n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double t = dt * static_cast<double>(k);
+    q[k] = std::sin(w * t + phi);
+    qd[k] = w * std::cos(w * t + phi);
+    qdd[k] = -w * w * std::sin(w * t + phi);
+    measured[k] = 1e-4 * std::round(q[k] / 1e-4);
+  }
+  const Butterworth f = butterworth_lowpass(4, 10, fs);
+  const Decimation d = choose_decimation(f);
+  auto kept_error = [&](const Eigen::VectorXd& e) { return e.segment(d.trim, n - 2 * d.trim).cwiseAbs().maxCoeff(); };
+
+  const Eigen::VectorXd qf = filtfilt(f, measured);
+  const double eq = kept_error(qf - q), ev = kept_error(derivative(qf, dt) - qd),
+               ea = kept_error(second_derivative(qf, dt) - qdd);
+  EXPECT_LT(eq, 2e-5);  // below the quantisation step
+  EXPECT_LT(ev, 6e-4);
+  EXPECT_LT(ea, 3e-2);
+  // the same without filtering: the second difference of the quantisation noise, 1e-4 / dt^2 = 100 rad/s^2
+  const double ea_raw = kept_error(second_derivative(measured, dt) - qdd);
+  EXPECT_GT(ea_raw, 10);
+
+  const Eigen::VectorXd qf0 = filtfilt(f, q);  // no quantisation
+  const double ev0 = kept_error(derivative(qf0, dt) - qd), ea0 = kept_error(second_derivative(qf0, dt) - qdd);
+  EXPECT_LT(ev0, 6e-5);
+  EXPECT_LT(ea0, 4e-3);
+  std::printf("[ measured ] 1 Hz sine, 1e-4 rad quantisation, 1 kHz, fc 10 Hz order 4, trim %ld: max error "
+              "q %.2g rad, qd %.2g rad/s (%.2g of the peak), qdd %.2g rad/s^2 (%.2g of the peak); unfiltered qdd %.3g; "
+              "without quantisation qd %.2g, qdd %.2g\n",
+              static_cast<long>(d.trim), eq, ev, ev / w, ea, ea / (w * w), ea_raw, ev0, ea0);
+}
+
+TEST(Derivative, RejectsShortSignalsAndBadSteps) {
+  EXPECT_MESSAGE(derivative(Eigen::VectorXd::Zero(2), 0.1), "derivative: x.size() is 2, expected at least 3 samples");
+  EXPECT_MESSAGE(second_derivative(Eigen::VectorXd::Zero(3), 0.1), "second_derivative: x.size() is 3");
+  EXPECT_MESSAGE(derivative(Eigen::VectorXd::Zero(5), 0), "derivative: dt is 0");
+  EXPECT_MESSAGE(second_derivative_columns(Eigen::MatrixXd::Zero(5, 2), -1), "second_derivative: dt is -1");
+  const Eigen::MatrixXd X = Eigen::MatrixXd::Random(50, 3);
+  const Eigen::MatrixXd V = derivative_columns(X, 0.1), A = second_derivative_columns(X, 0.1);
+  for (Eigen::Index j = 0; j < 3; ++j) {
+    EXPECT_EQ(V.col(j), derivative(X.col(j), 0.1));
+    EXPECT_EQ(A.col(j), second_derivative(X.col(j), 0.1));
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Decimation
+
+TEST(Decimation, FactorAndTrimFromTheFilter) {
+  const Butterworth f = butterworth_lowpass(4, 10, 1000);
+  const Decimation d = choose_decimation(f);
+  EXPECT_EQ(d.factor, 10);  // 100 Hz after decimation: 10 samples per cutoff period
+  EXPECT_EQ(d.trim, settling_samples(f, 1e-3));
+  EXPECT_EQ(d.trim, 314);
+  EXPECT_EQ(choose_decimation(f, 5).factor, 20);
+  EXPECT_EQ(choose_decimation(butterworth_lowpass(4, 30, 1000)).factor, 3);
+  EXPECT_EQ(choose_decimation(butterworth_lowpass(4, 200, 1000)).factor, 1);
+  EXPECT_GT(choose_decimation(f, 10, 1e-6).trim, d.trim);
+  EXPECT_MESSAGE(choose_decimation(f, 1.5), "choose_decimation: samples_per_cutoff_period is 1.5");
+  EXPECT_MESSAGE(choose_decimation(f, 10, 1), "choose_decimation: trim_tolerance is 1");
+}
+
+TEST(Decimation, KeptSamples) {
+  EXPECT_EQ(kept_samples(20, {3, 2}), (std::vector<Eigen::Index>{2, 5, 8, 11, 14, 17}));
+  EXPECT_EQ(kept_samples(5, {1, 0}), (std::vector<Eigen::Index>{0, 1, 2, 3, 4}));
+  EXPECT_EQ(kept_samples(5, {10, 2}), (std::vector<Eigen::Index>{2}));
+  const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(20, 0, 19);
+  EXPECT_EQ(decimate(x, 3, 2), (Eigen::VectorXd(6) << 2, 5, 8, 11, 14, 17).finished());
+  Eigen::MatrixXd X(20, 2);
+  X << x, -x;
+  const Eigen::MatrixXd Xd = decimate_rows(X, 3, 2);
+  EXPECT_EQ(Xd.col(0), decimate(x, 3, 2));
+  EXPECT_EQ(Xd.col(1), -decimate(x, 3, 2));
+  EXPECT_MESSAGE(kept_samples(10, {1, 5}), "kept_samples: 10 samples, trimming 5 at each end leaves none");
+  EXPECT_MESSAGE(decimate(x, 0, 1), "kept_samples: factor is 0");
+  EXPECT_MESSAGE(decimate(x, 1, -1), "kept_samples: trim is -1");
+}
+
+// Filtered, then decimated to 100 Hz: a 190 Hz component (it would fold onto 10 Hz) is gone; what
+// remains is the decimated filtered slow signal, to |H(190 Hz)|^2 = 2.6e-11 of the 190 Hz amplitude.
+// (Near the ends the odd reflection turns the fast component's end value into a step of twice that
+// value, which the filter passes: the comparison trims to a tail of 1e-13 instead of the default
+// 1e-3, whose end effects of about 1e-3 x the end value are far below measurement noise.)
+TEST(Decimation, NothingAliasesAfterTheFilter) {
+  const double fs = 1000;
+  const Butterworth f = butterworth_lowpass(4, 10, fs);
+  const Decimation d = choose_decimation(f, 10, 1e-13);
+  const Eigen::Index n = 20000;
+  Eigen::VectorXd slow(n), both(n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double t = static_cast<double>(k) / fs;
+    slow[k] = std::sin(2 * kPi * 1.3 * t);
+    both[k] = slow[k] + std::sin(2 * kPi * 190 * t + 0.2);
+  }
+  const double alias = (decimate(filtfilt(f, both), d.factor, d.trim) - decimate(filtfilt(f, slow), d.factor, d.trim))
+                           .cwiseAbs()
+                           .maxCoeff();
+  const double H2 = std::norm(frequency_response(f, 190));
+  EXPECT_LT(H2, 3e-11);
+  EXPECT_LT(alias, 1.5 * H2);
+}
+
 }  // namespace

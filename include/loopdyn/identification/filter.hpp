@@ -136,4 +136,57 @@ Eigen::MatrixXd filtfilt_columns(const Butterworth& f, const Eigen::Ref<const Ei
 /// running the cascade on a unit impulse.
 Eigen::Index settling_samples(const Butterworth& f, double tolerance);
 
+// ---------------------------------------------------------------------------------------------
+// Derivatives
+
+/// dx/dt of samples x at spacing dt (s), second order everywhere:
+///   inside  (x[k+1] - x[k-1]) / (2 dt)                    error  dt^2 / 6 x''' ,
+///   ends    (-3 x[0] + 4 x[1] - x[2]) / (2 dt)            error -dt^2 / 3 x''' ,
+///           (3 x[n-1] - 4 x[n-2] + x[n-3]) / (2 dt)       error -dt^2 / 3 x''' .
+/// Exact for polynomials of degree 2. Throws std::invalid_argument for n < 3 or dt not positive.
+Eigen::VectorXd derivative(const Eigen::Ref<const Eigen::VectorXd>& x, double dt);
+
+/// d^2x/dt^2 of samples x at spacing dt (s), second order everywhere:
+///   inside  (x[k+1] - 2 x[k] + x[k-1]) / dt^2                   error  dt^2 / 12 x'''' ,
+///   ends    (2 x[0] - 5 x[1] + 4 x[2] - x[3]) / dt^2             error -11 dt^2 / 12 x'''' ,
+///           (2 x[n-1] - 5 x[n-2] + 4 x[n-3] - x[n-4]) / dt^2 (mirrored).
+/// Exact for polynomials of degree 3. Throws std::invalid_argument for n < 4 or dt not positive.
+Eigen::VectorXd second_derivative(const Eigen::Ref<const Eigen::VectorXd>& x, double dt);
+
+/// `derivative` of each column (rows = samples).
+Eigen::MatrixXd derivative_columns(const Eigen::Ref<const Eigen::MatrixXd>& X, double dt);
+
+/// `second_derivative` of each column (rows = samples).
+Eigen::MatrixXd second_derivative_columns(const Eigen::Ref<const Eigen::MatrixXd>& X, double dt);
+
+// ---------------------------------------------------------------------------------------------
+// Decimation
+
+/// Which samples identification keeps: drop `trim` samples at each end, then every `factor`-th.
+struct Decimation {
+  int factor = 1;         ///< keep samples trim, trim + factor, trim + 2 factor, ...
+  Eigen::Index trim = 0;  ///< samples dropped at each end (the filter's end effects)
+};
+
+/// The decimation for signals filtered by f:
+///   factor = max(1, floor(sample_hz / (samples_per_cutoff_period cutoff_hz))): the decimated rate
+///   is at least s = samples_per_cutoff_period times the cutoff, its Nyquist frequency at least
+///   s / 2 times the cutoff, where filtfilt has attenuated by 1 / (1 + (s / 2)^(2 order)) or more
+///   (order 4 and the default s = 10: 2.6e-6), so what folds back is negligible;
+///   trim = settling_samples(f, trim_tolerance): beyond it the end effects of filtfilt are below
+///   trim_tolerance ||h||_1 of the reflection's mismatch (see settling_samples).
+/// Throws std::invalid_argument when samples_per_cutoff_period < 2 (below the Nyquist rate of the
+/// cutoff) or trim_tolerance is not in (0, 1).
+Decimation choose_decimation(const Butterworth& f, double samples_per_cutoff_period = 10, double trim_tolerance = 1e-3);
+
+/// The indices kept of n samples: trim, trim + factor, ..., up to n - 1 - trim. Throws
+/// std::invalid_argument when factor < 1, trim < 0 or n <= 2 trim (nothing would be left).
+std::vector<Eigen::Index> kept_samples(Eigen::Index n, const Decimation& d);
+
+/// x at `kept_samples(x.size(), {factor, trim})` (x is expected to be low-pass filtered already).
+Eigen::VectorXd decimate(const Eigen::Ref<const Eigen::VectorXd>& x, int factor, Eigen::Index trim);
+
+/// The rows of X at `kept_samples(X.rows(), {factor, trim})`.
+Eigen::MatrixXd decimate_rows(const Eigen::Ref<const Eigen::MatrixXd>& X, int factor, Eigen::Index trim);
+
 }  // namespace loopdyn::identification
