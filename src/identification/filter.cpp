@@ -291,4 +291,115 @@ Eigen::MatrixXd decimate_rows(const Eigen::Ref<const Eigen::MatrixXd>& X, int fa
   return Y;
 }
 
+// ---------------------------------------------------------------------------------------------
+// Default cutoff from the data
+
+Eigen::VectorXcd fft(const Eigen::Ref<const Eigen::VectorXcd>& x) {
+  const Eigen::Index n = x.size();
+  if (n < 1 || (n & (n - 1)) != 0)
+    invalid("fft", "x.size()", static_cast<double>(n), "expected a power of two (zero-pad the signal)");
+  // bit-reversed copy
+  Eigen::VectorXcd X(n);
+  int bits = 0;
+  while ((Eigen::Index{1} << bits) < n) ++bits;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    Eigen::Index r = 0;
+    for (int b = 0; b < bits; ++b) r |= ((j >> b) & 1) << (bits - 1 - b);
+    X[r] = x[j];
+  }
+  // twiddles w^k = e^{-2 pi i k / n}, k < n / 2
+  std::vector<std::complex<double>> w(static_cast<size_t>(std::max<Eigen::Index>(n / 2, 1)));
+  for (Eigen::Index k = 0; k < n / 2; ++k) {
+    const double angle = -2 * kPi * static_cast<double>(k) / static_cast<double>(n);
+    w[static_cast<size_t>(k)] = {std::cos(angle), std::sin(angle)};
+  }
+  // butterflies: blocks of length 2 h combine two transforms of length h
+  for (Eigen::Index h = 1; h < n; h *= 2) {
+    const Eigen::Index stride = n / (2 * h);
+    for (Eigen::Index start = 0; start < n; start += 2 * h)
+      for (Eigen::Index k = 0; k < h; ++k) {
+        const std::complex<double> t = w[static_cast<size_t>(k * stride)] * X[start + k + h];
+        X[start + k + h] = X[start + k] - t;
+        X[start + k] += t;
+      }
+  }
+  return X;
+}
+
+double content_frequency(const Eigen::Ref<const Eigen::VectorXd>& x, double sample_hz, double power_fraction) {
+  constexpr const char* fn = "content_frequency";
+  const Eigen::Index n = x.size();
+  if (n < 16) invalid(fn, "x.size()", static_cast<double>(n), "expected at least 16 samples");
+  check_rate(fn, sample_hz);
+  if (!(power_fraction > 0 && power_fraction < 1)) invalid(fn, "power_fraction", power_fraction, "expected (0, 1)");
+
+  // least-squares line through (j, x[j]) removed, with j centred: slope = sum t x / sum t^2
+  const double centre = 0.5 * static_cast<double>(n - 1);
+  double mean = x.mean(), stt = 0, stx = 0;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double t = static_cast<double>(j) - centre;
+    stt += t * t;
+    stx += t * (x[j] - mean);
+  }
+  const double slope = stx / stt;
+
+  Eigen::VectorXd r(n);
+  for (Eigen::Index j = 0; j < n; ++j) r[j] = x[j] - mean - slope * (static_cast<double>(j) - centre);
+  // a constant or a line: what is left is the rounding of the fit, structured, not white noise
+  if (r.cwiseAbs().maxCoeff() <= 1e-9 * x.cwiseAbs().maxCoeff()) return 0;
+
+  // Hann window, zero padding to a power of two
+  Eigen::Index M = 1;
+  while (M < n) M *= 2;
+  Eigen::VectorXcd z = Eigen::VectorXcd::Zero(M);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double s = std::sin(kPi * static_cast<double>(j) / static_cast<double>(n - 1));
+    z[j] = r[j] * s * s;
+  }
+  const Eigen::VectorXcd Z = fft(z);
+  const Eigen::Index bins = M / 2;  // k = 1 .. M/2
+  std::vector<double> P(static_cast<size_t>(bins));
+  for (Eigen::Index k = 1; k <= bins; ++k) P[static_cast<size_t>(k - 1)] = std::norm(Z[k]);
+
+  // noise floor: the mean of the exponential distribution from the median of the upper band
+  std::vector<double> upper(P.begin() + (bins / 2 - 1), P.end());  // k = M/4 .. M/2
+  auto mid = upper.begin() + static_cast<std::ptrdiff_t>(upper.size() / 2);
+  std::nth_element(upper.begin(), mid, upper.end());
+  const double floor = *mid / std::log(2.0);
+  const double threshold = floor * std::log(1e4 * static_cast<double>(bins));
+
+  double total = 0;
+  for (const double p : P)
+    if (p > threshold) total += p - floor;
+  if (!(total > 0)) return 0;
+  double cumulative = 0;
+  for (Eigen::Index k = 1; k <= bins; ++k) {
+    const double p = P[static_cast<size_t>(k - 1)];
+    if (p > threshold) cumulative += p - floor;
+    if (cumulative >= power_fraction * total) return static_cast<double>(k) * sample_hz / static_cast<double>(M);
+  }
+  return sample_hz / 2;  // rounding: the last signal bin
+}
+
+double default_cutoff(const Eigen::MatrixXd& positions, double sample_hz, const CutoffRule& rule) {
+  constexpr const char* fn = "default_cutoff";
+  check_rate(fn, sample_hz);
+  if (!(rule.factor >= 1)) invalid(fn, "rule.factor", rule.factor, "expected >= 1");
+  if (!(rule.power_fraction > 0 && rule.power_fraction < 1))
+    invalid(fn, "rule.power_fraction", rule.power_fraction, "expected (0, 1)");
+  if (!(rule.max_fraction_of_nyquist > 0 && rule.max_fraction_of_nyquist < 1))
+    invalid(fn, "rule.max_fraction_of_nyquist", rule.max_fraction_of_nyquist, "expected (0, 1)");
+  if (positions.rows() < 16)
+    invalid(fn, "positions.rows()", static_cast<double>(positions.rows()), "expected at least 16 samples");
+  double content = 0;
+  for (Eigen::Index j = 0; j < positions.cols(); ++j)
+    content = std::max(content, content_frequency(positions.col(j), sample_hz, rule.power_fraction));
+  if (!(content > 0))
+    throw NumericalError(
+        fmt::format("{}: no column of the positions ({} samples x {} columns at {} Hz) moves above its noise floor; "
+                    "give the cutoff explicitly",
+                    fn, positions.rows(), positions.cols(), sample_hz));
+  return std::min(rule.factor * content, rule.max_fraction_of_nyquist * sample_hz / 2);
+}
+
 }  // namespace loopdyn::identification

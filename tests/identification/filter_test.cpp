@@ -619,4 +619,163 @@ TEST(Decimation, NothingAliasesAfterTheFilter) {
   EXPECT_LT(alias, 1.5 * H2);
 }
 
+// ---------------------------------------------------------------------------------------------
+// FFT and the default cutoff
+
+TEST(Fft, MatchesThePlainDftAndParseval) {
+  Draws draws(3);
+  for (const Eigen::Index n : {1, 2, 4, 8, 64, 512}) {
+    Eigen::VectorXcd x(n);
+    for (Eigen::Index j = 0; j < n; ++j) x[j] = {draws.normal(), draws.normal()};
+    const Eigen::VectorXcd X = fft(x);
+    Eigen::VectorXcd dft(n);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      std::complex<long double> s = 0;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        const long double angle = -2 * std::acos(-1.0L) * static_cast<long double>((j * k) % n) / n;
+        s += std::complex<long double>(x[j].real(), x[j].imag()) *
+             std::complex<long double>(std::cos(angle), std::sin(angle));
+      }
+      dft[k] = {static_cast<double>(s.real()), static_cast<double>(s.imag())};
+    }
+    EXPECT_LT((X - dft).norm(), 1e-14 * dft.norm()) << "n = " << n;
+    EXPECT_NEAR(X.squaredNorm(), static_cast<double>(n) * x.squaredNorm(), 1e-13 * X.squaredNorm()) << "n = " << n;
+  }
+  EXPECT_MESSAGE(fft(Eigen::VectorXcd::Zero(12)), "fft: x.size() is 12, expected a power of two");
+  EXPECT_MESSAGE(fft(Eigen::VectorXcd::Zero(0)), "fft: x.size() is 0");
+}
+
+// A sinusoid of frequency f0 over T seconds: f0 <= content <= f0 + 2 / T (the Hann main lobe) plus
+// one bin; nothing (0) for a constant, a ramp and white noise.
+TEST(ContentFrequency, SinesConstantsAndNoise) {
+  const double fs = 1000;
+  const Eigen::Index n = 20000;  // T = 20 s, M = 32768
+  for (const double f0 : {0.37, 1.0, 5.3, 50.0, 123.4}) {
+    Eigen::VectorXd x(n);
+    for (Eigen::Index k = 0; k < n; ++k) x[k] = 0.8 * std::sin(2 * kPi * f0 * static_cast<double>(k) / fs + 1) + 3;
+    const double c = content_frequency(x, fs);
+    EXPECT_GE(c, f0) << f0;
+    EXPECT_LE(c, f0 + 2.0 / 20 + fs / 32768) << f0;
+  }
+  EXPECT_EQ(content_frequency(Eigen::VectorXd::Constant(1000, 0.3), fs), 0.0);
+  EXPECT_EQ(content_frequency(Eigen::VectorXd::Zero(1000), fs), 0.0);
+  EXPECT_EQ(content_frequency(Eigen::VectorXd::LinSpaced(1000, 0.1, 2.7), fs), 0.0);
+  Draws draws(17);
+  int detected = 0;
+  for (int r = 0; r < 50; ++r) {
+    Eigen::VectorXd noise(8192);
+    for (auto& v : noise) v = 1e-3 * draws.normal();
+    if (content_frequency(noise, fs) > 0) ++detected;
+  }
+  EXPECT_EQ(detected, 0);
+  EXPECT_MESSAGE(content_frequency(Eigen::VectorXd::Zero(15), fs), "content_frequency: x.size() is 15");
+  EXPECT_MESSAGE(content_frequency(Eigen::VectorXd::Zero(100), fs, 1), "content_frequency: power_fraction is 1");
+}
+
+/// Joint positions of a Fourier excitation (Swevers 1997; as study::fourier_excitation): base
+/// frequency 0.1 Hz, 5 harmonics, q_j = q0_j + sum_l a_l / (w l) sin(w l t) - b_l / (w l) cos(w l t),
+/// a, b uniform in [-1, 1], times `scale`, plus white noise sigma, quantised to 1e-4 rad.
+Eigen::MatrixXd fourier_positions(double seconds, double fs, double sigma, std::uint64_t seed, double scale = 1) {
+  Draws draws(seed);
+  const auto n = static_cast<Eigen::Index>(seconds * fs) + 1;
+  const int joints = 4;
+  const double w = 2 * kPi * 0.1;
+  Eigen::MatrixXd Q(n, joints);
+  for (int j = 0; j < joints; ++j) {
+    double a[5], b[5];
+    for (int l = 0; l < 5; ++l) {
+      a[l] = 2 * draws.uniform() - 1;
+      b[l] = 2 * draws.uniform() - 1;
+    }
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const double t = static_cast<double>(k) / fs;
+      double s = 0;
+      for (int l = 1; l <= 5; ++l) s += (a[l - 1] * std::sin(w * l * t) - b[l - 1] * std::cos(w * l * t)) / (w * l);
+      Q(k, j) = 1e-4 * std::round((0.3 * j + scale * s + sigma * draws.normal()) / 1e-4);
+    }
+  }
+  return Q;
+}
+
+/// The rule without the noise floor, for comparison: 99.9 % of the periodogram's power of the
+/// detrended, windowed signal.
+double naive_content(const Eigen::VectorXd& x, double fs) {
+  const Eigen::Index n = x.size();
+  Eigen::Index M = 1;
+  while (M < n) M *= 2;
+  const Eigen::VectorXd line = Eigen::VectorXd::LinSpaced(n, 0, 1);
+  Eigen::MatrixXd A(n, 2);
+  A << Eigen::VectorXd::Ones(n), line;
+  const Eigen::VectorXd r = x - A * A.colPivHouseholderQr().solve(x);
+  Eigen::VectorXcd z = Eigen::VectorXcd::Zero(M);
+  for (Eigen::Index j = 0; j < n; ++j) z[j] = r[j] * std::pow(std::sin(kPi * static_cast<double>(j) / (n - 1)), 2);
+  const Eigen::VectorXcd Z = fft(z);
+  double total = 0, cumulative = 0;
+  for (Eigen::Index k = 1; k <= M / 2; ++k) total += std::norm(Z[k]);
+  for (Eigen::Index k = 1; k <= M / 2; ++k)
+    if ((cumulative += std::norm(Z[k])) >= 0.999 * total) return static_cast<double>(k) * fs / static_cast<double>(M);
+  return fs / 2;
+}
+
+// Fourier trajectories of 0.1 Hz and 5 harmonics (content 0.5 Hz): the cutoff is 5 x (0.5 .. 0.6 Hz
+// + one bin), the same with quantisation only and with white noise of 1e-3 and 5e-2 rad; the rule
+// without the noise floor would put it near the Nyquist frequency at 5e-2 rad. A joint moving 100
+// times less (amplitude ~5e-2 rad) in 1e-3 rad of noise is found as well.
+TEST(DefaultCutoff, FourierTrajectoriesWithNoise) {
+  const double fs = 1000, T = 20, bin = fs / 32768;
+  const double clean = default_cutoff(fourier_positions(T, fs, 0, 21), fs);
+  EXPECT_GE(clean, 5 * 0.5);
+  EXPECT_LE(clean, 5 * (0.5 + 2 / T + bin));
+  for (const double sigma : {1e-3, 5e-2}) {
+    const Eigen::MatrixXd Q = fourier_positions(T, fs, sigma, 21);
+    EXPECT_NEAR(default_cutoff(Q, fs), clean, 5 * bin) << "sigma " << sigma;
+    if (sigma == 5e-2) {
+      const double naive = naive_content(Q.col(0), fs);
+      EXPECT_GT(naive, 100);
+      std::printf("[ measured ] Fourier 0.1 Hz x 5 harmonics, 20 s at 1 kHz: cutoff %.3g Hz clean, %.3g Hz with "
+                  "5e-2 rad noise; without the noise floor the content would be %.4g Hz\n",
+                  clean, default_cutoff(Q, fs), naive);
+    }
+  }
+  const Eigen::MatrixXd weak = fourier_positions(T, fs, 1e-3, 21, 0.01);
+  EXPECT_NEAR(default_cutoff(weak, fs), clean, 5 * (2 / T + bin));
+  // a joint that does not move (noise only) changes nothing
+  Eigen::MatrixXd Q = fourier_positions(T, fs, 1e-3, 21);
+  Draws draws(4);
+  for (Eigen::Index k = 0; k < Q.rows(); ++k) Q(k, 2) = 0.5 + 1e-3 * draws.normal();
+  Q.col(3).setConstant(1.2);
+  EXPECT_NEAR(default_cutoff(Q, fs), default_cutoff(Q.leftCols(2), fs), 1e-12);
+}
+
+TEST(DefaultCutoff, ClampAndErrors) {
+  const double fs = 1000;
+  Eigen::MatrixXd fast(4000, 1);
+  for (Eigen::Index k = 0; k < fast.rows(); ++k) fast(k, 0) = std::sin(2 * kPi * 100 * static_cast<double>(k) / fs);
+  EXPECT_DOUBLE_EQ(default_cutoff(fast, fs), 0.4 * fs / 2);
+  CutoffRule rule;
+  rule.factor = 10;
+  const Eigen::MatrixXd Q = fourier_positions(20, fs, 1e-4, 21);
+  EXPECT_NEAR(default_cutoff(Q, fs, rule), 2 * default_cutoff(Q, fs), 1e-12);
+
+  Draws draws(8);
+  Eigen::MatrixXd noise(4000, 2);
+  for (Eigen::Index k = 0; k < noise.size(); ++k) noise(k) = draws.normal();
+  EXPECT_THROW(default_cutoff(noise, fs), NumericalError);
+  try {
+    default_cutoff(Eigen::MatrixXd::Constant(100, 3, 0.5), fs);
+    ADD_FAILURE() << "no exception";
+  } catch (const NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("no column of the positions (100 samples x 3 columns at 1000 Hz) moves"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_MESSAGE(default_cutoff(Eigen::MatrixXd::Zero(10, 2), fs), "default_cutoff: positions.rows() is 10");
+  EXPECT_MESSAGE(default_cutoff(Q, 0), "default_cutoff: sample_hz is 0");
+  rule.factor = 0.5;
+  EXPECT_MESSAGE(default_cutoff(Q, fs, rule), "default_cutoff: rule.factor is 0.5");
+  rule = {};
+  rule.max_fraction_of_nyquist = 1;
+  EXPECT_MESSAGE(default_cutoff(Q, fs, rule), "rule.max_fraction_of_nyquist is 1");
+}
+
 }  // namespace

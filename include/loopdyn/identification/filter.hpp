@@ -189,4 +189,50 @@ Eigen::VectorXd decimate(const Eigen::Ref<const Eigen::VectorXd>& x, int factor,
 /// The rows of X at `kept_samples(X.rows(), {factor, trim})`.
 Eigen::MatrixXd decimate_rows(const Eigen::Ref<const Eigen::MatrixXd>& X, int factor, Eigen::Index trim);
 
+// ---------------------------------------------------------------------------------------------
+// Default cutoff from the data
+
+/// The discrete Fourier transform X[k] = sum_j x[j] e^{-2 pi i j k / n} by the iterative radix-2
+/// Cooley-Tukey algorithm (twiddle factors by cos/sin of each angle, not by recurrence). Throws
+/// std::invalid_argument unless n is a power of two (n >= 1).
+Eigen::VectorXcd fft(const Eigen::Ref<const Eigen::VectorXcd>& x);
+
+/// The frequency (Hz) below which `power_fraction` of the power of the signal x lies, its noise
+/// excluded; 0 when nothing of x stands out of its noise floor (e.g. a constant or a ramp).
+/// Steps: remove the least-squares line (0 when nothing is left but its rounding, max |residual|
+/// <= 1e-9 max |x|: a constant or a ramp); Hann window w[j] = sin^2(pi j / (n - 1)) (side lobes fall
+/// as f^-3, so no leakage reaches the upper band); zero padding to M = the power of two >= n; the
+/// periodogram P[k] = |X[k]|^2, k = 1 .. M/2. White noise gives bins exponentially distributed
+/// about their mean; the floor is estimated as median(P[M/4 .. M/2]) / ln 2 (the band above
+/// sample_hz / 4 holds only noise for the signals this is meant for; content reaching into it would
+/// raise the floor, but then the cutoff of `default_cutoff` is clamped anyway); bins above
+/// floor * ln(1e4 M / 2) count as signal (a bin of pure noise exceeds that with probability
+/// 1e-4 / (M / 2): about one false bin in 10^4 signals), with power P[k] - floor. The result is the
+/// frequency k sample_hz / M of the first bin where the cumulative signal power reaches
+/// power_fraction of the total. Resolution: a sinusoid of frequency f0 in T = n / sample_hz seconds
+/// gives f0 to f0 + 2 / T (the Hann main lobe). Throws std::invalid_argument for n < 16,
+/// sample_hz not positive or power_fraction not in (0, 1).
+double content_frequency(const Eigen::Ref<const Eigen::VectorXd>& x, double sample_hz, double power_fraction = 0.999);
+
+/// The rule of `default_cutoff`.
+struct CutoffRule {
+  double power_fraction = 0.999;         ///< of the signal power below the content frequency
+  double factor = 5;                     ///< cutoff = factor x content frequency ...
+  double max_fraction_of_nyquist = 0.4;  ///< ... at most this fraction of sample_hz / 2
+};
+
+/// A default cutoff for filtering measured positions (rows = samples, one column per joint):
+///   cutoff = min(rule.factor max_j content_frequency(positions.col(j)), rule.max_fraction_of_nyquist sample_hz / 2).
+/// The largest content over the joints, since one filter must serve every signal (parallel
+/// filtering); columns without content above their noise (not moving) are skipped. The factor 5
+/// keeps the highest harmonic that matters well inside the pass band (order 4 at fc / 5: |H|^2 =
+/// 1 - 2.6e-6), so the velocities and accelerations, which weigh the harmonics by their frequency
+/// (squared), are not distorted; white noise does not move the result (its floor is subtracted).
+/// A Fourier excitation of base frequency 0.1 Hz and 5 harmonics: content 0.5 Hz plus the
+/// resolution, cutoff 2.5 to 3 Hz (2.75 Hz for 20 s at 1 kHz, with or without 5e-2 rad of noise). Throws NumericalError
+/// when no column moves above its noise floor (then give a cutoff yourself), std::invalid_argument for fewer than 16
+/// samples, sample_hz not positive or a rule outside factor >= 1, 0 < power_fraction < 1, 0 < max_fraction_of_nyquist
+/// < 1.
+double default_cutoff(const Eigen::MatrixXd& positions, double sample_hz, const CutoffRule& rule = {});
+
 }  // namespace loopdyn::identification
