@@ -126,14 +126,14 @@ Eigen::MatrixXd filtfilt_columns(const Butterworth& f, const Eigen::Ref<const Ei
 
 /// The number m of samples after which the single pass's impulse response h has an l1 tail
 /// sum_{k >= m} |h[k]| <= tolerance (0 < tolerance < 1; the gain at DC is 1, so this is relative
-/// to a unit step). A disturbance e at an end of the signal (the odd reflection is not the true
-/// continuation: it flips the sign of the second derivative, and turns a fast component's value at
-/// the end, such as the noise of the last sample, into a step of twice that value) reaches the
-/// filtfilt output at m or
-/// more samples from that end with at most |e| ||h||_1 tolerance, since the forward-backward
-/// kernel h * h(-.) has tail sum_{|k| >= m} <= ||h||_1 sum_{k >= m} |h[k]| (||h||_1 is 1 to 1.75
-/// for orders 1..8 up to fc = 0.1 fs, up to 3.3 near the Nyquist frequency). h is computed by
-/// running the cascade on a unit impulse.
+/// to a unit step). h is computed by running the cascade on a unit impulse.
+/// What it bounds: a disturbance e at an end of the signal reaches the filtfilt output m or more
+/// samples from that end with at most |e| ||h||_1 tolerance, since the forward-backward kernel
+/// h * h(-.) has the tail sum_{|k| >= m} <= ||h||_1 sum_{k >= m} |h[k]| (||h||_1 is 1 to 1.75 for
+/// orders 1..8 up to fc = 0.1 fs, up to 3.3 near the Nyquist frequency). The odd reflection is such
+/// a disturbance: it is not the true continuation, it flips the sign of the second derivative and
+/// turns a fast component's value at the end (e.g. the noise of the last sample) into a step of
+/// twice that value.
 Eigen::Index settling_samples(const Butterworth& f, double tolerance);
 
 // ---------------------------------------------------------------------------------------------
