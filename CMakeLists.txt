@@ -54,6 +54,7 @@ add_library(loopdyn
   src/study/compare.cpp
   src/identification/parametrization.cpp
   src/identification/recording.cpp
+  src/identification/filter.cpp
 )
 add_library(loopdyn::loopdyn ALIAS loopdyn)
 target_include_directories(loopdyn PUBLIC

@@ -64,8 +64,10 @@ target_compile_definitions(generated_c_test PRIVATE "LOOPDYN_GENERATED_ROBOTS=${
 
 loopdyn_test(study_test study/trajectories_test.cpp study/compare_test.cpp)
 
-# Identification from measured data (recordings, ...); needs libmatio for the .mat test files.
-loopdyn_test(identification_test identification/recording_test.cpp)
+# Identification: measurement files (libmatio for the .mat test files), preprocessing, the
+# parametrization, the SDP, estimators, excitation design.
+loopdyn_test(identification_test identification/recording_test.cpp identification/filter_test.cpp
+  identification/parametrization_test.cpp)
 target_link_libraries(identification_test PRIVATE PkgConfig::MATIO)
 
 # The report of `loopdyn compare --report` and its SVG plotting (tools/).
@@ -88,5 +90,3 @@ set_tests_properties(study_both_palletizers PROPERTIES LABELS long)
 add_test(NAME installed_package_consumer
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 
-# Identification: measurement files, preprocessing, estimators, excitation design.
-loopdyn_test(identification_test identification/parametrization_test.cpp)
