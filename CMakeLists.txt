@@ -21,6 +21,11 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
+# The SDP solvers of the identification (cmake/FindSDPA.cmake, cmake/FindDSDP.cmake: SDPA::SDPA
+# with MUMPS, LAPACK, BLAS and pthreads; DSDP::DSDP).
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+find_package(SDPA REQUIRED)
+find_package(DSDP REQUIRED)
 
 # The library, area by area in layer order (tests/architecture/layers_test.cpp checks that no area
 # includes a later one; README.md "Architecture").
@@ -51,12 +56,15 @@ add_library(loopdyn
   src/assumptions/assumptions.cpp
   src/study/trajectories.cpp
   src/study/compare.cpp
+  src/identification/sdp.cpp
+  src/identification/sdp_sdpa.cpp
+  src/identification/sdp_dsdp.cpp
 )
 add_library(loopdyn::loopdyn ALIAS loopdyn)
 target_include_directories(loopdyn PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(loopdyn PUBLIC Eigen3::Eigen PkgConfig::GINAC fmt::fmt PRIVATE yaml-cpp)
+target_link_libraries(loopdyn PUBLIC Eigen3::Eigen PkgConfig::GINAC fmt::fmt PRIVATE yaml-cpp SDPA::SDPA DSDP::DSDP)
 target_compile_options(loopdyn PRIVATE -Wall -Wextra)
 target_compile_definitions(loopdyn PRIVATE LOOPDYN_VERSION_STRING="${PROJECT_VERSION}")
 
@@ -80,7 +88,7 @@ configure_package_config_file(cmake/loopdynConfig.cmake.in ${CMAKE_CURRENT_BINAR
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/loopdynConfigVersion.cmake
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/loopdynConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/loopdynConfigVersion.cmake
-  cmake/LoopdynCodegen.cmake DESTINATION lib/cmake/loopdyn)
+  cmake/LoopdynCodegen.cmake cmake/FindSDPA.cmake cmake/FindDSDP.cmake DESTINATION lib/cmake/loopdyn)
 
 if(LOOPDYN_BUILD_TESTS)
   enable_testing()

@@ -17,7 +17,7 @@ LOOPDYN_PACKAGES=(
   g++ gcc cmake make pkg-config
   libeigen3-dev libginac-dev libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
-  libsdpa-dev libdsdp-dev libnlopt-cxx-dev libmatio-dev
+  libsdpa-dev libdsdp-dev libnlopt-cxx-dev libmatio-dev libmumps-seq-dev libopenblas-pthread-dev
 )
 
 LOOPDYN_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

@@ -63,6 +63,7 @@ target_include_directories(generated_c_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/
 target_compile_definitions(generated_c_test PRIVATE "LOOPDYN_GENERATED_ROBOTS=${generated_list}")
 
 loopdyn_test(study_test study/trajectories_test.cpp study/compare_test.cpp)
+loopdyn_test(identification_test identification/sdp_test.cpp)
 
 # The report of `loopdyn compare --report` and its SVG plotting (tools/).
 loopdyn_test(html_report_test study/html_report_test.cpp study/svg_plot_test.cpp
