@@ -27,6 +27,15 @@ pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)  # MATLAB .mat recording
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 find_package(SDPA REQUIRED)
 find_package(DSDP REQUIRED)
+# NLopt (Debian libnlopt-dev): the excitation design's optimiser (src/identification/excitation.cpp,
+# C API). Its CMake package defines NLopt::nlopt (libnlopt-cxx-dev installs a second one with
+# NLopt::nlopt_cxx); whichever is found, the installed package config finds it again.
+find_package(NLopt 2.7 REQUIRED)
+if(TARGET NLopt::nlopt)
+  set(LOOPDYN_NLOPT NLopt::nlopt)
+else()
+  set(LOOPDYN_NLOPT NLopt::nlopt_cxx)
+endif()
 
 # The library, area by area in layer order (tests/architecture/layers_test.cpp checks that no area
 # includes a later one; README.md "Architecture").
@@ -63,21 +72,25 @@ add_library(loopdyn
   src/identification/sdp.cpp
   src/identification/sdp_sdpa.cpp
   src/identification/sdp_dsdp.cpp
+  src/identification/excitation.cpp
+  src/identification/identify.cpp
+  src/identification/simulate.cpp
 )
 add_library(loopdyn::loopdyn ALIAS loopdyn)
 target_include_directories(loopdyn PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(loopdyn PUBLIC Eigen3::Eigen PkgConfig::GINAC fmt::fmt PRIVATE yaml-cpp PkgConfig::MATIO SDPA::SDPA DSDP::DSDP)
+target_link_libraries(loopdyn PUBLIC Eigen3::Eigen PkgConfig::GINAC fmt::fmt PRIVATE yaml-cpp PkgConfig::MATIO SDPA::SDPA DSDP::DSDP ${LOOPDYN_NLOPT})
 target_compile_options(loopdyn PRIVATE -Wall -Wextra)
 target_compile_definitions(loopdyn PRIVATE LOOPDYN_VERSION_STRING="${PROJECT_VERSION}")
 
 add_executable(loopdyn_cli tools/loopdyn.cpp tools/cli_common.cpp tools/report.cpp
   tools/check_command.cpp tools/kinematics_command.cpp tools/trajectory_command.cpp tools/invdyn_command.cpp
   tools/regressor_command.cpp tools/base_params_command.cpp tools/codegen_command.cpp tools/compare_command.cpp
+  tools/excite_command.cpp tools/identify_command.cpp tools/identified_files.cpp tools/simulate_command.cpp
   tools/assume_option.cpp tools/compiled_timer.cpp tools/html_report.cpp tools/svg_plot.cpp tools/owned_files.cpp)
 set_target_properties(loopdyn_cli PROPERTIES OUTPUT_NAME loopdyn)
-target_link_libraries(loopdyn_cli PRIVATE loopdyn nlohmann_json::nlohmann_json CLI11::CLI11 ${CMAKE_DL_LIBS})
+target_link_libraries(loopdyn_cli PRIVATE loopdyn nlohmann_json::nlohmann_json CLI11::CLI11 yaml-cpp ${CMAKE_DL_LIBS})
 target_compile_options(loopdyn_cli PRIVATE -Wall -Wextra)
 
 # Installed package: find_package(loopdyn) gives loopdyn::loopdyn (tests/consumer checks it)

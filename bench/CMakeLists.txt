@@ -57,6 +57,13 @@ target_include_directories(loopdyn_bench_scaling PRIVATE ${PROJECT_SOURCE_DIR}/t
 target_compile_definitions(loopdyn_bench_scaling PRIVATE LOOPDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(loopdyn_bench_scaling PRIVATE -Wall -Wextra)
 
+# The commissioning loop on the KR 700 PA type: identify (wls, consistent) on 100 000 samples and
+# the excitation design. Run: ./build/bench/loopdyn_bench_identification.
+add_executable(loopdyn_bench_identification identification_bench.cpp)
+target_link_libraries(loopdyn_bench_identification PRIVATE loopdyn::loopdyn benchmark::benchmark)
+target_compile_definitions(loopdyn_bench_identification PRIVATE LOOPDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(loopdyn_bench_identification PRIVATE -Wall -Wextra)
+
 # loopdyn_benchmarks builds every program of this directory (a new one needs no entry here).
 get_property(bench_targets DIRECTORY PROPERTY BUILDSYSTEM_TARGETS)
 foreach(t IN LISTS bench_targets)

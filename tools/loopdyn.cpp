@@ -1,5 +1,6 @@
 // loopdyn command-line tool: one subcommand per *_command.cpp (check, kinematics, trajectory,
-// invdyn, regressor, base-params, codegen, compare); this file parses the command line and maps
+// invdyn, regressor, base-params, codegen, compare, excite, simulate,
+// identify); this file parses the command line and maps
 // every failure to one message and an exit code.
 //
 // Exit codes: 0 success, 2 input error (file or command line), 1 numerical failure
@@ -17,11 +18,14 @@
 #include "check_command.hpp"
 #include "codegen_command.hpp"
 #include "compare_command.hpp"
+#include "excite_command.hpp"
+#include "identify_command.hpp"
 #include "invdyn_command.hpp"
 #include "kinematics_command.hpp"
 #include "loopdyn/model/errors.hpp"
 #include "loopdyn/model/version.hpp"
 #include "regressor_command.hpp"
+#include "simulate_command.hpp"
 #include "trajectory_command.hpp"
 
 int main(int argc, char** argv) {
@@ -41,6 +45,9 @@ int main(int argc, char** argv) {
   BaseParamsArgs base_params;
   CodegenArgs codegen;
   CompareArgs compare;
+  ExciteArgs excite;
+  SimulateArgs simulate;
+  IdentifyArgs identify;
   const std::vector<std::pair<CLI::App*, std::function<int()>>> commands = {
       {add_check_command(app, check), [&] { return run_check(check); }},
       {add_kinematics_command(app, kinematics), [&] { return run_kinematics(kinematics); }},
@@ -50,6 +57,9 @@ int main(int argc, char** argv) {
       {add_base_params_command(app, base_params), [&] { return run_base_params(base_params); }},
       {add_codegen_command(app, codegen), [&] { return run_codegen(codegen); }},
       {add_compare_command(app, compare), [&] { return run_compare(compare); }},
+      {add_excite_command(app, excite), [&] { return run_excite(excite); }},
+      {add_simulate_command(app, simulate), [&] { return run_simulate(simulate); }},
+      {add_identify_command(app, identify), [&] { return run_identify(identify); }},
   };
 
   try {

@@ -75,10 +75,12 @@ std::map<std::string, ColumnRole> expected_names(const Model& m) {
 }
 
 /// The required names in the order of the message: t, the positions, the forces.
-std::vector<std::string> required_names(const Model& m) {
+/// Without `torques` (a motion, RecordingOptions::torques) the forces are not required.
+std::vector<std::string> required_names(const Model& m, bool torques) {
   std::vector<std::string> v{"t"};
   for (int i = 0; i < m.n_active; ++i) v.push_back(m.coord_name[static_cast<size_t>(i)]);
-  for (int i = 0; i < m.n_active; ++i) v.push_back("tau_" + m.coord_name[static_cast<size_t>(i)]);
+  if (torques)
+    for (int i = 0; i < m.n_active; ++i) v.push_back("tau_" + m.coord_name[static_cast<size_t>(i)]);
   return v;
 }
 
@@ -103,7 +105,7 @@ std::string lower(std::string s) {
 /// missing: every missing one, what is needed, and what the file has. `kind`: "column" or
 /// "variable".
 std::vector<ColumnRole> classify(const Model& m, const std::vector<std::string>& names, const std::string& file,
-                                 SourceLoc where, const std::string& kind) {
+                                 SourceLoc where, const std::string& kind, bool torques) {
   const std::map<std::string, ColumnRole> expected = expected_names(m);
   std::vector<ColumnRole> roles;
   for (const std::string& n : names) {
@@ -111,7 +113,7 @@ std::vector<ColumnRole> classify(const Model& m, const std::vector<std::string>&
     roles.push_back(it == expected.end() ? ColumnRole{} : it->second);
   }
   std::vector<std::string> missing;
-  for (const std::string& r : required_names(m))
+  for (const std::string& r : required_names(m, torques))
     if (std::find(names.begin(), names.end(), r) == names.end()) missing.push_back(r);
   if (missing.empty()) return roles;
   // names are case-sensitive: point at a name that differs only in case
@@ -124,7 +126,7 @@ std::vector<ColumnRole> classify(const Model& m, const std::vector<std::string>&
       fmt::format("missing {}{} {}{}: a recording of '{}' needs {} (optional: qd_<var>, qdd_<var>, for <var> in {}); "
                   "the file has {}",
                   kind, missing.size() == 1 ? "" : "s", quoted_list(missing), hints, m.name,
-                  plain_list(required_names(m)),
+                  plain_list(required_names(m, torques)),
                   plain_list(std::vector<std::string>(m.coord_name.begin(), m.coord_name.begin() + m.n_active)),
                   plain_list(names))));
 }
@@ -480,7 +482,7 @@ char detect_delimiter(const std::string& file, const Line& header) {
   return best;
 }
 
-std::string csv_example(const Model& m) { return plain_list(required_names(m)); }
+std::string csv_example(const Model& m, bool torques) { return plain_list(required_names(m, torques)); }
 
 }  // namespace
 
@@ -495,7 +497,7 @@ Recording parse_recording_csv(const Model& m, const std::string& text, const std
                         fmt::format("{}: expected a header line of column names ({}), then one line "
                                     "per sample",
                                     comments_only ? "the file has only comments and blank lines" : "the file is empty",
-                                    csv_example(m))));
+                                    csv_example(m, o.torques))));
   // the header
   const Line& header = lines.front();
   const char delim = detect_delimiter(file, header);
@@ -517,7 +519,7 @@ Recording parse_recording_csv(const Model& m, const std::string& text, const std
                                                    name, j + 1, it->second + 1)));
     cols.names.emplace_back(name);
   }
-  cols.roles = classify(m, cols.names, file, {header.number, 1}, "column");
+  cols.roles = classify(m, cols.names, file, {header.number, 1}, "column", o.torques);
   if (lines.size() == 1)
     throw InputError(located_message(file, {header.number, 1},
                                      "no samples: no line after the header holds values (every line after it is blank "
@@ -656,7 +658,7 @@ Recording read_recording_mat(const Model& m, const std::string& path, const Reco
   cols.places.file = path;
   while (const MatVar v{Mat_VarReadNextInfo(mat.get())})
     if (v->name != nullptr) cols.names.emplace_back(v->name);
-  cols.roles = classify(m, cols.names, path, {}, "variable");
+  cols.roles = classify(m, cols.names, path, {}, "variable", o.torques);
   cols.values.assign(cols.names.size(), {});
   const size_t t_index = static_cast<size_t>(std::find(cols.names.begin(), cols.names.end(), "t") - cols.names.begin());
   cols.values[t_index] = read_mat_vector(mat.get(), path, "t", -1);

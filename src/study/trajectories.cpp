@@ -313,6 +313,57 @@ Trajectory palletizing_cycle(const Model& m, const PalletizingOptions& o) {
 
 // ---------------------------------------------------------------------------------------------
 
+Trajectory sample_series(const FourierSeries& f, double dt, long steps, const std::string& name) {
+  const auto n = static_cast<size_t>(f.coordinates());
+  Trajectory tr;
+  tr.name = name;
+  for (long k = 0; k <= steps; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    std::vector<double> q(n), qd(n), qdd(n);
+    fourier_series_at(f, t, q.data(), qd.data(), qdd.data());
+    tr.t.push_back(t);
+    tr.q.push_back(std::move(q));
+    tr.qd.push_back(std::move(qd));
+    tr.qdd.push_back(std::move(qdd));
+  }
+  return tr;
+}
+
+SeriesExtremes series_extremes(const FourierSeries& f, double dt, long steps, long sub) {
+  const auto n = static_cast<size_t>(f.coordinates());
+  const double inf = std::numeric_limits<double>::infinity();
+  SeriesExtremes e{std::vector<double>(n, inf), std::vector<double>(n, -inf), std::vector<double>(n, 0.0),
+                   std::vector<double>(n, 0.0)};
+  std::vector<double> q(n), qd(n), qdd(n);
+  for (long j = 0; j <= steps * sub; ++j) {
+    const double t = (static_cast<double>(j) / static_cast<double>(sub)) * dt;
+    fourier_series_at(f, t, q.data(), qd.data(), qdd.data());
+    for (size_t i = 0; i < n; ++i) {
+      e.q_min[i] = std::min(e.q_min[i], q[i]);
+      e.q_max[i] = std::max(e.q_max[i], q[i]);
+      e.qd_peak[i] = std::max(e.qd_peak[i], std::abs(qd[i]));
+      e.qdd_peak[i] = std::max(e.qdd_peak[i], std::abs(qdd[i]));
+    }
+  }
+  return e;
+}
+
+FourierSeries random_fourier_series(int coordinates, int harmonics, double period, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  auto uniform = [&rng] { return 2.0 * (static_cast<double>(rng() >> 11) * 0x1.0p-53) - 1.0; };
+  FourierSeries f;
+  f.period = period;
+  f.q0.assign(static_cast<size_t>(coordinates), 0.0);
+  f.a.assign(static_cast<size_t>(coordinates), std::vector<double>(static_cast<size_t>(harmonics)));
+  f.b = f.a;
+  for (size_t i = 0; i < f.a.size(); ++i)
+    for (size_t l = 0; l < static_cast<size_t>(harmonics); ++l) {
+      f.a[i][l] = uniform();
+      f.b[i][l] = uniform();
+    }
+  return f;
+}
+
 Trajectory fourier_excitation(const Model& m, std::uint64_t seed, const FourierOptions& o) {
   auto bad = [](const std::string& what) { throw InputError("error: Fourier excitation: " + what); };
   if (!(o.dt > 0) || !std::isfinite(o.dt)) bad(fmt::format("dt must be positive, got {}", o.dt));
@@ -328,45 +379,15 @@ Trajectory fourier_excitation(const Model& m, std::uint64_t seed, const FourierO
   const int n = m.n_active;
   if (n < 1) bad("the model has no active coordinates");
 
-  // coefficients a_il, b_il uniform in [-1, 1]: per coordinate, per harmonic, a then b, each from
-  // the top 53 bits of one std::mt19937_64 draw (the same numbers on every platform)
-  std::mt19937_64 rng(seed);
-  auto uniform = [&rng] { return 2.0 * (static_cast<double>(rng() >> 11) * 0x1.0p-53) - 1.0; };
-  const int H = o.harmonics;
-  std::vector<std::vector<double>> A(static_cast<size_t>(n), std::vector<double>(static_cast<size_t>(H)));
-  std::vector<std::vector<double>> B = A;
-  for (int i = 0; i < n; ++i)
-    for (int l = 0; l < H; ++l) {
-      A[i][l] = uniform();
-      B[i][l] = uniform();
-    }
-  const double w = 2 * kPi / o.period;
-  // p(t) = sum a/(wl) sin - b/(wl) cos, pd = sum a cos + b sin, pdd = sum -a wl sin + b wl cos
-  auto eval = [&](int i, double t, double& p, double& pd, double& pdd) {
-    p = pd = pdd = 0;
-    for (int l = 0; l < H; ++l) {
-      const double wl = w * (l + 1), c = std::cos(wl * t), s = std::sin(wl * t);
-      p += A[i][l] / wl * s - B[i][l] / wl * c;
-      pd += A[i][l] * c + B[i][l] * s;
-      pdd += -A[i][l] * wl * s + B[i][l] * wl * c;
-    }
-  };
+  const FourierSeries unit = random_fourier_series(n, o.harmonics, o.period, seed);
 
   // scale: the extremes of the unscaled series on a grid that refines the output samples (so the
   // bounds hold exactly at every output sample and to O((dt / sub)^2) between them)
   const long sub = std::max(8L, static_cast<long>(std::ceil(4000.0 / static_cast<double>(N))));
-  std::vector<double> scale(static_cast<size_t>(n)), q0(static_cast<size_t>(n));
+  const SeriesExtremes e = series_extremes(unit, o.dt, N, sub);
+  FourierSeries f = unit;
   for (int i = 0; i < n; ++i) {
-    double pmin = std::numeric_limits<double>::infinity(), pmax = -pmin, vmax = 0, amax = 0;
-    for (long j = 0; j <= N * sub; ++j) {
-      const double t = (static_cast<double>(j) / static_cast<double>(sub)) * o.dt;
-      double p, pd, pdd;
-      eval(i, t, p, pd, pdd);
-      pmin = std::min(pmin, p);
-      pmax = std::max(pmax, p);
-      vmax = std::max(vmax, std::abs(pd));
-      amax = std::max(amax, std::abs(pdd));
-    }
+    const double pmin = e.q_min[i], pmax = e.q_max[i], vmax = e.qd_peak[i], amax = e.qdd_peak[i];
     const auto [lo, hi] = coord_bounds(m, i);
     double k = std::numeric_limits<double>::infinity();
     if (pmax > pmin) k = std::min(k, o.range * (hi - lo) / (pmax - pmin));
@@ -374,33 +395,21 @@ Trajectory fourier_excitation(const Model& m, std::uint64_t seed, const FourierO
     if (amax > 0) k = std::min(k, o.a_max / amax);
     if (!std::isfinite(k)) k = 0;
     k *= 1 - 1e-12;  // rounding of the products below
-    scale[i] = k;
-    q0[i] = 0.5 * (lo + hi) - k * 0.5 * (pmin + pmax);  // the motion centred in the limits
+    for (double& a : f.a[i]) a *= k;
+    for (double& b : f.b[i]) b *= k;
+    f.q0[i] = 0.5 * (lo + hi) - k * 0.5 * (pmin + pmax);  // the motion centred in the limits
   }
 
-  Trajectory tr;
-  tr.name = "exciting";
+  Trajectory tr = sample_series(f, o.dt, N, "exciting");
   double peak_v = 0, peak_a = 0;
-  for (long kk = 0; kk <= N; ++kk) {
-    const double t = static_cast<double>(kk) * o.dt;
-    std::vector<double> q(static_cast<size_t>(n)), qd(static_cast<size_t>(n)), qdd(static_cast<size_t>(n));
+  for (size_t k = 0; k < tr.t.size(); ++k)
     for (int i = 0; i < n; ++i) {
-      double p, pd, pdd;
-      eval(i, t, p, pd, pdd);
-      q[i] = q0[i] + scale[i] * p;
-      qd[i] = scale[i] * pd;
-      qdd[i] = scale[i] * pdd;
-      peak_v = std::max(peak_v, std::abs(qd[i]));
-      peak_a = std::max(peak_a, std::abs(qdd[i]));
+      peak_v = std::max(peak_v, std::abs(tr.qd[k][i]));
+      peak_a = std::max(peak_a, std::abs(tr.qdd[k][i]));
     }
-    tr.t.push_back(t);
-    tr.q.push_back(std::move(q));
-    tr.qd.push_back(std::move(qd));
-    tr.qdd.push_back(std::move(qdd));
-  }
   tr.description = fmt::format("Fourier excitation (Swevers): {} harmonics, period {:.4g} s, seed {}, within {:.3g} % "
                                "of each limit range, |qd| <= {:.3g} (peak {:.3g}), |qdd| <= {:.3g} (peak {:.3g})",
-                               H, o.period, seed, 100 * o.range, o.v_max, peak_v, o.a_max, peak_a);
+                               o.harmonics, o.period, seed, 100 * o.range, o.v_max, peak_v, o.a_max, peak_a);
   return tr;
 }
 

@@ -73,6 +73,9 @@ struct RecordingOptions {
   double uniform_tolerance = 0.01;
   /// A step longer than this many median steps is a gap (lost samples) and refused.
   double max_step = 1.5;
+  /// Require the tau_<var> columns (a measurement). false: a motion (t and positions, optionally
+  /// qd_, qdd_), e.g. for `loopdyn simulate`; tau then holds the columns present, zero elsewhere.
+  bool torques = true;
 };
 
 /// Reads a recording of the model's active coordinates from `path`, by its extension

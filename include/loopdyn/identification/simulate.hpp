@@ -1,0 +1,41 @@
+#pragma once
+/// \file simulate.hpp
+/// A recording made by the model itself: the joint forces of the closed chain along a given motion
+/// (inverse dynamics with the description's bodies, payload and drives, plus friction of the
+/// coordinates), with the imperfections of a real recording: quantised positions, torque noise.
+/// For trying the identification workflow before a robot is at hand, and for its tests.
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "loopdyn/identification/recording.hpp"
+#include "loopdyn/model/model.hpp"
+
+namespace loopdyn {
+
+struct SimulationNoise {
+  /// Torque noise: Gaussian, standard deviation this fraction of each joint's RMS torque.
+  double torque_noise = 0;
+  /// Position resolution (rad or m): the recorded positions are rounded to its multiples; 0: exact.
+  double quantization = 0;
+  std::uint64_t seed = 1;
+  /// Friction added per active coordinate (to the drives' own): tau += FV qd + FC sign(qd) + FO.
+  /// Empty: none; else n_active entries each.
+  std::vector<double> viscous, coulomb, offset;
+  /// Record the exact velocities and accelerations too (qd_, qdd_ columns); else positions only.
+  bool with_rates = false;
+};
+
+/// `r` with the velocities and accelerations it lacks, by second-order central differences of the
+/// positions (motions are smooth; for measured, noisy positions the identification filters first).
+Recording with_rates(const Recording& r);
+
+/// The recording of `motion` (t, q, qd, qdd of the active coordinates; its torques are ignored)
+/// on the model with standard parameters X (standard_parameters order). Throws NumericalError
+/// naming the sample where a loop cannot close.
+Recording simulate_recording(const Model& model, const Eigen::VectorXd& X, const Recording& motion,
+                             const SimulationNoise& noise = {});
+
+}  // namespace loopdyn

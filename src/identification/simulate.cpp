@@ -1,0 +1,84 @@
+#include "loopdyn/identification/simulate.hpp"
+
+#include <cmath>
+#include <random>
+
+#include <fmt/format.h>
+
+#include "loopdyn/dynamics/closed_chain.hpp"
+#include "loopdyn/identification/filter.hpp"
+
+namespace loopdyn {
+
+Recording with_rates(const Recording& r) {
+  Recording out = r;
+  const double dt = r.sample_period();
+  for (Eigen::Index k = 0; k < r.q.cols(); ++k) {
+    const auto kk = static_cast<size_t>(k);
+    if (!r.has_qd[kk]) out.qd.col(k) = identification::derivative(r.q.col(k), dt);
+    if (!r.has_qdd[kk])
+      out.qdd.col(k) = r.has_qd[kk] ? identification::derivative(r.qd.col(k), dt)
+                                    : identification::second_derivative(r.q.col(k), dt);
+    out.has_qd[kk] = out.has_qdd[kk] = true;
+  }
+  return out;
+}
+
+Recording simulate_recording(const Model& model, const Eigen::VectorXd& X, const Recording& motion,
+                             const SimulationNoise& noise) {
+  const int n1 = model.n_active;
+  const auto n = static_cast<size_t>(n1);
+  for (const auto* v : {&noise.viscous, &noise.coulomb, &noise.offset})
+    check_size("simulate_recording", "friction", v->size(), n, "active coordinates", true);
+  check_size("simulate_recording", "motion (columns)", static_cast<size_t>(motion.q.cols()), n, "active coordinates");
+  const Eigen::Index N = motion.t.size();
+  Recording r;
+  r.file = motion.file;
+  r.t = motion.t;
+  r.q = motion.q;
+  r.qd = motion.qd;
+  r.qdd = motion.qdd;
+  r.has_qd.assign(n, noise.with_rates);
+  r.has_qdd.assign(n, noise.with_rates);
+  r.tau.resize(N, n1);
+  const KinematicsMethod method = default_method(model);
+  std::vector<double> previous = model.q_ref, q1(n), qd1(n), qdd1(n);
+  for (Eigen::Index k = 0; k < N; ++k) {
+    for (int j = 0; j < n1; ++j) {
+      q1[static_cast<size_t>(j)] = motion.q(k, j);
+      qd1[static_cast<size_t>(j)] = motion.qd(k, j);
+      qdd1[static_cast<size_t>(j)] = motion.qdd(k, j);
+    }
+    try {
+      const ClosedState s = closed_state(model, q1, qd1, qdd1, method, previous);
+      previous = s.q;
+      r.tau.row(k) = inverse_dynamics(model, X, s, qd1, qdd1).transpose();
+    } catch (const NumericalError& e) {
+      throw NumericalError(fmt::format("{}: sample {} (t = {:.6g} s): {}", motion.file, k + 1, motion.t[k], e.what()));
+    }
+    for (int j = 0; j < n1; ++j) {
+      const auto jj = static_cast<size_t>(j);
+      const double v = qd1[jj];
+      if (!noise.viscous.empty()) r.tau(k, j) += noise.viscous[jj] * v;
+      if (!noise.coulomb.empty()) r.tau(k, j) += noise.coulomb[jj] * (v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0));
+      if (!noise.offset.empty()) r.tau(k, j) += noise.offset[jj];
+    }
+  }
+  std::mt19937_64 rng(noise.seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  if (noise.torque_noise > 0)
+    for (int j = 0; j < n1; ++j) {
+      const double rms = std::sqrt(r.tau.col(j).squaredNorm() / static_cast<double>(std::max<Eigen::Index>(N, 1)));
+      for (Eigen::Index k = 0; k < N; ++k) r.tau(k, j) += noise.torque_noise * rms * gauss(rng);
+    }
+  if (noise.quantization > 0) r.q = (r.q / noise.quantization).array().round().matrix() * noise.quantization;
+  if (!noise.with_rates) {
+    r.qd.setZero();
+    r.qdd.setZero();
+  }
+  r.notes.push_back(fmt::format("simulated by loopdyn on {} (torque noise {:.3g} of the RMS, quantisation {:.3g})",
+                                model.name, noise.torque_noise, noise.quantization));
+  return r;
+}
+
+}  // namespace loopdyn

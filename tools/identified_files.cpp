@@ -1,0 +1,245 @@
+#include "identified_files.hpp"
+
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include "loopdyn/codegen/program.hpp"
+#include "loopdyn/model/version.hpp"
+#include "loopdyn/regressor/symbolic_base.hpp"
+#include "owned_files.hpp"
+#include "svg_plot.hpp"
+
+namespace loopdyn::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+using svg::esc;
+using svg::sig3;
+
+std::string marker_text() {
+  return fmt::format("{} {} (loopdyn identify); do not edit, regenerate instead", kOwnedFileMarker, version());
+}
+
+/// The JSON output with the marker as its first line (the file is loopdyn's, so it may rewrite it).
+std::string json_file(const nlohmann::json& j) {
+  std::string s = j.dump(2);
+  return "{\"generated\": " + nlohmann::json(marker_text()).dump() + "," + s.substr(1) + "\n";
+}
+
+/// The description with the identified bodies (standard parameters about the frame origins, the
+/// payload's part taken out of the body that carries it) and the identified viscous and Coulomb
+/// friction as drives.
+std::string identified_description(const Model& model, const IdentificationResult& r, const std::string& file) {
+  YAML::Node root = YAML::LoadFile(file);
+  YAML::Node bodies = root["bodies"];
+  for (const IdentifiedBody& b : r.bodies) {
+    std::array<double, 10> x = b.standard;
+    if (model.payload && model.payload->frame == b.frame)
+      for (size_t k = 0; k < 10; ++k) x[k] -= model.payload->standard[k];
+    long at = -1;
+    for (size_t i = 0; bodies && i < bodies.size(); ++i)
+      if (bodies[i]["frame"] && bodies[i]["frame"].as<int>() == b.frame) at = static_cast<long>(i);
+    if (at < 0) {
+      YAML::Node fresh(YAML::NodeType::Map);
+      fresh["frame"] = b.frame;
+      fresh["name"] = b.name;
+      bodies.push_back(fresh);
+      at = static_cast<long>(bodies.size()) - 1;
+    }
+    YAML::Node entry = bodies[static_cast<size_t>(at)];
+    for (const char* key : {"mass", "com", "inertia_com", "inertia_origin", "standard"}) entry.remove(key);
+    YAML::Node standard(YAML::NodeType::Sequence);
+    standard.SetStyle(YAML::EmitterStyle::Flow);
+    for (double v : x) standard.push_back(fmt::format("{:.17g}", v));
+    entry["standard"] = standard;
+  }
+  root["bodies"] = bodies;
+  // friction per active coordinate as drives (existing drives keep gear ratio and rotor inertia,
+  // which is the identified one)
+  const IdentifiedParameters& p = r.parameters;
+  const int per = p.friction.count();
+  if (p.friction.viscous || p.friction.coulomb) {
+    YAML::Node drives = root["drives"] ? root["drives"] : YAML::Node(YAML::NodeType::Sequence);
+    for (int k = 0; k < model.n_active; ++k) {
+      const std::string& var = model.coord_name[static_cast<size_t>(k)];
+      long at = -1;
+      for (size_t i = 0; i < drives.size(); ++i)
+        if (drives[i]["coord"] && drives[i]["coord"].as<std::string>() == var) at = static_cast<long>(i);
+      if (at < 0) {
+        YAML::Node fresh(YAML::NodeType::Map);
+        fresh["coord"] = var;
+        drives.push_back(fresh);
+        at = static_cast<long>(drives.size()) - 1;
+      }
+      YAML::Node d = drives[static_cast<size_t>(at)];
+      d.SetStyle(YAML::EmitterStyle::Flow);
+      int c = p.friction_begin + per * k;
+      if (p.friction.viscous) d["viscous"] = fmt::format("{:.17g}", r.theta[c++]);
+      if (p.friction.coulomb) d["coulomb"] = fmt::format("{:.17g}", r.theta[c++]);
+      for (size_t i = 0; i < model.drives.size(); ++i)
+        if (model.drives[i].coord == k && i < r.rotor_inertias.size()) {
+          const double g = model.drives[i].gear_ratio;
+          d["rotor_inertia"] = fmt::format("{:.17g}", g != 0 ? r.rotor_inertias[i] / (g * g) : 0.0);
+        }
+    }
+    root["drives"] = drives;
+  }
+  YAML::Emitter out;
+  out << root;
+  std::string head = "# " + marker_text() + "\n";
+  head += fmt::format("# {} with the bodies and friction identified by loopdyn identify ({}); the rest as in {}.\n",
+                      model.name, estimation_method_name(r.method), fs::path(file).filename().string());
+  if (p.friction.offset) head += "# The friction offsets FOk have no place in a description: see the JSON file.\n";
+  return head + out.c_str() + "\n";
+}
+
+}  // namespace
+
+std::vector<std::string> write_identified_files(const Model& model, const BaseParameterSet& base,
+                                                const IdentificationResult& r, const nlohmann::json& result,
+                                                const std::string& file, const std::string& id, const std::string& dir,
+                                                bool force) {
+  const std::vector<double> xb = feedforward_base_values(model, base, r.parameters, r.theta);
+  std::vector<std::string> docs;
+  for (const BaseParameter& b : base.parameters) docs.push_back(b.name);
+  codegen::EmitOptions eo;
+  eo.id = id;
+  eo.command = "loopdyn identify";
+  eo.banner =
+      fmt::format("Robot: {} ({}). Base parameters xb identified from a recording ({}), in the order of the generated\n"
+                  "feedforward (loopdyn codegen {} --name {}): pass this array as its xb input.",
+                  model.name, fs::path(file).filename().string(), estimation_method_name(r.method),
+                  fs::path(file).filename().string(), id);
+  std::vector<std::pair<std::string, std::string>> files = {
+      {id + "_identified.json", json_file(result)},
+      {id + "_xb.h", codegen::emit_c_constant_array("xb", xb, docs, eo)},
+      {id + "_xb.st", codegen::emit_st_constant_array("xb", xb, docs, eo)},
+  };
+  if (r.method == EstimationMethod::Consistent)
+    files.emplace_back(id + "_identified.yaml", identified_description(model, r, file));
+  return write_owned_files("--out", dir, files, force);
+}
+
+namespace {
+
+std::string report_marker() {
+  return std::string("<!-- ") + kOwnedFileMarker + " " + version() +
+         " identify (the report option); regenerate instead of editing. -->";
+}
+
+/// Measured and predicted torque of one joint against time.
+std::string torque_plot(const std::string& title, const Eigen::VectorXd& t, const Eigen::MatrixXd& measured,
+                        const Eigen::MatrixXd& predicted, int joint, const std::string& unit) {
+  svg::Series m{"measured (filtered)", {"#000000", ""}, 2.0, {}, {}},
+      p{"identified model", {"#d62728", "6 3"}, 1.5, {}, {}};
+  for (Eigen::Index k = 0; k < t.size(); ++k) {
+    m.x.push_back(t[k]);
+    m.y.push_back(measured(k, joint));
+    p.x.push_back(t[k]);
+    p.y.push_back(predicted(k, joint));
+  }
+  return svg::line_plot({title, "t (s)", unit, {}}, {m, p}, true, {}).str(report_marker());
+}
+
+std::string residual_plot(const std::string& title, const Eigen::VectorXd& t, const Eigen::MatrixXd& measured,
+                          const Eigen::MatrixXd& predicted, int joint, const std::string& unit) {
+  svg::Series e{"predicted - measured", {"#1f77b4", ""}, 1.5, {}, {}};
+  for (Eigen::Index k = 0; k < t.size(); ++k) {
+    e.x.push_back(t[k]);
+    e.y.push_back(predicted(k, joint) - measured(k, joint));
+  }
+  return svg::line_plot({title, "t (s)", unit, {}}, {e}, true, {}).str(report_marker());
+}
+
+Eigen::MatrixXd per_sample(const Eigen::VectorXd& stacked, int n1) {
+  Eigen::MatrixXd m(stacked.size() / n1, n1);
+  for (Eigen::Index k = 0; k < m.rows(); ++k) m.row(k) = stacked.segment(k * n1, n1).transpose();
+  return m;
+}
+
+std::string file_part(const std::string& name) {
+  std::string s;
+  for (char c : name) s += std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' ? c : '_';
+  return s;
+}
+
+}  // namespace
+
+std::vector<std::string> write_identification_report(const Model& model, const IdentificationResult& r,
+                                                     const Validation* v, const std::string& dir, bool force) {
+  const int n1 = model.n_active;
+  const Eigen::MatrixXd predicted = per_sample(r.data.Phi * r.theta, n1);
+  std::vector<std::pair<std::string, std::string>> files;
+  std::string figures;
+  for (int j = 0; j < n1; ++j) {
+    const std::string var = model.coord_name[static_cast<size_t>(j)], unit = model.is_revolute(j) ? "N m" : "N";
+    const std::string base = file_part(var);
+    files.emplace_back("torque_" + base + ".svg",
+                       torque_plot("Training: tau_" + var, r.data.t, r.data.tau, predicted, j, unit));
+    files.emplace_back("residual_" + base + ".svg",
+                       residual_plot("Training residual: tau_" + var, r.data.t, r.data.tau, predicted, j, unit));
+    figures += fmt::format("<h3>{0}</h3>\n<p><img src=\"torque_{1}.svg\" alt=\"measured and predicted tau_{0}\"> "
+                           "<img src=\"residual_{1}.svg\" alt=\"residual of tau_{0}\"></p>\n",
+                           esc(var), base);
+    if (v) {
+      files.emplace_back("validation_" + base + ".svg",
+                         torque_plot("Validation: tau_" + var, v->data.t, v->data.tau, v->predicted, j, unit));
+      figures += fmt::format("<p><img src=\"validation_{}.svg\" alt=\"validation of tau_{}\"></p>\n", base, esc(var));
+    }
+  }
+  std::string rows;
+  const IdentifiedParameters& p = r.parameters;
+  for (int c = 0; c < p.size(); ++c) {
+    const double s = r.std_rel[c], fv = p.file_values[static_cast<size_t>(c)];
+    const double bar = std::isfinite(s) ? std::min(100.0, s) : 100.0;
+    rows +=
+        fmt::format("<tr><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"l\"><span class=\"bar\" "
+                    "style=\"width:{:.1f}px;background:{}\"></span></td></tr>\n",
+                    esc(p.names[static_cast<size_t>(c)]), sig3(r.theta[c]), std::isfinite(s) ? sig3(s) : "∞",
+                    std::isfinite(fv) ? sig3(fv) : "–", 2 * bar, std::isfinite(s) && s <= 20 ? "#2ca02c" : "#d62728");
+  }
+  std::string joints;
+  for (int j = 0; j < n1; ++j)
+    joints += fmt::format(
+        "<tr><td class=\"l\">{}</td><td>{}</td><td>{}</td>{}</tr>\n", esc(model.coord_name[static_cast<size_t>(j)]),
+        sig3(r.torque_rms[static_cast<size_t>(j)]), sig3(r.residual_rms[static_cast<size_t>(j)]),
+        v ? fmt::format("<td>{}</td><td>{} %</td><td>{}</td>", sig3(v->rms[static_cast<size_t>(j)]),
+                        sig3(100 * v->rms_relative[static_cast<size_t>(j)]), sig3(v->max[static_cast<size_t>(j)]))
+          : "");
+  std::string warnings;
+  for (const std::string& w : r.warnings) warnings += "<li>" + esc(w) + "</li>\n";
+  const std::string html = fmt::format(
+      R"({0}
+<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{1}: identification</title>
+<style>body{{font-family:sans-serif;margin:2em;max-width:1500px}} table{{border-collapse:collapse}}
+td,th{{border:1px solid #ccc;padding:3px 8px;text-align:right}} .l{{text-align:left}}
+.bar{{display:inline-block;height:10px}} img{{max-width:48%}}</style></head><body>
+<h1>{1}: identified by {2}</h1>
+<p>{3} samples used (recording {4} Hz, low-pass {5} Hz, every {6}th sample kept); condition number {7}.</p>
+{8}
+<h2>Parameters</h2>
+<table><tr><th class="l">name</th><th>value</th><th>%σ</th><th>file</th><th class="l">%σ (bar: 100 % = 200 px; red above 20 %)</th></tr>
+{9}</table>
+<h2>Torques per joint</h2>
+<table><tr><th class="l">joint</th><th>torque RMS</th><th>residual RMS</th>{10}</tr>
+{11}</table>
+{12}
+</body></html>
+)",
+      report_marker(), esc(model.name), estimation_method_name(r.method), r.samples_used, sig3(r.data.sample_hz),
+      sig3(r.data.cutoff_hz), r.data.decimation, sig3(r.condition),
+      warnings.empty() ? "" : "<h2>Warnings</h2><ul>\n" + warnings + "</ul>", rows,
+      v ? "<th>validation error RMS</th><th>relative</th><th>max</th>" : "", joints, figures);
+  files.emplace_back("index.html", html);
+  return write_owned_files("--report", dir, files, force);
+}
+
+}  // namespace loopdyn::cli

@@ -1,0 +1,74 @@
+#include "simulate_command.hpp"
+
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "cli_common.hpp"
+#include "loopdyn/build/load_model.hpp"
+#include "loopdyn/identification/simulate.hpp"
+#include "loopdyn/model/parameters.hpp"
+#include "loopdyn/model/version.hpp"
+#include "owned_files.hpp"
+
+namespace loopdyn::cli {
+
+namespace fs = std::filesystem;
+
+CLI::App* add_simulate_command(CLI::App& app, SimulateArgs& a) {
+  CLI::App* c = app.add_subcommand(
+      "simulate", "A recording made by the model itself along a motion (CSV: t and the positions, e.g. from loopdyn "
+                  "excite): joint forces with torque noise, quantised positions and friction");
+  c->add_option("ROBOT", a.file, "description file (YAML, see docs/format.md)")->required();
+  c->add_option("MOTION", a.motion,
+                "the motion: CSV with t, <var>..., optional qd_<var>, qdd_<var> (else "
+                "differentiated)")
+      ->required();
+  c->add_option("--out", a.out, "the recording to write (CSV)")->required();
+  c->add_option("--noise", a.noise,
+                "torque noise, std. deviation as a fraction of each joint's RMS torque (default 0.01)")
+      ->check(not_negative("--noise must not be negative"));
+  c->add_option("--quantize", a.quantization, "position resolution, rad or m (default 0: exact)")
+      ->check(not_negative("--quantize must not be negative"));
+  c->add_option("--viscous", a.viscous,
+                "viscous friction per active coordinate, comma-separated (added to the drives')");
+  c->add_option("--coulomb", a.coulomb, "Coulomb friction per active coordinate, comma-separated");
+  c->add_option("--offset", a.offset, "constant torque offset per active coordinate, comma-separated");
+  c->add_option("--seed", a.seed, "seed of the noise (default 1)");
+  c->add_flag("--rates", a.rates, "also write the exact velocities and accelerations (qd_, qdd_)");
+  c->add_flag("--force", a.force, "overwrite a file loopdyn did not write");
+  return c;
+}
+
+int run_simulate(const SimulateArgs& a) {
+  const Model model = load_model(a.file);
+  const auto n1 = static_cast<size_t>(model.n_active);
+  RecordingOptions ro;
+  ro.torques = false;
+  const Recording motion = read_recording(model, a.motion, ro);
+  SimulationNoise noise;
+  noise.torque_noise = a.noise;
+  noise.quantization = a.quantization;
+  noise.seed = a.seed;
+  noise.with_rates = a.rates;
+  if (!a.viscous.empty()) noise.viscous = parse_vector(a.viscous, n1, "--viscous");
+  if (!a.coulomb.empty()) noise.coulomb = parse_vector(a.coulomb, n1, "--coulomb");
+  if (!a.offset.empty()) noise.offset = parse_vector(a.offset, n1, "--offset");
+  const Recording r = simulate_recording(model, standard_parameters(model).values, with_rates(motion), noise);
+  std::ostringstream out;
+  out << "# " << kOwnedFileMarker << " " << version() << " (loopdyn simulate); a recording made by the model\n";
+  out << fmt::format("# {} along {}: torque noise {} of the RMS, position resolution {}{}\n", model.name,
+                     fs::path(a.motion).filename().string(), a.noise, a.quantization,
+                     noise.viscous.empty() && noise.coulomb.empty() ? "" : ", with friction");
+  write_recording_csv(model, r, out, a.rates);
+  const fs::path target = fs::path(a.out);
+  const std::string dir = target.has_parent_path() ? target.parent_path().string() : ".";
+  const auto written = write_owned_files("--out", dir, {{target.filename().string(), out.str()}}, a.force);
+  std::cout << fmt::format("{}: simulated {} samples along {} into {}\n", model.name, r.t.size(), a.motion,
+                           written.front());
+  return 0;
+}
+
+}  // namespace loopdyn::cli
