@@ -141,7 +141,7 @@ Preprocessed preprocess(const Model& model, const IdentifiedParameters& p, const
                                  "choose a lower cutoff",
                                  r.file, d.cutoff_hz, fs));
   const Butterworth lp = butterworth_lowpass(o.order, d.cutoff_hz, fs);
-  if (const Eigen::Index need = 2 * identification::padding_length(lp) + 1; N < need)
+  if (const Eigen::Index need = identification::padding_length(lp) + 1; N < need)
     throw InputError(fmt::format("error: {}: {} samples ({:.4g} s) are too few for the low-pass at {:.3g} Hz: its "
                                  "transients need at least {} samples ({:.3g} s); record longer or raise --cutoff",
                                  r.file, N, N * dt, d.cutoff_hz, need, need * dt));

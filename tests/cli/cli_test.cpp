@@ -57,11 +57,13 @@ fs::path write_file(const std::string& name, const std::string& text) {
 bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 TEST(Cli, HelpForEveryCommand) {
-  for (const char* c :
-       {"--help", "check --help", "kinematics --help", "trajectory --help", "codegen --help", "compare --help"}) {
+  for (const char* c : {"--help", "check --help", "kinematics --help", "trajectory --help", "codegen --help",
+                        "compare --help", "excite --help", "simulate --help", "identify --help"}) {
     const CliRun r = run(c);
     EXPECT_EQ(r.code, 0) << c << "\n" << r.err;
-    EXPECT_TRUE(contains(r.out, "--json") || std::string(c) == "--help") << c << "\n" << r.out;
+    EXPECT_TRUE(contains(r.out, "--json") || std::string(c) == "--help" || std::string(c) == "simulate --help")
+        << c << "\n"
+        << r.out;
   }
   EXPECT_TRUE(contains(run("--help").out, "kinematics"));
 }
@@ -546,3 +548,63 @@ TEST(CliCompare, TableAndBadInput) {
 }
 
 }  // namespace
+
+// The commissioning loop on the command line: excite -> simulate -> identify --validate --out, the
+// JSON keys of the issue, the xb files, the identified description accepted by check, and the
+// errors a user meets (a missing column named with FILE:LINE, a file not written by loopdyn).
+TEST(CliIdentify, ExciteSimulateIdentifyAndFiles) {
+  const fs::path dir = temp_dir() / "ident";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string exc = (dir / "exc.csv").string(), val = (dir / "val.csv").string();
+  const CliRun e = run("excite robots/lifting_fourbar.yaml --out '" + exc +
+                       "' --duration 8 --harmonics 4 --sample-rate 200 --starts 1 --json");
+  ASSERT_EQ(e.code, 0) << e.err;
+  const nlohmann::json ej = nlohmann::json::parse(e.out);
+  for (const char* key : {"condition", "log_det"}) EXPECT_TRUE(ej.contains(key)) << key;
+  ASSERT_EQ(run("excite robots/lifting_fourbar.yaml --out '" + val +
+                "' --duration 6 --harmonics 3 --sample-rate 200 "
+                "--starts 1 --seed 4")
+                .code,
+            0);
+  const std::string rec = (dir / "rec.csv").string(), recv = (dir / "recv.csv").string();
+  ASSERT_EQ(run("simulate robots/lifting_fourbar.yaml '" + exc + "' --out '" + rec +
+                "' --noise 0.005 --viscous 3 --coulomb 5")
+                .code,
+            0);
+  ASSERT_EQ(run("simulate robots/lifting_fourbar.yaml '" + val + "' --out '" + recv +
+                "' --noise 0.005 --viscous 3 --coulomb 5 --seed 2")
+                .code,
+            0);
+  const std::string out = (dir / "id").string();
+  const CliRun i = run("identify robots/lifting_fourbar.yaml '" + rec + "' --method consistent --validate '" + recv +
+                       "' --out '" + out + "' --json");
+  ASSERT_EQ(i.code, 0) << i.err;
+  const nlohmann::json j = nlohmann::json::parse(i.out);
+  for (const char* key :
+       {"method", "parameters", "condition", "cutoff_hz", "samples_used", "residual_rms", "validation", "standard"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["method"], "consistent");
+  for (const auto& p : j["parameters"])
+    for (const char* key : {"name", "value", "std_rel", "file_value"}) EXPECT_TRUE(p.contains(key)) << key;
+  for (const auto& r : j["validation"]["rms_relative"]) EXPECT_LT(r.get<double>(), 0.05);
+  EXPECT_TRUE(fs::exists(fs::path(out) / "lifting_fourbar_xb.h"));
+  EXPECT_TRUE(fs::exists(fs::path(out) / "lifting_fourbar_xb.st"));
+  EXPECT_TRUE(fs::exists(fs::path(out) / "lifting_fourbar_identified.json"));
+  const fs::path yaml = fs::path(out) / "lifting_fourbar_identified.yaml";
+  ASSERT_TRUE(fs::exists(yaml));
+  const CliRun c = run("check '" + yaml.string() + "'");
+  EXPECT_EQ(c.code, 0) << c.err;
+  // a second run rewrites loopdyn's own files; a foreign file is refused
+  EXPECT_EQ(run("identify robots/lifting_fourbar.yaml '" + rec + "' --out '" + out + "'").code, 0);
+  std::ofstream(fs::path(out) / "lifting_fourbar_xb.h") << "my header\n";
+  const CliRun f = run("identify robots/lifting_fourbar.yaml '" + rec + "' --out '" + out + "'");
+  EXPECT_EQ(f.code, 2);
+  EXPECT_EQ(slurp(fs::path(out) / "lifting_fourbar_xb.h"), "my header\n");
+  // a recording without a torque column
+  const fs::path bad = write_file("no_tau.csv", "t,phi\n0,0.1\n0.01,0.1\n");
+  const CliRun b = run("identify robots/lifting_fourbar.yaml '" + bad.string() + "'");
+  EXPECT_EQ(b.code, 2);
+  EXPECT_TRUE(contains(b.err, "no_tau.csv:1")) << b.err;
+  EXPECT_TRUE(contains(b.err, "tau_")) << b.err;
+}
