@@ -223,7 +223,7 @@ std::vector<std::string> write_identification_report(const Model& model, const I
 td,th{{border:1px solid #ccc;padding:3px 8px;text-align:right}} .l{{text-align:left}}
 .bar{{display:inline-block;height:10px}} img{{max-width:48%}}</style></head><body>
 <h1>{1}: identified by {2}</h1>
-<p>{3} samples used (recording {4} Hz, low-pass {5} Hz, every {6}th sample kept); condition number {7}.</p>
+<p>{3} samples used (recording {4} Hz, low-pass {5} Hz, decimated by {6}); condition number {7}.</p>
 {8}
 <h2>Parameters</h2>
 <table><tr><th class="l">name</th><th>value</th><th>%σ</th><th>file</th><th class="l">%σ (bar: 100 % = 200 px; red above 20 %)</th></tr>
