@@ -34,6 +34,9 @@ loopdyn_test(st_text_test codegen/st_text_test.cpp)
 target_link_libraries(st_text_test PRIVATE loopdyn_test_readers)
 loopdyn_test(octave_text_test codegen/octave_text_test.cpp)
 target_link_libraries(octave_text_test PRIVATE loopdyn_test_readers)
+# PLCopen XML: schema validation by xmllint (libxml2-utils), the ST rebuilt from the XML interpreted.
+loopdyn_test(plcopen_test codegen/plcopen_test.cpp)
+target_link_libraries(plcopen_test PRIVATE loopdyn_test_readers)
 # The generated C of every shipped robot (and the KR 700 PA in single precision), compiled as
 # strict C99 and checked against the library (tests/codegen/generated_c_test.cpp).
 set(generated_sources)

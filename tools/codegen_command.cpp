@@ -7,6 +7,8 @@
 #include "owned_files.hpp"
 
 #include <chrono>
+#include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 
@@ -73,8 +75,9 @@ CLI::App* add_codegen_command(CLI::App& app, CodegenArgs& cg) {
   gen->add_option("ROBOT", cg.file, "description file (YAML, see docs/format.md)")->required();
   gen->add_option("--lang", cg.lang,
                   "c (header + source per function), st (FUNCTION_BLOCK per function), octave "
-                  "(function file per function) or all (default c)")
-      ->check(one_of({"c", "st", "octave", "all"}, "target"));
+                  "(function file per function), plcopen (one PLCopen TC6-XML 2.01 project ID.xml with every "
+                  "function block, for CODESYS, TwinCAT, Beremiz...) or all (default c)")
+      ->check(one_of({"c", "st", "octave", "plcopen", "all"}, "target"));
   gen->add_option("--out", cg.out, "directory for the files (created when missing)")->required();
   gen->add_option("--name", cg.name, "prefix of the generated names (default: the file's base name)");
   gen->add_flag("--real32", cg.real32, "single precision (float / REAL) instead of double / LREAL");
@@ -87,10 +90,30 @@ CLI::App* add_codegen_command(CLI::App& app, CodegenArgs& cg) {
   return gen;
 }
 
+namespace {
+
+/// The PLCopen fileHeader's creationDateTime: SOURCE_DATE_EPOCH (reproducible builds) when set,
+/// else now, in UTC.
+std::string creation_time() {
+  std::time_t t = std::time(nullptr);
+  if (const char* e = std::getenv("SOURCE_DATE_EPOCH"); e != nullptr && *e != '\0') {
+    char* end = nullptr;
+    const long long v = std::strtoll(e, &end, 10);
+    if (end != nullptr && *end == '\0' && v >= 0) t = static_cast<std::time_t>(v);
+  }
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
+  return buf;
+}
+
+}  // namespace
+
 int run_codegen(const CodegenArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<std::string> langs =
-      a.lang == "all" ? std::vector<std::string>{"c", "st", "octave"} : std::vector<std::string>{a.lang};
+      a.lang == "all" ? std::vector<std::string>{"c", "st", "octave", "plcopen"} : std::vector<std::string>{a.lang};
   if (a.real32 && a.lang == "octave")
     throw InputError("error: --real32 applies to C and Structured Text; Octave computes in double");
   const std::string id = a.name.empty() ? default_id(a.file) : a.name;
@@ -126,6 +149,7 @@ int run_codegen(const CodegenArgs& a) {
     xb_order += fmt::format("\n  xb[{}] {} (standard column {})", j + 1, g.base.parameters[j].name,
                             standard.names[static_cast<size_t>(g.base.parameters[j].position)]);
   std::vector<std::pair<std::string, std::string>> files;  // name in --out, text
+  std::vector<std::string> banners;
   for (size_t k = 0; k < g.programs.size(); ++k) {
     const Program& p = g.programs[k];
     const OpCount c = count_ops(p);
@@ -137,8 +161,10 @@ int run_codegen(const CodegenArgs& a) {
         model.name, fs::path(a.file).filename().string(), model.n_active, model.n_passive, g.base.parameters.size(),
         p.function == "base_parameters" ? "none (no kinematics)" : methods_text(g.program_loops[k]), c.add, c.mul,
         c.div, c.fcn, xb_order);
+    banners.push_back(eo.banner);
     const std::string stem = id + "_" + p.function;
     for (const std::string& l : langs) {
+      if (l == "plcopen") continue;
       if (l == "c") {
         files.emplace_back(stem + ".h", emit_c_header(p, eo));
         files.emplace_back(stem + ".c", emit_c_source(p, eo));
@@ -150,6 +176,11 @@ int run_codegen(const CodegenArgs& a) {
         files.emplace_back(stem + ".m", emit_octave(p, od));
       }
     }
+  }
+  if (std::find(langs.begin(), langs.end(), "plcopen") != langs.end()) {
+    std::vector<std::string> xb_doc;
+    for (const BaseParameter& b : g.base.parameters) xb_doc.push_back(b.name);
+    files.emplace_back(id + ".xml", emit_plcopen(g.programs, banners, xb_doc, eo, creation_time()));
   }
   const std::vector<std::string> written = write_owned_files("--out", a.out, files, a.force);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -8,7 +8,9 @@
 #include <fmt/format.h>
 
 #include "loopdyn/codegen/program.hpp"
+
 #include "loopdyn/model/errors.hpp"
+#include "loopdyn/model/version.hpp"
 
 namespace loopdyn::codegen {
 
@@ -404,6 +406,118 @@ std::string emit_st(const Program& p, const EmitOptions& o) {
   st += pr.body("  ");
   st += "END_FUNCTION_BLOCK\n";
   return st;
+}
+
+namespace {
+
+/// Text for XML character data and attributes.
+std::string xml_escaped(const std::string& text) {
+  std::string out;
+  for (char ch : text) {
+    switch (ch) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += ch;
+    }
+  }
+  return out;
+}
+
+/// A formattedText element (XHTML paragraph) of `tag` with the lines of `text`.
+std::string xml_documentation(const std::string& tag, const std::string& text, const std::string& indent) {
+  if (text.empty()) return "";
+  return fmt::format("{0}<{1}>\n{0}  <xhtml:p>{2}</xhtml:p>\n{0}</{1}>\n", indent, tag, xml_escaped(text));
+}
+
+/// The TC6 type of an interface array: ARRAY[1..rows(, 1..cols)] OF LREAL / REAL.
+std::string xml_array_type(const ArraySpec& a, bool real32, const std::string& indent) {
+  std::string t = indent + "<array>\n";
+  t += fmt::format("{}  <dimension lower=\"1\" upper=\"{}\"/>\n", indent, a.rows);
+  if (a.cols > 1) t += fmt::format("{}  <dimension lower=\"1\" upper=\"{}\"/>\n", indent, a.cols);
+  t +=
+      fmt::format("{0}  <baseType>\n{0}    <{1}/>\n{0}  </baseType>\n{0}</array>\n", indent, real32 ? "REAL" : "LREAL");
+  return t;
+}
+
+std::string xml_variable(const std::string& name, const std::string& type_xml, const std::string& doc,
+                         const std::string& indent) {
+  std::string v = fmt::format("{}<variable name=\"{}\">\n{}  <type>\n", indent, name, indent);
+  v += type_xml;
+  v += indent + "  </type>\n";
+  v += xml_documentation("documentation", doc, indent + "  ");
+  v += indent + "</variable>\n";
+  return v;
+}
+
+}  // namespace
+
+std::string emit_plcopen(const std::vector<Program>& programs, const std::vector<std::string>& banners,
+                         const std::vector<std::string>& xb_doc, const EmitOptions& o,
+                         const std::string& creation_time) {
+  if (!banners.empty() && banners.size() != programs.size())
+    throw std::invalid_argument(
+        fmt::format("emit_plcopen: {} banners for {} programs", banners.size(), programs.size()));
+  const std::string type = o.real32 ? "REAL" : "LREAL";
+  std::string x = "<?xml version=\"1.0\" encoding=\"UTF-8\"?><!-- " + generated_marker(o.command) + " -->\n";
+  x += "<project xmlns=\"http://www.plcopen.org/xml/tc6_0201\" xmlns:xhtml=\"http://www.w3.org/1999/xhtml\">\n";
+  x += fmt::format("  <fileHeader companyName=\"loopdyn\" productName=\"loopdyn\" productVersion=\"{}\" "
+                   "creationDateTime=\"{}\" contentDescription=\"{}\"/>\n",
+                   xml_escaped(loopdyn::version()), xml_escaped(creation_time),
+                   xml_escaped("Generated function blocks of " + o.id + " (Structured Text bodies)"));
+  x += fmt::format("  <contentHeader name=\"{}\">\n", xml_escaped(o.id));
+  x += "    <coordinateInfo>\n";
+  for (const char* lang : {"fbd", "ld", "sfc"})
+    x += fmt::format("      <{0}>\n        <scaling x=\"1\" y=\"1\"/>\n      </{0}>\n", lang);
+  x += "    </coordinateInfo>\n  </contentHeader>\n  <types>\n    <dataTypes>\n";
+  // the parameter array type, from the first program that takes xb
+  for (const Program& p : programs) {
+    const auto it = std::find_if(p.inputs.begin(), p.inputs.end(), [](const ArraySpec& a) { return a.name == "xb"; });
+    if (it == p.inputs.end()) continue;
+    x += fmt::format("      <dataType name=\"T_{}_XB\">\n        <baseType>\n", upper(o.id));
+    x += xml_array_type(*it, o.real32, "          ");
+    x += "        </baseType>\n";
+    std::string doc = "Base parameters xb in the order the function blocks expect:";
+    for (size_t k = 0; k < xb_doc.size(); ++k) doc += fmt::format("\n[{}] {}", k + 1, xb_doc[k]);
+    x += xml_documentation("documentation", doc, "        ");
+    x += "      </dataType>\n";
+    break;
+  }
+  x += "    </dataTypes>\n    <pous>\n";
+  for (size_t k = 0; k < programs.size(); ++k) {
+    const Program& p = programs[k];
+    const Schedule s = schedule(p);
+    const Printer pr{p, s, Target::ST, o.real32};
+    x += fmt::format("      <pou name=\"FB_{}_{}\" pouType=\"functionBlock\">\n        <interface>\n", upper(o.id),
+                     upper(p.function));
+    const auto vars = [&](const char* tag, const std::vector<ArraySpec>& arrays) {
+      x += fmt::format("          <{}>\n", tag);
+      for (const ArraySpec& a : arrays)
+        x += xml_variable(a.name, xml_array_type(a, o.real32, "                "), a.doc, "            ");
+      x += fmt::format("          </{}>\n", tag);
+    };
+    vars("inputVars", p.inputs);
+    vars("outputVars", p.outputs);
+    if (!s.order.empty()) {
+      x += "          <tempVars>\n";
+      for (int id : s.order)
+        x += xml_variable(fmt::format("t{}", s.temp[static_cast<size_t>(id)]),
+                          fmt::format("                <{}/>\n", type), "", "            ");
+      x += "          </tempVars>\n";
+    }
+    x += "        </interface>\n        <body>\n          <ST>\n            <xhtml:p><![CDATA[\n";
+    std::string body = pr.body("  ");
+    if (body.find("]]>") != std::string::npos) throw std::logic_error("emit_plcopen: the body contains ]]>");
+    x += body;
+    x += "]]></xhtml:p>\n          </ST>\n        </body>\n";
+    std::string doc = p.doc;
+    if (!banners.empty() && !banners[k].empty()) doc = banners[k] + "\n" + doc;
+    x += xml_documentation("documentation", doc + "\n" + interface_doc(p, o.real32, Target::ST), "        ");
+    x += "      </pou>\n";
+  }
+  x += "    </pous>\n  </types>\n  <instances>\n    <configurations/>\n  </instances>\n</project>\n";
+  return x;
 }
 
 std::string emit_octave(const Program& p, const EmitOptions& o) {

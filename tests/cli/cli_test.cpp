@@ -97,7 +97,7 @@ TEST(Cli, BadOptionValuesAreOneLineInputErrors) {
       {"base-params robots/kr700pa.yaml --method guess",
        "error: --method: 'guess' is not a method; use numeric, symbolic or both"},
       {"codegen robots/kr700pa.yaml --lang java" + out,
-       "error: --lang: 'java' is not a target; use c, st, octave or all"},
+       "error: --lang: 'java' is not a target; use c, st, octave, plcopen or all"},
       {"codegen robots/kr700pa.yaml --loops circles,ellipses" + out, "error: --loops: 'ellipses' is not a formulation"},
       {"compare robots/kr700pa.yaml --samples 0", "error: --samples 0: need at least 1"},
       {"compare robots/kr700pa.yaml --samples 2000000", "error: --samples 2000000: at most 1000000"},
@@ -607,4 +607,33 @@ TEST(CliIdentify, ExciteSimulateIdentifyAndFiles) {
   EXPECT_EQ(b.code, 2);
   EXPECT_TRUE(contains(b.err, "no_tau.csv:1")) << b.err;
   EXPECT_TRUE(contains(b.err, "tau_")) << b.err;
+}
+
+// --lang plcopen: one project ID.xml that validates against the TC6-XML 2.01 schema; with
+// SOURCE_DATE_EPOCH a regeneration is byte-identical (its creationDateTime fixed).
+TEST(CliCodegen, PlcopenProject) {
+  const fs::path dir = temp_dir() / "plcopen";
+  fs::remove_all(dir);
+  const std::string cmd = "codegen robots/kr700pa.yaml --lang plcopen --name pal --out '" + dir.string() + "'";
+  const CliRun r = run(cmd);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const fs::path xml = dir / "pal.xml";
+  ASSERT_TRUE(fs::exists(xml));
+  EXPECT_FALSE(fs::exists(dir / "pal_feedforward.st"));
+  const std::string text = slurp(xml);
+  EXPECT_TRUE(contains(text, "FB_PAL_FEEDFORWARD"));
+  EXPECT_TRUE(contains(text, "T_PAL_XB"));
+  const std::string lint = "xmllint --noout --schema '" + std::string(LOOPDYN_SOURCE_DIR) +
+                           "/tests/data/plcopen/tc6_xml_v201.xsd' '" + xml.string() + "' >/dev/null 2>&1";
+  EXPECT_EQ(std::system(lint.c_str()), 0);
+  ASSERT_EQ(run("--version").code, 0);
+  const CliRun a = run(cmd);  // loopdyn's own file is rewritten
+  EXPECT_EQ(a.code, 0) << a.err;
+  setenv("SOURCE_DATE_EPOCH", "1700000000", 1);
+  ASSERT_EQ(run(cmd).code, 0);
+  const std::string first = slurp(xml);
+  ASSERT_EQ(run(cmd).code, 0);
+  unsetenv("SOURCE_DATE_EPOCH");
+  EXPECT_EQ(slurp(xml), first);
+  EXPECT_TRUE(contains(first, "creationDateTime=\"2023-11-14T22:13:20\""));
 }

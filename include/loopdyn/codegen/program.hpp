@@ -65,6 +65,17 @@ std::string emit_c_header(const Program& p, const EmitOptions& o);
 std::string emit_c_source(const Program& p, const EmitOptions& o);
 /// IEC 61131-3 (3rd edition) Structured Text: FUNCTION_BLOCK FB_<ID>_<FUNCTION>.
 std::string emit_st(const Program& p, const EmitOptions& o);
+/// PLCopen XML (TC6-XML 2.01, namespace http://www.plcopen.org/xml/tc6_0201): one project
+/// <id>.xml holding every program as a function block FB_<ID>_<FUNCTION> with its interface
+/// (inputVars, outputVars, tempVars) and its Structured Text body (the body of emit_st), each with
+/// its banner as documentation; and for each input array shared by the programs' xb a data type
+/// T_<ID>_XB (ARRAY[1..n] OF LREAL or REAL) documented with the base-parameter order. `banners`:
+/// one per program (documentation; empty: none); `xb_doc`: the base-parameter order, one line
+/// per entry; `creation_time`: the fileHeader's creationDateTime (xsd:dateTime, e.g.
+/// 2026-12-17T12:00:00). Valid against the schema (tests: xmllint --schema).
+std::string emit_plcopen(const std::vector<Program>& programs, const std::vector<std::string>& banners,
+                         const std::vector<std::string>& xb_doc, const EmitOptions& o,
+                         const std::string& creation_time);
 /// Octave/MATLAB function file <id>_<function>.m.
 std::string emit_octave(const Program& p, const EmitOptions& o);
 
