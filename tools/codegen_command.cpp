@@ -150,6 +150,34 @@ int run_codegen(const CodegenArgs& a) {
                             standard.names[static_cast<size_t>(g.base.parameters[j].position)]);
   std::vector<std::pair<std::string, std::string>> files;  // name in --out, text
   std::vector<std::string> banners;
+  // the single-precision error of every function at random states within the limits
+  std::vector<double> xb_values;
+  for (const BaseParameter& b : g.base.parameters) xb_values.push_back(b.value);
+  const std::vector<double> x_values(standard.values.data(), standard.values.data() + standard.values.size());
+  std::vector<PrecisionReport> precision;
+  for (const Program& p : g.programs) {
+    const InputSampler sample = [&](std::mt19937_64& rng) {
+      std::uniform_real_distribution<double> u(-1, 1), unit(0, 1);
+      std::vector<std::vector<double>> in;
+      for (const ArraySpec& spec : p.inputs) {
+        std::vector<double> v(static_cast<size_t>(spec.size()));
+        if (spec.name == "xb" && xb_values.size() == v.size()) {
+          v = xb_values;
+        } else if (spec.name == "x" && x_values.size() == v.size()) {
+          v = x_values;
+        } else {
+          for (size_t i = 0; i < v.size(); ++i) {
+            if (spec.name == "q" && i < model.limits.size() && model.limits[i])
+              v[i] = (*model.limits[i])[0] + unit(rng) * ((*model.limits[i])[1] - (*model.limits[i])[0]);
+            else v[i] = (spec.name == "qdd" ? 3.0 : 1.0) * u(rng) + (spec.name == "q" ? model.q_ref[i] : 0.0);
+          }
+        }
+        in.push_back(std::move(v));
+      }
+      return in;
+    };
+    precision.push_back(float32_error(p, sample, 200, 20261217));
+  }
   for (size_t k = 0; k < g.programs.size(); ++k) {
     const Program& p = g.programs[k];
     const OpCount c = count_ops(p);
@@ -157,10 +185,15 @@ int run_codegen(const CodegenArgs& a) {
         "Robot: {} ({}). {} active and {} passive coordinates, {} base parameters (gravity of the file).\n"
         "Loop formulation: {}.\n"
         "This function: {} additions, {} multiplications, {} divisions, {} function calls.\n"
+        "Single precision (--real32): relative error {} against double at {} random states within the limits.\n"
         "Base parameter order (as loopdyn base-params prints them):{}",
         model.name, fs::path(a.file).filename().string(), model.n_active, model.n_passive, g.base.parameters.size(),
         p.function == "base_parameters" ? "none (no kinematics)" : methods_text(g.program_loops[k]), c.add, c.mul,
-        c.div, c.fcn, xb_order);
+        c.div, c.fcn,
+        precision[k].samples > 0
+            ? fmt::format("max {:.2g}, mean {:.2g}", precision[k].max_relative, precision[k].mean_relative)
+            : std::string("not measured (no state closed the loops)"),
+        precision[k].samples, xb_order);
     banners.push_back(eo.banner);
     const std::string stem = id + "_" + p.function;
     for (const std::string& l : langs) {
@@ -211,6 +244,11 @@ int run_codegen(const CodegenArgs& a) {
     json ops;
     for (const Program& p : g.programs) ops[p.function] = ops_json(count_ops(p));
     j["ops"] = ops;
+    json prec = json::object();
+    for (size_t k = 0; k < g.programs.size(); ++k)
+      prec[g.programs[k].function] = {
+          {"max", precision[k].max_relative}, {"mean", precision[k].mean_relative}, {"samples", precision[k].samples}};
+    j["float32_error"] = prec;
     json vs = json::array();
     for (const Variant& v : g.variants) {
       json lm = json::array();

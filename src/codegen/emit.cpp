@@ -2,6 +2,8 @@
 #include <cctype>
 #include <cmath>
 #include <functional>
+#include <limits>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 
@@ -312,7 +314,12 @@ OpCount count_ops(const Program& p) {
   return c;
 }
 
-std::vector<std::vector<double>> evaluate(const Program& p, const std::vector<std::vector<double>>& inputs) {
+namespace {
+
+/// The program evaluated in T (double, or float for the --real32 code): every operation rounded
+/// to T, constants and inputs converted to T first, as the generated code does.
+template <class T>
+std::vector<std::vector<double>> evaluate_in(const Program& p, const std::vector<std::vector<double>>& inputs) {
   if (inputs.size() != p.inputs.size())
     throw std::invalid_argument(
         fmt::format("{}: {} input arrays given, {} expected", p.function, inputs.size(), p.inputs.size()));
@@ -321,15 +328,15 @@ std::vector<std::vector<double>> evaluate(const Program& p, const std::vector<st
       throw std::invalid_argument(fmt::format("{}: input {} has {} entries, {} expected", p.function, p.inputs[a].name,
                                               inputs[a].size(), p.inputs[a].size()));
   const auto& nodes = p.graph->nodes();
-  std::vector<double> v(nodes.size(), 0.0);
+  std::vector<T> v(nodes.size(), T(0));
   for (size_t i = 0; i < nodes.size(); ++i) {
     const Node& n = nodes[i];
-    const double a = n.a >= 0 ? v[static_cast<size_t>(n.a)] : 0, b = n.b >= 0 ? v[static_cast<size_t>(n.b)] : 0;
+    const T a = n.a >= 0 ? v[static_cast<size_t>(n.a)] : T(0), b = n.b >= 0 ? v[static_cast<size_t>(n.b)] : T(0);
     switch (n.op) {
-      case Op::Const: v[i] = n.c; break;
+      case Op::Const: v[i] = static_cast<T>(n.c); break;
       case Op::Input: {
         const InputRef& in = p.graph->inputs()[static_cast<size_t>(n.input)];
-        v[i] = inputs[static_cast<size_t>(in.array)][static_cast<size_t>(in.index)];
+        v[i] = static_cast<T>(inputs[static_cast<size_t>(in.array)][static_cast<size_t>(in.index)]);
         break;
       }
       case Op::Add: v[i] = a + b; break;
@@ -341,15 +348,63 @@ std::vector<std::vector<double>> evaluate(const Program& p, const std::vector<st
       case Op::Cos: v[i] = std::cos(a); break;
       case Op::Sqrt: v[i] = std::sqrt(a); break;
       case Op::Atan2: v[i] = std::atan2(a, b); break;
-      case Op::Sign: v[i] = a > 0 ? 1.0 : (a < 0 ? -1.0 : 0.0); break;
+      case Op::Sign: v[i] = a > 0 ? T(1) : (a < 0 ? T(-1) : T(0)); break;
     }
   }
   std::vector<std::vector<double>> out;
   for (const auto& o : p.output_nodes) {
     out.emplace_back();
-    for (int id : o) out.back().push_back(v[static_cast<size_t>(id)]);
+    for (int id : o) out.back().push_back(static_cast<double>(v[static_cast<size_t>(id)]));
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<std::vector<double>> evaluate(const Program& p, const std::vector<std::vector<double>>& inputs) {
+  return evaluate_in<double>(p, inputs);
+}
+
+std::vector<std::vector<double>> evaluate_float(const Program& p, const std::vector<std::vector<double>>& inputs) {
+  return evaluate_in<float>(p, inputs);
+}
+
+PrecisionReport float32_error(const Program& p, const InputSampler& sample, int samples, std::uint64_t seed) {
+  if (samples < 1) throw std::invalid_argument(fmt::format("float32_error: samples is {}, expected >= 1", samples));
+  std::mt19937_64 rng(seed);
+  std::vector<std::vector<std::vector<double>>> doubles, floats;
+  for (int k = 0; k < samples; ++k) {
+    const std::vector<std::vector<double>> in = sample(rng);
+    std::vector<std::vector<double>> d = evaluate(p, in);
+    bool finite = true;
+    for (const auto& a : d)
+      for (double x : a) finite = finite && std::isfinite(x);
+    if (!finite) continue;  // outside the workspace: no result to compare
+    doubles.push_back(std::move(d));
+    floats.push_back(evaluate_float(p, in));
+  }
+  PrecisionReport r;
+  r.samples = static_cast<int>(doubles.size());
+  if (doubles.empty()) return r;
+  // per output element, relative to the largest |value| of that output array over the samples
+  double sum = 0;
+  long count = 0;
+  for (size_t o = 0; o < p.outputs.size(); ++o) {
+    double scale = 0;
+    for (const auto& d : doubles)
+      for (double x : d[o]) scale = std::max(scale, std::abs(x));
+    if (scale == 0) continue;
+    for (size_t k = 0; k < doubles.size(); ++k)
+      for (size_t i = 0; i < doubles[k][o].size(); ++i) {
+        const double e = std::abs(floats[k][o][i] - doubles[k][o][i]) / scale;
+        const double err = std::isfinite(e) ? e : std::numeric_limits<double>::infinity();
+        r.max_relative = std::max(r.max_relative, err);
+        sum += err;
+        ++count;
+      }
+  }
+  r.mean_relative = count > 0 ? sum / static_cast<double>(count) : 0;
+  return r;
 }
 
 std::string emit_c_header(const Program& p, const EmitOptions& o) {

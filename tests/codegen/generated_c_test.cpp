@@ -4,6 +4,8 @@
 // variant's error is measured and reported.
 #include <gtest/gtest.h>
 
+#include "loopdyn/codegen/generate.hpp"
+
 #include <map>
 
 #include "all_headers.h"
@@ -109,6 +111,47 @@ TEST(GeneratedCSinglePrecision, Kr700paFeedforwardError) {
   }
   std::printf("[ kr700pa --real32 ] feedforward relative error: mean %.2e, worst %.2e (1000 states)\n", mean, worst);
   EXPECT_LT(worst, 1e-4);
+}
+
+// codegen::evaluate_float, the single-precision interpreter behind the "Single precision" line of
+// every generated file, against the compiled --real32 C (strict C99: no contraction): the same
+// arithmetic, so the same floats up to the libm's sinf/cosf; and float32_error within the bound.
+TEST(GeneratedCSinglePrecision, FloatInterpreterEqualsTheCompiledFloatCode) {
+  const Model m = load_model(source_path("robots/kr700pa.yaml"));
+  const BaseParameterSet base = symbolic_base_parameters(m, GravityCase::File);
+  const Eigen::VectorXd xb = base_values(m, base, standard_parameters(m).values);
+  const codegen::GeneratedCode g = codegen::generate_code(m);
+  const codegen::Program& p = g.program("feedforward");
+  std::vector<float> xbf(xb.data(), xb.data() + xb.size());
+  const std::vector<double> xbd(xbf.begin(), xbf.end());  // the same float values in both
+  std::mt19937_64 rng(11);
+  double worst = 0;
+  for (int k = 0; k < 200; ++k) {
+    const std::vector<double> q1 = sample_q1(m, rng), qd1 = uniform(static_cast<size_t>(m.n_active), 1.0, rng),
+                              qdd1 = uniform(static_cast<size_t>(m.n_active), 2.0, rng);
+    std::vector<float> qf(q1.begin(), q1.end()), qdf(qd1.begin(), qd1.end()), qddf(qdd1.begin(), qdd1.end()), tf(4);
+    kr700pa_f32_feedforward(qf.data(), qdf.data(), qddf.data(), xbf.data(), tf.data());
+    const std::vector<std::vector<double>> in = {std::vector<double>(qf.begin(), qf.end()),
+                                                 std::vector<double>(qdf.begin(), qdf.end()),
+                                                 std::vector<double>(qddf.begin(), qddf.end()), xbd};
+    const std::vector<double> tau = codegen::evaluate_float(p, in)[0];
+    double scale = 0;
+    for (float t : tf) scale = std::max(scale, std::abs(static_cast<double>(t)));
+    for (int j = 0; j < 4; ++j)
+      worst = std::max(worst, std::abs(tau[static_cast<size_t>(j)] - tf[static_cast<size_t>(j)]) / scale);
+  }
+  std::printf("[ kr700pa --real32 ] float interpreter vs compiled float C: worst %.2e of the largest torque\n", worst);
+  EXPECT_LE(worst, 1e-6);  // a few float roundings apart at most (sinf/cosf of another libm build)
+  const codegen::InputSampler sample = [&](std::mt19937_64& r) {
+    return std::vector<std::vector<double>>{sample_q1(m, r), uniform(static_cast<size_t>(m.n_active), 1.0, r),
+                                            uniform(static_cast<size_t>(m.n_active), 2.0, r),
+                                            std::vector<double>(xb.data(), xb.data() + xb.size())};
+  };
+  const codegen::PrecisionReport rep = codegen::float32_error(p, sample, 200, 3);
+  EXPECT_EQ(rep.samples, 200);
+  EXPECT_GT(rep.max_relative, 0);  // float differs from double somewhere
+  EXPECT_LT(rep.max_relative, 1e-4);
+  EXPECT_LE(rep.mean_relative, rep.max_relative);
 }
 
 }  // namespace

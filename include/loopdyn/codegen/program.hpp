@@ -11,7 +11,10 @@
 /// generated code executes: add (+, - and sign changes), mul, div, and function calls (sin, cos,
 /// sqrt, atan2, sign).
 
+#include <cstdint>
+#include <functional>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -48,6 +51,25 @@ OpCount count_ops(const Program& p);
 /// Evaluates the program in double precision (inputs in the order of p.inputs); returns the
 /// outputs in the order of p.outputs.
 std::vector<std::vector<double>> evaluate(const Program& p, const std::vector<std::vector<double>>& inputs);
+
+/// The program evaluated in single precision, as the --real32 code computes (every constant,
+/// input and operation rounded to float; sin, cos, sqrt, atan2 of float).
+std::vector<std::vector<double>> evaluate_float(const Program& p, const std::vector<std::vector<double>>& inputs);
+
+/// Random inputs of a program (one vector per input array, in the order of p.inputs).
+using InputSampler = std::function<std::vector<std::vector<double>>(std::mt19937_64&)>;
+
+/// The error of single-precision code against double.
+struct PrecisionReport {
+  int samples = 0;           ///< input sets with a finite double result (others are skipped)
+  double max_relative = 0;   ///< max |float - double| / (largest |output| of that array)
+  double mean_relative = 0;  ///< the mean of the same
+};
+
+/// evaluate_float against evaluate at `samples` input sets from `sample` (engine seeded with
+/// `seed`): each error relative to the largest |value| of its output array over the samples (so
+/// that outputs passing through zero do not dominate).
+PrecisionReport float32_error(const Program& p, const InputSampler& sample, int samples = 200, std::uint64_t seed = 1);
 
 struct EmitOptions {
   std::string id;                           ///< prefix of the generated names (a C and IEC identifier)
