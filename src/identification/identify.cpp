@@ -141,10 +141,14 @@ Preprocessed preprocess(const Model& model, const IdentifiedParameters& p, const
                                  "choose a lower cutoff",
                                  r.file, d.cutoff_hz, fs));
   const Butterworth lp = butterworth_lowpass(o.order, d.cutoff_hz, fs);
-  if (const Eigen::Index need = identification::padding_length(lp) + 1; N < need)
-    throw InputError(fmt::format("error: {}: {} samples ({:.4g} s) are too few for the low-pass at {:.3g} Hz: its "
-                                 "transients need at least {} samples ({:.3g} s); record longer or raise --cutoff",
-                                 r.file, N, N * dt, d.cutoff_hz, need, need * dt));
+  // the padding of filtfilt: until its start-up has decayed to 1e-14 (padding_length), but at most
+  // the recording less one sample (a short recording of a slow motion at a low cutoff); the ends it
+  // leaves less settled are trimmed below
+  const Eigen::Index minimum = 3 * (o.order + 1) + 1;
+  if (N < minimum)
+    throw InputError(
+        fmt::format("error: {}: {} samples are too few to filter (at least {}); record longer", r.file, N, minimum));
+  const Eigen::Index pad = std::min<Eigen::Index>(identification::padding_length(lp), N - 1);
   // the noise-equivalent bandwidth of the forward-backward filter, int |H|^4 df (white noise in,
   // the variance out): the filtered residuals are correlated over about sample_hz / (2 B) samples
   {
@@ -157,20 +161,20 @@ Preprocessed preprocess(const Model& model, const IdentifiedParameters& p, const
     d.noise_bandwidth_hz = b;
   }
   // 1. positions, velocities, accelerations
-  const Eigen::MatrixXd q = filtfilt_columns(lp, r.q);
+  const Eigen::MatrixXd q = filtfilt_columns(lp, r.q, pad);
   Eigen::MatrixXd qd(N, n1), qdd(N, n1);
   for (int k = 0; k < n1; ++k) {
     const auto kk = static_cast<size_t>(k);
-    qd.col(k) = r.has_qd[kk] ? Eigen::VectorXd(filtfilt(lp, Eigen::VectorXd(r.qd.col(k))))
+    qd.col(k) = r.has_qd[kk] ? Eigen::VectorXd(filtfilt(lp, Eigen::VectorXd(r.qd.col(k)), pad))
                              : identification::derivative(q.col(k), dt);
-    qdd.col(k) = r.has_qdd[kk] ? Eigen::VectorXd(filtfilt(lp, Eigen::VectorXd(r.qdd.col(k))))
+    qdd.col(k) = r.has_qdd[kk] ? Eigen::VectorXd(filtfilt(lp, Eigen::VectorXd(r.qdd.col(k)), pad))
                                : (r.has_qd[kk] ? identification::derivative(qd.col(k), dt)
                                                : identification::second_derivative(q.col(k), dt));
   }
   // 2. the torques, filtered the same way; and the Coulomb columns sign(qd_k), which are not smooth:
   // filtered at the full rate like the torques they explain (the smooth columns, computed from the
   // filtered motion, equal their filtered values to the filter's pass-band ripple)
-  const Eigen::MatrixXd tau = filtfilt_columns(lp, r.tau);
+  const Eigen::MatrixXd tau = filtfilt_columns(lp, r.tau, pad);
   Eigen::MatrixXd coulomb;
   if (p.friction.coulomb) {
     // sign(qd) from the raw positions, 0 where the joint is at rest: the Coulomb force of a
@@ -203,7 +207,7 @@ Preprocessed preprocess(const Model& model, const IdentifiedParameters& p, const
         coulomb(k, j) = v;
       }
     }
-    coulomb = filtfilt_columns(lp, coulomb);
+    coulomb = filtfilt_columns(lp, coulomb, pad);
   }
   const int per = p.friction.count(), coulomb_at = p.friction.viscous ? 1 : 0;
   // 3. decimation to about ten samples per cutoff period; the ends trimmed
@@ -218,7 +222,7 @@ Preprocessed preprocess(const Model& model, const IdentifiedParameters& p, const
   for (Eigen::Index k = trim; k < N - trim; k += d.decimation) kept.push_back(k);
   if (static_cast<Eigen::Index>(kept.size()) * n1 < p.size())
     throw InputError(fmt::format("error: {}: {} samples ({:.4g} s) leave {} after the filter's transients ({:.3g} s at "
-                                 "each end) and the decimation (every {}th): fewer equations than the {} parameters; "
+                                 "each end) and the decimation by {}: fewer equations than the {} parameters; "
                                  "record longer",
                                  r.file, N, N * dt, kept.size(), trim * dt, d.decimation, p.size()));
   // 4. the loops at every kept sample, the regressor
@@ -495,10 +499,13 @@ IdentificationResult identify(const Model& model, const BaseParameterSet& base, 
   const Eigen::VectorXd y = stacked_torques(res.data.tau);
   const Eigen::Index samples = res.data.tau.rows();
   res.samples_used = static_cast<int>(samples);
-  if (samples * n1 < 2 * b)
+  // at least 5 equations per parameter: fewer leave the residual variance, and with it every
+  // %sigma and the WLS weights, to chance
+  if (samples * n1 < 5 * b)
     throw InputError(fmt::format("error: {}: {} samples after preprocessing ({} equations) for {} parameters; at least "
-                                 "{} samples are needed: record longer or at a higher rate",
-                                 r.file, samples, samples * n1, b, (2 * b + n1 - 1) / n1));
+                                 "{} samples (5 equations per parameter) are needed: record longer or at a higher "
+                                 "rate, or identify fewer friction terms (--friction)",
+                                 r.file, samples, samples * n1, b, (5 * b + n1 - 1) / n1));
   // OLS, then the per-joint weights (WLS)
   int rank = 0;
   Eigen::VectorXd theta = least_squares(Phi, y, &rank);

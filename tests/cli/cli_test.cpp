@@ -601,6 +601,17 @@ TEST(CliIdentify, ExciteSimulateIdentifyAndFiles) {
   const CliRun f = run("identify robots/lifting_fourbar.yaml '" + rec + "' --out '" + out + "'");
   EXPECT_EQ(f.code, 2);
   EXPECT_EQ(slurp(fs::path(out) / "lifting_fourbar_xb.h"), "my header\n");
+  // a recording too short for its parameters: an input error naming the file
+  {
+    std::ifstream in(rec);
+    std::ofstream out(dir / "short.csv");
+    std::string line;
+    for (int i = 0; i < 40 && std::getline(in, line); ++i) out << line << "\n";
+  }
+  const CliRun s = run("identify robots/lifting_fourbar.yaml '" + (dir / "short.csv").string() + "'");
+  EXPECT_EQ(s.code, 2) << s.out;
+  EXPECT_TRUE(contains(s.err, "short.csv")) << s.err;
+  EXPECT_FALSE(contains(s.out + s.err, "nan")) << s.out << s.err;
   // a recording without a torque column
   const fs::path bad = write_file("no_tau.csv", "t,phi\n0,0.1\n0.01,0.1\n");
   const CliRun b = run("identify robots/lifting_fourbar.yaml '" + bad.string() + "'");
