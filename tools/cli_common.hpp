@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "loopdyn/dynamics/closed_chain.hpp"
+#include "loopdyn/identification/parametrization.hpp"
 #include "loopdyn/kinematics/solve_point.hpp"
 #include "loopdyn/model/model.hpp"
 
@@ -41,6 +42,11 @@ CLI::Validator at_least(int min);
 CLI::Validator positive(const std::string& unit);
 /// A number >= 0 (not NaN); else the message `text` as it is (it names the option).
 CLI::Validator not_negative(const std::string& text);
+/// --friction of excite and identify: viscous, coulomb, offset (comma-separated) or none; else
+/// "'X' is not a friction term; use ...".
+CLI::Validator friction_list();
+/// The friction terms of a text that friction_list() accepted.
+FrictionTerms parse_friction(const std::string& text);
 
 /// --method: te, de or ic; empty: the model's default (TE with an explicit form, else IC).
 struct MethodArg {

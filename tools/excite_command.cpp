@@ -26,20 +26,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// --friction: viscous, coulomb, offset (comma-separated), or none.
-CLI::Validator friction_list() {
-  return CLI::Validator(
-      [](std::string& v) -> std::string {
-        if (v == "none") return "";
-        for (const std::string& w : split_list(v))
-          if (w != "viscous" && w != "coulomb" && w != "offset")
-            return fmt::format("'{}' is not a friction term; use viscous, coulomb and offset (comma-separated) or none",
-                               w);
-        return "";
-      },
-      "", "friction terms");
-}
-
 /// A number in [lo, hi) (text that is no number is left to CLI11's conversion).
 CLI::Validator in_range(double lo, double hi, const std::string& what) {
   return CLI::Validator(
@@ -54,17 +40,6 @@ CLI::Validator in_range(double lo, double hi, const std::string& what) {
         return "";
       },
       "", "in range");
-}
-
-FrictionTerms parse_friction(const std::string& text) {
-  FrictionTerms f{false, false, false};
-  if (text == "none") return f;
-  for (const std::string& w : split_list(text)) {
-    if (w == "viscous") f.viscous = true;
-    if (w == "coulomb") f.coulomb = true;
-    if (w == "offset") f.offset = true;
-  }
-  return f;
 }
 
 std::string friction_text(const FrictionTerms& f) {

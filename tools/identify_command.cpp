@@ -23,31 +23,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// --friction: a comma-separated subset of viscous, coulomb, offset, or none.
-CLI::Validator friction_list() {
-  return CLI::Validator(
-      [](std::string& v) -> std::string {
-        if (v == "none") return "";
-        for (const std::string& w : split_list(v))
-          if (w != "viscous" && w != "coulomb" && w != "offset")
-            return fmt::format("'{}' is not a friction term; use viscous, coulomb, offset (comma-separated) or none",
-                               w);
-        return "";
-      },
-      "", "friction terms");
-}
-
-FrictionTerms parse_friction(const std::string& text) {
-  FrictionTerms f{false, false, false};
-  if (text == "none") return f;
-  for (const std::string& w : split_list(text)) {
-    if (w == "viscous") f.viscous = true;
-    if (w == "coulomb") f.coulomb = true;
-    if (w == "offset") f.offset = true;
-  }
-  return f;
-}
-
 EstimationMethod parse_method(const std::string& m) {
   if (m == "ols") return EstimationMethod::OLS;
   if (m == "consistent") return EstimationMethod::Consistent;
