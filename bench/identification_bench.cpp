@@ -45,25 +45,8 @@ const Data& data() {
     fo.dt = 1e-3;
     fo.period = 100;
     const study::Trajectory tr = study::fourier_excitation(x.model, 3, fo);
-    const auto N = static_cast<Eigen::Index>(100000);
-    const int n1 = x.model.n_active;
-    Recording motion;
+    Recording motion = motion_recording(tr, 100000);
     motion.file = "fourier excitation";
-    motion.t.resize(N);
-    motion.q.resize(N, n1);
-    motion.qd.resize(N, n1);
-    motion.qdd.resize(N, n1);
-    motion.tau = Eigen::MatrixXd::Zero(N, n1);
-    for (Eigen::Index k = 0; k < N; ++k) {
-      motion.t[k] = tr.t[static_cast<size_t>(k)];
-      for (int j = 0; j < n1; ++j) {
-        motion.q(k, j) = tr.q[static_cast<size_t>(k)][static_cast<size_t>(j)];
-        motion.qd(k, j) = tr.qd[static_cast<size_t>(k)][static_cast<size_t>(j)];
-        motion.qdd(k, j) = tr.qdd[static_cast<size_t>(k)][static_cast<size_t>(j)];
-      }
-    }
-    motion.has_qd.assign(static_cast<size_t>(n1), true);
-    motion.has_qdd.assign(static_cast<size_t>(n1), true);
     SimulationNoise n;
     n.torque_noise = 0.01;
     n.quantization = 2 * M_PI / (1 << 20);

@@ -1,5 +1,6 @@
 #include "loopdyn/identification/simulate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -9,6 +10,31 @@
 #include "loopdyn/identification/filter.hpp"
 
 namespace loopdyn {
+
+Recording motion_recording(const study::Trajectory& tr, size_t samples) {
+  const size_t N = std::min(samples, tr.t.size());
+  const size_t n1 = tr.q.empty() ? 0 : tr.q.front().size();
+  Recording r;
+  r.file = tr.name;
+  r.t.resize(static_cast<Eigen::Index>(N));
+  r.q.resize(static_cast<Eigen::Index>(N), static_cast<Eigen::Index>(n1));
+  r.qd.resizeLike(r.q);
+  r.qdd.resizeLike(r.q);
+  r.tau = Eigen::MatrixXd::Zero(r.q.rows(), r.q.cols());
+  for (size_t k = 0; k < N; ++k) {
+    const auto kk = static_cast<Eigen::Index>(k);
+    r.t[kk] = tr.t[k];
+    for (size_t j = 0; j < n1; ++j) {
+      const auto jj = static_cast<Eigen::Index>(j);
+      r.q(kk, jj) = tr.q[k][j];
+      r.qd(kk, jj) = tr.qd[k][j];
+      r.qdd(kk, jj) = tr.qdd[k][j];
+    }
+  }
+  r.has_qd.assign(n1, true);
+  r.has_qdd.assign(n1, true);
+  return r;
+}
 
 Recording with_rates(const Recording& r) {
   Recording out = r;

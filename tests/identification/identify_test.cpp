@@ -20,36 +20,12 @@
 namespace loopdyn::test {
 namespace {
 
-/// A recording's motion from a study trajectory (exact q, qd, qdd; no torques yet).
-Recording motion_of(const study::Trajectory& tr) {
-  const auto N = static_cast<Eigen::Index>(tr.t.size());
-  const auto n1 = static_cast<Eigen::Index>(tr.q.front().size());
-  Recording r;
-  r.file = tr.name;
-  r.t.resize(N);
-  r.q.resize(N, n1);
-  r.qd.resize(N, n1);
-  r.qdd.resize(N, n1);
-  r.tau = Eigen::MatrixXd::Zero(N, n1);
-  for (Eigen::Index k = 0; k < N; ++k) {
-    r.t[k] = tr.t[static_cast<size_t>(k)];
-    for (Eigen::Index j = 0; j < n1; ++j) {
-      r.q(k, j) = tr.q[static_cast<size_t>(k)][static_cast<size_t>(j)];
-      r.qd(k, j) = tr.qd[static_cast<size_t>(k)][static_cast<size_t>(j)];
-      r.qdd(k, j) = tr.qdd[static_cast<size_t>(k)][static_cast<size_t>(j)];
-    }
-  }
-  r.has_qd.assign(static_cast<size_t>(n1), true);
-  r.has_qdd.assign(static_cast<size_t>(n1), true);
-  return r;
-}
-
 /// A Fourier excitation of the model (the comparison study's) sampled at `hz`.
 Recording excitation(const Model& m, double hz, double period, std::uint64_t seed = 3) {
   study::FourierOptions o;
   o.dt = 1 / hz;
   o.period = period;
-  return motion_of(study::fourier_excitation(m, seed, o));
+  return motion_recording(study::fourier_excitation(m, seed, o));
 }
 
 /// The true identified parameters: the file's base values (kept ones) and the friction simulated.
@@ -103,7 +79,7 @@ TEST(Identify, NoiseFreeRecoveryOfTheBaseParameters) {
 Recording cycle(const Model& m, double hz) {
   study::PalletizingOptions o;
   o.dt = 1 / hz;
-  return motion_of(study::palletizing_cycle(m, o));
+  return motion_recording(study::palletizing_cycle(m, o));
 }
 
 /// What a drive's recording looks like: positions only, quantised to a 20-bit encoder per turn,

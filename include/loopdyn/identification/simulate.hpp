@@ -12,6 +12,7 @@
 
 #include "loopdyn/identification/recording.hpp"
 #include "loopdyn/model/model.hpp"
+#include "loopdyn/study/trajectories.hpp"
 
 namespace loopdyn {
 
@@ -27,6 +28,10 @@ struct SimulationNoise {
   /// Record the exact velocities and accelerations too (qd_, qdd_ columns); else positions only.
   bool with_rates = false;
 };
+
+/// The motion of a study trajectory as a recording (its first `samples` samples, all by default):
+/// t, q, qd, qdd exact (has_qd, has_qdd set), torques zero; `file` is the trajectory's name.
+Recording motion_recording(const study::Trajectory& tr, size_t samples = static_cast<size_t>(-1));
 
 /// `r` with the velocities and accelerations it lacks, by second-order central differences of the
 /// positions (motions are smooth; for measured, noisy positions the identification filters first).
