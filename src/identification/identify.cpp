@@ -119,11 +119,6 @@ double rest_band(const Eigen::VectorXd& q) {
   return band > 1e-9 * std::max(1.0, q.cwiseAbs().maxCoeff()) ? band : 0.0;
 }
 
-struct Kinematics {
-  KinematicsMethod method;
-  std::vector<double> previous;
-};
-
 }  // namespace
 
 Preprocessed preprocess(const Model& model, const IdentifiedParameters& p, const Recording& r,
@@ -226,7 +221,8 @@ Preprocessed preprocess(const Model& model, const IdentifiedParameters& p, const
                                  "record longer",
                                  r.file, N, N * dt, kept.size(), trim * dt, d.decimation, p.size()));
   // 4. the loops at every kept sample, the regressor
-  Kinematics kin{default_method(model, o.explicit_options), model.q_ref};
+  const KinematicsMethod method = default_method(model, o.explicit_options);
+  std::vector<double> previous = model.q_ref;  // continuation of the implicit form
   const auto rows = static_cast<Eigen::Index>(kept.size()) * n1;
   Eigen::MatrixXd Phi(rows, p.size()), T(static_cast<Eigen::Index>(kept.size()), n1);
   Eigen::MatrixXd Phis(o.standard_form ? rows : 0, o.standard_form ? standard_form(model, p).size() : 0);
@@ -239,8 +235,8 @@ Preprocessed preprocess(const Model& model, const IdentifiedParameters& p, const
       qdd1[static_cast<size_t>(j)] = qdd(k, j);
     }
     try {
-      const ClosedState s = closed_state(model, q1, qd1, qdd1, kin.method, kin.previous, o.explicit_options);
-      kin.previous = s.q;
+      const ClosedState s = closed_state(model, q1, qd1, qdd1, method, previous, o.explicit_options);
+      previous = s.q;
       const auto row = static_cast<Eigen::Index>(i) * n1;
       Phi.middleRows(row, n1) = identification_regressor(model, p, s, qd1, qdd1);
       if (o.standard_form) Phis.middleRows(row, n1) = standard_rows(model, p, s, qd1, qdd1);
@@ -315,9 +311,6 @@ LmiBlock at_most(int k, double hi, const std::string& name) {
   return b;
 }
 
-/// The smallest eigenvalue of a body's pseudo-inertia.
-double pseudo_inertia_min_eigenvalue(const std::array<double, 10>& x);
-
 /// The pseudo-inertia of 10 standard parameters (XX XY XZ YY YZ ZZ MX MY MZ M).
 Eigen::Matrix4d pseudo_inertia_matrix(const std::array<double, 10>& x) {
   Eigen::Matrix4d J;
@@ -339,6 +332,7 @@ std::array<double, 10> nearest_physical(const std::array<double, 10>& x) {
   return {I(0, 0), I(0, 1), I(0, 2), I(1, 1), I(1, 2), I(2, 2), J(0, 3), J(1, 3), J(2, 3), J(3, 3)};
 }
 
+/// The smallest eigenvalue of a body's pseudo-inertia.
 double pseudo_inertia_min_eigenvalue(const std::array<double, 10>& x) {
   return Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(pseudo_inertia_matrix(x)).eigenvalues()[0];
 }
@@ -569,7 +563,6 @@ IdentificationResult identify(const Model& model, const BaseParameterSet& base, 
     res.cost_increase = wls_cost > 0 ? (yw - Pw * theta).norm() / wls_cost - 1 : 0;
   }
   res.theta = theta;
-  res.residual_rms.assign(static_cast<size_t>(n1), 0.0);
   res.residual_rms = joint_rms(y - Phi * res.theta, n1);
   res.torque_rms = joint_rms(y, n1);
   for (int c = 0; c < b; ++c)
