@@ -498,7 +498,7 @@ IdentificationResult identify(const Model& model, const BaseParameterSet& base, 
   if (samples * n1 < 5 * b)
     throw InputError(fmt::format("error: {}: {} samples after preprocessing ({} equations) for {} parameters; at least "
                                  "{} samples (5 equations per parameter) are needed: record longer or at a higher "
-                                 "rate, or identify fewer friction terms (--friction)",
+                                 "rate, or identify fewer friction terms",
                                  r.file, samples, samples * n1, b, (5 * b + n1 - 1) / n1));
   // OLS, then the per-joint weights (WLS)
   int rank = 0;
