@@ -50,6 +50,7 @@ add_library(loopdyn
   src/kinematics/assembly.cpp
   src/kinematics/explicit_constraints.cpp
   src/kinematics/solve_point.cpp
+  src/kinematics/workspace.cpp
   src/build/build_model.cpp
   src/build/topology.cpp
   src/build/reference.cpp
@@ -66,6 +67,7 @@ add_library(loopdyn
   src/assumptions/assumptions.cpp
   src/study/trajectories.cpp
   src/study/compare.cpp
+  src/study/variant_base.cpp
   src/identification/parametrization.cpp
   src/identification/recording.cpp
   src/identification/filter.cpp

@@ -71,10 +71,10 @@ constexpr int kGenerateIterations = 3;  // calls per run of BM_GenerateCode (abo
 
 /// The compiled functions of one robot (generated headers in the build tree).
 struct GeneratedC {
-  void (*feedforward)(const double*, const double*, const double*, const double*, double*);
-  void (*regressor)(const double*, const double*, const double*, double*);
-  void (*mass)(const double*, const double*, double*);
-  void (*gravity)(const double*, const double*, double*);
+  int (*feedforward)(const double*, const double*, const double*, const double*, double*);
+  int (*regressor)(const double*, const double*, const double*, double*);
+  int (*mass)(const double*, const double*, double*);
+  int (*gravity)(const double*, const double*, double*);
 };
 
 const std::map<std::string, GeneratedC> kGenerated = {

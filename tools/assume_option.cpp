@@ -1,5 +1,7 @@
 #include "assume_option.hpp"
 
+#include "cli_common.hpp"
+
 #include <algorithm>
 
 #include <fmt/format.h>
@@ -75,6 +77,12 @@ void check_variants_declared(const Model& m, const std::vector<std::string>& var
       }
     }
   }
+}
+
+void add_assume_options(Model& m, const std::vector<std::string>& options) {
+  for (const std::string& o : options)
+    for (const std::string& one : split_list(o))
+      if (!one.empty()) add_assume_option(m, one);
 }
 
 }  // namespace loopdyn::cli

@@ -13,6 +13,8 @@ namespace loopdyn::cli {
 /// Adds a declaration "FRAME:KIND" (KIND symmetric, massless_rod, point_mass at the body's centre of
 /// mass, or com_on_axis=x|y|z) to the model. Throws InputError naming --assume.
 void add_assume_option(Model& m, const std::string& spec);
+/// Every declaration of repeated --assume options, each a comma-separated list (empty entries skipped).
+void add_assume_options(Model& m, const std::vector<std::string>& options);
 
 /// Checks that every kind named in the variants ("thin-plates+symmetric", ...) is declared by some
 /// body; throws InputError saying how to declare it (in the file or with --assume). From the first

@@ -5,9 +5,11 @@
 
 #include <fmt/format.h>
 
+#include "assume_option.hpp"
 #include "loopdyn/build/load_model.hpp"
 #include "loopdyn/model/parameters.hpp"
 #include "loopdyn/regressor/symbolic_base.hpp"
+#include "loopdyn/study/variant_base.hpp"
 
 namespace loopdyn::cli {
 
@@ -24,6 +26,11 @@ CLI::App* add_base_params_command(CLI::App& app, BaseParamsArgs& args) {
       ->check(one_of({"file", "general"}, "gravity case"));
   c->add_option("--method", args.method, "numeric, symbolic or both (default both)")
       ->check(one_of({"numeric", "symbolic", "both"}, "method"));
+  c->add_option("--variant", args.variant,
+                "the base parameters of a simplified model: a variant of loopdyn compare (massless-rods, "
+                "thin-plates+symmetric, ...), the set loopdyn codegen --variant generates");
+  c->add_option("--assume", args.assume,
+                "with --variant: more declarations FRAME:KIND (as in loopdyn compare), comma-separated or repeated");
   return c;
 }
 
@@ -43,7 +50,54 @@ std::string numeric_expression(const NumericBase& b, const std::vector<std::stri
 
 }  // namespace
 
+/// `base-params --variant`: the numeric base of the reduced regressor Y A (study/variant_base.hpp).
+int run_variant_base(const BaseParamsArgs& a, Model model) {
+  if (a.gravity != "file")
+    throw InputError("error: --variant uses the file's gravity (as loopdyn compare and codegen --variant); drop "
+                     "--gravity general");
+  add_assume_options(model, a.assume);
+  check_variants_declared(model, {a.variant});
+  const study::VariantBase vb = study::variant_base(model, a.variant);
+  const NumericBase& nb = vb.numeric;
+  if (a.as_json) {
+    json j;
+    j["robot"] = model.name;
+    j["variant"] = vb.variant.name;
+    j["description"] = vb.variant.description;
+    j["gravity"] = "file";
+    j["parameters_of_the_variant"] = vb.map.names.size();
+    j["base"] = nb.rank;
+    j["symbolic_rank"] = vb.rank_symbolic;
+    j["agree"] = nb.rank == vb.rank_symbolic;
+    j["singular_value_gap"] = std::isfinite(nb.gap) ? json(nb.gap) : json("inf");
+    j["gap_clear"] = nb.clear;
+    json ps = json::array();
+    for (size_t k = 0; k < vb.names.size(); ++k)
+      ps.push_back({{"name", vb.names[k]},
+                    {"expression", vb.expressions[k]},
+                    {"value", vb.values[static_cast<Eigen::Index>(k)]}});
+    j["parameters"] = ps;
+    j["warnings"] = nb.warnings;
+    std::cout << j.dump(2) << "\n";
+    return nb.rank == vb.rank_symbolic ? 0 : 1;
+  }
+  std::cout << fmt::format("{}: base parameters of the simplified model '{}' ({}), gravity of the file\n\n", model.name,
+                           vb.variant.name, vb.variant.description);
+  std::cout << fmt::format(
+      "  {} parameters of the variant -> {} base parameters (numeric rank {}, singular-value gap {:.3g}{}; rank of "
+      "the symbolic regrouping composed with the assumptions: {}, {})\n\n",
+      vb.map.names.size(), nb.rank, nb.rank, nb.gap, nb.clear ? "" : ", NOT CLEAR", vb.rank_symbolic,
+      nb.rank == vb.rank_symbolic ? "agrees" : "DISAGREES");
+  for (size_t k = 0; k < vb.names.size(); ++k)
+    std::cout << fmt::format("  {:<7} = {}\n           = {}\n", vb.names[k], vb.expressions[k],
+                             fmt_num(vb.values[static_cast<Eigen::Index>(k)]));
+  print_warnings(nb.warnings);
+  return nb.rank == vb.rank_symbolic ? 0 : 1;
+}
+
 int run_base_params(const BaseParamsArgs& a) {
+  if (!a.variant.empty()) return run_variant_base(a, load_model(a.file));
+  if (!a.assume.empty()) throw InputError("error: --assume applies with --variant (the full model has no assumptions)");
   const Model model = load_model(a.file);
   const ExplicitOptions eo = a.explicit_options();
   const std::string& method_s = a.method;

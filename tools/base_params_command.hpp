@@ -8,7 +8,8 @@
 namespace loopdyn::cli {
 
 struct BaseParamsArgs : RobotArgs {
-  std::string gravity = "file", method = "both";
+  std::string gravity = "file", method = "both", variant;
+  std::vector<std::string> assume;
 };
 
 CLI::App* add_base_params_command(CLI::App& app, BaseParamsArgs& args);

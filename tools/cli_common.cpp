@@ -1,5 +1,7 @@
 #include "cli_common.hpp"
 
+#include "loopdyn/kinematics/implicit_constraints.hpp"
+
 #include <cctype>
 #include <cmath>
 #include <filesystem>
@@ -196,7 +198,20 @@ StateSolution solve_state(const Model& model, const RobotArgs& robot, const Stat
   r.method = method.resolve(model, eo);
   r.in = read_state(model, state);
   require_explicit(model, r.method, eo);
-  r.s = closed_state(model, r.in.q1, r.in.qd1, r.in.qdd1, r.method, {}, eo);
+  try {
+    r.s = closed_state(model, r.in.q1, r.in.qd1, r.in.qdd1, r.method, {}, eo);
+  } catch (const NumericalError&) {
+    // TE and DE fail at a dead point on the rates: name the singular pose as IC does
+    if (r.method != KinematicsMethod::IC) {
+      const ExplicitMode mode = r.method == KinematicsMethod::TE ? ExplicitMode::TE : ExplicitMode::DE;
+      const std::vector<double> q = explicit_solution(model, r.in.q1, mode, eo).q;
+      check_singularity(model, q);
+    }
+    throw;
+  }
+  r.warnings = limit_warnings(model, r.in.q1);
+  // the same singularity criterion for every method (TE and DE do not need J2 themselves)
+  if (const std::string w = check_singularity(model, r.s.q); !w.empty()) r.warnings.push_back(w);
   return r;
 }
 

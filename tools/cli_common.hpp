@@ -86,6 +86,7 @@ struct StateSolution {
   ActiveState in;
   KinematicsMethod method = KinematicsMethod::TE;
   ClosedState s;
+  std::vector<std::string> warnings;  ///< outside the limits, near a singular pose (check_singularity)
 };
 StateSolution solve_state(const Model& model, const RobotArgs& robot, const StateArgs& state, const MethodArg& method);
 

@@ -3,6 +3,7 @@
 
 #include "codegen_command.hpp"
 
+#include "assume_option.hpp"
 #include "cli_common.hpp"
 #include "owned_files.hpp"
 
@@ -19,6 +20,7 @@
 #include "loopdyn/build/load_model.hpp"
 #include "loopdyn/codegen/generate.hpp"
 #include "loopdyn/model/parameters.hpp"
+#include "loopdyn/study/variant_base.hpp"
 
 using nlohmann::json;
 
@@ -85,6 +87,20 @@ CLI::App* add_codegen_command(CLI::App& app, CodegenArgs& cg) {
                   "formulation per loop: identities, circles or implicit, comma-separated (one "
                   "value for all loops); default: for each function the cheapest")
       ->check(formulation_list());
+  gen->add_flag("--payload-input", cg.payload_input,
+                "the payload as a run-time input payload[10] (XX XY XZ YY YZ ZZ MX MY MZ M about the payload frame's "
+                "origin) of the feedforward, mass, coriolis and gravity functions; xb then describes the robot "
+                "without the file's payload; also writes payload_box (the 10 values of a box load)");
+  gen->add_option("--payload-frame", cg.payload_frame,
+                  "with --payload-input: the frame that carries the payload (default: the file's payload frame, else "
+                  "the frame of the last active coordinate)")
+      ->check(CLI::PositiveNumber);
+  gen->add_option("--variant", cg.variant,
+                  "generate the feedforward of a simplified model instead: a variant of loopdyn compare (full, "
+                  "massless-rods, thin-plates+symmetric, ...), with its own base parameters (as base-params "
+                  "--variant prints them)");
+  gen->add_option("--assume", cg.assume,
+                  "with --variant: more declarations FRAME:KIND (as in loopdyn compare), comma-separated or repeated");
   gen->add_flag("--force", cg.force, "overwrite files that loopdyn did not generate (its own are always regenerated)");
   gen->add_flag("--json", cg.as_json, "machine-readable output (op counts under 'ops')");
   return gen;
@@ -106,6 +122,133 @@ std::string creation_time() {
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
   return buf;
+}
+
+/// Random inputs of a generated function: q uniform within the limits (near the reference
+/// without), qd in [-1, 1], qdd in [-3, 3], the given xb (or x) values.
+InputSampler state_sampler(const Model& model, const Program& p, const std::vector<double>& xb_values,
+                           const std::vector<double>& x_values) {
+  return [&model, &p, xb_values, x_values](std::mt19937_64& rng) {
+    std::uniform_real_distribution<double> u(-1, 1), unit(0, 1);
+    std::vector<std::vector<double>> in;
+    for (const ArraySpec& spec : p.inputs) {
+      std::vector<double> v(static_cast<size_t>(spec.size()));
+      if (spec.name == "xb" && xb_values.size() == v.size()) {
+        v = xb_values;
+      } else if (spec.name == "x" && x_values.size() == v.size()) {
+        v = x_values;
+      } else {
+        for (size_t i = 0; i < v.size(); ++i) {
+          if (spec.name == "q" && i < model.limits.size() && model.limits[i])
+            v[i] = (*model.limits[i])[0] + unit(rng) * ((*model.limits[i])[1] - (*model.limits[i])[0]);
+          else v[i] = (spec.name == "qdd" ? 3.0 : 1.0) * u(rng) + (spec.name == "q" ? model.q_ref[i] : 0.0);
+        }
+      }
+      in.push_back(std::move(v));
+    }
+    return in;
+  };
+}
+
+std::string precision_text(const PrecisionReport& r) {
+  return r.samples > 0 ? fmt::format("max {:.2g}, mean {:.2g}", r.max_relative, r.mean_relative)
+                       : std::string("not measured (no state closed the loops)");
+}
+
+/// The files of one program in the requested languages (PLCopen: the caller).
+void add_program_files(std::vector<std::pair<std::string, std::string>>& files, const std::vector<std::string>& langs,
+                       const Program& p, const EmitOptions& eo, const std::string& stem) {
+  for (const std::string& l : langs) {
+    if (l == "plcopen") continue;
+    if (l == "c") {
+      files.emplace_back(stem + ".h", emit_c_header(p, eo));
+      files.emplace_back(stem + ".c", emit_c_source(p, eo));
+    } else if (l == "st") {
+      files.emplace_back(stem + ".st", emit_st(p, eo));
+    } else {
+      EmitOptions od = eo;
+      od.real32 = false;
+      files.emplace_back(stem + ".m", emit_octave(p, od));
+    }
+  }
+}
+
+/// `codegen --variant`: the feedforward of the simplified model and its base-parameter values.
+int run_codegen_variant(const CodegenArgs& a, Model& model, const std::vector<std::string>& langs,
+                        const std::string& id, const CodegenOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  add_assume_options(model, a.assume);
+  check_variants_declared(model, {a.variant});
+  const study::VariantBase vb = study::variant_base(model, a.variant);
+  const std::vector<double> values(vb.values.data(), vb.values.data() + vb.values.size());
+  Program ff = generate_linear_feedforward(model, vb.A_base, values, options);
+  ff.doc = fmt::format("Feedforward torques tau = Y_b(q, qd, qdd) xb of the simplified model '{}' ({}).",
+                       vb.variant.name, vb.variant.description);
+  ff.inputs.back().name = "xb";
+  ff.inputs.back().doc = fmt::format("base parameters of the variant (order of loopdyn base-params --variant {}): {}",
+                                     vb.variant.name, fmt::join(vb.names, ", "));
+  EmitOptions eo;
+  eo.id = id;
+  eo.real32 = a.real32;
+  std::string xb_order;
+  for (size_t j = 0; j < vb.names.size(); ++j)
+    xb_order += fmt::format("\n  xb[{}] {} = {}", j + 1, vb.names[j], vb.expressions[j]);
+  const PrecisionReport precision = float32_error(ff, state_sampler(model, ff, values, {}), 200, 20261217);
+  const OpCount c = count_ops(ff);
+  eo.banner = fmt::format(
+      "Robot: {} ({}), simplified model '{}': {}.\n{} active and {} passive coordinates, {} base parameters of the "
+      "variant (gravity of the file).\nThis function: {} additions, {} multiplications, {} divisions, {} function "
+      "calls.\nSingle precision (--real32): relative error {} against double at {} random states within the "
+      "limits.\nBase parameter order (as loopdyn base-params --variant {} prints them):{}",
+      model.name, fs::path(a.file).filename().string(), vb.variant.name, vb.variant.description, model.n_active,
+      model.n_passive, vb.names.size(), c.add, c.mul, c.div, c.fcn, precision_text(precision), precision.samples,
+      vb.variant.name, xb_order);
+  std::vector<std::pair<std::string, std::string>> files;
+  add_program_files(files, langs, ff, eo, id + "_feedforward");
+  std::vector<std::string> docs;
+  for (size_t j = 0; j < vb.names.size(); ++j) docs.push_back(vb.names[j] + " = " + vb.expressions[j]);
+  EmitOptions ev = eo;
+  ev.banner = fmt::format("Base parameters of the simplified model '{}' of {} from the file's inertial data (the "
+                          "assumptions' least-squares projection); replace by identified values.",
+                          vb.variant.name, model.name);
+  for (const std::string& l : langs) {
+    if (l == "c") files.emplace_back(id + "_xb.h", emit_c_constant_array("xb", values, docs, ev));
+    if (l == "st") files.emplace_back(id + "_xb.st", emit_st_constant_array("xb", values, docs, ev));
+  }
+  if (std::find(langs.begin(), langs.end(), "plcopen") != langs.end())
+    files.emplace_back(id + ".xml", emit_plcopen({ff}, {eo.banner}, docs, eo, creation_time()));
+  const std::vector<std::string> written = write_owned_files("--out", a.out, files, a.force);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (a.as_json) {
+    json j;
+    j["robot"] = model.name;
+    j["id"] = id;
+    j["variant"] = vb.variant.name;
+    j["description"] = vb.variant.description;
+    j["lang"] = a.lang;
+    j["real32"] = a.real32;
+    j["out"] = a.out;
+    j["base"] = vb.names.size();
+    json ps = json::array();
+    for (size_t k = 0; k < vb.names.size(); ++k)
+      ps.push_back({{"name", vb.names[k]}, {"expression", vb.expressions[k]}, {"value", values[k]}});
+    j["base_parameters"] = ps;
+    j["ops"] = {{"feedforward", ops_json(c)}};
+    j["float32_error"] = {
+        {"feedforward",
+         {{"max", precision.max_relative}, {"mean", precision.mean_relative}, {"samples", precision.samples}}}};
+    j["files"] = written;
+    j["seconds"] = seconds;
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << fmt::format("{}: generated code '{}' of the simplified model '{}' ({}; {}, {} base parameters)\n",
+                           model.name, id, vb.variant.name, vb.variant.description,
+                           a.real32 ? "single precision" : "double precision", vb.names.size());
+  std::cout << fmt::format("  feedforward: {} add, {} mul, {} div, {} fcn\n", c.add, c.mul, c.div, c.fcn);
+  std::cout << fmt::format("\nwrote {} files to {} in {:.2f} s:\n", files.size(), a.out, seconds);
+  for (const auto& f : files) std::cout << "  " << f.first << "\n";
+  return 0;
 }
 
 }  // namespace
@@ -137,6 +280,17 @@ int run_codegen(const CodegenArgs& a) {
                                    "passive joints only; use identities or circles",
                                    i + 1));
   }
+  if (a.payload_frame >= 0 && !a.payload_input) throw InputError("error: --payload-frame applies with --payload-input");
+  options.payload_input = a.payload_input;
+  options.payload_frame = a.payload_frame;
+  if (!a.variant.empty()) {
+    if (a.payload_input)
+      throw InputError("error: --payload-input is not available with --variant: the simplified models' parametrization "
+                       "does not include a run-time payload; generate the full model with --payload-input instead");
+    Model variant_model = model;
+    return run_codegen_variant(a, variant_model, langs, id, options);
+  }
+  if (!a.assume.empty()) throw InputError("error: --assume applies with --variant (the full model has no assumptions)");
   const GeneratedCode g = generate_code(model, options);
 
   // files to write, checked before anything is written
@@ -155,29 +309,8 @@ int run_codegen(const CodegenArgs& a) {
   for (const BaseParameter& b : g.base.parameters) xb_values.push_back(b.value);
   const std::vector<double> x_values(standard.values.data(), standard.values.data() + standard.values.size());
   std::vector<PrecisionReport> precision;
-  for (const Program& p : g.programs) {
-    const InputSampler sample = [&](std::mt19937_64& rng) {
-      std::uniform_real_distribution<double> u(-1, 1), unit(0, 1);
-      std::vector<std::vector<double>> in;
-      for (const ArraySpec& spec : p.inputs) {
-        std::vector<double> v(static_cast<size_t>(spec.size()));
-        if (spec.name == "xb" && xb_values.size() == v.size()) {
-          v = xb_values;
-        } else if (spec.name == "x" && x_values.size() == v.size()) {
-          v = x_values;
-        } else {
-          for (size_t i = 0; i < v.size(); ++i) {
-            if (spec.name == "q" && i < model.limits.size() && model.limits[i])
-              v[i] = (*model.limits[i])[0] + unit(rng) * ((*model.limits[i])[1] - (*model.limits[i])[0]);
-            else v[i] = (spec.name == "qdd" ? 3.0 : 1.0) * u(rng) + (spec.name == "q" ? model.q_ref[i] : 0.0);
-          }
-        }
-        in.push_back(std::move(v));
-      }
-      return in;
-    };
-    precision.push_back(float32_error(p, sample, 200, 20261217));
-  }
+  for (const Program& p : g.programs)
+    precision.push_back(float32_error(p, state_sampler(model, p, xb_values, x_values), 200, 20261217));
   for (size_t k = 0; k < g.programs.size(); ++k) {
     const Program& p = g.programs[k];
     const OpCount c = count_ops(p);
@@ -185,30 +318,24 @@ int run_codegen(const CodegenArgs& a) {
         "Robot: {} ({}). {} active and {} passive coordinates, {} base parameters (gravity of the file).\n"
         "Loop formulation: {}.\n"
         "This function: {} additions, {} multiplications, {} divisions, {} function calls.\n"
-        "Single precision (--real32): relative error {} against double at {} random states within the limits.\n"
+        "Single precision (--real32): relative error {} against double at {} random states within the limits.\n{}"
         "Base parameter order (as loopdyn base-params prints them):{}",
         model.name, fs::path(a.file).filename().string(), model.n_active, model.n_passive, g.base.parameters.size(),
         p.function == "base_parameters" ? "none (no kinematics)" : methods_text(g.program_loops[k]), c.add, c.mul,
-        c.div, c.fcn,
-        precision[k].samples > 0
-            ? fmt::format("max {:.2g}, mean {:.2g}", precision[k].max_relative, precision[k].mean_relative)
-            : std::string("not measured (no state closed the loops)"),
-        precision[k].samples, xb_order);
+        c.div, c.fcn, precision_text(precision[k]), precision[k].samples,
+        g.payload_frame < 0
+            ? std::string()
+            : fmt::format("Payload input: payload[10] about the origin of frame {}; xb is of the robot without the "
+                          "file's payload.{}\n",
+                          g.payload_frame,
+                          p.function == "feedforward"
+                              ? fmt::format(" Without the payload input the feedforward costs {} additions, {} "
+                                            "multiplications.",
+                                            g.feedforward_without_payload.add, g.feedforward_without_payload.mul)
+                              : ""),
+        xb_order);
     banners.push_back(eo.banner);
-    const std::string stem = id + "_" + p.function;
-    for (const std::string& l : langs) {
-      if (l == "plcopen") continue;
-      if (l == "c") {
-        files.emplace_back(stem + ".h", emit_c_header(p, eo));
-        files.emplace_back(stem + ".c", emit_c_source(p, eo));
-      } else if (l == "st") {
-        files.emplace_back(stem + ".st", emit_st(p, eo));
-      } else {
-        EmitOptions od = eo;
-        od.real32 = false;
-        files.emplace_back(stem + ".m", emit_octave(p, od));
-      }
-    }
+    add_program_files(files, langs, p, eo, id + "_" + p.function);
   }
   if (std::find(langs.begin(), langs.end(), "plcopen") != langs.end()) {
     std::vector<std::string> xb_doc;
@@ -261,6 +388,10 @@ int run_codegen(const CodegenArgs& a) {
     }
     j["variants"] = vs;
     j["combinations"] = g.combinations;
+    if (g.payload_frame >= 0) {
+      j["payload_frame"] = g.payload_frame;
+      j["feedforward_without_payload"] = ops_json(g.feedforward_without_payload);
+    }
     json fl = json::array();
     for (const std::string& f : written) fl.push_back(f);
     j["files"] = fl;
@@ -287,6 +418,10 @@ int run_codegen(const CodegenArgs& a) {
     std::cout << fmt::format("  {:<16} {:>6} {:>6} {:>5} {:>5} {:>8}  {}\n", p.function, c.add, c.mul, c.div, c.fcn,
                              c.add_mul(), f);
   }
+  if (g.payload_frame >= 0)
+    std::cout << fmt::format("\npayload input on frame {}: the feedforward costs {} add+mul with it, {} without\n",
+                             g.payload_frame, count_ops(g.programs[0]).add_mul(),
+                             g.feedforward_without_payload.add_mul());
   std::cout << "\nfeedforward by formulation:\n";
   for (const Variant& v : g.variants)
     std::cout << fmt::format("  {:<11} {:>6} add {:>6} mul {:>4} div {:>4} fcn  ({})\n", v.name, v.feedforward.add,

@@ -3,14 +3,17 @@
 /// The `loopdyn codegen` command.
 
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 namespace loopdyn::cli {
 
 struct CodegenArgs {
-  std::string file, lang = "c", out, name, loops;
-  bool real32 = false, force = false, as_json = false;
+  std::string file, lang = "c", out, name, loops, variant;
+  std::vector<std::string> assume;
+  bool real32 = false, force = false, as_json = false, payload_input = false;
+  int payload_frame = -1;
 };
 
 /// Adds `loopdyn codegen` to `app`; its options fill `args`.

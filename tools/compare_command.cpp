@@ -99,11 +99,7 @@ CLI::App* add_compare_command(CLI::App& app, CompareArgs& cmp) {
 
 int run_compare(const CompareArgs& a) {
   Model model = load_model(a.file);
-  for (const std::string& s : a.assume) {
-    for (const std::string& one : split(s)) {
-      add_assume_option(model, one);
-    }
-  }
+  add_assume_options(model, a.assume);
   if (model.n_active < 1) throw InputError("error: the robot has no active coordinate");
   for (int i = 0; i < model.n_active; ++i)
     if (!model.limits[static_cast<size_t>(i)])

@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-using Feedforward = void (*)(const double*, const double*, const double*, const double*, double*);
+using Feedforward = int (*)(const double*, const double*, const double*, const double*, double*);
 
 }  // namespace
 

@@ -25,13 +25,13 @@ CLI::App* add_invdyn_command(CLI::App& app, InvdynArgs& args) {
 
 int run_invdyn(const InvdynArgs& a) {
   const Model model = load_model(a.file);
-  const auto [in, method, s] = solve_state(model, a, a.state, a.method);
+  const StateSolution st = solve_state(model, a, a.state, a.method);
+  const auto& [in, method, s, warnings] = st;
   const ParameterSet P = standard_parameters(model);
   const Eigen::VectorXd tau = inverse_dynamics(model, P.values, s, in.qd1, in.qdd1);
   if (!tau.allFinite()) throw NumericalError("error: the torques are not finite here (singular pose)");
   std::optional<DynamicsTerms> t;
   if (a.terms) t = dynamics_terms(model, P.values, s, in.qd1);
-  const std::vector<std::string> warnings = limit_warnings(model, in.q1);
   if (a.as_json) {
     json j;
     j["robot"] = model.name;

@@ -37,7 +37,8 @@ int run_kinematics(const KinematicsArgs& a) {
   require_explicit(model, method, eo);
   const PointSolution p = solve_point(model, q1, qd1, qdd1, method, eo);
   const auto T0 = forward_kinematics(model, p.q);
-  const std::vector<std::string> warnings = limit_warnings(model, q1);
+  std::vector<std::string> warnings = limit_warnings(model, q1);
+  warnings.insert(warnings.end(), p.warnings.begin(), p.warnings.end());
   if (a.as_json) {
     json j;
     j["robot"] = model.name;

@@ -19,11 +19,11 @@ CLI::App* add_regressor_command(CLI::App& app, RegressorArgs& args) {
 
 int run_regressor(const RegressorArgs& a) {
   const Model model = load_model(a.file);
-  const auto [in, method, s] = solve_state(model, a, a.state, a.method);
+  const StateSolution st = solve_state(model, a, a.state, a.method);
+  const auto& [in, method, s, warnings] = st;
   const ParameterSet P = standard_parameters(model);
   const Eigen::MatrixXd Y = regressor(model, s, in.qd1, in.qdd1);
   if (!Y.allFinite()) throw NumericalError("error: the regressor is not finite here (singular pose)");
-  const std::vector<std::string> warnings = limit_warnings(model, in.q1);
   print_warnings(warnings);
   if (a.as_json) {
     json j;

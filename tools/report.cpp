@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "loopdyn/kinematics/workspace.hpp"
+
 namespace loopdyn::cli {
 
 namespace {
@@ -214,7 +216,8 @@ std::string check_text(const Model& m, const ExplicitOptions& eo) {
   for (const Constant& c : m.constants)
     if (!c.used) unused += (unused.empty() ? "" : ", ") + c.name;
   if (!unused.empty()) o += fmt::format("\nnote: constants not used by any frame: {}\n", unused);
-  const std::vector<std::string> warnings = model_warnings(m, eo);
+  std::vector<std::string> warnings = model_warnings(m, eo);
+  for (const std::string& w : workspace_warnings(m, eo)) warnings.push_back(w);
   if (warnings.empty()) o += "\nwarnings: none\n";
   else {
     o += fmt::format("\nwarnings: {}\n", warnings.size());
@@ -290,7 +293,9 @@ nlohmann::json check_json(const Model& m, const ExplicitOptions& eo) {
   for (const Constant& c : m.constants)
     if (!c.used) unused.push_back(c.name);
   j["unused_constants"] = unused;
-  j["warnings"] = model_warnings(m, eo);
+  std::vector<std::string> warnings = model_warnings(m, eo);
+  for (const std::string& w : workspace_warnings(m, eo)) warnings.push_back(w);
+  j["warnings"] = warnings;
   return j;
 }
 

@@ -48,6 +48,7 @@ int run_trajectory(const TrajectoryArgs& a) {
   const std::vector<double> qb = parse_vector(a.to, n1, "--to");
   std::vector<std::string> warnings = limit_warnings(model, qa);
   for (const auto& w : limit_warnings(model, qb)) warnings.push_back(w);
+  bool near_singular = false;
   const Eigen::VectorXd X = standard_parameters(model).values;
   // quintic point-to-point law: s = 10 tau^3 - 15 tau^4 + 6 tau^5 (zero rate and acceleration at both ends)
   std::vector<double> prev = model.q_ref;
@@ -80,8 +81,13 @@ int run_trajectory(const TrajectoryArgs& a) {
       const ClosedState cs = closed_state(model, q1, qd1, qdd1, method, prev, eo);
       torque = inverse_dynamics(model, X, cs, qd1, qdd1);
       p = {cs.q, cs.qd, cs.qdd, max_residual(model, cs.q)};
+      if (const std::string w = check_singularity(model, cs.q); !w.empty()) p.warnings.push_back(w);
     } else {
       p = solve_point(model, q1, qd1, qdd1, method, eo, prev);
+    }
+    if (!p.warnings.empty() && !near_singular) {  // once, where the move first comes near it
+      near_singular = true;
+      warnings.push_back(fmt::format("at t = {:.6g} s: {}", t, p.warnings.front()));
     }
     prev = p.q;
     if (a.as_json) {

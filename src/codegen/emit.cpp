@@ -59,6 +59,8 @@ Schedule schedule(const Program& p) {
     if (s.reachable[i] && (nodes[i].op == Op::Sign || nodes[i].op == Op::Atan2))
       for (int o : {nodes[i].a, nodes[i].b})
         if (o >= 0) atom_operand[static_cast<size_t>(o)] = 1;
+  std::vector<char> guarded(nn, 0);  // checked values are temporaries, checked after their definition
+  for (const Guard& g : p.graph->guards()) guarded[static_cast<size_t>(g.node)] = 1;
   std::vector<int> size(nn, 0);
   int next = 0;
   for (size_t i = 0; i < nn; ++i) {
@@ -69,12 +71,55 @@ Schedule schedule(const Program& p) {
         sz += size[static_cast<size_t>(o)];
     size[i] = sz;
     const bool stmt = nodes[i].op == Op::Sign || nodes[i].op == Op::Atan2;
-    if (s.uses[i] >= 2 || stmt || atom_operand[i] || sz > kMaxInline) {
+    if (s.uses[i] >= 2 || stmt || atom_operand[i] || guarded[i] || sz > kMaxInline) {
       s.temp[i] = ++next;
       s.order.push_back(static_cast<int>(i));
     }
   }
   return s;
+}
+
+/// The guards on printed values, in the order the code checks them (node order).
+std::vector<Guard> checked_guards(const Program& p, const Schedule& s) {
+  std::vector<Guard> gs;
+  for (const Guard& g : p.graph->guards())
+    if (s.reachable[static_cast<size_t>(g.node)]) gs.push_back(g);
+  std::sort(gs.begin(), gs.end(), [](const Guard& a, const Guard& b) { return a.node < b.node; });
+  return gs;
+}
+
+/// The threshold of a guard as the generated code holds it (rounded to float for --real32).
+double guard_threshold(const Guard& g, bool real32) {
+  const double t = singular_bound(g.kind, real32) * g.scale;
+  return real32 ? static_cast<double>(static_cast<float>(t)) : t;
+}
+
+/// The status a guard gives for the value x (Valid when it passes).
+Status guard_status(const Guard& g, double x, bool real32) {
+  const double t = guard_threshold(g, real32);
+  if (g.kind == Guard::Discriminant) {
+    if (!(x >= 0)) return Status::NoClosure;
+    if (!(x >= t)) return Status::Singular;
+  } else if (!(std::abs(x) >= t)) {
+    return Status::Singular;
+  }
+  return Status::Valid;
+}
+
+std::vector<char> used_arrays(const Program& p, const Schedule& s) {
+  std::vector<char> used(p.inputs.size(), 0);
+  const auto& nodes = p.graph->nodes();
+  for (size_t i = 0; i < nodes.size(); ++i)
+    if (s.reachable[i] && nodes[i].op == Op::Input)
+      used[static_cast<size_t>(p.graph->inputs()[static_cast<size_t>(nodes[i].input)].array)] = 1;
+  return used;
+}
+
+/// "tau" or "M, c": the output arrays, comma-separated.
+std::string output_names(const Program& p) {
+  std::string r;
+  for (const ArraySpec& a : p.outputs) r += (r.empty() ? "" : ", ") + a.name;
+  return r;
 }
 
 std::string literal(double v, bool real32, Target t) {
@@ -97,11 +142,41 @@ std::string literal(double v, bool real32, Target t) {
   return r;
 }
 
+std::vector<std::string> split_lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) lines.push_back(line);
+  return lines;
+}
+
 struct Printer {
   const Program& p;
   const Schedule& s;
   Target t;
   bool real32;
+  std::string invalid;  ///< C: the name of the function that zeroes the outputs and returns a status
+
+  /// The statement that ends the call with status `st` (C and ST; nothing in Octave).
+  std::string fail(Status st, const std::string& ind) const {
+    if (t == Target::C) return fmt::format("return {}({}, {});\n", invalid, output_names(p), static_cast<int>(st));
+    return fmt::format("\n{0}  STATUS := {1};\n{0}  ENO := FALSE;\n{0}  RETURN;\n{0}END_IF;\n", ind,
+                       static_cast<int>(st));
+  }
+
+  /// The checks of a guarded temporary `name` (C and ST).
+  std::string guard_checks(const Guard& g, const std::string& name, const std::string& ind) const {
+    const std::string thr = literal(guard_threshold(g, real32), real32, t);
+    const std::string zero = literal(0.0, real32, t);
+    const auto check = [&](const std::string& cond, Status st) {
+      if (t == Target::C) return fmt::format("{}if (!({})) {}", ind, cond, fail(st, ind));
+      return fmt::format("{}IF NOT ({}) THEN{}", ind, cond, fail(st, ind));
+    };
+    if (g.kind == Guard::Discriminant)
+      return check(name + " >= " + zero, Status::NoClosure) + check(name + " >= " + thr, Status::Singular);
+    return check(fmt::format("{}({}) >= {}", t == Target::C ? (real32 ? "fabsf" : "fabs") : "ABS", name, thr),
+                 Status::Singular);
+  }
 
   const Node& nd(int id) const { return p.graph->node(id); }
 
@@ -168,9 +243,13 @@ struct Printer {
     }
   }
 
-  /// Statements of the body (temporaries, then outputs), each line indented by `ind`.
+  /// Statements of the body (temporaries, then outputs), each line indented by `ind`; in C and ST
+  /// each guarded temporary is checked right after its definition.
   std::string body(const std::string& ind) const {
     std::string out;
+    std::vector<const Guard*> guard_of(p.graph->nodes().size(), nullptr);
+    if (t != Target::Octave)
+      for (const Guard& g : p.graph->guards()) guard_of[static_cast<size_t>(g.node)] = &g;
     const char* assign = t == Target::ST ? " := " : " = ";
     const std::string type = real32 ? "float" : "double";
     for (int id : s.order) {
@@ -199,12 +278,65 @@ struct Printer {
       }
       const std::string decl = t == Target::C ? "const " + type + " " : "";
       out += ind + decl + name + assign + def(id, true) + ";\n";
+      if (const Guard* g = guard_of[static_cast<size_t>(id)]) out += guard_checks(*g, name, ind);
     }
     for (size_t o = 0; o < p.outputs.size(); ++o)
       for (size_t k = 0; k < p.output_nodes[o].size(); ++k)
         out += ind + element(static_cast<int>(o), static_cast<int>(k), true) + assign +
                ref(p.output_nodes[o][k], true) + ";\n";
     return out;
+  }
+
+  /// The ST condition "some element of these arrays is not finite", one element per line: x - x
+  /// is 0.0 for every finite x and NaN for NaN and infinity. (Not ABS(x) <= 1.0E308: MatIEC 0.9
+  /// parses every real literal as float and rejects one beyond the REAL range in LREAL code,
+  /// beremiz/matiec issue 12.)
+  std::string st_not_finite(const std::vector<std::pair<int, bool>>& arrays, const std::string& ind) const {
+    std::string c;
+    for (const auto& [a, output] : arrays) {
+      const ArraySpec& spec = output ? p.outputs[static_cast<size_t>(a)] : p.inputs[static_cast<size_t>(a)];
+      for (int k = 0; k < spec.size(); ++k)
+        c += fmt::format("{0}NOT ({1} - {1} = {2})", c.empty() ? "" : "\n" + ind + "    OR ", element(a, k, output),
+                         literal(0.0, real32, t));
+    }
+    return c;
+  }
+
+  /// The whole body of a C function or ST block: the input checks, the statements with their
+  /// guards, the output checks and the status (see Status).
+  std::string checked_body(const std::string& ind, const std::vector<char>& used) const {
+    std::string out;
+    std::vector<std::pair<int, bool>> ins, outs;
+    for (size_t a = 0; a < p.inputs.size(); ++a)
+      if (used[a]) ins.emplace_back(static_cast<int>(a), false);
+    for (size_t a = 0; a < p.outputs.size(); ++a) outs.emplace_back(static_cast<int>(a), true);
+    const std::string zero = literal(0.0, real32, t);
+    if (t == Target::C) {
+      if (!ins.empty()) out += ind + "int i;\n";
+      for (const auto& [a, o] : ins)
+        out += fmt::format("{0}for (i = 0; i < {1}; ++i)\n{0}  if (!isfinite({2}[i])) {3}", ind,
+                           p.inputs[static_cast<size_t>(a)].size(), p.inputs[static_cast<size_t>(a)].name,
+                           fail(Status::NonFiniteInput, ind));
+      out += body(ind);
+      for (const auto& [a, o] : outs)
+        out += fmt::format("{0}for ({4}i = 0; i < {1}; ++i)\n{0}  if (!isfinite({2}[i])) {3}", ind,
+                           p.outputs[static_cast<size_t>(a)].size(), p.outputs[static_cast<size_t>(a)].name,
+                           fail(Status::NonFiniteResult, ind), ins.empty() ? "int " : "");
+      return out + ind + "return 0;\n";
+    }
+    // ST: the outputs are 0 until they are valid (a block keeps its outputs between calls)
+    std::string zero_outputs;
+    for (size_t o = 0; o < p.outputs.size(); ++o)
+      for (int k = 0; k < p.outputs[o].size(); ++k)
+        zero_outputs += ind + element(static_cast<int>(o), k, true) + " := " + zero + ";\n";
+    out += zero_outputs + ind + "VALID := FALSE;\n";
+    if (!ins.empty()) out += ind + "IF " + st_not_finite(ins, ind) + " THEN" + fail(Status::NonFiniteInput, ind);
+    out += body(ind);
+    std::string rezero;
+    for (const std::string& line : split_lines(zero_outputs)) rezero += "  " + line + "\n";
+    out += ind + "IF " + st_not_finite(outs, ind) + " THEN\n" + rezero;
+    out += fail(Status::NonFiniteResult, ind).substr(1);
+    return out + ind + "STATUS := 0;\n" + ind + "VALID := TRUE;\n";
   }
 };
 
@@ -231,6 +363,19 @@ std::string commented(const std::string& text, const std::string& open, const st
   return out;
 }
 
+/// One line on a status code for the generated files' comments.
+std::string status_text(Status st, bool real32) {
+  switch (st) {
+    case Status::NonFiniteInput: return "an input is NaN or infinite";
+    case Status::NoClosure: return "a loop cannot close at q (the pose is outside the loop's workspace)";
+    case Status::Singular:
+      return fmt::format("q is at or within {:g} (relative) of a singular pose of a loop (dead point)",
+                         singular_bound(Guard::Determinant, real32));
+    case Status::NonFiniteResult: return "a result is not finite (overflow)";
+    default: return "valid";
+  }
+}
+
 std::string interface_doc(const Program& p, bool real32, Target t) {
   std::string d = p.doc + "\n";
   auto dims = [&](const ArraySpec& a) {
@@ -243,21 +388,17 @@ std::string interface_doc(const Program& p, bool real32, Target t) {
   d += "Outputs:\n";
   for (const ArraySpec& a : p.outputs) d += fmt::format("  {}{}: {}\n", a.name, dims(a), a.doc);
   d += fmt::format("Arithmetic: {}.\n", real32 ? "single precision (--real32)" : "double precision");
+  if (t == Target::Octave) return d;
+  d += t == Target::C ? "Returns 0 when the outputs are valid, else a status (outputs all 0):\n"
+                      : "VALID is TRUE when the outputs are valid; else they are all 0, ENO is FALSE and STATUS is:\n";
+  for (Status st : {Status::NonFiniteInput, Status::NoClosure, Status::Singular, Status::NonFiniteResult})
+    d += fmt::format("  {}: {}\n", static_cast<int>(st), status_text(st, real32));
   return d;
-}
-
-std::vector<char> used_arrays(const Program& p, const Schedule& s) {
-  std::vector<char> used(p.inputs.size(), 0);
-  const auto& nodes = p.graph->nodes();
-  for (size_t i = 0; i < nodes.size(); ++i)
-    if (s.reachable[i] && nodes[i].op == Op::Input)
-      used[static_cast<size_t>(p.graph->inputs()[static_cast<size_t>(nodes[i].input)].array)] = 1;
-  return used;
 }
 
 std::string c_signature(const Program& p, const EmitOptions& o) {
   const std::string type = o.real32 ? "float" : "double";
-  std::string sig = fmt::format("void {}_{}(", o.id, p.function);
+  std::string sig = fmt::format("int {}_{}(", o.id, p.function);
   bool first = true;
   for (const ArraySpec& a : p.inputs) {
     sig += fmt::format("{}const {} {}[]", first ? "" : ", ", type, a.name);
@@ -318,8 +459,7 @@ namespace {
 
 /// The program evaluated in T (double, or float for the --real32 code): every operation rounded
 /// to T, constants and inputs converted to T first, as the generated code does.
-template <class T>
-std::vector<std::vector<double>> evaluate_in(const Program& p, const std::vector<std::vector<double>>& inputs) {
+void check_inputs(const Program& p, const std::vector<std::vector<double>>& inputs) {
   if (inputs.size() != p.inputs.size())
     throw std::invalid_argument(
         fmt::format("{}: {} input arrays given, {} expected", p.function, inputs.size(), p.inputs.size()));
@@ -327,6 +467,13 @@ std::vector<std::vector<double>> evaluate_in(const Program& p, const std::vector
     if (static_cast<int>(inputs[a].size()) != p.inputs[a].size())
       throw std::invalid_argument(fmt::format("{}: input {} has {} entries, {} expected", p.function, p.inputs[a].name,
                                               inputs[a].size(), p.inputs[a].size()));
+}
+
+/// The values of all nodes in T (double, or float for the --real32 code): every operation rounded
+/// to T, constants and inputs converted to T first, as the generated code does.
+template <class T>
+std::vector<T> node_values(const Program& p, const std::vector<std::vector<double>>& inputs) {
+  check_inputs(p, inputs);
   const auto& nodes = p.graph->nodes();
   std::vector<T> v(nodes.size(), T(0));
   for (size_t i = 0; i < nodes.size(); ++i) {
@@ -351,12 +498,22 @@ std::vector<std::vector<double>> evaluate_in(const Program& p, const std::vector
       case Op::Sign: v[i] = a > 0 ? T(1) : (a < 0 ? T(-1) : T(0)); break;
     }
   }
+  return v;
+}
+
+template <class T>
+std::vector<std::vector<double>> outputs_of(const Program& p, const std::vector<T>& v) {
   std::vector<std::vector<double>> out;
   for (const auto& o : p.output_nodes) {
     out.emplace_back();
     for (int id : o) out.back().push_back(static_cast<double>(v[static_cast<size_t>(id)]));
   }
   return out;
+}
+
+template <class T>
+std::vector<std::vector<double>> evaluate_in(const Program& p, const std::vector<std::vector<double>>& inputs) {
+  return outputs_of(p, node_values<T>(p, inputs));
 }
 
 }  // namespace
@@ -367,6 +524,58 @@ std::vector<std::vector<double>> evaluate(const Program& p, const std::vector<st
 
 std::vector<std::vector<double>> evaluate_float(const Program& p, const std::vector<std::vector<double>>& inputs) {
   return evaluate_in<float>(p, inputs);
+}
+
+const char* status_name(Status s) {
+  switch (s) {
+    case Status::Valid: return "valid";
+    case Status::NonFiniteInput: return "non-finite input";
+    case Status::NoClosure: return "loop cannot close";
+    case Status::Singular: return "singular pose";
+    case Status::NonFiniteResult: return "non-finite result";
+  }
+  return "unknown status";
+}
+
+double singular_bound(Guard::Kind kind, bool real32) {
+  if (kind == Guard::Discriminant) return real32 ? 1e-6 : 1e-12;
+  return real32 ? 1e-3 : 1e-6;
+}
+
+namespace {
+
+template <class T>
+CheckedResult checked_in(const Program& p, const std::vector<std::vector<double>>& inputs) {
+  const Schedule s = schedule(p);
+  const std::vector<T> v = node_values<T>(p, inputs);
+  CheckedResult r;
+  r.outputs = outputs_of(p, v);
+  const auto fail = [&](Status st) {
+    r.status = st;
+    for (auto& o : r.outputs) std::fill(o.begin(), o.end(), 0.0);
+    return r;
+  };
+  const auto used = used_arrays(p, s);
+  for (size_t a = 0; a < inputs.size(); ++a)
+    if (used[a])
+      for (double x : inputs[a])
+        if (!std::isfinite(static_cast<T>(x))) return fail(Status::NonFiniteInput);
+  const bool real32 = std::is_same_v<T, float>;
+  for (const Guard& g : checked_guards(p, s)) {
+    const T x = v[static_cast<size_t>(g.node)];
+    const Status st = guard_status(g, static_cast<double>(x), real32);
+    if (st != Status::Valid) return fail(st);
+  }
+  for (const auto& o : r.outputs)
+    for (double x : o)
+      if (!std::isfinite(x)) return fail(Status::NonFiniteResult);
+  return r;
+}
+
+}  // namespace
+
+CheckedResult evaluate_checked(const Program& p, const std::vector<std::vector<double>>& inputs, bool real32) {
+  return real32 ? checked_in<float>(p, inputs) : checked_in<double>(p, inputs);
 }
 
 PrecisionReport float32_error(const Program& p, const InputSampler& sample, int samples, std::uint64_t seed) {
@@ -413,27 +622,40 @@ std::string emit_c_header(const Program& p, const EmitOptions& o) {
   h += commented(o.banner, "/* ", " */");
   h += fmt::format("#ifndef {0}\n#define {0}\n\n#ifdef __cplusplus\nextern \"C\" {{\n#endif\n\n", guard);
   h += commented(interface_doc(p, o.real32, Target::C), "/* ", " */");
+  const std::string ID = upper(o.id);
+  h += fmt::format("#define {}_VALID 0\n#define {}_NONFINITE_INPUT 1\n#define {}_NO_CLOSURE 2\n#define {}_SINGULAR 3\n"
+                   "#define {}_NONFINITE_RESULT 4\n\n",
+                   ID, ID, ID, ID, ID);
   h += c_signature(p, o) + ";\n\n#ifdef __cplusplus\n}\n#endif\n\n#endif\n";
   return h;
 }
 
 std::string emit_c_source(const Program& p, const EmitOptions& o) {
   const Schedule s = schedule(p);
-  const Printer pr{p, s, Target::C, o.real32};
+  const std::string invalid = fmt::format("{}_{}_invalid", o.id, p.function);
+  const Printer pr{p, s, Target::C, o.real32, invalid};
+  const std::string type = o.real32 ? "float" : "double";
   std::string c = "/* " + generated_marker() + " */\n";
   c += fmt::format("#include <math.h>\n\n#include \"{}_{}.h\"\n\n", o.id, p.function);
+  // the outputs of a call that is not valid: all 0, and the status
+  c += fmt::format("static int {}(", invalid);
+  for (size_t k = 0; k < p.outputs.size(); ++k) c += fmt::format("{}{} {}[]", k ? ", " : "", type, p.outputs[k].name);
+  c += ", int status) {\n  int i;\n";
+  for (const ArraySpec& a : p.outputs)
+    c += fmt::format("  for (i = 0; i < {}; ++i) {}[i] = {};\n", a.size(), a.name, literal(0.0, o.real32, Target::C));
+  c += "  return status;\n}\n\n";
   c += c_signature(p, o) + " {\n";
   const auto used = used_arrays(p, s);
   for (size_t a = 0; a < p.inputs.size(); ++a)
     if (!used[a]) c += fmt::format("  (void){};\n", p.inputs[a].name);
-  c += pr.body("  ");
+  c += pr.checked_body("  ", used);
   c += "}\n";
   return c;
 }
 
 std::string emit_st(const Program& p, const EmitOptions& o) {
   const Schedule s = schedule(p);
-  const Printer pr{p, s, Target::ST, o.real32};
+  const Printer pr{p, s, Target::ST, o.real32, ""};
   const std::string type = o.real32 ? "REAL" : "LREAL";
   std::string st = "(* " + generated_marker() + " *)\n";
   st += commented(o.banner, "(* ", " *)");
@@ -447,6 +669,9 @@ std::string emit_st(const Program& p, const EmitOptions& o) {
   for (const ArraySpec& a : p.inputs) st += decl(a);
   st += "END_VAR\nVAR_OUTPUT\n";
   for (const ArraySpec& a : p.outputs) st += decl(a);
+  st += "  VALID : BOOL; (* TRUE: the outputs are valid; FALSE: they are 0, see STATUS *)\n";
+  st +=
+      "  STATUS : INT; (* 0 valid, 1 non-finite input, 2 a loop cannot close, 3 singular pose, 4 non-finite result *)\n";
   st += "END_VAR\n";
   if (!s.order.empty()) {
     st += "VAR_TEMP\n";
@@ -458,7 +683,7 @@ std::string emit_st(const Program& p, const EmitOptions& o) {
     }
     st += "END_VAR\n";
   }
-  st += pr.body("  ");
+  st += pr.checked_body("  ", used_arrays(p, s));
   st += "END_FUNCTION_BLOCK\n";
   return st;
 }
@@ -515,7 +740,9 @@ std::string emit_plcopen(const std::vector<Program>& programs, const std::vector
     throw std::invalid_argument(
         fmt::format("emit_plcopen: {} banners for {} programs", banners.size(), programs.size()));
   const std::string type = o.real32 ? "REAL" : "LREAL";
-  std::string x = "<?xml version=\"1.0\" encoding=\"UTF-8\"?><!-- " + generated_marker(o.command) + " -->\n";
+  std::string marker = generated_marker(o.command);  // "--" may not appear in an XML comment
+  for (size_t at; (at = marker.find("--")) != std::string::npos;) marker.replace(at, 2, "- -");
+  std::string x = "<?xml version=\"1.0\" encoding=\"UTF-8\"?><!-- " + marker + " -->\n";
   x += "<project xmlns=\"http://www.plcopen.org/xml/tc6_0201\" xmlns:xhtml=\"http://www.w3.org/1999/xhtml\">\n";
   x += fmt::format("  <fileHeader companyName=\"loopdyn\" productName=\"loopdyn\" productVersion=\"{}\" "
                    "creationDateTime=\"{}\" contentDescription=\"{}\"/>\n",
@@ -543,7 +770,7 @@ std::string emit_plcopen(const std::vector<Program>& programs, const std::vector
   for (size_t k = 0; k < programs.size(); ++k) {
     const Program& p = programs[k];
     const Schedule s = schedule(p);
-    const Printer pr{p, s, Target::ST, o.real32};
+    const Printer pr{p, s, Target::ST, o.real32, ""};
     x += fmt::format("      <pou name=\"FB_{}_{}\" pouType=\"functionBlock\">\n        <interface>\n", upper(o.id),
                      upper(p.function));
     const auto vars = [&](const char* tag, const std::vector<ArraySpec>& arrays) {
@@ -553,7 +780,15 @@ std::string emit_plcopen(const std::vector<Program>& programs, const std::vector
       x += fmt::format("          </{}>\n", tag);
     };
     vars("inputVars", p.inputs);
-    vars("outputVars", p.outputs);
+    x += "          <outputVars>\n";
+    for (const ArraySpec& a : p.outputs)
+      x += xml_variable(a.name, xml_array_type(a, o.real32, "                "), a.doc, "            ");
+    x += xml_variable("VALID", "                <BOOL/>\n",
+                      "TRUE: the outputs are valid; FALSE: they are 0, see STATUS", "            ");
+    x += xml_variable("STATUS", "                <INT/>\n",
+                      "0 valid, 1 non-finite input, 2 a loop cannot close, 3 singular pose, 4 non-finite result",
+                      "            ");
+    x += "          </outputVars>\n";
     if (!s.order.empty()) {
       x += "          <tempVars>\n";
       for (int id : s.order)
@@ -562,7 +797,7 @@ std::string emit_plcopen(const std::vector<Program>& programs, const std::vector
       x += "          </tempVars>\n";
     }
     x += "        </interface>\n        <body>\n          <ST>\n            <xhtml:p><![CDATA[\n";
-    std::string body = pr.body("  ");
+    std::string body = pr.checked_body("  ", used_arrays(p, s));
     if (body.find("]]>") != std::string::npos) throw std::logic_error("emit_plcopen: the body contains ]]>");
     x += body;
     x += "]]></xhtml:p>\n          </ST>\n        </body>\n";
@@ -577,7 +812,7 @@ std::string emit_plcopen(const std::vector<Program>& programs, const std::vector
 
 std::string emit_octave(const Program& p, const EmitOptions& o) {
   const Schedule s = schedule(p);
-  const Printer pr{p, s, Target::Octave, false};
+  const Printer pr{p, s, Target::Octave, false, ""};
   std::string m = "% " + generated_marker() + "\n";
   std::string outs, ins;
   for (size_t k = 0; k < p.outputs.size(); ++k) outs += (k ? ", " : "") + p.outputs[k].name;

@@ -70,6 +70,13 @@ int Graph::intern(Op op, int a, int b, double c, double value) {
   return id;
 }
 
+void Graph::add_guard(Guard::Kind kind, int id, double scale) {
+  if (is_const(id)) return;  // a structural value: nothing to check at run time
+  for (const Guard& g : guards_)
+    if (g.node == id && g.kind == kind) return;
+  guards_.push_back(Guard{kind, id, std::abs(scale)});
+}
+
 std::vector<int> Graph::add_input_array(const std::string& name, const std::vector<double>& values) {
   const int array = static_cast<int>(array_names_.size());
   array_names_.push_back(name);

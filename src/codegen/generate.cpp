@@ -3,6 +3,7 @@
 
 #include "loopdyn/codegen/generate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -187,34 +188,48 @@ Formulation first_options(const Model& m) {
 
 }  // namespace
 
-GeneratedCode generate_code(const Model& model, const CodegenOptions& options) {
-  if (!model.has_explicit) {
+GeneratedCode generate_code(const Model& file_model, const CodegenOptions& options) {
+  if (!file_model.has_explicit) {
     std::string why;
-    for (const Loop& loop : model.loops)
+    for (const Loop& loop : file_model.loops)
       if (loop.plan.kind == ExplicitPlan::Kind::None)
         why += fmt::format("; loop {} (frame {} closes frame {}): {}", loop.index + 1, loop.closing, loop.target,
                            loop.plan.reason);
     throw InputError("error: code generation needs an explicit solution of every loop's positions" + why);
   }
-  if (!options.loops.empty() && options.loops.size() != model.loops.size())
+  if (!options.loops.empty() && options.loops.size() != file_model.loops.size())
     throw InputError(fmt::format("error: {} loop formulations given, the model has {} loops", options.loops.size(),
-                                 model.loops.size()));
+                                 file_model.loops.size()));
   for (size_t i = 0; i < options.loops.size(); ++i)
-    if (options.loops[i] == LoopMethod::Identities && model.loops[i].plan.kind != ExplicitPlan::Kind::Parallelogram)
+    if (options.loops[i] == LoopMethod::Identities &&
+        file_model.loops[i].plan.kind != ExplicitPlan::Kind::Parallelogram)
       throw InputError(fmt::format("error: loop {} is not a parallelogram: it has no identities "
                                    "(LoopMethod::Identities); use LoopMethod::Circles or LoopMethod::Implicit",
                                    i + 1));
     else if (options.loops[i] != LoopMethod::Identities &&
-             explicit_plan(model.loops[i], ExplicitOptions{false}).kind == ExplicitPlan::Kind::None)
+             explicit_plan(file_model.loops[i], ExplicitOptions{false}).kind == ExplicitPlan::Kind::None)
       throw InputError(fmt::format("error: loop {} has no circle-intersection form ({}); use LoopMethod::Identities",
-                                   i + 1, model.loops[i].circle_plan.reason));
+                                   i + 1, file_model.loops[i].circle_plan.reason));
 
   GeneratedCode out;
+  // with a payload input, everything is of the robot without the file's payload
+  const Model without =
+      options.payload_input ? without_payload(file_model, payload_input_frame(file_model, options)) : Model{};
+  const Model& model = options.payload_input ? without : file_model;
   out.base = options.base ? *options.base : symbolic_base_parameters(model, GravityCase::File);
   const ParameterSet standard = standard_parameters(model);
   const Eigen::VectorXd xbv = base_values(model, out.base, standard.values);
   out.base_values.assign(xbv.data(), xbv.data() + xbv.size());
   Context cx{model, out.base, out.base_values, standard, "", "", ""};
+  if (options.payload_input) {
+    out.payload_frame = cx.payload_frame = payload_input_frame(file_model, options);
+    for (size_t b = 0; b < model.bodies.size(); ++b)
+      if (model.bodies[b].frame == cx.payload_frame) cx.payload_body = static_cast<int>(b);
+    // trace values: the file's payload when it sits there, else a plausible load
+    if (file_model.payload && file_model.payload->frame == cx.payload_frame)
+      cx.payload_values.assign(file_model.payload->standard.begin(), file_model.payload->standard.end());
+    else cx.payload_values = {40, 0.5, -0.3, 45, 0.4, 35, 5, -3, -60, 200};
+  }
   for (int i = 0; i < model.n(); ++i)
     (i < model.n_active ? cx.coord_list : cx.passive_list) +=
         ((i == 0 || i == model.n_active) ? "" : ", ") + model.coord_name[static_cast<size_t>(i)];
@@ -296,6 +311,14 @@ GeneratedCode generate_code(const Model& model, const CodegenOptions& options) {
     out.programs.push_back(std::move(c.program));
     out.program_loops.push_back(c.loops);
   }
+  if (options.payload_input) {
+    const Tracer tr(model, chosen);
+    Context plain = cx;  // the same feedforward without the payload input: its cost
+    plain.payload_body = -1;
+    out.feedforward_without_payload = count_ops(ProgramBuilder(plain, tr).feedforward());
+    out.programs.push_back(ProgramBuilder(cx, tr).payload_box());
+    out.program_loops.push_back({});
+  }
   return out;
 }
 
@@ -311,6 +334,33 @@ Program generate_linear_feedforward(const Model& model, const Eigen::MatrixXd& A
   return cheapest(cx, options.loops, first_options(model), false, options.exhaustive_limit,
                   [&](const ProgramBuilder& b) { return b.feedforward_linear(A, theta); })
       .program;
+}
+
+Model without_payload(const Model& model, int frame) {
+  if (frame < 1 || frame >= static_cast<int>(model.frames.size()))
+    throw InputError(fmt::format("error: the payload frame {} does not exist (moving frames are 1..{})", frame,
+                                 model.frames.size() - 1));
+  Model m = model;
+  m.payload.reset();
+  const bool has = std::any_of(m.bodies.begin(), m.bodies.end(), [&](const Body& b) { return b.frame == frame; });
+  if (!has) {
+    Body b;
+    b.frame = frame;
+    b.name = "payload carrier";
+    m.bodies.push_back(b);
+    std::sort(m.bodies.begin(), m.bodies.end(), [](const Body& x, const Body& y) { return x.frame < y.frame; });
+  }
+  return m;
+}
+
+int payload_input_frame(const Model& model, const CodegenOptions& options) {
+  int f = options.payload_frame;
+  if (f < 0)
+    f = model.payload ? model.payload->frame : (model.n_active > 0 ? model.coord_frame[model.n_active - 1] : 0);
+  if (f < 1 || f >= static_cast<int>(model.frames.size()))
+    throw InputError(fmt::format("error: the payload frame {} does not exist (moving frames are 1..{})", f,
+                                 model.frames.size() - 1));
+  return f;
 }
 
 }  // namespace loopdyn::codegen

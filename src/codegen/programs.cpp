@@ -116,6 +116,54 @@ ProgramBuilder::Trajectory ProgramBuilder::trajectory_inputs(Graph& g, Program& 
   return t;
 }
 
+void ProgramBuilder::add_payload(Graph& g, Program& p, SplitX& X) const {
+  if (cx.payload_body < 0) return;
+  const Vec pl = syms(g.add_input_array("payload", cx.payload_values));
+  p.inputs.push_back(
+      arr("payload", 10, 1,
+          fmt::format("payload about the origin of frame {}, in its axes: XX XY XZ YY YZ ZZ (kg m^2) MX MY "
+                      "MZ (kg m) M (kg)",
+                      cx.payload_frame)));
+  for (size_t k = 0; k < 10; ++k) {
+    Sym& x = X.bodies[10 * static_cast<size_t>(cx.payload_body) + k];
+    x = x + pl[k];
+  }
+}
+
+Program ProgramBuilder::payload_box() const {
+  std::shared_ptr<Graph> g;
+  Program p = start(g, "payload_box",
+                    fmt::format("The payload input (10 standard parameters about the origin of frame {}, in its "
+                                "axes) of a uniform box: mass, centre of mass and side lengths along the frame's axes.",
+                                cx.payload_frame));
+  GraphScope scope(*g);
+  const Vec mass = syms(g->add_input_array("mass", {300.0}));
+  const Vec c = syms(g->add_input_array("com", {0.05, -0.02, -0.35}));
+  const Vec box = syms(g->add_input_array("box", {1.2, 0.8, 0.5}));
+  p.inputs.push_back(arr("mass", 1, 1, "mass of the load (kg)"));
+  p.inputs.push_back(arr("com", 3, 1, "its centre of mass in the payload frame (m)"));
+  p.inputs.push_back(arr("box", 3, 1, "side lengths of the box along the payload frame's x, y, z axes (m)"));
+  const Sym& M = mass[0];
+  const Sym twelfth(1.0 / 12.0);
+  const Sym a2 = box[0] * box[0], b2 = box[1] * box[1], c2 = box[2] * box[2];
+  const Sym x2 = c[0] * c[0], y2 = c[1] * c[1], z2 = c[2] * c[2];
+  // Steiner: X = M (J_C / M + |c|^2 E - c c^T), products of inertia -integral(x y dm)
+  const Vec out = {M * ((b2 + c2) * twelfth + y2 + z2),
+                   -(M * (c[0] * c[1])),
+                   -(M * (c[0] * c[2])),
+                   M * ((a2 + c2) * twelfth + x2 + z2),
+                   -(M * (c[1] * c[2])),
+                   M * ((a2 + b2) * twelfth + x2 + y2),
+                   M * c[0],
+                   M * c[1],
+                   M * c[2],
+                   M};
+  p.outputs = {arr("payload", 10, 1, "the payload input of the feedforward: XX XY XZ YY YZ ZZ MX MY MZ M")};
+  p.output_nodes = {ids(out)};
+  p.graph = g;
+  return p;
+}
+
 Program ProgramBuilder::finish_feedforward(Program p, const std::shared_ptr<Graph>& g, const Trajectory& t,
                                            const SplitX& X) const {
   const Model& m = cx.m;
@@ -148,6 +196,7 @@ Program ProgramBuilder::feedforward(bool standard) const {
     const Vec xb = syms(g->add_input_array("xb", cx.xb_values));
     p.inputs.push_back(arr("xb", static_cast<int>(cx.base.parameters.size()), 1, xb_doc()));
     X = split_x(cx, xb);
+    add_payload(*g, p, X);
   }
   return finish_feedforward(std::move(p), g, t, X);
 }
@@ -221,7 +270,8 @@ Program ProgramBuilder::term(Term t) const {
   p.inputs.push_back(arr("xb", nb, 1, xb_doc()));
   const Vec zero(static_cast<size_t>(n1), Sym(0));
   const Kinematics k = tr.kinematics(q, channels(m, {Channel{qd, zero}}));
-  const SplitX X = split_x(cx, xb);
+  SplitX X = split_x(cx, xb);
+  add_payload(*g, p, X);
   const Vec nz(static_cast<size_t>(m.n()), Sym(0));
   const Vec3<double> no_g{0, 0, 0};
   if (t == Term::Mass) {

@@ -24,6 +24,9 @@ struct Context {
   const std::vector<double>& xb_values;
   const ParameterSet& standard;
   std::string coord_list, passive_list, base_list;
+  int payload_body = -1;               ///< index into m.bodies that takes the payload input (-1: none)
+  std::vector<double> payload_values;  ///< its trace values
+  int payload_frame = -1;
 };
 
 /// The standard parameter vector with the base parameters at their columns, 0 elsewhere.
@@ -54,6 +57,10 @@ class ProgramBuilder {
 
   Program base_parameters() const;
 
+  /// payload[10] from mass[1], com[3] and box[3] (a uniform box, sides along the payload frame's
+  /// axes, centred at com).
+  Program payload_box() const;
+
  private:
   /// q, qd, qdd as the program's first inputs (trace values: the reference, nonzero rates).
   struct Trajectory {
@@ -64,6 +71,8 @@ class ProgramBuilder {
   std::string q_doc() const { return "active coordinates " + cx.coord_list + " (rad or m)"; }
   std::string xb_doc() const { return "base parameters (order of loopdyn base-params): " + cx.base_list; }
   Trajectory trajectory_inputs(Graph& g, Program& p) const;
+  /// With a payload input: the input array payload[10], added to its body's entries of X.
+  void add_payload(Graph& g, Program& p, SplitX& X) const;
   /// tau = W^T RNEA(X) + drive terms along the trajectory inputs: the feedforward's body.
   Program finish_feedforward(Program p, const std::shared_ptr<Graph>& g, const Trajectory& t, const SplitX& X) const;
 

@@ -156,6 +156,7 @@ void Tracer::implicit_rates(const Loop& loop, const CoordState<Sym>& st, Channel
     throw NumericalError(fmt::format("error: loop {}: the implicit Jacobian J2 is singular at the reference "
                                      "(det {:.3g}); the implicit formulation cannot be generated",
                                      loop.index + 1, det.value()));
+  current_graph().add_guard(Guard::Determinant, det.id, det.value());
   const Sym inv = Sym(1) / det;
   auto solve = [&](const std::vector<Sym>& rhs, int k) {  // -(J_u^-1 rhs)_k
     Sym s = adj[k][0] * rhs[0] + adj[k][1] * rhs[1] + adj[k][2] * rhs[2];

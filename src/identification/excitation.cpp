@@ -23,17 +23,6 @@ namespace loopdyn {
 
 const char* criterion_name(ExcitationCriterion c) { return c == ExcitationCriterion::DOptimal ? "d" : "condition"; }
 
-double singularity_measure(const Model& model, std::span<const double> q) {
-  check_size("singularity_measure", "q", q.size(), static_cast<size_t>(model.n()), "coordinates");
-  if (model.n_passive == 0 || model.n_constraint_eq == 0) return 1.0;
-  const Eigen::MatrixXd J2 = constraint_jacobian(model, q).rightCols(model.n_passive);
-  // the squared singular values: eigenvalues of J2^T J2 (n2 x n2; at s = 1e-4 still 8 digits)
-  const Eigen::VectorXd ev =
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(J2.transpose() * J2, Eigen::EigenvaluesOnly).eigenvalues();
-  const double top = ev(ev.size() - 1);
-  return top > 0 ? std::sqrt(std::max(ev(0), 0.0) / top) : 0.0;
-}
-
 namespace {
 
 using study::FourierSeries;

@@ -131,6 +131,41 @@ std::string most_singular_loop(const Model& model, std::span<const double> q) {
   return where;
 }
 
+double singularity_measure(const Model& model, std::span<const double> q) {
+  check_size("singularity_measure", "q", q.size(), static_cast<size_t>(model.n()), "coordinates");
+  if (model.n_passive == 0 || model.n_constraint_eq == 0) return 1.0;
+  const Eigen::MatrixXd J2 = constraint_jacobian(model, q).rightCols(model.n_passive);
+  // the squared singular values: eigenvalues of J2^T J2 (n2 x n2; at s = 1e-4 still 8 digits)
+  const Eigen::VectorXd ev =
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(J2.transpose() * J2, Eigen::EigenvaluesOnly).eigenvalues();
+  const double top = ev(ev.size() - 1);
+  return top > 0 ? std::sqrt(std::max(ev(0), 0.0) / top) : 0.0;
+}
+
+namespace {
+
+[[noreturn]] void throw_singular(const Model& model, std::span<const double> q, double s) {
+  throw NumericalError(fmt::format(
+      "error: singular pose: the passive Jacobian J2 has sigma_min / sigma_max = {:.3g} < {:g}, most likely in {} (links "
+      "collinear: a dead point or a parallelogram's change point), where qd2 = B qd1 is not defined; choose active "
+      "values away from it",
+      s, kSingularError, most_singular_loop(model, q)));
+}
+
+std::string singular_warning(const Model& model, std::span<const double> q, double s) {
+  return fmt::format("near a singular pose: sigma_min / sigma_max of J2 = {:.3g} < {:g}, most likely in {}; the "
+                     "passive rates are amplified by up to {:.3g}, and generated code returns status 3 (singular) here",
+                     s, kSingularWarning, most_singular_loop(model, q), 1 / s);
+}
+
+}  // namespace
+
+std::string check_singularity(const Model& model, std::span<const double> q) {
+  const double s = singularity_measure(model, q);
+  if (!(s >= kSingularError)) throw_singular(model, q, s);
+  return s < kSingularWarning ? singular_warning(model, q, s) : "";
+}
+
 ImplicitRates implicit_rates(const Model& model, std::span<const double> q, std::span<const double> qd1_in,
                              std::span<const double> qdd1_in) {
   const int n1 = model.n_active, n2 = model.n_passive;
@@ -157,13 +192,7 @@ ImplicitRates implicit_rates(const Model& model, std::span<const double> q, std:
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(r.J2);
   const auto& sv = svd.singularValues();
   const double smax = sv(0), smin = sv(sv.size() - 1);
-  if (!(smin > 1e-10 * std::max(1.0, smax))) {
-    const std::string where = most_singular_loop(model, q);
-    throw NumericalError(fmt::format(
-        "error: the passive Jacobian J2 is singular here (smallest singular value {:.3g}, largest {:.3g}), most likely "
-        "in {}: the mechanism is at a singular pose (links collinear) and qd2 = B qd1 is not defined",
-        smin, smax, where));
-  }
+  if (!(smin >= kSingularError * smax) || !(smax > 0)) throw_singular(model, q, smax > 0 ? smin / smax : 0.0);
   r.B = -qr.solve(r.J1);
   if (qd1) {
     r.qd2 = r.B * (*qd1);

@@ -49,10 +49,16 @@ PointSolution solve_point(const Model& model, std::span<const double> q1, std::s
     p.qd = s.qd;
     p.qdd = s.qdd;
   }
-  const Eigen::VectorXd h = constraint_residual(model, p.q);
-  p.residual = h.size() ? h.cwiseAbs().maxCoeff() : 0.0;
   for (double x : p.q)
     if (!std::isfinite(x)) throw NumericalError("error: the solution is not finite here (singular pose)");
+  const Eigen::VectorXd h = constraint_residual(model, p.q);
+  p.residual = h.size() ? h.cwiseAbs().maxCoeff() : 0.0;
+  // one criterion for every method: TE and DE would otherwise return huge rates at a dead point
+  p.singularity = singularity_measure(model, p.q);
+  if (!(p.singularity >= kSingularError) || p.singularity < kSingularWarning) {
+    const std::string w = check_singularity(model, p.q);
+    if (!w.empty()) p.warnings.push_back(w);
+  }
   for (const auto* v : {&p.qd, &p.qdd})
     for (double x : *v)
       if (!std::isfinite(x)) throw NumericalError("error: the passive rates are not finite here (singular pose)");

@@ -1,5 +1,7 @@
 #include "loopdyn/study/compare.hpp"
 
+#include "loopdyn/study/variant_base.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -153,12 +155,7 @@ CompareResult compare_variants(const Model& model_in, const CompareOptions& o) {
   std::vector<std::string> names = o.variants.empty() ? declared_variants(m) : o.variants;
   names.erase(std::remove(names.begin(), names.end(), "full"), names.end());
   names.insert(names.begin(), "full");
-  std::vector<ModelVariant> variants;
-  std::vector<ParameterMap> maps;
-  for (const std::string& n : names) {
-    variants.push_back(parse_variant(m, n));
-    maps.push_back(parameter_map(m, variants.back()));
-  }
+  for (const std::string& n : names) parameter_map(m, parse_variant(m, n));  // input errors before the study
 
   r.cycle = palletizing_cycle(m);
   r.exciting = fourier_excitation(m, o.seed);
@@ -179,30 +176,16 @@ CompareResult compare_variants(const Model& model_in, const CompareOptions& o) {
     Eigen::MatrixXd Z;  // prediction regressor on the cycle
   };
   std::vector<Prepared> prep;
-  for (size_t v = 0; v < variants.size(); ++v) {
-    const ParameterMap& pm = maps[v];
+  for (const std::string& n : names) {
+    const VariantBase vb = variant_base(m, n, Wr, B);
     VariantResult vr;
-    vr.name = variants[v].name;
-    vr.description = variants[v].description;
-    vr.parameters = static_cast<int>(pm.A.cols());
-    const NumericBase nb = analyse_columns(m, Wr * pm.A, pm.preference, &pm.names);
-    vr.base = nb.rank;
-    for (size_t i = 0; i < nb.base.size(); ++i) {
-      std::string name = pm.names[static_cast<size_t>(nb.base[i])];
-      const bool regrouped = nb.K.cols() > 0 && nb.K.row(static_cast<Eigen::Index>(i)).cwiseAbs().maxCoeff() > 0;
-      if (regrouped) name.insert(name.find_first_of("0123456789"), "R");
-      vr.base_names.push_back(name);
-    }
-    const Eigen::MatrixXd C = B * pm.A;
-    if (C.cols() > 0) {
-      const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(C).singularValues();
-      int rank = 0;
-      while (rank < sv.size() && sv[rank] > 1e-10 * sv[0]) ++rank;
-      vr.base_symbolic = rank;
-    }
-    // base columns of the parametrization
-    Eigen::MatrixXd Ab(pm.A.rows(), static_cast<Eigen::Index>(nb.base.size()));
-    for (size_t i = 0; i < nb.base.size(); ++i) Ab.col(static_cast<Eigen::Index>(i)) = pm.A.col(nb.base[i]);
+    vr.name = vb.variant.name;
+    vr.description = vb.variant.description;
+    vr.parameters = static_cast<int>(vb.map.A.cols());
+    vr.base = vb.numeric.rank;
+    vr.base_names = vb.names;
+    vr.base_symbolic = vb.rank_symbolic;
+    const Eigen::MatrixXd& Ab = vb.A_base;
     const Eigen::MatrixXd Phi = Ye * Ab, Z = Yc * Ab;
     // condition of the column-scaled identification regressor
     Eigen::MatrixXd Phin = Phi;

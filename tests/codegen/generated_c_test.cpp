@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "loopdyn/codegen/generate.hpp"
+#include "loopdyn/kinematics/implicit_constraints.hpp"
 
 #include <map>
 
@@ -16,13 +17,13 @@ namespace loopdyn::test {
 namespace {
 
 struct GeneratedC {
-  void (*feedforward)(const double*, const double*, const double*, const double*, double*);
-  void (*regressor)(const double*, const double*, const double*, double*);
-  void (*mass)(const double*, const double*, double*);
-  void (*coriolis)(const double*, const double*, const double*, double*);
-  void (*gravity)(const double*, const double*, double*);
-  void (*passive)(const double*, const double*, const double*, double*, double*, double*);
-  void (*base_parameters)(const double*, double*);
+  int (*feedforward)(const double*, const double*, const double*, const double*, double*);
+  int (*regressor)(const double*, const double*, const double*, double*);
+  int (*mass)(const double*, const double*, double*);
+  int (*coriolis)(const double*, const double*, const double*, double*);
+  int (*gravity)(const double*, const double*, double*);
+  int (*passive)(const double*, const double*, const double*, double*, double*, double*);
+  int (*base_parameters)(const double*, double*);
 };
 
 #define X(id, file)                                                                                         \
@@ -37,42 +38,47 @@ std::vector<std::string> generated_files() {
   return f;
 }
 
+/// Throws unless the generated function returned 0 (the states of the library checks are valid).
+void expect_valid(int status, const std::string& fn) {
+  if (status != 0) throw std::runtime_error(fmt::format("generated {} returned status {}", fn, status));
+}
+
 /// Calls the compiled functions with the array sizes of the model.
 Evaluate compiled(const Model& m, const BaseParameterSet& base, const GeneratedC& c) {
   const auto n1 = static_cast<size_t>(m.n_active), n2 = static_cast<size_t>(m.n_passive), nb = base.parameters.size();
   return [=](const std::string& fn, const std::vector<std::vector<double>>& in) -> std::vector<std::vector<double>> {
     if (fn == "feedforward") {
       std::vector<double> tau(n1);
-      c.feedforward(in[0].data(), in[1].data(), in[2].data(), in[3].data(), tau.data());
+      expect_valid(c.feedforward(in[0].data(), in[1].data(), in[2].data(), in[3].data(), tau.data()), "feedforward");
       return {tau};
     }
     if (fn == "regressor") {
       std::vector<double> Y(n1 * nb);
-      c.regressor(in[0].data(), in[1].data(), in[2].data(), Y.data());
+      expect_valid(c.regressor(in[0].data(), in[1].data(), in[2].data(), Y.data()), "regressor");
       return {Y};
     }
     if (fn == "mass") {
       std::vector<double> M(n1 * n1);
-      c.mass(in[0].data(), in[1].data(), M.data());
+      expect_valid(c.mass(in[0].data(), in[1].data(), M.data()), "mass");
       return {M};
     }
     if (fn == "coriolis") {
       std::vector<double> v(n1);
-      c.coriolis(in[0].data(), in[1].data(), in[2].data(), v.data());
+      expect_valid(c.coriolis(in[0].data(), in[1].data(), in[2].data(), v.data()), "coriolis");
       return {v};
     }
     if (fn == "gravity") {
       std::vector<double> g(n1);
-      c.gravity(in[0].data(), in[1].data(), g.data());
+      expect_valid(c.gravity(in[0].data(), in[1].data(), g.data()), "gravity");
       return {g};
     }
     if (fn == "passive") {
       std::vector<double> q2(n2), qd2(n2), qdd2(n2);
-      c.passive(in[0].data(), in[1].data(), in[2].data(), q2.data(), qd2.data(), qdd2.data());
+      expect_valid(c.passive(in[0].data(), in[1].data(), in[2].data(), q2.data(), qd2.data(), qdd2.data()), "passive");
       return {q2, qd2, qdd2};
     }
     std::vector<double> xb(nb);
-    c.base_parameters(in[0].data(), xb.data());
+    expect_valid(c.base_parameters(in[0].data(), xb.data()), "base_parameters");
     return {xb};
   };
 }
@@ -152,6 +158,166 @@ TEST(GeneratedCSinglePrecision, FloatInterpreterEqualsTheCompiledFloatCode) {
   EXPECT_GT(rep.max_relative, 0);  // float differs from double somewhere
   EXPECT_LT(rep.max_relative, 1e-4);
   EXPECT_LE(rep.mean_relative, rep.max_relative);
+}
+
+// The status of the generated C (codegen::Status) on the MPL800 type with the domain.md link
+// length DC (tests/data/mpl800_dc_domain.yaml): loop A-B-C-D cannot close for q2 below a dead
+// point q2* = -0.5587 (|BD| = BC + DC). The independent reference is the numeric library: the
+// closed state exists (TE, no NumericalError) exactly where the code returns 0, and near q2* the
+// library's singularity measure (smallest / largest singular value of J2) is what the bound is
+// on. Outputs are 0 whenever the status is not 0.
+class GeneratedStatus : public testing::Test {
+ protected:
+  void SetUp() override {
+    m_ = load_model(source_path("tests/data/mpl800_dc_domain.yaml"));
+    const BaseParameterSet base = symbolic_base_parameters(m_, GravityCase::File);
+    const Eigen::VectorXd xb = base_values(m_, base, standard_parameters(m_).values);
+    xb_.assign(xb.data(), xb.data() + xb.size());
+    q_.assign(m_.q_ref.begin(), m_.q_ref.begin() + m_.n_active);
+    qd_ = {0.3, -0.2, 0.1, 0.25};
+    qdd_ = {0.5, 0.4, -0.3, 0.2};
+  }
+  int call(const std::vector<double>& q, const std::vector<double>& qd, std::vector<double>& tau) const {
+    tau.assign(4, -1.0);
+    return mpl800dc_feedforward(q.data(), qd.data(), qdd_.data(), xb_.data(), tau.data());
+  }
+  /// Whether the library closes the loops at q (TE, the same explicit plans).
+  bool library_closes(const std::vector<double>& q) const {
+    try {
+      closed_state(m_, q, qd_, qdd_, KinematicsMethod::TE);
+      return true;
+    } catch (const NumericalError&) {
+      return false;
+    }
+  }
+  /// q2 where the loop stops closing, by bisection on the library's closure.
+  double dead_point() const {
+    std::vector<double> q = q_;
+    double lo = -0.7, hi = -0.5;
+    q[1] = lo;
+    EXPECT_FALSE(library_closes(q));
+    q[1] = hi;
+    EXPECT_TRUE(library_closes(q));
+    for (int k = 0; k < 200 && hi - lo > 0; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      if (mid == lo || mid == hi) break;
+      q[1] = mid;
+      (library_closes(q) ? hi : lo) = mid;
+    }
+    return hi;
+  }
+  Model m_;
+  std::vector<double> xb_, q_, qd_, qdd_;
+};
+
+TEST_F(GeneratedStatus, ValidWhereTheLibraryClosesTheLoopAndZeroOtherwise) {
+  ASSERT_EQ(m_.n_active, 4);
+  std::vector<double> tau;
+  int valid = 0, no_closure = 0;
+  for (int k = 0; k <= 120; ++k) {
+    std::vector<double> q = q_;
+    q[1] = -0.75 + 0.01 * k;  // across the dead point, to the upper limit 0.262
+    if (q[1] > 0.262) break;
+    const int st = call(q, qd_, tau);
+    if (library_closes(q)) {
+      EXPECT_EQ(st, 0) << "q2 = " << q[1];
+      const Eigen::VectorXd ref = inverse_dynamics(m_, standard_parameters(m_).values,
+                                                   closed_state(m_, q, qd_, qdd_, KinematicsMethod::TE), qd_, qdd_);
+      EXPECT_LT(rel_err(tau, ref), 1e-10) << "q2 = " << q[1];
+      ++valid;
+    } else {
+      EXPECT_EQ(st, static_cast<int>(codegen::Status::NoClosure)) << "q2 = " << q[1];
+      EXPECT_EQ(tau, std::vector<double>(4, 0.0));
+      ++no_closure;
+    }
+  }
+  EXPECT_GT(valid, 50);
+  EXPECT_GT(no_closure, 10);
+}
+
+TEST_F(GeneratedStatus, SingularWithinTheBoundOfTheDeadPoint) {
+  const double qs = dead_point();
+  EXPECT_NEAR(qs, -0.5587, 1e-3);
+  std::vector<double> q = q_, tau;
+  // sigma_min(J2) / sigma_max grows like sqrt(q2 - q2*): the bound 1e-6 on the discriminant's
+  // root is crossed about 1e-12 rad from q2*, the single-precision bound 1e-3 about 1e-6 rad
+  q[1] = qs + 1e-14;
+  EXPECT_TRUE(library_closes(q));
+  EXPECT_EQ(call(q, qd_, tau), static_cast<int>(codegen::Status::Singular));
+  EXPECT_EQ(tau, std::vector<double>(4, 0.0));
+  EXPECT_LT(singularity_measure(m_, explicit_solution(m_, q, ExplicitMode::TE).q), 1e-6);
+  q[1] = qs + 1e-8;
+  EXPECT_EQ(call(q, qd_, tau), 0);
+  EXPECT_GT(singularity_measure(m_, explicit_solution(m_, q, ExplicitMode::TE).q), 1e-6);
+  // single precision: the bound is 1e-3 on the root, so 1e-8 rad from q2* is singular there
+  std::vector<float> qf(q.begin(), q.end()), qdf(qd_.begin(), qd_.end()), qddf(qdd_.begin(), qdd_.end()),
+      xbf(xb_.begin(), xb_.end()), tf(4, -1.0f);
+  qf[1] = static_cast<float>(qs + 1e-4);
+  EXPECT_EQ(mpl800dc_f32_feedforward(qf.data(), qdf.data(), qddf.data(), xbf.data(), tf.data()), 0);
+  qf[1] = std::nextafter(static_cast<float>(qs), 1.0f);
+  const int st = mpl800dc_f32_feedforward(qf.data(), qdf.data(), qddf.data(), xbf.data(), tf.data());
+  EXPECT_TRUE(st == static_cast<int>(codegen::Status::Singular) || st == static_cast<int>(codegen::Status::NoClosure))
+      << st;
+  EXPECT_EQ(tf, std::vector<float>(4, 0.0f));
+}
+
+TEST_F(GeneratedStatus, NonFiniteInputsAndResults) {
+  std::vector<double> tau;
+  for (double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+                     -std::numeric_limits<double>::infinity()}) {
+    for (size_t i = 0; i < 4; ++i) {
+      std::vector<double> q = q_;
+      q[i] = bad;
+      EXPECT_EQ(call(q, qd_, tau), static_cast<int>(codegen::Status::NonFiniteInput));
+      EXPECT_EQ(tau, std::vector<double>(4, 0.0));
+      std::vector<double> qd = qd_;
+      qd[i] = bad;
+      EXPECT_EQ(call(q_, qd, tau), static_cast<int>(codegen::Status::NonFiniteInput));
+    }
+    std::vector<double> xb = xb_;
+    xb.back() = bad;
+    tau.assign(4, -1.0);
+    EXPECT_EQ(mpl800dc_feedforward(q_.data(), qd_.data(), qdd_.data(), xb.data(), tau.data()),
+              static_cast<int>(codegen::Status::NonFiniteInput));
+    EXPECT_EQ(tau, std::vector<double>(4, 0.0));
+  }
+  // finite inputs whose torques overflow: the velocity products reach inf
+  EXPECT_EQ(call(q_, {1e200, 1e200, 1e200, 1e200}, tau), static_cast<int>(codegen::Status::NonFiniteResult));
+  EXPECT_EQ(tau, std::vector<double>(4, 0.0));
+  EXPECT_EQ(call(q_, qd_, tau), 0);  // and a valid call afterwards
+}
+
+// codegen::evaluate_checked, the interpreter with the generated checks, gives the compiled
+// code's status and outputs (double and single precision) across the dead point.
+TEST_F(GeneratedStatus, CheckedInterpreterEqualsTheCompiledCode) {
+  const codegen::GeneratedCode g = codegen::generate_code(m_);
+  const codegen::Program& p = g.program("feedforward");
+  std::vector<float> xbf(xb_.begin(), xb_.end());
+  const std::vector<double> xbd(xbf.begin(), xbf.end());
+  const double qs = dead_point();
+  std::vector<double> tau;
+  int statuses[5] = {0, 0, 0, 0, 0};
+  for (double d : {-0.1, -1e-3, -1e-9, -1e-15, 0.0, 1e-15, 1e-13, 1e-11, 1e-9, 1e-6, 1e-4, 1e-2, 0.5}) {
+    std::vector<double> q = q_;
+    q[1] = qs + d;
+    const int st = call(q, qd_, tau);
+    const codegen::CheckedResult r = codegen::evaluate_checked(p, {q, qd_, qdd_, xb_});
+    EXPECT_EQ(st, static_cast<int>(r.status)) << "q2 - q2* = " << d;
+    if (st == 0) EXPECT_LT(rel_err(tau, r.outputs[0]), 1e-12);
+    else EXPECT_EQ(r.outputs[0], std::vector<double>(4, 0.0));
+    ++statuses[st];
+    std::vector<float> qf(q.begin(), q.end()), qdf(qd_.begin(), qd_.end()), qddf(qdd_.begin(), qdd_.end()), tf(4);
+    const int stf = mpl800dc_f32_feedforward(qf.data(), qdf.data(), qddf.data(), xbf.data(), tf.data());
+    const codegen::CheckedResult rf = codegen::evaluate_checked(
+        p,
+        {std::vector<double>(qf.begin(), qf.end()), std::vector<double>(qdf.begin(), qdf.end()),
+         std::vector<double>(qddf.begin(), qddf.end()), xbd},
+        true);
+    EXPECT_EQ(stf, static_cast<int>(rf.status)) << "float, q2 - q2* = " << d;
+  }
+  EXPECT_GT(statuses[0], 0);
+  EXPECT_GT(statuses[2], 0);
+  EXPECT_GT(statuses[3], 0);
 }
 
 }  // namespace

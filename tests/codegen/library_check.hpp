@@ -34,6 +34,10 @@ inline double rel_err(const std::vector<double>& a, const Eigen::VectorXd& b, do
   return e / s;
 }
 
+inline double rel_err(const std::vector<double>& a, const std::vector<double>& b, double floor = 1e-300) {
+  return rel_err(a, Eigen::Map<const Eigen::VectorXd>(b.data(), static_cast<Eigen::Index>(b.size())), floor);
+}
+
 inline Eigen::VectorXd flat(const Eigen::MatrixXd& m) {  // row-major
   Eigen::VectorXd v(m.size());
   for (Eigen::Index i = 0; i < m.rows(); ++i)

@@ -29,7 +29,7 @@ const char* kTime = "2026-01-01T00:00:00";
 /// The declaration type of a TC6 <type> element's content: ARRAY[1..a(, 1..b)] OF T, or T.
 std::string st_type(const std::string& xml) {
   static const std::regex dim(R"re(<dimension lower="(\d+)" upper="(\d+)"/>)re");
-  static const std::regex base(R"re(<(LREAL|REAL)/>)re");
+  static const std::regex base(R"re(<(LREAL|REAL|BOOL|INT)/>)re");
   std::smatch m;
   std::string dims;
   for (auto it = std::sregex_iterator(xml.begin(), xml.end(), dim); it != std::sregex_iterator(); ++it)

@@ -8,12 +8,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "codegen/emitted_text.hpp"
+#include "codegen/library_check.hpp"
 #include "loopdyn/codegen/generate.hpp"
 #include "support/st_reader.hpp"
 #include "support/test_support.hpp"
@@ -63,6 +65,8 @@ VAR_INPUT
 END_VAR
 VAR_OUTPUT
   y : ARRAY[1..2, 1..3] OF LREAL;
+  VALID : BOOL;
+  STATUS : INT;
 END_VAR
 VAR_TEMP
   t1 : LREAL;
@@ -77,6 +81,8 @@ END_VAR
   ELSE y[2, 2] := SQRT(ABS(a[1])) + ATAN(a[2]) * COS(a[1]) - SIN(a[2]);
   END_IF;
   y[2, 3] := -(a[1] + a[2]) * 2.0;
+  STATUS := 0;
+  VALID := TRUE;
 END_FUNCTION_BLOCK
 )";
   // y[2, 2]: the IF
@@ -231,12 +237,13 @@ TEST_F(StCheckerFails, OnAssignmentRules) {
   const size_t end = find(text_, "END_FUNCTION_BLOCK");
   const int end_line = line_at(text_, end);
   expect_problem(edit(end, 0, "  q[1] := 0.0;\n").first, end_line, "input 'q' is assigned");
-  expect_problem(edit(end, 0, "  tau[1] := 0.0;\n").first, end_line, "'tau' assigned twice");
+  expect_problem(edit(end, 0, "  tau[1] := 1.0;\n").first, end_line, "'tau' assigned twice");
   expect_problem(edit(end, 0, "  t1 := 0.0;\n").first, end_line, "'t1' assigned twice");
   // an output element never assigned
-  const size_t out = find(text_, "\n  tau[4] := ") + 1;
-  const size_t eol = find(text_, "\n", out) + 1;
-  expect_problem(edit(out, eol - out, "").first, line_at(text_, find(text_, "tau : ARRAY")),
+  std::string no_tau4 = text_;  // without its value and its initial 0.0
+  for (size_t at; (at = no_tau4.find("\n  tau[4] := ")) != std::string::npos;)
+    no_tau4.erase(at + 1, no_tau4.find('\n', at + 1) - at);
+  expect_problem(no_tau4, line_at(text_, find(text_, "tau : ARRAY")),
                  "output element tau[4] (row-major index) is never assigned");
   // a temporary read before it is assigned
   const size_t first = body_start(text_);
@@ -281,6 +288,113 @@ TEST_F(StCheckerFails, OnLrealInRealText) {
   expect_problem(text_, line_at(text_, find(text_, "q : ARRAY")), "element type LREAL, expected REAL", p_, &o32);
 }
 
+// ---------------------------------------------------------------------------------------------
+// The status outputs (codegen::Status), run as a PLC runs a block: one instance whose memory
+// persists between calls, zero-initialised, ENO TRUE on entry
+
+class StStatus : public testing::Test {
+ protected:
+  void SetUp() override {
+    m_ = load_model(source_path("tests/data/mpl800_dc_domain.yaml"));
+    g_ = codegen::generate_code(m_);
+    p_ = &g_.program("feedforward");
+    o_.id = "mpl800dc";
+    text_ = codegen::emit_st(*p_, o_);
+    Problems pr;
+    code_ = check_st(text_, *p_, o_, pr);
+    ASSERT_TRUE(pr.empty()) << pr.str();
+    for (bool real32 : {true}) {  // the REAL text conforms too
+      codegen::EmitOptions o = o_;
+      o.real32 = real32;
+      Problems pr32;
+      check_st(codegen::emit_st(*p_, o), *p_, o, pr32);
+      EXPECT_TRUE(pr32.empty()) << pr32.str();
+    }
+    xb_ = g_.base_values;
+    q_.assign(m_.q_ref.begin(), m_.q_ref.begin() + m_.n_active);
+  }
+  std::vector<std::vector<double>> inputs(double q2, double qd1 = 0.3) const {
+    std::vector<double> q = q_;
+    q[1] = q2;
+    return {q, {qd1, -0.2, 0.1, 0.25}, {0.5, 0.4, -0.3, 0.2}, xb_};
+  }
+  Model m_;
+  codegen::GeneratedCode g_;
+  const Program* p_ = nullptr;
+  EmitOptions o_;
+  std::string text_;
+  Code code_;
+  std::vector<double> xb_, q_;
+};
+
+TEST_F(StStatus, BlockStatusEqualsTheCheckedInterpreter) {
+  std::vector<double> memory;  // one instance for all calls
+  int seen[5] = {0, 0, 0, 0, 0};
+  for (int k = 0; k <= 100; ++k) {
+    const double q2 = -0.7 + 0.0096 * k;
+    for (double qd1 : {0.3, std::numeric_limits<double>::quiet_NaN(), 1e200}) {
+      const auto in = inputs(q2, qd1);
+      const BlockResult b = run_block(code_, *p_, in, &memory);
+      const codegen::CheckedResult r = codegen::evaluate_checked(*p_, in);
+      ASSERT_EQ(b.status, static_cast<int>(r.status)) << "q2 = " << q2 << ", qd1 = " << qd1;
+      EXPECT_EQ(b.valid, r.status == codegen::Status::Valid);
+      EXPECT_EQ(b.eno, b.valid);
+      if (b.valid) EXPECT_LT(rel_err(b.outputs[0], r.outputs[0]), 1e-12);
+      else EXPECT_EQ(b.outputs[0], std::vector<double>(4, 0.0)) << "status " << b.status;
+      ++seen[b.status];
+    }
+  }
+  for (int st : {0, 1, 2, 4}) EXPECT_GT(seen[st], 0) << "status " << st << " never seen";
+}
+
+TEST_F(StStatus, AnInvalidCallAfterAValidOneClearsTheOutputs) {
+  std::vector<double> memory;
+  const BlockResult ok = run_block(code_, *p_, inputs(0.0), &memory);
+  ASSERT_TRUE(ok.valid);
+  EXPECT_NE(ok.outputs[0], std::vector<double>(4, 0.0));
+  const BlockResult bad = run_block(code_, *p_, inputs(-0.7), &memory);  // the loop cannot close
+  EXPECT_FALSE(bad.valid);
+  EXPECT_FALSE(bad.eno);
+  EXPECT_EQ(bad.status, static_cast<int>(codegen::Status::NoClosure));
+  EXPECT_EQ(bad.outputs[0], std::vector<double>(4, 0.0));
+  const BlockResult again = run_block(code_, *p_, inputs(0.0), &memory);
+  EXPECT_TRUE(again.valid);
+  EXPECT_EQ(again.status, 0);
+  EXPECT_EQ(again.outputs[0], ok.outputs[0]);
+}
+
+TEST_F(StStatus, CheckerFailsOnBrokenStatusHandling) {
+  const auto problems = [&](const std::string& t) {
+    Problems pr;
+    check_st(t, *p_, o_, pr);
+    return pr;
+  };
+  // a RETURN before the outputs are set to 0.0
+  std::string t = text_;
+  const size_t zero = find(t, "  tau[2] := 0.0;\n");
+  t.erase(zero, 16);
+  const Problems a = problems(t);
+  EXPECT_FALSE(a.empty());
+  EXPECT_NE(a.str().find("output tau[2] (row-major index) is not set at this RETURN"), std::string::npos) << a.str();
+  // STATUS not set before a RETURN
+  t = text_;
+  const size_t st = find(t, "    STATUS := 2;\n");
+  t.erase(st, 17);
+  EXPECT_NE(problems(t).str().find("VALID or STATUS is not set at this RETURN"), std::string::npos);
+  // a statement after RETURN, the status outputs missing or mistyped
+  t = text_;
+  const size_t ret = find(t, "    RETURN;\n") + 12;
+  t.insert(ret, "    STATUS := 5;\n");
+  EXPECT_TRUE(problems(t).has(line_at(text_, ret), "statement after RETURN")) << problems(t).str();
+  t = text_;
+  t.replace(find(t, "VALID : BOOL"), 12, "VALID : INT");
+  EXPECT_NE(problems(t).str().find("VALID has type INT, expected BOOL"), std::string::npos) << problems(t).str();
+  t = text_;
+  const size_t decl = find(t, "  STATUS : INT;");
+  t.erase(decl, t.find('\n', decl) + 1 - decl);
+  EXPECT_NE(problems(t).str().find("the outputs must end with VALID : BOOL and STATUS : INT"), std::string::npos);
+}
+
 TEST(StCheckerFailsOnIf, WhenABranchIsMissing) {
   // the four-bar's passive kinematics has ATAN quadrant IFs (atan2 is not standard)
   const std::string robot = "robots/fourbar.yaml";
@@ -290,7 +404,7 @@ TEST(StCheckerFailsOnIf, WhenABranchIsMissing) {
   Problems ok;
   check_st(text, p, o, ok);
   ASSERT_TRUE(ok.empty()) << ok.str();
-  const size_t if_at = find(text, "\n  IF ") + 1;
+  const size_t if_at = text.rfind("\n  IF ", find(text, ":= ATAN(")) + 1;  // the first quadrant IF
   const size_t else_at = find(text, "\n  ELSE ", if_at) + 1;
   const size_t eol = find(text, "\n", else_at) + 1;
   std::string t = text;

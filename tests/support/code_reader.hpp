@@ -79,7 +79,7 @@ std::string describe(const Token& t);
 enum class Fn { Sin, Cos, Sqrt, Atan, Abs, Atan2, Sign };
 
 struct Expr {
-  enum Kind { Num, Ref, Neg, Add, Sub, Mul, Div, Call, Lt, Gt, Le, Ge, Eq, Ne, And } kind = Num;
+  enum Kind { Num, Ref, Neg, Add, Sub, Mul, Div, Call, Lt, Gt, Le, Ge, Eq, Ne, And, Or, Not } kind = Num;
   double value = 0;
   int slot = -1;
   Fn fn = Fn::Sin;
@@ -95,6 +95,7 @@ ExprP node(Expr::Kind k, ExprP a, ExprP b = nullptr, bool boolean = false);
 
 struct Stmt {
   bool is_if = false;
+  bool is_return = false;  ///< RETURN: ends the call
   int line = 0;
   int slot = -1;  ///< assignment target
   ExprP rhs;
@@ -106,6 +107,7 @@ struct Stmt {
 
 struct Var {
   enum Kind { Input, Output, Temp } kind = Temp;
+  enum Type { Real, Bool, Int } type = Real;  ///< BOOL: VALID, ENO; INT: STATUS
   std::string name;
   std::vector<std::pair<long, long>> dims;  ///< [lo, hi] per dimension; empty: scalar
   int offset = 0;
@@ -117,9 +119,23 @@ struct Code {
   std::vector<Var> vars;
   int memory = 0;
   std::vector<Stmt> body;
-  std::vector<int> input_offset, output_offset;  ///< per program input / output array
-  int statements = 0;                            ///< assignments parsed (all branches)
+  std::vector<int> input_offset, output_offset;          ///< per program input / output array
+  int statements = 0;                                    ///< assignments parsed (all branches)
+  int valid_slot = -1, status_slot = -1, eno_slot = -1;  ///< the status outputs (ST), -1: none
 };
+
+/// What a block call gives: the outputs (as run()), and the status outputs (ST).
+struct BlockResult {
+  std::vector<std::vector<double>> outputs;
+  bool valid = false, eno = false;
+  int status = -1;
+};
+
+/// Runs checked code as a PLC runs a block: memory that the code does not assign keeps its value
+/// from `memory` (a block instance; zero-initialised on a PLC, pass an empty vector for zeros),
+/// ENO set TRUE before the body; the call ends at RETURN or at the end of the body.
+BlockResult run_block(const Code& c, const codegen::Program& p, const std::vector<std::vector<double>>& in,
+                      std::vector<double>* memory = nullptr);
 
 /// Runs checked code on the program's inputs (in the order of p.inputs); returns the outputs
 /// row-major, in the order of p.outputs, as codegen::evaluate. Memory not assigned reads as NaN.

@@ -322,11 +322,19 @@ class StReader {
     if (!order_ok) pr_.add(fb_line, "sections must be VAR_INPUT, VAR_OUTPUT and optionally VAR_TEMP, in this order");
     interface(Var::Input, p_.inputs, "input", code_.input_offset);
     interface(Var::Output, p_.outputs, "output", code_.output_offset);
+    status_outputs();
+    // ENO: the implicit output of every block (IEC 61131-3 2.5.1.2), TRUE on entry
+    Token eno{Tk::Ident, "ENO", fb_line};
+    declare(eno, Var::Output, {}, Var::Bool, true);
+    code_.eno_slot = code_.vars.back().offset;
 
     std::vector<char> assigned(static_cast<size_t>(code_.memory), 0);
+    assigned[static_cast<size_t>(code_.eno_slot)] = 1;
     code_.body = statements(assigned, {"END_FUNCTION_BLOCK"});
+    const bool returned = returned_;
     expect_kw("END_FUNCTION_BLOCK");
     if (tok().kind != Tk::End) pr_.add(tok().line, "text after END_FUNCTION_BLOCK");
+    if (returned) return;  // the last statement is a RETURN: its checks were made there
 
     for (const Var& v : code_.vars) {
       if (v.kind == Var::Input) continue;
@@ -366,12 +374,23 @@ class StReader {
         expect_kw("OF");
       }
       if (tok().kind != Tk::Ident) fail("expected a type name");
-      if (upper(tok().text) != type_name())
+      // VALID : BOOL and STATUS : INT are the status outputs; everything else is real
+      Var::Type type = Var::Real;
+      const std::string tn = upper(tok().text);
+      const bool status_name =
+          names.size() == 1 && (upper(names[0].text) == "VALID" || upper(names[0].text) == "STATUS");
+      if (kind == Var::Output && dims.empty() && status_name) {
+        type = upper(names[0].text) == "VALID" ? Var::Bool : Var::Int;
+        const char* want = type == Var::Bool ? "BOOL" : "INT";
+        if (tn != want)
+          pr_.add(tok().line, fmt::format("{} has type {}, expected {}", names[0].text, tok().text, want));
+      } else if (tn != type_name()) {
         pr_.add(tok().line, fmt::format("element type {}, expected {}", tok().text, type_name()));
+      }
       ++pos_;
       if (sym(tok(), ":=")) fail("initial values are not expected in the generated declarations");
       expect_sym(";");
-      for (const Token& t : names) declare(t, kind, dims);
+      for (const Token& t : names) declare(t, kind, dims, type);
     }
     ++pos_;
   }
@@ -386,7 +405,8 @@ class StReader {
     return sign * toks_[pos_++].integer;
   }
 
-  void declare(const Token& t, Var::Kind kind, const std::vector<std::pair<long, long>>& dims) {
+  void declare(const Token& t, Var::Kind kind, const std::vector<std::pair<long, long>>& dims,
+               Var::Type type = Var::Real, bool implicit = false) {
     const std::string key = lower(t.text);
     if (auto it = index_.find(key); it != index_.end()) {
       pr_.add(t.line, fmt::format("'{}' declared twice (identifiers are case-insensitive; first on line {})", t.text,
@@ -395,11 +415,13 @@ class StReader {
     }
     if (st_standard_functions().count(upper(t.text)))
       pr_.add(t.line, fmt::format("'{}' shadows a standard function", t.text));
-    if (kind != Var::Temp && dims.empty())
+    if (!implicit && keyword(t)) pr_.add(t.line, fmt::format("'{}' is a keyword and cannot be declared", t.text));
+    if (kind != Var::Temp && dims.empty() && type == Var::Real)
       pr_.add(t.line, fmt::format("interface variable '{}' is not an array", t.text));
     if (kind == Var::Temp && !dims.empty()) pr_.add(t.line, fmt::format("temporary '{}' is not a scalar", t.text));
     Var v;
     v.kind = kind;
+    v.type = type;
     v.name = t.text;
     v.dims = dims;
     v.line = t.line;
@@ -414,7 +436,7 @@ class StReader {
   void interface(Var::Kind kind, const std::vector<ArraySpec>& specs, const char* what, std::vector<int>& offsets) {
     std::vector<const Var*> vs;
     for (const Var& v : code_.vars)
-      if (v.kind == kind) vs.push_back(&v);
+      if (v.kind == kind && v.type == Var::Real) vs.push_back(&v);
     if (vs.size() != specs.size())
       pr_.add(toks_[0].line, fmt::format("{} {} arrays declared, the program has {}", vs.size(), what, specs.size()));
     offsets.assign(specs.size(), 0);
@@ -438,22 +460,70 @@ class StReader {
     }
   }
 
+  /// The status outputs VALID : BOOL and STATUS : INT, declared after the arrays.
+  void status_outputs() {
+    std::vector<const Var*> outs;
+    for (const Var& v : code_.vars)
+      if (v.kind == Var::Output) outs.push_back(&v);
+    const size_t n = outs.size();
+    const bool ok = n >= 2 && upper(outs[n - 2]->name) == "VALID" && upper(outs[n - 1]->name) == "STATUS";
+    if (!ok) {
+      pr_.add(toks_[0].line, "the outputs must end with VALID : BOOL and STATUS : INT");
+      return;
+    }
+    code_.valid_slot = outs[n - 2]->offset;
+    code_.status_slot = outs[n - 1]->offset;
+  }
+
+  bool status_var(int slot) const {
+    return slot >= 0 && (slot == code_.valid_slot || slot == code_.status_slot || slot == code_.eno_slot);
+  }
+
+  /// Checks at a RETURN or the end of the body: every output element has a value (its result, or
+  /// 0.0 on an invalid return) and VALID and STATUS are set.
+  void check_outputs_set(const std::vector<char>& assigned, int line, const char* where) {
+    int missing = 0;
+    for (const Var& v : code_.vars)
+      if (v.kind == Var::Output)
+        for (int k = 0; k < v.size; ++k)
+          if (!assigned[static_cast<size_t>(v.offset + k)] && ++missing <= 5)
+            pr_.add(line, fmt::format("output {}[{}] (row-major index) is not set {}", v.name, k + 1, where));
+  }
+
   std::vector<Stmt> statements(std::vector<char>& assigned, std::initializer_list<const char*> stops) {
     std::vector<Stmt> out;
+    returned_ = false;
     while (true) {
       if (tok().kind == Tk::End) fail("unexpected end of text (END_FUNCTION_BLOCK missing?)");
       bool stop = false;
       for (const char* s : stops) stop = stop || kw(tok(), s);
       if (stop) break;
+      if (returned_) pr_.add(tok().line, "statement after RETURN (never executed)");
       out.push_back(statement(assigned));
     }
     return out;
   }
 
+  bool returned_ = false;  ///< the statement list parsed last ends every path with RETURN
+
   Stmt statement(std::vector<char>& assigned) {
     const int line = tok().line;
     if (kw(tok(), "IF")) return if_statement(assigned);
-    if (tok().kind != Tk::Ident || keyword(tok())) fail("statement expected");
+    if (kw(tok(), "RETURN")) {
+      ++pos_;
+      if (!sym(tok(), ";")) fail("';' missing after RETURN");
+      ++pos_;
+      check_outputs_set(assigned, line, "at this RETURN");
+      for (int slot : {code_.valid_slot, code_.status_slot})
+        if (slot >= 0 && !assigned[static_cast<size_t>(slot)])
+          pr_.add(line, "VALID or STATUS is not set at this RETURN");
+      returned_ = true;
+      Stmt s;
+      s.line = line;
+      s.is_return = true;
+      return s;
+    }
+    if (tok().kind != Tk::Ident || (keyword(tok()) && !kw(tok(), "ENO"))) fail("statement expected");
     Stmt s;
     s.line = line;
     const Token name = toks_[pos_++];
@@ -462,17 +532,34 @@ class StReader {
       pr_.add(line, fmt::format("input '{}' is assigned (inputs are read-only)", name.text));
     const int slot = v ? indices(*v, line) : (skip_indices(), -1);
     expect_sym(":=");
-    s.rhs = expression(assigned);
-    if (s.rhs->boolean) pr_.add(line, "a boolean expression is assigned to a real variable");
+    const Var::Type type = v ? v->type : Var::Real;
+    if (type == Var::Int) {
+      if (tok().kind != Tk::Int) fail(fmt::format("an integer literal expected for {}", name.text));
+      s.rhs = num(static_cast<double>(toks_[pos_++].integer));
+    } else {
+      s.rhs = expression(assigned);
+      if (type == Var::Real && s.rhs->boolean) pr_.add(line, "a boolean expression is assigned to a real variable");
+      if (type == Var::Bool && !s.rhs->boolean)
+        pr_.add(line, fmt::format("{} is BOOL, the expression is not boolean", name.text));
+    }
     if (!sym(tok(), ";")) fail("';' missing at the end of the statement");
     ++pos_;
     s.slot = slot;
     ++code_.statements;
-    if (slot >= 0) {
-      if (assigned[static_cast<size_t>(slot)])
-        pr_.add(line, fmt::format("'{}' assigned twice on one path (each temporary and output element is assigned "
-                                  "exactly once)",
-                                  name.text));
+    if (slot >= 0 && !status_var(slot)) {
+      // outputs are set to 0.0 (the invalid result) before they get their value once
+      const bool zero = v->kind == Var::Output && s.rhs->kind == Expr::Num && s.rhs->value == 0 && !s.rhs->boolean;
+      char& a = assigned[static_cast<size_t>(slot)];
+      if (zero) {
+        if (a != 1) a = 2;
+      } else {
+        if (a == 1)
+          pr_.add(line, fmt::format("'{}' assigned twice on one path (each temporary and output element is assigned "
+                                    "exactly once)",
+                                    name.text));
+        a = 1;
+      }
+    } else if (slot >= 0) {
       assigned[static_cast<size_t>(slot)] = 1;
     }
     return s;
@@ -495,7 +582,7 @@ class StReader {
       if (list.empty()) pr_.add(line, "empty statement list after THEN");
       s.conds.push_back(std::move(c));
       s.branches.push_back(std::move(list));
-      after.push_back(std::move(b));
+      if (!returned_) after.push_back(std::move(b));
       if (!kw(tok(), "ELSIF")) break;
       ++pos_;
     }
@@ -506,24 +593,27 @@ class StReader {
       s.otherwise = statements(b, {"END_IF"});
       if (s.otherwise.empty()) pr_.add(line, "empty statement list after ELSE");
       s.has_else = true;
-      after.push_back(std::move(b));
+      if (!returned_) after.push_back(std::move(b));
     }
+    if (!s.has_else) after.push_back(base);  // the path that takes no branch
     expect_kw("END_IF");
     if (!sym(tok(), ";")) fail("';' missing after END_IF");
     ++pos_;
-    // each path assigns the same variables, so that after the IF they are assigned exactly once
-    bool assigns = false, same = true;
+    // each path that goes on assigns the same variables, so that after the IF they are assigned
+    // exactly once (paths that end in RETURN do not go on; the status outputs are flags)
+    returned_ = after.empty();
+    if (returned_) return s;
+    bool same = true;
     for (size_t k = 0; k < base.size(); ++k) {
-      const char first = after[0][k];
-      for (const auto& a : after) {
-        assigns = assigns || (a[k] && !base[k]);
-        same = same && a[k] == first;
-      }
+      if (status_var(static_cast<int>(k))) continue;
+      for (const auto& a : after) same = same && a[k] == after[0][k];
     }
-    if (assigns && !s.has_else) pr_.add(s.line, "IF without ELSE assigns variables on some paths only");
-    else if (!same) pr_.add(s.line, "the branches of this IF assign different variables (assigned on some paths only)");
+    if (!same) {
+      pr_.add(s.line, s.has_else ? "the branches of this IF assign different variables (assigned on some paths only)"
+                                 : "IF without ELSE assigns variables on some paths only");
+    }
     for (const auto& a : after)
-      for (size_t k = 0; k < base.size(); ++k) assigned[k] = assigned[k] || a[k];
+      for (size_t k = 0; k < base.size(); ++k) assigned[k] = std::max(assigned[k], a[k]);
     return s;
   }
 
@@ -584,8 +674,22 @@ class StReader {
     return ok ? v.offset + flat : -1;
   }
 
-  // expression ::= comparison { AND comparison }   (OR, XOR, NOT, MOD, ** are outside the subset)
+  // expression ::= conjunction { OR conjunction }   (XOR, MOD, ** are outside the subset)
   ExprP expression(const std::vector<char>& defined) {
+    ExprP l = conjunction(defined);
+    while (kw(tok(), "OR")) {
+      const int line = tok().line;
+      ++pos_;
+      ExprP r = conjunction(defined);
+      if (!l->boolean || !r->boolean) pr_.add(line, "OR needs boolean operands");
+      l = node(Expr::Or, std::move(l), std::move(r), true);
+    }
+    if (kw(tok(), "XOR")) fail("XOR is outside the emitted subset");
+    return l;
+  }
+
+  // conjunction ::= comparison { AND comparison }
+  ExprP conjunction(const std::vector<char>& defined) {
     ExprP l = comparison(defined);
     while (kw(tok(), "AND") || sym(tok(), "&")) {
       const int line = tok().line;
@@ -594,7 +698,6 @@ class StReader {
       if (!l->boolean || !r->boolean) pr_.add(line, "AND needs boolean operands");
       l = node(Expr::And, std::move(l), std::move(r), true);
     }
-    if (kw(tok(), "OR") || kw(tok(), "XOR")) fail("only comparisons and AND are expected in conditions");
     return l;
   }
 
@@ -643,7 +746,13 @@ class StReader {
 
   // unary ::= ['-'] primary, where '-' real is a signed real literal (real_literal ::= ['+'|'-'] real)
   ExprP unary(const std::vector<char>& defined) {
-    if (kw(tok(), "NOT")) fail("NOT is outside the emitted subset");
+    if (kw(tok(), "NOT")) {  // NOT primary_expression
+      const int line = tok().line;
+      ++pos_;
+      ExprP a = primary(defined);
+      if (!a->boolean) pr_.add(line, "NOT needs a boolean operand");
+      return node(Expr::Not, std::move(a), nullptr, true);
+    }
     if (!sym(tok(), "-") && !sym(tok(), "+")) return primary(defined);
     const int line = tok().line;
     const bool minus = tok().text == "-";
@@ -683,6 +792,12 @@ class StReader {
       return e;
     }
     if (t.kind != Tk::Ident) fail("expression expected");
+    if (kw(t, "TRUE") || kw(t, "FALSE")) {
+      ++pos_;
+      ExprP e = num(kw(t, "TRUE") ? 1 : 0);
+      e->boolean = true;
+      return e;
+    }
     if (keyword(t)) fail(fmt::format("keyword {} in an expression", t.text));
     if (sym(ahead(), "(")) return call(defined);
     ++pos_;

@@ -49,6 +49,19 @@ struct Node {
   double value = 0;    ///< value at the trace point
 };
 
+/// A run-time check of generated code on a traced value (see program.hpp, Status):
+///   Discriminant: the argument of a circle intersection's square root. Negative: the loop cannot
+///     close (Status::NoClosure); below singular_bound * scale: a dead point (Status::Singular).
+///   Determinant: a divisor that vanishes at singular poses (det J_u of the implicit
+///     formulation); |value| below singular_bound * scale: Status::Singular.
+/// `scale` is |value| (Determinant) or the discriminant's own scale (Discriminant) at the trace
+/// point, the reference configuration, so the bound is relative to the mechanism's size.
+struct Guard {
+  enum Kind : std::uint8_t { Discriminant, Determinant } kind = Discriminant;
+  int node = 0;
+  double scale = 1;
+};
+
 /// One input variable: an element of a named array (e.g. q[2]), 0-based.
 struct InputRef {
   int array = 0;  ///< index into Graph::arrays
@@ -73,12 +86,15 @@ class Graph {
   int sqrt(int a);
   int atan2(int y, int x);
   int sign(int a);
+  /// Records a run-time check on node `id` (once per node).
+  void add_guard(Guard::Kind kind, int id, double scale);
 
   const Node& node(int id) const { return nodes_[static_cast<size_t>(id)]; }
   const std::vector<Node>& nodes() const { return nodes_; }
   const std::vector<std::string>& array_names() const { return array_names_; }
   const std::vector<int>& array_sizes() const { return array_sizes_; }
   const std::vector<InputRef>& inputs() const { return inputs_; }
+  const std::vector<Guard>& guards() const { return guards_; }
 
   static constexpr int kZero = 0;
   static constexpr int kOne = 1;
@@ -105,6 +121,7 @@ class Graph {
   std::vector<std::string> array_names_;
   std::vector<int> array_sizes_;
   std::vector<InputRef> inputs_;
+  std::vector<Guard> guards_;
 };
 
 /// The graph that `Sym` operations record into (one per thread).
@@ -154,10 +171,11 @@ inline Sym atan2(const Sym& y, const Sym& x) { return Sym::node(current_graph().
 inline Sym sign(const Sym& x) { return Sym::node(current_graph().sign(x.id)); }
 
 /// Hooks of the templated algorithms: the value at the trace point (their numeric checks,
-/// e.g. that a loop closes there, run while tracing), and no rounding clamp in generated
-/// code (a negative discriminant gives NaN there: the loop cannot close at that input).
+/// e.g. that a loop closes there, run while tracing), and, in place of the numeric rounding
+/// clamp, a run-time check of the discriminant (Guard::Discriminant): generated code returns a
+/// status instead of taking the square root of a negative number.
 inline double value_of(const Sym& x) { return x.value(); }
 inline double disc_value(const Sym& x) { return x.value(); }
-inline void clamp_rounding(Sym& /*disc*/, double /*scale*/) {}
+inline void clamp_rounding(Sym& disc, double scale) { current_graph().add_guard(Guard::Discriminant, disc.id, scale); }
 
 }  // namespace loopdyn::codegen

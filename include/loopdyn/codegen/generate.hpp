@@ -44,6 +44,14 @@ struct CodegenOptions {
   /// Trace every combination of the loops' formulations when there are at most this many (27:
   /// three loops with three formulations each), else search locally, loop by loop.
   int exhaustive_limit = 27;
+  /// The payload as a run-time input: the feedforward, mass, coriolis and gravity functions take
+  /// payload[10], the standard parameters XX XY XZ YY YZ ZZ MX MY MZ M of the load about the
+  /// origin of `payload_frame`, in its axes, added to that frame's body; xb then describes the
+  /// robot without the file's `payload:` (base parameters of that model; `base`, when given,
+  /// must be of it). A program "payload_box" forms the 10 values from mass, centre of mass and
+  /// box sides.
+  bool payload_input = false;
+  int payload_frame = -1;  ///< -1: the file's payload frame, else the frame of the last active coordinate
 };
 
 /// Operation counts of one formulation.
@@ -55,20 +63,25 @@ struct Variant {
 };
 
 struct GeneratedCode {
-  /// feedforward, regressor, mass, coriolis, gravity, passive, base_parameters (in this order).
+  /// feedforward, regressor, mass, coriolis, gravity, passive, base_parameters (in this order),
+  /// and payload_box with a payload input.
   std::vector<Program> programs;
   std::vector<LoopMethod> loops;                       ///< the formulation of the feedforward
   std::vector<std::vector<LoopMethod>> program_loops;  ///< the formulation of each program
   std::vector<Variant> variants;                       ///< uniform formulations (those available) and the one used
   BaseParameterSet base;                               ///< the base parameters (xb order = base.parameters)
-  std::vector<double> base_values;                     ///< xb with the file's inertial data
+  std::vector<double> base_values;                     ///< xb with the file's inertial data (without its payload
+                                                       ///< when the payload is an input)
+  int payload_frame = -1;                              ///< the payload input's frame (-1: no payload input)
+  OpCount feedforward_without_payload;                 ///< the feedforward's cost without the payload input
   int combinations = 0;                                ///< formulations traced to choose the cheapest feedforward
 
   const Program& program(const std::string& function) const;
 };
 
 /// Generates the programs of `model` (a parallelogram's identities or its circle plan per the
-/// formulation). Throws InputError when a loop has no explicit solution of its positions.
+/// formulation). Throws InputError when a loop has no explicit solution of its positions, or when
+/// the payload frame does not exist.
 GeneratedCode generate_code(const Model& model, const CodegenOptions& options = {});
 
 /// The feedforward tau = Y(q, qd, qdd) A theta for a linear parametrization X = A theta of the
@@ -76,5 +89,13 @@ GeneratedCode generate_code(const Model& model, const CodegenOptions& options = 
 /// in the cheapest loop formulation unless options.loops fixes one. `theta` gives the trace values.
 Program generate_linear_feedforward(const Model& model, const Eigen::MatrixXd& A, const std::vector<double>& theta,
                                     const CodegenOptions& options = {});
+
+/// The model as the payload input sees it: without the file's payload, with a body (zero
+/// parameters) on `frame` when none sits there, so that frame's 10 columns exist.
+Model without_payload(const Model& model, int frame);
+
+/// The payload frame of CodegenOptions: `payload_frame`, or the file's payload frame, or the frame
+/// of the last active coordinate. Throws InputError for a frame that does not exist.
+int payload_input_frame(const Model& model, const CodegenOptions& options);
 
 }  // namespace loopdyn::codegen

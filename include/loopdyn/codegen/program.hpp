@@ -56,6 +56,40 @@ std::vector<std::vector<double>> evaluate(const Program& p, const std::vector<st
 /// input and operation rounded to float; sin, cos, sqrt, atan2 of float).
 std::vector<std::vector<double>> evaluate_float(const Program& p, const std::vector<std::vector<double>>& inputs);
 
+/// The status of generated code: the C functions' return value, the ST blocks' STATUS output
+/// (VALID = STATUS 0). On a non-zero status every output is 0. The checks, in the order the code
+/// runs them:
+///   NonFiniteInput (1): an input the function reads is NaN or infinite (checked first);
+///   NoClosure (2): a loop cannot close at this input (a circle intersection's discriminant is
+///     negative): the pose is outside the loop's workspace;
+///   Singular (3): at or near a singular pose (a dead point of a loop): a discriminant below
+///     singular_bound(Discriminant) times its scale at the reference, or the implicit
+///     formulation's det J_u below singular_bound(Determinant) times its value at the reference.
+///     Both measure how far the pose is from the singularity relative to the mechanism (the
+///     discriminant grows with the square of that distance, the determinant linearly), so the
+///     bounds are one bound, 1e-6 (double) or 1e-3 (single precision), on that distance;
+///   NonFiniteResult (4): a result overflowed (e.g. huge velocities).
+/// Each check of a traced value runs right after the value is computed, before any operation
+/// that depends on it, so the code never takes the root of a negative number or divides by zero.
+enum class Status : int { Valid = 0, NonFiniteInput = 1, NoClosure = 2, Singular = 3, NonFiniteResult = 4 };
+
+/// "valid", "non-finite input", "loop cannot close", "singular pose", "non-finite result".
+const char* status_name(Status s);
+
+/// The relative bound of a guard of the given kind (1e-12 / 1e-6 for a discriminant, 1e-6 / 1e-3
+/// for a determinant, in double / single precision).
+double singular_bound(Guard::Kind kind, bool real32);
+
+/// The outputs and status of a program as the generated code computes them.
+struct CheckedResult {
+  Status status = Status::Valid;
+  std::vector<std::vector<double>> outputs;  ///< all 0 unless status is Valid
+};
+
+/// The program evaluated with the generated code's checks (in double, or in single precision as
+/// the --real32 code when `real32`).
+CheckedResult evaluate_checked(const Program& p, const std::vector<std::vector<double>>& inputs, bool real32 = false);
+
 /// Random inputs of a program (one vector per input array, in the order of p.inputs).
 using InputSampler = std::function<std::vector<std::vector<double>>(std::mt19937_64&)>;
 

@@ -47,6 +47,7 @@
 
 #include "loopdyn/codegen/program.hpp"
 #include "loopdyn/identification/parametrization.hpp"
+#include "loopdyn/kinematics/implicit_constraints.hpp"
 #include "loopdyn/model/model.hpp"
 #include "loopdyn/study/trajectories.hpp"
 
@@ -132,9 +133,8 @@ Excitation design_excitation(const Model& model, const ExcitationOptions& option
 ExcitationQuality excitation_quality(const Model& model, const IdentifiedParameters& p,
                                      const study::FourierSeries& series, int criterion_samples);
 
-/// s(q) = sigma_min(J2) / sigma_max(J2) at a closed configuration q (all n coordinates); 1 without
-/// passive coordinates.
-double singularity_measure(const Model& model, std::span<const double> q);
+/// s(q) = sigma_min(J2) / sigma_max(J2) (kinematics/implicit_constraints.hpp).
+using loopdyn::singularity_measure;
 
 /// The trajectory function for the PLC: q(t), qd(t), qdd(t) of `series` (active coordinates of
 /// `model`) as a straight-line program, function "excitation", input t[1] (s), outputs q, qd, qdd

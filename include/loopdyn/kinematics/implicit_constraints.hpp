@@ -81,6 +81,24 @@ Eigen::VectorXd constraint_bias(const Model& model, std::span<const double> q, s
 /// frame 10)" (for messages at singular poses).
 std::string most_singular_loop(const Model& model, std::span<const double> q);
 
+/// The singularity measure of the closed chain at a closed configuration q (all n coordinates):
+/// s(q) = sigma_min(J2) / sigma_max(J2) of the passive constraint Jacobian, 1 without passive
+/// coordinates. Every method and command uses it (solve_point, implicit_rates, the CLI):
+///   s < kSingularError: a singular pose (a dead point, a parallelogram's change point): qd2 =
+///     B qd1 is not defined: an error (NumericalError), whatever the method;
+///   s < kSingularWarning: near one: the passive rates are amplified by up to 1/s; results are
+///     given with a warning, and generated code returns its Singular status there (its own
+///     measure has the same bound, program.hpp).
+/// Near a dead point s grows like the square root of the distance in q: 1e-6 is about 1e-12 rad
+/// from it, so the warning band is narrow and real trajectories never enter it by accident.
+double singularity_measure(const Model& model, std::span<const double> q);
+inline constexpr double kSingularError = 1e-10;
+inline constexpr double kSingularWarning = 1e-6;
+
+/// Checks s(q): throws NumericalError below kSingularError (naming the loop), returns a warning
+/// text below kSingularWarning, else "".
+std::string check_singularity(const Model& model, std::span<const double> q);
+
 /// Passive rates from the implicit form at a closed configuration q.
 struct ImplicitRates {
   Eigen::MatrixXd J1, J2, B;  ///< B = -J2^-1 J1 (least squares when equations are redundant)

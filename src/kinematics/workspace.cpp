@@ -1,0 +1,99 @@
+#include "loopdyn/kinematics/workspace.hpp"
+
+#include <cmath>
+#include <regex>
+
+#include <fmt/format.h>
+
+#include "loopdyn/model/errors.hpp"
+
+namespace loopdyn {
+
+namespace {
+
+/// Whether every loop closes at q1 (explicit solution); `why` gets the failure's loop.
+bool closes(const Model& model, std::vector<double>& q1, const ExplicitOptions& options, std::string* why) {
+  try {
+    const ExplicitSolution s = explicit_solution(model, q1, ExplicitMode::TE, options);
+    for (double x : s.q)
+      if (!std::isfinite(x)) return false;
+    return true;
+  } catch (const NumericalError& e) {
+    if (why && why->empty()) {
+      static const std::regex loop(R"(loop \d+ \(frame \d+ closes frame \d+\))");
+      std::smatch m;
+      const std::string text = e.what();
+      if (std::regex_search(text, m, loop)) *why = m.str();
+    }
+    return false;
+  }
+}
+
+}  // namespace
+
+std::vector<CoordinateWorkspace> limits_workspace(const Model& model, const ExplicitOptions& options, int samples) {
+  std::vector<CoordinateWorkspace> out;
+  if (model.loops.empty() || !explicit_form_problem(model, options).empty()) return out;
+  samples = std::max(samples, 3);
+  const std::vector<double> ref(model.q_ref.begin(), model.q_ref.begin() + model.n_active);
+  for (int c = 0; c < model.n_active; ++c) {
+    const auto& lim = model.limits[static_cast<size_t>(c)];
+    if (!lim) continue;
+    CoordinateWorkspace w;
+    w.coord = c;
+    w.lo = (*lim)[0];
+    w.hi = (*lim)[1];
+    std::vector<double> q1 = ref;
+    const auto at = [&](double x, std::string* why) {
+      q1[static_cast<size_t>(c)] = x;
+      return closes(model, q1, options, why);
+    };
+    // the boundary between a closable a and a non-closable b
+    const auto edge = [&](double a, double b) {
+      for (int k = 0; k < 80 && std::abs(b - a) > 1e-12 * std::max(1.0, w.hi - w.lo); ++k) {
+        const double mid = 0.5 * (a + b);
+        (at(mid, nullptr) ? a : b) = mid;
+      }
+      return a;
+    };
+    const double step = (w.hi - w.lo) / (samples - 1);
+    double prev_x = w.lo;
+    bool prev = at(w.lo, &w.loop);
+    double start = w.lo;
+    for (int k = 1; k < samples; ++k) {
+      const double x = k == samples - 1 ? w.hi : w.lo + step * k;
+      const bool now = at(x, &w.loop);
+      if (now && !prev) start = edge(x, prev_x);
+      if (!now && prev) w.closable.push_back({start, edge(prev_x, x)});
+      prev = now;
+      prev_x = x;
+    }
+    if (prev) w.closable.push_back({start, w.hi});
+    out.push_back(w);
+  }
+  return out;
+}
+
+std::vector<std::string> workspace_warnings(const Model& model, const ExplicitOptions& options) {
+  std::vector<std::string> out;
+  for (const CoordinateWorkspace& w : limits_workspace(model, options)) {
+    if (w.complete()) continue;
+    const std::string& name = model.coord_name[static_cast<size_t>(w.coord)];
+    const std::string where = w.loop.empty() ? "a loop" : w.loop;
+    if (w.closable.empty()) {
+      out.push_back(fmt::format("the limits [{:.6g}, {:.6g}] of {} lie outside the workspace of {}: it closes nowhere "
+                                "in them (the other active coordinates at the reference)",
+                                w.lo, w.hi, name, where));
+      continue;
+    }
+    std::string ranges;
+    for (const auto& r : w.closable)
+      ranges += fmt::format("{}[{:.6g}, {:.6g}]", ranges.empty() ? "" : " and ", r[0], r[1]);
+    out.push_back(fmt::format("the limits [{:.6g}, {:.6g}] of {} reach outside the workspace of {}: it closes only for "
+                              "{} in {} (the other active coordinates at the reference); narrow the limits",
+                              w.lo, w.hi, name, where, name, ranges));
+  }
+  return out;
+}
+
+}  // namespace loopdyn
