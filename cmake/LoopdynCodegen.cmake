@@ -1,19 +1,26 @@
-# loopdyn_generate_c(<var> ROBOT <file relative to the source tree> ID <id> [REAL32])
+# loopdyn_generate_c(<var> ROBOT <file relative to the source tree> ID <id> [REAL32] [PAYLOAD])
 # Runs `loopdyn codegen --lang c` at build time into ${CMAKE_CURRENT_BINARY_DIR}/generated/<id>
 # and sets <var> to the generated C sources and <var>_DIR to their directory. The files are
 # build outputs (regenerated when the CLI or the description changes), never committed.
 function(loopdyn_generate_c var)
-  cmake_parse_arguments(G "REAL32" "ROBOT;ID" "" ${ARGN})
+  cmake_parse_arguments(G "REAL32;PAYLOAD" "ROBOT;ID" "" ${ARGN})
   set(dir ${CMAKE_CURRENT_BINARY_DIR}/generated/${G_ID})
   set(sources)
   set(outputs)
-  foreach(fn feedforward regressor mass coriolis gravity passive base_parameters)
+  set(functions feedforward regressor mass coriolis gravity passive base_parameters)
+  if(G_PAYLOAD)
+    list(APPEND functions payload_box)
+  endif()
+  foreach(fn ${functions})
     list(APPEND sources ${dir}/${G_ID}_${fn}.c)
     list(APPEND outputs ${dir}/${G_ID}_${fn}.c ${dir}/${G_ID}_${fn}.h)
   endforeach()
   set(flags)
   if(G_REAL32)
-    set(flags --real32)
+    list(APPEND flags --real32)
+  endif()
+  if(G_PAYLOAD)
+    list(APPEND flags --payload-input)
   endif()
   add_custom_command(OUTPUT ${outputs}
     COMMAND loopdyn_cli codegen ${PROJECT_SOURCE_DIR}/${G_ROBOT} --lang c --out ${dir} --name ${G_ID} ${flags}

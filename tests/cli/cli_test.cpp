@@ -622,6 +622,100 @@ TEST(CliIdentify, ExciteSimulateIdentifyAndFiles) {
 
 // --lang plcopen: one project ID.xml that validates against the TC6-XML 2.01 schema; with
 // SOURCE_DATE_EPOCH a regeneration is byte-identical (its creationDateTime fixed).
+TEST(CliCodegen, PayloadInputWritesTheBoxBlockAndReportsTheCost) {
+  const fs::path dir = temp_dir() / "payload";
+  fs::remove_all(dir);
+  const CliRun r = run("codegen robots/kr700pa.yaml --payload-input --json --name pl --out '" + dir.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["payload_frame"], 5);
+  const int with = j["ops"]["feedforward"]["add"].get<int>() + j["ops"]["feedforward"]["mul"].get<int>();
+  const int without =
+      j["feedforward_without_payload"]["add"].get<int>() + j["feedforward_without_payload"]["mul"].get<int>();
+  EXPECT_GT(with, without);
+  const std::string h = slurp(dir / "pl_feedforward.h");
+  EXPECT_TRUE(contains(h, "int pl_feedforward(const double q[], const double qd[], const double qdd[], const double "
+                          "xb[], const double payload[], double tau[]);"))
+      << h;
+  EXPECT_TRUE(contains(h, "Payload input: payload[10] about the origin of frame 5"));
+  EXPECT_TRUE(fs::exists(dir / "pl_payload_box.c"));
+  EXPECT_EQ(run("codegen robots/kr700pa.yaml --payload-frame 3 --out '" + dir.string() + "'").code, 2);
+  const CliRun bad = run("codegen robots/kr700pa.yaml --payload-input --payload-frame 40 --out '" + dir.string() + "'");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_TRUE(contains(bad.err, "the payload frame 40 does not exist")) << bad.err;
+}
+
+TEST(CliCodegen, VariantAgreesWithBaseParamsVariant) {
+  const fs::path dir = temp_dir() / "variant";
+  fs::remove_all(dir);
+  const CliRun b = run("base-params robots/kr700pa.yaml --variant massless-rods --json");
+  ASSERT_EQ(b.code, 0) << b.err;
+  const nlohmann::json bj = nlohmann::json::parse(b.out);
+  const CliRun c =
+      run("codegen robots/kr700pa.yaml --variant massless-rods --lang st --json --out '" + dir.string() + "'");
+  ASSERT_EQ(c.code, 0) << c.err;
+  const nlohmann::json cj = nlohmann::json::parse(c.out);
+  ASSERT_EQ(bj["parameters"].size(), cj["base_parameters"].size());
+  EXPECT_EQ(bj["base"], cj["base"]);
+  EXPECT_TRUE(bj["agree"].get<bool>());
+  for (size_t k = 0; k < bj["parameters"].size(); ++k) {
+    EXPECT_EQ(bj["parameters"][k]["name"], cj["base_parameters"][k]["name"]);
+    EXPECT_EQ(bj["parameters"][k]["value"], cj["base_parameters"][k]["value"]);
+  }
+  // fewer base parameters than the full model, fewer operations
+  const CliRun full = run("base-params robots/kr700pa.yaml --json");
+  EXPECT_LT(bj["base"].get<int>(), nlohmann::json::parse(full.out)["base"].get<int>());
+  const std::string st = slurp(dir / "kr700pa_feedforward.st");
+  EXPECT_TRUE(contains(st, "simplified model 'massless-rods'"));
+  EXPECT_TRUE(fs::exists(dir / "kr700pa_xb.st"));
+  // unknown variants, --assume without --variant
+  const CliRun u = run("codegen robots/kr700pa.yaml --variant thin-wires --out '" + dir.string() + "'");
+  EXPECT_EQ(u.code, 2);
+  EXPECT_EQ(run("base-params robots/kr700pa.yaml --assume 6:massless_rod").code, 2);
+  EXPECT_EQ(run("base-params robots/kr700pa.yaml --variant massless-rods --gravity general").code, 2);
+}
+
+TEST(CliCheck, LimitsOutsideALoopsWorkspace) {
+  // the MPL800 type with domain.md's DC: loop A-B-C-D cannot close for q2 < -0.5587; the file's
+  // q2 range [-0.5, 0.262] stays inside, a copy with domain.md's range [-0.785, 0.262] does not
+  const fs::path f = temp_dir() / "dc_wide.yaml";
+  std::string text = slurp(fs::path(LOOPDYN_SOURCE_DIR) / "tests/data/mpl800_dc_domain.yaml");
+  const size_t at = text.find("q2: [-0.5, 0.262]");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 17, "q2: [-0.785, 0.262]");
+  std::ofstream(f) << text;
+  const CliRun ok = run("check tests/data/mpl800_dc_domain.yaml --json");
+  ASSERT_EQ(ok.code, 0) << ok.err;
+  const nlohmann::json okj = nlohmann::json::parse(ok.out);
+  for (const auto& w : okj["warnings"]) EXPECT_FALSE(contains(w.get<std::string>(), "workspace")) << w;
+  const CliRun wide = run("check '" + f.string() + "' --json");
+  ASSERT_EQ(wide.code, 0) << wide.err;
+  bool found = false;
+  const nlohmann::json wj = nlohmann::json::parse(wide.out);
+  for (const auto& w : wj["warnings"])
+    found = found || contains(w.get<std::string>(), "the limits [-0.785, 0.262] of q2 reach outside the workspace of "
+                                                    "loop 1 (frame 14 closes frame 11): it closes only for q2 in "
+                                                    "[-0.558654, 0.262]");
+  EXPECT_TRUE(found) << wide.out;
+}
+
+TEST(CliDynamics, NearADeadPointEveryMethodWarnsAlike) {
+  // 1e-13 rad from the dead point q2* = -0.55865395895533 of the file above: s(q) ~ 5e-8
+  for (const char* m : {"te", "de", "ic"}) {
+    const CliRun r = run(std::string("invdyn tests/data/mpl800_dc_domain.yaml --q 0,-0.5586539589552269,0,0 --qd "
+                                     "0,0.1,0,0 --json --method ") +
+                         m);
+    ASSERT_EQ(r.code, 0) << m << ": " << r.err;
+    bool warned = false;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    for (const auto& w : j["warnings"]) warned = warned || contains(w.get<std::string>(), "near a singular pose");
+    EXPECT_TRUE(warned) << m << ": " << r.out;
+  }
+  // beyond it the loop cannot close: exit 1 for every method
+  for (const char* m : {"te", "de", "ic"})
+    EXPECT_EQ(run(std::string("invdyn tests/data/mpl800_dc_domain.yaml --q 0,-0.56,0,0 --method ") + m).code, 1) << m;
+}
+
 TEST(CliCodegen, PlcopenProject) {
   const fs::path dir = temp_dir() / "plcopen";
   fs::remove_all(dir);

@@ -160,6 +160,49 @@ TEST(GeneratedCSinglePrecision, FloatInterpreterEqualsTheCompiledFloatCode) {
   EXPECT_LE(rep.mean_relative, rep.max_relative);
 }
 
+// The payload as a run-time input (--payload-input): the compiled feedforward with the payload
+// of a box (formed by the compiled payload_box) against the library on the KR 700 PA type with
+// that payload on its flange frame.
+TEST(GeneratedCPayload, CompiledFeedforwardEqualsTheLibraryWithThatPayload) {
+  const Model m = load_model(source_path("robots/kr700pa.yaml"));
+  codegen::CodegenOptions o;
+  o.payload_input = true;
+  const int frame = codegen::payload_input_frame(m, o);
+  Model without = codegen::without_payload(m, frame);
+  const BaseParameterSet base = symbolic_base_parameters(without, GravityCase::File);
+  const Eigen::VectorXd xb = base_values(without, base, standard_parameters(without).values);
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-1, 1);
+  double worst = 0;
+  for (int k = 0; k < 300; ++k) {
+    const double mass = 400 + 300 * u(rng);
+    const double com[3] = {0.1 * u(rng), 0.1 * u(rng), -0.4 + 0.2 * u(rng)}, box[3] = {1.2, 0.8, 0.6 + 0.2 * u(rng)};
+    double pl[10];
+    ASSERT_EQ(kr700pa_pl_payload_box(&mass, com, box, pl), 0);
+    Model ref = without;
+    Payload p;
+    p.frame = frame;
+    std::copy(pl, pl + 10, p.standard.begin());
+    ref.payload = p;
+    const std::vector<double> q1 = sample_q1(m, rng), qd1 = uniform(4, 1.0, rng), qdd1 = uniform(4, 2.0, rng);
+    const Eigen::VectorXd tau = inverse_dynamics(ref, standard_parameters(ref).values,
+                                                 closed_state(ref, q1, qd1, qdd1, KinematicsMethod::TE), qd1, qdd1);
+    std::vector<double> t(4);
+    ASSERT_EQ(kr700pa_pl_feedforward(q1.data(), qd1.data(), qdd1.data(), xb.data(), pl, t.data()), 0);
+    worst = std::max(worst, rel_err(t, tau));
+  }
+  std::printf("[ kr700pa --payload-input ] compiled feedforward vs library: worst %.2e (300 states and loads)\n",
+              worst);
+  EXPECT_LT(worst, 1e-12);
+  // a NaN in the payload is a non-finite input
+  double pl[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, std::numeric_limits<double>::quiet_NaN()};
+  const std::vector<double> q1(m.q_ref.begin(), m.q_ref.begin() + 4), z(4, 0.0);
+  std::vector<double> t(4, -1.0);
+  EXPECT_EQ(kr700pa_pl_feedforward(q1.data(), z.data(), z.data(), xb.data(), pl, t.data()),
+            static_cast<int>(codegen::Status::NonFiniteInput));
+  EXPECT_EQ(t, std::vector<double>(4, 0.0));
+}
+
 // The status of the generated C (codegen::Status) on the MPL800 type with the domain.md link
 // length DC (tests/data/mpl800_dc_domain.yaml): loop A-B-C-D cannot close for q2 below a dead
 // point q2* = -0.5587 (|BD| = BC + DC). The independent reference is the numeric library: the
