@@ -43,6 +43,7 @@ add_library(loopdyn
   src/model/model.cpp
   src/model/errors.cpp
   src/model/parameters.cpp
+  src/model/spring_law.cpp
   src/model/symbolic_geometry.cpp
   src/model/version.cpp
   src/description/parse.cpp
@@ -50,12 +51,15 @@ add_library(loopdyn
   src/kinematics/assembly.cpp
   src/kinematics/explicit_constraints.cpp
   src/kinematics/solve_point.cpp
+  src/kinematics/spring_geometry.cpp
   src/build/build_model.cpp
   src/build/topology.cpp
   src/build/reference.cpp
   src/build/loop_plans.cpp
   src/build/load_model.cpp
+  src/build/springs.cpp
   src/dynamics/closed_chain.cpp
+  src/dynamics/springs.cpp
   src/regressor/numeric_base.cpp
   src/regressor/symbolic_base.cpp
   src/codegen/expr.cpp

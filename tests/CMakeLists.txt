@@ -20,10 +20,10 @@ loopdyn_test(kinematics_test
   kinematics/explicit_constraints_test.cpp
   kinematics/solve_point_test.cpp
   kinematics/robots_crosscheck_test.cpp)
-loopdyn_test(build_test build/load_model_test.cpp build/build_model_test.cpp)
-loopdyn_test(dynamics_test dynamics/rnea_test.cpp dynamics/closed_chain_test.cpp)
+loopdyn_test(build_test build/load_model_test.cpp build/build_model_test.cpp build/springs_test.cpp)
+loopdyn_test(dynamics_test dynamics/rnea_test.cpp dynamics/closed_chain_test.cpp dynamics/springs_test.cpp)
 loopdyn_test(regressor_test regressor/base_parameters_test.cpp regressor/parallelogram_stack_test.cpp)
-loopdyn_test(codegen_test codegen/expr_test.cpp codegen/generate_test.cpp)
+loopdyn_test(codegen_test codegen/expr_test.cpp codegen/generate_test.cpp codegen/springs_refusal_test.cpp)
 # The readers of the emitted Structured Text and Octave text (tests/support/*_reader.*), compiled
 # once for the text tests of both languages.
 add_library(loopdyn_test_readers STATIC support/code_reader.cpp support/st_reader.cpp support/octave_reader.cpp)

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "loopdyn/build/build_model.hpp"
@@ -49,6 +50,10 @@ void read_drives(BuildContext& ctx);     ///< payload and drives
 void find_loops(BuildContext& ctx);      ///< loops from the `closes:` frames, closure cycles
 void read_reference(BuildContext& ctx);  ///< the reference configuration as written
 void read_limits(BuildContext& ctx);     ///< limits of the active coordinates
+void read_springs(BuildContext& ctx);    ///< springs: the frames they name (springs.cpp)
+
+// Springs at the reference and at the limits' poses: distinct points, gas volume left (springs.cpp).
+void check_springs(BuildContext& ctx);
 
 // The reference configuration (reference.cpp).
 void refine_reference(BuildContext& ctx);           ///< planarity, Newton refinement, closure check

@@ -55,11 +55,13 @@ Model build_model(const Description& d) {
   read_frames(ctx);
   read_bodies(ctx);
   read_drives(ctx);
+  read_springs(ctx);
   find_loops(ctx);
   read_reference(ctx);
   read_limits(ctx);
   refine_reference(ctx);
   check_mobility(ctx);
+  check_springs(ctx);
   warn_nearly_parallel_axes(ctx);
   classify_loops(ctx);
   plan_loops(ctx);

@@ -9,6 +9,16 @@
 
 namespace loopdyn::codegen::detail {
 
+Tracer::Tracer(const Model& m, std::vector<LoopMethod> methods) : m_(m), methods_(std::move(methods)) {
+  // every generated function goes through a Tracer: a spring left out would silently change the
+  // feedforward and gravity programs (and shift the base-parameter positions)
+  if (!m.springs.empty())
+    throw InputError(fmt::format("error: code generation does not handle springs yet: '{}' has {} spring(s) ({}{}); "
+                                 "the library's inverse dynamics, regressor and identification include them",
+                                 m.name, m.springs.size(), m.springs.front().name,
+                                 m.springs.size() > 1 ? ", ..." : ""));
+}
+
 Kinematics Tracer::kinematics(const Vec& q1, std::vector<Channel> channels) const {
   const int n1 = m_.n_active, n = m_.n();
   Kinematics k;

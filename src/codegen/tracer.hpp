@@ -30,7 +30,8 @@ struct Kinematics {
 
 class Tracer {
  public:
-  Tracer(const Model& m, std::vector<LoopMethod> methods) : m_(m), methods_(std::move(methods)) {}
+  /// Throws InputError for a model the generated code cannot represent yet (springs).
+  Tracer(const Model& m, std::vector<LoopMethod> methods);
 
   /// Solves the loops for the positions and for each channel (d1, d2 of the active
   /// coordinates given; the passive ones are filled in).

@@ -363,6 +363,73 @@ Body read_body(const Reader& r, const YAML::Node& n, const std::string& where) {
   return b;
 }
 
+/// `{frame: ID, point: [x, y, z]}`: one end of a spring.
+SpringEnd read_spring_end(const Reader& r, const YAML::Node& n, const std::string& what, SourceLoc& frame_loc) {
+  r.require_map(n, what);
+  r.check_keys(n, {"frame", "point"}, what);
+  if (!n["frame"]) r.fail(n, what + " needs 'frame: ID' (0 for the base, else the frame the point is fixed in)");
+  if (!n["point"]) r.fail(n, what + " needs 'point: [x, y, z]' (m, in the frame's axes)");
+  SpringEnd e;
+  e.frame = r.integer(n["frame"], what + ".frame");
+  frame_loc = loc_of(n["frame"]);
+  e.point = vec3(r, n["point"], what + ".point");
+  return e;
+}
+
+/// One entry of `springs:` (docs/format.md, Springs).
+Description::SpringSpec read_spring(const Reader& r, const YAML::Node& n, const std::string& where) {
+  r.require_map(n, where);
+  static const std::vector<std::string> linear_keys = {"name", "from", "to", "law", "stiffness", "free_length"};
+  static const std::vector<std::string> gas_keys = {"name", "from",   "to",      "law", "force", "reference_length",
+                                                    "area", "volume", "exponent"};
+  if (!n["law"]) r.fail(n, where + " needs 'law: linear' (a coil spring) or 'law: gas' (a hydropneumatic one)");
+  const std::string law = r.scalar(n["law"], where + ".law");
+  if (law != "linear" && law != "gas")
+    r.fail(n["law"], fmt::format("{}.law is '{}'; allowed: linear, gas", where, law));
+  Description::SpringSpec spec;
+  Spring& sp = spec.spring;
+  sp.law = law == "linear" ? Spring::Law::Linear : Spring::Law::Gas;
+  r.check_keys(n, sp.law == Spring::Law::Linear ? linear_keys : gas_keys, where + " (law: " + law + ")");
+  sp.loc = loc_of(n);
+  if (!n["name"]) r.fail(n, where + " needs 'name: NAME' (an identifier; it names the spring's parameters)");
+  sp.name = r.scalar(n["name"], where + ".name");
+  if (!valid_identifier(sp.name))
+    r.fail(n["name"], fmt::format("{}.name '{}' is not an identifier (letters, digits and _, starting with a letter): "
+                                  "it names the spring's parameters (K_{}, ...)",
+                                  where, sp.name, sp.name));
+  for (const char* k : {"from", "to"})
+    if (!n[k]) r.fail(n, fmt::format("{} needs '{}: {{frame: ID, point: [x, y, z]}}'", where, k));
+  sp.from = read_spring_end(r, n["from"], where + ".from", spec.from_frame_loc);
+  sp.to = read_spring_end(r, n["to"], where + ".to", spec.to_frame_loc);
+  auto required = [&](const char* k, const char* meaning) {
+    if (!n[k]) r.fail(n, fmt::format("{} (law: {}) needs '{}' ({})", where, law, k, meaning));
+    return r.number(n[k], where + "." + k);
+  };
+  auto positive = [&](const char* k, double v) {
+    if (!(v > 0)) r.fail(n[k], fmt::format("{}.{} is {}; it must be positive", where, k, v));
+  };
+  if (sp.law == Spring::Law::Linear) {
+    sp.stiffness = required("stiffness", "N/m");
+    positive("stiffness", sp.stiffness);
+    sp.free_length = required("free_length", "m, the unloaded length");
+    if (sp.free_length < 0)
+      r.fail(n["free_length"],
+             fmt::format("{}.free_length is {}; a length must not be negative", where, sp.free_length));
+  } else {
+    sp.force = required("force", "N, the force at reference_length");
+    positive("force", sp.force);
+    sp.reference_length = required("reference_length", "m, the length at which it pushes with 'force'");
+    positive("reference_length", sp.reference_length);
+    sp.area = required("area", "m^2, the piston area");
+    positive("area", sp.area);
+    sp.volume = required("volume", "m^3, the gas volume at reference_length");
+    positive("volume", sp.volume);
+    sp.exponent = n["exponent"] ? r.number(n["exponent"], where + ".exponent") : 1.0;
+    positive("exponent", sp.exponent);
+  }
+  return spec;
+}
+
 }  // namespace
 
 Description parse_description(const std::string& text, const std::string& file) {
@@ -377,9 +444,10 @@ Description parse_description(const std::string& text, const std::string& file) 
     throw InputError(located_message(file, loc_of(root),
                                      "a description file is a YAML mapping starting with "
                                      "'loopdyn: 1'; see docs/format.md"));
-  r.check_keys(
-      root, {"loopdyn", "name", "gravity", "constants", "frames", "bodies", "reference", "limits", "drives", "payload"},
-      "the top level");
+  r.check_keys(root,
+               {"loopdyn", "name", "gravity", "constants", "frames", "bodies", "reference", "limits", "drives",
+                "payload", "springs"},
+               "the top level");
   Description d;
   d.file = file;
   if (!root["loopdyn"]) r.fail(root, "missing 'loopdyn: 1' (the format version) at the top level");
@@ -519,6 +587,20 @@ Description parse_description(const std::string& text, const std::string& file) 
     p.loc = b.loc;
     d.payload = p;
     d.payload_frame_loc = loc_of(pl["frame"]);
+  }
+
+  if (const YAML::Node ss = root["springs"]) {
+    if (!ss.IsNull()) {
+      r.require_seq(ss, "springs");
+      for (size_t i = 0; i < ss.size(); ++i) {
+        Description::SpringSpec spec = read_spring(r, ss[i], fmt::format("springs[{}]", i));
+        for (const auto& other : d.springs)
+          if (other.spring.name == spec.spring.name)
+            r.fail(ss[i]["name"],
+                   fmt::format("spring name '{}' is used twice; give every spring its own name", spec.spring.name));
+        d.springs.push_back(spec);
+      }
+    }
   }
 
   if (const YAML::Node ref = root["reference"]) {

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "loopdyn/dynamics/rnea.hpp"
+#include "loopdyn/dynamics/springs.hpp"
 #include "loopdyn/kinematics/assembly.hpp"
 #include "loopdyn/kinematics/explicit_constraints.hpp"
 #include "loopdyn/kinematics/implicit_constraints.hpp"
@@ -94,6 +95,8 @@ Eigen::VectorXd inverse_dynamics(const Model& model, const Eigen::VectorXd& X, c
   check_size("inverse_dynamics", "qdd1", qdd1.size(), static_cast<size_t>(model.n_active), "active coordinates");
   const std::vector<double> Xb = body_part("inverse_dynamics", model, X);
   Eigen::VectorXd tau = s.W.transpose() * tree_tau(model, Xb, s.q, s.qd, s.qdd, model.gravity);
+  if (!model.springs.empty())
+    tau += s.W.transpose() * (spring_tree_regressor(model, s.q) * spring_part("inverse_dynamics", model, X));
   const auto nb = static_cast<Eigen::Index>(10 * model.bodies.size());
   for (size_t d = 0; d < model.drives.size(); ++d) {
     const int c = model.drives[d].coord;
@@ -140,6 +143,11 @@ DynamicsTerms dynamics_terms(const Model& model, const Eigen::VectorXd& X, const
   t.c = s.W.transpose() * (o.c + o.M * s.Wd_qd1);
   t.g = s.W.transpose() * o.g;
   (void)n;
+  // springs: W' dV/dq, part of g (they act where gravity does)
+  t.springs = Eigen::VectorXd::Zero(model.n_active);
+  if (!model.springs.empty())
+    t.springs = s.W.transpose() * (spring_tree_regressor(model, s.q) * spring_part("dynamics_terms", model, X));
+  t.g += t.springs;
   const auto nb = static_cast<Eigen::Index>(10 * model.bodies.size());
   for (size_t d = 0; d < model.drives.size(); ++d) {
     const int c = model.drives[d].coord;
@@ -161,8 +169,10 @@ Eigen::MatrixXd regressor(const Model& model, const ClosedState& s, std::span<co
   Eigen::MatrixXd Yt(n, nb);
   for (int i = 0; i < n; ++i)
     for (Eigen::Index k = 0; k < nb; ++k) Yt(i, k) = Yo[i][static_cast<size_t>(k)];
-  Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(n1, nb + 3 * static_cast<Eigen::Index>(model.drives.size()));
+  const int ns = spring_parameter_total(model);
+  Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(n1, standard_parameter_count(model));
   Y.leftCols(nb) = s.W.transpose() * Yt;
+  if (ns > 0) Y.rightCols(ns) = s.W.transpose() * spring_tree_regressor(model, s.q);
   for (size_t d = 0; d < model.drives.size(); ++d) {
     const int c = model.drives[d].coord;
     const auto i = nb + 3 * static_cast<Eigen::Index>(d);
@@ -181,9 +191,10 @@ EnergyRegressor energy_regressor(const Model& model, std::span<const double> q_i
   const Vec3<double> nog{0, 0, 0};
   const auto mo = tree_motion(model, state_from_coordinates<double>(model, q), qd, zero, nog);
   const auto T0 = forward_kinematics(model, q);
-  const auto nb = static_cast<Eigen::Index>(10 * model.bodies.size());
-  const auto p = nb + 3 * static_cast<Eigen::Index>(model.drives.size());
+  const auto p = static_cast<Eigen::Index>(standard_parameter_count(model));
   EnergyRegressor h{Eigen::RowVectorXd::Zero(p), Eigen::RowVectorXd::Zero(p)};
+  const int ns = spring_parameter_total(model);
+  if (ns > 0) h.potential.tail(ns) = spring_potential_regressor(model, q);
   const Vec3<double>& g = model.gravity;
   for (size_t b = 0; b < model.bodies.size(); ++b) {
     const int j = model.bodies[b].frame;
@@ -205,6 +216,11 @@ Energy energy(const Model& model, const Eigen::VectorXd& X, std::span<const doub
              "standard parameters");
   const EnergyRegressor h = energy_regressor(model, q, qd);
   Energy e{h.kinetic.dot(X), h.potential.dot(X)};
+  if (!model.springs.empty()) {
+    // the springs' potential with its constant (1/2 K l0^2 of linear springs)
+    const int ns = spring_parameter_total(model);
+    e.potential += spring_potential(model, X, q) - h.potential.tail(ns).dot(X.tail(ns));
+  }
   const auto nb = static_cast<Eigen::Index>(10 * model.bodies.size());
   for (size_t d = 0; d < model.drives.size(); ++d) {
     const int c = model.drives[d].coord;

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "loopdyn/dynamics/springs.hpp"
 #include "loopdyn/identification/filter.hpp"
 #include "loopdyn/identification/sdp.hpp"
 #include "loopdyn/regressor/symbolic_base.hpp"
@@ -28,14 +29,18 @@ const char* estimation_method_name(EstimationMethod m) {
 namespace {
 
 /// The standard-parameter form of the consistent estimate: 10 per body, the rotor inertia of each
-/// declared drive, then the friction terms (as in IdentifiedParameters).
+/// declared drive, the springs' parameters (K, KL per linear, F per gas spring), then the friction
+/// terms (as in IdentifiedParameters).
 struct StandardForm {
-  int bodies = 0, drives = 0, friction = 0;
-  int size() const { return 10 * bodies + drives + friction; }
+  int bodies = 0, drives = 0, springs = 0, friction = 0;
+  int size() const { return 10 * bodies + drives + springs + friction; }
+  int spring_begin() const { return 10 * bodies + drives; }  ///< index of the first spring parameter
+  int friction_begin() const { return 10 * bodies + drives + springs; }
 };
 
 StandardForm standard_form(const Model& m, const IdentifiedParameters& p) {
-  return {static_cast<int>(m.bodies.size()), static_cast<int>(m.drives.size()), p.size() - p.friction_begin};
+  return {static_cast<int>(m.bodies.size()), static_cast<int>(m.drives.size()), spring_parameter_total(m),
+          p.size() - p.friction_begin};
 }
 
 /// The standard-form regressor at one state: the bodies' columns and the drives' IA columns of the
@@ -47,6 +52,7 @@ Eigen::MatrixXd standard_rows(const Model& m, const IdentifiedParameters& p, con
   Eigen::MatrixXd A(m.n_active, f.size());
   A.leftCols(10 * f.bodies) = Y.leftCols(10 * f.bodies);
   for (int d = 0; d < f.drives; ++d) A.col(10 * f.bodies + d) = Y.col(10 * f.bodies + 3 * d);
+  A.middleCols(f.spring_begin(), f.springs) = Y.rightCols(f.springs);  // the springs' columns end Y
   A.rightCols(f.friction) = friction_regressor(m, p.friction, qd1);
   return A;
 }
@@ -347,9 +353,10 @@ Eigen::VectorXd consistent_estimate(const Model& model, const BaseParameterSet& 
   const Eigen::VectorXd X = standard_parameters(model).values;
   prior.head(10 * f.bodies) = X.head(10 * f.bodies);
   for (int d = 0; d < f.drives; ++d) prior[10 * f.bodies + d] = X[10 * f.bodies + 3 * d];
+  prior.segment(f.spring_begin(), f.springs) = X.tail(f.springs);
   for (int c = 0; c < f.friction; ++c) {
     const double v = p.file_values[static_cast<size_t>(p.friction_begin + c)];
-    prior[10 * f.bodies + f.drives + c] = std::isfinite(v) ? v : 0.0;
+    prior[f.friction_begin() + c] = std::isfinite(v) ? v : 0.0;
   }
   // QR compression: min ||A x - y||^2 = ||R x - Q1^T y||^2 + const
   const Eigen::HouseholderQR<Eigen::MatrixXd> qr(A);
@@ -377,7 +384,7 @@ Eigen::VectorXd consistent_estimate(const Model& model, const BaseParameterSet& 
   }
   for (int i = 10 * f.bodies; i < nx; ++i) {
     const double col = A.col(i).norm();
-    // rotor inertias and friction: the prior's size, else what explains 1 % of the torques
+    // rotor inertias, springs and friction: the prior's size, else what explains 1 % of the torques
     typ[i] = std::abs(prior[i]) > 0 ? std::abs(prior[i]) : (col > 0 ? 0.01 * y.norm() / col : 1.0);
   }
   const double lambda = std::sqrt(o.regularization / nx) * y.norm();
@@ -397,9 +404,16 @@ Eigen::VectorXd consistent_estimate(const Model& model, const BaseParameterSet& 
   for (int d = 0; d < f.drives; ++d)
     problem.blocks.push_back(
         at_least(10 * f.bodies + d, 0.0, fmt::format("IA{} >= 0", model.drives[static_cast<size_t>(d)].coord + 1)));
+  // springs: a stiffness, its K l0 (l0 >= 0) and a gas spring's force scale cannot be negative
+  {
+    const std::vector<std::string> names = standard_parameters(model).names;
+    for (int k = 0; k < f.springs; ++k)
+      problem.blocks.push_back(
+          at_least(f.spring_begin() + k, 0.0, names[names.size() - static_cast<size_t>(f.springs - k)] + " >= 0"));
+  }
   const int per = p.friction.count();
   for (int k = 0; k < model.n_active; ++k) {
-    int c = 10 * f.bodies + f.drives + per * k;
+    int c = f.friction_begin() + per * k;
     if (p.friction.viscous) problem.blocks.push_back(at_least(c++, 0.0, fmt::format("FV{} >= 0", k + 1)));
     if (p.friction.coulomb) problem.blocks.push_back(at_least(c++, 0.0, fmt::format("FC{} >= 0", k + 1)));
   }
@@ -465,10 +479,12 @@ Eigen::VectorXd consistent_estimate(const Model& model, const BaseParameterSet& 
   for (int d = 0; d < f.drives; ++d) {
     const int k = model.drives[static_cast<size_t>(d)].coord;
     Xfull[10 * f.bodies + 3 * d] = x[10 * f.bodies + d];
-    int c = 10 * f.bodies + f.drives + per * k;
+    int c = f.friction_begin() + per * k;
     if (p.friction.viscous) Xfull[10 * f.bodies + 3 * d + 1] = x[c++];
     if (p.friction.coulomb) Xfull[10 * f.bodies + 3 * d + 2] = x[c];
   }
+  Xfull.tail(f.springs) = x.segment(f.spring_begin(), f.springs);
+  res.springs.assign(x.data() + f.spring_begin(), x.data() + f.friction_begin());
   const Eigen::VectorXd xb = base_coefficients(model, base) * Xfull;
   Eigen::VectorXd theta(p.size());
   for (size_t i = 0; i < p.base.size(); ++i) theta[static_cast<Eigen::Index>(i)] = xb[p.base[i]];

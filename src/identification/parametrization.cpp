@@ -10,10 +10,11 @@ namespace loopdyn {
 
 namespace {
 
-/// The drive and its kind (0 IA, 1 FV, 2 FC) of a standard column, or {-1, -1} for a body column.
+/// The drive and its kind (0 IA, 1 FV, 2 FC) of a standard column, or {-1, -1} for a body or a
+/// spring column.
 std::pair<int, int> drive_column(const Model& model, int position) {
   const int nb = static_cast<int>(10 * model.bodies.size());
-  if (position < nb) return {-1, -1};
+  if (position < nb || position >= nb + 3 * static_cast<int>(model.drives.size())) return {-1, -1};  // body, spring
   return {(position - nb) / 3, (position - nb) % 3};
 }
 

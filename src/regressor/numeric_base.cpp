@@ -45,7 +45,7 @@ std::vector<double> sample_active(const Model& m, std::mt19937_64& rng) {
 Eigen::MatrixXd stacked_regressor(const Model& model, GravityCase gravity, int samples, std::uint64_t seed,
                                   const ExplicitOptions& options) {
   const int n1 = model.n_active;
-  const int p = static_cast<int>(10 * model.bodies.size() + 3 * model.drives.size());
+  const int p = standard_parameter_count(model);
   // gravity: the file's, or three independent directions (the regressor is linear in g)
   std::vector<Model> models;
   if (gravity == GravityCase::File) {
@@ -76,7 +76,7 @@ Eigen::MatrixXd stacked_regressor(const Model& model, GravityCase gravity, int s
 }
 
 int default_samples(const Model& model) {
-  const int p = static_cast<int>(10 * model.bodies.size() + 3 * model.drives.size());
+  const int p = standard_parameter_count(model);
   return std::max(50, (5 * p + model.n_active - 1) / model.n_active);
 }
 

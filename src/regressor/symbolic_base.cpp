@@ -262,7 +262,7 @@ std::vector<std::vector<ex>> cut_joint_directions(const Model& m, const Loop& lo
     if (m.bodies[b].frame == fb) bb = static_cast<int>(b);
   }
   if ((fa > 0 && ba < 0) || (fb > 0 && bb < 0) || fa == fb) return dirs;
-  const size_t p = 10 * m.bodies.size() + 3 * m.drives.size();
+  const auto p = static_cast<size_t>(standard_parameter_count(m));
   for (int order = 0; order < 3; ++order) {
     std::vector<ex> X(p, ex(0));
     if (ba >= 0) add_point_terms(X, ba, Ta.p, Ta.R.col(2), order, 1);
@@ -396,7 +396,7 @@ std::vector<ParallelPair> parallel_bodies(const Model& m) {
 /// R_ab^T E R_ab on body b (omega_a = R_ab omega_b).
 std::vector<std::vector<ex>> parallel_directions(const Model& m, const ParallelPair& pp) {
   std::vector<std::vector<ex>> dirs;
-  const size_t p = 10 * m.bodies.size() + 3 * m.drives.size();
+  const auto p = static_cast<size_t>(standard_parameter_count(m));
   static const int slot[6][2] = {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 2}};
   static const int pos[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
   for (const auto& s : slot) {
@@ -475,7 +475,7 @@ std::vector<std::vector<ex>> parallelogram_directions(const Model& m, const Loop
       if (m.bodies[b].frame == frame) return static_cast<int>(b);
     return -1;
   };
-  const size_t p = 10 * m.bodies.size() + 3 * m.drives.size();
+  const auto p = static_cast<size_t>(standard_parameter_count(m));
   auto at = [&](int vi, int X) { return *vertex_in(m, V[static_cast<size_t>((vi + 4) % 4)], X); };
   const std::vector<Pose<double>> poses0 = forward_kinematics(m, m.q_ref);
   const Vec3<double> n_spatial = poses0[static_cast<size_t>(loop.ancestor)].R * loop.normal;
@@ -551,7 +551,7 @@ BaseParameterSet symbolic_base_parameters(const Model& model, GravityCase gravit
                                           const ExplicitOptions& options) {
   BaseParameterSet out;
   const size_t nb = model.bodies.size(), nf = model.frames.size();
-  const int p = static_cast<int>(10 * nb + 3 * model.drives.size());
+  const int p = standard_parameter_count(model);
   out.standard = p;
   out.symbols = standard_parameter_symbols(model);
   std::vector<int> body_of(nf, -1);
@@ -671,8 +671,9 @@ BaseParameterSet symbolic_base_parameters(const Model& model, GravityCase gravit
     const std::string& nm = P.names[static_cast<size_t>(bp.position)];
     const bool regrouped = !(bp.expression - out.symbols[static_cast<size_t>(bp.position)]).is_zero();
     if (regrouped) {
-      const size_t digit = nm.find_first_of("0123456789");
-      bp.name = nm.substr(0, digit) + "R" + nm.substr(digit);
+      // "MX2" -> "MXR2"; a spring's "K_balancer" -> "KR_balancer"
+      const size_t digit = nm.find_first_of(nm.find('_') != std::string::npos ? "_" : "0123456789");
+      bp.name = digit == std::string::npos ? nm + "R" : nm.substr(0, digit) + "R" + nm.substr(digit);
     } else {
       bp.name = nm;
     }

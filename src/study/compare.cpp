@@ -23,7 +23,7 @@ namespace {
 /// The regressor stacked along a trajectory: rows n1 per sample, sample-major.
 Eigen::MatrixXd stack(const Model& m, const Trajectory& t) {
   const int n1 = m.n_active;
-  const auto p = static_cast<Eigen::Index>(10 * m.bodies.size() + 3 * m.drives.size());
+  const auto p = static_cast<Eigen::Index>(standard_parameter_count(m));
   Eigen::MatrixXd Y(static_cast<Eigen::Index>(t.t.size()) * n1, p);
   for (size_t k = 0; k < t.t.size(); ++k) {
     const ClosedState s = closed_state(m, t.q[k], t.qd[k], t.qdd[k], KinematicsMethod::TE);

@@ -10,9 +10,11 @@
 
 #include "loopdyn/dynamics/closed_chain.hpp"
 #include "loopdyn/dynamics/rnea.hpp"
+#include "loopdyn/dynamics/springs.hpp"
 #include "loopdyn/kinematics/assembly.hpp"
 #include "loopdyn/kinematics/implicit_constraints.hpp"
 #include "loopdyn/kinematics/solve_point.hpp"
+#include "loopdyn/kinematics/spring_geometry.hpp"
 #include "loopdyn/regressor/base_parameters.hpp"
 #include "support/test_support.hpp"
 
@@ -95,6 +97,27 @@ TEST(CheckedEntries, WrongSizesAreInvalidArguments) {
                   [](double, const std::vector<double>&, const std::vector<double>&) { return Eigen::VectorXd(); });
        },
        "simulate: q1 has 3 entries"},
+  };
+  for (const auto& c : cases) {
+    const std::string msg = invalid_argument_of(c.call);
+    EXPECT_NE(msg.find(c.message), std::string::npos) << "expected '" << c.message << "' in: " << msg;
+  }
+}
+
+// The springs' entries (robots/kr700pa_balanced.yaml: 81 standard parameters, the last F_balancer).
+TEST(CheckedEntries, SpringEntriesCheckTheirSizes) {
+  const Model m = load_model(source_path("robots/kr700pa_balanced.yaml"));
+  const std::vector<double> q9(9, 0.0);
+  const Eigen::VectorXd X80 = Eigen::VectorXd::Zero(80);
+  const struct {
+    std::function<void()> call;
+    std::string message;
+  } cases[] = {
+      {[&] { spring_tree_regressor(m, q9); }, "spring_tree_regressor: q has 9 entries, the model has 10 coordinates"},
+      {[&] { spring_potential_regressor(m, q9); }, "spring_potential_regressor: q has 9 entries"},
+      {[&] { spring_potential(m, X80, m.q_ref); }, "spring_potential: X has 80 entries, the model has 81 standard"},
+      {[&] { spring_geometry(m, m.springs[0], std::span<const double>(q9)); }, "spring_geometry: q has 9 entries"},
+      {[&] { energy(m, X80, m.q_ref, m.q_ref); }, "energy: X has 80 entries, the model has 81 standard parameters"},
   };
   for (const auto& c : cases) {
     const std::string msg = invalid_argument_of(c.call);

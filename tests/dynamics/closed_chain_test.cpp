@@ -27,7 +27,7 @@ double rel(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   return (a - b).cwiseAbs().maxCoeff() / (1.0 + b.cwiseAbs().maxCoeff());
 }
 
-/// Energy of the bodies from forward-kinematics jets only (no RNEA, no tree_motion): positions
+/// Energy of the bodies (and springs) from forward-kinematics jets only (no RNEA, no tree_motion): positions
 /// q(t) = q + qd t + qdd t^2/2 give the frame poses with their first and second time derivatives;
 /// omega_0 = vee(Rdot R^T), v_0 = pdot. Returns (T, U, dT/dt, dU/dt).
 struct EnergyJet {
@@ -80,6 +80,43 @@ EnergyJet fk_energy(const Model& m, const Eigen::VectorXd& X, const std::vector<
     const double IA = X[nb + 3 * static_cast<Eigen::Index>(d)];
     e.T += 0.5 * IA * qd[c] * qd[c];
     e.Td += IA * qd[c] * qdd[c];
+  }
+  // springs: the length and its rate from the FK jets of the two points, V and dV/dl by the
+  // closed forms of docs/format.md (linear: 1/2 K (l - KL/K)^2; gas: -F0 times the integral of
+  // (volume / (volume - area (reference_length - s)))^n from reference_length to l)
+  Eigen::Index o = nb + 3 * static_cast<Eigen::Index>(m.drives.size());
+  for (const Spring& sp : m.springs) {
+    auto point = [&](const SpringEnd& end) {
+      const auto& T = T0[static_cast<size_t>(end.frame)];
+      Vec3<J2d> p;
+      for (int r = 0; r < 3; ++r)
+        p[r] = T.R(r, 0) * end.point.x + T.R(r, 1) * end.point.y + T.R(r, 2) * end.point.z + T.p[r];
+      return p;
+    };
+    const Vec3<J2d> a = point(sp.from), b = point(sp.to);
+    double d2 = 0, dd = 0;
+    for (int r = 0; r < 3; ++r) {
+      const double dr = b[r].v - a[r].v, vr = b[r].d1 - a[r].d1;
+      d2 += dr * dr;
+      dd += dr * vr;
+    }
+    const double l = std::sqrt(d2), ld = dd / l;
+    double V = 0, dVdl = 0;
+    if (sp.law == Spring::Law::Linear) {
+      const double K = X[o], KL = X[o + 1];
+      V = 0.5 * K * l * l - KL * l + (K != 0 ? KL * KL / (2 * K) : 0.0);
+      dVdl = K * l - KL;
+      o += 2;
+    } else {
+      const double F0 = X[o], u = sp.volume - sp.area * (sp.reference_length - l), n = sp.exponent;
+      const double integral = n == 1 ? sp.volume / sp.area * std::log(u / sp.volume)
+                                     : sp.volume / (sp.area * (1 - n)) * (std::pow(u / sp.volume, 1 - n) - 1);
+      V = -F0 * integral;
+      dVdl = -F0 * std::pow(sp.volume / u, n);
+      o += 1;
+    }
+    e.U += V;
+    e.Ud += dVdl * ld;
   }
   return e;
 }

@@ -98,6 +98,63 @@ SimulationNoise realistic_noise(const Model& m, std::uint64_t seed) {
   return n;
 }
 
+/// The index of a parameter by name in the identified parameters (size() when absent).
+int index_of(const IdentifiedParameters& p, const std::string& name) {
+  return static_cast<int>(std::find(p.names.begin(), p.names.end(), name) - p.names.begin());
+}
+
+// Springs: the lifting four-bar with a linear spring (KL identifiable, K regrouped into the
+// rocker's first moments), a gas spring (F) and a spring whose line passes through the crank's
+// axis (zero columns: not identifiable, not in the base set; tests/regressor). Noise-free, the
+// springs' parameters come back to 1e-8 relative by OLS and WLS, and by the consistent estimate
+// (K, KL, F >= 0 there) to 1e-4; with 1 % torque noise and quantised positions WLS finds them
+// within 4 reported standard deviations and 5 %.
+TEST(Identify, RecoversTheSpringParameters) {
+  const Model m = load_model(source_path("tests/data/lifting_fourbar_springs.yaml"));
+  const BaseParameterSet base = symbolic_base_parameters(m, GravityCase::File);
+  const Eigen::VectorXd X = standard_parameters(m).values;
+  const std::vector<std::pair<std::string, double>> springs = {{"KL_balancer", 2000 * 0.3}, {"F_hydro", 100}};
+  SimulationNoise n;
+  n.with_rates = true;
+  n.viscous.assign(1, 12.0);
+  n.coulomb.assign(1, 3.0);
+  const Recording rec = simulate_recording(m, X, excitation(m, 200, 10), n);
+  for (EstimationMethod method : {EstimationMethod::OLS, EstimationMethod::WLS, EstimationMethod::Consistent}) {
+    IdentificationOptions o;
+    o.method = method;
+    o.preprocess.cutoff_hz = 60;
+    const IdentificationResult r = identify(m, base, rec, o);
+    EXPECT_EQ(index_of(r.parameters, "K_axial"), r.parameters.size());
+    EXPECT_EQ(index_of(r.parameters, "K_balancer"), r.parameters.size());
+    EXPECT_EQ(index_of(r.parameters, "KL_axial"), r.parameters.size());
+    const double tol = method == EstimationMethod::Consistent ? 1e-4 : 1e-8;
+    for (const auto& [name, value] : springs) {
+      const int c = index_of(r.parameters, name);
+      ASSERT_LT(c, r.parameters.size()) << name << " is no identified parameter";
+      std::printf("[   info   ] %s %s = %.10g (true %.10g, error %.2e)\n", estimation_method_name(method), name.c_str(),
+                  r.theta[c], value, std::abs(r.theta[c] / value - 1));
+      EXPECT_NEAR(r.theta[c], value, tol * value) << estimation_method_name(method) << " " << name;
+    }
+    if (method == EstimationMethod::Consistent) {
+      ASSERT_EQ(r.springs.size(), 5u);  // K, KL of balancer and axial, F of hydro: the standard form
+      for (double v : r.springs) EXPECT_GE(v, -1e-9);
+    }
+  }
+  // measured-like data: quantised positions, 1 % torque noise
+  const SimulationNoise noisy = realistic_noise(m, 11);
+  const Recording train = simulate_recording(m, X, excitation(m, 1000, 20), noisy);
+  const IdentificationResult r = identify(m, base, train, {});
+  for (const auto& [name, value] : springs) {
+    const int c = index_of(r.parameters, name);
+    ASSERT_LT(c, r.parameters.size());
+    const double sd = r.std_rel[c] / 100 * std::abs(r.theta[c]);
+    std::printf("[   info   ] wls, 1 %% noise: %s = %.6g (true %.6g, error %.2f %%, %%sigma %.2f)\n", name.c_str(),
+                r.theta[c], value, 100 * std::abs(r.theta[c] / value - 1), r.std_rel[c]);
+    EXPECT_LT(std::abs(r.theta[c] - value), 4 * sd + 1e-6 * value) << name;
+    EXPECT_LT(std::abs(r.theta[c] / value - 1), 0.05) << name;
+  }
+}
+
 // The commissioning check on both palletizer types: identify from a 20 s, 1 kHz Fourier
 // excitation (positions only, quantised to 20 bits per turn, 1 % torque noise, viscous and Coulomb
 // friction) and predict a palletizing cycle (other noise), by WLS and by the physically consistent

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <random>
 
@@ -156,6 +157,63 @@ TEST(BaseParamsKr700, RoundedTableAnglesMakeTheCountToleranceDependent) {
   EXPECT_NE(t.warnings[0].find("tolerance-dependent"), std::string::npos) << t.warnings[0];
   EXPECT_NE(t.warnings[0].find("treated as zero it is 22"), std::string::npos) << t.warnings[0];
   EXPECT_NE(t.warnings[0].find("parallel within"), std::string::npos) << t.warnings[0];
+}
+
+// Springs add their parameters to the base set where their columns are independent of the
+// inertial ones. The fixture (tests/data/lifting_fourbar_springs.yaml): the gas spring's F and the
+// linear spring's KL stand for themselves; that spring's K has the column of a combination of the
+// rocker's first moments (its 1/2 K l^2 is linear in the rocker's cos and sin, like the rocker's
+// weight), so K is dependent and regrouped, flagged as a numeric loop coefficient; the spring
+// whose line passes through the crank's axis has constant length and zero columns (K_axial,
+// KL_axial): unidentifiable, like any other zero column. The set is the one of the same robot
+// without springs plus 2. The balanced KR 700 PA: 22 + F_balancer.
+TEST(BaseParamsSprings, SpringParametersJoinTheBaseSetUnlessTheirColumnIsZeroOrDependent) {
+  struct Case {
+    const char* file;
+    int added;
+    std::vector<std::string> own, dependent, zero;
+  };
+  for (const Case& c : {Case{"tests/data/lifting_fourbar_springs.yaml",
+                             2,
+                             {"KL_balancer", "F_hydro"},
+                             {"K_balancer"},
+                             {"K_axial", "KL_axial"}},
+                        Case{"robots/kr700pa_balanced.yaml", 1, {"F_balancer"}, {}, {}}}) {
+    const Model m = load_model(source_path(c.file));
+    Model bare = m;
+    bare.springs.clear();
+    const ParameterSet P = standard_parameters(m);
+    const BaseParameterSet b = symbolic_base_parameters(m, GravityCase::File);
+    const BaseParameterSet bb = symbolic_base_parameters(bare, GravityCase::File);
+    EXPECT_TRUE(b.agree) << c.file;
+    EXPECT_LT(b.torque_check, 1e-10) << c.file;
+    EXPECT_EQ(b.base, bb.base + c.added) << c.file;
+    std::vector<std::string> own;
+    for (const BaseParameter& p : b.parameters) {
+      const std::string& nm = P.names[static_cast<size_t>(p.position)];
+      if (p.position < standard_parameter_count(bare)) continue;
+      own.push_back(nm);
+      EXPECT_EQ(p.name, nm);  // not regrouped
+      EXPECT_TRUE((p.expression - b.symbols[static_cast<size_t>(p.position)]).is_zero()) << nm;
+      EXPECT_EQ(p.value, P.values[p.position]) << nm;
+    }
+    EXPECT_EQ(own, c.own) << c.file;
+    auto names = [&](const std::vector<int>& v) {
+      std::vector<std::string> r;
+      for (int k : v)
+        if (k >= standard_parameter_count(bare)) r.push_back(P.names[static_cast<size_t>(k)]);
+      return r;
+    };
+    EXPECT_EQ(names(b.numeric.dependent), c.dependent) << c.file;
+    EXPECT_EQ(names(b.numeric.zero), c.zero) << c.file;
+    // a dependent spring parameter appears in the expression of a regrouped base parameter
+    for (const std::string& d : c.dependent) {
+      const auto k = static_cast<size_t>(std::find(P.names.begin(), P.names.end(), d) - P.names.begin());
+      int in = 0;
+      for (const BaseParameter& p : b.parameters) in += p.expression.has(b.symbols[k]) ? 1 : 0;
+      EXPECT_GE(in, 1) << d;
+    }
+  }
 }
 
 }  // namespace

@@ -38,6 +38,12 @@ struct Description {
   std::optional<Payload> payload;
   SourceLoc payload_frame_loc;
 
+  struct SpringSpec {
+    Spring spring;                           ///< length_ref unset
+    SourceLoc from_frame_loc, to_frame_loc;  ///< of the two 'frame:' values
+  };
+  std::vector<SpringSpec> springs;
+
   struct Value {
     std::string name;
     double value = 0;

@@ -9,6 +9,8 @@
 /// explicit form by exact jet differentiation of the TE (or DE) solution (methods TE, DE); the
 /// results must agree (seed 3.3). Drive terms (reflected rotor inertia, viscous and Coulomb
 /// friction per active coordinate) add linear parameters; they act on the active coordinates.
+/// Springs (dynamics/springs.hpp) add tau_s = dV/dq of the tree, projected like gravity:
+/// tau1 += W^T dV/dq; they are part of g, and their columns of Y are W^T Y_s.
 
 #include <span>
 #include <string>
@@ -36,22 +38,24 @@ ClosedState closed_state(const Model& model, std::span<const double> q1, std::sp
                          std::span<const double> qdd1, KinematicsMethod method, std::span<const double> previous = {},
                          const ExplicitOptions& options = {});
 
-/// Active-coordinate forces tau1 = Y X (bodies, payload and drives), n1 entries; X has 10 entries
-/// per body and 3 per drive (standard_parameters), s is the closed state at (q1, qd1, qdd1).
+/// Active-coordinate forces tau1 = Y X (bodies, payload, drives and springs), n1 entries; X has 10
+/// entries per body, 3 per drive and 2 or 1 per spring (standard_parameters), s is the closed
+/// state at (q1, qd1, qdd1).
 Eigen::VectorXd inverse_dynamics(const Model& model, const Eigen::VectorXd& X, const ClosedState& s,
                                  std::span<const double> qd1, std::span<const double> qdd1);
 
 /// M (n1 x n1), c, g (n1) of the closed chain, drives included (rotor inertia in M, friction
-/// in c). tau1 = M qdd1 + c + g.
+/// in c), springs in g (gravity and springs: the position-dependent forces). tau1 = M qdd1 + c + g.
 struct DynamicsTerms {
   Eigen::MatrixXd M;
   Eigen::VectorXd c, g;
+  Eigen::VectorXd springs;  ///< the springs' part of g, W^T dV/dq (n1; zero without springs)
 };
 DynamicsTerms dynamics_terms(const Model& model, const Eigen::VectorXd& X, const ClosedState& s,
                              std::span<const double> qd1);
 
 /// Open-tree terms (every joint free, n = n1 + n2 coordinates): tau_o = M_o qdd + c_o + g_o.
-/// Only the body part of X is used (drives act on the closed chain).
+/// Only the body part of X is used (drives act on the closed chain; springs: springs.hpp).
 struct TreeTerms {
   Eigen::MatrixXd M;
   Eigen::VectorXd c, g;
@@ -64,14 +68,16 @@ Eigen::MatrixXd regressor(const Model& model, const ClosedState& s, std::span<co
                           std::span<const double> qdd1);
 
 /// Kinetic and potential energy of the bodies and drive rotors (rotor: 1/2 IA qd1^2) at a
-/// closed state; used for energy balances.
+/// closed state, the springs' potential V included; used for energy balances.
 struct Energy {
   double kinetic = 0, potential = 0;
 };
 Energy energy(const Model& model, const Eigen::VectorXd& X, std::span<const double> q, std::span<const double> qd);
 
-/// Energy regressors of the bodies (rows of 10 nb, drive columns zero): T = h_T X, U = h_U X,
-/// with T = sum 1/2 w'Jw + MS.(v x w) + 1/2 M v'v and U = -sum g'(M p + R MS) (seed eq. 2.64).
+/// Energy regressors (rows of p entries; drive columns zero): T = h_T X, U = h_U X (+ const),
+/// with T = sum 1/2 w'Jw + MS.(v x w) + 1/2 M v'v and U = -sum g'(M p + R MS) (seed eq. 2.64)
+/// plus the springs' V per parameter (spring_potential_regressor; without the linear springs'
+/// constant 1/2 K l0^2, which `energy` includes).
 struct EnergyRegressor {
   Eigen::RowVectorXd kinetic, potential;
 };

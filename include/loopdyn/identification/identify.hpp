@@ -23,9 +23,10 @@
 ///        OLS residual rho_j of joint j (r_j rows, b_j the parameters that act on it) (Gautier);
 ///   consistent: the standard parameters of every body (10 each, about the frame origin; also the
 ///        parallelogram rods that the torques see only through the base parameters), the rotor
-///        inertias of declared drives and the friction terms, minimising the WLS objective subject
-///        to each body's pseudo-inertia J = [[tr(I)/2 E - I, h], [h^T, m]] >= 0, rotor inertias,
-///        viscous and Coulomb coefficients >= 0 and the bounds of the description (`bounds:` of a
+///        inertias of declared drives, the springs' parameters and the friction terms, minimising the
+///        WLS objective subject to each body's pseudo-inertia J = [[tr(I)/2 E - I, h], [h^T, m]] >= 0,
+///        rotor inertias, spring parameters (K, K l0, F0), viscous and Coulomb coefficients >= 0 and
+///        the bounds of the description (`bounds:` of a
 ///        body: mass range, centre of mass in a box), a semidefinite program on the QR-compressed
 ///        regressor (sdp.hpp); the base parameters follow from the standard ones (regrouping).
 /// Relative standard deviations (Khalil & Dombre 12.5): with the weighted regressor Phi_w and
@@ -117,6 +118,7 @@ struct IdentificationResult {
   Preprocessed data;
   std::vector<IdentifiedBody> bodies;  ///< consistent: every body's standard parameters
   std::vector<double> rotor_inertias;  ///< consistent: IAk per declared drive (drive order)
+  std::vector<double> springs;         ///< consistent: the springs' standard parameters (X order: K, KL, F ...)
   double cost_increase = 0;            ///< consistent: weighted residual norm / the WLS one - 1
   std::string solver_status;           ///< consistent: the SDP solver's verdict in words
   double dsdp_difference = 0;          ///< consistent with cross_check_dsdp: max |x_SDPA - x_DSDP| (scaled)

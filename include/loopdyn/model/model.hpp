@@ -101,6 +101,29 @@ struct Payload {
   SourceLoc loc;
 };
 
+/// A spring between two points (weight compensation, issue 12): the force acts along the line
+/// between `from` and `to`, of length l = |p_to - p_from| (base coordinates). Potential:
+///   linear: V = 1/2 k (l - l0)^2 (k = stiffness, l0 = free_length);
+///   gas (hydropneumatic, pushes the points apart):
+///     F(l) = F0 f(l),  f(l) = (volume / (volume - area (reference_length - l)))^exponent,
+///     so that F(reference_length) = F0 = force; V = -integral F dl (zero at reference_length).
+/// The gas volume volume - area (reference_length - l) must stay positive.
+struct SpringEnd {
+  int frame = 0;                ///< 0: the base; else the frame the point is fixed in
+  Vec3<double> point{0, 0, 0};  ///< in the frame's axes (m)
+};
+
+struct Spring {
+  enum class Law { Linear, Gas };
+  std::string name;  ///< an identifier: the parameters are K_name, KL_name (linear), F_name (gas)
+  Law law = Law::Linear;
+  SpringEnd from, to;
+  double stiffness = 0, free_length = 0;                                       ///< linear: N/m, m
+  double force = 0, reference_length = 0, area = 0, volume = 0, exponent = 1;  ///< gas: N, m, m^2, m^3, -
+  double length_ref = 0;  ///< l at the model's reference configuration (set by build_model)
+  SourceLoc loc;
+};
+
 enum class LoopClass { FourBar, Parallelogram, General };
 enum class GrashofClass { NotApplicable, Grashof, ChangePoint, NonGrashof };
 
@@ -172,6 +195,7 @@ struct Model {
   std::vector<Body> bodies;
   std::vector<Drive> drives;  ///< in active-coordinate order
   std::optional<Payload> payload;
+  std::vector<Spring> springs;          ///< in file order
   std::vector<int> coord_frame;         ///< coordinate index -> frame id
   std::vector<std::string> coord_name;  ///< coordinate index -> name
   int n_active = 0, n_passive = 0;
