@@ -50,9 +50,10 @@ Eigen::VectorXd truth(const IdentifiedParameters& p, const SimulationNoise& n) {
 }
 
 // Noise-free data (exact rates recorded, a cutoff far above the motion's content): the base
-// parameters and the friction come back to 1e-8 relative, by OLS and WLS.
+// parameters and the friction come back to 1e-8 relative, by OLS and WLS (the balanced KR 700 PA:
+// its gas spring's F_balancer among them).
 TEST(Identify, NoiseFreeRecoveryOfTheBaseParameters) {
-  for (const char* file : {"robots/lifting_fourbar.yaml", "robots/kr700pa.yaml"}) {
+  for (const char* file : {"robots/lifting_fourbar.yaml", "robots/kr700pa.yaml", "robots/kr700pa_balanced.yaml"}) {
     const Model m = load_model(source_path(file));
     const BaseParameterSet base = symbolic_base_parameters(m, GravityCase::File);
     SimulationNoise n;
@@ -107,8 +108,8 @@ int index_of(const IdentifiedParameters& p, const std::string& name) {
 // rocker's first moments), a gas spring (F) and a spring whose line passes through the crank's
 // axis (zero columns: not identifiable, not in the base set; tests/regressor). Noise-free, the
 // springs' parameters come back to 1e-8 relative by OLS and WLS, and by the consistent estimate
-// (K, KL, F >= 0 there) to 1e-4; with 1 % torque noise and quantised positions WLS finds them
-// within 4 reported standard deviations and 5 %.
+// (K, KL, F >= 0 there) to 5e-3; with 1 % torque noise and quantised positions WLS finds them
+// within 4 reported standard deviations (and F_hydro, %sigma below 2, within 2 %).
 TEST(Identify, RecoversTheSpringParameters) {
   const Model m = load_model(source_path("tests/data/lifting_fourbar_springs.yaml"));
   const BaseParameterSet base = symbolic_base_parameters(m, GravityCase::File);
@@ -127,7 +128,9 @@ TEST(Identify, RecoversTheSpringParameters) {
     EXPECT_EQ(index_of(r.parameters, "K_axial"), r.parameters.size());
     EXPECT_EQ(index_of(r.parameters, "K_balancer"), r.parameters.size());
     EXPECT_EQ(index_of(r.parameters, "KL_axial"), r.parameters.size());
-    const double tol = method == EstimationMethod::Consistent ? 1e-4 : 1e-8;
+    // consistent: the SDP's accuracy on the compressed problem and the weak pull towards the file's
+    // values (regularization) of what the torques see only regrouped (K_balancer with MX3, MY3)
+    const double tol = method == EstimationMethod::Consistent ? 5e-3 : 1e-8;
     for (const auto& [name, value] : springs) {
       const int c = index_of(r.parameters, name);
       ASSERT_LT(c, r.parameters.size()) << name << " is no identified parameter";
@@ -151,7 +154,9 @@ TEST(Identify, RecoversTheSpringParameters) {
     std::printf("[   info   ] wls, 1 %% noise: %s = %.6g (true %.6g, error %.2f %%, %%sigma %.2f)\n", name.c_str(),
                 r.theta[c], value, 100 * std::abs(r.theta[c] / value - 1), r.std_rel[c]);
     EXPECT_LT(std::abs(r.theta[c] - value), 4 * sd + 1e-6 * value) << name;
-    EXPECT_LT(std::abs(r.theta[c] / value - 1), 0.05) << name;
+    // a well-identified one (F_hydro: %sigma below 2) also within 2 %; KL_balancer's column is small
+    // beside the load's weight on this short rocker (%sigma about 30)
+    if (r.std_rel[c] < 2) EXPECT_LT(std::abs(r.theta[c] / value - 1), 0.02) << name;
   }
 }
 
