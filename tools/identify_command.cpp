@@ -113,6 +113,11 @@ int run_identify(const IdentifyArgs& a) {
         st.push_back({{"name", fmt::format("{}{}", kinds[k], b.frame)}, {"value", b.standard[static_cast<size_t>(k)]}});
     for (size_t d = 0; d < r.rotor_inertias.size(); ++d)
       st.push_back({{"name", fmt::format("IA{}", model.drives[d].coord + 1)}, {"value", r.rotor_inertias[d]}});
+    {
+      const std::vector<std::string> names = standard_parameters(model).names;  // springs last
+      for (size_t k = 0; k < r.springs.size(); ++k)
+        st.push_back({{"name", names[names.size() - r.springs.size() + k]}, {"value", r.springs[k]}});
+    }
     j["standard"] = st;
     j["cost_increase"] = r.cost_increase;
   }

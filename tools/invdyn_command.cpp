@@ -19,7 +19,8 @@ CLI::App* add_invdyn_command(CLI::App& app, InvdynArgs& args) {
                                   args);
   add_state_options(c, args.state, args.method, "(default 0)");
   c->add_flag("--terms", args.terms,
-              "also the mass matrix M, Coriolis/centrifugal c and gravity g (tau = M qdd + c + g)");
+              "also the mass matrix M, Coriolis/centrifugal c and gravity g (tau = M qdd + c + g; g includes the "
+              "springs, also shown apart)");
   return c;
 }
 
@@ -42,6 +43,8 @@ int run_invdyn(const InvdynArgs& a) {
       j["M"] = matrix_json(t->M);
       j["c"] = std::vector<double>(t->c.data(), t->c.data() + t->c.size());
       j["g"] = std::vector<double>(t->g.data(), t->g.data() + t->g.size());
+      if (!model.springs.empty())  // their part of g
+        j["springs"] = std::vector<double>(t->springs.data(), t->springs.data() + t->springs.size());
     }
     j["warnings"] = warnings;
     std::cout << j.dump(2) << "\n";
@@ -49,13 +52,18 @@ int run_invdyn(const InvdynArgs& a) {
     std::cout << fmt::format(
         "{}: closed-chain inverse dynamics by {} (generalized forces of the active coordinates)\n\n", model.name,
         method_name(method));
-    std::cout << fmt::format("  {:<8} {:>16} {:>16} {:>16} {:>18} {:<4}{}\n", "coord", "q", "qd", "qdd", "tau", "unit",
-                             t ? fmt::format(" {:>18} {:>18}", "c", "g") : "");
+    const bool springs = t && !model.springs.empty();
+    if (springs) std::cout << "  g: gravity and springs (the position-dependent forces); springs: their part of g\n\n";
+    std::cout << fmt::format("  {:<8} {:>16} {:>16} {:>16} {:>18} {:<4}{}{}\n", "coord", "q", "qd", "qdd", "tau",
+                             "unit", t ? fmt::format(" {:>18} {:>18}", "c", "g") : "",
+                             springs ? fmt::format(" {:>18}", "springs") : "");
     const double st = scale_of(tau), sc = t ? scale_of(t->c) : 0, sg = t ? scale_of(t->g) : 0;
     for (int i = 0; i < model.n_active; ++i)
-      std::cout << fmt::format("  {:<8} {:>16} {:>16} {:>16} {:>18} {:<4}{}\n", model.coord_name[i], fmt_num(in.q1[i]),
-                               fmt_num(in.qd1[i]), fmt_num(in.qdd1[i]), fmt_num(tau[i], st), unit_of(model, i),
-                               t ? fmt::format(" {:>18} {:>18}", fmt_num(t->c[i], sc), fmt_num(t->g[i], sg)) : "");
+      std::cout << fmt::format("  {:<8} {:>16} {:>16} {:>16} {:>18} {:<4}{}{}\n", model.coord_name[i],
+                               fmt_num(in.q1[i]), fmt_num(in.qd1[i]), fmt_num(in.qdd1[i]), fmt_num(tau[i], st),
+                               unit_of(model, i),
+                               t ? fmt::format(" {:>18} {:>18}", fmt_num(t->c[i], sc), fmt_num(t->g[i], sg)) : "",
+                               springs ? fmt::format(" {:>18}", fmt_num(t->springs[i], sg)) : "");
     if (t) {
       std::cout << "\n  M (mass matrix of the closed chain):\n";
       for (Eigen::Index i = 0; i < t->M.rows(); ++i) {

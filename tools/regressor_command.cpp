@@ -42,10 +42,14 @@ int run_regressor(const RegressorArgs& a) {
     return 0;
   }
   std::cout << fmt::format(
-      "{}: regressor tau1 = Y X by {}: {} x {} ({} standard parameters of {} bodies{}; columns that "
+      "{}: regressor tau1 = Y X by {}: {} x {} ({} standard parameters of {} bodies{}{}; columns that "
       "are zero here are omitted)\n\n",
       model.name, method_name(method), Y.rows(), Y.cols(), 10 * model.bodies.size(), model.bodies.size(),
-      model.drives.empty() ? "" : fmt::format(", {} drive parameters", 3 * model.drives.size()));
+      model.drives.empty() ? "" : fmt::format(", {} drive parameters", 3 * model.drives.size()),
+      model.springs.empty()
+          ? ""
+          : fmt::format(", {} spring parameters", Y.cols() - 10 * static_cast<Eigen::Index>(model.bodies.size()) -
+                                                      3 * static_cast<Eigen::Index>(model.drives.size())));
   std::string head = fmt::format("  {:<6} {:>14}", "param", "value");
   for (int i = 0; i < model.n_active; ++i) head += fmt::format(" {:>14}", "Y:" + model.coord_name[i]);
   std::cout << head << "\n";

@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "loopdyn/model/spring_law.hpp"
+
 namespace loopdyn::cli {
 
 namespace {
@@ -167,6 +169,26 @@ std::string check_text(const Model& m, const ExplicitOptions& eo) {
                        m.coord_name[d.coord], num(d.gear_ratio), num(d.rotor_inertia),
                        num(d.gear_ratio * d.gear_ratio * d.rotor_inertia), num(d.viscous), num(d.coulomb));
   }
+  if (!m.springs.empty()) {
+    o += fmt::format("\nsprings: {}\n", m.springs.size());
+    for (const Spring& sp : m.springs) {
+      auto end = [&](const SpringEnd& e) {
+        return fmt::format("frame {} [{}, {}, {}]", e.frame, num(e.point.x), num(e.point.y), num(e.point.z));
+      };
+      o += fmt::format("  {:<12} from {} to {}, length {} m at the reference\n", sp.name, end(sp.from), end(sp.to),
+                       num(sp.length_ref));
+      if (sp.law == Spring::Law::Linear)
+        o += fmt::format("               linear: stiffness {} N/m, free length {} m (force {} N at the reference, "
+                         "pulling when positive)\n",
+                         num(sp.stiffness), num(sp.free_length), num(sp.stiffness * (sp.length_ref - sp.free_length)));
+      else
+        o +=
+            fmt::format("               gas: {} N at {} m, area {} m^2, volume {} m^3, exponent {} (pushes {} N at the "
+                        "reference)\n",
+                        num(sp.force), num(sp.reference_length), num(sp.area), num(sp.volume), num(sp.exponent),
+                        num(sp.force * gas_force_shape(sp, sp.length_ref)));
+    }
+  }
   std::string q1, q2;
   for (int i = 0; i < m.n(); ++i)
     (i < m.n_active ? q1 : q2) += (((i < m.n_active ? q1 : q2).empty()) ? "" : ", ") + m.coord_name[i];
@@ -254,6 +276,28 @@ nlohmann::json check_json(const Model& m, const ExplicitOptions& eo) {
                       {"viscous", d.viscous},
                       {"coulomb", d.coulomb}});
   j["drives"] = drives;
+  if (!m.springs.empty()) {
+    json springs = json::array();
+    for (const Spring& sp : m.springs) {
+      json sj = {{"name", sp.name},
+                 {"law", sp.law == Spring::Law::Linear ? "linear" : "gas"},
+                 {"from", {{"frame", sp.from.frame}, {"point", {sp.from.point.x, sp.from.point.y, sp.from.point.z}}}},
+                 {"to", {{"frame", sp.to.frame}, {"point", {sp.to.point.x, sp.to.point.y, sp.to.point.z}}}},
+                 {"length_at_reference", sp.length_ref}};
+      if (sp.law == Spring::Law::Linear) {
+        sj["stiffness"] = sp.stiffness;
+        sj["free_length"] = sp.free_length;
+      } else {
+        sj["force"] = sp.force;
+        sj["reference_length"] = sp.reference_length;
+        sj["area"] = sp.area;
+        sj["volume"] = sp.volume;
+        sj["exponent"] = sp.exponent;
+      }
+      springs.push_back(sj);
+    }
+    j["springs"] = springs;
+  }
   json act = json::array(), pas = json::array();
   for (int i = 0; i < m.n(); ++i) (i < m.n_active ? act : pas).push_back(m.coord_name[i]);
   j["active"] = act;

@@ -547,6 +547,40 @@ TEST(CliCompare, TableAndBadInput) {
   EXPECT_EQ(slurp(dir / "index.html"), "<p>mine</p>\n");
 }
 
+// Springs: `check` lists them with their length at the reference; `invdyn --terms` shows their
+// part of g (g = gravity of the robot without springs + springs, checked against the file without
+// its spring, robots/kr700pa.yaml); code generation refuses them (exit 2) instead of dropping them.
+TEST(Cli, Springs) {
+  const CliRun c = run("check robots/kr700pa_balanced.yaml");
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_TRUE(contains(c.out, "springs: 1")) << c.out;
+  EXPECT_TRUE(contains(c.out, "balancer     from frame 1 [-0.5, 0.35, -0.75] to frame 2 [0, -0.2, -0.35], length "))
+      << c.out;
+  const nlohmann::json cj = nlohmann::json::parse(run("check robots/kr700pa_balanced.yaml --json").out);
+  ASSERT_EQ(cj["springs"].size(), 1u);
+  EXPECT_EQ(cj["springs"][0]["law"], "gas");
+  EXPECT_GT(cj["springs"][0]["length_at_reference"].get<double>(), 1.2);
+  const std::string state = " --q 0.3,1.0,1.3,0.5 --terms --json";
+  const CliRun with = run("invdyn robots/kr700pa_balanced.yaml" + state),
+               without = run("invdyn robots/kr700pa.yaml" + state);
+  ASSERT_EQ(with.code, 0) << with.err;
+  const nlohmann::json a = nlohmann::json::parse(with.out), b = nlohmann::json::parse(without.out);
+  EXPECT_FALSE(b.contains("springs"));
+  for (size_t i = 0; i < 4; ++i) {
+    const double g = a["g"][i], g0 = b["g"][i], sp = a["springs"][i];
+    EXPECT_NEAR(g, g0 + sp, 1e-9 * (1 + std::abs(g0)));
+    EXPECT_NEAR(a["tau"][i].get<double>(), b["tau"][i].get<double>() + sp, 1e-9 * (1 + std::abs(g0)));
+    EXPECT_EQ(sp == 0, i != 1) << "only axis 2 carries the spring";
+  }
+  EXPECT_LT(a["springs"][1].get<double>(), 0);  // it holds the arm up: less torque for axis 2
+  const CliRun text = run("invdyn robots/kr700pa_balanced.yaml --q 0.3,1.0,1.3,0.5 --terms");
+  EXPECT_TRUE(contains(text.out, "g: gravity and springs")) << text.out;
+  const CliRun cg = run("codegen robots/kr700pa_balanced.yaml --lang c --out " + (temp_dir() / "springs_gen").string());
+  EXPECT_EQ(cg.code, 2);
+  EXPECT_TRUE(contains(cg.err, "error: code generation does not handle springs yet")) << cg.err;
+  EXPECT_FALSE(fs::exists(temp_dir() / "springs_gen" / "kr700pa_balanced_feedforward.c"));
+}
+
 }  // namespace
 
 // The commissioning loop on the command line: excite -> simulate -> identify --validate --out, the
