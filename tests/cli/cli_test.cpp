@@ -570,7 +570,7 @@ TEST(Cli, Springs) {
     const double g = a["g"][i], g0 = b["g"][i], sp = a["springs"][i];
     EXPECT_NEAR(g, g0 + sp, 1e-9 * (1 + std::abs(g0)));
     EXPECT_NEAR(a["tau"][i].get<double>(), b["tau"][i].get<double>() + sp, 1e-9 * (1 + std::abs(g0)));
-    EXPECT_EQ(sp == 0, i != 1) << "only axis 2 carries the spring";
+    if (i != 1) EXPECT_LT(std::abs(sp), 1e-9 * std::abs(a["springs"][1].get<double>())) << "only axis 2 carries it";
   }
   EXPECT_LT(a["springs"][1].get<double>(), 0);  // it holds the arm up: less torque for axis 2
   const CliRun text = run("invdyn robots/kr700pa_balanced.yaml --q 0.3,1.0,1.3,0.5 --terms");

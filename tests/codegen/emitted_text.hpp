@@ -169,13 +169,15 @@ inline int line_at(const std::string& text, size_t pos) {
 // ---------------------------------------------------------------------------------------------
 // Per-robot tests
 
-/// Tests over the robot files that have an explicit form (generate_code refuses the others).
+/// Tests over the robot files that have an explicit form and no springs (generate_code refuses the
+/// others).
 class EmittedText : public RobotFileTest {
  protected:
   void SetUp() override {
     RobotFileTest::SetUp();
     if (HasFatalFailure() || IsSkipped()) return;
     if (!model_.has_explicit) GTEST_SKIP() << "no explicit form: generate_code refuses it";
+    if (!model_.springs.empty()) GTEST_SKIP() << "springs: generate_code refuses them (springs_refusal_test.cpp)";
   }
 
   /// Emits every program of the robot in LREAL / double with `emit`, reads it with `read` (no

@@ -27,6 +27,7 @@ class Codegen : public RobotFileTest {
     RobotFileTest::SetUp();
     if (HasFatalFailure() || IsSkipped()) return;
     if (!model_.has_explicit) GTEST_SKIP() << "no explicit form (see NoExplicitFormIsAnInputError)";
+    if (!model_.springs.empty()) GTEST_SKIP() << "springs: generate_code refuses them (springs_refusal_test.cpp)";
     base_ = symbolic_base_parameters(model_, GravityCase::File);
   }
 

@@ -68,6 +68,8 @@ const std::map<std::string, Expected>& expectations() {
       {"fourbar_rotating_base", {2, 3, {{LoopClass::FourBar, GrashofClass::Grashof, true, K::CircleCircle}}}},
       // Table 3.2: 4 active, 6 passive, two parallelograms (sides 1.3/0.8 and 1.3/0.5)
       {"kr700pa", {4, 6, {para, para}}},
+      // the same with a gas spring on axis 2 (the spring changes no kinematics)
+      {"kr700pa_balanced", {4, 6, {para, para}}},
       // same table with the printed 4-digit angles: the side lengths are still equal
       {"kr700pa_table", {4, 6, {para, para}}},
       // MPL800 type: 4 active, 9 passive, 3 parallelograms
