@@ -20,10 +20,11 @@ loopdyn_test(kinematics_test
   kinematics/explicit_constraints_test.cpp
   kinematics/solve_point_test.cpp
   kinematics/robots_crosscheck_test.cpp)
-loopdyn_test(build_test build/load_model_test.cpp build/build_model_test.cpp)
-loopdyn_test(dynamics_test dynamics/rnea_test.cpp dynamics/closed_chain_test.cpp)
+loopdyn_test(build_test build/load_model_test.cpp build/build_model_test.cpp build/springs_test.cpp)
+loopdyn_test(dynamics_test dynamics/rnea_test.cpp dynamics/closed_chain_test.cpp dynamics/springs_test.cpp)
 loopdyn_test(regressor_test regressor/base_parameters_test.cpp regressor/parallelogram_stack_test.cpp)
-loopdyn_test(codegen_test codegen/expr_test.cpp codegen/generate_test.cpp codegen/payload_test.cpp)
+loopdyn_test(codegen_test codegen/expr_test.cpp codegen/generate_test.cpp codegen/payload_test.cpp
+             codegen/springs_codegen_test.cpp)
 # The readers of the emitted Structured Text and Octave text (tests/support/*_reader.*), compiled
 # once for the text tests of both languages.
 add_library(loopdyn_test_readers STATIC support/code_reader.cpp support/st_reader.cpp support/octave_reader.cpp)
@@ -42,7 +43,7 @@ target_link_libraries(plcopen_test PRIVATE loopdyn_test_readers)
 set(generated_sources)
 set(generated_dirs)
 set(generated_list "")
-foreach(robot fourbar fourbar_rotating_base kr700pa kr700pa_table lifting_fourbar mpl800 parallelogram)
+foreach(robot fourbar fourbar_rotating_base kr700pa kr700pa_balanced kr700pa_table lifting_fourbar mpl800 parallelogram)
   loopdyn_generate_c(gen ROBOT robots/${robot}.yaml ID ${robot})
   list(APPEND generated_sources ${gen})
   list(APPEND generated_dirs ${gen_DIR})

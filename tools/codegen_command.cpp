@@ -58,8 +58,8 @@ CLI::Validator formulation_list() {
 }
 
 json ops_json(const OpCount& c) {
-  return {{"add", c.add}, {"mul", c.mul},   {"div", c.div},     {"fcn", c.fcn},  {"sin", c.sin},
-          {"cos", c.cos}, {"sqrt", c.sqrt}, {"atan2", c.atan2}, {"sign", c.sign}};
+  return {{"add", c.add}, {"mul", c.mul},   {"div", c.div},     {"fcn", c.fcn},   {"sin", c.sin},
+          {"cos", c.cos}, {"sqrt", c.sqrt}, {"atan2", c.atan2}, {"sign", c.sign}, {"pow", c.pow}};
 }
 
 std::string methods_text(const std::vector<LoopMethod>& m) {

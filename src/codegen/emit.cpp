@@ -100,6 +100,8 @@ Status guard_status(const Guard& g, double x, bool real32) {
   if (g.kind == Guard::Discriminant) {
     if (!(x >= 0)) return Status::NoClosure;
     if (!(x >= t)) return Status::Singular;
+  } else if (g.kind == Guard::GasVolume) {
+    if (!(x > t)) return Status::SpringStroke;
   } else if (!(std::abs(x) >= t)) {
     return Status::Singular;
   }
@@ -174,6 +176,7 @@ struct Printer {
     };
     if (g.kind == Guard::Discriminant)
       return check(name + " >= " + zero, Status::NoClosure) + check(name + " >= " + thr, Status::Singular);
+    if (g.kind == Guard::GasVolume) return check(name + " > " + thr, Status::SpringStroke);
     return check(fmt::format("{}({}) >= {}", t == Target::C ? (real32 ? "fabsf" : "fabs") : "ABS", name, thr),
                  Status::Singular);
   }
@@ -232,6 +235,10 @@ struct Printer {
       case Op::Sin: return fn("sin") + "(" + ref(n.a, true) + ")";
       case Op::Cos: return fn("cos") + "(" + ref(n.a, true) + ")";
       case Op::Sqrt: return fn("sqrt") + "(" + ref(n.a, true) + ")";
+      case Op::Pow:
+        if (t == Target::ST) return "EXPT(" + ref(n.a, true) + ", " + ref(n.b, true) + ")";
+        if (t == Target::Octave) return "power(" + ref(n.a, true) + ", " + ref(n.b, true) + ")";
+        return fn("pow") + "(" + ref(n.a, true) + ", " + ref(n.b, true) + ")";
       case Op::Atan2:
         LOOPDYN_ASSERT(t != Target::ST, "atan2 is a statement in ST, not an expression");
         return fn("atan2") + "(" + ref(n.a, true) + ", " + ref(n.b, true) + ")";
@@ -372,6 +379,7 @@ std::string status_text(Status st, bool real32) {
       return fmt::format("q is at or within {:g} (relative) of a singular pose of a loop (dead point)",
                          singular_bound(Guard::Determinant, real32));
     case Status::NonFiniteResult: return "a result is not finite (overflow)";
+    case Status::SpringStroke: return "a gas spring has no gas volume left at q (beyond its stroke)";
     default: return "valid";
   }
 }
@@ -391,7 +399,8 @@ std::string interface_doc(const Program& p, bool real32, Target t) {
   if (t == Target::Octave) return d;
   d += t == Target::C ? "Returns 0 when the outputs are valid, else a status (outputs all 0):\n"
                       : "VALID is TRUE when the outputs are valid; else they are all 0, ENO is FALSE and STATUS is:\n";
-  for (Status st : {Status::NonFiniteInput, Status::NoClosure, Status::Singular, Status::NonFiniteResult})
+  for (Status st :
+       {Status::NonFiniteInput, Status::NoClosure, Status::Singular, Status::NonFiniteResult, Status::SpringStroke})
     d += fmt::format("  {}: {}\n", static_cast<int>(st), status_text(st, real32));
   return d;
 }
@@ -449,6 +458,10 @@ OpCount count_ops(const Program& p) {
         ++c.fcn;
         ++c.sign;
         break;
+      case Op::Pow:
+        ++c.fcn;
+        ++c.pow;
+        break;
       default: break;
     }
   }
@@ -494,6 +507,7 @@ std::vector<T> node_values(const Program& p, const std::vector<std::vector<doubl
       case Op::Sin: v[i] = std::sin(a); break;
       case Op::Cos: v[i] = std::cos(a); break;
       case Op::Sqrt: v[i] = std::sqrt(a); break;
+      case Op::Pow: v[i] = std::pow(a, b); break;
       case Op::Atan2: v[i] = std::atan2(a, b); break;
       case Op::Sign: v[i] = a > 0 ? T(1) : (a < 0 ? T(-1) : T(0)); break;
     }
@@ -533,12 +547,14 @@ const char* status_name(Status s) {
     case Status::NoClosure: return "loop cannot close";
     case Status::Singular: return "singular pose";
     case Status::NonFiniteResult: return "non-finite result";
+    case Status::SpringStroke: return "gas spring beyond its stroke";
   }
   return "unknown status";
 }
 
 double singular_bound(Guard::Kind kind, bool real32) {
   if (kind == Guard::Discriminant) return real32 ? 1e-6 : 1e-12;
+  if (kind == Guard::GasVolume) return 1e-9;  // of the spring's volume: no gas left
   return real32 ? 1e-3 : 1e-6;
 }
 
@@ -624,8 +640,8 @@ std::string emit_c_header(const Program& p, const EmitOptions& o) {
   h += commented(interface_doc(p, o.real32, Target::C), "/* ", " */");
   const std::string ID = upper(o.id);
   h += fmt::format("#define {}_VALID 0\n#define {}_NONFINITE_INPUT 1\n#define {}_NO_CLOSURE 2\n#define {}_SINGULAR 3\n"
-                   "#define {}_NONFINITE_RESULT 4\n\n",
-                   ID, ID, ID, ID, ID);
+                   "#define {}_NONFINITE_RESULT 4\n#define {}_SPRING_STROKE 5\n\n",
+                   ID, ID, ID, ID, ID, ID);
   h += c_signature(p, o) + ";\n\n#ifdef __cplusplus\n}\n#endif\n\n#endif\n";
   return h;
 }
@@ -671,7 +687,7 @@ std::string emit_st(const Program& p, const EmitOptions& o) {
   for (const ArraySpec& a : p.outputs) st += decl(a);
   st += "  VALID : BOOL; (* TRUE: the outputs are valid; FALSE: they are 0, see STATUS *)\n";
   st +=
-      "  STATUS : INT; (* 0 valid, 1 non-finite input, 2 a loop cannot close, 3 singular pose, 4 non-finite result *)\n";
+      "  STATUS : INT; (* 0 valid, 1 non-finite input, 2 a loop cannot close, 3 singular pose, 4 non-finite result, 5 gas spring beyond its stroke *)\n";
   st += "END_VAR\n";
   if (!s.order.empty()) {
     st += "VAR_TEMP\n";
@@ -786,7 +802,8 @@ std::string emit_plcopen(const std::vector<Program>& programs, const std::vector
     x += xml_variable("VALID", "                <BOOL/>\n",
                       "TRUE: the outputs are valid; FALSE: they are 0, see STATUS", "            ");
     x += xml_variable("STATUS", "                <INT/>\n",
-                      "0 valid, 1 non-finite input, 2 a loop cannot close, 3 singular pose, 4 non-finite result",
+                      "0 valid, 1 non-finite input, 2 a loop cannot close, 3 singular pose, 4 non-finite result, 5 gas "
+                      "spring beyond its stroke",
                       "            ");
     x += "          </outputVars>\n";
     if (!s.order.empty()) {

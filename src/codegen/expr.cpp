@@ -18,6 +18,7 @@ const char* op_name(Op op) {
     case Op::Sin: return "sin";
     case Op::Cos: return "cos";
     case Op::Sqrt: return "sqrt";
+    case Op::Pow: return "pow";
     case Op::Atan2: return "atan2";
     case Op::Sign: return "sign";
   }
@@ -170,6 +171,12 @@ int Graph::cos(int a) {
 int Graph::sqrt(int a) {
   if (is_const(a)) return constant(std::sqrt(cval(a)));
   return intern(Op::Sqrt, a, -1, 0, std::sqrt(val(a)));
+}
+
+int Graph::pow(int a, double e) {
+  if (e == 1) return a;
+  if (is_const(a)) return constant(std::pow(cval(a), e));
+  return intern(Op::Pow, a, constant(e), 0, std::pow(val(a), e));
 }
 
 int Graph::atan2(int y, int x) {

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "loopdyn/dynamics/rnea.hpp"
+#include "loopdyn/kinematics/spring_geometry.hpp"
 #include "loopdyn/regressor/symbolic_base.hpp"
 
 namespace loopdyn::codegen::detail {
@@ -39,10 +40,16 @@ SplitX split_x(const Context& cx, const Vec& xb) {
   s.ia.assign(static_cast<size_t>(m.n_active), Sym(0));
   s.fv = s.ia;
   s.fc = s.ia;
+  const size_t ns = nb + 3 * m.drives.size();  // the first spring parameter
+  s.springs.assign(static_cast<size_t>(standard_parameter_count(m)) - ns, Sym(0));
   for (size_t j = 0; j < cx.base.parameters.size(); ++j) {
     const auto pos = static_cast<size_t>(cx.base.parameters[j].position);
     if (pos < nb) {
       s.bodies[pos] = xb[j];
+      continue;
+    }
+    if (pos >= ns) {
+      s.springs[pos - ns] = xb[j];
       continue;
     }
     const size_t d = (pos - nb) / 3, kind = (pos - nb) % 3;
@@ -66,6 +73,7 @@ SplitX split_standard(const Model& m, const Vec& x) {
     s.fv[c] = x[nb + 3 * d + 1];
     s.fc[c] = x[nb + 3 * d + 2];
   }
+  s.springs.assign(x.begin() + static_cast<long>(nb + 3 * m.drives.size()), x.end());
   return s;
 }
 
@@ -114,6 +122,61 @@ ProgramBuilder::Trajectory ProgramBuilder::trajectory_inputs(Graph& g, Program& 
   p.inputs.push_back(arr("qd", n1, 1, "active velocities (rad/s or m/s)"));
   p.inputs.push_back(arr("qdd", n1, 1, "active accelerations (rad/s^2 or m/s^2)"));
   return t;
+}
+
+std::vector<Vec> ProgramBuilder::spring_columns(const Kinematics& k, size_t w_first) const {
+  const Model& m = cx.m;
+  const auto n1 = static_cast<size_t>(m.n_active);
+  std::vector<Vec> cols;
+  if (m.springs.empty() || n1 == 0) return cols;
+  // l along each column of W: forward kinematics on jets (d1 = that column)
+  std::vector<std::vector<J>> len(m.springs.size());
+  for (size_t a = 0; a < n1; ++a) {
+    const std::vector<Pose<J>> T0 = forward_kinematics(m, tr.jet_state(k.st, k.channels[w_first + a]));
+    for (size_t s = 0; s < m.springs.size(); ++s) {
+      const Vec3<J> d = spring_point(m.springs[s].to, T0) - spring_point(m.springs[s].from, T0);
+      len[s].push_back(sqrt(dot(d, d)));
+    }
+  }
+  for (size_t s = 0; s < m.springs.size(); ++s) {
+    const Spring& sp = m.springs[s];
+    const Sym l = len[s][0].v;
+    // dV/dl per unit parameter (model/spring_law.hpp): linear {l, -1}, gas {-f(l)}
+    std::vector<Sym> coef;
+    if (sp.law == Spring::Law::Linear) {
+      coef = {l, Sym(-1)};
+    } else {
+      const Sym u = Sym(sp.volume) - Sym(sp.area) * (Sym(sp.reference_length) - l);  // the gas volume
+      current_graph().add_guard(Guard::GasVolume, u.id, sp.volume);
+      const Sym ratio = Sym(sp.volume) / u;
+      Sym f = ratio;  // (volume / u)^n: integer exponents by multiplication
+      const double n = sp.exponent;
+      if (n == std::round(n) && n >= 0 && n <= 4) {
+        f = Sym(1);
+        for (int i = 0; i < static_cast<int>(n); ++i) f = f * ratio;
+      } else {
+        f = pow(ratio, n);
+      }
+      coef = {-f};
+    }
+    for (const Sym& c : coef) {
+      Vec col(n1, Sym(0));
+      for (size_t a = 0; a < n1; ++a) col[a] = c * len[s][a].d1;
+      cols.push_back(col);
+    }
+  }
+  return cols;
+}
+
+Vec ProgramBuilder::spring_forces(const Kinematics& k, size_t w_first, const SplitX& X) const {
+  Vec f(static_cast<size_t>(cx.m.n_active), Sym(0));
+  bool any = false;
+  for (const Sym& x : X.springs) any = any || !x.is_zero();
+  if (!any) return f;
+  const std::vector<Vec> cols = spring_columns(k, w_first);
+  for (size_t j = 0; j < cols.size() && j < X.springs.size(); ++j)
+    for (size_t a = 0; a < f.size(); ++a) f[a] = f[a] + X.springs[j] * cols[j][a];
+  return f;
 }
 
 void ProgramBuilder::add_payload(Graph& g, Program& p, SplitX& X) const {
@@ -172,6 +235,8 @@ Program ProgramBuilder::finish_feedforward(Program p, const std::shared_ptr<Grap
   const Vec tau_o = tree_rnea(m, X.bodies, k.st, k.channels[0].d1, k.channels[0].d2, m.gravity);
   Vec tau = project(k, tau_o, n1, 1);
   for (int a = 0; a < n1; ++a) tau[a] = tau[a] + X.ia[a] * t.qdd[a] + X.fv[a] * t.qd[a] + X.fc[a] * sign(t.qd[a]);
+  const Vec fs = spring_forces(k, 1, X);
+  for (int a = 0; a < n1; ++a) tau[a] = tau[a] + fs[static_cast<size_t>(a)];
   p.outputs = {arr("tau", n1, 1, "joint forces of the active joints (N m or N)")};
   p.output_nodes = {ids(tau)};
   p.graph = g;
@@ -228,11 +293,14 @@ Program ProgramBuilder::regressor() const {
   const Vec &q = t.q, &qd = t.qd, &qdd = t.qdd;
   const Kinematics k = tr.kinematics(q, channels(m, {Channel{qd, qdd}}));
   const auto Yo = tree_regressor(m, k.st, k.channels[0].d1, k.channels[0].d2, m.gravity);
-  const size_t nbody = 10 * m.bodies.size();
+  const size_t nbody = 10 * m.bodies.size(), nspring = nbody + 3 * m.drives.size();
+  const std::vector<Vec> springs = spring_columns(k, 1);
   Vec Y(static_cast<size_t>(n1 * nb), Sym(0));
   for (int j = 0; j < nb; ++j) {
     const auto pos = static_cast<size_t>(cx.base.parameters[static_cast<size_t>(j)].position);
-    if (pos < nbody) {
+    if (pos >= nspring) {
+      for (int a = 0; a < n1; ++a) Y[static_cast<size_t>(a * nb + j)] = springs[pos - nspring][static_cast<size_t>(a)];
+    } else if (pos < nbody) {
       Vec col(Yo.size());
       for (size_t i = 0; i < Yo.size(); ++i) col[i] = Yo[i][pos];
       const Vec pr = project(k, col, n1, 1);
@@ -292,8 +360,11 @@ Program ProgramBuilder::term(Term t) const {
     p.output_nodes = {ids(c)};
   } else {
     const Vec tau_o = tree_rnea(m, X.bodies, k.st, nz, nz, m.gravity);
-    p.outputs = {arr("g", n1, 1, "gravity forces")};
-    p.output_nodes = {ids(project(k, tau_o, n1, 1))};
+    Vec g = project(k, tau_o, n1, 1);
+    const Vec fs = spring_forces(k, 1, X);
+    for (int a = 0; a < n1; ++a) g[static_cast<size_t>(a)] = g[static_cast<size_t>(a)] + fs[static_cast<size_t>(a)];
+    p.outputs = {arr("g", n1, 1, m.springs.empty() ? "gravity forces" : "gravity and spring forces")};
+    p.output_nodes = {ids(g)};
   }
   p.graph = g;
   return p;

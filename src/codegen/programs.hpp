@@ -33,6 +33,7 @@ struct Context {
 struct SplitX {
   Vec bodies;                   ///< 10 per body
   std::vector<Sym> ia, fv, fc;  ///< per active coordinate (0 without a drive or when regrouped)
+  Vec springs;                  ///< the springs' parameters (K, KL per linear spring, F0 per gas spring)
 };
 
 class ProgramBuilder {
@@ -71,6 +72,11 @@ class ProgramBuilder {
   std::string q_doc() const { return "active coordinates " + cx.coord_list + " (rad or m)"; }
   std::string xb_doc() const { return "base parameters (order of loopdyn base-params): " + cx.base_list; }
   Trajectory trajectory_inputs(Graph& g, Program& p) const;
+  /// The springs' columns of the regressor on the active coordinates: per spring parameter (X
+  /// order) n1 entries, dV/dl per unit parameter times dl/dq1 (along the W channels from w_first).
+  std::vector<Vec> spring_columns(const Kinematics& k, size_t w_first) const;
+  /// The springs' generalized forces W^T dV/dq with the parameters of X.
+  Vec spring_forces(const Kinematics& k, size_t w_first, const SplitX& X) const;
   /// With a payload input: the input array payload[10], added to its body's entries of X.
   void add_payload(Graph& g, Program& p, SplitX& X) const;
   /// tau = W^T RNEA(X) + drive terms along the trajectory inputs: the feedforward's body.

@@ -36,15 +36,15 @@ class Tracer {
   /// coordinates given; the passive ones are filled in).
   Kinematics kinematics(const Vec& q1, std::vector<Channel> channels) const;
 
+  /// Jets of the coordinates (d1, d2 of the channel), all or those marked in `only`.
+  CoordState<J> jet_state(const CoordState<Sym>& st, const Channel& c, const std::vector<bool>& only = {}) const;
+
  private:
   /// The angle of a passive revolute joint solved by intersection, within pi of its reference
   /// value: q_ref + atan2(sin(q - q_ref), cos(q - q_ref)).
   Sym passive_angle(int coord, const JointValue<Sym>& v) const;
 
   void identity_rates(const ExplicitPlan& P, Channel& c) const;
-
-  /// Jets of the coordinates (d1, d2 of the channel), all or those marked in `only`.
-  CoordState<J> jet_state(const CoordState<Sym>& st, const Channel& c, const std::vector<bool>& only = {}) const;
 
   void circle_rates(const Loop& loop, const ExplicitPlan& plan, const CoordState<Sym>& st, Channel& c) const;
 

@@ -169,7 +169,7 @@ inline int line_at(const std::string& text, size_t pos) {
 // ---------------------------------------------------------------------------------------------
 // Per-robot tests
 
-/// Tests over the robot files that have an explicit form (generate_code refuses the others).
+/// Tests over the robot files that have an explicit form.
 class EmittedText : public RobotFileTest {
  protected:
   void SetUp() override {

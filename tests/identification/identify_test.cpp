@@ -50,9 +50,10 @@ Eigen::VectorXd truth(const IdentifiedParameters& p, const SimulationNoise& n) {
 }
 
 // Noise-free data (exact rates recorded, a cutoff far above the motion's content): the base
-// parameters and the friction come back to 1e-8 relative, by OLS and WLS.
+// parameters and the friction come back to 1e-8 relative, by OLS and WLS (the balanced KR 700 PA:
+// its gas spring's F_balancer among them).
 TEST(Identify, NoiseFreeRecoveryOfTheBaseParameters) {
-  for (const char* file : {"robots/lifting_fourbar.yaml", "robots/kr700pa.yaml"}) {
+  for (const char* file : {"robots/lifting_fourbar.yaml", "robots/kr700pa.yaml", "robots/kr700pa_balanced.yaml"}) {
     const Model m = load_model(source_path(file));
     const BaseParameterSet base = symbolic_base_parameters(m, GravityCase::File);
     SimulationNoise n;
@@ -96,6 +97,67 @@ SimulationNoise realistic_noise(const Model& m, std::uint64_t seed) {
     n.coulomb[static_cast<size_t>(k)] = 60.0 + 20 * k;
   }
   return n;
+}
+
+/// The index of a parameter by name in the identified parameters (size() when absent).
+int index_of(const IdentifiedParameters& p, const std::string& name) {
+  return static_cast<int>(std::find(p.names.begin(), p.names.end(), name) - p.names.begin());
+}
+
+// Springs: the lifting four-bar with a linear spring (KL identifiable, K regrouped into the
+// rocker's first moments), a gas spring (F) and a spring whose line passes through the crank's
+// axis (zero columns: not identifiable, not in the base set; tests/regressor). Noise-free, the
+// springs' parameters come back to 1e-8 relative by OLS and WLS, and by the consistent estimate
+// (K, KL, F >= 0 there) to 5e-3; with 1 % torque noise and quantised positions WLS finds them
+// within 4 reported standard deviations (and F_hydro, %sigma below 2, within 2 %).
+TEST(Identify, RecoversTheSpringParameters) {
+  const Model m = load_model(source_path("tests/data/lifting_fourbar_springs.yaml"));
+  const BaseParameterSet base = symbolic_base_parameters(m, GravityCase::File);
+  const Eigen::VectorXd X = standard_parameters(m).values;
+  const std::vector<std::pair<std::string, double>> springs = {{"KL_balancer", 2000 * 0.3}, {"F_hydro", 100}};
+  SimulationNoise n;
+  n.with_rates = true;
+  n.viscous.assign(1, 12.0);
+  n.coulomb.assign(1, 3.0);
+  const Recording rec = simulate_recording(m, X, excitation(m, 200, 10), n);
+  for (EstimationMethod method : {EstimationMethod::OLS, EstimationMethod::WLS, EstimationMethod::Consistent}) {
+    IdentificationOptions o;
+    o.method = method;
+    o.preprocess.cutoff_hz = 60;
+    const IdentificationResult r = identify(m, base, rec, o);
+    EXPECT_EQ(index_of(r.parameters, "K_axial"), r.parameters.size());
+    EXPECT_EQ(index_of(r.parameters, "K_balancer"), r.parameters.size());
+    EXPECT_EQ(index_of(r.parameters, "KL_axial"), r.parameters.size());
+    // consistent: the SDP's accuracy on the compressed problem and the weak pull towards the file's
+    // values (regularization) of what the torques see only regrouped (K_balancer with MX3, MY3)
+    const double tol = method == EstimationMethod::Consistent ? 5e-3 : 1e-8;
+    for (const auto& [name, value] : springs) {
+      const int c = index_of(r.parameters, name);
+      ASSERT_LT(c, r.parameters.size()) << name << " is no identified parameter";
+      std::printf("[   info   ] %s %s = %.10g (true %.10g, error %.2e)\n", estimation_method_name(method), name.c_str(),
+                  r.theta[c], value, std::abs(r.theta[c] / value - 1));
+      EXPECT_NEAR(r.theta[c], value, tol * value) << estimation_method_name(method) << " " << name;
+    }
+    if (method == EstimationMethod::Consistent) {
+      ASSERT_EQ(r.springs.size(), 5u);  // K, KL of balancer and axial, F of hydro: the standard form
+      for (double v : r.springs) EXPECT_GE(v, -1e-9);
+    }
+  }
+  // measured-like data: quantised positions, 1 % torque noise
+  const SimulationNoise noisy = realistic_noise(m, 11);
+  const Recording train = simulate_recording(m, X, excitation(m, 1000, 20), noisy);
+  const IdentificationResult r = identify(m, base, train, {});
+  for (const auto& [name, value] : springs) {
+    const int c = index_of(r.parameters, name);
+    ASSERT_LT(c, r.parameters.size());
+    const double sd = r.std_rel[c] / 100 * std::abs(r.theta[c]);
+    std::printf("[   info   ] wls, 1 %% noise: %s = %.6g (true %.6g, error %.2f %%, %%sigma %.2f)\n", name.c_str(),
+                r.theta[c], value, 100 * std::abs(r.theta[c] / value - 1), r.std_rel[c]);
+    EXPECT_LT(std::abs(r.theta[c] - value), 4 * sd + 1e-6 * value) << name;
+    // a well-identified one (F_hydro: %sigma below 2) also within 2 %; KL_balancer's column is small
+    // beside the load's weight on this short rocker (%sigma about 30)
+    if (r.std_rel[c] < 2) EXPECT_LT(std::abs(r.theta[c] / value - 1), 0.02) << name;
+  }
 }
 
 // The commissioning check on both palletizer types: identify from a 20 s, 1 kHz Fourier

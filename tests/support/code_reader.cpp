@@ -65,6 +65,7 @@ double eval(const Expr& e, const std::vector<double>& m) {
         case Fn::Abs: return std::fabs(a);
         case Fn::Atan2: return std::atan2(a, eval(*e.args[1], m));
         case Fn::Sign: return a > 0 ? 1.0 : (a < 0 ? -1.0 : 0.0);
+        case Fn::Pow: return std::pow(a, eval(*e.args[1], m));
       }
       break;
     }

@@ -76,7 +76,7 @@ std::string describe(const Token& t);
 // The checked program: variables in a flat memory, expressions and statements (shared by the
 // ST and Octave readers, run by one interpreter)
 
-enum class Fn { Sin, Cos, Sqrt, Atan, Abs, Atan2, Sign };
+enum class Fn { Sin, Cos, Sqrt, Atan, Abs, Atan2, Sign, Pow };
 
 struct Expr {
   enum Kind { Num, Ref, Neg, Add, Sub, Mul, Div, Call, Lt, Gt, Le, Ge, Eq, Ne, And, Or, Not } kind = Num;

@@ -330,11 +330,9 @@ class OctaveReader {
       e->slot = it->second;
       return e;
     }
-    static const std::map<std::string, std::pair<Fn, size_t>> fns = {{"sin", {Fn::Sin, 1}},
-                                                                     {"cos", {Fn::Cos, 1}},
-                                                                     {"sqrt", {Fn::Sqrt, 1}},
-                                                                     {"atan2", {Fn::Atan2, 2}},
-                                                                     {"sign", {Fn::Sign, 1}}};
+    static const std::map<std::string, std::pair<Fn, size_t>> fns = {{"sin", {Fn::Sin, 1}},   {"cos", {Fn::Cos, 1}},
+                                                                     {"sqrt", {Fn::Sqrt, 1}}, {"atan2", {Fn::Atan2, 2}},
+                                                                     {"sign", {Fn::Sign, 1}}, {"power", {Fn::Pow, 2}}};
     const auto f = fns.find(t.text);
     if (f == fns.end() || !sym(tok(), "(")) {
       pr_.add(t.line, fmt::format("'{}' is neither a variable defined before nor a known function", t.text));

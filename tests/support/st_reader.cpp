@@ -819,13 +819,13 @@ class StReader {
 
   ExprP call(const std::vector<char>& defined) {
     const Token t = toks_[pos_++];
-    static const std::map<std::string, Fn> allowed = {
-        {"SIN", Fn::Sin}, {"COS", Fn::Cos}, {"SQRT", Fn::Sqrt}, {"ATAN", Fn::Atan}, {"ABS", Fn::Abs}};
+    static const std::map<std::string, Fn> allowed = {{"SIN", Fn::Sin},   {"COS", Fn::Cos}, {"SQRT", Fn::Sqrt},
+                                                      {"ATAN", Fn::Atan}, {"ABS", Fn::Abs}, {"EXPT", Fn::Pow}};
     const auto it = allowed.find(upper(t.text));
     if (index_.count(lower(t.text))) pr_.add(t.line, fmt::format("'{}' is a variable, not a function", t.text));
     else if (it == allowed.end())
       pr_.add(t.line, fmt::format("'{}' is not a standard function of IEC 61131-3 (allowed here: SIN, COS, SQRT, "
-                                  "ATAN, ABS)",
+                                  "ATAN, ABS, EXPT)",
                                   t.text));
     expect_sym("(");
     auto e = std::make_unique<Expr>();
@@ -843,8 +843,10 @@ class StReader {
       }
     }
     expect_sym(")");
-    if (e->args.size() != 1) {
-      pr_.add(t.line, fmt::format("{} takes one argument, {} given", t.text, e->args.size()));
+    const size_t want = e->fn == Fn::Pow ? 2 : 1;  // EXPT(IN1, IN2) = IN1 ** IN2
+    if (e->args.size() != want) {
+      pr_.add(t.line,
+              fmt::format("{} takes {} argument{}, {} given", t.text, want, want == 1 ? "" : "s", e->args.size()));
       if (e->args.empty()) return num(0);
     }
     return e;

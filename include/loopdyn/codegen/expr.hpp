@@ -36,7 +36,7 @@
 
 namespace loopdyn::codegen {
 
-enum class Op : std::uint8_t { Const, Input, Add, Sub, Mul, Div, Neg, Sin, Cos, Sqrt, Atan2, Sign };
+enum class Op : std::uint8_t { Const, Input, Add, Sub, Mul, Div, Neg, Sin, Cos, Sqrt, Atan2, Sign, Pow };
 
 /// Name of an operation ("add", "sin", ...).
 const char* op_name(Op op);
@@ -54,10 +54,11 @@ struct Node {
 ///     close (Status::NoClosure); below singular_bound * scale: a dead point (Status::Singular).
 ///   Determinant: a divisor that vanishes at singular poses (det J_u of the implicit
 ///     formulation); |value| below singular_bound * scale: Status::Singular.
+///   GasVolume: the gas volume of a gas spring; not above 1e-9 * scale: Status::SpringStroke.
 /// `scale` is |value| (Determinant) or the discriminant's own scale (Discriminant) at the trace
 /// point, the reference configuration, so the bound is relative to the mechanism's size.
 struct Guard {
-  enum Kind : std::uint8_t { Discriminant, Determinant } kind = Discriminant;
+  enum Kind : std::uint8_t { Discriminant, Determinant, GasVolume } kind = Discriminant;
   int node = 0;
   double scale = 1;
 };
@@ -86,6 +87,8 @@ class Graph {
   int sqrt(int a);
   int atan2(int y, int x);
   int sign(int a);
+  /// a^e for a constant exponent e (a > 0 in the generated code: a gas spring's volume ratio).
+  int pow(int a, double e);
   /// Records a run-time check on node `id` (once per node).
   void add_guard(Guard::Kind kind, int id, double scale);
 
@@ -169,6 +172,7 @@ inline Sym cos(const Sym& x) { return Sym::node(current_graph().cos(x.id)); }
 inline Sym sqrt(const Sym& x) { return Sym::node(current_graph().sqrt(x.id)); }
 inline Sym atan2(const Sym& y, const Sym& x) { return Sym::node(current_graph().atan2(y.id, x.id)); }
 inline Sym sign(const Sym& x) { return Sym::node(current_graph().sign(x.id)); }
+inline Sym pow(const Sym& x, double e) { return Sym::node(current_graph().pow(x.id, e)); }
 
 /// Hooks of the templated algorithms: the value at the trace point (their numeric checks,
 /// e.g. that a loop closes there, run while tracing), and, in place of the numeric rounding

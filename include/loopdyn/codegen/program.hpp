@@ -24,7 +24,7 @@ namespace loopdyn::codegen {
 
 struct OpCount {
   int add = 0, mul = 0, div = 0, fcn = 0;
-  int sin = 0, cos = 0, sqrt = 0, atan2 = 0, sign = 0;  ///< the function calls by kind
+  int sin = 0, cos = 0, sqrt = 0, atan2 = 0, sign = 0, pow = 0;  ///< the function calls by kind
   int add_mul() const { return add + mul; }
   int total() const { return add + mul + div + fcn; }
 };
@@ -68,12 +68,21 @@ std::vector<std::vector<double>> evaluate_float(const Program& p, const std::vec
 ///     Both measure how far the pose is from the singularity relative to the mechanism (the
 ///     discriminant grows with the square of that distance, the determinant linearly), so the
 ///     bounds are one bound, 1e-6 (double) or 1e-3 (single precision), on that distance;
-///   NonFiniteResult (4): a result overflowed (e.g. huge velocities).
+///   NonFiniteResult (4): a result overflowed (e.g. huge velocities);
+///   SpringStroke (5): a gas spring has no gas volume left at this pose (beyond its stroke).
 /// Each check of a traced value runs right after the value is computed, before any operation
 /// that depends on it, so the code never takes the root of a negative number or divides by zero.
-enum class Status : int { Valid = 0, NonFiniteInput = 1, NoClosure = 2, Singular = 3, NonFiniteResult = 4 };
+enum class Status : int {
+  Valid = 0,
+  NonFiniteInput = 1,
+  NoClosure = 2,
+  Singular = 3,
+  NonFiniteResult = 4,
+  SpringStroke = 5
+};
 
-/// "valid", "non-finite input", "loop cannot close", "singular pose", "non-finite result".
+/// "valid", "non-finite input", "loop cannot close", "singular pose", "non-finite result",
+/// "gas spring beyond its stroke".
 const char* status_name(Status s);
 
 /// The relative bound of a guard of the given kind (1e-12 / 1e-6 for a discriminant, 1e-6 / 1e-3
