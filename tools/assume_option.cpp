@@ -28,7 +28,10 @@ void add_assume_option(Model& m, const std::string& spec) {
   if (body == m.bodies.end())
     throw InputError(
         fmt::format("error: --assume '{}': no body on frame '{}'; {}", spec, spec.substr(0, colon), usage));
-  const std::string kind = spec.substr(colon + 1);
+  std::string kind = spec.substr(colon + 1);
+  // the variant spelling works too: massless-rods, point-masses, com-on-axis=z
+  const std::string name = kind.substr(0, kind.find('='));
+  if (const auto k = assumption_kind_named(name)) kind = assumption_key(*k) + kind.substr(name.size());
   Assumption a;
   if (kind == "symmetric") {
     a.kind = Kind::Symmetric;
@@ -60,9 +63,8 @@ void check_variants_declared(const Model& m, const std::vector<std::string>& var
       const size_t plus = std::min(spec.find('+', start), spec.size());
       const std::string part = spec.substr(start, plus - start);
       start = plus + 1;
-      const auto& kinds = assumption_kinds();
-      const auto kind = std::find_if(kinds.begin(), kinds.end(), [&](Kind k) { return part == assumption_variant(k); });
-      if (kind == kinds.end()) return;  // not a variant: parse_variant says so
+      const std::optional<Kind> kind = assumption_kind_named(part);
+      if (!kind) return;  // not a variant: parse_variant says so
       {
         const Kind k = *kind;
         const bool declared = std::any_of(m.bodies.begin(), m.bodies.end(), [&](const Body& b) {

@@ -3,10 +3,14 @@
 #include "loopdyn/kinematics/implicit_constraints.hpp"
 
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <limits>
 
 #include <fmt/format.h>
 #include <ginac/ginac.h>
@@ -69,6 +73,7 @@ CLI::Validator number_check(std::function<std::string(double)> problem, const st
         try {
           size_t used = 0;
           const double x = std::stod(v, &used);
+          if (used == v.size() && !std::isfinite(x)) return fmt::format("must be a finite number, got {}", v);
           if (used == v.size()) return problem(x);
         } catch (const std::exception&) {
         }
@@ -89,6 +94,27 @@ CLI::Validator positive(const std::string& unit) {
 
 CLI::Validator not_negative(const std::string& text) {
   return number_check([text](double x) { return x >= 0 ? std::string() : text; }, "not negative");
+}
+
+CLI::Validator non_empty(const std::string& what) {
+  return CLI::Validator(
+      [what](std::string& v) { return v.empty() ? "must not be empty (" + what + ")" : std::string(); }, "",
+      "non-empty");
+}
+
+CLI::Validator unsigned_integer() {
+  return CLI::Validator(
+      [](std::string& v) -> std::string {
+        bool digits = !v.empty() && v.size() <= 20;
+        for (char ch : v) digits = digits && ch >= '0' && ch <= '9';
+        if (digits) {
+          errno = 0;
+          const unsigned long long x = std::strtoull(v.c_str(), nullptr, 10);
+          if (errno == 0 && x <= std::numeric_limits<std::uint64_t>::max()) return "";
+        }
+        return fmt::format("must be an integer from 0 to {}, got {}", std::numeric_limits<std::uint64_t>::max(), v);
+      },
+      "", "unsigned integer");
 }
 
 KinematicsMethod MethodArg::resolve(const Model& model, const ExplicitOptions& options) const {

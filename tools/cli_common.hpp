@@ -42,6 +42,11 @@ CLI::Validator at_least(int min);
 CLI::Validator positive(const std::string& unit);
 /// A number >= 0 (not NaN); else the message `text` as it is (it names the option).
 CLI::Validator not_negative(const std::string& text);
+/// A non-empty text (paths, names): "" is refused with "must not be empty (WHAT)".
+CLI::Validator non_empty(const std::string& what);
+/// An unsigned integer (seeds): digits only, within 64 bits; else "must be an integer from 0 to
+/// 18446744073709551615, got X".
+CLI::Validator unsigned_integer();
 /// --friction of excite and identify: viscous, coulomb, offset (comma-separated) or none; else
 /// "'X' is not a friction term; use ...".
 CLI::Validator friction_list();

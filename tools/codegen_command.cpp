@@ -12,6 +12,7 @@
 #include <ctime>
 #include <filesystem>
 #include <iostream>
+#include <regex>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -80,8 +81,11 @@ CLI::App* add_codegen_command(CLI::App& app, CodegenArgs& cg) {
                   "(function file per function), plcopen (one PLCopen TC6-XML 2.01 project ID.xml with every "
                   "function block, for CODESYS, TwinCAT, Beremiz...) or all (default c)")
       ->check(one_of({"c", "st", "octave", "plcopen", "all"}, "target"));
-  gen->add_option("--out", cg.out, "directory for the files (created when missing)")->required();
-  gen->add_option("--name", cg.name, "prefix of the generated names (default: the file's base name)");
+  gen->add_option("--out", cg.out, "directory for the files (created when missing)")
+      ->required()
+      ->check(non_empty("a directory for the files"));
+  gen->add_option("--name", cg.name, "prefix of the generated names (default: the file's base name)")
+      ->check(non_empty("a prefix of the generated names; leave the option out for the file's base name"));
   gen->add_flag("--real32", cg.real32, "single precision (float / REAL) instead of double / LREAL");
   gen->add_option("--loops", cg.loops,
                   "formulation per loop: identities, circles or implicit, comma-separated (one "
@@ -161,8 +165,20 @@ void add_program_files(std::vector<std::pair<std::string, std::string>>& files, 
   for (const std::string& l : langs) {
     if (l == "plcopen") continue;
     if (l == "c") {
-      files.emplace_back(stem + ".h", emit_c_header(p, eo));
-      files.emplace_back(stem + ".c", emit_c_source(p, eo));
+      // C indexes from 0: the banner's "xb[k]" lines (written 1-based for ST and Octave) shifted
+      EmitOptions ec = eo;
+      static const std::regex entry(R"(\n  xb\[(\d+)\] )");
+      std::string b;
+      auto it = std::sregex_iterator(eo.banner.begin(), eo.banner.end(), entry);
+      size_t last = 0;
+      for (; it != std::sregex_iterator(); ++it) {
+        b += eo.banner.substr(last, static_cast<size_t>(it->position()) - last);
+        b += fmt::format("\n  xb[{}] ", std::stoi((*it)[1].str()) - 1);
+        last = static_cast<size_t>(it->position() + it->length());
+      }
+      ec.banner = b + eo.banner.substr(last);
+      files.emplace_back(stem + ".h", emit_c_header(p, ec));
+      files.emplace_back(stem + ".c", emit_c_source(p, ec));
     } else if (l == "st") {
       files.emplace_back(stem + ".st", emit_st(p, eo));
     } else {

@@ -79,7 +79,8 @@ CLI::App* add_compare_command(CLI::App& app, CompareArgs& cmp) {
                       "more declarations FRAME:KIND (KIND symmetric, massless_rod, point_mass, "
                       "com_on_axis=x|y|z), comma-separated or repeated");
   compare->add_option("--samples", cmp.samples, "Monte Carlo samples (default 1000)")->check(sample_count());
-  compare->add_option("--seed", cmp.seed, "seed of the Fourier trajectory, perturbations and noise (default 1)");
+  compare->add_option("--seed", cmp.seed, "seed of the Fourier trajectory, perturbations and noise (default 1)")
+      ->check(unsigned_integer());
   compare
       ->add_option("--payload-mass", cmp.payload_mass, "payload carried at the flange during the study, kg (default 0)")
       ->check(not_negative("--payload-mass must not be negative"));
@@ -90,7 +91,8 @@ CLI::App* add_compare_command(CLI::App& app, CompareArgs& cmp) {
                    "torque noise, std. deviation as a fraction of each joint's RMS torque "
                    "(default 0.01)")
       ->check(not_negative("--noise must not be negative"));
-  compare->add_option("--report", cmp.report, "write an HTML report with SVG plots into this directory");
+  compare->add_option("--report", cmp.report, "write an HTML report with SVG plots into this directory")
+      ->check(non_empty("a directory for the report"));
   compare->add_flag("--force", cmp.force, "let --report overwrite files loopdyn did not write");
   compare->add_flag("--no-timing", cmp.no_timing, "do not compile and time the generated feedforwards");
   compare->add_flag("--json", cmp.as_json, "machine-readable output");

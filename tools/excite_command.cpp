@@ -119,7 +119,8 @@ CLI::App* add_excite_command(CLI::App& app, ExciteArgs& a) {
                 "end, clear of singular poses");
   c->add_option("ROBOT", a.file, "description file (YAML, see docs/format.md)")->required();
   c->add_option("--out", a.out, "the trajectory as CSV: t, positions, qd_<var>, qdd_<var> (recording format)")
-      ->required();
+      ->required()
+      ->check(non_empty("a CSV file for the trajectory"));
   c->add_option("--duration", a.duration, "period = length of the trajectory, s (default 10)")
       ->check(positive("seconds"));
   c->add_option("--base-frequency", a.base_frequency, "fundamental frequency 1 / period, Hz (instead of --duration)")
@@ -127,7 +128,7 @@ CLI::App* add_excite_command(CLI::App& app, ExciteArgs& a) {
   c->add_option("--harmonics", a.harmonics, "harmonics per coordinate (default 5)")->check(at_least(2));
   c->add_option("--sample-rate", a.sample_rate, "samples of the CSV per second, Hz (default 100)")
       ->check(positive("Hz"));
-  c->add_option("--seed", a.seed, "seed of the random start coefficients (default 1)");
+  c->add_option("--seed", a.seed, "seed of the random start coefficients (default 1)")->check(unsigned_integer());
   c->add_option("--criterion", a.criterion,
                 "d (maximise log det, default) or condition (minimise the condition number)")
       ->check(one_of({"d", "condition"}, "criterion"));
@@ -158,7 +159,8 @@ CLI::App* add_excite_command(CLI::App& app, ExciteArgs& a) {
       ->check(positive("seconds"));
   c->add_option("--lang", a.lang, "also write the trajectory function q(t), qd(t), qdd(t) beside the CSV: st or c")
       ->check(one_of({"st", "c"}, "target"));
-  c->add_option("--name", a.name, "prefix of the trajectory function (default: the robot file's base name)");
+  c->add_option("--name", a.name, "prefix of the trajectory function (default: the robot file's base name)")
+      ->check(non_empty("a prefix; leave the option out for the file's base name"));
   c->add_flag("--force", a.force, "overwrite files that loopdyn did not write (its own are always rewritten)");
   c->add_flag("--json", a.as_json, "machine-readable output");
   return c;

@@ -56,12 +56,15 @@ CLI::App* add_identify_command(CLI::App& app, IdentifyArgs& a) {
   c->add_option("--validate", a.validate, "a second recording: the identified model's prediction error on it");
   c->add_option("--out", a.out,
                 "directory for the identified values: JSON, C header and ST declaration of xb for "
-                "the generated feedforward, and (consistent) a description file with the bodies");
+                "the generated feedforward, and (consistent) a description file with the bodies")
+      ->check(non_empty("a directory"));
   c->add_option("--report", a.report,
-                "directory for an HTML report (measured and predicted torques, residuals, %sigma)");
+                "directory for an HTML report (measured and predicted torques, residuals, %sigma)")
+      ->check(non_empty("a directory"));
   c->add_option("--name", a.name,
                 "prefix of the files of --out and of the generated feedforward (default: the "
-                "description file's base name, as loopdyn codegen)");
+                "description file's base name, as loopdyn codegen)")
+      ->check(non_empty("a prefix; leave the option out for the file's base name"));
   c->add_flag("--force", a.force, "let --out and --report overwrite files loopdyn did not write");
   c->add_flag("--json", a.as_json, "machine-readable output");
   return c;

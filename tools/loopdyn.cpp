@@ -4,15 +4,22 @@
 // every failure to one message and an exit code.
 //
 // Exit codes: 0 success, 2 input error (file or command line), 1 numerical failure
-// (e.g. a loop that cannot close at the requested pose).
+// (e.g. a loop that cannot close at the requested pose). With --json an error is also written to
+// stdout as {"error": {"message", "file", "line", "column", "kind": "input" | "numeric"}}
+// (absent fields omitted).
 
+#include <algorithm>
+#include <cstring>
 #include <functional>
 #include <iostream>
+#include <regex>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "base_params_command.hpp"
 #include "check_command.hpp"
@@ -28,8 +35,57 @@
 #include "simulate_command.hpp"
 #include "trajectory_command.hpp"
 
+namespace {
+
+/// Levenshtein distance (for "did you mean").
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+/// Reports an error on stderr (as it is) and, with --json, on stdout as a JSON object with the
+/// place parsed from "FILE:LINE:COL: error: ..." or "FILE: error: ..."; returns `code`.
+int report_error(const std::string& text, int code, bool json) {
+  std::cerr << text << "\n";
+  if (!json) return code;
+  nlohmann::json e = nlohmann::json::object();
+  std::string message = text;
+  static const std::regex at_line(R"(^([^\n]+?):(\d+):(\d+): error: ([\s\S]*)$)");
+  static const std::regex at_file(R"(^([^\n]+?): error: ([\s\S]*)$)");
+  std::smatch m;
+  if (std::regex_match(text, m, at_line)) {
+    e["file"] = m[1].str();
+    e["line"] = std::stol(m[2].str());
+    e["column"] = std::stol(m[3].str());
+    message = m[4].str();
+  } else if (std::regex_match(text, m, at_file) && m[1].str().find(' ') == std::string::npos) {
+    e["file"] = m[1].str();
+    message = m[2].str();
+  } else if (message.rfind("error: ", 0) == 0) {
+    message = message.substr(7);
+  }
+  e["message"] = message;
+  e["kind"] = code == 2 ? "input" : "numeric";
+  std::cout << nlohmann::json{{"error", e}}.dump(2) << "\n";
+  return code;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace loopdyn::cli;
+  bool json = false;
+  for (int i = 1; i < argc; ++i) json = json || std::strcmp(argv[i], "--json") == 0;
   CLI::App app{
       "loopdyn: exact kinematics and dynamics of serial-hybrid robots with closed loops (four-bars, parallelograms)\n"
       "from modified Denavit-Hartenberg description files. Exit codes: 0 ok, 2 input error,\n"
@@ -62,6 +118,27 @@ int main(int argc, char** argv) {
       {add_identify_command(app, identify), [&] { return run_identify(identify); }},
   };
 
+  // a mistyped command: name the closest one
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string given = argv[1];
+    std::string names, best;
+    size_t best_d = 3;  // suggest within an edit distance of 2
+    bool known = false;
+    for (const auto& [command, run] : commands) {
+      const std::string& n = command->get_name();
+      known = known || n == given;
+      names += (names.empty() ? "" : ", ") + n;
+      const size_t d = edit_distance(given, n);
+      if (d < best_d) {
+        best_d = d;
+        best = n;
+      }
+    }
+    if (!known)
+      return report_error(fmt::format("error: unknown command '{}'{} The commands: {} (loopdyn --help)", given,
+                                      best.empty() ? "." : fmt::format("; did you mean '{}'?", best), names),
+                          2, json);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -76,9 +153,9 @@ int main(int argc, char** argv) {
     std::string m = e.what();
     const auto colon = m.find(": ");
     if (colon != std::string::npos && m.compare(colon + 2, 2, "--") == 0) m = m.substr(colon + 2);
-    std::cerr << "error: " << m << "\n";
-    return 2;
+    return report_error("error: " + m, 2, json);
   } catch (const CLI::ParseError& e) {
+    if (json) return report_error(std::string("error: ") + e.what(), 2, json);
     std::cerr << "error: " << e.what() << "\nRun 'loopdyn --help' or 'loopdyn COMMAND --help'.\n";
     return 2;
   }
@@ -86,14 +163,11 @@ int main(int argc, char** argv) {
     for (const auto& [command, run] : commands)
       if (command->parsed()) return run();
   } catch (const loopdyn::InputError& e) {
-    std::cerr << e.what() << "\n";
-    return 2;
+    return report_error(e.what(), 2, json);
   } catch (const loopdyn::NumericalError& e) {
-    std::cerr << e.what() << "\n";
-    return 1;
+    return report_error(e.what(), 1, json);
   } catch (const std::exception& e) {
-    std::cerr << "error: internal error: " << e.what() << "\n";
-    return 1;
+    return report_error(std::string("error: internal error: ") + e.what(), 1, json);
   }
   return 0;
 }

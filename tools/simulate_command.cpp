@@ -26,7 +26,7 @@ CLI::App* add_simulate_command(CLI::App& app, SimulateArgs& a) {
                 "the motion: CSV with t, <var>..., optional qd_<var>, qdd_<var> (else "
                 "differentiated)")
       ->required();
-  c->add_option("--out", a.out, "the recording to write (CSV)")->required();
+  c->add_option("--out", a.out, "the recording to write (CSV)")->required()->check(non_empty("a CSV file"));
   c->add_option("--noise", a.noise,
                 "torque noise, std. deviation as a fraction of each joint's RMS torque (default 0.01)")
       ->check(not_negative("--noise must not be negative"));
@@ -36,7 +36,7 @@ CLI::App* add_simulate_command(CLI::App& app, SimulateArgs& a) {
                 "viscous friction per active coordinate, comma-separated (added to the drives')");
   c->add_option("--coulomb", a.coulomb, "Coulomb friction per active coordinate, comma-separated");
   c->add_option("--offset", a.offset, "constant torque offset per active coordinate, comma-separated");
-  c->add_option("--seed", a.seed, "seed of the noise (default 1)");
+  c->add_option("--seed", a.seed, "seed of the noise (default 1)")->check(unsigned_integer());
   c->add_flag("--rates", a.rates, "also write the exact velocities and accelerations (qd_, qdd_)");
   c->add_flag("--force", a.force, "overwrite a file loopdyn did not write");
   return c;

@@ -68,6 +68,17 @@ const char* assumption_variant(Assumption::Kind k) {
   }
 }
 
+std::optional<Assumption::Kind> assumption_kind_named(const std::string& name) {
+  const auto dashed = [](std::string s) {
+    std::replace(s.begin(), s.end(), '_', '-');
+    return s;
+  };
+  const std::string n = dashed(name);
+  for (Kind k : kKinds)
+    if (n == dashed(assumption_variant(k)) || n == dashed(assumption_key(k))) return k;
+  return std::nullopt;
+}
+
 std::vector<std::string> declared_variants(const Model& m) {
   std::vector<std::string> v{"full"};
   for (Kind k : kKinds)
@@ -100,9 +111,8 @@ ModelVariant parse_variant(const Model& m, const std::string& spec) {
   std::string known;
   for (Kind k : kKinds) known += std::string(known.empty() ? "" : ", ") + assumption_variant(k);
   for (const std::string& part : parts) {
-    const Kind* kind = nullptr;
-    for (const Kind& k : kKinds)
-      if (part == assumption_variant(k)) kind = &k;
+    const std::optional<Kind> named = assumption_kind_named(part);
+    const Kind* kind = named ? &*named : nullptr;
     if (!kind)
       throw InputError(
           fmt::format("error: variant '{}': '{}' is not a variant; use full or {} (joined by '+')", spec, part, known));
@@ -129,6 +139,10 @@ ModelVariant parse_variant(const Model& m, const std::string& spec) {
           v.description += fmt::format("{}frame {} ({}): {}", v.description.empty() ? "" : "; ", m.bodies[b].frame,
                                        m.bodies[b].name, describe(a));
   }
+  // the canonical spelling ("massless_rod+symmetric" -> "massless-rods+symmetric")
+  v.name.clear();
+  for (const std::string& part : parts)
+    v.name += (v.name.empty() ? "" : "+") + std::string(assumption_variant(*assumption_kind_named(part)));
   return v;
 }
 

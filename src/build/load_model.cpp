@@ -1,5 +1,7 @@
 #include "loopdyn/build/load_model.hpp"
 
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -15,11 +17,31 @@ Model load_model_from_string(const std::string& text, const std::string& file) {
 }
 
 Model load_model(const std::string& path) {
-  std::ifstream in(path);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(fmt::format("{}: error: this is a directory, not a description file (a YAML file, "
+                                 "docs/format.md)",
+                                 path));
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(fmt::format("error: cannot open '{}': no such file or not readable", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return load_model_from_string(ss.str(), path);
+  // read at most one byte more than the limit, in blocks, stopping at a NUL byte
+  std::string text;
+  char block[1 << 16];
+  while (in && text.size() <= kMaxDescriptionBytes) {
+    in.read(block, sizeof block);
+    const auto got = static_cast<size_t>(in.gcount());
+    if (const void* nul = std::memchr(block, '\0', got))
+      throw InputError(fmt::format("{}: error: binary content (a NUL byte at byte {}): a description file is YAML "
+                                   "text (docs/format.md)",
+                                   path, text.size() + static_cast<size_t>(static_cast<const char*>(nul) - block)));
+    text.append(block, got);
+  }
+  if (in.bad()) throw InputError(fmt::format("{}: error: cannot read the file (read error)", path));
+  if (text.size() > kMaxDescriptionBytes)
+    throw InputError(fmt::format("{}: error: the file is larger than {} MiB; a description file is a few kilobytes of "
+                                 "YAML (docs/format.md)",
+                                 path, kMaxDescriptionBytes >> 20));
+  return load_model_from_string(text, path);
 }
 
 }  // namespace loopdyn

@@ -7,8 +7,12 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <array>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <string>
 #include <vector>
@@ -431,6 +435,43 @@ TEST(ParseDescription, KeepsFramesReferenceAndPlaces) {
   EXPECT_EQ(d.limits[0].lo, -3.14159);
   ASSERT_EQ(d.constants.size(), 4u);
   EXPECT_EQ(d.constants[3].name, "DC");
+}
+
+}  // namespace
+
+namespace {
+
+/// The message of the InputError that loading `path` throws ("" when it loads).
+std::string load_error(const std::string& path) {
+  try {
+    loopdyn::load_model(path);
+  } catch (const loopdyn::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(LoadModelFile, DirectoriesBinaryContentAndHugeFilesAreRefused) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("loopdyn_load_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  EXPECT_NE(load_error(dir.string()).find("this is a directory, not a description file"), std::string::npos)
+      << load_error(dir.string());
+  // /dev/zero is read no further than its first block
+  EXPECT_NE(load_error("/dev/zero").find("/dev/zero: error: binary content (a NUL byte at byte 0)"), std::string::npos)
+      << load_error("/dev/zero");
+  const fs::path nul = dir / "nul.yaml";
+  std::ofstream(nul, std::ios::binary) << std::string("loopdyn: 1\nname: x\0y\n", 21);
+  EXPECT_NE(load_error(nul.string()).find("binary content (a NUL byte at byte 18)"), std::string::npos)
+      << load_error(nul.string());
+  const fs::path huge = dir / "huge.yaml";
+  {
+    std::ofstream out(huge, std::ios::binary);
+    const std::string line(1023, '#');
+    for (size_t k = 0; k <= loopdyn::kMaxDescriptionBytes / 1024; ++k) out << line << '\n';
+  }
+  EXPECT_NE(load_error(huge.string()).find("the file is larger than 64 MiB"), std::string::npos);
+  fs::remove_all(dir);
 }
 
 }  // namespace

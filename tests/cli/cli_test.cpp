@@ -78,6 +78,15 @@ TEST(Cli, NoCommandOrUnknownFlagIsAnInputError) {
   r = run("kinematics robots/kr700pa.yaml");
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.err, "--q")) << r.err;
+  // a mistyped command names the closest one
+  r = run("chek robots/kr700pa.yaml");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "error: unknown command 'chek'; did you mean 'check'? The commands: check, kinematics"))
+      << r.err;
+  r = run("frobnicate");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_FALSE(contains(r.err, "did you mean")) << r.err;
+  EXPECT_EQ(run("--version").code, 0);
 }
 
 // The options' validators (tools/cli_common.cpp) answer with one line that names the option,
@@ -754,6 +763,85 @@ TEST(CliDynamics, NearADeadPointEveryMethodWarnsAlike) {
   // beyond it the loop cannot close: exit 1 for every method
   for (const char* m : {"te", "de", "ic"})
     EXPECT_EQ(run(std::string("invdyn tests/data/mpl800_dc_domain.yaml --q 0,-0.56,0,0 --method ") + m).code, 1) << m;
+}
+
+TEST(Cli, JsonErrorsOnStdout) {
+  // an input error with a place, one without, a numerical failure: the same exit codes, the error
+  // also on stdout as JSON
+  const CliRun malformed = run("check tests/data/bad/malformed.yaml --json");
+  EXPECT_EQ(malformed.code, 2);
+  const nlohmann::json a = nlohmann::json::parse(malformed.out)["error"];
+  EXPECT_EQ(a["file"], "tests/data/bad/malformed.yaml");
+  EXPECT_EQ(a["line"], 5);
+  EXPECT_EQ(a["column"], 7);
+  EXPECT_EQ(a["kind"], "input");
+  EXPECT_TRUE(contains(a["message"].get<std::string>(), "malformed YAML")) << a;
+  EXPECT_TRUE(contains(malformed.err, "tests/data/bad/malformed.yaml:5:7: error: malformed YAML")) << malformed.err;
+  const CliRun missing = run("check no_such_robot.yaml --json");
+  EXPECT_EQ(missing.code, 2);
+  const nlohmann::json b = nlohmann::json::parse(missing.out)["error"];
+  EXPECT_FALSE(b.contains("line"));
+  EXPECT_TRUE(contains(b["message"].get<std::string>(), "cannot open 'no_such_robot.yaml'")) << b;
+  const CliRun outside = run("invdyn tests/data/mpl800_dc_domain.yaml --q 0,-0.6,0,0 --json");
+  EXPECT_EQ(outside.code, 1);
+  const nlohmann::json c = nlohmann::json::parse(outside.out)["error"];
+  EXPECT_EQ(c["kind"], "numeric");
+  EXPECT_TRUE(contains(c["message"].get<std::string>(), "cannot close here")) << c;
+  const CliRun option = run("simulate robots/kr700pa.yaml --noise nan --out x.csv --json");
+  EXPECT_EQ(option.code, 2);
+  EXPECT_EQ(nlohmann::json::parse(option.out)["error"]["message"], "--noise: must be a finite number, got nan");
+  // without --json stdout stays empty
+  EXPECT_TRUE(run("check no_such_robot.yaml").out.empty());
+}
+
+TEST(Cli, EmptyPathsNamesAndNegativeSeedsAreRefused) {
+  const std::string dir = (temp_dir() / "refused").string();
+  const CliRun out = run("codegen robots/kr700pa.yaml --out ''");
+  EXPECT_EQ(out.code, 2);
+  EXPECT_TRUE(contains(out.err, "--out: must not be empty")) << out.err;
+  const CliRun name = run("codegen robots/kr700pa.yaml --out '" + dir + "' --name ''");
+  EXPECT_EQ(name.code, 2);
+  EXPECT_TRUE(contains(name.err, "--name: must not be empty")) << name.err;
+  EXPECT_FALSE(fs::exists(dir));
+  for (const char* cmd : {"excite robots/kr700pa.yaml --out x.csv --seed -1",
+                          "simulate robots/kr700pa.yaml --out x.csv "
+                          "--seed 1.5",
+                          "compare robots/kr700pa.yaml --seed 99999999999999999999999"}) {
+    const CliRun r = run(cmd);
+    EXPECT_EQ(r.code, 2) << cmd;
+    EXPECT_TRUE(contains(r.err, "--seed: must be an integer from 0 to 18446744073709551615")) << cmd << ": " << r.err;
+  }
+  const CliRun inf = run("compare robots/kr700pa.yaml --noise inf");
+  EXPECT_EQ(inf.code, 2);
+  EXPECT_TRUE(contains(inf.err, "--noise: must be a finite number, got inf")) << inf.err;
+}
+
+TEST(CliBaseParams, AssumptionNamesInBothSpellings) {
+  // the variant name and the file's key, '-' and '_' alike, print the same set under its variant name
+  const CliRun a = run("base-params robots/kr700pa.yaml --variant massless-rods --json");
+  const CliRun b = run("base-params robots/kr700pa.yaml --variant massless_rod --json");
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(b.code, 0) << b.err;
+  const nlohmann::json ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  EXPECT_EQ(jb["variant"], "massless-rods");
+  EXPECT_EQ(ja["parameters"], jb["parameters"]);
+  // --assume takes both spellings of its kind
+  const CliRun c = run("base-params robots/kr700pa.yaml --variant com-on-axis --assume 6:com-on-axis=x --json");
+  const CliRun d = run("base-params robots/kr700pa.yaml --variant com_on_axis --assume 6:com_on_axis=x --json");
+  ASSERT_EQ(c.code, 0) << c.err;
+  ASSERT_EQ(d.code, 0) << d.err;
+  EXPECT_EQ(nlohmann::json::parse(c.out)["parameters"], nlohmann::json::parse(d.out)["parameters"]);
+  EXPECT_EQ(run("base-params robots/kr700pa.yaml --variant massless-wires").code, 2);
+}
+
+TEST(CliCodegen, CHeadersNumberXbFromZero) {
+  const fs::path dir = temp_dir() / "xb0";
+  fs::remove_all(dir);
+  ASSERT_EQ(run("codegen robots/fourbar.yaml --lang all --out '" + dir.string() + "'").code, 0);
+  const std::string h = slurp(dir / "fourbar_feedforward.h"), st = slurp(dir / "fourbar_feedforward.st");
+  EXPECT_TRUE(contains(h, "/*   xb[0] ZZR1 (standard column ZZ1) */")) << h;
+  EXPECT_FALSE(contains(h, "xb[8] "));  // 8 base parameters: xb[0] ... xb[7]
+  EXPECT_TRUE(contains(st, "(*   xb[1] ZZR1 (standard column ZZ1) *)")) << st;
 }
 
 TEST(CliCodegen, PlcopenProject) {

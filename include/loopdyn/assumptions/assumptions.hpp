@@ -15,6 +15,7 @@
 /// At most one of thin plate, slender rod, point mass, massless rod per body; symmetric and
 /// centre of mass on an axis combine with each other.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,10 @@ const char* assumption_key(Assumption::Kind k);
 /// The variant that applies it ("thin-plates", "slender-rods", "point-masses", "symmetric",
 /// "com-on-axis", "massless-rods").
 const char* assumption_variant(Assumption::Kind k);
+
+/// The kind a name means: its variant ("massless-rods") or its key ("massless_rod"), with '-' and
+/// '_' alike (so "massless_rods" and "point-mass" work too); nullopt for anything else.
+std::optional<Assumption::Kind> assumption_kind_named(const std::string& name);
 
 /// Which assumption applies to which body (index into model.bodies).
 struct ModelVariant {

@@ -3,13 +3,19 @@
 /// Reading a robot description file (YAML, format version 1; see docs/format.md) and building
 /// its model: parse_description (description/parse.hpp) + build_model (build/build_model.hpp).
 
+#include <cstddef>
 #include <string>
 
 #include "loopdyn/model/model.hpp"
 
 namespace loopdyn {
 
-/// Reads, parses and builds the model from a file.
+/// The largest description file loopdyn reads (64 MiB; robot descriptions are kilobytes).
+inline constexpr std::size_t kMaxDescriptionBytes = 64u << 20;
+
+/// Reads, parses and builds the model from a file. Throws InputError for a directory, a file
+/// larger than kMaxDescriptionBytes (read no further, so /dev/zero stops at once) and binary
+/// content (a NUL byte), naming the file.
 Model load_model(const std::string& path);
 
 /// Same, from text (tests, tools that generate descriptions). `file` is used in messages.
