@@ -19,6 +19,7 @@
 #include "loopdyn/assumptions/assumptions.hpp"
 #include "loopdyn/build/load_model.hpp"
 #include "loopdyn/study/compare.hpp"
+#include "owned_files.hpp"
 
 using nlohmann::json;
 
@@ -134,6 +135,9 @@ int run_compare(const CompareArgs& a) {
   if (o.payload_mass > 0 && model.payload)
     throw InputError("error: --payload-mass: the description already has a payload; remove one of them");
   check_variants_declared(model, o.variants);
+  // a report directory with the user's files: say so before the study, not after it
+  if (!a.report.empty())
+    check_owned_files("--report", a.report, {"index.html", "sensitivity.svg", "cost_accuracy.svg"}, a.force);
   study::CompareResult r = study::compare_variants(model, o);
   if (a.no_timing) r.timing_note = "not measured (--no-timing)";
   std::vector<std::string> written;

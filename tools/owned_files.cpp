@@ -30,15 +30,15 @@ std::string join(const std::vector<std::string>& v, const std::string& sep) {
 
 }  // namespace
 
-std::vector<std::string> write_owned_files(const std::string& option, const std::string& dir,
-                                           const std::vector<std::pair<std::string, std::string>>& files, bool force) {
+void check_owned_files(const std::string& option, const std::string& dir, const std::vector<std::string>& names,
+                       bool force) {
   const fs::path d(dir.empty() ? std::string(".") : dir);
   std::error_code ec;
   if (fs::exists(d, ec) && !fs::is_directory(d, ec))
     throw InputError(
         fmt::format("error: {} {}: exists and is not a directory; choose another {} directory", option, dir, option));
   std::vector<std::string> foreign;
-  for (const auto& [name, text] : files) {
+  for (const std::string& name : names) {
     const fs::path p = d / name;
     const fs::file_status st = fs::symlink_status(p, ec);
     if (ec || !fs::exists(st)) continue;
@@ -53,6 +53,15 @@ std::vector<std::string> write_owned_files(const std::string& option, const std:
                                  "directory, remove the {}, or pass --force)",
                                  join(foreign, ", "), foreign.size() == 1 ? "exists" : "exist",
                                  foreign.size() == 1 ? "was" : "were", option, foreign.size() == 1 ? "file" : "files"));
+}
+
+std::vector<std::string> write_owned_files(const std::string& option, const std::string& dir,
+                                           const std::vector<std::pair<std::string, std::string>>& files, bool force) {
+  std::vector<std::string> names;
+  for (const auto& f : files) names.push_back(f.first);
+  check_owned_files(option, dir, names, force);
+  const fs::path d(dir.empty() ? std::string(".") : dir);
+  std::error_code ec;
   std::vector<std::string> written;
   std::mt19937_64 rng(std::random_device{}());
   fs::path tmp;

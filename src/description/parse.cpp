@@ -522,6 +522,12 @@ Description parse_description(const std::string& text, const std::string& file) 
       spec.var_loc = loc_of(fn["var"]);
       if (!valid_identifier(f.var))
         r.fail(fn["var"], fmt::format("{}.var '{}' is not a valid coordinate name (letters, digits, _)", fw, f.var));
+      if (f.var == "pi")
+        r.fail(fn["var"], fmt::format("{}.var 'pi' is the constant pi; name the coordinate otherwise", fw));
+      if (r.defined(f.var))
+        r.fail(fn["var"], fmt::format("{}.var '{}' is also the name of a constant (constants:); a coordinate needs a "
+                                      "name of its own",
+                                      fw, f.var));
     }
     auto get = [&](const char* key, GiNaC::ex& e) {
       return fn[key] ? r.param(fn[key], fmt::format("{}.{}", fw, key), e) : Param{};

@@ -110,6 +110,13 @@ TEST(LoadModel, UnknownTopLevelKey) {
                 "allowed keys: loopdyn, name, gravity, constants, frames, bodies, reference, limits"});
 }
 
+TEST(LoadModel, CoordinateNamedLikeAConstantOrPi) {
+  const std::string c = with(kFourBar, "var: phi}", "var: AB}");
+  expect_error(c, place(c, "AB}"), {"frame 1.var 'AB' is also the name of a constant"});
+  const std::string p = with(kFourBar, "var: phi}", "var: pi}");
+  expect_error(p, place(p, "pi}"), {"frame 1.var 'pi' is the constant pi"});
+}
+
 TEST(LoadModel, UnknownFrameKey) {
   const std::string t = with(kFourBar, "var: eta, a: AD", "var: eta, alpah: 0, a: AD");
   expect_error(t, place(t, "alpah"),
