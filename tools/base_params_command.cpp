@@ -34,22 +34,6 @@ CLI::App* add_base_params_command(CLI::App& app, BaseParamsArgs& args) {
   return c;
 }
 
-namespace {
-
-/// "MX2 + 0.5*MX3" for a numeric base parameter.
-std::string numeric_expression(const NumericBase& b, const std::vector<std::string>& names, size_t i) {
-  std::string s = names[static_cast<size_t>(b.base[i])];
-  for (size_t d = 0; d < b.dependent.size(); ++d) {
-    const double k = b.K(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(d));
-    if (std::abs(k) < 1e-12) continue;
-    const std::string factor = std::abs(std::abs(k) - 1) < 1e-15 ? "" : fmt::format("{:.12g}*", std::abs(k));
-    s += fmt::format(" {} {}{}", k < 0 ? "-" : "+", factor, names[static_cast<size_t>(b.dependent[d])]);
-  }
-  return s;
-}
-
-}  // namespace
-
 /// `base-params --variant`: the numeric base of the reduced regressor Y A (study/variant_base.hpp).
 int run_variant_base(const BaseParamsArgs& a, Model model) {
   if (a.gravity != "file")
@@ -129,10 +113,8 @@ int run_base_params(const BaseParamsArgs& a) {
   } else {
     const Eigen::VectorXd xb = base_values(num, P.values);
     for (size_t i = 0; i < num.base.size(); ++i) {
-      std::string name = P.names[static_cast<size_t>(num.base[i])];
-      const std::string expr = numeric_expression(num, P.names, i);
-      if (expr != name) name.insert(name.find_first_of("0123456789"), "R");  // regrouped
-      rows.push_back({name, expr, xb[static_cast<Eigen::Index>(i)], num.base[i], true});
+      rows.push_back({base_name(num, P.names, i), base_expression(num, P.names, i), xb[static_cast<Eigen::Index>(i)],
+                      num.base[i], true});
     }
   }
   const int base = symbolic ? sym.base : num.rank;

@@ -12,7 +12,6 @@
 #include <ctime>
 #include <filesystem>
 #include <iostream>
-#include <regex>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -159,32 +158,32 @@ std::string precision_text(const PrecisionReport& r) {
                        : std::string("not measured (no state closed the loops)");
 }
 
-/// The files of one program in the requested languages (PLCopen: the caller).
+/// The banner's base-parameter order: a line "  xb[k] ENTRY" per entry, k from `first` (0 in C,
+/// 1 in ST and Octave, as each indexes).
+std::string xb_lines(const std::vector<std::string>& entries, int first) {
+  std::string s;
+  for (size_t j = 0; j < entries.size(); ++j)
+    s += fmt::format("\n  xb[{}] {}", static_cast<int>(j) + first, entries[j]);
+  return s;
+}
+
+/// The files of one program in the requested languages (PLCopen: the caller); the banner of `eo`
+/// ends with the base-parameter order `xb_entries`, numbered as each language indexes.
 void add_program_files(std::vector<std::pair<std::string, std::string>>& files, const std::vector<std::string>& langs,
-                       const Program& p, const EmitOptions& eo, const std::string& stem) {
+                       const Program& p, const EmitOptions& eo, const std::vector<std::string>& xb_entries,
+                       const std::string& stem) {
   for (const std::string& l : langs) {
     if (l == "plcopen") continue;
+    EmitOptions el = eo;
+    el.banner += xb_lines(xb_entries, l == "c" ? 0 : 1);
     if (l == "c") {
-      // C indexes from 0: the banner's "xb[k]" lines (written 1-based for ST and Octave) shifted
-      EmitOptions ec = eo;
-      static const std::regex entry(R"(\n  xb\[(\d+)\] )");
-      std::string b;
-      auto it = std::sregex_iterator(eo.banner.begin(), eo.banner.end(), entry);
-      size_t last = 0;
-      for (; it != std::sregex_iterator(); ++it) {
-        b += eo.banner.substr(last, static_cast<size_t>(it->position()) - last);
-        b += fmt::format("\n  xb[{}] ", std::stoi((*it)[1].str()) - 1);
-        last = static_cast<size_t>(it->position() + it->length());
-      }
-      ec.banner = b + eo.banner.substr(last);
-      files.emplace_back(stem + ".h", emit_c_header(p, ec));
-      files.emplace_back(stem + ".c", emit_c_source(p, ec));
+      files.emplace_back(stem + ".h", emit_c_header(p, el));
+      files.emplace_back(stem + ".c", emit_c_source(p, el));
     } else if (l == "st") {
-      files.emplace_back(stem + ".st", emit_st(p, eo));
+      files.emplace_back(stem + ".st", emit_st(p, el));
     } else {
-      EmitOptions od = eo;
-      od.real32 = false;
-      files.emplace_back(stem + ".m", emit_octave(p, od));
+      el.real32 = false;
+      files.emplace_back(stem + ".m", emit_octave(p, el));
     }
   }
 }
@@ -206,23 +205,20 @@ int run_codegen_variant(const CodegenArgs& a, Model& model, const std::vector<st
   EmitOptions eo;
   eo.id = id;
   eo.real32 = a.real32;
-  std::string xb_order;
-  for (size_t j = 0; j < vb.names.size(); ++j)
-    xb_order += fmt::format("\n  xb[{}] {} = {}", j + 1, vb.names[j], vb.expressions[j]);
+  std::vector<std::string> docs;  // the base-parameter order, e.g. "MXR2 = MX2 + 1.3*M3"
+  for (size_t j = 0; j < vb.names.size(); ++j) docs.push_back(vb.names[j] + " = " + vb.expressions[j]);
   const PrecisionReport precision = float32_error(ff, state_sampler(model, ff, values, {}), 200, 20261217);
   const OpCount c = count_ops(ff);
   eo.banner = fmt::format(
       "Robot: {} ({}), simplified model '{}': {}.\n{} active and {} passive coordinates, {} base parameters of the "
       "variant (gravity of the file).\nThis function: {} additions, {} multiplications, {} divisions, {} function "
       "calls.\nSingle precision (--real32): relative error {} against double at {} random states within the "
-      "limits.\nBase parameter order (as loopdyn base-params --variant {} prints them):{}",
+      "limits.\nBase parameter order (as loopdyn base-params --variant {} prints them):",
       model.name, fs::path(a.file).filename().string(), vb.variant.name, vb.variant.description, model.n_active,
       model.n_passive, vb.names.size(), c.add, c.mul, c.div, c.fcn, precision_text(precision), precision.samples,
-      vb.variant.name, xb_order);
+      vb.variant.name);
   std::vector<std::pair<std::string, std::string>> files;
-  add_program_files(files, langs, ff, eo, id + "_feedforward");
-  std::vector<std::string> docs;
-  for (size_t j = 0; j < vb.names.size(); ++j) docs.push_back(vb.names[j] + " = " + vb.expressions[j]);
+  add_program_files(files, langs, ff, eo, docs, id + "_feedforward");
   EmitOptions ev = eo;
   ev.banner = fmt::format("Base parameters of the simplified model '{}' of {} from the file's inertial data (the "
                           "assumptions' least-squares projection); replace by identified values.",
@@ -232,7 +228,7 @@ int run_codegen_variant(const CodegenArgs& a, Model& model, const std::vector<st
     if (l == "st") files.emplace_back(id + "_xb.st", emit_st_constant_array("xb", values, docs, ev));
   }
   if (std::find(langs.begin(), langs.end(), "plcopen") != langs.end())
-    files.emplace_back(id + ".xml", emit_plcopen({ff}, {eo.banner}, docs, eo, creation_time()));
+    files.emplace_back(id + ".xml", emit_plcopen({ff}, {eo.banner + xb_lines(docs, 1)}, docs, eo, creation_time()));
   const std::vector<std::string> written = write_owned_files("--out", a.out, files, a.force);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (a.as_json) {
@@ -313,11 +309,11 @@ int run_codegen(const CodegenArgs& a) {
   EmitOptions eo;
   eo.id = id;
   eo.real32 = a.real32;
-  std::string xb_order;
+  std::vector<std::string> xb_entries;  // the base-parameter order
   const ParameterSet standard = standard_parameters(model);
-  for (size_t j = 0; j < g.base.parameters.size(); ++j)
-    xb_order += fmt::format("\n  xb[{}] {} (standard column {})", j + 1, g.base.parameters[j].name,
-                            standard.names[static_cast<size_t>(g.base.parameters[j].position)]);
+  for (const BaseParameter& b : g.base.parameters)
+    xb_entries.push_back(
+        fmt::format("{} (standard column {})", b.name, standard.names[static_cast<size_t>(b.position)]));
   std::vector<std::pair<std::string, std::string>> files;  // name in --out, text
   std::vector<std::string> banners;
   // the single-precision error of every function at random states within the limits
@@ -335,7 +331,7 @@ int run_codegen(const CodegenArgs& a) {
         "Loop formulation: {}.\n"
         "This function: {} additions, {} multiplications, {} divisions, {} function calls.\n"
         "Single precision (--real32): relative error {} against double at {} random states within the limits.\n{}"
-        "Base parameter order (as loopdyn base-params prints them):{}",
+        "Base parameter order (as loopdyn base-params prints them):",
         model.name, fs::path(a.file).filename().string(), model.n_active, model.n_passive, g.base.parameters.size(),
         p.function == "base_parameters" ? "none (no kinematics)" : methods_text(g.program_loops[k]), c.add, c.mul,
         c.div, c.fcn, precision_text(precision[k]), precision[k].samples,
@@ -348,10 +344,9 @@ int run_codegen(const CodegenArgs& a) {
                               ? fmt::format(" Without the payload input the feedforward costs {} additions, {} "
                                             "multiplications.",
                                             g.feedforward_without_payload.add, g.feedforward_without_payload.mul)
-                              : ""),
-        xb_order);
-    banners.push_back(eo.banner);
-    add_program_files(files, langs, p, eo, id + "_" + p.function);
+                              : ""));
+    banners.push_back(eo.banner + xb_lines(xb_entries, 1));
+    add_program_files(files, langs, p, eo, xb_entries, id + "_" + p.function);
   }
   if (std::find(langs.begin(), langs.end(), "plcopen") != langs.end()) {
     std::vector<std::string> xb_doc;

@@ -1,5 +1,7 @@
 #include "programs.hpp"
 
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include "loopdyn/dynamics/rnea.hpp"
@@ -149,14 +151,11 @@ std::vector<Vec> ProgramBuilder::spring_columns(const Kinematics& k, size_t w_fi
       const Sym u = Sym(sp.volume) - Sym(sp.area) * (Sym(sp.reference_length) - l);  // the gas volume
       current_graph().add_guard(Guard::GasVolume, u.id, sp.volume);
       const Sym ratio = Sym(sp.volume) / u;
-      Sym f = ratio;  // (volume / u)^n: integer exponents by multiplication
+      // (volume / u)^n: small integer exponents by multiplication
       const double n = sp.exponent;
-      if (n == std::round(n) && n >= 0 && n <= 4) {
-        f = Sym(1);
-        for (int i = 0; i < static_cast<int>(n); ++i) f = f * ratio;
-      } else {
-        f = pow(ratio, n);
-      }
+      const bool integer = n == std::round(n) && n >= 0 && n <= 4;
+      Sym f = integer ? Sym(1) : pow(ratio, n);
+      for (int i = 0; integer && i < static_cast<int>(n); ++i) f = f * ratio;
       coef = {-f};
     }
     for (const Sym& c : coef) {

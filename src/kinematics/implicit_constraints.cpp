@@ -161,7 +161,10 @@ std::string singular_warning(const Model& model, std::span<const double> q, doub
 }  // namespace
 
 std::string check_singularity(const Model& model, std::span<const double> q) {
-  const double s = singularity_measure(model, q);
+  return check_singularity(model, q, singularity_measure(model, q));
+}
+
+std::string check_singularity(const Model& model, std::span<const double> q, double s) {
   if (!(s >= kSingularError)) throw_singular(model, q, s);
   return s < kSingularWarning ? singular_warning(model, q, s) : "";
 }

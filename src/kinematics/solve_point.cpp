@@ -55,10 +55,7 @@ PointSolution solve_point(const Model& model, std::span<const double> q1, std::s
   p.residual = h.size() ? h.cwiseAbs().maxCoeff() : 0.0;
   // one criterion for every method: TE and DE would otherwise return huge rates at a dead point
   p.singularity = singularity_measure(model, p.q);
-  if (!(p.singularity >= kSingularError) || p.singularity < kSingularWarning) {
-    const std::string w = check_singularity(model, p.q);
-    if (!w.empty()) p.warnings.push_back(w);
-  }
+  if (const std::string w = check_singularity(model, p.q, p.singularity); !w.empty()) p.warnings.push_back(w);
   for (const auto* v : {&p.qd, &p.qdd})
     for (double x : *v)
       if (!std::isfinite(x)) throw NumericalError("error: the passive rates are not finite here (singular pose)");

@@ -189,6 +189,23 @@ NumericBase numeric_base_parameters(const Model& model, const NumericBaseOptions
   return nb;
 }
 
+std::string base_expression(const NumericBase& b, const std::vector<std::string>& names, size_t i) {
+  std::string s = names[static_cast<size_t>(b.base[i])];
+  for (size_t d = 0; d < b.dependent.size(); ++d) {
+    const double k = b.K(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(d));
+    if (std::abs(k) < 1e-12) continue;
+    const std::string factor = std::abs(std::abs(k) - 1) < 1e-15 ? "" : fmt::format("{:.12g}*", std::abs(k));
+    s += fmt::format(" {} {}{}", k < 0 ? "-" : "+", factor, names[static_cast<size_t>(b.dependent[d])]);
+  }
+  return s;
+}
+
+std::string base_name(const NumericBase& b, const std::vector<std::string>& names, size_t i) {
+  std::string name = names[static_cast<size_t>(b.base[i])];
+  if (base_expression(b, names, i) != name) name.insert(name.find_first_of("0123456789"), "R");  // regrouped
+  return name;
+}
+
 Eigen::VectorXd base_values(const NumericBase& b, const Eigen::VectorXd& X) {
   check_size("base_values", "X", static_cast<size_t>(X.size()), static_cast<size_t>(b.standard), "standard parameters");
   Eigen::VectorXd x1(static_cast<Eigen::Index>(b.base.size())), x2(static_cast<Eigen::Index>(b.dependent.size()));

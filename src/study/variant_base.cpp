@@ -21,17 +21,8 @@ VariantBase variant_base(const Model& model, const std::string& spec, const Eige
   v.A_base.resize(pm.A.rows(), static_cast<Eigen::Index>(nb.base.size()));
   for (size_t i = 0; i < nb.base.size(); ++i) {
     v.A_base.col(static_cast<Eigen::Index>(i)) = pm.A.col(nb.base[i]);
-    std::string name = pm.names[static_cast<size_t>(nb.base[i])];
-    std::string expr = name;
-    for (size_t d = 0; d < nb.dependent.size(); ++d) {
-      const double k = nb.K(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(d));
-      if (std::abs(k) < 1e-12) continue;
-      const std::string factor = std::abs(std::abs(k) - 1) < 1e-15 ? "" : fmt::format("{:.12g}*", std::abs(k));
-      expr += fmt::format(" {} {}{}", k < 0 ? "-" : "+", factor, pm.names[static_cast<size_t>(nb.dependent[d])]);
-    }
-    if (expr != name) name.insert(name.find_first_of("0123456789"), "R");  // regrouped
-    v.names.push_back(name);
-    v.expressions.push_back(expr);
+    v.names.push_back(base_name(nb, pm.names, i));
+    v.expressions.push_back(base_expression(nb, pm.names, i));
   }
   v.values = base_values(nb, pm.theta);
   const Eigen::MatrixXd C =

@@ -98,6 +98,8 @@ inline constexpr double kSingularWarning = 1e-6;
 /// Checks s(q): throws NumericalError below kSingularError (naming the loop), returns a warning
 /// text below kSingularWarning, else "".
 std::string check_singularity(const Model& model, std::span<const double> q);
+/// The same for s = singularity_measure(model, q) computed by the caller.
+std::string check_singularity(const Model& model, std::span<const double> q, double s);
 
 /// Passive rates from the implicit form at a closed configuration q.
 struct ImplicitRates {

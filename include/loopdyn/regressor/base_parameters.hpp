@@ -76,6 +76,12 @@ NumericBase analyse_columns(const Model& model, const Eigen::MatrixXd& W, const 
 /// X_b = X(base) + K X(dependent).
 Eigen::VectorXd base_values(const NumericBase& b, const Eigen::VectorXd& X);
 
+/// X_b[i] as text in the names of W's columns, e.g. "MX2 + 0.5*MX3" (K entries below 1e-12 left
+/// out, factors of magnitude 1 not written).
+std::string base_expression(const NumericBase& b, const std::vector<std::string>& names, size_t i);
+/// The name of X_b[i]: its base column's, with an R before the first digit when other columns are
+/// regrouped into it ("MXR2").
+std::string base_name(const NumericBase& b, const std::vector<std::string>& names, size_t i);
 /// Y_b = Y(:, base).
 Eigen::MatrixXd base_regressor(const NumericBase& b, const Eigen::MatrixXd& Y);
 
