@@ -14,6 +14,23 @@ include(cmake/LoopdynCodegen.cmake)
 # Off by default: scripts/bench.sh turns it on to run them, scripts/test.sh to check that they compile.
 option(LOOPDYN_BUILD_BENCH "Build the Google Benchmark programs (bench/)" OFF)
 
+# Off by default; scripts/sanitize.sh turns both on (with clang) for the CI's second build.
+option(LOOPDYN_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LOOPDYN_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
+if(LOOPDYN_SANITIZE)
+  # -fno-sanitize-recover: undefined behaviour stops the test (and fails it) instead of printing on
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(LOOPDYN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "LOOPDYN_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++ "
+                        "-DCMAKE_C_COMPILER=clang, as scripts/sanitize.sh does")
+  endif()
+  # coverage feedback for the fuzzers in every object; the fuzz programs link libFuzzer itself
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
@@ -45,6 +62,7 @@ add_library(loopdyn
   src/model/parameters.cpp
   src/model/spring_law.cpp
   src/model/symbolic_geometry.cpp
+  src/model/expression_text.cpp
   src/model/version.cpp
   src/description/parse.cpp
   src/kinematics/implicit_constraints.cpp
@@ -90,13 +108,17 @@ target_link_libraries(loopdyn PUBLIC Eigen3::Eigen PkgConfig::GINAC fmt::fmt PRI
 target_compile_options(loopdyn PRIVATE -Wall -Wextra)
 target_compile_definitions(loopdyn PRIVATE LOOPDYN_VERSION_STRING="${PROJECT_VERSION}")
 
-add_executable(loopdyn_cli tools/loopdyn.cpp tools/cli_common.cpp tools/report.cpp
+# The command line (tools/cli_main.hpp: run_cli) as a library, for the tool and the command-line fuzz target.
+add_library(loopdyn_cli_lib STATIC tools/cli_main.cpp tools/cli_common.cpp tools/report.cpp
   tools/check_command.cpp tools/kinematics_command.cpp tools/trajectory_command.cpp tools/invdyn_command.cpp
   tools/regressor_command.cpp tools/base_params_command.cpp tools/codegen_command.cpp tools/compare_command.cpp
   tools/excite_command.cpp tools/identify_command.cpp tools/identified_files.cpp tools/simulate_command.cpp
   tools/assume_option.cpp tools/compiled_timer.cpp tools/html_report.cpp tools/svg_plot.cpp tools/owned_files.cpp)
+target_link_libraries(loopdyn_cli_lib PUBLIC loopdyn nlohmann_json::nlohmann_json CLI11::CLI11 yaml-cpp ${CMAKE_DL_LIBS})
+target_compile_options(loopdyn_cli_lib PRIVATE -Wall -Wextra)
+add_executable(loopdyn_cli tools/loopdyn.cpp)
 set_target_properties(loopdyn_cli PROPERTIES OUTPUT_NAME loopdyn)
-target_link_libraries(loopdyn_cli PRIVATE loopdyn nlohmann_json::nlohmann_json CLI11::CLI11 yaml-cpp ${CMAKE_DL_LIBS})
+target_link_libraries(loopdyn_cli PRIVATE loopdyn_cli_lib)
 target_compile_options(loopdyn_cli PRIVATE -Wall -Wextra)
 
 # Installed package: find_package(loopdyn) gives loopdyn::loopdyn (tests/consumer checks it)

@@ -22,7 +22,9 @@ LOOPDYN_PACKAGES=(
 )
 
 LOOPDYN_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-LOOPDYN_BUILD_DIR="build"
+LOOPDYN_BUILD_DIR="${LOOPDYN_BUILD_DIR:-build}"
+# The CMake build type of loopdyn_build (scripts/sanitize.sh: Debug).
+LOOPDYN_BUILD_TYPE="${LOOPDYN_BUILD_TYPE:-Release}"
 cd "$LOOPDYN_ROOT" || return 1
 
 # Prints the packages of LOOPDYN_PACKAGES that are not installed, one per line.
@@ -60,8 +62,9 @@ loopdyn_install_dependencies() {
   apt-get install -y --no-install-recommends "${missing[@]}"
 }
 
-# Configures (Release) and builds in ./build. Arguments: first any CMake cache options
-# (-DNAME=VALUE, given to the configure step), then the targets to build (default: everything
+# Configures (LOOPDYN_BUILD_TYPE, default Release) and builds in LOOPDYN_BUILD_DIR (default
+# ./build). Arguments: first any CMake cache options (-DNAME=VALUE, given to the configure step),
+# then the targets to build (default: everything
 # the configuration enables: the library, the tool and the tests; the benchmarks only with
 # -DLOOPDYN_BUILD_BENCH=ON).
 loopdyn_build() {
@@ -82,8 +85,8 @@ loopdyn_build() {
   fi
   local jobs
   jobs="$(nproc)"
-  echo "== configure: cmake -S . -B $LOOPDYN_BUILD_DIR -DCMAKE_BUILD_TYPE=Release ${cmake_options[*]}"
-  cmake -S . -B "$LOOPDYN_BUILD_DIR" -DCMAKE_BUILD_TYPE=Release "${cmake_options[@]}"
+  echo "== configure: cmake -S . -B $LOOPDYN_BUILD_DIR -DCMAKE_BUILD_TYPE=$LOOPDYN_BUILD_TYPE ${cmake_options[*]}"
+  cmake -S . -B "$LOOPDYN_BUILD_DIR" -DCMAKE_BUILD_TYPE="$LOOPDYN_BUILD_TYPE" "${cmake_options[@]}"
   local target_args=()
   if (($# > 0)); then
     target_args=(--target "$@")

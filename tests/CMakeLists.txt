@@ -1,15 +1,46 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The optimisation of the test code itself (the library keeps its build type's): -O1 in a Release
+# build compiles the test sources (half of the whole build) about 40 % faster than -O3 and runs them
+# as fast, since the work is in the library; scripts/sanitize.sh gives -O0.
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  set(LOOPDYN_TEST_OPT_FLAGS "-O1" CACHE STRING "Optimisation flags of the test sources")
+else()
+  set(LOOPDYN_TEST_OPT_FLAGS "" CACHE STRING "Optimisation flags of the test sources")
+endif()
+separate_arguments(loopdyn_test_opt UNIX_COMMAND "${LOOPDYN_TEST_OPT_FLAGS}")
+
+# The test binaries a sanitized build (LOOPDYN_SANITIZE, scripts/sanitize.sh) builds and runs: the
+# description loader and model build, the dynamics, the base parameters, the code generation and the
+# whole command line (every command, its files and its errors, under ASan and UBSan). Compiling all
+# of them a second time with the sanitizers would take CI's 2 cores another 20 minutes; the others
+# (kinematics, identification, the readers of the generated code, ...) run in the Release build, and
+# their inputs are fuzzed (tests/fuzz).
+set(loopdyn_sanitized_tests build_test dynamics_test regressor_test codegen_test cli_test)
+
 # One test binary per area (conventions: no giant test binary).
 function(loopdyn_test name)
   add_executable(${name} ${ARGN})
+  target_compile_options(${name} PRIVATE ${loopdyn_test_opt})
+  if(LOOPDYN_SANITIZE)
+    target_compile_definitions(${name} PRIVATE LOOPDYN_SANITIZED)
+  endif()
+  if(LOOPDYN_SANITIZE AND NOT name IN_LIST loopdyn_sanitized_tests)
+    set_target_properties(${name} PROPERTIES EXCLUDE_FROM_ALL TRUE)
+    target_link_libraries(${name} PRIVATE loopdyn::loopdyn GTest::gtest_main)
+    return()
+  endif()
   target_link_libraries(${name} PRIVATE loopdyn::loopdyn GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # tests/support/*.hpp
   target_compile_definitions(${name} PRIVATE
     LOOPDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     LOOPDYN_CLI="$<TARGET_FILE:loopdyn_cli>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
+  if(loopdyn_test_label)  # set around the call for a binary whose tests all carry a label
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST PROPERTIES LABELS ${loopdyn_test_label})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
+  endif()
 endfunction()
 
 loopdyn_test(architecture_test architecture/layers_test.cpp architecture/checked_entries_test.cpp)
@@ -20,7 +51,12 @@ loopdyn_test(kinematics_test
   kinematics/explicit_constraints_test.cpp
   kinematics/solve_point_test.cpp
   kinematics/robots_crosscheck_test.cpp)
-loopdyn_test(build_test build/load_model_test.cpp build/build_model_test.cpp build/springs_test.cpp)
+# 10 000 random moves per shipped robot (label long: a few minutes; ctest -L long)
+set(loopdyn_test_label long)
+loopdyn_test(long_run_test kinematics/long_run_test.cpp)
+unset(loopdyn_test_label)
+loopdyn_test(build_test build/load_model_test.cpp build/build_model_test.cpp build/springs_test.cpp
+           model/expression_text_test.cpp)
 loopdyn_test(dynamics_test dynamics/rnea_test.cpp dynamics/closed_chain_test.cpp dynamics/springs_test.cpp)
 loopdyn_test(regressor_test regressor/base_parameters_test.cpp regressor/parallelogram_stack_test.cpp)
 loopdyn_test(codegen_test codegen/expr_test.cpp codegen/generate_test.cpp codegen/payload_test.cpp
@@ -28,6 +64,9 @@ loopdyn_test(codegen_test codegen/expr_test.cpp codegen/generate_test.cpp codege
 # The readers of the emitted Structured Text and Octave text (tests/support/*_reader.*), compiled
 # once for the text tests of both languages.
 add_library(loopdyn_test_readers STATIC support/code_reader.cpp support/st_reader.cpp support/octave_reader.cpp)
+if(LOOPDYN_SANITIZE)
+  set_target_properties(loopdyn_test_readers PROPERTIES EXCLUDE_FROM_ALL TRUE)
+endif()
 target_link_libraries(loopdyn_test_readers PUBLIC loopdyn::loopdyn)
 target_include_directories(loopdyn_test_readers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(loopdyn_test_readers PRIVATE -Wall -Wextra)
@@ -70,6 +109,9 @@ loopdyn_generate_c(genpl ROBOT robots/kr700pa.yaml ID kr700pa_pl PAYLOAD)
 list(APPEND generated_sources ${genpl})
 list(APPEND generated_dirs ${genpl_DIR})
 add_library(generated_robots STATIC ${generated_sources})
+if(LOOPDYN_SANITIZE)
+  set_target_properties(generated_robots PROPERTIES EXCLUDE_FROM_ALL TRUE)
+endif()
 target_include_directories(generated_robots PUBLIC ${generated_dirs})
 loopdyn_strict_c99(generated_robots)
 loopdyn_test(generated_c_test codegen/generated_c_test.cpp)
@@ -103,6 +145,37 @@ add_test(NAME study_both_palletizers
 set_tests_properties(study_both_palletizers PROPERTIES LABELS long)
 
 # The installed package (find_package(loopdyn), loopdyn::loopdyn) in a user's project.
-add_test(NAME installed_package_consumer
-  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+if(NOT LOOPDYN_SANITIZE)  # installs and builds a user's project: the Release build's test
+  add_test(NAME installed_package_consumer
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+endif()
 
+
+# Fuzz targets (tests/fuzz/fuzz_*.cpp, LLVMFuzzerTestOneInput): in every build a replay program runs
+# each over its seed corpus (a test); with LOOPDYN_FUZZ=ON also a libFuzzer program fuzz_NAME
+# (scripts/sanitize.sh runs them for a fixed time, scripts/fuzz.sh longer).
+set(fuzz_corpus_description ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/description ${PROJECT_SOURCE_DIR}/robots
+    ${CMAKE_CURRENT_SOURCE_DIR}/data ${CMAKE_CURRENT_SOURCE_DIR}/data/bad)
+set(fuzz_corpus_recording ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/recording)
+set(fuzz_corpus_cli ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/cli)
+foreach(target description recording cli)
+  set(libs loopdyn::loopdyn)
+  if(target STREQUAL "cli")
+    set(libs loopdyn_cli_lib)
+  endif()
+  add_executable(fuzz_${target}_replay fuzz/fuzz_${target}.cpp fuzz/replay_main.cpp)
+  target_link_libraries(fuzz_${target}_replay PRIVATE ${libs})
+  target_include_directories(fuzz_${target}_replay PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+  target_compile_definitions(fuzz_${target}_replay PRIVATE LOOPDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_options(fuzz_${target}_replay PRIVATE -Wall -Wextra)
+  add_test(NAME fuzz_${target}_corpus COMMAND fuzz_${target}_replay ${fuzz_corpus_${target}}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(fuzz_${target}_corpus PROPERTIES LABELS fuzz)
+  if(LOOPDYN_FUZZ)
+    add_executable(fuzz_${target} fuzz/fuzz_${target}.cpp)
+    target_link_libraries(fuzz_${target} PRIVATE ${libs})
+    target_include_directories(fuzz_${target} PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+    target_compile_definitions(fuzz_${target} PRIVATE LOOPDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  endif()
+endforeach()

@@ -10,6 +10,7 @@
 #include "loopdyn/model/parameters.hpp"
 #include "loopdyn/regressor/symbolic_base.hpp"
 #include "loopdyn/study/variant_base.hpp"
+#include "report.hpp"
 
 namespace loopdyn::cli {
 
@@ -24,8 +25,16 @@ CLI::App* add_base_params_command(CLI::App& app, BaseParamsArgs& args) {
                         args);
   c->add_option("--gravity", args.gravity, "file (the description's gravity) or general (any direction)")
       ->check(one_of({"file", "general"}, "gravity case"));
-  c->add_option("--method", args.method, "numeric, symbolic or both (default both)")
-      ->check(one_of({"numeric", "symbolic", "both"}, "method"));
+  // --reduction, not --method: the other commands' --method chooses the loop-closure kinematics (te, de, ic);
+  // --method stays accepted as the older spelling.
+  CLI::Option* reduction =
+      c->add_option("--reduction", args.method,
+                    "how the base parameters are found: numeric, symbolic or both (default both, checked against "
+                    "each other)")
+          ->check(one_of({"numeric", "symbolic", "both"}, "reduction"));
+  c->add_option("--method", args.method, "the older spelling of --reduction")
+      ->check(one_of({"numeric", "symbolic", "both"}, "reduction"))
+      ->excludes(reduction);
   c->add_option("--variant", args.variant,
                 "the base parameters of a simplified model: a variant of loopdyn compare (massless-rods, "
                 "thin-plates+symmetric, ...), the set loopdyn codegen --variant generates");
@@ -125,7 +134,8 @@ int run_base_params(const BaseParamsArgs& a) {
     json j;
     j["robot"] = model.name;
     j["gravity"] = gravity == GravityCase::File ? "file" : "general";
-    j["method"] = method_s;
+    j["method"] = method_s;  // the older key, kept for scripts
+    j["reduction"] = method_s;
     j["standard"] = num.standard;
     j["base"] = base;
     j["numeric_rank"] = num.rank;
@@ -150,7 +160,7 @@ int run_base_params(const BaseParamsArgs& a) {
     std::cout << j.dump(2) << "\n";
     return agree ? 0 : 1;
   }
-  std::cout << fmt::format("{}: base (minimal) inertial parameters, gravity {}, method {}\n\n", model.name,
+  std::cout << fmt::format("{}: base (minimal) inertial parameters, gravity {}, reduction {}\n\n", model.name,
                            gravity == GravityCase::File ? "of the file" : "general (any direction)", method_s);
   // table like seed Table 4.10: a row per body, the base parameter standing at each position
   std::cout << fmt::format("  {:>3}", "j");
@@ -177,7 +187,7 @@ int run_base_params(const BaseParamsArgs& a) {
                              agree ? "yes" : "NO", sym.torque_check);
   std::cout << "\n";
   for (const Row& r : rows)
-    std::cout << fmt::format("  {:<7} = {}{}\n           = {}\n", r.name, r.expression,
+    std::cout << fmt::format("  {:<7} = {}{}\n           = {}\n", r.name, wrap_expression(r.expression, 12),
                              r.numeric && symbolic ? "   [numeric loop coefficients]" : "", fmt_num(r.value));
   if (!notes.empty()) {
     std::cout << "\nnotes:\n";

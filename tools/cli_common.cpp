@@ -23,9 +23,15 @@ CLI::App* add_robot_command(CLI::App& app, const char* name, const char* help, R
   CLI::App* c = app.add_subcommand(name, help);
   c->add_option("ROBOT", args.file, "description file (YAML, see docs/format.md)")->required();
   c->add_flag("--json", args.as_json, "machine-readable output");
-  c->add_flag("--circles", args.circles,
-              "solve parallelograms by circle intersection like general four-bars instead of by their identities (a "
-              "cross-check of both explicit forms)");
+  // --loops as in codegen (there one formulation per loop; here one explicit form for all loops), --circles
+  // the older spelling of --loops circles.
+  CLI::Option* loops =
+      c->add_option_function<std::string>(
+           "--loops", [&args](const std::string& v) { args.circles = v == "circles"; },
+           "explicit form of the parallelograms: identities (default) or circles (circle intersection like general "
+           "four-bars; a cross-check of both explicit forms)")
+          ->check(one_of({"identities", "circles"}, "formulation"));
+  c->add_flag("--circles", args.circles, "the same as --loops circles")->excludes(loops);
   return c;
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 /// \file cli_common.hpp
 /// What the commands of the `loopdyn` tool share: the options every robot command has (ROBOT,
-/// --json, --circles), option validators whose messages name the option, state vectors from the
+/// --json, --loops), option validators whose messages name the option, state vectors from the
 /// command line, the kinematics method, and number formatting.
 
 #include <optional>
@@ -19,16 +19,16 @@
 
 namespace loopdyn::cli {
 
-/// ROBOT, --json and --circles: the options of every command that reads one description file.
+/// ROBOT, --json and --loops (alias --circles): the options of every command that reads one description file.
 struct RobotArgs {
   std::string file;
   bool as_json = false;
   bool circles = false;
-  /// The explicit solution's choice: parallelograms by circle intersection with --circles.
+  /// The explicit solution's choice: parallelograms by circle intersection with --loops circles.
   ExplicitOptions explicit_options() const { return ExplicitOptions{!circles}; }
 };
 
-/// Adds a subcommand with ROBOT, --json and --circles.
+/// Adds a subcommand with ROBOT, --json and --loops (--circles).
 CLI::App* add_robot_command(CLI::App& app, const char* name, const char* help, RobotArgs& args);
 
 // Validators. Their message follows the option's name ("--method: 'x' is not a method; ...");

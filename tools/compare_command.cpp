@@ -201,11 +201,16 @@ int run_compare(const CompareArgs& a) {
   std::cout << fmt::format("  {:<{}} {:>6} {:>5} {:>5} {:>7} {:>6} {:>8} {:>6} {:>9} {:>9} {:>8} {:>8} {:>9}\n",
                            "variant", w, "params", "base", "(sym)", "ops", "ratio", "ns/call", "ratio", "model err",
                            "max err", "sens med", "sens p95", "cond");
+  // three significant digits: a fixed number of decimals printed 9.5e-5 % as 0.000 % and 0.0163 N m as 0.0 N m;
+  // timings not measured (--no-timing) are '-'
+  auto sig = [](double x) { return fmt::format("{:.3g}", x); };
+  const bool timed = !a.no_timing;
   for (const study::VariantResult& v : r.variants)
-    std::cout << fmt::format(
-        "  {:<{}} {:>6} {:>5} {:>5} {:>7} {:>6.2f} {:>8.0f} {:>6.2f} {:>8.3f}% {:>7.1f}Nm {:>7.2f}% {:>7.2f}% {:>9.3g}\n",
-        v.name, w, v.parameters, v.base, v.base_symbolic, v.ops_add + v.ops_mul, v.ops_ratio, v.time_ns, v.time_ratio,
-        100 * v.rms_relative, max_of(v.max_error), 100 * v.sensitivity_median, 100 * v.sensitivity_p95, v.condition);
+    std::cout << fmt::format("  {:<{}} {:>6} {:>5} {:>5} {:>7} {:>6} {:>8} {:>6} {:>8}% {:>7}Nm {:>7}% {:>7}% {:>9}\n",
+                             v.name, w, v.parameters, v.base, v.base_symbolic, v.ops_add + v.ops_mul, sig(v.ops_ratio),
+                             timed ? sig(v.time_ns) : "-", timed ? sig(v.time_ratio) : "-", sig(100 * v.rms_relative),
+                             sig(max_of(v.max_error)), sig(100 * v.sensitivity_median), sig(100 * v.sensitivity_p95),
+                             sig(v.condition));
   std::cout
       << "\n  model error per joint on the cycle, RMS / max (N m), after a least-squares fit to the full model:\n";
   std::cout << fmt::format("  {:<{}}", "variant", w);

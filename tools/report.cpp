@@ -1,5 +1,6 @@
 #include "report.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <iterator>
 
@@ -115,6 +116,39 @@ std::string explicit_description(const Model& model, const Loop& loop, const Exp
   return s;
 }
 
+std::string wrap_expression(const std::string& text, size_t indent, size_t width) {
+  std::vector<std::string> pieces;  // each starts with " + " or " - " but the first
+  size_t start = 0;
+  std::vector<bool> call;  // open parentheses: of a function call (never broken inside) or a group
+  int calls = 0;
+  for (size_t i = 0; i + 2 < text.size(); ++i) {
+    const char ch = text[i];
+    if (ch == '(') {
+      const bool f = i > 0 && (std::isalnum(static_cast<unsigned char>(text[i - 1])) || text[i - 1] == '_');
+      call.push_back(f);
+      calls += f;
+    } else if (ch == ')' && !call.empty()) {
+      calls -= call.back();
+      call.pop_back();
+    } else if (i > 0 && calls == 0 && ch == ' ' && (text[i + 1] == '+' || text[i + 1] == '-') && text[i + 2] == ' ') {
+      pieces.push_back(text.substr(start, i - start));
+      start = i;
+    }
+  }
+  pieces.push_back(text.substr(start));
+  std::string out, line;
+  size_t column = indent;  // the first line starts after its label, as wide as the indent
+  for (const std::string& p : pieces) {
+    if (!line.empty() && column + line.size() + p.size() > width) {
+      out += line + "\n" + std::string(indent, ' ');
+      line = p.substr(1);  // the continuation starts with the sign
+    } else {
+      line += p;
+    }
+  }
+  return out + line;
+}
+
 std::vector<double> row_major(const Pose<double>& T) {
   std::vector<double> v;
   for (int i = 0; i < 3; ++i) {
@@ -133,7 +167,7 @@ std::string check_text(const Model& m, const ExplicitOptions& eo) {
   o += fmt::format("gravity: [{}, {}, {}] m/s^2 in frame 0\n", num(m.gravity.x), num(m.gravity.y), num(m.gravity.z));
   int nfixed = 0;
   for (size_t j = 1; j < m.frames.size(); ++j) nfixed += m.frames[j].type == JointType::Fixed;
-  o += fmt::format("\nframes: {} ({} joints, {} fixed)\n", m.frames.size() - 1, m.n(), nfixed);
+  o += fmt::format("\nframes: {} ({}, {} fixed)\n", m.frames.size() - 1, counted(m.n(), "joint"), nfixed);
   o += fmt::format("  {:>3} {:>4}  {:<9} {:<8} {:<6}  beta, b, alpha, a, theta, d, offset\n", "id", "pred", "joint",
                    "var", "active");
   for (size_t j = 1; j < m.frames.size(); ++j) {
@@ -217,11 +251,11 @@ std::string check_text(const Model& m, const ExplicitOptions& eo) {
   }
   if (!m.loops.empty()) {
     const int dof = m.n() - m.constraint_rank;
-    o += fmt::format(
-        "\nmobility: {} constraint equations, {} independent (rank J), {} passive coordinates (rank J2 = {})"
-        " -> {} degrees of freedom for {} active coordinates: {}\n",
-        m.n_constraint_eq, m.constraint_rank, m.n_passive, m.passive_rank, dof, m.n_active,
-        dof == m.n_active ? "ok" : "MISMATCH");
+    o += fmt::format("\nmobility: {} constraint equations, {} independent (rank J), {} (rank J2 = {})"
+                     " -> {} for {}: {}\n",
+                     m.n_constraint_eq, m.constraint_rank, counted(m.n_passive, "passive coordinate"), m.passive_rank,
+                     counted(dof, "degree of freedom", "degrees of freedom"), counted(m.n_active, "active coordinate"),
+                     dof == m.n_active ? "ok" : "MISMATCH");
     o += fmt::format("explicit form (TE/DE): {}\n", explicit_form_problem(m, eo).empty()
                                                         ? "available for every loop"
                                                         : "not available (use --method ic)");

@@ -23,6 +23,10 @@ std::string loop_joints(const Model& model, const Loop& loop);
 std::string loop_class_name(const Loop& loop);
 std::string explicit_description(const Model& model, const Loop& loop, const ExplicitOptions& options = {});
 
+/// A long expression broken before " + " and " - " so that no line is longer than `width` (where
+/// a term allows it); the continuation lines start with `indent` spaces.
+std::string wrap_expression(const std::string& text, size_t indent, size_t width = 110);
+
 /// 4x4 homogeneous matrix, row-major.
 std::vector<double> row_major(const Pose<double>& T);
 

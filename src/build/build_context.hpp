@@ -19,6 +19,9 @@ constexpr double kPointTol = 1e-9;      // coincident pivots (m)
 struct BuildContext {
   const Description& d;
   Model m;
+  /// A length that suggests another unit (warn_units): every later error names it, since such a
+  /// length is the likely cause of a loop that cannot close or a singular pose.
+  std::string unit_hint;
 
   /// Throws InputError "FILE:LINE:COL: error: msg".
   [[noreturn]] void fail(SourceLoc loc, const std::string& msg) const;
@@ -47,6 +50,7 @@ inline Vec3<double> unit(const Vec3<double>& v) { return (1.0 / norm(v)) * v; }
 void read_frames(BuildContext& ctx);     ///< frames, coordinates (active first), transforms
 void read_bodies(BuildContext& ctx);     ///< bodies (one per frame), physical plausibility warnings
 void read_drives(BuildContext& ctx);     ///< payload and drives
+void warn_units(BuildContext& ctx);      ///< lengths above 100 m or below 1e-6 m (another unit?)
 void find_loops(BuildContext& ctx);      ///< loops from the `closes:` frames, closure cycles
 void read_reference(BuildContext& ctx);  ///< the reference configuration as written
 void read_limits(BuildContext& ctx);     ///< limits of the active coordinates

@@ -10,7 +10,8 @@ namespace loopdyn {
 namespace build_detail {
 
 void BuildContext::fail(SourceLoc loc, const std::string& msg) const {
-  throw InputError(located_message(d.file, loc, msg));
+  if (unit_hint.empty()) throw InputError(located_message(d.file, loc, msg));
+  throw InputError(located_message(d.file, loc, msg + " (note: " + unit_hint + ")"));
 }
 
 namespace {
@@ -45,7 +46,7 @@ void mark_used_constants(Model& m) {
 
 Model build_model(const Description& d) {
   using namespace build_detail;
-  BuildContext ctx{d, Model{}};
+  BuildContext ctx{d, Model{}, ""};
   Model& m = ctx.m;
   m.name = d.name;
   m.file = d.file;
@@ -54,6 +55,7 @@ Model build_model(const Description& d) {
   m.symbolic = symbolic_of(d);
   read_frames(ctx);
   read_bodies(ctx);
+  warn_units(ctx);
   read_drives(ctx);
   read_springs(ctx);
   find_loops(ctx);

@@ -63,6 +63,54 @@ void planarity(const BuildContext& ctx, Loop& L, const std::vector<Pose<double>>
   }
 }
 
+int matrix_rank(const Eigen::MatrixXd& A) {
+  if (A.size() == 0) return 0;
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A);
+  const auto& sv = svd.singularValues();
+  const double tol = 1e-9 * std::max(1.0, sv(0));
+  return static_cast<int>((sv.array() > tol).count());
+}
+
+/// Over-actuation by counting, before Newton tries to close the loops: a loop whose independent
+/// closure equations outnumber its passive joints cannot close for general active values, whatever the
+/// pose (Newton would only report a residual). Checked per loop, then for all loops together.
+void check_actuation(const BuildContext& ctx) {
+  const Model& m = ctx.m;
+  const Eigen::MatrixXd J = constraint_jacobian(m, m.q_ref);
+  int row = 0;
+  for (const Loop& L : m.loops) {
+    const int rank = matrix_rank(J.middleRows(row, L.n_eq));
+    row += L.n_eq;
+    std::vector<std::string> active, passive;
+    int last_active = 0;
+    for (int j : L.joint_frames) {
+      const Frame& f = m.frames[j];
+      (f.active ? active : passive).push_back(f.var);
+      if (f.active) last_active = j;
+    }
+    if (static_cast<int>(passive.size()) >= rank) continue;
+    const int dof = static_cast<int>(L.joint_frames.size()) - rank;
+    auto names = [](const std::vector<std::string>& v) {
+      std::string s;
+      for (const std::string& x : v) s += (s.empty() ? "" : ", ") + x;
+      return s.empty() ? std::string("none") : s;
+    };
+    ctx.fail(ctx.d.frames[last_active - 1].active_loc,
+             fmt::format("loop {} (frame {} closes frame {}) is over-actuated: its {} joints and {} independent "
+                         "closure equations leave it {}, but {} of its joints are active ({}) and its {} passive "
+                         "joints ({}) cannot satisfy {} equations; make all but {} of {} 'active: false'",
+                         L.index + 1, L.closing, L.target, L.joint_frames.size(), rank,
+                         counted(dof, "degree of freedom", "degrees of freedom"), active.size(), names(active),
+                         passive.size(), names(passive), rank, dof, names(active)));
+  }
+  const int rank = matrix_rank(J);
+  if (m.n_passive < rank)
+    ctx.fail(ctx.d.reference_loc,
+             fmt::format("the mechanism is over-actuated: its loops have {} independent closure equations but only {} "
+                         "passive coordinates to satisfy them; make {} more joint{} of the loops passive",
+                         rank, m.n_passive, rank - m.n_passive, rank - m.n_passive == 1 ? "" : "s"));
+}
+
 }  // namespace
 
 void refine_reference(BuildContext& ctx) {
@@ -73,6 +121,7 @@ void refine_reference(BuildContext& ctx) {
     ctx.m.n_constraint_eq += L.n_eq;
   }
   if (ctx.m.loops.empty()) return;
+  check_actuation(ctx);
   const std::vector<double> q1(ctx.m.q_ref.begin(), ctx.m.q_ref.begin() + ctx.m.n_active);
   std::vector<double> q;
   try {
@@ -106,15 +155,8 @@ void refine_reference(BuildContext& ctx) {
 void check_mobility(BuildContext& ctx) {
   if (ctx.m.loops.empty()) return;
   const Eigen::MatrixXd J = constraint_jacobian(ctx.m, ctx.m.q_ref);
-  auto rank = [](const Eigen::MatrixXd& A) {
-    if (A.size() == 0) return 0;
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A);
-    const auto& sv = svd.singularValues();
-    const double tol = 1e-9 * std::max(1.0, sv(0));
-    return static_cast<int>((sv.array() > tol).count());
-  };
-  ctx.m.constraint_rank = rank(J);
-  ctx.m.passive_rank = rank(J.rightCols(ctx.m.n_passive));
+  ctx.m.constraint_rank = matrix_rank(J);
+  ctx.m.passive_rank = matrix_rank(J.rightCols(ctx.m.n_passive));
   if (ctx.m.passive_rank < ctx.m.n_passive)
     ctx.fail(
         ctx.d.reference_loc,
@@ -123,6 +165,15 @@ void check_mobility(BuildContext& ctx) {
                     "than active coordinates (or the reference is a singular pose): make a joint active or close "
                     "another loop",
                     ctx.m.constraint_rank, ctx.m.passive_rank, ctx.m.n_passive, ctx.m.passive_rank));
+  // The reference selects every loop's assembly mode, so it must be clearly away from a singular pose:
+  // the same measure as everywhere (kinematics/implicit_constraints.hpp), with a wider band than
+  // the commands' 1e-6 (about 1e-12 rad from a dead point): 1e-4, about 1e-8 rad.
+  const double s = singularity_measure(ctx.m, ctx.m.q_ref);
+  if (s < kReferenceSingularWarning)
+    ctx.m.warnings.push_back(fmt::format(
+        "the reference is near a singular pose of {}: singularity measure sigma_min(J2)/sigma_max(J2) = {:.2g} < "
+        "{:.0e} (a dead point or change point, where the assembly modes meet); choose a reference away from it",
+        most_singular_loop(ctx.m, ctx.m.q_ref), s, kReferenceSingularWarning));
 }
 
 void warn_nearly_parallel_axes(BuildContext& ctx) {

@@ -28,9 +28,26 @@ std::string frame_range(const BuildContext& ctx) { return fmt::format("frames ar
 
 /// Warning (not an error: identified parameter sets may violate it) when the inertia about the
 /// centre of mass is not that of a real body.
-void check_physical(BuildContext& ctx, const std::string& name, int frame, const std::array<double, 10>& X) {
+/// Largest magnitude of a standard inertial parameter loopdyn accepts: far beyond any robot (a 1e6 kg body
+/// 1e3 m from its frame gives 1e12), yet far enough from the double range that the dynamics (products
+/// of these with squared rates and lengths) cannot overflow.
+constexpr double kMaxStandardParameter = 1e30;
+
+void check_physical(BuildContext& ctx, const std::string& name, int frame, const std::array<double, 10>& X,
+                    SourceLoc loc) {
+  static const char* const kNames[10] = {"XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M"};
+  for (int k = 0; k < 10; ++k)
+    if (!(std::abs(X[k]) <= kMaxStandardParameter))
+      ctx.fail(loc, fmt::format("body '{}' (frame {}): its mass, centre of mass and inertia give the standard "
+                                "parameter {} = {:.3g}, beyond {:.0e}: the dynamics would overflow. Give mass in kg, "
+                                "lengths in m and inertia in kg m^2 (docs/format.md)",
+                                name, frame, kNames[k], X[k], kMaxStandardParameter));
   const double M = X[9];
   if (!(M > 0)) return;
+  if (M > 1e5)
+    ctx.m.warnings.push_back(fmt::format("body '{}' (frame {}): mass {:.4g} kg, more than 100 t; masses are in kg "
+                                         "(is it given in grams?)",
+                                         name, frame, M));
   const Vec3<double> c{X[6] / M, X[7] / M, X[8] / M};
   const double cc = dot(c, c);
   Eigen::Matrix3d I;
@@ -147,15 +164,45 @@ void read_bodies(BuildContext& ctx) {
       ctx.fail(b.loc, fmt::format("frame {} already carries body '{}'; one body per frame (merge their inertial data)",
                                   b.frame, ctx.d.bodies[seen[b.frame]].name));
     seen[b.frame] = i;
-    check_physical(ctx, b.name, b.frame, b.standard);
+    check_physical(ctx, b.name, b.frame, b.standard, b.loc);
     ctx.m.bodies.push_back(b);
   }
   std::sort(ctx.m.bodies.begin(), ctx.m.bodies.end(), [](const Body& a, const Body& b) { return a.frame < b.frame; });
 }
 
+void warn_units(BuildContext& ctx) {
+  // one warning per kind, naming the first offender: a file in millimetres has many such lengths
+  auto suspicious = [](double v) { return std::abs(v) > 100 || (v != 0 && std::abs(v) < 1e-6); };
+  for (const Frame& f : ctx.m.frames) {
+    const std::pair<const char*, const Param*> lengths[] = {{"b", &f.b}, {"a", &f.a}, {"d", &f.d}};
+    for (const auto& [key, p] : lengths)
+      if (suspicious(p->value)) {
+        ctx.unit_hint = fmt::format(
+            "frame {}: {} = {:.6g} m; lengths are in metres, and one {} suggests another unit (millimetres?)", f.id,
+            key, p->value, std::abs(p->value) > 100 ? "above 100 m" : "below 1e-6 m");
+        ctx.m.warnings.push_back(ctx.unit_hint);
+        return;
+      }
+  }
+  for (const Body& b : ctx.m.bodies) {
+    const double M = b.standard[9];
+    if (!(M > 0)) continue;
+    const double c =
+        std::sqrt(b.standard[6] * b.standard[6] + b.standard[7] * b.standard[7] + b.standard[8] * b.standard[8]) / M;
+    if (c > 100) {
+      ctx.unit_hint = fmt::format("body '{}' (frame {}): centre of mass {:.6g} m from its frame; lengths are in "
+                                  "metres (millimetres?)",
+                                  b.name, b.frame, c);
+      ctx.m.warnings.push_back(ctx.unit_hint);
+      return;
+    }
+  }
+}
+
 void read_drives(BuildContext& ctx) {
   ctx.m.payload = ctx.d.payload;
-  if (ctx.m.payload) check_physical(ctx, ctx.m.payload->name, ctx.m.payload->frame, ctx.m.payload->standard);
+  if (ctx.m.payload)
+    check_physical(ctx, ctx.m.payload->name, ctx.m.payload->frame, ctx.m.payload->standard, ctx.m.payload->loc);
   if (ctx.m.payload && (ctx.m.payload->frame < 1 || ctx.m.payload->frame >= static_cast<int>(ctx.m.frames.size())))
     ctx.fail(ctx.d.payload_frame_loc, fmt::format("payload.frame {} does not exist (moving frames are 1..{})",
                                                   ctx.m.payload->frame, ctx.m.frames.size() - 1));

@@ -220,7 +220,7 @@ GeneratedCode generate_code(const Model& file_model, const CodegenOptions& optio
   const ParameterSet standard = standard_parameters(model);
   const Eigen::VectorXd xbv = base_values(model, out.base, standard.values);
   out.base_values.assign(xbv.data(), xbv.data() + xbv.size());
-  Context cx{model, out.base, out.base_values, standard, "", "", ""};
+  Context cx{model, out.base, out.base_values, standard, "", "", "", -1, {}, -1};
   if (options.payload_input) {
     out.payload_frame = cx.payload_frame = payload_input_frame(file_model, options);
     for (size_t b = 0; b < model.bodies.size(); ++b)
@@ -329,7 +329,7 @@ Program generate_linear_feedforward(const Model& model, const Eigen::MatrixXd& A
   const BaseParameterSet none;
   const ParameterSet standard = standard_parameters(model);
   const std::vector<double> no_values;
-  Context cx{model, none, no_values, standard, "", "", ""};
+  Context cx{model, none, no_values, standard, "", "", "", -1, {}, -1};
   for (int i = 0; i < model.n_active; ++i) cx.coord_list += (i ? ", " : "") + model.coord_name[static_cast<size_t>(i)];
   return cheapest(cx, options.loops, first_options(model), false, options.exhaustive_limit,
                   [&](const ProgramBuilder& b) { return b.feedforward_linear(A, theta); })

@@ -1,5 +1,6 @@
 #include "loopdyn/description/parse.hpp"
 
+#include "loopdyn/model/expression_text.hpp"
 #include "loopdyn/model/inertia.hpp"
 
 #include <algorithm>
@@ -61,7 +62,11 @@ class Reader {
       if (!seen.insert(key).second)
         fail(kv.first, fmt::format("key '{}' appears twice in {}; give each key once", key, where));
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
-        fail(kv.first, fmt::format("unknown key '{}' in {}; allowed keys: {}", key, where, join(allowed)));
+        fail(kv.first, fmt::format("unknown key '{}' in {}; allowed keys: {}{}", key, where, join(allowed),
+                                   key.find_first_of("()") != std::string::npos
+                                       ? " (in a flow mapping {...} a comma ends the value: quote an expression "
+                                         "with a comma, e.g. a: 'atan2(y, x)')"
+                                       : ""));
     }
   }
 
@@ -104,11 +109,13 @@ class Reader {
         fail(n, fmt::format("{}: '{}' names no constant defined before this point (defined: {}); define it under "
                             "'constants:' above its first use",
                             what, m.substr(q1 + 1, q2 - q1 - 1), defined_names()));
-      fail(n, fmt::format("{}: cannot read '{}' as an expression: {}", what, text, m));
-    } catch (const std::exception&) {
-      fail(n, fmt::format("{}: cannot read '{}' as a number or expression (use numbers, constants, + - * / ^, "
-                          "sin cos tan sqrt atan2 ..., pi)",
+      if (m.find("power should have exactly 2 operands") != std::string::npos)
+        fail(n, fmt::format("{}: '{}': a chain of powers a^b^c is ambiguous; write a^(b^c) or (a^b)^c", what, text));
+      fail(n, fmt::format("{}: cannot read '{}' as an expression (use numbers, constants, + - * / ^, parentheses, "
+                          "sqrt sin cos atan2 ..., pi)",
                           what, text));
+    } catch (const std::exception& ex) {
+      fail(n, fmt::format("{}: '{}' {}", what, text, undefined_because(ex)));
     }
     if (e.has(GiNaC::Euler) || e.has(GiNaC::Catalan))
       fail(n, fmt::format("{}: '{}' uses a GiNaC constant (Euler, Catalan); only pi and your constants are "
@@ -122,7 +129,7 @@ class Reader {
     try {
       v = GiNaC::evalf(e.subs(values_));
     } catch (const std::exception& ex) {
-      fail(n, fmt::format("{}: cannot evaluate '{}': {}", what, n.Scalar(), ex.what()));
+      fail(n, fmt::format("{}: '{}' {}", what, n.Scalar(), undefined_because(ex)));
     }
     if (!GiNaC::is_a<GiNaC::numeric>(v) || !GiNaC::ex_to<GiNaC::numeric>(v).is_real())
       fail(n, fmt::format("{}: '{}' does not evaluate to a real number (got {})", what, n.Scalar(), to_string(v)));
@@ -131,13 +138,13 @@ class Reader {
     return d;
   }
 
-  /// A geometric quantity: its value and its text (the expression as GiNaC prints it), and the
+  /// A geometric quantity: its value and its text (the expression in file syntax), and the
   /// expression itself in `e`.
   Param param(const YAML::Node& n, const std::string& what, GiNaC::ex& e) const {
     e = expression(n, what);
     Param p;
     p.value = evaluate(e, n, what);
-    p.text = to_string(e);
+    p.text = file_syntax(e);
     return p;
   }
   double number(const YAML::Node& n, const std::string& what) const {
@@ -184,6 +191,19 @@ class Reader {
     for (const auto& kv : table_)
       if (kv.first != "pi") v.push_back(kv.first);
     return v.empty() ? "none" : join(v);
+  }
+  /// Why GiNaC could not evaluate an expression, in the file's terms (GiNaC's own texts name its
+  /// internals, e.g. "power::eval(): division by zero").
+  static std::string undefined_because(const std::exception& ex) {
+    const std::string m = ex.what();
+    if (m.find("division by zero") != std::string::npos)
+      return "divides by zero (with the values of its constants); change the expression or its constants";
+    if (dynamic_cast<const GiNaC::pole_error*>(&ex) != nullptr)
+      return "is undefined: it hits a pole of a function (such as log(0) or tan(pi/2)); change the expression or "
+             "its constants";
+    if (m.find("0^0") != std::string::npos || m.find("undefined") != std::string::npos)
+      return "is undefined (such as 0^0); change the expression or its constants";
+    return "cannot be evaluated to a number (use numbers, constants, + - * / ^, sqrt sin cos tan atan2 ..., pi)";
   }
   static std::string to_string(const GiNaC::ex& e) {
     std::ostringstream os;

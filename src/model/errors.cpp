@@ -17,6 +17,12 @@ void check_size(const char* function, const char* argument, size_t size, size_t 
                                           may_be_empty ? " (or give none)" : ""));
 }
 
+std::string counted(long long n, const std::string& one, const std::string& many) {
+  if (n == 1 || n == -1) return fmt::format("{} {}", n, one);
+  if (many.empty()) return fmt::format("{} {}s", n, one);
+  return fmt::format("{} {}", n, many);
+}
+
 void assertion_failed(const char* file, int line, const char* condition, const std::string& message) {
   std::string where = file;  // from the source tree's src/ or include/ on
   for (const char* top : {"/src/", "/include/", "/tools/"})

@@ -4,8 +4,10 @@
 #include <random>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "loopdyn/dynamics/closed_chain.hpp"
+#include "loopdyn/kinematics/implicit_constraints.hpp"
 #include "loopdyn/regressor/base_parameters.hpp"
 
 namespace loopdyn {
@@ -27,6 +29,14 @@ std::string near_degenerate_cause(const Model& model) {
                        : cause;
 }
 
+/// Singular values, largest first: by one-sided Jacobi up to 300 columns (every shipped robot: its
+/// high relative accuracy for the small values the rank gap is read from), by divide and conquer
+/// (Eigen's BDCSVD, O(p^3) with a small constant) beyond, where Jacobi's sweeps take minutes.
+Eigen::VectorXd singular_values(const Eigen::MatrixXd& A) {
+  if (A.cols() <= 300) return Eigen::JacobiSVD<Eigen::MatrixXd>(A).singularValues();
+  return Eigen::BDCSVD<Eigen::MatrixXd>(A).singularValues();
+}
+
 }  // namespace
 
 std::vector<double> sample_active(const Model& m, std::mt19937_64& rng) {
@@ -40,6 +50,28 @@ std::vector<double> sample_active(const Model& m, std::mt19937_64& rng) {
     q1[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
   }
   return q1;
+}
+
+std::vector<double> closable_active(const Model& m, std::mt19937_64& rng, KinematicsMethod method,
+                                    const ExplicitOptions& options) {
+  constexpr int kDraws = 1000;
+  std::string last;
+  const std::vector<double> z(static_cast<size_t>(m.n_active), 0.0);
+  for (int draw = 0; draw < kDraws; ++draw) {
+    const std::vector<double> q1 = sample_active(m, rng);
+    if (m.loops.empty()) return q1;
+    try {
+      const ClosedState cs = closed_state(m, q1, z, z, method, {}, options);
+      if (singularity_measure(m, cs.q) >= kSingularWarning) return q1;
+      last = fmt::format("q1 = ({:.6g}) is (nearly) a singular pose", fmt::join(q1, ", "));
+    } catch (const NumericalError& e) {
+      last = e.what();
+    }
+  }
+  throw InputError(fmt::format(
+      "{}: none of {} random poses within the limits closes every loop away from a singular pose (the last: {}); "
+      "narrow the limits to the loops' workspace (loopdyn check reports the reachable intervals)",
+      m.file.empty() ? m.name : m.file, kDraws, last));
 }
 
 Eigen::MatrixXd stacked_regressor(const Model& model, GravityCase gravity, int samples, std::uint64_t seed,
@@ -63,7 +95,7 @@ Eigen::MatrixXd stacked_regressor(const Model& model, GravityCase gravity, int s
   Eigen::MatrixXd W(static_cast<Eigen::Index>(samples) * n1, p);
   for (int s = 0; s < samples; ++s) {
     const Model& m = models[static_cast<size_t>(s) % models.size()];
-    const std::vector<double> q1 = sample_active(m, rng);
+    const std::vector<double> q1 = closable_active(m, rng, km, options);
     std::vector<double> qd1(static_cast<size_t>(n1)), qdd1(static_cast<size_t>(n1));
     for (int i = 0; i < n1; ++i) {
       qd1[i] = rate(rng);
@@ -80,9 +112,19 @@ int default_samples(const Model& model) {
   return std::max(50, (5 * p + model.n_active - 1) / model.n_active);
 }
 
-NumericBase analyse_columns(const Model& model, const Eigen::MatrixXd& W, const std::vector<int>& order,
+NumericBase analyse_columns(const Model& model, const Eigen::MatrixXd& stacked, const std::vector<int>& order,
                             const std::vector<std::string>* column_names) {
   NumericBase nb;
+  // A stacked regressor has many more rows than columns (5 p by default). Its triangular factor R of
+  // stacked = Q R (Householder, Q with orthonormal columns) has the same column norms, singular values
+  // and linear relations between columns, so the analysis runs on the p x p matrix R: five times
+  // less work in the SVD and the column choice, and no accuracy lost (Householder QR is backward stable).
+  Eigen::MatrixXd reduced;
+  if (stacked.rows() > stacked.cols()) {
+    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(stacked);
+    reduced = qr.matrixQR().topRows(stacked.cols()).triangularView<Eigen::Upper>();
+  }
+  const Eigen::MatrixXd& W = stacked.rows() > stacked.cols() ? reduced : stacked;
   const int p = static_cast<int>(W.cols());
   nb.standard = p;
   // zero columns and scaling
@@ -106,8 +148,7 @@ NumericBase analyse_columns(const Model& model, const Eigen::MatrixXd& W, const 
   std::vector<int> tiny;
   for (int k : nonzero)
     if (norms[k] < 1e-4 * nmax) tiny.push_back(k);
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Wn);
-  const Eigen::VectorXd sv = svd.singularValues();
+  const Eigen::VectorXd sv = singular_values(Wn);
   nb.singular_values.assign(sv.data(), sv.data() + sv.size());
   const double tol = 1e-10 * sv(0);
   int r = 0;
@@ -125,7 +166,7 @@ NumericBase analyse_columns(const Model& model, const Eigen::MatrixXd& W, const 
       Wt.col(k).setZero();
       list += (list.empty() ? "" : ", ") + fmt::format("{} ({:.2g})", names[static_cast<size_t>(k)], norms[k] / nmax);
     }
-    const Eigen::VectorXd st = Eigen::JacobiSVD<Eigen::MatrixXd>(Wt).singularValues();
+    const Eigen::VectorXd st = singular_values(Wt);
     int rt = 0;
     while (rt < st.size() && st(rt) > 1e-10 * st(0)) ++rt;
     nb.warnings.push_back(fmt::format(
@@ -181,7 +222,20 @@ NumericBase analyse_columns(const Model& model, const Eigen::MatrixXd& W, const 
   return nb;
 }
 
+void check_base_size(const Model& model) {
+  const int p = standard_parameter_count(model);
+  if (p <= kMaxBaseStandardParameters) return;
+  const double rows = std::max(50.0 * model.n_active, 5.0 * p);
+  throw InputError(fmt::format(
+      "{}: {} standard parameters ({} bodies): the base parameters need the regressor stacked at random states "
+      "({:.0f} x {} numbers, {:.1f} GB) and O(p^3) work (about {:.0f} minutes); loopdyn computes them for up to {} "
+      "standard parameters (100 bodies). Split the description, or give a smaller model",
+      model.file.empty() ? model.name : model.file, p, model.bodies.size(), rows, p, rows * p * 8 / 1e9,
+      std::max(1.0, 10.0 * std::pow(p / 1000.0, 3) / 60.0), kMaxBaseStandardParameters));
+}
+
 NumericBase numeric_base_parameters(const Model& model, const NumericBaseOptions& opt) {
+  check_base_size(model);
   const int samples = opt.samples > 0 ? opt.samples : default_samples(model);
   NumericBase nb = analyse_columns(
       model, stacked_regressor(model, opt.gravity, samples, opt.seed, opt.explicit_options), preference_order(model));
@@ -201,9 +255,10 @@ std::string base_expression(const NumericBase& b, const std::vector<std::string>
 }
 
 std::string base_name(const NumericBase& b, const std::vector<std::string>& names, size_t i) {
-  std::string name = names[static_cast<size_t>(b.base[i])];
-  if (base_expression(b, names, i) != name) name.insert(name.find_first_of("0123456789"), "R");  // regrouped
-  return name;
+  const std::string& name = names[static_cast<size_t>(b.base[i])];
+  const size_t digits = name.find_first_of("0123456789");
+  if (digits == std::string::npos || base_expression(b, names, i) == name) return name;
+  return fmt::format("{}R{}", name.substr(0, digits), name.substr(digits));  // regrouped
 }
 
 Eigen::VectorXd base_values(const NumericBase& b, const Eigen::VectorXd& X) {

@@ -10,6 +10,7 @@
 
 #include "loopdyn/dynamics/closed_chain.hpp"
 #include "loopdyn/kinematics/forward_kinematics.hpp"
+#include "loopdyn/model/expression_text.hpp"
 #include "loopdyn/model/symbolic_geometry.hpp"
 
 namespace loopdyn {
@@ -286,10 +287,10 @@ std::vector<std::vector<Pose<double>>> sample_poses(const Model& m, int count) {
   poses.push_back(forward_kinematics(m, m.q_ref));
   std::mt19937_64 rng(4242);
   for (int k = 0; k < count; ++k) {
-    const std::vector<double> q1 = sample_active(m, rng);
+    const KinematicsMethod method = m.has_explicit ? KinematicsMethod::TE : KinematicsMethod::IC;
+    const std::vector<double> q1 = closable_active(m, rng, method);
     const std::vector<double> z(q1.size(), 0.0);
-    poses.push_back(forward_kinematics(
-        m, closed_state(m, q1, z, z, m.has_explicit ? KinematicsMethod::TE : KinematicsMethod::IC).q));
+    poses.push_back(forward_kinematics(m, closed_state(m, q1, z, z, method).q));
   }
   return poses;
 }
@@ -384,9 +385,7 @@ std::vector<ParallelPair> parallel_bodies(const Model& m) {
       for (int i = 0; i < 3; ++i)
         for (int k = 0; k < 3; ++k) ok = ok && std::abs(evaluate(pp.R(i, k), geo) - R0(i, k)) < 1e-11;
       if (!ok) continue;
-      std::ostringstream os;
-      os << *g;
-      pp.angle = os.str();
+      pp.angle = file_syntax(*g);
       pairs.push_back(pp);
     }
   return pairs;
@@ -549,6 +548,7 @@ std::vector<GiNaC::symbol> standard_parameter_symbols(const Model& model) {
 
 BaseParameterSet symbolic_base_parameters(const Model& model, GravityCase gravity, std::uint64_t seed,
                                           const ExplicitOptions& options) {
+  check_base_size(model);
   BaseParameterSet out;
   const size_t nb = model.bodies.size(), nf = model.frames.size();
   const int p = standard_parameter_count(model);
@@ -712,11 +712,9 @@ BaseParameterSet symbolic_base_parameters(const Model& model, GravityCase gravit
 std::string expression_text(const BaseParameterSet& b, const BaseParameter& p) {
   std::string out;
   for (const GiNaC::symbol& x : b.symbols) {
-    const ex c = p.expression.coeff(x, 1);
+    const ex c = readable(p.expression.coeff(x, 1));
     if (c.is_zero()) continue;
-    std::ostringstream cs;
-    cs << c;
-    std::string mag = cs.str();
+    std::string mag = file_syntax(c);
     const bool sum = GiNaC::is_a<GiNaC::add>(c);
     const bool negative = !sum && !mag.empty() && mag[0] == '-';  // a product or number with a minus sign
     if (negative) mag = mag.substr(1);

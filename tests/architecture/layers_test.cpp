@@ -25,9 +25,10 @@ const std::vector<std::string> kLayers = {"math",        "model",    "descriptio
 
 /// Public headers that may include GiNaC (symbolic results, the parsed description); every other
 /// public header, and everything it includes, must not.
-const std::set<std::string> kSymbolicHeaders = {"model/symbolic_geometry.hpp", "description/description.hpp",
-                                                "description/parse.hpp",       "build/build_model.hpp",
-                                                "regressor/symbolic_base.hpp", "codegen/generate.hpp"};
+const std::set<std::string> kSymbolicHeaders = {"model/symbolic_geometry.hpp", "model/expression_text.hpp",
+                                                "description/description.hpp", "description/parse.hpp",
+                                                "build/build_model.hpp",       "regressor/symbolic_base.hpp",
+                                                "codegen/generate.hpp"};
 
 const fs::path kRoot = LOOPDYN_SOURCE_DIR;
 

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <string>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "loopdyn/model/version.hpp"
@@ -104,7 +105,7 @@ TEST(Cli, BadOptionValuesAreOneLineInputErrors) {
       {"base-params robots/kr700pa.yaml --gravity sideways",
        "error: --gravity: 'sideways' is not a gravity case; use file or general"},
       {"base-params robots/kr700pa.yaml --method guess",
-       "error: --method: 'guess' is not a method; use numeric, symbolic or both"},
+       "error: --method: 'guess' is not a reduction; use numeric, symbolic or both"},
       {"codegen robots/kr700pa.yaml --lang java" + out,
        "error: --lang: 'java' is not a target; use c, st, octave, plcopen or all"},
       {"codegen robots/kr700pa.yaml --loops circles,ellipses" + out, "error: --loops: 'ellipses' is not a formulation"},
@@ -870,3 +871,214 @@ TEST(CliCodegen, PlcopenProject) {
   EXPECT_EQ(slurp(xml), first);
   EXPECT_TRUE(contains(first, "creationDateTime=\"2023-11-14T22:13:20\""));
 }
+
+namespace {
+
+TEST(Cli, OneSpellingOfTheLoopsOptionAndTheReductionOption) {
+  // --loops circles is the older --circles: the same numbers; both at once are refused
+  const CliRun a = run("kinematics robots/kr700pa.yaml --q 0.3,1.2,1.3,0.5 --loops circles --json");
+  const CliRun b = run("kinematics robots/kr700pa.yaml --q 0.3,1.2,1.3,0.5 --circles --json");
+  const CliRun c = run("kinematics robots/kr700pa.yaml --q 0.3,1.2,1.3,0.5 --loops identities --json");
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(b.code, 0) << b.err;
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_EQ(a.out, b.out);
+  const nlohmann::json ja = nlohmann::json::parse(a.out), jc = nlohmann::json::parse(c.out);
+  const nlohmann::json pa = ja["passive"], pc = jc["passive"];
+  ASSERT_EQ(pa.size(), 6u) << a.out;
+  for (const auto& [name, v] : pa.items()) EXPECT_NEAR(v.get<double>(), pc[name].get<double>(), 1e-12) << name;
+  const CliRun both = run("kinematics robots/kr700pa.yaml --q 0.3,1.2,1.3,0.5 --loops identities --circles");
+  EXPECT_EQ(both.code, 2);
+  EXPECT_TRUE(contains(both.err, "excludes")) << both.err;
+  const CliRun bad = run("check robots/kr700pa.yaml --loops implicit");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_TRUE(contains(bad.err, "use identities or circles")) << bad.err;
+  // base-params: --reduction, and the older --method, give the same JSON
+  const CliRun r = run("base-params robots/fourbar.yaml --reduction numeric --json");
+  const CliRun m = run("base-params robots/fourbar.yaml --method numeric --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, m.out);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["reduction"], "numeric");
+  EXPECT_TRUE(contains(run("base-params --help").out, "--reduction"));
+  const CliRun v = run("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_TRUE(contains(v.out, loopdyn::version())) << v.out;
+}
+
+TEST(CliCheck, PluralsAndExpressionsAsFilesWriteThem) {
+  const CliRun f = run("check robots/fourbar.yaml");
+  ASSERT_EQ(f.code, 0) << f.err;
+  EXPECT_TRUE(contains(f.out, "-> 1 degree of freedom for 1 active coordinate: ok")) << f.out;
+  EXPECT_TRUE(contains(f.out, "3 passive coordinates (rank J2 = 3)")) << f.out;
+  const CliRun k = run("check robots/kr700pa.yaml");
+  ASSERT_EQ(k.code, 0) << k.err;
+  EXPECT_TRUE(contains(k.out, "4 degrees of freedom for 4 active coordinates: ok")) << k.out;
+  EXPECT_TRUE(contains(k.out, "0, 0, pi/2, T1A, 0, 0, 0")) << k.out;
+  EXPECT_FALSE(contains(k.out, "Pi")) << k.out;
+  // base-parameter expressions: no sin(-x), no pi/2 shifts left in trigonometric arguments, no ^(-1)
+  const CliRun b = run("base-params robots/mpl800.yaml");
+  ASSERT_EQ(b.code, 0) << b.err;
+  for (const char* s : {"sin(-", "cos(-", "1/2*Pi", "Pi", "^(-1)"}) EXPECT_FALSE(contains(b.out, s)) << s;
+  for (const std::string& line : loopdyn::test::lines(b.out)) EXPECT_LE(line.size(), 330u) << line;
+}
+
+TEST(CliCheck, DiagnosesThatNameTheCause) {
+  const std::string fourbar = slurp(fs::path(LOOPDYN_SOURCE_DIR) / "robots/fourbar.yaml");
+  auto edited = [&](const std::string& from, const std::string& to) {
+    std::string s = fourbar;
+    const size_t at = s.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return s.replace(at, from.size(), to);
+  };
+  // two active joints in a one-degree-of-freedom four-bar
+  std::string over = edited("active: false, var: eta", "active: true, var: eta");
+  over = over.replace(
+      over.find("reference: {q: [1.5707963267948966], passive: {rho: 2.0999374560, eta: 2.0686823675,"),
+      std::string("reference: {q: [1.5707963267948966], passive: {rho: 2.0999374560, eta: 2.0686823675,").size(),
+      "reference: {q: [1.5707963267948966, 2.0686823675], passive: {rho: 2.0999374560,");
+  const CliRun o = run("check '" + write_file("over.yaml", over).string() + "'");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_TRUE(contains(o.err, "is over-actuated")) << o.err;
+  EXPECT_TRUE(contains(o.err, "1 degree of freedom, but 2 of its joints are active")) << o.err;
+  EXPECT_FALSE(contains(o.err, "workspace")) << o.err;
+  // a mass far beyond any robot: which body and which parameter, not an overflow later
+  const CliRun m = run("base-params '" + write_file("heavy.yaml", edited("mass: 40,", "mass: 1e308,")).string() + "'");
+  EXPECT_EQ(m.code, 2);
+  EXPECT_TRUE(contains(m.err, "body 'crank AB' (frame 1)")) << m.err;
+  EXPECT_FALSE(contains(m.err, "internal error")) << m.err;
+  // lengths in millimetres: all of them (the loop still closes: a warning), one of them (it cannot: the
+  // error says which length looks wrong)
+  std::string in_mm = fourbar;
+  for (const char* c : {"AB: 2\n", "AD: 4.5\n", "BC: 3\n", "DC: 4\n"}) {
+    const std::string key = std::string(c).substr(0, 4), value = std::string(c).substr(4);
+    const size_t at = in_mm.find(c);
+    ASSERT_NE(at, std::string::npos) << c;
+    in_mm.replace(at, std::string(c).size(), key + std::to_string(std::stod(value) * 1000) + "\n");
+  }
+  const CliRun all_mm = run("check '" + write_file("all_mm.yaml", in_mm).string() + "'");
+  EXPECT_EQ(all_mm.code, 0) << all_mm.err;
+  EXPECT_TRUE(contains(all_mm.out + all_mm.err, "a = 2000 m; lengths are in metres")) << all_mm.out << all_mm.err;
+  const CliRun one_mm = run("check '" + write_file("one_mm.yaml", edited("AB: 2\n", "AB: 2000\n")).string() + "'");
+  EXPECT_EQ(one_mm.code, 2);
+  EXPECT_TRUE(contains(one_mm.err, "cannot close")) << one_mm.err;
+  EXPECT_TRUE(contains(one_mm.err, "a = 2000 m")) << one_mm.err;
+  EXPECT_TRUE(contains(one_mm.err, "millimetres")) << one_mm.err;
+  // expression errors in the file's terms, not GiNaC's
+  const struct {
+    std::string expression, message;
+  } cases[] = {{"1/(AD-AD)", "divides by zero"},
+               {"log(0)", "hits a pole"},
+               {"pi^pi^pi", "a chain of powers"},
+               {"0^0", "is undefined"}};
+  for (const auto& c : cases) {
+    const CliRun r =
+        run("check '" + write_file("expr.yaml", edited("a: AD}", "a: '" + c.expression + "'}")).string() + "'");
+    EXPECT_EQ(r.code, 2) << c.expression;
+    EXPECT_TRUE(contains(r.err, c.message)) << c.expression << ": " << r.err;
+    for (const char* g : {"power::", "make_binop", "eval()"}) EXPECT_FALSE(contains(r.err, g)) << r.err;
+  }
+}
+
+TEST(CliCompare, TableInSignificantDigitsAndSkippedTimings) {
+  const CliRun t = run("compare robots/kr700pa.yaml --variants full,massless-rods --samples 10 --no-timing");
+  ASSERT_EQ(t.code, 0) << t.err;
+  std::string full_row;
+  for (const std::string& line : loopdyn::test::lines(t.out))
+    if (line.rfind("  full ", 0) == 0 && full_row.empty()) full_row = line;
+  ASSERT_FALSE(full_row.empty()) << t.out;
+  EXPECT_TRUE(contains(full_row, " - ")) << full_row;  // no timing: '-', not 0
+  EXPECT_FALSE(contains(full_row, "0.000%")) << full_row;
+}
+
+}  // namespace
+
+namespace {
+
+TEST(CliCheck, AReferenceNearADeadPointIsWarnedAbout) {
+  // 7e-12 rad from the dead point q2* = -0.5586539589553269 of tests/data/mpl800_dc_domain.yaml, with the
+  // passive values loopdyn closes there; the file's own reference (q = 0) is far from it: no warning
+  const std::string q = "0,-0.5586539589553199,0,0";
+  const CliRun k = run("kinematics tests/data/mpl800_dc_domain.yaml --q=" + q + " --json");
+  ASSERT_EQ(k.code, 0) << k.err;
+  std::string passive;
+  const nlohmann::json closed = nlohmann::json::parse(k.out)["passive"];
+  for (const auto& [name, v] : closed.items())
+    passive += fmt::format("{}{}: {:.17g}", passive.empty() ? "" : ", ", name, v.get<double>());
+  std::string text = slurp(fs::path(LOOPDYN_SOURCE_DIR) / "tests/data/mpl800_dc_domain.yaml");
+  const size_t from = text.find("reference:"), to = text.find("limits:");
+  ASSERT_TRUE(from != std::string::npos && to != std::string::npos);
+  text.replace(from, to - from, "reference: {q: [" + q + "], passive: {" + passive + "}}\n");
+  const CliRun near = run("check '" + write_file("near_dead_point.yaml", text).string() + "' --json");
+  ASSERT_EQ(near.code, 0) << near.err;
+  bool warned = false;
+  const nlohmann::json near_json = nlohmann::json::parse(near.out);
+  for (const auto& w : near_json["warnings"])
+    warned = warned || contains(w.get<std::string>(), "the reference is near a singular pose of loop");
+  EXPECT_TRUE(warned) << near.out;
+  const CliRun far = run("check tests/data/mpl800_dc_domain.yaml --json");
+  ASSERT_EQ(far.code, 0) << far.err;
+  EXPECT_FALSE(contains(far.out, "the reference is near a singular pose")) << far.out;
+}
+
+}  // namespace
+
+namespace {
+
+/// The README's examples: every ```sh block of one `build/loopdyn ...` command followed by a ```text
+/// block is run, and the text block must be its output. A line "  ..." in the block stands for any
+/// number of output lines; every other line must equal an output line (trailing blanks ignored), in
+/// order, consecutive between the "..." lines. `bash scripts/readme_examples.sh` prints the current
+/// output of every example, to paste when an output changes on purpose.
+TEST(Readme, ExamplesShowTodaysOutput) {
+#ifdef LOOPDYN_SANITIZED
+  // the examples show digits at the level of rounding (max|h| 6.7e-16, a singular-value gap), which
+  // another compiler and optimisation level round differently: checked in the Release build only
+  GTEST_SKIP() << "README examples are checked in the Release build";
+#endif
+  const std::vector<std::string> readme = loopdyn::test::lines(slurp(fs::path(LOOPDYN_SOURCE_DIR) / "README.md"));
+  auto trimmed = [](std::string s) {
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\r')) s.pop_back();
+    return s;
+  };
+  int checked = 0;
+  for (size_t i = 0; i + 4 < readme.size(); ++i) {
+    if (readme[i] != "```sh" || readme[i + 1].rfind("build/loopdyn ", 0) != 0 || readme[i + 2] != "```") continue;
+    size_t t = i + 3;
+    while (t < readme.size() && readme[t].empty()) ++t;
+    if (t >= readme.size() || readme[t] != "```text") continue;
+    std::vector<std::string> expected;
+    for (size_t k = t + 1; k < readme.size() && readme[k] != "```"; ++k) expected.push_back(trimmed(readme[k]));
+    std::string args = readme[i + 1].substr(std::string("build/loopdyn ").size());
+    const fs::path out_dir = temp_dir() / ("readme" + std::to_string(checked));
+    fs::remove_all(out_dir);
+    if (const size_t at = args.find("--out "); at != std::string::npos) {  // into a fresh directory
+      const size_t end = args.find(' ', at + 6);
+      args.replace(at + 6, end == std::string::npos ? std::string::npos : end - at - 6, "'" + out_dir.string() + "'");
+    }
+    const CliRun r = run(args);
+    ASSERT_EQ(r.code, 0) << readme[i + 1] << "\n" << r.err;
+    std::vector<std::string> got;
+    for (const std::string& l : loopdyn::test::lines(r.out)) got.push_back(trimmed(l));
+    size_t at = 0;
+    bool gap = false;
+    for (const std::string& e : expected) {
+      if (e == "  ..." || e == "...") {
+        gap = true;
+        continue;
+      }
+      size_t k = at;
+      if (gap)
+        while (k < got.size() && got[k] != e) ++k;
+      ASSERT_TRUE(k < got.size() && got[k] == e)
+          << "README.md, the example " << readme[i + 1] << ": the line\n  '" << e << "'\nis not "
+          << (gap ? "in" : "the next line of") << " today's output (bash scripts/readme_examples.sh prints it):\n"
+          << r.out;
+      at = k + 1;
+      gap = false;
+    }
+    ++checked;
+  }
+  EXPECT_GE(checked, 5) << "README.md: fewer command/output examples than expected (did their format change?)";
+}
+
+}  // namespace

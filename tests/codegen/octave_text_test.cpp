@@ -4,7 +4,13 @@
 // changed operator. The Structured Text: st_text_test.cpp.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "codegen/emitted_text.hpp"
@@ -21,6 +27,80 @@ namespace {
 TEST_P(EmittedText, OctaveInterpreterMatchesEvaluate) {
   expect_interpreter_matches_evaluate(codegen::emit_octave, read_octave, 20240612, "Octave",
                                       "octave_worst_relative_error");
+}
+
+// The emitted files run in GNU Octave itself (octave-cli, Debian 'octave'; scripts/test.sh installs it
+// and sets LOOPDYN_REQUIRE_OCTAVE=1, elsewhere the test is skipped without it): every program of the
+// robot at 5 random input sets in one Octave session, each output printed with 17 digits and compared
+// with codegen::evaluate (which the C and library tests compare with the library's dynamics).
+TEST_P(EmittedText, RunsInOctaveAndMatchesEvaluate) {
+  if (std::system("command -v octave-cli >/dev/null 2>&1") != 0) {
+    if (std::getenv("LOOPDYN_REQUIRE_OCTAVE") != nullptr) FAIL() << "octave-cli not found (Debian package octave)";
+    GTEST_SKIP() << "octave-cli not found (Debian package octave)";
+  }
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / fmt::format("loopdyn_octave_{}_{}", ::getpid(), robot_id(GetParam()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const codegen::GeneratedCode& g = generated(GetParam());
+  const codegen::EmitOptions o = options_for(GetParam(), false);
+  std::mt19937_64 rng(20261218);
+  struct Call {
+    const codegen::Program* p;
+    std::vector<std::vector<double>> ref;
+  };
+  std::vector<Call> calls;
+  std::string script = "format long;\n";
+  auto literal = [](const std::vector<double>& v, const codegen::ArraySpec& a) {
+    std::string s = "reshape([";
+    for (size_t k = 0; k < v.size(); ++k) s += fmt::format("{}{:.17g}", k ? ", " : "", v[k]);
+    return s + fmt::format("], {}, {}).'", a.cols, a.rows);  // row-major values, as evaluate flattens
+  };
+  for (const codegen::Program& p : g.programs) {
+    const std::string name = o.id + "_" + p.function;
+    std::ofstream(dir / (name + ".m")) << codegen::emit_octave(p, o);
+    for (int done = 0, tries = 0; done < 5 && tries < 100; ++tries) {
+      const auto in = random_inputs(p, model_, rng);
+      auto ref = codegen::evaluate(p, in);
+      if (!all_finite(ref)) continue;
+      ++done;
+      std::string outs, args;
+      for (size_t k = 0; k < p.outputs.size(); ++k) outs += fmt::format("{}o{}", k ? ", " : "", k);
+      for (size_t k = 0; k < in.size(); ++k) args += (k ? ", " : "") + literal(in[k], p.inputs[k]);
+      script += fmt::format("[{}] = {}({});\n", outs, name, args);
+      for (size_t k = 0; k < p.outputs.size(); ++k) script += fmt::format("printf('%.17g\\n', o{}.');\n", k);
+      calls.push_back({&p, std::move(ref)});
+    }
+  }
+  std::ofstream(dir / "run_all.m") << script;
+  const fs::path out = dir / "out.txt", err = dir / "err.txt";
+  const std::string cmd =
+      fmt::format("cd '{}' && octave-cli --no-gui --quiet --no-window-system --no-init-file run_all.m >'{}' 2>'{}'",
+                  dir.string(), out.string(), err.string());
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(out) << slurp(err);
+  // Octave 7.3 of Debian 12 prints this line on stderr at every exit, with exit code 0; anything
+  // else on stderr is an error of the generated files
+  for (const std::string& line : lines(slurp(err)))
+    EXPECT_EQ(line, "error: ignoring const execution_exception& while preparing to exit") << slurp(err);
+  std::istringstream text(slurp(out));
+  double worst = 0;
+  for (const Call& c : calls)
+    for (size_t k = 0; k < c.ref.size(); ++k)
+      for (size_t i = 0; i < c.ref[k].size(); ++i) {
+        std::string word;
+        ASSERT_TRUE(text >> word) << "Octave printed fewer values than expected; output:\n" << slurp(out);
+        const double got = std::strtod(word.c_str(), nullptr), want = c.ref[k][i];
+        const double e = std::abs(got - want) / std::max(1.0, std::abs(want));
+        worst = std::max(worst, e);
+        EXPECT_LE(e, kTol) << c.p->function << " " << c.p->outputs[k].name << "[" << i << "]: Octave " << word
+                           << ", evaluate " << want;
+      }
+  std::string extra;
+  EXPECT_FALSE(text >> extra) << "Octave printed more values than expected: " << extra;
+  std::cout << fmt::format("[ worst    ] {} Octave (octave-cli) vs evaluate: {:.3g} over {} calls\n",
+                           robot_id(GetParam()), worst, calls.size());
+  fs::remove_all(dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, EmittedText, testing::ValuesIn(robot_files()), param_name);

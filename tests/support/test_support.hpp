@@ -43,6 +43,14 @@ inline std::string slurp(const std::filesystem::path& p) {
   return ss.str();
 }
 
+/// The lines of a text, without their line ends.
+inline std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> v;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) v.push_back(line);
+  return v;
+}
+
 /// The robot files and fixtures the parameterised suites expect, relative to the source
 /// directory: robot_files() lists them even when they are missing, so that deleting or renaming
 /// one fails its tests (RobotFileTest, file_exists) instead of dropping them. A new file in

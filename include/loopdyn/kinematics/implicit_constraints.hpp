@@ -94,6 +94,9 @@ std::string most_singular_loop(const Model& model, std::span<const double> q);
 double singularity_measure(const Model& model, std::span<const double> q);
 inline constexpr double kSingularError = 1e-10;
 inline constexpr double kSingularWarning = 1e-6;
+/// The band in which a description's reference gets a warning (it selects the assembly modes, so it
+/// should be clearly away from a singular pose): about 1e-8 rad from a dead point.
+inline constexpr double kReferenceSingularWarning = 1e-4;
 
 /// Checks s(q): throws NumericalError below kSingularError (naming the loop), returns a warning
 /// text below kSingularWarning, else "".

@@ -41,6 +41,10 @@ std::string located_message(const std::string& file, SourceLoc loc, const std::s
 void check_size(const char* function, const char* argument, size_t size, size_t expected, const char* what,
                 bool may_be_empty = false);
 
+/// A count with its noun in the right number: counted(1, "loop") is "1 loop", counted(2, "loop") "2 loops",
+/// counted(2, "body", "bodies") "2 bodies" (the plural given where it is not the noun + "s").
+std::string counted(long long n, const std::string& one, const std::string& many = "");
+
 /// Throws std::logic_error "internal error: FILE:LINE: MESSAGE (CONDITION)"; used by LOOPDYN_ASSERT.
 [[noreturn]] void assertion_failed(const char* file, int line, const char* condition, const std::string& message);
 

@@ -18,6 +18,7 @@
 
 #include <Eigen/Dense>
 
+#include "loopdyn/dynamics/closed_chain.hpp"
 #include "loopdyn/kinematics/explicit_constraints.hpp"
 #include "loopdyn/model/model.hpp"
 #include "loopdyn/model/parameters.hpp"
@@ -52,12 +53,34 @@ struct NumericBase {
 };
 
 /// Numeric base parameters of the model's closed-chain regressor (bodies and drives).
+/// Complexity: the regressor stacked at max(50, 5 p / n1) random states (5 p rows for p standard
+/// parameters), one Householder QR of it (O(p^3): 10 p^3 flops), the SVD and the column choice on
+/// the p x p factor (O(p^3)). Memory 5 p^2 doubles. Refused (check_base_size) beyond
+/// kMaxBaseStandardParameters.
 NumericBase numeric_base_parameters(const Model& model, const NumericBaseOptions& options = {});
+
+/// The largest number of standard parameters the base-parameter computations accept: 1000, i.e. 100
+/// bodies (a 100-joint serial chain takes about 10 s on one core; every shipped robot has at most
+/// 100 parameters). Beyond, the O(p^3) work grows to minutes and the memory to gigabytes.
+inline constexpr int kMaxBaseStandardParameters = 1000;
+
+/// Throws InputError naming the size, the cost and the limit when `model` has more than
+/// kMaxBaseStandardParameters standard parameters (numeric_base_parameters and
+/// symbolic_base_parameters call it first).
+void check_base_size(const Model& model);
 
 /// Random active coordinates, uniform within the limits (in [-pi, pi] without limits).
 std::vector<double> sample_active(const Model& model, std::mt19937_64& rng);
 
-/// The regressor stacked at `samples` random states within the limits (rows: n1 per state); for
+/// Random active values within the limits (sample_active) where every loop closes (by `method`) away
+/// from a singular pose (singularity measure >= kSingularWarning): other draws are drawn again. Throws
+/// InputError when 1000 draws in a row give none (the limits reach past the loops' workspace
+/// everywhere), naming the last reason.
+std::vector<double> closable_active(const Model& model, std::mt19937_64& rng, KinematicsMethod method,
+                                    const ExplicitOptions& options = {});
+
+/// The regressor stacked at `samples` random states within the limits (rows: n1 per state, the
+/// positions drawn by closable_active); for
 /// GravityCase::General the states cycle through three orthogonal gravity directions. The loops
 /// are solved by TE (with the parallelogram plans of `options`) where every loop has an explicit
 /// form, else by IC.

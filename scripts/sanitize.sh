@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# The sanitizer and fuzzing stage of the CI (scripts/test.sh runs it after the Release tests).
+# Installs clang and its runtimes (libclang-rt-14-dev: AddressSanitizer, UBSan, libFuzzer) when
+# missing, builds loopdyn in ./build-sanitize with clang, Debug with the library and the tool at -O1
+# (at -O0 the Eigen-heavy library runs several times slower without finding more) and the test code
+# at -O0 (it only calls the library; compiles twice as fast), AddressSanitizer and
+# UndefinedBehaviorSanitizer (-DLOOPDYN_SANITIZE=ON; undefined behaviour aborts the test) and the
+# libFuzzer targets (-DLOOPDYN_FUZZ=ON), then
+#   1. runs the sanitized test binaries (the list and why in tests/CMakeLists.txt: loader, dynamics,
+#      base parameters, code generation and the whole command line), except tests labelled 'long'
+#      or 'no_sanitize', with leak detection on;
+#   2. runs each fuzz target (tests/fuzz) for SECONDS seconds (default 30) from its seed corpus
+#      (copied to build-sanitize/fuzz-corpus/NAME, where new inputs accumulate); a crash, a
+#      sanitizer report, an uncaught exception or a timeout (10 s for one input) fails the stage,
+#      and the input is left in build-sanitize/fuzz-artifacts/ (replay it with
+#      build-sanitize/tests/fuzz_NAME FILE).
+# Usage: bash scripts/sanitize.sh [SECONDS]        (scripts/fuzz.sh runs the fuzzers longer)
+set -euo pipefail
+
+seconds="${1:-30}"
+if ! [[ "$seconds" =~ ^[0-9]+$ ]]; then
+  echo "usage: bash scripts/sanitize.sh [SECONDS]   (SECONDS: time per fuzz target, default 30)" >&2
+  exit 2
+fi
+
+export LOOPDYN_BUILD_DIR=build-sanitize LOOPDYN_BUILD_TYPE=Debug
+# shellcheck source=common.sh source-path=SCRIPTDIR
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+
+LOOPDYN_PACKAGES+=(clang libclang-rt-14-dev)
+loopdyn_install_dependencies
+loopdyn_build -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ "-DCMAKE_CXX_FLAGS_DEBUG=-g1 -O1" \
+  "-DCMAKE_C_FLAGS_DEBUG=-g1 -O1" -DLOOPDYN_TEST_OPT_FLAGS=-O0 -DLOOPDYN_SANITIZE=ON -DLOOPDYN_FUZZ=ON
+
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+jobs="$(nproc)"
+echo "== sanitized tests: ctest --test-dir $LOOPDYN_BUILD_DIR -j$jobs -LE 'long|no_sanitize'"
+ctest --test-dir "$LOOPDYN_BUILD_DIR" --output-on-failure -j"$jobs" -LE 'long|no_sanitize' --no-tests=error
+
+bash scripts/fuzz.sh --no-build "$seconds"

@@ -1,0 +1,5 @@
+loopdyn: 1
+name: x
+frames:
+  - {id: 1, pred: 0, joint: revolute, active: true, var: q1, a: 1/(AB-AB)}
+constants: {AB: 1}

@@ -1,0 +1,4 @@
+loopdyn: 1
+name: x
+frames:
+	- {id: 1}

@@ -1,0 +1,1 @@
+loopdyn: 2

@@ -1,0 +1,179 @@
+// The loopdyn command line: one subcommand per *_command.cpp (check, kinematics, trajectory,
+// invdyn, regressor, base-params, codegen, compare, excite, simulate, identify); run_cli parses the
+// command line and maps every failure to one message and an exit code (tools/loopdyn.cpp is its
+// main; tests/fuzz/fuzz_cli.cpp fuzzes the parsing).
+//
+// Exit codes: 0 success, 2 input error (file or command line), 1 numerical failure
+// (e.g. a loop that cannot close at the requested pose). With --json an error is also written to
+// stdout as {"error": {"message", "file", "line", "column", "kind": "input" | "numeric"}}
+// (absent fields omitted).
+
+#include "cli_main.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <functional>
+#include <iostream>
+#include <regex>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "base_params_command.hpp"
+#include "check_command.hpp"
+#include "codegen_command.hpp"
+#include "compare_command.hpp"
+#include "excite_command.hpp"
+#include "identify_command.hpp"
+#include "invdyn_command.hpp"
+#include "kinematics_command.hpp"
+#include "loopdyn/model/errors.hpp"
+#include "loopdyn/model/version.hpp"
+#include "regressor_command.hpp"
+#include "simulate_command.hpp"
+#include "trajectory_command.hpp"
+
+namespace loopdyn::cli {
+
+namespace {
+
+/// Levenshtein distance (for "did you mean").
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+/// Reports an error on stderr (as it is) and, with --json, on stdout as a JSON object with the
+/// place parsed from "FILE:LINE:COL: error: ..." or "FILE: error: ..."; returns `code`.
+int report_error(const std::string& text, int code, bool json, std::ostream& out, std::ostream& err) {
+  err << text << "\n";
+  if (!json) return code;
+  nlohmann::json e = nlohmann::json::object();
+  std::string message = text;
+  static const std::regex at_line(R"(^([^\n]+?):(\d+):(\d+): error: ([\s\S]*)$)");
+  static const std::regex at_file(R"(^([^\n]+?): error: ([\s\S]*)$)");
+  std::smatch m;
+  if (std::regex_match(text, m, at_line)) {
+    e["file"] = m[1].str();
+    e["line"] = std::stol(m[2].str());
+    e["column"] = std::stol(m[3].str());
+    message = m[4].str();
+  } else if (std::regex_match(text, m, at_file) && m[1].str().find(' ') == std::string::npos) {
+    e["file"] = m[1].str();
+    message = m[2].str();
+  } else if (message.rfind("error: ", 0) == 0) {
+    message = message.substr(7);
+  }
+  e["message"] = message;
+  e["kind"] = code == 2 ? "input" : "numeric";
+  out << nlohmann::json{{"error", e}}.dump(2) << "\n";
+  return code;
+}
+
+}  // namespace
+
+int run_cli(int argc, const char* const* argv, CliMode mode, std::ostream& out, std::ostream& err) {
+  bool json = false;
+  for (int i = 1; i < argc; ++i) json = json || std::strcmp(argv[i], "--json") == 0;
+  CLI::App app{
+      "loopdyn: exact kinematics and dynamics of serial-hybrid robots with closed loops (four-bars, parallelograms)\n"
+      "from modified Denavit-Hartenberg description files. Exit codes: 0 ok, 2 input error,\n"
+      "1 numerical failure. Vectors are comma-separated; --flag=-0.5,... for a leading minus."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("loopdyn ") + loopdyn::version());
+
+  CheckArgs check;
+  KinematicsArgs kinematics;
+  TrajectoryArgs trajectory;
+  InvdynArgs invdyn;
+  RegressorArgs regressor;
+  BaseParamsArgs base_params;
+  CodegenArgs codegen;
+  CompareArgs compare;
+  ExciteArgs excite;
+  SimulateArgs simulate;
+  IdentifyArgs identify;
+  const std::vector<std::pair<CLI::App*, std::function<int()>>> commands = {
+      {add_check_command(app, check), [&] { return run_check(check); }},
+      {add_kinematics_command(app, kinematics), [&] { return run_kinematics(kinematics); }},
+      {add_trajectory_command(app, trajectory), [&] { return run_trajectory(trajectory); }},
+      {add_invdyn_command(app, invdyn), [&] { return run_invdyn(invdyn); }},
+      {add_regressor_command(app, regressor), [&] { return run_regressor(regressor); }},
+      {add_base_params_command(app, base_params), [&] { return run_base_params(base_params); }},
+      {add_codegen_command(app, codegen), [&] { return run_codegen(codegen); }},
+      {add_compare_command(app, compare), [&] { return run_compare(compare); }},
+      {add_excite_command(app, excite), [&] { return run_excite(excite); }},
+      {add_simulate_command(app, simulate), [&] { return run_simulate(simulate); }},
+      {add_identify_command(app, identify), [&] { return run_identify(identify); }},
+  };
+
+  // a mistyped command: name the closest one
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string given = argv[1];
+    std::string names, best;
+    size_t best_d = 3;  // suggest within an edit distance of 2
+    bool known = false;
+    for (const auto& [command, run] : commands) {
+      const std::string& n = command->get_name();
+      known = known || n == given;
+      names += (names.empty() ? "" : ", ") + n;
+      const size_t d = edit_distance(given, n);
+      if (d < best_d) {
+        best_d = d;
+        best = n;
+      }
+    }
+    if (!known)
+      return report_error(fmt::format("error: unknown command '{}'{} The commands: {} (loopdyn --help)", given,
+                                      best.empty() ? "." : fmt::format("; did you mean '{}'?", best), names),
+                          2, json, out, err);
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e, out, err);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e, out, err);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e, out, err);
+  } catch (const CLI::ValidationError& e) {
+    // loopdyn's validators (cli_common.hpp) say what is wrong and what to use; CLI11 puts the
+    // option's name first, unless the message names it itself
+    std::string m = e.what();
+    const auto colon = m.find(": ");
+    if (colon != std::string::npos && m.compare(colon + 2, 2, "--") == 0) m = m.substr(colon + 2);
+    return report_error("error: " + m, 2, json, out, err);
+  } catch (const CLI::ParseError& e) {
+    if (json) return report_error(std::string("error: ") + e.what(), 2, json, out, err);
+    err << "error: " << e.what() << "\nRun 'loopdyn --help' or 'loopdyn COMMAND --help'.\n";
+    return 2;
+  }
+  if (mode == CliMode::ParseOnly) return 0;
+  try {
+    for (const auto& [command, run] : commands)
+      if (command->parsed()) return run();
+  } catch (const loopdyn::InputError& e) {
+    return report_error(e.what(), 2, json, out, err);
+  } catch (const loopdyn::NumericalError& e) {
+    return report_error(e.what(), 1, json, out, err);
+  } catch (const std::exception& e) {
+    return report_error(std::string("error: internal error: ") + e.what(), 1, json, out, err);
+  }
+  return 0;
+}
+
+}  // namespace loopdyn::cli
