@@ -35,6 +35,8 @@ fi
 
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+# CLN's start-up tables are never freed (tests/sanitizer/lsan.supp)
+export LSAN_OPTIONS="suppressions=$LOOPDYN_ROOT/tests/sanitizer/lsan.supp:print_suppressions=0"
 artifacts="$LOOPDYN_BUILD_DIR/fuzz-artifacts"
 mkdir -p "$artifacts"
 for t in "${targets[@]}"; do
@@ -51,9 +53,10 @@ for t in "${targets[@]}"; do
   fi
   echo "== fuzz: $program for $seconds s (seeds: ${seeds[*]})"
   # -timeout: one input may take 10 s (a description's symbolic geometry); -rss_limit_mb: 2 GB;
-  # -max_len: the targets ignore longer inputs anyway. The first corpus directory collects new inputs.
+  # -max_len: 4 kB (fuzz_description ignores longer inputs; the others need less). The first corpus
+  # directory collects the new inputs.
   set +e
-  "$program" "$corpus" "${seeds[@]}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=16384 \
+  "$program" "$corpus" "${seeds[@]}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=4096 \
     -artifact_prefix="$artifacts/$t-" -print_final_stats=1 2>&1 | tail -n 25
   status="${PIPESTATUS[0]}"
   set -e

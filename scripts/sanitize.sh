@@ -6,9 +6,10 @@
 # at -O0 (it only calls the library; compiles twice as fast), AddressSanitizer and
 # UndefinedBehaviorSanitizer (-DLOOPDYN_SANITIZE=ON; undefined behaviour aborts the test) and the
 # libFuzzer targets (-DLOOPDYN_FUZZ=ON), then
-#   1. runs the sanitized test binaries (the list and why in tests/CMakeLists.txt: loader, dynamics,
-#      base parameters, code generation and the whole command line), except tests labelled 'long'
-#      or 'no_sanitize', with leak detection on;
+#   1. runs the sanitized test binaries (the list and why in tests/CMakeLists.txt: the loader, the
+#      code generation and the whole command line), except tests labelled 'long' or 'no_sanitize'
+#      and the slow suites named below, with leak detection on (tests/sanitizer/lsan.supp: CLN's
+#      and GiNaC's own leaks);
 #   2. runs each fuzz target (tests/fuzz) for SECONDS seconds (default 30) from its seed corpus
 #      (copied to build-sanitize/fuzz-corpus/NAME, where new inputs accumulate); a crash, a
 #      sanitizer report, an uncaught exception or a timeout (10 s for one input) fails the stage,
@@ -34,8 +35,16 @@ loopdyn_build -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ "-DCMAKE_CXX
 
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+# CLN's start-up tables are never freed (tests/sanitizer/lsan.supp)
+export LSAN_OPTIONS="suppressions=$LOOPDYN_ROOT/tests/sanitizer/lsan.supp:print_suppressions=0"
 jobs="$(nproc)"
-echo "== sanitized tests: ctest --test-dir $LOOPDYN_BUILD_DIR -j$jobs -LE 'long|no_sanitize'"
-ctest --test-dir "$LOOPDYN_BUILD_DIR" --output-on-failure -j"$jobs" -LE 'long|no_sanitize' --no-tests=error
+# Too slow under the sanitizers (minutes each on 2 cores), and run in the Release stage: the per-robot
+# code generation suites (each program against the library at 1000 states, the exhaustive formulation
+# search), the identification workflow (an SDP over thousands of samples) and the compare study with
+# its HTML report (the table and its errors still run); the command-line tests
+# still run every command on the shipped robots.
+slow='^Robots/Codegen\.|^CodegenSearch\.|^CliIdentify\.|^CliCompare\.JsonKeys'
+echo "== sanitized tests: ctest --test-dir $LOOPDYN_BUILD_DIR -j$jobs -LE 'long|no_sanitize' -E '$slow'"
+ctest --test-dir "$LOOPDYN_BUILD_DIR" --output-on-failure -j"$jobs" -LE 'long|no_sanitize' -E "$slow" --no-tests=error
 
 bash scripts/fuzz.sh --no-build "$seconds"

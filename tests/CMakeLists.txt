@@ -12,12 +12,13 @@ endif()
 separate_arguments(loopdyn_test_opt UNIX_COMMAND "${LOOPDYN_TEST_OPT_FLAGS}")
 
 # The test binaries a sanitized build (LOOPDYN_SANITIZE, scripts/sanitize.sh) builds and runs: the
-# description loader and model build, the dynamics, the base parameters, the code generation and the
-# whole command line (every command, its files and its errors, under ASan and UBSan). Compiling all
-# of them a second time with the sanitizers would take CI's 2 cores another 20 minutes; the others
-# (kinematics, identification, the readers of the generated code, ...) run in the Release build, and
-# their inputs are fuzzed (tests/fuzz).
-set(loopdyn_sanitized_tests build_test dynamics_test regressor_test codegen_test cli_test)
+# description loader and model build, the code generation and the whole command line (every command
+# on the shipped robots: kinematics, dynamics, base parameters, code generation, the study and the
+# identification, their files and their errors, under ASan and UBSan). Compiling and running all of
+# them a second time with the sanitizers would take CI's 2 cores another 30 minutes; the others
+# (kinematics, dynamics, identification, the readers of the generated code, ...) run in the Release
+# build, and the inputs are fuzzed (tests/fuzz).
+set(loopdyn_sanitized_tests build_test codegen_test cli_test)
 
 # One test binary per area (conventions: no giant test binary).
 function(loopdyn_test name)

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "assume_option.hpp"
+#include "cli_common.hpp"
 #include "loopdyn/build/load_model.hpp"
 #include "loopdyn/model/parameters.hpp"
 #include "loopdyn/regressor/symbolic_base.hpp"
@@ -71,7 +72,7 @@ int run_variant_base(const BaseParamsArgs& a, Model model) {
                     {"value", vb.values[static_cast<Eigen::Index>(k)]}});
     j["parameters"] = ps;
     j["warnings"] = nb.warnings;
-    std::cout << j.dump(2) << "\n";
+    std::cout << json_text(j) << "\n";
     return nb.rank == vb.rank_symbolic ? 0 : 1;
   }
   std::cout << fmt::format("{}: base parameters of the simplified model '{}' ({}), gravity of the file\n\n", model.name,
@@ -157,7 +158,7 @@ int run_base_params(const BaseParamsArgs& a) {
     j["parameters"] = ps;
     j["notes"] = notes;
     j["warnings"] = warnings;
-    std::cout << j.dump(2) << "\n";
+    std::cout << json_text(j) << "\n";
     return agree ? 0 : 1;
   }
   std::cout << fmt::format("{}: base (minimal) inertial parameters, gravity {}, reduction {}\n\n", model.name,

@@ -2,6 +2,7 @@
 
 #include <iostream>
 
+#include "cli_common.hpp"
 #include "loopdyn/build/load_model.hpp"
 #include "report.hpp"
 
@@ -16,7 +17,7 @@ CLI::App* add_check_command(CLI::App& app, CheckArgs& args) {
 
 int run_check(const CheckArgs& a) {
   const Model model = load_model(a.file);
-  if (a.as_json) std::cout << check_json(model, a.explicit_options()).dump(2) << "\n";
+  if (a.as_json) std::cout << json_text(check_json(model, a.explicit_options())) << "\n";
   else std::cout << check_text(model, a.explicit_options());
   return 0;
 }

@@ -105,6 +105,10 @@ nlohmann::json named(const Model& model, const std::vector<double>& v, bool pass
 nlohmann::json matrix_json(const Eigen::MatrixXd& A);
 
 /// 12 significant digits; rounding noise (|v| < 5e-16, or below 1e-13 of `scale`) printed as 0.
+/// `j` as text, indented by `indent` spaces (-1: one line). Text that is not valid UTF-8 (a file name,
+/// an option value) is written with U+FFFD in place of the invalid bytes instead of throwing.
+std::string json_text(const nlohmann::json& j, int indent = 2);
+
 std::string fmt_num(double v, double scale = 0);
 
 /// The largest |entry| (0 for an empty matrix).

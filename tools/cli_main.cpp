@@ -80,7 +80,7 @@ int report_error(const std::string& text, int code, bool json, std::ostream& out
   }
   e["message"] = message;
   e["kind"] = code == 2 ? "input" : "numeric";
-  out << nlohmann::json{{"error", e}}.dump(2) << "\n";
+  out << json_text(nlohmann::json{{"error", e}}) << "\n";
   return code;
 }
 

@@ -251,7 +251,7 @@ int run_codegen_variant(const CodegenArgs& a, Model& model, const std::vector<st
          {{"max", precision.max_relative}, {"mean", precision.mean_relative}, {"samples", precision.samples}}}};
     j["files"] = written;
     j["seconds"] = seconds;
-    std::cout << j.dump(2) << "\n";
+    std::cout << json_text(j) << "\n";
     return 0;
   }
   std::cout << fmt::format("{}: generated code '{}' of the simplified model '{}' ({}; {}, {} base parameters)\n",
@@ -407,7 +407,7 @@ int run_codegen(const CodegenArgs& a) {
     for (const std::string& f : written) fl.push_back(f);
     j["files"] = fl;
     j["seconds"] = seconds;
-    std::cout << j.dump(2) << "\n";
+    std::cout << json_text(j) << "\n";
     return 0;
   }
   std::cout << fmt::format("{}: generated code '{}' ({}, {} base parameters)\n", model.name, id,

@@ -183,7 +183,7 @@ int run_compare(const CompareArgs& a) {
     j["variants"] = vs;
     j["report"] = written;
     j["seconds"] = r.seconds;
-    std::cout << j.dump(2) << "\n";
+    std::cout << json_text(j) << "\n";
     return 0;
   }
   std::cout << fmt::format("{}: simplifying assumptions compared ({} Monte Carlo samples, seed {})\n", r.robot,

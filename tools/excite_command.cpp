@@ -285,7 +285,7 @@ int run_excite(const ExciteArgs& a) {
                        {"ops", {{"add", ops.add}, {"mul", ops.mul}, {"div", ops.div}, {"fcn", ops.fcn}}}};
     j["warnings"] = ex.warnings;
     j["seconds"] = ex.seconds;
-    std::cout << j.dump(2) << "\n";
+    std::cout << json_text(j) << "\n";
     return 0;
   }
   std::cout << fmt::format("{}: exciting trajectory, {} harmonics, period {} s ({:.4g} Hz), seed {}, criterion {}\n",

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include "cli_common.hpp"
 #include "loopdyn/codegen/program.hpp"
 #include "loopdyn/model/version.hpp"
 #include "loopdyn/regressor/symbolic_base.hpp"
@@ -29,8 +30,8 @@ std::string marker_text() {
 
 /// The JSON output with the marker as its first line (the file is loopdyn's, so it may rewrite it).
 std::string json_file(const nlohmann::json& j) {
-  std::string s = j.dump(2);
-  return "{\"generated\": " + nlohmann::json(marker_text()).dump() + "," + s.substr(1) + "\n";
+  std::string s = json_text(j);
+  return "{\"generated\": " + json_text(nlohmann::json(marker_text()), -1) + "," + s.substr(1) + "\n";
 }
 
 /// The description with the identified bodies (standard parameters about the frame origins, the

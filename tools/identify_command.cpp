@@ -136,7 +136,7 @@ int run_identify(const IdentifyArgs& a) {
   j["files"] = written;
 
   if (a.as_json) {
-    std::cout << j.dump(2) << "\n";
+    std::cout << json_text(j) << "\n";
     return 0;
   }
   std::cout << fmt::format("{}: identified from {} by {}\n", model.name, a.recording, estimation_method_name(r.method));

@@ -1,4 +1,5 @@
 #include "invdyn_command.hpp"
+#include "cli_common.hpp"
 
 #include <iostream>
 #include <optional>
@@ -47,7 +48,7 @@ int run_invdyn(const InvdynArgs& a) {
         j["springs"] = std::vector<double>(t->springs.data(), t->springs.data() + t->springs.size());
     }
     j["warnings"] = warnings;
-    std::cout << j.dump(2) << "\n";
+    std::cout << json_text(j) << "\n";
   } else {
     std::cout << fmt::format(
         "{}: closed-chain inverse dynamics by {} (generalized forces of the active coordinates)\n\n", model.name,

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "cli_common.hpp"
 #include "loopdyn/build/load_model.hpp"
 #include "loopdyn/kinematics/forward_kinematics.hpp"
 #include "report.hpp"
@@ -58,7 +59,7 @@ int run_kinematics(const KinematicsArgs& a) {
     for (size_t k = 0; k < T0.size(); ++k) frames[std::to_string(k)] = row_major(T0[k]);
     j["frames"] = frames;
     j["warnings"] = warnings;
-    std::cout << j.dump(2) << "\n";
+    std::cout << json_text(j) << "\n";
     return 0;
   }
   std::cout << fmt::format("{}: kinematics by {}\n", model.name,

@@ -1,4 +1,5 @@
 #include "regressor_command.hpp"
+#include "cli_common.hpp"
 
 #include <iostream>
 
@@ -38,7 +39,7 @@ int run_regressor(const RegressorArgs& a) {
     j["parameter_names"] = P.names;
     j["parameters"] = std::vector<double>(P.values.data(), P.values.data() + P.values.size());
     j["warnings"] = warnings;
-    std::cout << j.dump(2) << "\n";
+    std::cout << json_text(j) << "\n";
     return 0;
   }
   std::cout << fmt::format(

@@ -1,4 +1,5 @@
 #include "trajectory_command.hpp"
+#include "cli_common.hpp"
 
 #include <cmath>
 #include <iostream>
@@ -80,8 +81,9 @@ int run_trajectory(const TrajectoryArgs& a) {
     if (a.torques) {  // the closed state carries the kinematics too
       const ClosedState cs = closed_state(model, q1, qd1, qdd1, method, prev, eo);
       torque = inverse_dynamics(model, X, cs, qd1, qdd1);
-      p = {cs.q, cs.qd, cs.qdd, max_residual(model, cs.q)};
-      if (const std::string w = check_singularity(model, cs.q); !w.empty()) p.warnings.push_back(w);
+      const double s = model.loops.empty() ? 1.0 : singularity_measure(model, cs.q);
+      p = {cs.q, cs.qd, cs.qdd, max_residual(model, cs.q), s, {}};
+      if (const std::string w = check_singularity(model, cs.q, s); !w.empty()) p.warnings.push_back(w);
     } else {
       p = solve_point(model, q1, qd1, qdd1, method, eo, prev);
     }
@@ -110,12 +112,11 @@ int run_trajectory(const TrajectoryArgs& a) {
     }
   }
   if (a.as_json) {
-    std::cout << json({{"robot", model.name},
-                       {"method", method_name(method)},
-                       {"duration", duration},
-                       {"points", points},
-                       {"warnings", warnings}})
-                     .dump(2)
+    std::cout << json_text(json({{"robot", model.name},
+                                 {"method", method_name(method)},
+                                 {"duration", duration},
+                                 {"points", points},
+                                 {"warnings", warnings}}))
               << "\n";
   }
   print_warnings(warnings);

@@ -135,11 +135,12 @@ double singularity_measure(const Model& model, std::span<const double> q) {
   check_size("singularity_measure", "q", q.size(), static_cast<size_t>(model.n()), "coordinates");
   if (model.n_passive == 0 || model.n_constraint_eq == 0) return 1.0;
   const Eigen::MatrixXd J2 = constraint_jacobian(model, q).rightCols(model.n_passive);
-  // the squared singular values: eigenvalues of J2^T J2 (n2 x n2; at s = 1e-4 still 8 digits)
-  const Eigen::VectorXd ev =
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(J2.transpose() * J2, Eigen::EigenvaluesOnly).eigenvalues();
-  const double top = ev(ev.size() - 1);
-  return top > 0 ? std::sqrt(std::max(ev(0), 0.0) / top) : 0.0;
+  // the singular values of J2 itself (Jacobi; J2 is at most a few dozen rows): accurate to about 1e-16
+  // of sigma_max, where the eigenvalues of J2^T J2 would put a floor of 1e-8 under s, above kSingularError
+  if (J2.rows() < J2.cols()) return 0.0;  // fewer equations than passive coordinates: never determined
+  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(J2).singularValues();
+  const double top = sv(0);
+  return top > 0 ? sv(sv.size() - 1) / top : 0.0;
 }
 
 namespace {

@@ -206,8 +206,10 @@ NumericBase analyse_columns(const Model& model, const Eigen::MatrixXd& stacked, 
   Eigen::MatrixXd W2(W.rows(), static_cast<Eigen::Index>(nb.dependent.size()));
   for (size_t i = 0; i < nb.base.size(); ++i) W1.col(static_cast<Eigen::Index>(i)) = W.col(nb.base[i]);
   for (size_t i = 0; i < nb.dependent.size(); ++i) W2.col(static_cast<Eigen::Index>(i)) = W.col(nb.dependent[i]);
-  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(W1);
-  nb.K = qr.solve(W2);
+  // (no dependent column: K is r x 0; Eigen's solve of an empty right-hand side offsets a null
+  // pointer, undefined behaviour that UBSan reports)
+  if (W2.cols() == 0) nb.K = Eigen::MatrixXd(W1.cols(), 0);
+  else nb.K = Eigen::ColPivHouseholderQR<Eigen::MatrixXd>(W1).solve(W2);
   if (W2.cols() > 0) {
     const Eigen::MatrixXd res = W1 * nb.K - W2;
     for (Eigen::Index c = 0; c < res.cols(); ++c)
@@ -226,12 +228,19 @@ void check_base_size(const Model& model) {
   const int p = standard_parameter_count(model);
   if (p <= kMaxBaseStandardParameters) return;
   const double rows = std::max(50.0 * model.n_active, 5.0 * p);
+  // measured: the numeric base of a 100-joint serial chain (p = 1000) takes 2.3 s on one core; O(p^3)
+  const double seconds = 2.3 * std::pow(p / 1000.0, 3);
+  std::string time;
+  if (seconds < 120) time = fmt::format("{:.0f} s", seconds);
+  else if (seconds < 7200) time = fmt::format("{:.0f} minutes", seconds / 60);
+  else if (seconds < 172800) time = fmt::format("{:.0f} hours", seconds / 3600);
+  else time = fmt::format("{:.0f} days", seconds / 86400);
   throw InputError(fmt::format(
       "{}: {} standard parameters ({} bodies): the base parameters need the regressor stacked at random states "
-      "({:.0f} x {} numbers, {:.1f} GB) and O(p^3) work (about {:.0f} minutes); loopdyn computes them for up to {} "
-      "standard parameters (100 bodies). Split the description, or give a smaller model",
-      model.file.empty() ? model.name : model.file, p, model.bodies.size(), rows, p, rows * p * 8 / 1e9,
-      std::max(1.0, 10.0 * std::pow(p / 1000.0, 3) / 60.0), kMaxBaseStandardParameters));
+      "({:.0f} x {} numbers, {:.1f} GB) and O(p^3) work (about {} for the numeric part alone); loopdyn computes them "
+      "for up to {} standard parameters (100 bodies). Split the description, or give a smaller model",
+      model.file.empty() ? model.name : model.file, p, model.bodies.size(), rows, p, rows * p * 8 / 1e9, time,
+      kMaxBaseStandardParameters));
 }
 
 NumericBase numeric_base_parameters(const Model& model, const NumericBaseOptions& opt) {

@@ -1082,3 +1082,27 @@ TEST(Readme, ExamplesShowTodaysOutput) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliBaseParams, ALargeChainIsRefusedWithItsCost) {
+  // 101 bodies (1010 standard parameters): loading and check take a moment, the base parameters (and
+  // the code generation, which needs them) are refused with the size and the estimated cost
+  std::string text = "loopdyn: 1\nname: chain\nframes:\n";
+  for (int i = 1; i <= 101; ++i)
+    text += fmt::format("  - {{id: {}, pred: {}, joint: revolute, active: true, var: q{}, a: 0.1, alpha: {}}}\n", i,
+                        i - 1, i, i % 2 ? "pi/2" : "0");
+  text += "bodies:\n";
+  for (int i = 1; i <= 101; ++i) text += fmt::format("  - {{frame: {}, mass: 1, com: [0.05, 0, 0]}}\n", i);
+  const std::string file = write_file("chain101.yaml", text).string();
+  EXPECT_EQ(run("check '" + file + "'").code, 0);
+  for (const std::string& cmd : {"base-params '" + file + "'",
+                                 "codegen '" + file + "' --out '" + (temp_dir() / "chain101_code").string() + "'"}) {
+    const CliRun r = run(cmd);
+    EXPECT_EQ(r.code, 2) << cmd;
+    EXPECT_TRUE(contains(r.err, "1010 standard parameters (101 bodies)")) << r.err;
+    EXPECT_TRUE(contains(r.err, "up to 1000 standard parameters")) << r.err;
+  }
+}
+
+}  // namespace

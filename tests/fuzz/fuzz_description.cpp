@@ -10,9 +10,10 @@
 #include "loopdyn/model/errors.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  // Descriptions of a few kB cover every construct; larger inputs only make runs slower (a long
-  // chain's symbolic geometry), which the size limit of load_model governs, not the fuzzer.
-  if (size > 16384) return 0;
+  // 4 kB cover every construct of the format; larger inputs only make runs slower (a long chain's
+  // symbolic geometry: some 50 frames fit), which is the business of the loader's size limit and of
+  // the base-parameter size check, not of the fuzzer (libFuzzer's -timeout would report it).
+  if (size > 4096) return 0;
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
     const loopdyn::Model m = loopdyn::load_model_from_string(text, "fuzz.yaml");

@@ -26,8 +26,8 @@ namespace {
 constexpr int kMoves = 10000;
 constexpr int kSteps = 16;
 
-/// Difference of two coordinates; angles modulo 2 pi (the generated code keeps passive angles within
-/// pi of the reference, the library continues them).
+/// Difference of two coordinates; angles modulo 2 pi (TE and the generated code keep passive angles
+/// within pi of the reference, IC continues them through a full turn of a crank).
 double coordinate_difference(const Model& m, int c, double a, double b) {
   const double d = a - b;
   if (m.frames[m.coord_frame[c]].type != JointType::Revolute) return std::abs(d);
@@ -67,7 +67,7 @@ TEST_P(LongRun, ExplicitImplicitAndGeneratedCodeAgreeAlongRandomMoves) {
         const ClosedState ic = closed_state(m, q1, qd1, qdd1, KinematicsMethod::IC, q_ic);
         q_ic = ic.q;
         for (int c = 0; c < m.n(); ++c) {
-          worst_q = std::max(worst_q, std::abs(te.q[c] - ic.q[c]));
+          worst_q = std::max(worst_q, coordinate_difference(m, c, te.q[c], ic.q[c]));
           worst_rates = std::max({worst_rates, std::abs(te.qd[c] - ic.qd[c]) / std::max(1.0, std::abs(te.qd[c])),
                                   std::abs(te.qdd[c] - ic.qdd[c]) / std::max(1.0, std::abs(te.qdd[c]))});
         }

@@ -60,8 +60,8 @@ struct NumericBase {
 NumericBase numeric_base_parameters(const Model& model, const NumericBaseOptions& options = {});
 
 /// The largest number of standard parameters the base-parameter computations accept: 1000, i.e. 100
-/// bodies (a 100-joint serial chain takes about 10 s on one core; every shipped robot has at most
-/// 100 parameters). Beyond, the O(p^3) work grows to minutes and the memory to gigabytes.
+/// bodies (the numeric base of a 100-joint serial chain takes about 2 s on one core; every shipped
+/// robot has at most 100 parameters). Beyond, the O(p^3) work grows to minutes and the memory to gigabytes.
 inline constexpr int kMaxBaseStandardParameters = 1000;
 
 /// Throws InputError naming the size, the cost and the limit when `model` has more than
