@@ -137,9 +137,8 @@ std::string wrap_expression(const std::string& text, size_t indent, size_t width
   }
   pieces.push_back(text.substr(start));
   std::string out, line;
-  size_t column = indent;  // the first line starts after its label, as wide as the indent
-  for (const std::string& p : pieces) {
-    if (!line.empty() && column + line.size() + p.size() > width) {
+  for (const std::string& p : pieces) {  // every line starts at `indent` (the first after its label)
+    if (!line.empty() && indent + line.size() + p.size() > width) {
       out += line + "\n" + std::string(indent, ' ');
       line = p.substr(1);  // the continuation starts with the sign
     } else {

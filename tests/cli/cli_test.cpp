@@ -134,6 +134,8 @@ TEST(Cli, CheckDescribesTheKr700) {
   EXPECT_TRUE(contains(r.out, "parallelogram")) << r.out;
   EXPECT_TRUE(contains(r.out, "loop 2 (frame 12 closes frame 10)")) << r.out;
   EXPECT_TRUE(contains(r.out, "4 degrees of freedom for 4 active coordinates: ok")) << r.out;
+  EXPECT_TRUE(contains(r.out, "0, 0, pi/2, T1A, 0, 0, 0")) << r.out;  // expressions as files write them
+  EXPECT_FALSE(contains(r.out, "Pi")) << r.out;
   const CliRun j = run("check robots/kr700pa.yaml --json");
   ASSERT_EQ(j.code, 0) << j.err;
   const auto doc = nlohmann::json::parse(j.out);
@@ -910,11 +912,7 @@ TEST(CliCheck, PluralsAndExpressionsAsFilesWriteThem) {
   ASSERT_EQ(f.code, 0) << f.err;
   EXPECT_TRUE(contains(f.out, "-> 1 degree of freedom for 1 active coordinate: ok")) << f.out;
   EXPECT_TRUE(contains(f.out, "3 passive coordinates (rank J2 = 3)")) << f.out;
-  const CliRun k = run("check robots/kr700pa.yaml");
-  ASSERT_EQ(k.code, 0) << k.err;
-  EXPECT_TRUE(contains(k.out, "4 degrees of freedom for 4 active coordinates: ok")) << k.out;
-  EXPECT_TRUE(contains(k.out, "0, 0, pi/2, T1A, 0, 0, 0")) << k.out;
-  EXPECT_FALSE(contains(k.out, "Pi")) << k.out;
+  // the KR 700 PA's plural and its frame table in file syntax: Cli.CheckDescribesTheKr700
   // base-parameter expressions: no sin(-x), no pi/2 shifts left in trigonometric arguments, no ^(-1)
   const CliRun b = run("base-params robots/mpl800.yaml");
   ASSERT_EQ(b.code, 0) << b.err;
