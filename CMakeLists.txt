@@ -99,6 +99,7 @@ add_library(loopdyn
   src/identification/excitation.cpp
   src/identification/identify.cpp
   src/identification/simulate.cpp
+  src/export/mjcf.cpp
 )
 add_library(loopdyn::loopdyn ALIAS loopdyn)
 target_include_directories(loopdyn PUBLIC
@@ -112,8 +113,9 @@ target_compile_definitions(loopdyn PRIVATE LOOPDYN_VERSION_STRING="${PROJECT_VER
 add_library(loopdyn_cli_lib STATIC tools/cli_main.cpp tools/cli_common.cpp tools/report.cpp
   tools/check_command.cpp tools/kinematics_command.cpp tools/trajectory_command.cpp tools/invdyn_command.cpp
   tools/regressor_command.cpp tools/base_params_command.cpp tools/codegen_command.cpp tools/compare_command.cpp
-  tools/excite_command.cpp tools/identify_command.cpp tools/identified_files.cpp tools/simulate_command.cpp
-  tools/assume_option.cpp tools/compiled_timer.cpp tools/html_report.cpp tools/svg_plot.cpp tools/owned_files.cpp)
+  tools/excite_command.cpp tools/identify_command.cpp tools/identified_files.cpp tools/simulate_command.cpp tools/export_command.cpp
+  tools/assume_option.cpp tools/compiled_timer.cpp tools/html_report.cpp tools/chart_page.cpp tools/owned_files.cpp
+  tools/view_command.cpp tools/view_scene.cpp tools/view_page.cpp tools/view_svg.cpp)
 target_link_libraries(loopdyn_cli_lib PUBLIC loopdyn nlohmann_json::nlohmann_json CLI11::CLI11 yaml-cpp ${CMAKE_DL_LIBS})
 target_compile_options(loopdyn_cli_lib PRIVATE -Wall -Wextra)
 add_executable(loopdyn_cli tools/loopdyn.cpp)

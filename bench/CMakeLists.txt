@@ -45,6 +45,15 @@ target_link_libraries(loopdyn_bench_codegen PRIVATE loopdyn::loopdyn loopdyn_ben
 target_compile_definitions(loopdyn_bench_codegen PRIVATE LOOPDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(loopdyn_bench_codegen PRIVATE -Wall -Wextra)
 
+# The generated C feedforward against MuJoCo's inverse dynamics (mj_inverse) on the model loopdyn
+# exports (loopdyn export --format mjcf; Debian libmujoco-dev), per palletizer, at the same states.
+# Run: ./build/bench/loopdyn_bench_mujoco (prints the usual table, then mj_inverse / generated ratios).
+include(${PROJECT_SOURCE_DIR}/cmake/LoopdynMujoco.cmake)
+add_executable(loopdyn_bench_mujoco mujoco_bench.cpp)
+target_link_libraries(loopdyn_bench_mujoco PRIVATE loopdyn::loopdyn loopdyn_bench_generated benchmark::benchmark mujoco::mujoco)
+target_compile_definitions(loopdyn_bench_mujoco PRIVATE LOOPDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(loopdyn_bench_mujoco PRIVATE -Wall -Wextra)
+
 # Growth with the robot's size, on the generated stack of N parallelograms (N loops, 3N base
 # parameters; tests/support/parallelogram_stack.hpp): symbolic_base_parameters and generate_code
 # (the CLI's search for the cheapest loop formulation, with and without the base parameters, and one

@@ -18,7 +18,7 @@ LOOPDYN_PACKAGES=(
   libeigen3-dev libginac-dev libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
   libsdpa-dev libdsdp-dev libnlopt-cxx-dev libmatio-dev libmumps-seq-dev libopenblas-pthread-dev
-  libxml2-utils
+  libxml2-utils libjs-three libjs-chart.js libpng-dev libmujoco-dev
 )
 
 LOOPDYN_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs missing Debian 12 packages (as root), builds the loopdyn command-line tool and runs
-# it on the KUKA KR 700 PA type palletizer (robots/kr700pa.yaml): kinematics, then dynamics.
+# it on the KUKA KR 700 PA type palletizer (robots/kr700pa.yaml): kinematics, dynamics, base
+# parameters, the generated PLC code and the 3D view.
 # Usage: bash scripts/demo.sh
 set -euo pipefail
 
@@ -54,3 +55,8 @@ if command -v cc >/dev/null 2>&1; then
   run "compile the generated C as strict C99" \
     cc -std=c99 -pedantic -Wall -Wextra -Werror -c "$gen/kr700pa_feedforward.c" -o "$gen/kr700pa_feedforward.o"
 fi
+
+# The robot in 3D along the same move: a self-contained page (three.js inlined, opens offline) and
+# a static sketch, written to out/view.
+run "view (3D page and SVG sketch along the move; open out/view/kr700pa.html in a browser)" \
+  "$loopdyn" view "$robot" --out out/view --from 0,1.2,1.3,0 --to 1.57,0.9,1.0,1.0 --svg out/view/kr700pa.svg

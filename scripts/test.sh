@@ -15,8 +15,11 @@ source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 # clang-format for the formatting check; octave: the generated Octave files are run in Octave
 # (tests/codegen/octave_text_test.cpp), which LOOPDYN_REQUIRE_OCTAVE makes a failure when missing
-LOOPDYN_PACKAGES+=(clang-format octave)
-export LOOPDYN_REQUIRE_OCTAVE=1
+# chromium: the pages loopdyn writes (view, the reports) are loaded in headless Chromium and their
+# screenshots read (tests/support/browser.*); LOOPDYN_REQUIRE_BROWSER makes a missing browser a
+# failure instead of a skip
+LOOPDYN_PACKAGES+=(clang-format octave chromium)
+export LOOPDYN_REQUIRE_OCTAVE=1 LOOPDYN_REQUIRE_BROWSER=1
 loopdyn_install_dependencies
 loopdyn_build -DLOOPDYN_BUILD_BENCH=ON
 

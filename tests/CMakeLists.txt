@@ -71,6 +71,16 @@ endif()
 target_link_libraries(loopdyn_test_readers PUBLIC loopdyn::loopdyn)
 target_include_directories(loopdyn_test_readers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(loopdyn_test_readers PRIVATE -Wall -Wextra)
+# Pages loaded in headless Chromium (tests/support/browser.*): console messages, DOM, screenshot
+# pixels (libpng); used by the tests of loopdyn view and of the report pages.
+find_package(PNG REQUIRED)
+add_library(loopdyn_test_browser STATIC support/browser.cpp)
+if(LOOPDYN_SANITIZE)
+  set_target_properties(loopdyn_test_browser PROPERTIES EXCLUDE_FROM_ALL TRUE)
+endif()
+target_link_libraries(loopdyn_test_browser PUBLIC PNG::PNG fmt::fmt)
+target_include_directories(loopdyn_test_browser PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(loopdyn_test_browser PRIVATE -Wall -Wextra)
 loopdyn_test(st_text_test codegen/st_text_test.cpp)
 target_link_libraries(st_text_test PRIVATE loopdyn_test_readers)
 loopdyn_test(octave_text_test codegen/octave_text_test.cpp)
@@ -129,11 +139,37 @@ loopdyn_test(identification_test identification/recording_test.cpp identificatio
   identification/excitation_test.cpp)
 target_link_libraries(identification_test PRIVATE PkgConfig::MATIO)
 
-# The report of `loopdyn compare --report` and its SVG plotting (tools/).
-loopdyn_test(html_report_test study/html_report_test.cpp study/svg_plot_test.cpp
-  ${PROJECT_SOURCE_DIR}/tools/html_report.cpp ${PROJECT_SOURCE_DIR}/tools/svg_plot.cpp
+# The report pages of `loopdyn compare --report` and `loopdyn identify --report` (tools/): their
+# data, and the pages in headless Chromium (the identify page made by the command-line tool).
+loopdyn_test(html_report_test study/html_report_test.cpp
+  ${PROJECT_SOURCE_DIR}/tools/html_report.cpp ${PROJECT_SOURCE_DIR}/tools/chart_page.cpp
   ${PROJECT_SOURCE_DIR}/tools/owned_files.cpp)
 target_include_directories(html_report_test PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+if(NOT LOOPDYN_SANITIZE)
+  target_link_libraries(html_report_test PRIVATE nlohmann_json::nlohmann_json loopdyn_test_browser)
+  add_dependencies(html_report_test loopdyn_cli)
+endif()
+
+# loopdyn view (tools/view_*): the scene against an independent MDH product, the page and the
+# sketch in headless Chromium, the command line.
+loopdyn_test(view_test view/view_test.cpp)
+if(TARGET view_test AND NOT LOOPDYN_SANITIZE)
+  target_link_libraries(view_test PRIVATE loopdyn_cli_lib loopdyn_test_browser)
+  target_include_directories(view_test PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+  target_compile_definitions(view_test PRIVATE LOOPDYN_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  add_dependencies(view_test loopdyn_cli)
+endif()
+
+# The MuJoCo export (export/mjcf.hpp) loaded and checked by MuJoCo itself (Debian libmujoco-dev, a
+# test dependency only): kinematics, inertias, inverse dynamics and the palletizers' open-loop cycle.
+include(${PROJECT_SOURCE_DIR}/cmake/LoopdynMujoco.cmake)
+loopdyn_test(export_test export/mjcf_test.cpp)
+target_link_libraries(export_test PRIVATE mujoco::mujoco)
+# The MuJoCo settings (integrator, timestep, softness) compared on both palletizers' cycle: label long.
+set(loopdyn_test_label long)
+loopdyn_test(export_settings_test export/mjcf_settings_test.cpp)
+unset(loopdyn_test_label)
+target_link_libraries(export_settings_test PRIVATE mujoco::mujoco)
 
 loopdyn_test(cli_test cli/cli_test.cpp)
 add_dependencies(cli_test loopdyn_cli)

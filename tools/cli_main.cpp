@@ -1,5 +1,5 @@
 // The loopdyn command line: one subcommand per *_command.cpp (check, kinematics, trajectory,
-// invdyn, regressor, base-params, codegen, compare, excite, simulate, identify); run_cli parses the
+// invdyn, regressor, base-params, codegen, compare, excite, simulate, identify, view, export); run_cli parses the
 // command line and maps every failure to one message and an exit code (tools/loopdyn.cpp is its
 // main; tests/fuzz/fuzz_cli.cpp fuzzes the parsing).
 //
@@ -28,6 +28,7 @@
 #include "codegen_command.hpp"
 #include "compare_command.hpp"
 #include "excite_command.hpp"
+#include "export_command.hpp"
 #include "identify_command.hpp"
 #include "invdyn_command.hpp"
 #include "kinematics_command.hpp"
@@ -36,6 +37,7 @@
 #include "regressor_command.hpp"
 #include "simulate_command.hpp"
 #include "trajectory_command.hpp"
+#include "view_command.hpp"
 
 namespace loopdyn::cli {
 
@@ -107,6 +109,8 @@ int run_cli(int argc, const char* const* argv, CliMode mode, std::ostream& out, 
   ExciteArgs excite;
   SimulateArgs simulate;
   IdentifyArgs identify;
+  ExportArgs export_args;
+  ViewArgs view;
   const std::vector<std::pair<CLI::App*, std::function<int()>>> commands = {
       {add_check_command(app, check), [&] { return run_check(check); }},
       {add_kinematics_command(app, kinematics), [&] { return run_kinematics(kinematics); }},
@@ -119,6 +123,8 @@ int run_cli(int argc, const char* const* argv, CliMode mode, std::ostream& out, 
       {add_excite_command(app, excite), [&] { return run_excite(excite); }},
       {add_simulate_command(app, simulate), [&] { return run_simulate(simulate); }},
       {add_identify_command(app, identify), [&] { return run_identify(identify); }},
+      {add_export_command(app, export_args), [&] { return run_export(export_args); }},
+      {add_view_command(app, view), [&] { return run_view(view); }},
   };
 
   // a mistyped command: name the closest one

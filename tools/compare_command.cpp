@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "assume_option.hpp"
+#include "chart_page.hpp"
 #include "cli_common.hpp"
 #include "compiled_timer.hpp"
 #include "html_report.hpp"
@@ -92,7 +93,7 @@ CLI::App* add_compare_command(CLI::App& app, CompareArgs& cmp) {
                    "torque noise, std. deviation as a fraction of each joint's RMS torque "
                    "(default 0.01)")
       ->check(not_negative("--noise must not be negative"));
-  compare->add_option("--report", cmp.report, "write an HTML report with SVG plots into this directory")
+  compare->add_option("--report", cmp.report, "write an HTML report (one page, interactive charts) into this directory")
       ->check(non_empty("a directory for the report"));
   compare->add_flag("--force", cmp.force, "let --report overwrite files loopdyn did not write");
   compare->add_flag("--no-timing", cmp.no_timing, "do not compile and time the generated feedforwards");
@@ -136,12 +137,17 @@ int run_compare(const CompareArgs& a) {
     throw InputError("error: --payload-mass: the description already has a payload; remove one of them");
   check_variants_declared(model, o.variants);
   // a report directory with the user's files: say so before the study, not after it
-  if (!a.report.empty())
-    check_owned_files("--report", a.report, {"index.html", "sensitivity.svg", "cost_accuracy.svg"}, a.force);
+  if (!a.report.empty()) {
+    check_owned_files("--report", a.report, {"index.html"}, a.force);
+    (void)chartjs_source();  // the page needs Chart.js: a missing package said before the study, too
+  }
   study::CompareResult r = study::compare_variants(model, o);
   if (a.no_timing) r.timing_note = "not measured (--no-timing)";
   std::vector<std::string> written;
-  if (!a.report.empty()) written = write_html_report(r, a.report, a.force);
+  if (!a.report.empty()) {
+    written = write_html_report(r, a.report, a.force);
+    if (const std::string note = stale_report_note(a.report); !note.empty()) std::cerr << note << "\n";
+  }
 
   if (a.as_json) {
     json j;

@@ -1,6 +1,5 @@
 #include "identified_files.hpp"
 
-#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -9,20 +8,19 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include "chart_page.hpp"
 #include "cli_common.hpp"
 #include "loopdyn/codegen/program.hpp"
 #include "loopdyn/model/version.hpp"
 #include "loopdyn/regressor/symbolic_base.hpp"
 #include "owned_files.hpp"
-#include "svg_plot.hpp"
 
 namespace loopdyn::cli {
 
 namespace {
 
 namespace fs = std::filesystem;
-using svg::esc;
-using svg::sig3;
+std::string esc(std::string_view s) { return html_escape(s); }
 
 std::string marker_text() {
   return fmt::format("{} {} (loopdyn identify); do not edit, regenerate instead", kOwnedFileMarker, version());
@@ -135,40 +133,49 @@ std::string report_marker() {
          " identify (the report option); regenerate instead of editing. -->";
 }
 
-/// Measured and predicted torque of one joint against time.
-std::string torque_plot(const std::string& title, const Eigen::VectorXd& t, const Eigen::MatrixXd& measured,
-                        const Eigen::MatrixXd& predicted, int joint, const std::string& unit) {
-  svg::Series m{"measured (filtered)", {"#000000", ""}, 2.0, {}, {}},
-      p{"identified model", {"#d62728", "6 3"}, 1.5, {}, {}};
-  for (Eigen::Index k = 0; k < t.size(); ++k) {
-    m.x.push_back(t[k]);
-    m.y.push_back(measured(k, joint));
-    p.x.push_back(t[k]);
-    p.y.push_back(predicted(k, joint));
-  }
-  return svg::line_plot({title, "t (s)", unit, {}}, {m, p}, true, {}).str(report_marker());
-}
-
-std::string residual_plot(const std::string& title, const Eigen::VectorXd& t, const Eigen::MatrixXd& measured,
-                          const Eigen::MatrixXd& predicted, int joint, const std::string& unit) {
-  svg::Series e{"predicted - measured", {"#1f77b4", ""}, 1.5, {}, {}};
-  for (Eigen::Index k = 0; k < t.size(); ++k) {
-    e.x.push_back(t[k]);
-    e.y.push_back(predicted(k, joint) - measured(k, joint));
-  }
-  return svg::line_plot({title, "t (s)", unit, {}}, {e}, true, {}).str(report_marker());
-}
-
 Eigen::MatrixXd per_sample(const Eigen::VectorXd& stacked, int n1) {
   Eigen::MatrixXd m(stacked.size() / n1, n1);
   for (Eigen::Index k = 0; k < m.rows(); ++k) m.row(k) = stacked.segment(k * n1, n1).transpose();
   return m;
 }
 
-std::string file_part(const std::string& name) {
-  std::string s;
-  for (char c : name) s += std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' ? c : '_';
-  return s;
+nlohmann::json column(const Eigen::MatrixXd& m, int j) {
+  nlohmann::json a = nlohmann::json::array();
+  for (Eigen::Index k = 0; k < m.rows(); ++k) a.push_back(chart_number(m(k, j)));
+  return a;
+}
+
+nlohmann::json values(const Eigen::VectorXd& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (Eigen::Index k = 0; k < v.size(); ++k) a.push_back(chart_number(v[k]));
+  return a;
+}
+
+/// A line chart of joint j against time: the measured torque (black) and the prediction (red,
+/// dashed), or (`residual`) their difference.
+nlohmann::json torque_chart(const std::string& id, const std::string& title, const Eigen::VectorXd& t,
+                            const Eigen::MatrixXd& measured, const Eigen::MatrixXd& predicted, int j,
+                            const std::string& unit, bool residual) {
+  nlohmann::json series = nlohmann::json::array();
+  if (residual) {
+    const Eigen::MatrixXd e = predicted - measured;
+    series.push_back({{"label", "predicted − measured"}, {"y", column(e, j)}, {"color", "#1f77b4"}, {"width", 1.5}});
+  } else {
+    series.push_back(
+        {{"label", "measured (filtered)"}, {"y", column(measured, j)}, {"color", "#000000"}, {"width", 2}});
+    series.push_back({{"label", "identified model"},
+                      {"y", column(predicted, j)},
+                      {"color", "#d62728"},
+                      {"width", 1.5},
+                      {"dash", {6, 3}}});
+  }
+  return {{"id", id},
+          {"kind", "line"},
+          {"title", title},
+          {"x", {{"label", "time (s)"}, {"name", "t"}, {"unit", "s"}}},
+          {"y", {{"label", (residual ? "torque error (" : "torque (") + unit + ")"}, {"unit", unit}}},
+          {"t", values(t)},
+          {"series", std::move(series)}};
 }
 
 }  // namespace
@@ -176,23 +183,37 @@ std::string file_part(const std::string& name) {
 std::vector<std::string> write_identification_report(const Model& model, const IdentificationResult& r,
                                                      const Validation* v, const std::string& dir, bool force) {
   const int n1 = model.n_active;
+  check_owned_files("--report", dir, {"index.html"}, force);
+  const std::string chartjs = chartjs_source();
   const Eigen::MatrixXd predicted = per_sample(r.data.Phi * r.theta, n1);
-  std::vector<std::pair<std::string, std::string>> files;
+  nlohmann::json charts = nlohmann::json::array();
   std::string figures;
+  const std::string interact =
+      " Drag across a chart to zoom into a time range (a rectangle zooms both axes), double-click or &#8220;reset "
+      "zoom&#8221; to go back; click a legend entry to hide or show its curve; point at a curve for its values.";
   for (int j = 0; j < n1; ++j) {
     const std::string var = model.coord_name[static_cast<size_t>(j)], unit = model.is_revolute(j) ? "N m" : "N";
-    const std::string base = file_part(var);
-    files.emplace_back("torque_" + base + ".svg",
-                       torque_plot("Training: tau_" + var, r.data.t, r.data.tau, predicted, j, unit));
-    files.emplace_back("residual_" + base + ".svg",
-                       residual_plot("Training residual: tau_" + var, r.data.t, r.data.tau, predicted, j, unit));
-    figures += fmt::format("<h3>{0}</h3>\n<p><img src=\"torque_{1}.svg\" alt=\"measured and predicted tau_{0}\"> "
-                           "<img src=\"residual_{1}.svg\" alt=\"residual of tau_{0}\"></p>\n",
-                           esc(var), base);
+    figures += fmt::format("<h3>{}</h3>\n", esc(var));
+    const std::string n = std::to_string(j + 1);
+    charts.push_back(
+        torque_chart("torque" + n, "Training: tau_" + var, r.data.t, r.data.tau, predicted, j, unit, false));
+    figures += chart_figure("torque" + n,
+                            fmt::format("Training recording: the measured torque of {} (low-pass filtered as for the "
+                                        "identification) and the identified model's prediction ({}).{}",
+                                        esc(var), esc(unit), interact));
+    charts.push_back(
+        torque_chart("residual" + n, "Training residual: tau_" + var, r.data.t, r.data.tau, predicted, j, unit, true));
+    figures += chart_figure("residual" + n,
+                            fmt::format("Training residual of {}: prediction − measurement ({}); its RMS is the "
+                                        "table's residual RMS.{}",
+                                        esc(var), esc(unit), interact));
     if (v) {
-      files.emplace_back("validation_" + base + ".svg",
-                         torque_plot("Validation: tau_" + var, v->data.t, v->data.tau, v->predicted, j, unit));
-      figures += fmt::format("<p><img src=\"validation_{}.svg\" alt=\"validation of tau_{}\"></p>\n", base, esc(var));
+      charts.push_back(torque_chart("validation" + n, "Validation: tau_" + var, v->data.t, v->data.tau, v->predicted, j,
+                                    unit, false));
+      figures += chart_figure("validation" + n,
+                              fmt::format("Validation recording (not used by the identification): measured and "
+                                          "predicted torque of {} ({}).{}",
+                                          esc(var), esc(unit), interact));
     }
   }
   std::string rows;
@@ -222,7 +243,8 @@ std::vector<std::string> write_identification_report(const Model& model, const I
 <html lang="en"><head><meta charset="utf-8"><title>{1}: identification</title>
 <style>body{{font-family:sans-serif;margin:2em;max-width:1500px}} table{{border-collapse:collapse}}
 td,th{{border:1px solid #ccc;padding:3px 8px;text-align:right}} .l{{text-align:left}}
-.bar{{display:inline-block;height:10px}} img{{max-width:48%}}</style></head><body>
+.bar{{display:inline-block;height:10px}}
+{13}</style></head><body>
 <h1>{1}: identified by {2}</h1>
 <p>{3} samples used (recording {4} Hz, low-pass {5} Hz, decimated by {6}); condition number {7}.</p>
 {8}
@@ -232,15 +254,18 @@ td,th{{border:1px solid #ccc;padding:3px 8px;text-align:right}} .l{{text-align:l
 <h2>Torques per joint</h2>
 <table><tr><th class="l">joint</th><th>torque RMS</th><th>residual RMS</th>{10}</tr>
 {11}</table>
+<h2>Torques</h2>
 {12}
-</body></html>
+<hr>
+<p>{14} identify --report. Regenerate instead of editing. Charts: Chart.js (MIT license, inlined below).</p>
+{15}</body></html>
 )",
       report_marker(), esc(model.name), estimation_method_name(r.method), r.samples_used, sig3(r.data.sample_hz),
       sig3(r.data.cutoff_hz), r.data.decimation, sig3(r.condition),
       warnings.empty() ? "" : "<h2>Warnings</h2><ul>\n" + warnings + "</ul>", rows,
-      v ? "<th>validation error RMS</th><th>relative</th><th>max</th>" : "", joints, figures);
-  files.emplace_back("index.html", html);
-  return write_owned_files("--report", dir, files, force);
+      v ? "<th>validation error RMS</th><th>relative</th><th>max</th>" : "", joints, figures, chart_style(),
+      esc(kOwnedFileMarker), charts_script(chartjs, charts));
+  return write_owned_files("--report", dir, {{"index.html", html}}, force);
 }
 
 }  // namespace loopdyn::cli

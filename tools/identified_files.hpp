@@ -1,8 +1,8 @@
 #pragma once
 /// \file identified_files.hpp
 /// What `loopdyn identify` writes: --out (the identified values for the PLC and for the other
-/// commands) and --report (an HTML page with SVG plots). Never overwrites a file loopdyn did not
-/// write (owned_files.hpp).
+/// commands) and --report (one self-contained HTML page with interactive charts, chart_page.hpp).
+/// Never overwrites a file loopdyn did not write (owned_files.hpp).
 
 #include <string>
 #include <vector>
@@ -26,8 +26,11 @@ std::vector<std::string> write_identified_files(const Model& model, const BasePa
                                                 const std::string& file, const std::string& id, const std::string& dir,
                                                 bool force);
 
-/// index.html and SVGs: measured and predicted torques per joint (training, and validation when
-/// given), the residuals, the relative standard deviations. Returns the paths written.
+/// index.html: the parameters with their relative standard deviations, the torques per joint, and
+/// charts of the measured and predicted torques per joint (training, and validation when given)
+/// and of the residuals, Chart.js and the data inlined. Plots (*.svg) an older loopdyn wrote there
+/// stay (stale_report_plots). Throws InputError when index.html is not loopdyn's (unless `force`)
+/// or Chart.js cannot be read. Returns the paths written.
 std::vector<std::string> write_identification_report(const Model& model, const IdentificationResult& r,
                                                      const Validation* validation, const std::string& dir, bool force);
 

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "chart_page.hpp"
 #include "cli_common.hpp"
 #include "identified_files.hpp"
 #include "loopdyn/build/load_model.hpp"
@@ -75,6 +76,10 @@ int run_identify(const IdentifyArgs& a) {
   if (const std::string why = codegen::identifier_problem(id); !why.empty())
     throw InputError(fmt::format("error: --name '{}' cannot name generated code: {}", id, why));
   const Model model = load_model(a.file);
+  if (!a.report.empty()) {  // what would stop the report, said before the identification
+    check_owned_files("--report", a.report, {"index.html"}, a.force);
+    (void)chartjs_source();
+  }
   const BaseParameterSet base = symbolic_base_parameters(model, GravityCase::File);
   IdentificationOptions o;
   o.method = parse_method(a.method);
@@ -132,6 +137,7 @@ int run_identify(const IdentifyArgs& a) {
   if (!a.report.empty()) {
     const auto rep = write_identification_report(model, r, v ? &*v : nullptr, a.report, a.force);
     written.insert(written.end(), rep.begin(), rep.end());
+    if (const std::string note = stale_report_note(a.report); !note.empty()) std::cerr << note << "\n";
   }
   j["files"] = written;
 

@@ -19,9 +19,9 @@ namespace {
 namespace fs = std::filesystem;
 
 /// The areas, lowest first: an area may include itself and the areas before it.
-const std::vector<std::string> kLayers = {"math",        "model",    "description",   "kinematics",
-                                          "build",       "dynamics", "regressor",     "codegen",
-                                          "assumptions", "study",    "identification"};
+const std::vector<std::string> kLayers = {"math",        "model",    "description",    "kinematics",
+                                          "build",       "dynamics", "regressor",      "codegen",
+                                          "assumptions", "study",    "identification", "export"};
 
 /// Public headers that may include GiNaC (symbolic results, the parsed description); every other
 /// public header, and everything it includes, must not.

@@ -1,14 +1,20 @@
-// The HTML report of `loopdyn compare --report` (tools/html_report.cpp) on a synthetic result:
-// the files, their well-formedness (a small tag-stack checker), names and escaping, and the rule
-// never to overwrite a file loopdyn did not write.
+// The report pages (tools/html_report.cpp, tools/chart_page.cpp, tools/identified_files.cpp):
+// compare --report on a synthetic result: one self-contained page, well-formed (a small tag-stack
+// checker), its embedded chart data equal to the study's numbers, identical variants drawn once,
+// names escaped (also inside the script), the rule never to overwrite a file loopdyn did not write;
+// and both pages (identify's made by the command-line tool) in headless Chromium: no console
+// message, charts drawn, zoom, legend and tooltips working.
 
 #include "html_report.hpp"
 
 #include <gtest/gtest.h>
+#include <stdlib.h>
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -17,7 +23,12 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "chart_page.hpp"
 #include "loopdyn/model/errors.hpp"
+#include "support/browser.hpp"
 
 namespace {
 
@@ -25,6 +36,7 @@ namespace fs = std::filesystem;
 using loopdyn::cli::write_html_report;
 using loopdyn::study::CompareResult;
 using loopdyn::study::VariantResult;
+using nlohmann::json;
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -42,8 +54,8 @@ std::string first_line(const std::string& s) { return s.substr(0, s.find('\n'));
 
 // ---------------------------------------------------------------------------------------------
 // A tiny checker of the markup the report emits: balanced tags on a stack, quoted attributes,
-// only known elements, entities among the five XML ones (and &#NN;), no '<' in text. Returns ""
-// when fine, else what is wrong. Also collects the attribute values.
+// only known elements, entities among the five XML ones (and &#NN;), no '<' in text, <style> and
+// <script> raw text. Returns "" when fine, else what is wrong. Also collects the attribute values.
 
 struct Markup {
   std::set<std::string> elements;  ///< allowed
@@ -51,13 +63,11 @@ struct Markup {
   std::string root;
 };
 
-const Markup kSvg{
-    {"svg", "defs", "clipPath", "rect", "line", "polyline", "polygon", "circle", "text", "g", "title"}, {}, "svg"};
-const Markup kHtml{
-    {"html", "head", "meta", "title", "style",   "body",    "h1", "h2", "h3",     "p",          "b",   "table", "tr",
-     "th",   "td",   "span", "div",   "details", "summary", "ol", "li", "figure", "figcaption", "img", "hr"},
-    {"meta", "img", "hr", "br"},
-    "html"};
+const Markup kHtml{{"html", "head",  "meta",   "title",      "style",  "body",   "h1",     "h2",      "h3",      "p",
+                    "b",    "table", "tr",     "th",         "td",     "span",   "div",    "details", "summary", "ol",
+                    "ul",   "li",    "figure", "figcaption", "canvas", "button", "script", "hr"},
+                   {"meta", "hr", "br"},
+                   "html"};
 
 bool valid_entities(const std::string& s, std::string& why) {
   for (size_t i = s.find('&'); i != std::string::npos; i = s.find('&', i + 1)) {
@@ -159,18 +169,16 @@ std::string check_markup(const std::string& doc, const Markup& m, std::vector<st
       if (doc.substr(i, end - i).find_first_of("<&") != std::string::npos) return "markup in <style>";
       i = end;
     }
+    if (name == "script" && !self_closing) {  // raw text up to the first </script (HTML's rule)
+      const size_t end = doc.find("</script", i);
+      if (end == std::string::npos) return "unterminated <script>";
+      if (doc.substr(i, end - i).find("<!--") != std::string::npos) return "'<!--' in a <script>";
+      i = end;
+    }
   }
   if (!stack.empty()) return "unclosed <" + stack.back() + ">";
   if (!seen_root) return "no root element";
   return "";
-}
-
-/// The text of every <g class="legend"> group.
-std::string legends(const std::string& svg) {
-  std::string out;
-  for (size_t p = svg.find("<g class=\"legend\">"); p != std::string::npos; p = svg.find("<g class=\"legend\">", p + 1))
-    out += svg.substr(p, svg.find("</g>", p) - p);
-  return out;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -241,6 +249,37 @@ CompareResult synthetic(const std::string& third = "point-masses") {
   return r;
 }
 
+/// The charts' JSON embedded in a page, parsed back.
+json embedded_charts(const std::string& page) {
+  const std::string open = "<script type=\"application/json\" id=\"loopdyn-charts\">";
+  const size_t a = page.find(open);
+  if (a == std::string::npos) return json();
+  const size_t b = page.find("</script>", a);
+  return json::parse(page.substr(a + open.size(), b - a - open.size()));
+}
+
+const json& chart(const json& charts, const std::string& id) {
+  for (const json& c : charts)
+    if (c["id"] == id) return c;
+  static const json none;
+  ADD_FAILURE() << "no chart " << id;
+  return none;
+}
+
+const json& series(const json& c, const std::string& label) {
+  for (const json& s : c["series"])
+    if (s["label"] == label) return s;
+  static const json none = {{"y", json::array()}};
+  ADD_FAILURE() << "no series '" << label << "' in " << c["id"];
+  return none;
+}
+
+/// The page stores 6 significant digits: within half a unit of the 6th.
+void expect_close(const json& got, double want, const std::string& what) {
+  ASSERT_TRUE(got.is_number()) << what << ": " << got;
+  EXPECT_LE(std::abs(got.get<double>() - want), 5e-6 * std::abs(want) + 1e-300) << what;
+}
+
 class HtmlReport : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -256,95 +295,134 @@ class HtmlReport : public ::testing::Test {
   fs::path dir_;
 };
 
-const std::vector<std::string> kExpected = {"torque_q1.svg",       "torque_error_q1.svg", "torque_q2.svg",
-                                            "torque_error_q2.svg", "sensitivity.svg",     "cost_accuracy.svg",
-                                            "index.html"};
-
-TEST_F(HtmlReport, WritesAllFilesWithMarker) {
+TEST_F(HtmlReport, WritesOneSelfContainedPage) {
   const std::vector<std::string> paths = write_html_report(synthetic(), dir_.string(), false);
-  ASSERT_EQ(paths.size(), kExpected.size());
-  std::set<std::string> names;
-  for (const std::string& p : paths) {
-    EXPECT_TRUE(fs::is_regular_file(p)) << p;
-    names.insert(fs::path(p).filename().string());
-    EXPECT_NE(first_line(slurp(p)).find("Generated by loopdyn"), std::string::npos) << p;
+  ASSERT_EQ(paths.size(), 1u);
+  EXPECT_EQ(fs::path(paths[0]).filename(), "index.html");
+  const std::string page = slurp(paths[0]);
+  EXPECT_NE(first_line(page).find("Generated by loopdyn"), std::string::npos);
+  // only the page, no temporaries
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);
+  std::vector<std::string> values;
+  EXPECT_EQ(check_markup(page, kHtml, &values), "");
+  for (const std::string& v : values) {
+    EXPECT_EQ(v.find("http"), std::string::npos) << v;  // nothing loaded from elsewhere
+    EXPECT_EQ(v.find(".svg"), std::string::npos) << v;
   }
-  EXPECT_EQ(names, std::set<std::string>(kExpected.begin(), kExpected.end()));
-  EXPECT_EQ(fs::path(paths.back()).filename(), "index.html");
-  // no temporaries left behind
-  size_t n = 0;
-  for (const auto& e : fs::directory_iterator(dir_)) {
-    ++n;
-    EXPECT_EQ(e.path().filename().string().find("tmp"), std::string::npos) << e.path();
-  }
-  EXPECT_EQ(n, kExpected.size());
+  for (const char* external : {"<script src", "<link", "<img", "@import"})
+    EXPECT_EQ(page.find(external), std::string::npos);
+  // Chart.js inlined with its license header; three scripts: the library, the data, loopdyn's
+  EXPECT_NE(page.find("Chart.js v"), std::string::npos);
+  EXPECT_NE(page.find("Released under the MIT License"), std::string::npos);
+  size_t scripts = 0;
+  for (size_t p = page.find("<script"); p != std::string::npos; p = page.find("<script", p + 1)) ++scripts;
+  EXPECT_EQ(scripts, 3u);
+  EXPECT_NE(page.find("<title>loopdyn compare: test palletizer</title>"), std::string::npos);
+  EXPECT_NE(page.find("pick -&gt; lift"), std::string::npos);
+  EXPECT_NE(page.find("5 harmonics, period 10 s"), std::string::npos);
+  EXPECT_NE(page.find("median of 9 runs"), std::string::npos);
+  EXPECT_NE(page.find("<td>1230</td>"), std::string::npos);  // condition to 3 significant digits
+  EXPECT_NE(page.find("<details>"), std::string::npos);
+  for (const char* id : {"torque1", "error1", "torque2", "error2", "sensitivity", "cost"})
+    EXPECT_NE(page.find(fmt::format("<canvas id=\"chart-{}\"", id)), std::string::npos) << id;
 }
 
-TEST_F(HtmlReport, FilesAreWellFormedAndFinite) {
-  write_html_report(synthetic(), dir_.string(), false);
-  for (const std::string& f : kExpected) {
-    const std::string doc = slurp(dir_ / f);
-    const bool svg = f.size() > 4 && f.substr(f.size() - 4) == ".svg";
-    std::vector<std::string> values;
-    EXPECT_EQ(check_markup(doc, svg ? kSvg : kHtml, &values), "") << f;
-    for (std::string v : values) {
-      std::transform(v.begin(), v.end(), v.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-      EXPECT_EQ(v.find("nan"), std::string::npos) << f << ": " << v;
-      EXPECT_EQ(v.find("inf"), std::string::npos) << f << ": " << v;
-    }
-    if (svg) {
-      EXPECT_NE(doc.find("<svg xmlns=\"http://www.w3.org/2000/svg\""), std::string::npos) << f;
-    }
-  }
-  const std::string index = slurp(dir_ / "index.html");
-  EXPECT_NE(index.find("<title>loopdyn compare: test palletizer</title>"), std::string::npos);
-  for (const std::string& f : kExpected)
-    if (f != "index.html") {
-      EXPECT_NE(index.find("<img src=\"" + f + "\""), std::string::npos) << f;
-    }
-  EXPECT_EQ(index.find("<script"), std::string::npos);
-  EXPECT_EQ(index.find("http"), std::string::npos);  // no external resources
-  EXPECT_NE(index.find("pick -&gt; lift"), std::string::npos);
-  EXPECT_NE(index.find("5 harmonics, period 10 s"), std::string::npos);
-  EXPECT_NE(index.find("median of 9 runs"), std::string::npos);
-  EXPECT_NE(index.find("<td>1230</td>"), std::string::npos);  // condition to 3 significant digits
-  EXPECT_NE(index.find("<details>"), std::string::npos);
-  const std::string t1 = slurp(dir_ / "torque_q1.svg");
-  EXPECT_NE(t1.find("joint q1: palletizing cycle"), std::string::npos);
-  EXPECT_NE(t1.find("torque (N m)"), std::string::npos);
-  EXPECT_NE(t1.find("stroke=\"#000000\" stroke-width=\"3\""), std::string::npos);  // the full model, thick black
-}
-
-TEST_F(HtmlReport, EveryVariantNamedInIndexAndLegends) {
+// The numbers in the page are the study's: torques, errors, Monte Carlo samples, costs.
+TEST_F(HtmlReport, EmbeddedDataAreTheStudysNumbers) {
   const CompareResult r = synthetic();
   write_html_report(r, dir_.string(), false);
-  const std::string index = slurp(dir_ / "index.html");
-  for (const VariantResult& v : r.variants) {
-    EXPECT_NE(index.find(v.name), std::string::npos) << v.name;
-    for (const char* f : {"torque_q1.svg", "torque_q2.svg"})
-      EXPECT_NE(legends(slurp(dir_ / f)).find(">" + v.name + "<"), std::string::npos) << f << " " << v.name;
-    if (v.name != "full") {
-      for (const char* f : {"torque_error_q1.svg", "torque_error_q2.svg"})
-        EXPECT_NE(legends(slurp(dir_ / f)).find(">" + v.name + "<"), std::string::npos) << f << " " << v.name;
+  const json charts = embedded_charts(slurp(dir_ / "index.html"));
+  ASSERT_TRUE(charts.is_array());
+  ASSERT_EQ(charts.size(), 6u);
+  for (size_t j = 0; j < 2; ++j) {
+    const json& t = chart(charts, fmt::format("torque{}", j + 1));
+    const json& e = chart(charts, fmt::format("error{}", j + 1));
+    EXPECT_EQ(t["title"], fmt::format("joint q{}: palletizing cycle", j + 1));
+    ASSERT_EQ(t["t"].size(), r.cycle.t.size());
+    for (size_t k = 0; k < r.cycle.t.size(); ++k) expect_close(t["t"][k], r.cycle.t[k], "t");
+    ASSERT_EQ(t["series"].size(), 3u);  // no two variants alike here
+    for (const VariantResult& v : r.variants) {
+      const json& ts = series(t, v.name);
+      ASSERT_EQ(ts["y"].size(), r.tau_full.size()) << v.name;
+      for (size_t k = 0; k < r.tau_full.size(); ++k) {
+        const double full = r.tau_full[k][j], mine = v.name == "full" ? full : v.tau[k][j];
+        expect_close(ts["y"][k], mine, v.name + " torque");
+        if (v.name != "full") expect_close(series(e, v.name)["y"][k], mine - full, v.name + " error");
+      }
     }
-    for (const char* f : {"sensitivity.svg", "cost_accuracy.svg"})
-      EXPECT_NE(slurp(dir_ / f).find(">" + v.name + "<"), std::string::npos) << f << " " << v.name;
+    EXPECT_EQ(series(t, "full")["width"], 3.0);
+    EXPECT_EQ(series(t, "full")["color"], "#000000");
+    EXPECT_EQ(e["series"].size(), 2u);  // the full model has no error curve
   }
-}
-
-TEST_F(HtmlReport, LogScaleOnlyWhenSensitivitySpansDecades) {
-  write_html_report(synthetic(), dir_.string(), false);
-  const std::string s = slurp(dir_ / "sensitivity.svg");
-  EXPECT_NE(s.find("log scale"), std::string::npos);
-  EXPECT_NE(s.find(">0.1</text>"), std::string::npos);
-  EXPECT_NE(s.find(">1</text>"), std::string::npos);
-  EXPECT_NE(s.find("2.5th"), std::string::npos);
-
+  const json& s = chart(charts, "sensitivity");
+  EXPECT_TRUE(s["x"]["log"].get<bool>());  // point-masses spans three decades
+  for (const VariantResult& v : r.variants) {
+    std::vector<double> sorted = v.sensitivity;
+    std::sort(sorted.begin(), sorted.end());
+    const json& ss = series(s, v.name);
+    ASSERT_EQ(ss["x"].size(), sorted.size());
+    for (size_t k = 0; k < sorted.size(); ++k) {
+      expect_close(ss["x"][k], 100 * sorted[k], v.name + " sample");
+      expect_close(ss["y"][k], (k + 1.0) / sorted.size(), v.name + " fraction");
+    }
+    const json& cs = series(chart(charts, "cost"), v.name);
+    expect_close(cs["x"][0], v.ops_add + v.ops_mul, "ops");
+    expect_close(cs["v"][0], 100 * v.sensitivity_median, "median");
+    if (v.rms_relative > 0) expect_close(cs["v"][1], 100 * v.rms_relative, "model error");
+  }
+  EXPECT_FALSE(chart(charts, "sensitivity")["x"].contains("min"));
   CompareResult narrow = synthetic();
   narrow.variants.pop_back();  // the wide one
-  const fs::path d2 = dir_ / "narrow";
-  write_html_report(narrow, d2.string(), false);
-  EXPECT_EQ(slurp(d2 / "sensitivity.svg").find("log scale"), std::string::npos);
+  write_html_report(narrow, (dir_ / "narrow").string(), false);
+  EXPECT_FALSE(chart(embedded_charts(slurp(dir_ / "narrow" / "index.html")), "sensitivity")["x"]["log"].get<bool>());
+}
+
+TEST(IdenticalCurves, GroupsByToleranceAndGaps) {
+  using loopdyn::cli::identical_curves;
+  const double nan = std::nan("");
+  const std::vector<std::vector<double>> c = {{1, 2, 3},   {1, 2 + 1e-10, 3}, {1, 2.001, 3},
+                                              {1, nan, 3}, {1, nan, 3},       {1, 2}};
+  const auto g = identical_curves(c, 1e-9);
+  ASSERT_EQ(g.size(), 4u);
+  EXPECT_EQ(g[0], (std::vector<size_t>{0, 1}));
+  EXPECT_EQ(g[1], (std::vector<size_t>{2}));
+  EXPECT_EQ(g[2], (std::vector<size_t>{3, 4}));  // gaps at the same sample
+  EXPECT_EQ(g[3], (std::vector<size_t>{5}));     // another length
+  EXPECT_EQ(identical_curves(c, 0.01).size(), 3u);
+  EXPECT_DOUBLE_EQ(loopdyn::cli::identical_curve_tolerance({{-3000, 2}, {nan, 100}}),
+                   3000 * loopdyn::cli::kIdenticalRelative);
+}
+
+// Variants whose torques coincide (an assumption that changes nothing) get one legend entry
+// "a = b", dashed, and a note; a variant that differs by 1e-7 of the torque stays apart.
+TEST_F(HtmlReport, IdenticalVariantsShareOneLegendEntry) {
+  CompareResult r = synthetic();
+  r.variants.push_back(r.variants[1]);
+  r.variants.back().name = "symmetric";  // = thin-plates
+  r.variants.push_back(r.variants[0]);
+  r.variants.back().name = "com-on-axis";  // = full, but for rounding
+  for (auto& row : r.variants.back().tau = r.tau_full)
+    for (double& x : row) x *= 1 + 1e-14;
+  r.variants.push_back(r.variants[1]);
+  r.variants.back().name = "slender-rods";  // thin-plates + 1e-7 of the largest torque
+  for (auto& row : r.variants.back().tau) row[1] += 1e-7 * 1600;
+  write_html_report(r, dir_.string(), false);
+  const std::string page = slurp(dir_ / "index.html");
+  const json charts = embedded_charts(page);
+  const json& t2 = chart(charts, "torque2");
+  std::vector<std::string> labels;
+  for (const json& s : t2["series"]) labels.push_back(s["label"]);
+  EXPECT_EQ(labels, (std::vector<std::string>{"full = com-on-axis", "thin-plates = symmetric", "point-masses",
+                                              "slender-rods"}));
+  EXPECT_EQ(series(t2, "thin-plates = symmetric")["dash"], json({8, 3}));
+  EXPECT_FALSE(series(t2, "slender-rods").contains("dash"));
+  // on q1 slender-rods is thin-plates
+  EXPECT_EQ(chart(charts, "torque1")["series"].size(), 3u);
+  std::vector<std::string> e2;
+  for (const json& s : chart(charts, "error2")["series"]) e2.push_back(s["label"]);
+  EXPECT_EQ(e2, (std::vector<std::string>{"thin-plates = symmetric", "point-masses", "com-on-axis", "slender-rods"}));
+  EXPECT_NE(page.find("Identical curves"), std::string::npos);
+  EXPECT_NE(page.find("full = com-on-axis; thin-plates = symmetric."), std::string::npos);  // the note on every joint
 }
 
 TEST_F(HtmlReport, RefusesToOverwriteForeignFile) {
@@ -361,23 +439,20 @@ TEST_F(HtmlReport, RefusesToOverwriteForeignFile) {
     EXPECT_NE(msg.find("--force"), std::string::npos) << msg;
   }
   EXPECT_EQ(slurp(dir_ / "index.html"), "<html>my own notes</html>\n");
-  // checked before writing anything: only the foreign file is there
   EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);
-
   write_html_report(synthetic(), dir_.string(), true);
   EXPECT_NE(first_line(slurp(dir_ / "index.html")).find("Generated by loopdyn"), std::string::npos);
 }
 
-TEST_F(HtmlReport, ForeignSvgStopsEveryWrite) {
+// A report directory of an older loopdyn keeps its SVG plots (they are loopdyn's, but deleting is
+// not the report's business); they are listed for the note, the user's own SVGs are not.
+TEST_F(HtmlReport, RerunReplacesOwnPageAndLeavesOtherFiles) {
   fs::create_directories(dir_);
-  put(dir_ / "torque_q2.svg", "<svg xmlns=\"http://www.w3.org/2000/svg\"/>\n");
-  EXPECT_THROW(write_html_report(synthetic(), dir_.string(), false), loopdyn::InputError);
-  EXPECT_FALSE(fs::exists(dir_ / "index.html"));
-  EXPECT_FALSE(fs::exists(dir_ / "torque_q1.svg"));
-  EXPECT_EQ(slurp(dir_ / "torque_q2.svg"), "<svg xmlns=\"http://www.w3.org/2000/svg\"/>\n");
-}
-
-TEST_F(HtmlReport, RerunReplacesOwnFiles) {
+  const std::string old_plot =
+      "<!-- Generated by loopdyn compare (the report option); regenerate instead of editing. -->\n<svg/>\n";
+  put(dir_ / "torque_q1.svg", old_plot);
+  put(dir_ / "mine.svg", "<svg/>\n");
+  put(dir_ / "notes.txt", "mine\n");
   write_html_report(synthetic(), dir_.string(), false);
   const std::string before = slurp(dir_ / "index.html");
   CompareResult r = synthetic();
@@ -386,28 +461,32 @@ TEST_F(HtmlReport, RerunReplacesOwnFiles) {
   const std::string after = slurp(dir_ / "index.html");
   EXPECT_NE(before, after);
   EXPECT_NE(after.find("loopdyn compare: second run"), std::string::npos);
-  // unrelated files are left alone
-  put(dir_ / "notes.txt", "mine\n");
-  EXPECT_NO_THROW(write_html_report(r, dir_.string(), false));
   EXPECT_EQ(slurp(dir_ / "notes.txt"), "mine\n");
+  EXPECT_EQ(slurp(dir_ / "torque_q1.svg"), old_plot);
+  EXPECT_EQ(loopdyn::cli::stale_report_plots(dir_.string()),
+            std::vector<std::string>{(dir_ / "torque_q1.svg").string()});
+  const std::string note = loopdyn::cli::stale_report_note(dir_.string());
+  EXPECT_NE(note.find("torque_q1.svg"), std::string::npos) << note;
+  EXPECT_NE(note.find("delete"), std::string::npos) << note;
+  EXPECT_EQ(loopdyn::cli::stale_report_note((dir_ / "none").string()), "");
 }
 
-TEST_F(HtmlReport, EscapesMarkupInNames) {
-  CompareResult r = synthetic("rods<&>\"q\"");
+// Names go into HTML (escaped) and into the script's JSON, where "</script>" must not end it.
+TEST_F(HtmlReport, EscapesMarkupInNamesAndScript) {
+  const std::string evil = "rods</script><script>alert(1)</script>&\"q\"";
+  CompareResult r = synthetic(evil);
   r.robot = "R&D <arm>";
   write_html_report(r, dir_.string(), false);
-  const std::string escaped = "rods&lt;&amp;&gt;&quot;q&quot;";
-  const std::string index = slurp(dir_ / "index.html");
-  EXPECT_NE(index.find(escaped), std::string::npos);
-  EXPECT_EQ(index.find("rods<"), std::string::npos);
-  EXPECT_NE(index.find("loopdyn compare: R&amp;D &lt;arm&gt;"), std::string::npos);
-  EXPECT_EQ(check_markup(index, kHtml), "");
-  for (const char* f : {"torque_q1.svg", "torque_error_q2.svg", "sensitivity.svg", "cost_accuracy.svg"}) {
-    const std::string svg = slurp(dir_ / f);
-    EXPECT_NE(svg.find(escaped), std::string::npos) << f;
-    EXPECT_EQ(svg.find("rods<"), std::string::npos) << f;
-    EXPECT_EQ(check_markup(svg, kSvg), "") << f;
-  }
+  const std::string page = slurp(dir_ / "index.html");
+  EXPECT_EQ(check_markup(page, kHtml), "");
+  EXPECT_EQ(page.find("rods</script>"), std::string::npos);
+  EXPECT_EQ(page.find("rods<"), std::string::npos);
+  EXPECT_NE(page.find("rods&lt;/script&gt;"), std::string::npos);
+  EXPECT_NE(page.find("loopdyn compare: R&amp;D &lt;arm&gt;"), std::string::npos);
+  EXPECT_NE(page.find("rods\\u003c/script\\u003e"), std::string::npos);
+  const json charts = embedded_charts(page);
+  EXPECT_EQ(series(chart(charts, "torque1"), evil)["label"], evil);  // parsed back unchanged
+  EXPECT_EQ(loopdyn::cli::script_json(json("\xE2\x80\xA8 <!-- &")), "\"\\u2028 \\u003c!-- \\u0026\"");
 }
 
 TEST_F(HtmlReport, EmptyAndConstantDataAreGuarded) {
@@ -418,31 +497,177 @@ TEST_F(HtmlReport, EmptyAndConstantDataAreGuarded) {
   r.variants[2].tau = r.tau_full;
   r.variants[0].sensitivity.assign(60, 0.02);  // constant samples
   r.variants[2].sensitivity.assign(60, 0.02);
-  r.joints.push_back("q3 / wrist");  // no torques at all for it; unsafe file-name characters
+  r.variants[2].sensitivity[3] = std::nan("");
+  r.joints.push_back("q3 / wrist");  // no torques at all for it
   write_html_report(r, dir_.string(), false);
-  ASSERT_TRUE(fs::exists(dir_ / "torque_q3___wrist.svg"));
-  for (const auto& e : fs::directory_iterator(dir_)) {
-    const std::string f = e.path().filename().string();
-    const std::string doc = slurp(e.path());
-    const bool svg = f.substr(f.size() - 4) == ".svg";
-    std::vector<std::string> values;
-    EXPECT_EQ(check_markup(doc, svg ? kSvg : kHtml, &values), "") << f;
-    for (const std::string& v : values) {
-      EXPECT_EQ(v.find("nan"), std::string::npos) << f << ": " << v;
-      EXPECT_EQ(v.find("inf"), std::string::npos) << f << ": " << v;
-    }
-  }
-  EXPECT_NE(slurp(dir_ / "torque_q1.svg").find("Not shown (no fitted torques): thin-plates"), std::string::npos);
-  const std::string s = slurp(dir_ / "sensitivity.svg");
-  EXPECT_NE(s.find("Not shown (no Monte Carlo samples): thin-plates"), std::string::npos);
-  EXPECT_NE(s.find("no samples"), std::string::npos);
-  EXPECT_NE(slurp(dir_ / "index.html").find("Not shown"), std::string::npos);
+  const std::string page = slurp(dir_ / "index.html");
+  EXPECT_EQ(check_markup(page, kHtml), "");
+  const json charts = embedded_charts(page);
+  ASSERT_EQ(charts.size(), 8u);
+  EXPECT_NE(page.find("Not shown (no fitted torques): thin-plates"), std::string::npos);
+  EXPECT_NE(page.find("Not shown (no Monte Carlo samples): thin-plates"), std::string::npos);
+  EXPECT_NE(page.find("1 non-finite samples left out"), std::string::npos);
+  EXPECT_TRUE(chart(charts, "torque3")["series"].empty());
+  // the JSON has numbers or null, never NaN (which JSON does not have)
+  EXPECT_EQ(embedded_charts(page).dump().find("NaN"), std::string::npos);
 
   CompareResult empty;
   empty.robot = "nothing";
   EXPECT_NO_THROW(write_html_report(empty, (dir_ / "empty").string(), false));
-  EXPECT_TRUE(fs::exists(dir_ / "empty" / "index.html"));
-  EXPECT_EQ(check_markup(slurp(dir_ / "empty" / "sensitivity.svg"), kSvg), "");
+  const std::string e = slurp(dir_ / "empty" / "index.html");
+  EXPECT_EQ(check_markup(e, kHtml), "");
+  EXPECT_EQ(embedded_charts(e).size(), 2u);  // sensitivity and cost, both empty
+}
+
+// Without Chart.js the report is refused before anything is written, naming the package.
+TEST_F(HtmlReport, MissingChartjsNamesThePackage) {
+  const char* before = std::getenv("LOOPDYN_CHARTJS");
+  const std::string saved = before ? before : "";
+  ::setenv("LOOPDYN_CHARTJS", (dir_ / "nowhere" / "chart.min.js").c_str(), 1);
+  try {
+    write_html_report(synthetic(), dir_.string(), false);
+    ADD_FAILURE() << "expected InputError";
+  } catch (const loopdyn::InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("libjs-chart.js"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("LOOPDYN_CHARTJS"), std::string::npos) << msg;
+  }
+  if (before) ::setenv("LOOPDYN_CHARTJS", saved.c_str(), 1);
+  else ::unsetenv("LOOPDYN_CHARTJS");
+  EXPECT_FALSE(fs::exists(dir_ / "index.html"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// In the browser
+
+bool skip_without_browser() {
+  if (loopdyn::test::browser_available()) return false;
+  const char* require = std::getenv("LOOPDYN_REQUIRE_BROWSER");
+  if (require && std::string(require) == "1")
+    ADD_FAILURE() << "no browser (LOOPDYN_REQUIRE_BROWSER=1): apt-get install chromium";
+  return true;
+}
+
+/// What every report page must show in Chromium: no console message, `charts` charts made from
+/// data the page found consistent, something drawn; `selftest` the value the page's test script
+/// (if any) left.
+void expect_page_works(const loopdyn::test::PageLoad& load, int charts, const std::string& what) {
+  ASSERT_TRUE(load.ok) << what << ": " << load.failure;
+  EXPECT_TRUE(load.console.empty()) << what << ": " << load.console.size()
+                                    << " console messages, the first: " << load.console.front();
+  EXPECT_NE(load.dom.find(fmt::format("data-charts=\"{}\"", charts)), std::string::npos)
+      << what << ": " << load.dom.substr(load.dom.find("<body"), 200);
+  EXPECT_NE(load.dom.find("data-check=\"ok\""), std::string::npos)
+      << what << ": " << load.dom.substr(load.dom.find("<body"), 400);
+  EXPECT_GT(load.shot.drawn_fraction(), 0.05) << what;
+  EXPECT_GT(load.shot.distinct_colors(), 8) << what;
+}
+
+/// Appended to a copy of the compare page: every canvas drew, zoom by the API, by dragging (a
+/// range, a rectangle: mouse events), reset by double click, the legend toggles, the tooltip shows
+/// 4 digits and the unit. Synchronous: Chart.js handles its own mouse events at the next animation
+/// frame, which headless Chromium does not reliably run within the page's time. The result goes to
+/// <body data-selftest>.
+std::string interaction_script(const std::string& tooltip) {
+  return R"JS(<script>
+(function () {
+  var out = [], L = window.loopdynCharts;
+  var done = function () { document.body.setAttribute('data-selftest', out.length ? out.join('; ') : 'ok'); };
+  if (!L || !L.charts.torque1) { out.push('no charts'); done(); return; }
+  var c = L.charts.torque1;
+  try {
+  var near = function (a, b, what, tol) {
+    if (!(Math.abs(a - b) <= (tol || 1e-6 * Math.max(1, Math.abs(b))))) out.push(what + ': ' + a + ' != ' + b);
+  };
+  // mouse events carry whole pixels: a drag's ends within 1.5 px
+  var px = function (s) { return 1.5 * Math.abs(s.getValueForPixel(s.left + s.width / 2 + 1) - s.getValueForPixel(s.left + s.width / 2)); };
+  Object.keys(L.charts).forEach(function (id) {
+    var cv = L.charts[id].canvas, d = cv.getContext('2d').getImageData(0, 0, cv.width, cv.height).data, n = 0;
+    for (var i = 3; i < d.length; i += 4) if (d[i] > 0) ++n;
+    if (n < 0.01 * cv.width * cv.height) out.push(id + ' blank');
+  });
+  L.zoomTo(c, 1, 2, null, null);
+  near(c.scales.x.min, 1, 'zoom x min'); near(c.scales.x.max, 2, 'zoom x max');
+  L.resetZoom(c);
+  near(c.scales.x.min, 0, 'reset x min'); near(c.scales.x.max, 4, 'reset x max');
+  var a = c.chartArea, r = c.canvas.getBoundingClientRect();
+  var ev = function (type, x, y, target) {
+    target.dispatchEvent(new MouseEvent(type, {clientX: r.left + x, clientY: r.top + y, bubbles: true,
+                                               cancelable: true, button: 0, view: window}));
+  };
+  var xa = a.left + 0.25 * (a.right - a.left), xb = a.left + 0.5 * (a.right - a.left), ym = (a.top + a.bottom) / 2;
+  var va = c.scales.x.getValueForPixel(xa), vb = c.scales.x.getValueForPixel(xb), tx = px(c.scales.x);
+  ev('mousedown', xa, ym, c.canvas); ev('mousemove', xb, ym + 3, window); ev('mouseup', xb, ym + 3, window);
+  near(c.scales.x.min, va, 'drag x min', tx); near(c.scales.x.max, vb, 'drag x max', tx);
+  if (c.$reset.hidden) out.push('no reset button after zooming');
+  ev('dblclick', xa, ym, c.canvas);
+  near(c.scales.x.max, 4, 'double-click reset');
+  if (!c.$reset.hidden) out.push('reset button after resetting');
+  var y0 = a.top + 20, y1 = a.bottom - 20, ty = px(c.scales.y);
+  var wa = c.scales.y.getValueForPixel(y0), wb = c.scales.y.getValueForPixel(y1);
+  ev('mousedown', xa, y0, c.canvas); ev('mouseup', xb, y1, window);
+  near(c.scales.y.max, wa, 'rectangle y max', ty); near(c.scales.y.min, wb, 'rectangle y min', ty);
+  L.resetZoom(c);
+  // the legend: Chart.js's click handler of an entry (what a click on it calls) hides its series
+  var legend = c.legend, item = legend.legendItems[1];
+  if (!legend.legendHitBoxes[1] || !(legend.legendHitBoxes[1].width > 0)) out.push('no legend entry 2');
+  c.options.plugins.legend.onClick.call(legend, {type: 'click'}, item, legend);
+  c.update('none');
+  if (c.isDatasetVisible(1)) out.push('the legend did not hide series 2');
+  // the tooltip at sample 10 of the first series: the page's callbacks
+  var p = c.getDatasetMeta(0).data[10];
+  c.tooltip.setActiveElements([{datasetIndex: 0, index: 10}], {x: p.x, y: p.y});
+  var lines = [];
+  (c.tooltip.body || []).forEach(function (b) { lines = lines.concat(b.lines); });
+  if (lines.indexOf(')JS" +
+         tooltip + R"JS(') < 0) out.push('tooltip ' + JSON.stringify(lines));
+  if ((c.tooltip.title || []).join('') !== 't = 1 s') out.push('tooltip title ' + JSON.stringify(c.tooltip.title));
+  done();
+  } catch (e) { out.push('exception: ' + e.message); done(); }
+})();
+</script>
+)JS";
+}
+
+TEST_F(HtmlReport, ComparePageInChromium) {
+  if (skip_without_browser()) GTEST_SKIP() << "no browser installed";
+  const CompareResult r = synthetic();
+  write_html_report(r, dir_.string(), false);
+  std::string page = slurp(dir_ / "index.html");
+  const std::string tooltip = fmt::format("full: {:.4g} N m", r.tau_full[10][0]);  // 299.2: 4 significant digits
+  page.insert(page.rfind("</body>"), interaction_script(tooltip));
+  put(dir_ / "selftest.html", page);
+  const loopdyn::test::PageLoad load =
+      loopdyn::test::load_page(dir_ / "selftest.html", "html_report_compare.png", 1200, 2400);
+  expect_page_works(load, 6, "compare page");
+  EXPECT_NE(load.dom.find("data-selftest=\"ok\""), std::string::npos) << load.dom.substr(load.dom.find("<body"), 600);
+}
+
+int run(const std::string& args) {
+  const std::string cmd =
+      std::string("cd '") + LOOPDYN_SOURCE_DIR + "' && '" + LOOPDYN_CLI + "' " + args + " >/dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// identify --report as the tool writes it (a recording simulated from the lifting four-bar, a
+// validation recording): training, residual and validation charts, all drawn.
+TEST_F(HtmlReport, IdentifyPageInChromium) {
+  if (skip_without_browser()) GTEST_SKIP() << "no browser installed";
+  fs::create_directories(dir_);
+  const std::string d = dir_.string();
+  ASSERT_EQ(run("excite robots/lifting_fourbar.yaml --out '" + d +
+                "/exc.csv' --duration 6 --harmonics 3 --sample-rate 200 --starts 1"),
+            0);
+  ASSERT_EQ(run("simulate robots/lifting_fourbar.yaml '" + d + "/exc.csv' --out '" + d +
+                "/rec.csv' --noise 0.005 --viscous 3 --coulomb 5"),
+            0);
+  ASSERT_EQ(run("identify robots/lifting_fourbar.yaml '" + d + "/rec.csv' --validate '" + d + "/rec.csv' --report '" +
+                d + "/report'"),
+            0);
+  const loopdyn::test::PageLoad load =
+      loopdyn::test::load_page(dir_ / "report" / "index.html", "html_report_identify.png", 1200, 1600);
+  expect_page_works(load, 3, "identify page");
 }
 
 }  // namespace
