@@ -305,8 +305,7 @@ TEST(MjcfExport, GasSpringsAreLeftOutWithAWarningLinearOnesAreTendons) {
   EXPECT_NE(e.xml.find("<!-- warning: gas spring 'balancer'"), std::string::npos);
   EXPECT_EQ(e.xml.find("<tendon>"), std::string::npos);
   const MjcfModel s = export_mjcf(load_model(source_path("tests/data/lifting_fourbar_springs.yaml")));
-  EXPECT_NE(s.xml.find("<spatial name=\"balancer\" stiffness=\"2000\" springlength=\"0.3\""),
-            std::string::npos)
+  EXPECT_NE(s.xml.find("<spatial name=\"balancer\" stiffness=\"2000\" springlength=\"0.3\""), std::string::npos)
       << s.xml;
   EXPECT_NE(s.xml.find("<spatial name=\"axial\""), std::string::npos);
   EXPECT_EQ(s.xml.find("<spatial name=\"hydro\""), std::string::npos);
