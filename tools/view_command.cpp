@@ -120,8 +120,9 @@ int run_view(const ViewArgs& a) {
       for (size_t i = 0; i < n1; ++i) q[i] = r.q(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(i));
       q1.push_back(q);
     }
-    motion = fmt::format("{} ({} samples{}, {:.6g} s)", fs::path(a.trajectory).filename().string(), n,
-                         stride > 1 ? fmt::format(", every {}. shown", stride) : "", r.t[r.samples() - 1] - r.t[0]);
+    // the sample count follows in the summary line; a thinned recording says so here
+    motion = fmt::format("{} ({:.6g} s{})", fs::path(a.trajectory).filename().string(), r.t[r.samples() - 1] - r.t[0],
+                         stride > 1 ? fmt::format("; {} samples recorded, one in {} shown", n, stride) : "");
     for (const std::string& note : r.notes) warnings.push_back(a.trajectory + ": " + note);
     for (size_t k = 0; k < q1.size(); ++k)
       if (const auto w = limit_warnings(model, q1[k]); !w.empty()) {

@@ -338,6 +338,19 @@ TEST(ViewCli, AnimatesARecording) {
       run(fmt::format("view robots/kr700pa.yaml --out '{}' --trajectory '{}' --json", dir.string(), csv.string()));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out).at("samples").get<int>(), 201);
+  // 7001 samples: one in 3 shown (at most 3000), and the page says so
+  {
+    std::ofstream o(csv);
+    o << "t,q1,q2,q3,q4\n";
+    for (int k = 0; k <= 7000; ++k) o << fmt::format("{},{},1.2,1.1,{}\n", 0.001 * k, 0.5 * std::sin(0.001 * k), 0.3);
+  }
+  const CliRun thin =
+      run(fmt::format("view robots/kr700pa.yaml --out '{}' --trajectory '{}' --json", dir.string(), csv.string()));
+  ASSERT_EQ(thin.code, 0) << thin.err;
+  const nlohmann::json j = nlohmann::json::parse(thin.out);
+  EXPECT_EQ(j.at("samples").get<int>(), 2334);
+  EXPECT_TRUE(has(j.at("motion").get<std::string>(), "7001 samples recorded, one in 3 shown")) << j.at("motion");
+  EXPECT_TRUE(has(slurp(dir / "kr700pa.html"), "one in 3 shown"));
 }
 
 }  // namespace
