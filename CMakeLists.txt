@@ -64,6 +64,7 @@ add_library(loopdyn
   src/model/symbolic_geometry.cpp
   src/model/expression_text.cpp
   src/model/version.cpp
+  src/model/markup.cpp
   src/description/parse.cpp
   src/kinematics/implicit_constraints.cpp
   src/kinematics/assembly.cpp

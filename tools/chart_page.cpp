@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "loopdyn/model/errors.hpp"
+#include "loopdyn/model/markup.hpp"
 #include "owned_files.hpp"
 
 namespace loopdyn::cli {
@@ -271,28 +272,14 @@ std::string chartjs_source() {
     throw InputError(fmt::format("error: --report: {} does not look like Chart.js (no 'Chart' in it); point "
                                  "LOOPDYN_CHARTJS at chart.min.js of Chart.js 3 or 4, or unset it",
                                  path));
+  return inline_script(std::move(text));
+}
+
+std::string inline_script(std::string text) {
   // inside <script> nothing may close it: "</script" is only possible in a string, comment or
   // regular expression, where "<\/" means the same
   for (size_t p = 0; (p = text.find("</", p)) != std::string::npos; p += 3) text.replace(p, 2, "<\\/");
   return text;
-}
-
-std::string html_escape(std::string_view s) {
-  std::string o;
-  o.reserve(s.size() + 8);
-  for (const char c : s) {
-    switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      case '\'': o += "&#39;"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t') o += ' ';
-        else o += c;
-    }
-  }
-  return o;
 }
 
 std::string sig3(double v) {
@@ -343,7 +330,7 @@ std::string chart_figure(const std::string& id, const std::string& caption_html)
   return fmt::format("<figure class=\"chart\"><div class=\"plot\"><canvas id=\"chart-{0}\" aria-label=\"chart {0}\" "
                      "role=\"img\"></canvas><div class=\"zoombox\" hidden=\"\"></div><button class=\"reset\" "
                      "type=\"button\" hidden=\"\">reset zoom</button></div><figcaption>{1}</figcaption></figure>\n",
-                     html_escape(id), caption_html);
+                     xml_escaped(id), caption_html);
 }
 
 std::string charts_script(const std::string& chartjs, const nlohmann::json& charts) {

@@ -36,10 +36,6 @@ std::string chartjs_path();
 /// or does not look like Chart.js 3 or 4 (no `Chart` global).
 std::string chartjs_source();
 
-/// Escapes text for HTML content and attribute values: & < > " ' become entities; control
-/// characters other than tab and newline become spaces.
-std::string html_escape(std::string_view s);
-
 /// Three significant digits, plain notation for magnitudes in [1e-3, 1e6) ("0.00123", "1230",
 /// "0"), else "1.23e+06"; "–" (an en dash) for a non-finite value.
 std::string sig3(double v);
@@ -47,6 +43,10 @@ std::string sig3(double v);
 /// `v` rounded to 6 significant digits (the page's numbers: 1e-6 relative is far below what a
 /// chart shows and keeps the page about three times smaller than 17 digits); null when not finite.
 nlohmann::json chart_number(double v);
+
+/// JavaScript text that may stand inside a <script> element: every "</" written "<\/" (the same
+/// text inside a string, comment or regular expression), so that nothing closes the element.
+std::string inline_script(std::string text);
 
 /// `j` as text that may stand inside a <script> element: '<', '>' and '&' (only inside JSON
 /// strings) written as \u003c, \u003e, \u0026, so no "</script" or "<!--" can end it.

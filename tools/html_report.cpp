@@ -14,6 +14,7 @@
 
 #include "chart_page.hpp"
 #include "loopdyn/model/errors.hpp"
+#include "loopdyn/model/markup.hpp"
 #include "owned_files.hpp"
 
 namespace loopdyn::cli {
@@ -27,7 +28,7 @@ using study::VariantResult;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string esc(std::string_view s) { return html_escape(s); }
+std::string esc(std::string_view s) { return xml_escaped(s); }
 
 /// No "--" inside: XML does not allow it in a comment.
 const std::string& marker_line() {

@@ -11,6 +11,7 @@
 #include "chart_page.hpp"
 #include "cli_common.hpp"
 #include "loopdyn/codegen/program.hpp"
+#include "loopdyn/model/markup.hpp"
 #include "loopdyn/model/version.hpp"
 #include "loopdyn/regressor/symbolic_base.hpp"
 #include "owned_files.hpp"
@@ -20,7 +21,7 @@ namespace loopdyn::cli {
 namespace {
 
 namespace fs = std::filesystem;
-std::string esc(std::string_view s) { return html_escape(s); }
+std::string esc(std::string_view s) { return xml_escaped(s); }
 
 std::string marker_text() {
   return fmt::format("{} {} (loopdyn identify); do not edit, regenerate instead", kOwnedFileMarker, version());

@@ -7,7 +7,9 @@
 
 #include <fmt/format.h>
 
+#include "chart_page.hpp"
 #include "loopdyn/model/errors.hpp"
+#include "loopdyn/model/markup.hpp"
 #include "view_scene.hpp"
 
 namespace loopdyn::cli {
@@ -15,21 +17,6 @@ namespace loopdyn::cli {
 namespace fs = std::filesystem;
 
 namespace {
-
-/// `text` with a backslash after the '<' of every `needle` ("</script" in a script, "</" in JSON),
-/// which would otherwise end the element it is inlined in.
-std::string escaped_end_tags(const std::string& text, const std::string& needle) {
-  std::string r;
-  r.reserve(text.size());
-  size_t from = 0;
-  for (size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) {
-    r.append(text, from, at + 1 - from);
-    r += '\\';
-    from = at + 1;
-  }
-  r.append(text, from, std::string::npos);
-  return r;
-}
 
 /// A JavaScript file of libjs-three, made safe to inline in a <script> element.
 std::string three_file(const std::string& dir, const std::string& rel) {
@@ -42,22 +29,7 @@ std::string three_file(const std::string& dir, const std::string& rel) {
                                  p.string()));
   std::stringstream ss;
   ss << in.rdbuf();
-  // "</script" would end the element; "<\/script" is the same text inside strings and regexes
-  return escaped_end_tags(ss.str(), "</script");
-}
-
-std::string html_escape(const std::string& s) {
-  std::string r;
-  for (char c : s) {
-    switch (c) {
-      case '&': r += "&amp;"; break;
-      case '<': r += "&lt;"; break;
-      case '>': r += "&gt;"; break;
-      case '"': r += "&quot;"; break;
-      default: r += c;
-    }
-  }
-  return r;
+  return inline_script(ss.str());
 }
 
 const char* kStyle = R"CSS(
@@ -341,15 +313,15 @@ std::string view_page(const Scene& sc, const std::string& three_dir, const std::
   const std::string orbit = three_file(three_dir, "examples/js/controls/OrbitControls.js");
   const std::string css2d = three_file(three_dir, "examples/js/renderers/CSS2DRenderer.js");
   std::string warnings;
-  for (const std::string& w : sc.warnings) warnings += "<p class=\"small\">warning: " + html_escape(w) + "</p>\n";
+  for (const std::string& w : sc.warnings) warnings += "<p class=\"small\">warning: " + xml_escaped(w) + "</p>\n";
   std::ostringstream o;
   o << "<!DOCTYPE html><!-- " << marker << " -->\n"
     << "<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<meta name=\"viewport\" content=\"width=device-width\">\n"
-    << "<title>" << html_escape(sc.robot) << " (loopdyn view)</title>\n<style>" << kStyle << "</style>\n"
+    << "<title>" << xml_escaped(sc.robot) << " (loopdyn view)</title>\n<style>" << kStyle << "</style>\n"
     << "<script>window.addEventListener('error', function (e) { var d = document.getElementById('error'); "
        "if (d) { d.hidden = false; d.textContent = 'error: ' + e.message; } });</script>\n"
-    << "</head>\n<body>\n<div id=\"view\"></div>\n<div id=\"panel\">\n<h1>" << html_escape(sc.robot) << "</h1>\n"
-    << "<p class=\"small\">" << html_escape(sc.file) << "<br>" << html_escape(sc.motion) << "</p>\n"
+    << "</head>\n<body>\n<div id=\"view\"></div>\n<div id=\"panel\">\n<h1>" << xml_escaped(sc.robot) << "</h1>\n"
+    << "<p class=\"small\">" << xml_escaped(sc.file) << "<br>" << xml_escaped(sc.motion) << "</p>\n"
     << "<div id=\"controls\"><button id=\"play\">\u25b6 play</button><input id=\"slider\" type=\"range\" min=\"0\" "
        "max=\"0\" value=\"0\"><span id=\"time\"></span></div>\n"
     << "<table id=\"coords\"></table>\n"
@@ -366,8 +338,8 @@ std::string view_page(const Scene& sc, const std::string& three_dir, const std::
     << "<script>\n"
     << three << "\n</script>\n<script>\n"
     << orbit << "\n</script>\n<script>\n"
-    << css2d << "\n</script>\n<script type=\"application/json\" id=\"scene-data\">"
-    << escaped_end_tags(scene_json(sc), "</") << "</script>\n<script>" << kScript << "</script>\n</body>\n</html>\n";
+    << css2d << "\n</script>\n<script type=\"application/json\" id=\"scene-data\">" << scene_json(sc)
+    << "</script>\n<script>" << kScript << "</script>\n</body>\n</html>\n";
   return o.str();
 }
 

@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "cli_common.hpp"
+#include "chart_page.hpp"
 #include "loopdyn/kinematics/forward_kinematics.hpp"
 #include "loopdyn/model/errors.hpp"
 
@@ -190,7 +190,7 @@ std::string scene_json(const Scene& sc) {
   j["t"] = t;
   j["q"] = q;
   j["poses"] = poses;
-  return json_text(j, -1);
+  return script_json(j);
 }
 
 }  // namespace loopdyn::cli

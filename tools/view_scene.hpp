@@ -91,8 +91,9 @@ Scene make_scene(const Model& model, const std::vector<double>& t, const std::ve
 /// The positions of `p` at every sample (base frame).
 Vec3<double> world(const SceneSample& s, const ScenePoint& p);
 
-/// The scene's data as JSON text (what the page's script reads): positions rounded to 0.1 um and
-/// rotations to 1e-7, so that a page of a 2000-sample motion stays a few MB.
+/// The scene's data as JSON text (what the page's script reads), safe inside a <script> element
+/// (script_json): positions rounded to 0.1 um and rotations to 1e-7, so that a page of a
+/// 2000-sample motion stays a few MB.
 std::string scene_json(const Scene& scene);
 
 /// The self-contained HTML page: three.js and its OrbitControls and CSS2DRenderer inlined from

@@ -8,23 +8,12 @@
 
 #include <fmt/format.h>
 
+#include "loopdyn/model/markup.hpp"
 #include "view_scene.hpp"
 
 namespace loopdyn::cli {
 
 namespace {
-
-std::string xml_escape(const std::string& s) {
-  std::string r;
-  for (char c : s) {
-    if (c == '&') r += "&amp;";
-    else if (c == '<') r += "&lt;";
-    else if (c == '>') r += "&gt;";
-    else if (c == '"') r += "&quot;";
-    else r += c;
-  }
-  return r;
-}
 
 const char* kLoopColor[] = {"#e8590c", "#7048e8", "#0c8599", "#c2255c", "#2f9e44", "#1971c2"};
 
@@ -88,7 +77,7 @@ std::string view_svg(const Scene& sc, size_t k, double azimuth, double elevation
                      fmt::format("{} fill=\"{}\" stroke=\"{}\" stroke-width=\"2\"/>", shape,
                                  q.active ? "#c92a2a" : "#ffffff", stroke),
                      fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" class=\"j\">{}</text>", X(p) + 2.2 * r,
-                                 Y(p) - 1.8 * r, xml_escape(q.var))});
+                                 Y(p) - 1.8 * r, xml_escaped(q.var))});
   }
   for (const SceneLoop& l : sc.loops) {
     const Vec3<double> p = s.frames[l.closing].p;
@@ -108,7 +97,7 @@ std::string view_svg(const Scene& sc, size_t k, double azimuth, double elevation
     items.push_back(
         {dot(p, toward) + 3e-9, fmt::format("{} fill=\"{}\" stroke=\"#ffffff\" stroke-width=\"1\"><title>{} "
                                             "{:.3g} kg</title></{}>",
-                                            shape, fill, xml_escape(m.name), m.mass, box ? "rect" : "circle")});
+                                            shape, fill, xml_escaped(m.name), m.mass, box ? "rect" : "circle")});
   };
   for (const SceneMass& m : sc.masses) mass(m, "#343a40", false);
   if (sc.payload) mass(*sc.payload, "#1971c2", true);
@@ -122,14 +111,14 @@ std::string view_svg(const Scene& sc, size_t k, double azimuth, double elevation
     << "<style>text { paint-order: stroke; stroke: #ffffff; stroke-width: 3px; stroke-linejoin: round; } .j { fill: #212529; } .cut { fill: #c92a2a; font-weight: bold; } .t { font-size: 15px; font-weight: "
        "bold; } .s { fill: #495057; }</style>\n"
     << "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n"
-    << fmt::format("<text x=\"12\" y=\"22\" class=\"t\">{}</text>\n", xml_escape(sc.robot));
+    << fmt::format("<text x=\"12\" y=\"22\" class=\"t\">{}</text>\n", xml_escaped(sc.robot));
   std::string pose;
   for (size_t i = 0; i < s.q.size() && static_cast<int>(i) < sc.n_active; ++i)
     pose += fmt::format("{}{} = {:.4g}{}", i ? ", " : "", sc.coord_name[i],
                         sc.revolute[i] ? s.q[i] * 180 / std::numbers::pi : s.q[i], sc.revolute[i] ? "\u00b0" : " m");
   o << fmt::format("<text x=\"12\" y=\"40\" class=\"s\">{} (t = {:.3f} s); view from azimuth {}\u00b0, elevation "
                    "{}\u00b0</text>\n",
-                   xml_escape(pose), s.t, azimuth, elevation);
+                   xml_escaped(pose), s.t, azimuth, elevation);
   for (const Item& it : items) o << it.svg << "\n";
   for (const Item& it : items)
     if (!it.label.empty()) o << it.label << "\n";

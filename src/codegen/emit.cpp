@@ -12,6 +12,7 @@
 #include "loopdyn/codegen/program.hpp"
 
 #include "loopdyn/model/errors.hpp"
+#include "loopdyn/model/markup.hpp"
 #include "loopdyn/model/version.hpp"
 
 namespace loopdyn::codegen {
@@ -705,21 +706,6 @@ std::string emit_st(const Program& p, const EmitOptions& o) {
 }
 
 namespace {
-
-/// Text for XML character data and attributes.
-std::string xml_escaped(const std::string& text) {
-  std::string out;
-  for (char ch : text) {
-    switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += ch;
-    }
-  }
-  return out;
-}
 
 /// A formattedText element (XHTML paragraph) of `tag` with the lines of `text`.
 std::string xml_documentation(const std::string& tag, const std::string& text, const std::string& indent) {

@@ -21,6 +21,7 @@
 #include "loopdyn/kinematics/forward_kinematics.hpp"
 #include "loopdyn/model/errors.hpp"
 #include "loopdyn/model/inertia.hpp"
+#include "loopdyn/model/markup.hpp"
 #include "loopdyn/model/parameters.hpp"
 
 namespace loopdyn {
@@ -75,21 +76,6 @@ std::string pose_attributes(const P& T) {
     for (int j = 0; j < 3; ++j) identity = identity && T.R(i, j) == (i == j ? 1.0 : 0.0);
   if (!identity) s += fmt::format(" quat=\"{}\"", quat(T.R));
   return s;
-}
-
-std::string xml_escape(const std::string& s) {
-  std::string r;
-  for (char c : s) {
-    switch (c) {
-      case '&': r += "&amp;"; break;
-      case '<': r += "&lt;"; break;
-      case '>': r += "&gt;"; break;
-      case '"': r += "&quot;"; break;
-      case '\'': r += "&apos;"; break;
-      default: r += c;
-    }
-  }
-  return r;
 }
 
 /// Text that may stand inside <!-- -->: no "--", no trailing '-'.
@@ -312,7 +298,7 @@ MjcfModel export_mjcf(const Model& model, const MjcfOptions& o) {
   // 6. the XML
   std::ostringstream x;
   for (const std::string& line : o.header) x << "<!-- " << comment_text(line) << " -->\n";
-  x << fmt::format("<mujoco model=\"{}\">\n", xml_escape(model.name));
+  x << fmt::format("<mujoco model=\"{}\">\n", xml_escaped(model.name));
   // the maps, as comments
   std::vector<int> qpos_coord;
   std::function<void(int)> order = [&](int j) {
@@ -353,7 +339,7 @@ MjcfModel export_mjcf(const Model& model, const MjcfOptions& o) {
 
   const auto write_sites_and_geoms = [&](int j, const std::string& indent) {
     for (const SiteSpec& s : sites[j])
-      x << fmt::format("{}<site name=\"{}\" {} size=\"{}\"/>\n", indent, xml_escape(s.name), pose_attributes(s.L),
+      x << fmt::format("{}<site name=\"{}\" {} size=\"{}\"/>\n", indent, xml_escaped(s.name), pose_attributes(s.L),
                        num(radius * 1.5));
     if (!o.visual || j == 0) return;
     std::vector<Vec3<double>> ends;
@@ -373,12 +359,12 @@ MjcfModel export_mjcf(const Model& model, const MjcfOptions& o) {
   std::function<void(int, int)> write_body = [&](int j, int depth) {
     const std::string in(static_cast<size_t>(2 * depth + 2), ' ');
     const Frame& f = F[j];
-    x << fmt::format("{}<body name=\"{}\" {}>\n", in, xml_escape(out.frame_body[j]), pose_attributes(local[j]));
+    x << fmt::format("{}<body name=\"{}\" {}>\n", in, xml_escaped(out.frame_body[j]), pose_attributes(local[j]));
     if (f.type != JointType::Fixed) {
       const P jp = f.post.inverse();  // the joint axis in frame j: z of the frame before the motion
       const int c = f.coord;
       std::string attrs = fmt::format(
-          "name=\"{}\" type=\"{}\" pos=\"{}\" axis=\"{}\" ref=\"{}\"", xml_escape(model.coord_name[c]),
+          "name=\"{}\" type=\"{}\" pos=\"{}\" axis=\"{}\" ref=\"{}\"", xml_escaped(model.coord_name[c]),
           f.type == JointType::Revolute ? "hinge" : "slide", vec(jp.p), vec(jp.R.col(2)), num(model.q_ref[c]));
       if (f.active && model.limits[c])
         attrs +=
@@ -411,10 +397,10 @@ MjcfModel export_mjcf(const Model& model, const MjcfOptions& o) {
     x << "  <tendon>\n";
     for (const Spring* s : tendons) {
       x << fmt::format("    <spatial name=\"{}\" stiffness=\"{}\" springlength=\"{}\" limited=\"false\">\n",
-                       xml_escape(s->name), num(s->stiffness), num(s->free_length));
+                       xml_escaped(s->name), num(s->stiffness), num(s->free_length));
       x << fmt::format("      <site site=\"{}\"/>\n      <site site=\"{}\"/>\n",
-                       xml_escape(fmt::format("spring {} from", s->name)),
-                       xml_escape(fmt::format("spring {} to", s->name)));
+                       xml_escaped(fmt::format("spring {} from", s->name)),
+                       xml_escaped(fmt::format("spring {} to", s->name)));
       x << "    </spatial>\n";
     }
     x << "  </tendon>\n";
@@ -423,7 +409,7 @@ MjcfModel export_mjcf(const Model& model, const MjcfOptions& o) {
   // 7. the loops
   if (!out.loops.empty()) x << "  <equality>\n";
   const auto body_attr = [&](const char* key, int body) {
-    return body == 0 ? std::string() : fmt::format(" {}=\"{}\"", key, xml_escape(out.frame_body[body]));
+    return body == 0 ? std::string() : fmt::format(" {}=\"{}\"", key, xml_escaped(out.frame_body[body]));
   };
   for (MjcfLoop& ml : out.loops) {
     const Loop& loop = model.loops[static_cast<size_t>(ml.loop)];
@@ -466,7 +452,7 @@ MjcfModel export_mjcf(const Model& model, const MjcfOptions& o) {
     x << "  <actuator>\n";
     for (int i = 0; i < model.n_active; ++i)
       x << fmt::format("    <motor name=\"{0}\" joint=\"{0}\" gear=\"1\" ctrllimited=\"false\"/>\n",
-                       xml_escape(model.coord_name[i]));
+                       xml_escaped(model.coord_name[i]));
     x << "  </actuator>\n";
   }
   std::vector<std::string> key;

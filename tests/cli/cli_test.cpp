@@ -21,33 +21,11 @@ namespace {
 namespace fs = std::filesystem;
 using loopdyn::test::slurp;
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
+using loopdyn::test::CliRun;
 
-fs::path temp_dir() {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("loopdyn_cli_test_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
+fs::path temp_dir() { return loopdyn::test::process_temp_dir("loopdyn_cli_test"); }
 
-CliRun run(const std::string& args) {
-  static int counter = 0;
-  const fs::path out = temp_dir() / ("out" + std::to_string(counter) + ".txt");
-  const fs::path err = temp_dir() / ("err" + std::to_string(counter++) + ".txt");
-  const std::string cmd = std::string("cd '") + LOOPDYN_SOURCE_DIR + "' && '" + LOOPDYN_CLI + "' " + args + " >'" +
-                          out.string() + "' 2>'" + err.string() + "'";
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
+CliRun run(const std::string& args) { return loopdyn::test::run_cli(args, temp_dir()); }
 
 fs::path write_file(const std::string& name, const std::string& text) {
   const fs::path p = temp_dir() / name;

@@ -43,14 +43,7 @@ struct Mj {
   }
 };
 
-inline std::filesystem::path mujoco_temp_dir() {
-  static const std::filesystem::path dir = [] {
-    auto p = std::filesystem::temp_directory_path() / ("loopdyn_mjcf_test_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(p);
-    return p;
-  }();
-  return dir;
-}
+inline std::filesystem::path mujoco_temp_dir() { return process_temp_dir("loopdyn_mjcf_test"); }
 
 /// MuJoCo's model of `xml` (written to a file: MuJoCo 2.2 loads XML from files); null with a test
 /// failure that shows MuJoCo's message.

@@ -9,7 +9,6 @@
 
 #include <gtest/gtest.h>
 #include <stdlib.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cctype>
@@ -29,6 +28,7 @@
 #include "chart_page.hpp"
 #include "loopdyn/model/errors.hpp"
 #include "support/browser.hpp"
+#include "support/test_support.hpp"
 
 namespace {
 
@@ -540,14 +540,6 @@ TEST_F(HtmlReport, MissingChartjsNamesThePackage) {
 // ---------------------------------------------------------------------------------------------
 // In the browser
 
-bool skip_without_browser() {
-  if (loopdyn::test::browser_available()) return false;
-  const char* require = std::getenv("LOOPDYN_REQUIRE_BROWSER");
-  if (require && std::string(require) == "1")
-    ADD_FAILURE() << "no browser (LOOPDYN_REQUIRE_BROWSER=1): apt-get install chromium";
-  return true;
-}
-
 /// What every report page must show in Chromium: no console message, `charts` charts made from
 /// data the page found consistent, something drawn; `selftest` the value the page's test script
 /// (if any) left.
@@ -630,7 +622,7 @@ std::string interaction_script(const std::string& tooltip) {
 }
 
 TEST_F(HtmlReport, ComparePageInChromium) {
-  if (skip_without_browser()) GTEST_SKIP() << "no browser installed";
+  if (loopdyn::test::skip_without_browser()) GTEST_SKIP() << "no browser installed";
   const CompareResult r = synthetic();
   write_html_report(r, dir_.string(), false);
   std::string page = slurp(dir_ / "index.html");
@@ -643,17 +635,15 @@ TEST_F(HtmlReport, ComparePageInChromium) {
   EXPECT_NE(load.dom.find("data-selftest=\"ok\""), std::string::npos) << load.dom.substr(load.dom.find("<body"), 600);
 }
 
+/// The exit code of the loopdyn tool with `args` (its output goes to this process's temp directory).
 int run(const std::string& args) {
-  const std::string cmd =
-      std::string("cd '") + LOOPDYN_SOURCE_DIR + "' && '" + LOOPDYN_CLI + "' " + args + " >/dev/null 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return loopdyn::test::run_cli(args, loopdyn::test::process_temp_dir("loopdyn_html_report_test")).code;
 }
 
 // identify --report as the tool writes it (a recording simulated from the lifting four-bar, a
 // validation recording): training, residual and validation charts, all drawn.
 TEST_F(HtmlReport, IdentifyPageInChromium) {
-  if (skip_without_browser()) GTEST_SKIP() << "no browser installed";
+  if (loopdyn::test::skip_without_browser()) GTEST_SKIP() << "no browser installed";
   fs::create_directories(dir_);
   const std::string d = dir_.string();
   ASSERT_EQ(run("excite robots/lifting_fourbar.yaml --out '" + d +

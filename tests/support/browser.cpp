@@ -1,5 +1,6 @@
 #include "support/browser.hpp"
 
+#include <gtest/gtest.h>
 #include <png.h>
 
 #include <algorithm>
@@ -49,6 +50,14 @@ std::string browser_path() {
 }
 
 bool browser_available() { return !browser_path().empty(); }
+
+bool skip_without_browser() {
+  if (browser_available()) return false;
+  const char* require = std::getenv("LOOPDYN_REQUIRE_BROWSER");
+  if (require && std::string(require) == "1")
+    ADD_FAILURE() << "no browser (LOOPDYN_REQUIRE_BROWSER=1): apt-get install chromium";
+  return true;
+}
 
 double Screenshot::drawn_fraction(int tolerance) const {
   if (width <= 0 || height <= 0 || rgba.size() < 4) return 0;

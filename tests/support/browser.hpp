@@ -23,6 +23,10 @@ std::string browser_path();
 /// True when a browser is installed; false means "skip", unless LOOPDYN_REQUIRE_BROWSER=1.
 bool browser_available();
 
+/// For a test that needs the browser: false when it is installed; else true (skip the test), after
+/// adding a test failure when LOOPDYN_REQUIRE_BROWSER=1. Use: if (skip_without_browser()) GTEST_SKIP();
+bool skip_without_browser();
+
 /// A screenshot as 8-bit RGBA pixels, row by row.
 struct Screenshot {
   int width = 0, height = 0;

@@ -5,11 +5,14 @@
 /// generated descriptions, and editing description texts for the loader's error tests.
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -42,6 +45,33 @@ inline std::string slurp(const std::filesystem::path& p) {
   ss << in.rdbuf();
   return ss.str();
 }
+
+/// <tmp>/<prefix>_<pid>: a directory for the files of one test process (created when missing).
+inline std::filesystem::path process_temp_dir(const std::string& prefix) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / fmt::format("{}_{}", prefix, ::getpid());
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+#ifdef LOOPDYN_CLI
+/// The exit code (-1: killed by a signal), stdout and stderr of one run of the loopdyn tool.
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+/// Runs the loopdyn tool (LOOPDYN_CLI) with `args` (shell words, quoted by the caller) in the
+/// source directory; stdout and stderr go through numbered files in `dir`.
+inline CliRun run_cli(const std::string& args, const std::filesystem::path& dir) {
+  static int counter = 0;
+  const std::filesystem::path out = dir / fmt::format("out{}.txt", counter);
+  const std::filesystem::path err = dir / fmt::format("err{}.txt", counter++);
+  const std::string cmd =
+      fmt::format("cd '{}' && '{}' {} >'{}' 2>'{}'", LOOPDYN_SOURCE_DIR, LOOPDYN_CLI, args, out.string(), err.string());
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+}
+#endif
 
 /// The lines of a text, without their line ends.
 inline std::vector<std::string> lines(const std::string& text) {

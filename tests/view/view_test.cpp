@@ -26,29 +26,9 @@ namespace {
 namespace fs = std::filesystem;
 using cli::Scene;
 
-fs::path temp_dir() {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("loopdyn_view_test_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
+fs::path temp_dir() { return process_temp_dir("loopdyn_view_test"); }
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-CliRun run(const std::string& args) {
-  static int counter = 0;
-  const fs::path out = temp_dir() / fmt::format("out{}.txt", counter);
-  const fs::path err = temp_dir() / fmt::format("err{}.txt", counter++);
-  const std::string cmd =
-      fmt::format("cd '{}' && '{}' {} >'{}' 2>'{}'", LOOPDYN_SOURCE_DIR, LOOPDYN_CLI, args, out.string(), err.string());
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
-}
+CliRun run(const std::string& args) { return run_cli(args, temp_dir()); }
 
 bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
@@ -191,21 +171,11 @@ TEST(ViewPage, CarriesTheSceneWithinItsRounding) {
   EXPECT_EQ(j.at("masses").size(), m.bodies.size());
 }
 
-/// Skips (or fails with LOOPDYN_REQUIRE_BROWSER=1) without Chromium.
-#define REQUIRE_BROWSER()                                                                     \
-  do {                                                                                        \
-    if (!browser_available()) {                                                               \
-      const char* req = std::getenv("LOOPDYN_REQUIRE_BROWSER");                               \
-      if (req && std::string(req) == "1") FAIL() << "LOOPDYN_REQUIRE_BROWSER=1: no chromium"; \
-      GTEST_SKIP() << "no chromium installed";                                                \
-    }                                                                                         \
-  } while (0)
-
 // The page of the KR 700 PA type along a move, in a real browser: no console message at all, the
 // script ran to the end over every sample, the loops it shows are closed, and the screenshot shows
 // the robot (not a blank canvas).
 TEST(ViewPage, RendersInChromiumWithoutConsoleMessages) {
-  REQUIRE_BROWSER();
+  if (skip_without_browser()) GTEST_SKIP() << "no browser installed";
   const fs::path dir = temp_dir() / "page";
   // the command of the images in docs/view.md
   const CliRun r = run(fmt::format("view robots/kr700pa.yaml --out '{0}' --svg '{0}/view_kr700pa.svg' --from "
@@ -267,7 +237,7 @@ TEST(ViewSvg, IsWellFormedAndDrawsTheRobot) {
   // a circle per revolute joint, a ring per cut, a dot per body
   EXPECT_EQ(circles, 10 + m.loops.size() + m.bodies.size());
   EXPECT_TRUE(has(text, "cut 11 \u2261 9"));
-  if (!browser_available()) return;
+  if (skip_without_browser()) return;  // the checks of the text above ran
   const PageLoad load = load_page(svg, {}, 900, 680, 500);
   ASSERT_TRUE(load.ok) << load.failure;
   EXPECT_TRUE(load.console.empty()) << load.console.front();
