@@ -111,8 +111,11 @@ int run_identify(const IdentifyArgs& a) {
   j["residual_rms"] = r.residual_rms;
   j["torque_rms"] = r.torque_rms;
   j["coordinates"] = std::vector<std::string>(model.coord_name.begin(), model.coord_name.begin() + n1);
-  if (v)
-    j["validation"] = {{"recording", a.validate}, {"rms", v->rms}, {"rms_relative", v->rms_relative}, {"max", v->max}};
+  if (v) {
+    json rel = json::array();
+    for (double x : v->rms_relative) rel.push_back(number(x));  // null: undefined (measured torque 0)
+    j["validation"] = {{"recording", a.validate}, {"rms", v->rms}, {"rms_relative", rel}, {"max", v->max}};
+  }
   if (r.method == EstimationMethod::Consistent) {
     json st = json::array();
     static const char* kinds[10] = {"XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M"};
@@ -129,8 +132,11 @@ int run_identify(const IdentifyArgs& a) {
     j["standard"] = st;
     j["cost_increase"] = r.cost_increase;
   }
-  j["notes"] = r.data.notes;
-  j["warnings"] = r.warnings;
+  std::vector<std::string> notes = r.data.notes, warnings = r.warnings;
+  notes.insert(notes.end(), r.notes.begin(), r.notes.end());
+  if (v) warnings.insert(warnings.end(), v->warnings.begin(), v->warnings.end());
+  j["notes"] = notes;
+  j["warnings"] = warnings;
 
   std::vector<std::string> written;
   if (!a.out.empty()) written = write_identified_files(model, base, r, j, a.file, id, a.out, a.force);
@@ -149,7 +155,7 @@ int run_identify(const IdentifyArgs& a) {
   std::cout << fmt::format("  {} samples used ({:.4g} Hz recording, low-pass {:.3g} Hz, decimated by {}), condition "
                            "number {:.4g}\n",
                            r.samples_used, r.data.sample_hz, r.data.cutoff_hz, r.data.decimation, r.condition);
-  for (const std::string& n : r.data.notes) std::cout << "  note: " << n << "\n";
+  for (const std::string& n : notes) std::cout << "  note: " << n << "\n";
   std::cout << fmt::format("\n  {:<10} {:>16} {:>9} {:>16}\n", "parameter", "value", "%sigma", "file");
   for (int c = 0; c < p.size(); ++c)
     std::cout << fmt::format("  {:<10} {:>16} {:>9} {:>16}\n", p.names[static_cast<size_t>(c)], fmt_num(r.theta[c]),
@@ -175,7 +181,8 @@ int run_identify(const IdentifyArgs& a) {
     std::cout << fmt::format("\n\n  validation on {}:\n  error RMS       ", a.validate);
     for (double x : v->rms) std::cout << fmt::format(" {:>12.4g}", x);
     std::cout << "\n  RMS / measured  ";
-    for (double x : v->rms_relative) std::cout << fmt::format(" {:>11.3g}%", 100 * x);
+    for (double x : v->rms_relative)
+      std::cout << (std::isfinite(x) ? fmt::format(" {:>11.3g}%", 100 * x) : fmt::format(" {:>12}", "undefined"));
     std::cout << "\n  max |error|     ";
     for (double x : v->max) std::cout << fmt::format(" {:>12.4g}", x);
   }
@@ -185,7 +192,7 @@ int run_identify(const IdentifyArgs& a) {
     for (const std::string& f : written) std::cout << "  " << f << "\n";
   }
   std::cout << std::flush;
-  print_warnings(r.warnings);
+  print_warnings(warnings);
   return 0;
 }
 

@@ -248,6 +248,37 @@ Eigen::MatrixXd second_derivative_columns(const Eigen::Ref<const Eigen::MatrixXd
   return A;
 }
 
+namespace {
+
+/// The checks of derivative_at and second_derivative_at.
+void check_stencil(const char* fn, Eigen::Index n, Eigen::Index k, Eigen::Index spacing, double dt) {
+  if (spacing < 1) invalid(fn, "spacing", static_cast<double>(spacing), "expected at least 1 sample");
+  if (!(dt > 0) || !std::isfinite(dt)) invalid(fn, "dt", dt, "expected a positive step (s)");
+  if (k < 3 * spacing || k >= n - 3 * spacing)
+    throw std::invalid_argument(fmt::format("{}: sample {} of {} with spacing {}: the stencil needs samples {} to {}",
+                                            fn, k, n, spacing, k - 3 * spacing, k + 3 * spacing));
+}
+
+}  // namespace
+
+double derivative_at(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Index k, Eigen::Index spacing, double dt) {
+  check_stencil("derivative_at", x.size(), k, spacing, dt);
+  const Eigen::Index s = spacing;
+  const double h = static_cast<double>(s) * dt;
+  return (-x[k - 3 * s] + 9 * x[k - 2 * s] - 45 * x[k - s] + 45 * x[k + s] - 9 * x[k + 2 * s] + x[k + 3 * s]) /
+         (60 * h);
+}
+
+double second_derivative_at(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Index k, Eigen::Index spacing,
+                            double dt) {
+  check_stencil("second_derivative_at", x.size(), k, spacing, dt);
+  const Eigen::Index s = spacing;
+  const double h = static_cast<double>(s) * dt;
+  return (2 * x[k - 3 * s] - 27 * x[k - 2 * s] + 270 * x[k - s] - 490 * x[k] + 270 * x[k + s] - 27 * x[k + 2 * s] +
+          2 * x[k + 3 * s]) /
+         (180 * h * h);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Decimation
 

@@ -57,12 +57,28 @@ Eigen::MatrixXd standard_rows(const Model& m, const IdentifiedParameters& p, con
   return A;
 }
 
+/// Per joint the RMS of a sample-major stacked vector, computed on the values divided by their
+/// largest magnitude (no overflow for torques of 1e300, no underflow for 1e-300).
 std::vector<double> joint_rms(const Eigen::VectorXd& stacked, int n1) {
-  std::vector<double> rms(static_cast<size_t>(n1), 0.0);
+  const auto n = static_cast<size_t>(n1);
+  std::vector<double> big(n, 0.0), rms(n, 0.0);
   const Eigen::Index samples = stacked.size() / n1;
-  for (Eigen::Index i = 0; i < stacked.size(); ++i) rms[static_cast<size_t>(i % n1)] += stacked[i] * stacked[i];
-  for (double& v : rms) v = std::sqrt(v / static_cast<double>(std::max<Eigen::Index>(samples, 1)));
+  for (Eigen::Index i = 0; i < stacked.size(); ++i)
+    big[static_cast<size_t>(i % n1)] = std::max(big[static_cast<size_t>(i % n1)], std::abs(stacked[i]));
+  for (Eigen::Index i = 0; i < stacked.size(); ++i) {
+    const auto j = static_cast<size_t>(i % n1);
+    if (big[j] > 0) rms[j] += std::pow(stacked[i] / big[j], 2);
+  }
+  for (size_t j = 0; j < n; ++j)
+    rms[j] = big[j] * std::sqrt(rms[j] / static_cast<double>(std::max<Eigen::Index>(samples, 1)));
   return rms;
+}
+
+/// The power of two nearest to the largest |entry| (1 for a zero vector): dividing by it is exact
+/// and brings the entries to about 1.
+double power_of_two_scale(const Eigen::VectorXd& v) {
+  const double big = v.size() ? v.cwiseAbs().maxCoeff() : 0.0;
+  return big > 0 && std::isfinite(big) ? std::exp2(std::round(std::log2(big))) : 1.0;
 }
 
 Eigen::VectorXd stacked_torques(const Eigen::MatrixXd& tau) {
@@ -90,13 +106,15 @@ Eigen::VectorXd least_squares(const Eigen::MatrixXd& A, const Eigen::VectorXd& b
 }
 
 /// The change of a raw position signal that still counts as rest (or the size of a recorded
-/// velocity that still counts as rest): 1.5 quanta when the positions
-/// are quantised (the smallest nonzero step between samples), or 4 standard deviations of their
-/// noise, whichever is larger; 0 for noise-free, unquantised positions. The noise from the median
-/// absolute fourth difference (q(k+2) - 4 q(k+1) + 6 q(k) - 4 q(k-1) + q(k-2): white noise of
-/// deviation s gives sqrt(70) s; a smooth motion sampled fast gives its fourth derivative times
-/// dt^4, nothing).
-double rest_band(const Eigen::VectorXd& q) {
+/// velocity that still counts as rest): 1.5 quanta when the positions are quantised (the smallest
+/// nonzero step between samples), or 4 standard deviations of their noise, whichever is larger; 0
+/// for noise-free, unquantised positions. The noise is what the low-pass `smooth` (the same signal
+/// filtered at a cutoff well above the motion's content) removed, q - smooth: from its median
+/// absolute value (white noise of deviation s leaves s sqrt(1 - `passed`), `passed` the fraction of
+/// the noise band below the cutoff); a smooth motion leaves the filter's pass-band error, about
+/// 1e-10 of its size (a difference of neighbouring samples would count a fast motion's curvature as
+/// noise and blank the Coulomb force around every reversal).
+double rest_band(const Eigen::VectorXd& q, const Eigen::VectorXd& smooth, double passed) {
   // quantised: the nonzero steps are multiples of the smallest one (90 % of them within 1e-3)
   double quantum = std::numeric_limits<double>::infinity();
   for (Eigen::Index k = 1; k < q.size(); ++k)
@@ -112,17 +130,151 @@ double rest_band(const Eigen::VectorXd& q) {
   } else {
     quantum = 0;
   }
-  std::vector<double> fourth;
-  for (Eigen::Index k = 2; k + 2 < q.size(); ++k)
-    fourth.push_back(std::abs(q[k + 2] - 4 * q[k + 1] + 6 * q[k] - 4 * q[k - 1] + q[k - 2]));
+  std::vector<double> removed(static_cast<size_t>(q.size()));
+  for (Eigen::Index k = 0; k < q.size(); ++k) removed[static_cast<size_t>(k)] = std::abs(q[k] - smooth[k]);
   double noise = 0;
-  if (!fourth.empty()) {
-    std::nth_element(fourth.begin(), fourth.begin() + static_cast<long>(fourth.size() / 2), fourth.end());
-    noise = 1.4826 * fourth[fourth.size() / 2] / std::sqrt(70.0);
+  if (!removed.empty()) {
+    std::nth_element(removed.begin(), removed.begin() + static_cast<long>(removed.size() / 2), removed.end());
+    noise = 1.4826 * removed[removed.size() / 2] / std::sqrt(std::max(0.1, 1 - passed));
   }
   const double band = std::max(1.5 * quantum, 4 * noise);
   // below 1e-9 of the signal's size: the rounding of exact (simulated) positions, not a sensor's
   return band > 1e-9 * std::max(1.0, q.cwiseAbs().maxCoeff()) ? band : 0.0;
+}
+
+/// The rates and filters of `preprocess` (identify.hpp, "Preprocessing").
+struct FilterPlan {
+  /// decimated rate >= this many times the cutoff (measured on noise-free recordings of the KR 700
+  /// PA: 10 leave the anti-aliasing filter's pass band too close to the torques' harmonics, which
+  /// biases badly excited parameters by up to 1e-3 relative; 20 by 5e-7)
+  static constexpr double kSamplesPerCutoffPeriod = 20;
+  /// the positions are filtered at this multiple of the cutoff: their distortion is not undone by
+  /// the parallel filter (the regressor is nonlinear in them), so their filter must be transparent
+  /// where the torques have content (order 4: |H|^2 = 1 - 1.5e-5 at the cutoff, 1 - 4e-11 at a
+  /// fifth of it, where the default cutoff puts the motion's content); the noise it lets through
+  /// into the accelerations lies above the cutoff, where the parallel filter removes it
+  static constexpr double kPositionFactor = 4;
+  /// the torques' anti-aliasing filter before the decimation, at this fraction of the decimated rate
+  /// (at least 9 cutoffs: |H|^2 = 1 - 2e-8 at the cutoff; what folds back into the pass band comes
+  /// from within a cutoff of the decimated rate, at least 19 cutoffs, attenuated by 2.6e-3 or more;
+  /// what folds into the rest of the band the parallel filter removes)
+  static constexpr double kAntialiasFraction = 0.45;
+  /// derivative stencils span at most 1 / (this many) periods of the position filter's cutoff
+  /// (sixth order: relative error (2 pi / 40)^6 / 140 = 1e-7 at that cutoff)
+  static constexpr double kStencilsPerPeriod = 40;
+  Butterworth positions, antialias, parallel;
+  bool antialiased = false;  ///< decimation > 1: the torques are anti-aliased at the full rate
+  int decimation = 1;        ///< keep every decimation-th sample
+  Eigen::Index spacing = 1;  ///< of the derivative stencils, in samples
+  Eigen::Index trim = 0;     ///< samples dropped at each end (the full-rate filters' end effects)
+  Eigen::Index padding = 0;  ///< of the full-rate filtfilt
+};
+
+/// The samples needed before `lp`'s slowest mode has decayed to 1e-3: ln(1e3) / -ln r.
+double memory_samples(const Butterworth& lp) { return std::log(1e3) / -identification::slowest_pole_log_radius(lp); }
+
+/// `x` filtered forward and backward by `lp` with padding min(padding_length, x.size() - 1).
+Eigen::VectorXd filtfilt_capped(const Butterworth& lp, const Eigen::VectorXd& x) {
+  return filtfilt(lp, x, std::min<Eigen::Index>(identification::padding_length(lp), x.size() - 1));
+}
+
+/// The plan for a recording of N samples at fs with cutoff fc (decimation 0: the default).
+FilterPlan plan_filters(const Recording& r, Eigen::Index N, double fs, double fc, int order, int decimation) {
+  FilterPlan f;
+  const double f_pos = std::min(FilterPlan::kPositionFactor * fc, 0.45 * fs);
+  f.positions = butterworth_lowpass(order, f_pos, fs);
+  // the recording must outlast the filters' memory (checked before anything of the size of that
+  // memory is allocated: at a cutoff far below the sample rate it would be huge)
+  if (2 * memory_samples(f.positions) >= static_cast<double>(N))
+    throw InputError(fmt::format(
+        "error: {}: {} samples ({:.4g} s) are too short for the low-pass filter at {:.4g} Hz, which needs about {:.3g} s "
+        "at each end to settle: record longer (several periods of the motion) or choose a higher cutoff",
+        r.file, N, static_cast<double>(N) / fs, fc, memory_samples(f.positions) / fs));
+  f.decimation = decimation > 0
+                     ? decimation
+                     : std::max(1, static_cast<int>(std::floor(fs / (FilterPlan::kSamplesPerCutoffPeriod * fc))));
+  const double fs_dec = fs / f.decimation;
+  if (!(fc < 0.4 * fs_dec))
+    throw InputError(fmt::format("error: {}: decimating by {} leaves {:.4g} Hz, too low for the cutoff {:.4g} Hz; "
+                                 "decimate less",
+                                 r.file, f.decimation, fs_dec, fc));
+  f.antialiased = f.decimation > 1;
+  if (f.antialiased) f.antialias = butterworth_lowpass(order, FilterPlan::kAntialiasFraction * fs_dec, fs);
+  f.parallel = butterworth_lowpass(order, fc, fs_dec);
+  f.spacing =
+      std::max<Eigen::Index>(1, static_cast<Eigen::Index>(std::floor(fs / (FilterPlan::kStencilsPerPeriod * f_pos))));
+  f.padding = std::min<Eigen::Index>(identification::padding_length(f.positions), N - 1);
+  // the ends: where the full-rate filters' start-up (the odd reflection at the ends) still shows in
+  // the positions and the anti-aliased torques, to 1e-6 of the reflection's mismatch when that
+  // costs at most a tenth of the recording at each end, else to 1e-3 or that tenth, whichever is
+  // longer; and the derivative stencils' reach
+  const Eigen::Index settle_6 = identification::settling_samples(f.positions, 1e-9);
+  const Eigen::Index settle_3 = identification::settling_samples(f.positions, 1e-3);
+  f.trim = std::min(settle_6, std::max(settle_3, N / 10)) + 3 * f.spacing;
+  return f;
+}
+
+/// The noise bandwidth of the chain the torques pass (anti-aliasing at the full rate, decimation,
+/// the parallel filter forward and backward): int_0^{fs_dec/2} |H_aa|^4 |H|^4 df, on a grid of the
+/// decimated band (which is at most 20 cutoffs wide, so the grid resolves the pass band).
+double noise_bandwidth(const FilterPlan& f) {
+  const double half = f.parallel.sample_hz / 2;
+  const int steps = 8192;
+  double b = 0;
+  for (int i = 0; i < steps; ++i) {
+    const double fr = (i + 0.5) * half / steps;
+    double g = std::pow(std::norm(identification::frequency_response(f.parallel, fr)), 2);
+    if (f.antialiased) g *= std::pow(std::norm(identification::frequency_response(f.antialias, fr)), 2);
+    b += g * half / steps;
+  }
+  return b;
+}
+
+/// Compares a recorded rate with the derivative of what it should be the rate of (both filtered,
+/// at the kept samples): a warning when they differ by a factor (units: deg/s for rad/s gives 57.3)
+/// or do not match at all.
+void check_rate_consistency(const std::string& file, const std::string& recorded, const std::string& of,
+                            const Eigen::VectorXd& given, const Eigen::VectorXd& derived,
+                            std::vector<std::string>& warnings) {
+  const double dd = derived.squaredNorm(), gg = given.squaredNorm();
+  if (!(dd > 0) || !(gg > 0)) return;
+  const double factor = given.dot(derived) / dd;
+  const double mismatch = (given - factor * derived).norm() / std::sqrt(gg);
+  if (mismatch > 0.2)
+    warnings.push_back(fmt::format("{}: the recorded {} does not match the rate of {} (their difference is {:.3g} % of "
+                                   "its RMS): check the column",
+                                   file, recorded, of, 100 * (given - derived).norm() / std::sqrt(gg)));
+  else if (std::abs(factor - 1) > 0.05)
+    warnings.push_back(fmt::format(
+        "{}: the recorded {} is {:.4g} times the rate of {}{}: check its unit (loopdyn expects rad/s, m/s and rad/s^2, "
+        "m/s^2); the identification uses the recorded values",
+        file, recorded, factor, of,
+        std::abs(factor - 180 / M_PI) < 0.05 * 180 / M_PI ? " (degrees instead of radians?)" : ""));
+}
+
+/// What a recording's positions say about their unit: for each active coordinate with limits
+/// whose recorded values leave them by more than 5 % of their range, a sentence naming it, how far,
+/// and, when the values in degrees would lie within the limits, that they look like degrees (empty
+/// when every coordinate stays within its limits). `degrees` is set when every coordinate that
+/// leaves its limits looks like degrees.
+std::string limit_clue(const Model& model, const Recording& r, bool& all_degrees) {
+  std::string clue;
+  all_degrees = true;
+  for (int j = 0; j < model.n_active; ++j) {
+    const auto& lim = model.limits[static_cast<size_t>(j)];
+    if (!lim || r.q.rows() == 0) continue;
+    const double lo = (*lim)[0], hi = (*lim)[1], range = hi - lo, margin = 0.05 * range;
+    const double qmin = r.q.col(j).minCoeff(), qmax = r.q.col(j).maxCoeff();
+    if (qmin >= lo - margin && qmax <= hi + margin) continue;
+    const std::string& var = model.coord_name[static_cast<size_t>(j)];
+    const double in_rad = M_PI / 180;
+    const bool degrees = model.is_revolute(j) && qmin * in_rad >= lo - margin && qmax * in_rad <= hi + margin;
+    all_degrees = all_degrees && degrees;
+    clue += fmt::format("{}{} ranges over [{:.6g}, {:.6g}], far outside its limits [{:.6g}, {:.6g}]{}",
+                        clue.empty() ? "" : "; ", var, qmin, qmax, lo, hi,
+                        degrees ? " (times pi/180 they lie within the limits)" : "");
+  }
+  return clue;
 }
 
 }  // namespace
@@ -136,132 +288,187 @@ Preprocessed preprocess(const Model& model, const IdentifiedParameters& p, const
   const double dt = r.sample_period(), fs = 1 / dt;
   Preprocessed d;
   d.sample_hz = fs;
-  d.cutoff_hz = o.cutoff_hz > 0 ? o.cutoff_hz : identification::default_cutoff(r.q, fs);
+  const Eigen::Index minimum = std::max<Eigen::Index>(16, 3 * (o.order + 1) + 1);
+  if (N < minimum)
+    throw InputError(fmt::format("error: {}: {} samples are too few to filter and differentiate (at least {}, and in "
+                                 "practice several periods of the motion); record longer",
+                                 r.file, N, minimum));
+  if (o.cutoff_hz > 0) {
+    d.cutoff_hz = o.cutoff_hz;
+  } else {
+    try {
+      d.cutoff_hz = identification::default_cutoff(r.q, fs);
+    } catch (const NumericalError&) {
+      throw InputError(fmt::format("error: {}: no position moves above its noise floor ({} samples, {:.4g} s): the "
+                                   "robot stood still, there is nothing to identify; record a motion (e.g. an "
+                                   "excitation) or give the cutoff explicitly",
+                                   r.file, N, static_cast<double>(N) * dt));
+    }
+  }
   if (!(d.cutoff_hz < 0.4 * fs))
     throw InputError(fmt::format("error: {}: the cutoff {:.4g} Hz is not below 0.4 times the sample rate {:.4g} Hz; "
                                  "choose a lower cutoff",
                                  r.file, d.cutoff_hz, fs));
-  const Butterworth lp = butterworth_lowpass(o.order, d.cutoff_hz, fs);
-  // the padding of filtfilt: until its start-up has decayed to 1e-14 (padding_length), but at most
-  // the recording less one sample (a short recording of a slow motion at a low cutoff); the ends it
-  // leaves less settled are trimmed below
-  const Eigen::Index minimum = 3 * (o.order + 1) + 1;
-  if (N < minimum)
+  const FilterPlan plan = plan_filters(r, N, fs, d.cutoff_hz, o.order, o.decimation);
+  bool degrees = false;
+  const std::string clue = limit_clue(model, r, degrees);
+  if (!clue.empty() && degrees)
     throw InputError(
-        fmt::format("error: {}: {} samples are too few to filter (at least {}); record longer", r.file, N, minimum));
-  const Eigen::Index pad = std::min<Eigen::Index>(identification::padding_length(lp), N - 1);
-  // the noise-equivalent bandwidth of the forward-backward filter, int |H|^4 df (white noise in,
-  // the variance out): the filtered residuals are correlated over about sample_hz / (2 B) samples
-  {
-    const int steps = 4096;
-    double b = 0;
-    for (int i = 0; i < steps; ++i) {
-      const double f = (i + 0.5) * (fs / 2) / steps;
-      b += std::pow(std::norm(identification::frequency_response(lp, f)), 2) * (fs / 2) / steps;
+        fmt::format("error: {}: the positions look like degrees: {}; convert them to radians", r.file, clue));
+  if (!clue.empty()) d.warnings.push_back(fmt::format("{}: {}", r.file, clue));
+  d.decimation = plan.decimation;
+  d.decimated_hz = fs / plan.decimation;
+  d.position_cutoff_hz = plan.positions.cutoff_hz;
+  d.antialias_hz = plan.antialiased ? plan.antialias.cutoff_hz : 0;
+  d.derivative_spacing = static_cast<int>(plan.spacing);
+  d.noise_bandwidth_hz = noise_bandwidth(plan);
+  std::vector<Eigen::Index> kept;
+  for (Eigen::Index k = plan.trim; k < N - plan.trim; k += plan.decimation) kept.push_back(k);
+  if (static_cast<Eigen::Index>(kept.size()) * n1 < p.size())
+    throw InputError(fmt::format("error: {}: {} samples ({:.4g} s) leave {} after the filter's transients ({:.3g} s at "
+                                 "each end) and the decimation by {}: fewer equations than the {} parameters; "
+                                 "record longer",
+                                 r.file, N, static_cast<double>(N) * dt, kept.size(),
+                                 static_cast<double>(plan.trim) * dt, plan.decimation, p.size()));
+  const auto M = static_cast<Eigen::Index>(kept.size());
+
+  // 1. positions filtered at the full rate, their rates by the stencils at the kept samples (given
+  // rates filtered the same way instead, and checked against the positions)
+  Eigen::MatrixXd q(M, n1), qd(M, n1), qdd(M, n1);
+  Eigen::MatrixXd smooth(N, n1);  // the filtered positions (recorded velocities), for the Coulomb columns
+  for (int j = 0; j < n1; ++j) {
+    const auto jj = static_cast<size_t>(j);
+    const Eigen::VectorXd qf = filtfilt(plan.positions, Eigen::VectorXd(r.q.col(j)), plan.padding);
+    Eigen::VectorXd qdf, qddf;
+    if (r.has_qd[jj]) qdf = filtfilt(plan.positions, Eigen::VectorXd(r.qd.col(j)), plan.padding);
+    smooth.col(j) = r.has_qd[jj] ? qdf : qf;
+    if (r.has_qdd[jj]) qddf = filtfilt(plan.positions, Eigen::VectorXd(r.qdd.col(j)), plan.padding);
+    Eigen::VectorXd qd_of_q(M), qdd_of_qd(M);
+    for (Eigen::Index i = 0; i < M; ++i) {
+      const Eigen::Index k = kept[static_cast<size_t>(i)];
+      q(i, j) = qf[k];
+      qd_of_q[i] = identification::derivative_at(qf, k, plan.spacing, dt);
+      qd(i, j) = r.has_qd[jj] ? qdf[k] : qd_of_q[i];
+      qdd_of_qd[i] = r.has_qd[jj] ? identification::derivative_at(qdf, k, plan.spacing, dt)
+                                  : identification::second_derivative_at(qf, k, plan.spacing, dt);
+      qdd(i, j) = r.has_qdd[jj] ? qddf[k] : qdd_of_qd[i];
     }
-    d.noise_bandwidth_hz = b;
+    const std::string& var = model.coord_name[jj];
+    if (r.has_qd[jj]) check_rate_consistency(r.file, "qd_" + var, var, qd.col(j), qd_of_q, d.warnings);
+    if (r.has_qdd[jj])
+      check_rate_consistency(r.file, "qdd_" + var, (r.has_qd[jj] ? "qd_" : "") + var, qdd.col(j), qdd_of_qd,
+                             d.warnings);
   }
-  // 1. positions, velocities, accelerations
-  const Eigen::MatrixXd q = filtfilt_columns(lp, r.q, pad);
-  Eigen::MatrixXd qd(N, n1), qdd(N, n1);
-  for (int k = 0; k < n1; ++k) {
-    const auto kk = static_cast<size_t>(k);
-    qd.col(k) = r.has_qd[kk] ? Eigen::VectorXd(filtfilt(lp, Eigen::VectorXd(r.qd.col(k)), pad))
-                             : identification::derivative(q.col(k), dt);
-    qdd.col(k) = r.has_qdd[kk] ? Eigen::VectorXd(filtfilt(lp, Eigen::VectorXd(r.qdd.col(k)), pad))
-                               : (r.has_qd[kk] ? identification::derivative(qd.col(k), dt)
-                                               : identification::second_derivative(q.col(k), dt));
-  }
-  // 2. the torques, filtered the same way; and the Coulomb columns sign(qd_k), which are not smooth:
-  // filtered at the full rate like the torques they explain (the smooth columns, computed from the
-  // filtered motion, equal their filtered values to the filter's pass-band ripple)
-  const Eigen::MatrixXd tau = filtfilt_columns(lp, r.tau, pad);
-  Eigen::MatrixXd coulomb;
+  // 2. what the torques explain that is not smooth, the Coulomb columns sign(qd_k): at the full
+  // rate, through the torques' own chain. sign(qd) from the raw positions, 0 where the joint is at
+  // rest: the Coulomb force of a standing joint is not +-FC, and the filtered velocity rings
+  // (overshoots of either sign) around every start and stop, where its sign would switch the whole
+  // Coulomb force. The direction is the sign of q(k+1) - q(k-1), else of q(k+2) - q(k-2), where that
+  // change exceeds the raw signal's noise or quantum (rest_band); else the joint is at rest. With
+  // recorded velocities: their sign where |qd| exceeds their noise.
+  const auto torque_chain = [&](const Eigen::VectorXd& x) {
+    const Eigen::VectorXd y = plan.antialiased ? Eigen::VectorXd(filtfilt(plan.antialias, x, plan.padding)) : x;
+    Eigen::VectorXd out(M);
+    for (Eigen::Index i = 0; i < M; ++i) out[i] = y[kept[static_cast<size_t>(i)]];
+    return out;
+  };
+  Eigen::MatrixXd tau(M, n1), coulomb;
+  for (int j = 0; j < n1; ++j) tau.col(j) = torque_chain(Eigen::VectorXd(r.tau.col(j)));
   if (p.friction.coulomb) {
-    // sign(qd) from the raw positions, 0 where the joint is at rest: the Coulomb force of a
-    // standing joint is not +-FC, and the filtered velocity rings (overshoots of either sign)
-    // around every start and stop, where its sign would switch the whole Coulomb force. The
-    // direction is the sign of q(k+1) - q(k-1), else of q(k+2) - q(k-2), where that change exceeds
-    // the raw signal's noise or quantum (rest_band); else the joint is at rest. With recorded
-    // velocities: their sign where |qd| exceeds their noise.
-    coulomb.resize(N, n1);
+    coulomb.resize(M, n1);
     // the half-windows: 1, 2, 4, ... up to half a cutoff period (the time resolution the filter
     // leaves to the torques), so that a slow start still shows beyond a quantum; only 1 for exact
     // positions (band 0), which show every start at once
     Eigen::Index half_period = 1;
     while (2 * half_period <= static_cast<Eigen::Index>(fs / (2 * d.cutoff_hz))) half_period *= 2;
+    Eigen::VectorXd sign(N);
     for (int j = 0; j < n1; ++j) {
       const bool given = r.has_qd[static_cast<size_t>(j)];
       const Eigen::VectorXd raw = given ? Eigen::VectorXd(r.qd.col(j)) : Eigen::VectorXd(r.q.col(j));
-      const double band = rest_band(raw);
+      const double band = rest_band(raw, smooth.col(j), 2 * plan.positions.cutoff_hz / fs);
       d.rest_band.push_back(band);
       const auto sgn = [&](double change) { return change > band ? 1.0 : (change < -band ? -1.0 : 0.0); };
       const Eigen::Index window = band > 0 ? half_period : 1;
       for (Eigen::Index k = 0; k < N; ++k) {
         if (given) {
-          coulomb(k, j) = sgn(raw[k]);
+          sign[k] = sgn(raw[k]);
+          continue;
+        }
+        if (band == 0 && k >= 3 && k + 3 < N) {
+          // exact positions: the direction of the sixth-order derivative, which agrees with the true
+          // velocity's sign except within (w dt)^6 / 140 of a reversal (the central difference
+          // disagrees within (w dt)^2 / 6: one sample of +-2 FC in the torques per reversal)
+          sign[k] = sgn(identification::derivative_at(raw, k, 1, dt));
           continue;
         }
         double v = 0;
         for (Eigen::Index w = 1; w <= window && v == 0; w *= 2)
           v = sgn(raw[std::min(N - 1, k + w)] - raw[std::max<Eigen::Index>(0, k - w)]);
-        coulomb(k, j) = v;
+        sign[k] = v;
       }
+      coulomb.col(j) = torque_chain(sign);
     }
-    coulomb = filtfilt_columns(lp, coulomb, pad);
   }
   const int per = p.friction.count(), coulomb_at = p.friction.viscous ? 1 : 0;
-  // 3. decimation to about ten samples per cutoff period; the ends trimmed
-  const identification::Decimation dec = identification::choose_decimation(lp);
-  d.decimation = o.decimation > 0 ? o.decimation : dec.factor;
-  d.decimated_hz = fs / d.decimation;
-  // the ends: where the filter's start-up (the odd reflection at the ends) still shows, to 1e-6 of
-  // the reflection's mismatch when that costs at most a tenth of the recording at each end, else
-  // to 1e-3 (choose_decimation's default) or that tenth, whichever is longer
-  const Eigen::Index trim = std::min(identification::settling_samples(lp, 1e-6), std::max(dec.trim, N / 10));
-  std::vector<Eigen::Index> kept;
-  for (Eigen::Index k = trim; k < N - trim; k += d.decimation) kept.push_back(k);
-  if (static_cast<Eigen::Index>(kept.size()) * n1 < p.size())
-    throw InputError(fmt::format("error: {}: {} samples ({:.4g} s) leave {} after the filter's transients ({:.3g} s at "
-                                 "each end) and the decimation by {}: fewer equations than the {} parameters; "
-                                 "record longer",
-                                 r.file, N, N * dt, kept.size(), trim * dt, d.decimation, p.size()));
-  // 4. the loops at every kept sample, the regressor
+  // 3. the loops at every kept sample, the regressor
   const KinematicsMethod method = default_method(model, o.explicit_options);
   std::vector<double> previous = model.q_ref;  // continuation of the implicit form
-  const auto rows = static_cast<Eigen::Index>(kept.size()) * n1;
-  Eigen::MatrixXd Phi(rows, p.size()), T(static_cast<Eigen::Index>(kept.size()), n1);
+  const Eigen::Index rows = M * n1;
+  Eigen::MatrixXd Phi(rows, p.size());
   Eigen::MatrixXd Phis(o.standard_form ? rows : 0, o.standard_form ? standard_form(model, p).size() : 0);
   std::vector<double> q1(static_cast<size_t>(n1)), qd1(q1), qdd1(q1);
-  for (size_t i = 0; i < kept.size(); ++i) {
-    const Eigen::Index k = kept[i];
+  for (Eigen::Index i = 0; i < M; ++i) {
     for (int j = 0; j < n1; ++j) {
-      q1[static_cast<size_t>(j)] = q(k, j);
-      qd1[static_cast<size_t>(j)] = qd(k, j);
-      qdd1[static_cast<size_t>(j)] = qdd(k, j);
+      q1[static_cast<size_t>(j)] = q(i, j);
+      qd1[static_cast<size_t>(j)] = qd(i, j);
+      qdd1[static_cast<size_t>(j)] = qdd(i, j);
     }
+    const Eigen::Index k = kept[static_cast<size_t>(i)];
     try {
       const ClosedState s = closed_state(model, q1, qd1, qdd1, method, previous, o.explicit_options);
       previous = s.q;
-      const auto row = static_cast<Eigen::Index>(i) * n1;
+      const Eigen::Index row = i * n1;
       Phi.middleRows(row, n1) = identification_regressor(model, p, s, qd1, qdd1);
       if (o.standard_form) Phis.middleRows(row, n1) = standard_rows(model, p, s, qd1, qdd1);
       if (p.friction.coulomb)
         for (int j = 0; j < n1; ++j) {
-          Phi(row + j, p.friction_begin + per * j + coulomb_at) = coulomb(k, j);
+          Phi(row + j, p.friction_begin + per * j + coulomb_at) = coulomb(i, j);
           if (o.standard_form)
-            Phis(row + j, Phis.cols() - (p.size() - p.friction_begin) + per * j + coulomb_at) = coulomb(k, j);
+            Phis(row + j, Phis.cols() - (p.size() - p.friction_begin) + per * j + coulomb_at) = coulomb(i, j);
         }
     } catch (const NumericalError& e) {
-      throw NumericalError(fmt::format("{}: sample {} (t = {:.6g} s): {}", r.file, k + 1, r.t[k], e.what()));
+      throw NumericalError(fmt::format("{}: sample {} (t = {:.6g} s): {}{}", r.file, k + 1, r.t[k], e.what(),
+                                       clue.empty() ? "" : "; note: " + clue));
     }
-    T.row(static_cast<Eigen::Index>(i)) = tau.row(k);
   }
+  // 4. parallel filtering (Gautier): the same low-pass, forward and backward at the decimated rate,
+  // on the torques and on every column of the regressor, joint by joint. The torques passed the
+  // anti-aliasing filter (transparent below the cutoff), the regressor was computed from the motion:
+  // after this filter both carry the same band, whatever harmonics the nonlinear dynamics make of the
+  // motion; and since the filter is one linear operator on both, tau = Phi theta holds for the
+  // filtered data to the end samples.
+  const auto parallel = [&](Eigen::MatrixXd& A) {
+    Eigen::VectorXd v(M);
+    for (Eigen::Index c = 0; c < A.cols(); ++c)
+      for (int j = 0; j < n1; ++j) {
+        bool zero = true;
+        for (Eigen::Index i = 0; i < M; ++i) {
+          v[i] = A(i * n1 + j, c);
+          zero = zero && v[i] == 0;
+        }
+        if (zero) continue;  // stays exactly 0 (a parameter that does not act on this joint)
+        v = filtfilt_capped(plan.parallel, v);
+        for (Eigen::Index i = 0; i < M; ++i) A(i * n1 + j, c) = v[i];
+      }
+  };
+  parallel(Phi);
+  if (o.standard_form) parallel(Phis);
+  for (int j = 0; j < n1; ++j) tau.col(j) = filtfilt_capped(plan.parallel, Eigen::VectorXd(tau.col(j)));
   d.Phi = std::move(Phi);
   if (o.standard_form) d.Phi_standard = std::move(Phis);
-  d.tau = std::move(T);
-  d.t.resize(static_cast<Eigen::Index>(kept.size()));
-  for (size_t i = 0; i < kept.size(); ++i) d.t[static_cast<Eigen::Index>(i)] = r.t[kept[i]];
+  d.tau = std::move(tau);
+  d.t.resize(M);
+  for (Eigen::Index i = 0; i < M; ++i) d.t[i] = r.t[kept[static_cast<size_t>(i)]];
   d.notes = r.notes;
   return d;
 }
@@ -326,6 +533,11 @@ Eigen::Matrix4d pseudo_inertia_matrix(const std::array<double, 10>& x) {
   return J;
 }
 
+/// The smallest eigenvalue of a body's pseudo-inertia.
+double pseudo_inertia_min_eigenvalue(const std::array<double, 10>& x) {
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(pseudo_inertia_matrix(x)).eigenvalues()[0];
+}
+
 /// The standard parameters of the nearest body whose pseudo-inertia is positive semidefinite
 /// (Frobenius norm on J: its negative eigenvalues set to 0). Sigma = J(0:3, 0:3), I = tr(Sigma) E -
 /// Sigma, h = J(0:3, 3), m = J(3, 3).
@@ -338,14 +550,43 @@ std::array<double, 10> nearest_physical(const std::array<double, 10>& x) {
   return {I(0, 0), I(0, 1), I(0, 2), I(1, 1), I(1, 2), I(2, 2), J(0, 3), J(1, 3), J(2, 3), J(3, 3)};
 }
 
-/// The smallest eigenvalue of a body's pseudo-inertia.
-double pseudo_inertia_min_eigenvalue(const std::array<double, 10>& x) {
-  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(pseudo_inertia_matrix(x)).eigenvalues()[0];
+/// A body that satisfies its constraints exactly, near x: first the nearest one with a positive
+/// semidefinite pseudo-inertia (nearest_physical, when x has none), then, keeping what each step
+/// fixed: the mass m clipped into its bounds (and at 0); the first moments h = (MX, MY, MZ) per axis
+/// into [lo m, hi m] of the centre-of-mass box (0 when m = 0: a massless body has no first moment);
+/// the second moments about the centre of mass, Sigma_c = Sigma - h h^T / m (Sigma = tr(I)/2 E - I),
+/// made positive semidefinite by clipping its eigenvalues at 0. Then J = [[Sigma_c + h h^T / m, h],
+/// [h^T, m]] is positive semidefinite (its Schur complement is Sigma_c), and every bound holds to
+/// the rounding of the arithmetic, where the solver meets them only to its tolerance (a mass of
+/// 6.99998 for [7, 9]).
+std::array<double, 10> project_physical(const std::array<double, 10>& x,
+                                        const std::optional<std::array<double, 2>>& mass_bounds,
+                                        const std::array<std::optional<std::array<double, 2>>, 3>& com_bounds) {
+  std::array<double, 10> v = pseudo_inertia_min_eigenvalue(x) >= 0 ? x : nearest_physical(x);
+  double m = std::max(0.0, v[9]);
+  if (mass_bounds) m = std::clamp(m, std::max(0.0, (*mass_bounds)[0]), std::max(0.0, (*mass_bounds)[1]));
+  Eigen::Vector3d h(v[6], v[7], v[8]);
+  for (int a = 0; a < 3; ++a) {
+    if (!(m > 0)) h[a] = 0;
+    else if (const auto& box = com_bounds[static_cast<size_t>(a)])
+      h[a] = std::clamp(h[a], (*box)[0] * m, (*box)[1] * m);
+  }
+  const Eigen::Matrix3d S = pseudo_inertia_matrix(v).topLeftCorner<3, 3>();
+  const Eigen::Matrix3d hh = m > 0 ? Eigen::Matrix3d(h * h.transpose() / m) : Eigen::Matrix3d::Zero();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(S - hh);
+  const Eigen::Matrix3d Sc =
+      es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).asDiagonal() * es.eigenvectors().transpose();
+  const Eigen::Matrix3d Sigma = Sc + hh;
+  const Eigen::Matrix3d I = Sigma.trace() * Eigen::Matrix3d::Identity() - Sigma;
+  return {I(0, 0), I(0, 1), I(0, 2), I(1, 1), I(1, 2), I(2, 2), h[0], h[1], h[2], m};
 }
 
+/// The physically consistent estimate (identify.hpp) of min ||A x - y|| where the torques of y are
+/// in units of `torque_scale` (a power of two): x comes out in the same units, and is returned in N m
+/// (or N) again, as the identified parameters theta.
 Eigen::VectorXd consistent_estimate(const Model& model, const BaseParameterSet& base, const IdentifiedParameters& p,
                                     IdentificationResult& res, const Eigen::MatrixXd& A, const Eigen::VectorXd& y,
-                                    const IdentificationOptions& o) {
+                                    const IdentificationOptions& o, double torque_scale) {
   const StandardForm f = standard_form(model, p);
   const int nx = f.size();
   // the prior: the description's standard parameters (payload merged), rotor inertias, friction
@@ -382,6 +623,9 @@ Eigen::VectorXd consistent_estimate(const Model& model, const BaseParameterSet& 
     for (int k = 6; k < 9; ++k) typ[10 * b + k] = mass * L;
     typ[10 * b + 9] = mass;
   }
+  // in the units of the data
+  prior /= torque_scale;
+  typ /= torque_scale;
   for (int i = 10 * f.bodies; i < nx; ++i) {
     const double col = A.col(i).norm();
     // rotor inertias, springs and friction: the prior's size, else what explains 1 % of the torques
@@ -420,8 +664,10 @@ Eigen::VectorXd consistent_estimate(const Model& model, const BaseParameterSet& 
   for (int b = 0; b < f.bodies; ++b) {
     const Body& body = model.bodies[static_cast<size_t>(b)];
     if (body.mass_bounds) {
-      problem.blocks.push_back(at_least(10 * b + 9, (*body.mass_bounds)[0], fmt::format("M{} >= min", body.frame)));
-      problem.blocks.push_back(at_most(10 * b + 9, (*body.mass_bounds)[1], fmt::format("M{} <= max", body.frame)));
+      problem.blocks.push_back(
+          at_least(10 * b + 9, (*body.mass_bounds)[0] / torque_scale, fmt::format("M{} >= min", body.frame)));
+      problem.blocks.push_back(
+          at_most(10 * b + 9, (*body.mass_bounds)[1] / torque_scale, fmt::format("M{} <= max", body.frame)));
     }
     for (int axis = 0; axis < 3; ++axis) {
       const auto& box = body.com_bounds[static_cast<size_t>(axis)];
@@ -446,22 +692,47 @@ Eigen::VectorXd consistent_estimate(const Model& model, const BaseParameterSet& 
     SdpOptions sd;
     sd.solver = SdpSolver::DSDP;
     const SdpResult other = solve_lmi_least_squares(problem, sd);
-    res.dsdp_difference = (other.x - sol.x).cwiseQuotient(prior.cwiseAbs().cwiseMax(1e-6)).cwiseAbs().maxCoeff();
+    res.dsdp_difference =
+        (other.x - sol.x).cwiseQuotient(prior.cwiseAbs().cwiseMax(1e-6 / torque_scale)).cwiseAbs().maxCoeff();
   }
   res.solver_status = sol.status;
   if (!sol.converged)
     res.warnings.push_back(fmt::format("the consistent estimate is not certified optimal: {}", sol.status));
-  // the solver's point is feasible to its tolerance (eigenvalues down to about -1e-5 of a body's
-  // mass on an active constraint): each pseudo-inertia is moved to the nearest positive
-  // semidefinite matrix (negative eigenvalues clipped to 0), so that every body is physical
-  Eigen::VectorXd x = sol.x;
+  // the solver's point is feasible to its tolerance only (eigenvalues down to about -1e-5 of a
+  // body's mass, bounds missed by as much, on an active constraint): every body is projected onto
+  // its constraints exactly (project_physical), the nonnegative terms clipped at 0, and what moved
+  // is reported
+  Eigen::VectorXd x = sol.x * torque_scale;
+  std::string moved;  // what the projection changed beyond its own rounding
   for (int b = 0; b < f.bodies; ++b) {
+    const Body& body = model.bodies[static_cast<size_t>(b)];
     std::array<double, 10> v{};
     for (size_t k = 0; k < 10; ++k) v[k] = x[10 * b + static_cast<Eigen::Index>(k)];
-    if (pseudo_inertia_min_eigenvalue(v) >= 0) continue;
-    const std::array<double, 10> c = nearest_physical(v);
-    for (size_t k = 0; k < 10; ++k) x[10 * b + static_cast<Eigen::Index>(k)] = c[k];
+    const std::array<double, 10> c = project_physical(v, body.mass_bounds, body.com_bounds);
+    // the body's sizes: its mass, first moment and inertia scales (typ), the larger of before and after
+    double change = 0;
+    for (size_t k = 0; k < 10; ++k) {
+      const double size =
+          std::max({typ[10 * b + static_cast<Eigen::Index>(k)] * torque_scale, std::abs(v[k]), std::abs(c[k])});
+      change = std::max(change, std::abs(c[k] - v[k]) / size);
+      x[10 * b + static_cast<Eigen::Index>(k)] = c[k];
+    }
+    if (change > 1e-10)
+      moved += fmt::format("{}'{}' (frame {}): mass {:.9g} -> {:.9g} kg, its parameters by up to {:.2g} of their size",
+                           moved.empty() ? "" : "; ", body.name, body.frame, v[9], c[9], change);
   }
+  std::vector<int> nonnegative;  // rotor inertias, springs, viscous and Coulomb coefficients (not offsets)
+  for (int i = 10 * f.bodies; i < f.friction_begin(); ++i) nonnegative.push_back(i);
+  for (int k = 0; k < model.n_active; ++k) {
+    int c = f.friction_begin() + per * k;
+    if (p.friction.viscous) nonnegative.push_back(c++);
+    if (p.friction.coulomb) nonnegative.push_back(c);
+  }
+  for (int i : nonnegative) x[i] = std::max(x[i], 0.0);  // to the solver's tolerance already
+  if (!moved.empty())
+    res.notes.push_back(fmt::format("the solver meets the constraints (pseudo-inertias, bounds) only to its tolerance; "
+                                    "its point was projected onto them: {}",
+                                    moved));
   res.bodies.clear();
   for (int b = 0; b < f.bodies; ++b) {
     IdentifiedBody ib;
@@ -494,6 +765,31 @@ Eigen::VectorXd consistent_estimate(const Model& model, const BaseParameterSet& 
 
 }  // namespace
 
+namespace {
+
+/// Recorded torques that cannot be a measurement: all zero (an InputError: nothing to identify), or
+/// zero on some joints (a warning naming them: the parameters that act only there come out 0).
+void check_torques(const Model& model, const Recording& r, std::vector<std::string>& warnings) {
+  std::string zero;
+  int zeros = 0;
+  for (int j = 0; j < model.n_active; ++j)
+    if (r.tau.col(j).cwiseAbs().maxCoeff() == 0) {
+      zero += (zero.empty() ? "tau_" : ", tau_") + model.coord_name[static_cast<size_t>(j)];
+      ++zeros;
+    }
+  if (zeros == model.n_active)
+    throw InputError(
+        fmt::format("error: {}: every torque column is zero ({}): there is nothing to identify; check that "
+                    "the drives' torques were recorded",
+                    r.file, zero));
+  if (zeros > 0)
+    warnings.push_back(fmt::format("{}: {} {} zero in every sample: the parameters that act only there are "
+                                   "identified as 0; check the recording",
+                                   r.file, zero, zeros == 1 ? "is" : "are"));
+}
+
+}  // namespace
+
 IdentificationResult identify(const Model& model, const BaseParameterSet& base, const Recording& r,
                               const IdentificationOptions& o) {
   IdentificationResult res;
@@ -501,21 +797,36 @@ IdentificationResult identify(const Model& model, const BaseParameterSet& base, 
   res.parameters = identified_parameters(model, base, o.friction);
   const IdentifiedParameters& p = res.parameters;
   const int n1 = model.n_active, b = p.size();
+  check_torques(model, r, res.warnings);
   PreprocessOptions po = o.preprocess;
   po.standard_form = o.method == EstimationMethod::Consistent;
   res.preprocess = po;
   res.data = preprocess(model, p, r, po);
+  res.warnings.insert(res.warnings.end(), res.data.warnings.begin(), res.data.warnings.end());
   const Eigen::MatrixXd& Phi = res.data.Phi;
-  const Eigen::VectorXd y = stacked_torques(res.data.tau);
+  // the torques in units of their size (a power of two: exact), so that neither the squares of the
+  // residuals nor the weights over- or underflow (torques of 1e300 or 1e-300); theta, the weights
+  // and the residuals are given back in N m (N)
+  const Eigen::VectorXd y_measured = stacked_torques(res.data.tau);
+  const double torque_scale = power_of_two_scale(y_measured);
+  const Eigen::VectorXd y = y_measured / torque_scale;
   const Eigen::Index samples = res.data.tau.rows();
   res.samples_used = static_cast<int>(samples);
-  // at least 5 equations per parameter: fewer leave the residual variance, and with it every
-  // %sigma and the WLS weights, to chance
-  if (samples * n1 < 5 * b)
-    throw InputError(fmt::format("error: {}: {} samples after preprocessing ({} equations) for {} parameters; at least "
-                                 "{} samples (5 equations per parameter) are needed: record longer or at a higher "
-                                 "rate, or identify fewer friction terms",
-                                 r.file, samples, samples * n1, b, (5 * b + n1 - 1) / n1));
+  // the filtered residuals of neighbouring decimated rows are correlated: one independent noise
+  // sample spans kappa rows (the decimated rate over twice the noise bandwidth); the b directions the
+  // estimate fits take kappa b rows' worth of the residual's noise (they lie in the pass band, where the
+  // noise's spectrum is kappa times its average), so the residual has r - kappa b degrees of freedom
+  res.correlation_factor = std::max(1.0, res.data.decimated_hz / (2 * res.data.noise_bandwidth_hz));
+  const double kappa = res.correlation_factor;
+  // at least 5 independent equations per parameter beyond those the fit takes: fewer leave the
+  // residual variance, and with it every %sigma and the WLS weights, to chance
+  const auto needed = static_cast<Eigen::Index>(std::ceil((kappa + 5) * b / n1));
+  if (samples < needed)
+    throw InputError(fmt::format("error: {}: {} samples after preprocessing ({} equations, {:.3g} independent) for {} "
+                                 "parameters; at least {} samples ({:.3g} s) are needed: record longer, or identify "
+                                 "fewer friction terms",
+                                 r.file, samples, samples * n1, static_cast<double>(samples * n1) / kappa, b, needed,
+                                 static_cast<double>(needed) / res.data.decimated_hz));
   // OLS, then the per-joint weights (WLS)
   int rank = 0;
   Eigen::VectorXd theta = least_squares(Phi, y, &rank);
@@ -531,7 +842,7 @@ IdentificationResult identify(const Model& model, const BaseParameterSet& base, 
       }
       double ss = 0;
       for (Eigen::Index k = 0; k < samples; ++k) ss += rho[k * n1 + j] * rho[k * n1 + j];
-      const double dof = std::max<double>(1.0, static_cast<double>(samples - acting));
+      const double dof = std::max(1.0, static_cast<double>(samples) - kappa * acting);
       const double sigma = std::sqrt(ss / dof);
       res.weights[static_cast<size_t>(j)] = sigma > 0 ? 1 / sigma : 1.0;
     }
@@ -548,11 +859,8 @@ IdentificationResult identify(const Model& model, const BaseParameterSet& base, 
   const Eigen::VectorXd sv = svd.singularValues();
   res.condition = sv[sv.size() - 1] > 0 ? sv[0] / sv[sv.size() - 1] : std::numeric_limits<double>::infinity();
   const Eigen::VectorXd rho_w = yw - Pw * theta;
-  // the residual variance per row, times the correlation of the filtered residuals: the decimated
-  // rows are not independent when the decimated rate exceeds twice the noise bandwidth
-  res.correlation_factor = std::max(1.0, res.data.decimated_hz / (2 * res.data.noise_bandwidth_hz));
-  const double sigma2 =
-      res.correlation_factor * rho_w.squaredNorm() / std::max<double>(1.0, static_cast<double>(Pw.rows() - b));
+  // the residual variance per row, times the correlation of the filtered residuals (kappa, above)
+  const double sigma2 = kappa * rho_w.squaredNorm() / std::max(1.0, static_cast<double>(Pw.rows()) - kappa * b);
   res.std_rel.resize(b);
   for (int c = 0; c < b; ++c) {
     double var = 0;  // C = sigma^2 (Ps^T Ps)^-1, unscaled: C_cc / scale_c^2
@@ -572,15 +880,45 @@ IdentificationResult identify(const Model& model, const BaseParameterSet& base, 
                                        "excite more (loopdyn excite) or identify fewer friction terms",
                                        b - rank, b, rank, names.empty() ? "" : "; concerned: " + names));
   }
+  // the size of the torques against what the description predicts along the same motion: a factor
+  // far from 1 is a unit (a current, a percentage of the rated torque, a motor-side torque) or a
+  // description of another size; the consistent estimate starts from and is pulled towards the
+  // description's values, which must then be of the right size
+  {
+    Eigen::VectorXd file(b);
+    for (int c = 0; c < b; ++c) {
+      const double v = p.file_values[static_cast<size_t>(c)];
+      file[c] = std::isfinite(v) ? v : 0.0;
+    }
+    const double predicted = (Phi * file).norm(), measured = y.norm();  // N m, and in units of torque_scale
+    if (predicted > 0 && measured > 0) {
+      const double ratio = measured / predicted * torque_scale;
+      const std::string what =
+          fmt::format("{}: the recorded torques are {:.3g} times those the description predicts along the same motion",
+                      r.file, ratio);
+      if (o.method == EstimationMethod::Consistent && (ratio > 1e4 || ratio < 1e-4))
+        throw InputError(
+            fmt::format("error: {}; the physically consistent estimate starts from the description's "
+                        "values and needs them of the right size: check the torques' unit (N m, N) and the "
+                        "description's masses",
+                        what));
+      if (ratio > 10 || ratio < 0.1)
+        res.warnings.push_back(fmt::format("{}: check the torques' unit (N m or N at the joint, not a current, a "
+                                           "percentage or a motor-side torque) and the description's masses",
+                                           what));
+    }
+  }
   // physically consistent standard parameters: the same weighted objective under LMIs
   if (o.method == EstimationMethod::Consistent) {
     const double wls_cost = (yw - Pw * theta).norm();
-    theta = consistent_estimate(model, base, p, res, w.asDiagonal() * res.data.Phi_standard, yw, o);
+    theta = consistent_estimate(model, base, p, res, w.asDiagonal() * res.data.Phi_standard, yw, o, torque_scale) /
+            torque_scale;
     res.cost_increase = wls_cost > 0 ? (yw - Pw * theta).norm() / wls_cost - 1 : 0;
   }
-  res.theta = theta;
-  res.residual_rms = joint_rms(y - Phi * res.theta, n1);
-  res.torque_rms = joint_rms(y, n1);
+  res.theta = theta * torque_scale;
+  for (double& weight : res.weights) weight /= torque_scale;
+  res.residual_rms = joint_rms(y_measured - Phi * res.theta, n1);
+  res.torque_rms = joint_rms(y_measured, n1);
   for (int c = 0; c < b; ++c)
     if (std::isfinite(res.std_rel[c]) && res.std_rel[c] > 20)
       res.warnings.push_back(fmt::format("{} is badly identified (relative standard deviation {:.3g} %)",
@@ -604,7 +942,10 @@ Validation validate(const Model& model, const IdentificationResult& id, const Re
   for (Eigen::Index i = 0; i < e.size(); ++i)
     v.max[static_cast<size_t>(i % n1)] = std::max(v.max[static_cast<size_t>(i % n1)], std::abs(e[i]));
   v.rms_relative.resize(static_cast<size_t>(n1));
-  for (size_t j = 0; j < v.rms.size(); ++j) v.rms_relative[j] = m[j] > 0 ? v.rms[j] / m[j] : 0;
+  // undefined (NaN) where the measured torque is zero: no ratio says how good a prediction of 0 is
+  for (size_t j = 0; j < v.rms.size(); ++j)
+    v.rms_relative[j] = m[j] > 0 ? v.rms[j] / m[j] : std::numeric_limits<double>::quiet_NaN();
+  v.warnings = v.data.warnings;
   v.predicted.resize(v.data.tau.rows(), n1);
   for (Eigen::Index k = 0; k < v.predicted.rows(); ++k) v.predicted.row(k) = pred.segment(k * n1, n1).transpose();
   return v;

@@ -549,6 +549,40 @@ TEST(Derivative, NoisySineThroughTheChain) {
               static_cast<long>(d.trim), eq, ev, ev / w, ea, ea / (w * w), ea_raw, ev0, ea0);
 }
 
+// The sixth-order stencils at one sample: exact (to rounding) on polynomials of degree 6 (first
+// derivative) and 7 (second), at spacings 1 and 5; on a sine the error falls as h^6 (halving h
+// divides it by 64, within 10 %); outside the stencil's reach an invalid argument.
+TEST(Derivative, SixthOrderStencilsAtOneSample) {
+  const double dt = 1.0 / 64;
+  const Eigen::Index n = 129;
+  Eigen::VectorXd p6(n), p7(n);
+  const auto t_of = [&](Eigen::Index k) { return dt * static_cast<double>(k - 64); };
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double t = t_of(k);
+    p6[k] = 0.5 + t * (-1.0 + t * (0.75 + t * (0.5 + t * (-0.25 + t * (0.125 + t * 0.0625)))));
+    p7[k] = p6[k] * t;  // degree 7
+  }
+  for (Eigen::Index s : {1, 5})
+    for (Eigen::Index k : {Eigen::Index(64), Eigen::Index(3 * s), n - 1 - 3 * s}) {
+      const double t = t_of(k);
+      const double d6 = -1.0 + t * (1.5 + t * (1.5 + t * (-1.0 + t * (0.625 + t * 0.375))));
+      // p7 = t p6: p7'' = 2 p6' + t p6''
+      const double dd6 = 1.5 + t * (3.0 + t * (-3.0 + t * (2.5 + t * 1.875)));
+      EXPECT_NEAR(derivative_at(p6, k, s, dt), d6, 1e-11) << s << " " << k;
+      EXPECT_NEAR(second_derivative_at(p7, k, s, dt), 2 * d6 + t * dd6, 1e-9) << s << " " << k;
+    }
+  const auto sine_error = [](double h) {
+    Eigen::VectorXd x(7);
+    for (Eigen::Index k = 0; k < 7; ++k) x[k] = std::sin(1 + h * static_cast<double>(k - 3));
+    return std::abs(derivative_at(x, 3, 1, h) - std::cos(1.0));
+  };
+  EXPECT_NEAR(sine_error(0.2) / sine_error(0.1), 64, 6.4);
+  EXPECT_THROW(derivative_at(p6, 2, 1, dt), std::invalid_argument);
+  EXPECT_THROW(second_derivative_at(p6, n - 3, 1, dt), std::invalid_argument);
+  EXPECT_THROW(derivative_at(p6, 64, 0, dt), std::invalid_argument);
+  EXPECT_THROW(derivative_at(p6, 64, 1, 0), std::invalid_argument);
+}
+
 TEST(Derivative, RejectsShortSignalsAndBadSteps) {
   EXPECT_MESSAGE(derivative(Eigen::VectorXd::Zero(2), 0.1), "derivative: x.size() is 2, expected at least 3 samples");
   EXPECT_MESSAGE(second_derivative(Eigen::VectorXd::Zero(3), 0.1), "second_derivative: x.size() is 3");

@@ -159,6 +159,22 @@ Eigen::MatrixXd derivative_columns(const Eigen::Ref<const Eigen::MatrixXd>& X, d
 /// `second_derivative` of each column (rows = samples).
 Eigen::MatrixXd second_derivative_columns(const Eigen::Ref<const Eigen::MatrixXd>& X, double dt);
 
+/// dx/dt at sample k of samples x at spacing dt (s), from the seven samples k - 3s ... k + 3s
+/// (spacing s samples, h = s dt), sixth order:
+///   (-x[k-3s] + 9 x[k-2s] - 45 x[k-s] + 45 x[k+s] - 9 x[k+2s] + x[k+3s]) / (60 h),
+/// error -h^6 / 140 x^(7); for a sinusoid of angular frequency w the relative error is about
+/// (w h)^6 / 140. A spacing of several samples keeps the rounding of x (eps |x| / h for the
+/// first, eps |x| / h^2 for the second derivative) small at high sample rates, where the
+/// neighbouring samples of a smooth signal differ in their last digits only. Throws
+/// std::invalid_argument unless 3 s <= k < n - 3 s, s >= 1 and dt is positive.
+double derivative_at(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Index k, Eigen::Index spacing, double dt);
+
+/// d^2x/dt^2 at sample k in the same way, sixth order:
+///   (2 x[k-3s] - 27 x[k-2s] + 270 x[k-s] - 490 x[k] + 270 x[k+s] - 27 x[k+2s] + 2 x[k+3s]) / (180 h^2),
+/// error -h^6 / 560 x^(8). Same arguments and errors as derivative_at.
+double second_derivative_at(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Index k, Eigen::Index spacing,
+                            double dt);
+
 // ---------------------------------------------------------------------------------------------
 // Decimation
 

@@ -30,7 +30,7 @@
 ///        body: mass range, centre of mass in a box), a semidefinite program on the QR-compressed
 ///        regressor (sdp.hpp); the base parameters follow from the standard ones (regrouping).
 /// Relative standard deviations (Khalil & Dombre 12.5): with the weighted regressor Phi_w and
-/// residual rho_w, sigma_rho^2 = kappa ||rho_w||^2 / (r - b), C = sigma_rho^2 (Phi_w^T Phi_w)^-1,
+/// residual rho_w, sigma_rho^2 = kappa ||rho_w||^2 / (r - kappa b), C = sigma_rho^2 (Phi_w^T Phi_w)^-1,
 /// %sigma_k = 100 sqrt(C_kk) / |theta_k|, where kappa = decimated rate / (2 B) >= 1 (B the noise
 /// bandwidth of the filter) accounts for the correlation of the filtered noise between decimated
 /// rows (without it %sigma comes out 2-3 times too small: tests/identification).
@@ -74,11 +74,14 @@ struct IdentificationOptions {
 /// The preprocessed data of one recording: kept samples, their torques and the regressor.
 struct Preprocessed {
   double cutoff_hz = 0, sample_hz = 0, decimated_hz = 0;
-  double noise_bandwidth_hz = 0;  ///< of the forward-backward filter: int |H|^4 df
+  double position_cutoff_hz = 0;  ///< of the positions' filter (twice the cutoff, below 0.45 sample_hz)
+  double antialias_hz = 0;        ///< of the torques' anti-aliasing filter (0: none, no decimation)
+  double noise_bandwidth_hz = 0;  ///< of the torques' filter chain: int |H_aa|^4 |H|^4 df
   int decimation = 1;
-  Eigen::VectorXd t;    ///< times of the kept samples
-  Eigen::MatrixXd tau;  ///< filtered torques, samples x n1
-  Eigen::MatrixXd Phi;  ///< filtered regressor, (samples n1) x theta, sample-major rows
+  int derivative_spacing = 1;  ///< samples between the points of the derivative stencils
+  Eigen::VectorXd t;           ///< times of the kept samples
+  Eigen::MatrixXd tau;         ///< filtered torques, samples x n1
+  Eigen::MatrixXd Phi;         ///< filtered regressor, (samples n1) x theta, sample-major rows
   /// With PreprocessOptions::standard_form: the same rows in the standard form (10 per body, IAk
   /// per declared drive, then the friction terms), filtered the same way.
   Eigen::MatrixXd Phi_standard;
@@ -87,6 +90,7 @@ struct Preprocessed {
   /// column 0 there).
   std::vector<double> rest_band;
   std::vector<std::string> notes;
+  std::vector<std::string> warnings;  ///< e.g. recorded rates that do not match the positions
 };
 
 /// Preprocesses a recording for `p` (throws NumericalError naming the sample and time where a loop
@@ -122,7 +126,8 @@ struct IdentificationResult {
   double cost_increase = 0;            ///< consistent: weighted residual norm / the WLS one - 1
   std::string solver_status;           ///< consistent: the SDP solver's verdict in words
   double dsdp_difference = 0;          ///< consistent with cross_check_dsdp: max |x_SDPA - x_DSDP| (scaled)
-  std::vector<std::string> warnings;
+  std::vector<std::string> notes;      ///< what was done beyond the estimate, e.g. a projection onto the bounds
+  std::vector<std::string> warnings;   ///< with the preprocessing's (Preprocessed::warnings)
 };
 
 /// Identifies the parameters from one recording. Throws InputError for a recording that cannot
@@ -132,7 +137,10 @@ IdentificationResult identify(const Model& model, const BaseParameterSet& base, 
                               const IdentificationOptions& o = {});
 
 struct Validation {
-  std::vector<double> rms, rms_relative, max;  ///< per joint: prediction error RMS, / measured RMS, max |error|
+  /// per joint: prediction error RMS, that / the measured RMS (NaN where the measured torque is 0:
+  /// undefined), max |error|
+  std::vector<double> rms, rms_relative, max;
+  std::vector<std::string> warnings;  ///< the preprocessing's (Preprocessed::warnings)
   Preprocessed data;
   Eigen::MatrixXd predicted;  ///< samples x n1
 };
