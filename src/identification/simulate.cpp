@@ -36,15 +36,29 @@ Recording motion_recording(const study::Trajectory& tr, size_t samples) {
   return r;
 }
 
+namespace {
+
+/// The derivative (second: `second`) of x at spacing dt: sixth-order central differences where the
+/// seven-point stencil fits (identification::derivative_at), second order at the three samples of
+/// each end (identification::derivative, second_derivative).
+Eigen::VectorXd sixth_order(const Eigen::VectorXd& x, double dt, bool second) {
+  Eigen::VectorXd v = second ? identification::second_derivative(x, dt) : identification::derivative(x, dt);
+  for (Eigen::Index k = 3; k + 3 < x.size(); ++k)
+    v[k] = second ? identification::second_derivative_at(x, k, 1, dt) : identification::derivative_at(x, k, 1, dt);
+  return v;
+}
+
+}  // namespace
+
 Recording with_rates(const Recording& r) {
   Recording out = r;
   const double dt = r.sample_period();
   for (Eigen::Index k = 0; k < r.q.cols(); ++k) {
     const auto kk = static_cast<size_t>(k);
-    if (!r.has_qd[kk]) out.qd.col(k) = identification::derivative(r.q.col(k), dt);
+    const Eigen::VectorXd q = r.q.col(k);
+    if (!r.has_qd[kk]) out.qd.col(k) = sixth_order(q, dt, false);
     if (!r.has_qdd[kk])
-      out.qdd.col(k) = r.has_qd[kk] ? identification::derivative(r.qd.col(k), dt)
-                                    : identification::second_derivative(r.q.col(k), dt);
+      out.qdd.col(k) = r.has_qd[kk] ? sixth_order(Eigen::VectorXd(r.qd.col(k)), dt, false) : sixth_order(q, dt, true);
     out.has_qd[kk] = out.has_qdd[kk] = true;
   }
   return out;

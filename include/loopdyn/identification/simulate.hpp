@@ -33,8 +33,10 @@ struct SimulationNoise {
 /// t, q, qd, qdd exact (has_qd, has_qdd set), torques zero; `file` is the trajectory's name.
 Recording motion_recording(const study::Trajectory& tr, size_t samples = static_cast<size_t>(-1));
 
-/// `r` with the velocities and accelerations it lacks, by second-order central differences of the
-/// positions (motions are smooth; for measured, noisy positions the identification filters first).
+/// `r` with the velocities and accelerations it lacks, by sixth-order central differences of the
+/// positions (second order at the three samples of each end; motions are smooth, a sine of 1 Hz at
+/// 1 kHz comes out to 1e-15 relative; for measured, noisy positions the identification filters
+/// first). Fewer than 4 samples: std::invalid_argument.
 Recording with_rates(const Recording& r);
 
 /// The recording of `motion` (t, q, qd, qdd of the active coordinates; its torques are ignored)
