@@ -43,7 +43,7 @@ jobs="$(nproc)"
 # search), the identification workflow (an SDP over thousands of samples) and the compare study with
 # its HTML report (the table and its errors still run); the command-line tests
 # still run every command on the shipped robots.
-slow='^Robots/Codegen\.|^CodegenSearch\.|^CliIdentify\.|^CliCompare\.JsonKeys'
+slow='^Robots/Codegen\.|^CodegenSearch\.|^CliIdentify\.|^IdentifyRobustness\.|^CliCompare\.JsonKeys'
 echo "== sanitized tests: ctest --test-dir $LOOPDYN_BUILD_DIR -j$jobs -LE 'long|no_sanitize' -E '$slow'"
 ctest --test-dir "$LOOPDYN_BUILD_DIR" --output-on-failure -j"$jobs" -LE 'long|no_sanitize' -E "$slow" --no-tests=error
 

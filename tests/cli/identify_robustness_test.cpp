@@ -6,9 +6,9 @@
 
 #include <cmath>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <nlohmann/json.hpp>
 
 #include <fmt/format.h>
 
@@ -41,7 +41,8 @@ std::string motion(const std::string& name, double scale = 1) {
 /// The recording of `motion_file` by loopdyn simulate (1 % noise), written to `name`.
 std::string recording(const std::string& motion_file, const std::string& name) {
   const std::string path = (dir() / name).string();
-  const CliRun r = run_cli(fmt::format("simulate robots/kr700pa.yaml '{}' --out '{}' --noise 0.01 --force", motion_file, path), dir());
+  const CliRun r = run_cli(
+      fmt::format("simulate robots/kr700pa.yaml '{}' --out '{}' --noise 0.01 --force", motion_file, path), dir());
   EXPECT_EQ(r.code, 0) << r.err;
   return path;
 }
@@ -123,9 +124,9 @@ TEST(IdentifyRobustness, ValidationAgainstZeroTorquesIsUndefined) {
 
 TEST(IdentifyRobustness, RatesInDegreesAndTorquesInOtherUnitsAreReported) {
   const std::string path = (dir() / "rates.csv").string();
-  CliRun r = run_cli(fmt::format("simulate robots/kr700pa.yaml '{}' --out '{}' --noise 0.01 --rates --force",
-                                 motion("m3.csv"), path),
-                     dir());
+  CliRun r = run_cli(
+      fmt::format("simulate robots/kr700pa.yaml '{}' --out '{}' --noise 0.01 --rates --force", motion("m3.csv"), path),
+      dir());
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string deg = scaled_columns(path, "qd_q2", 180 / M_PI, "rates_deg.csv");
   r = run_cli(fmt::format("identify robots/kr700pa.yaml '{}'", deg), dir());
