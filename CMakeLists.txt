@@ -79,6 +79,7 @@ add_library(loopdyn
   src/build/load_model.cpp
   src/build/springs.cpp
   src/dynamics/closed_chain.cpp
+  src/dynamics/drive_train.cpp
   src/dynamics/springs.cpp
   src/regressor/numeric_base.cpp
   src/regressor/symbolic_base.cpp

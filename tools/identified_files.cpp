@@ -33,16 +33,14 @@ std::string json_file(const nlohmann::json& j) {
   return "{\"generated\": " + json_text(nlohmann::json(marker_text()), -1) + "," + s.substr(1) + "\n";
 }
 
-/// The description with the identified bodies (standard parameters about the frame origins, the
-/// payload's part taken out of the body that carries it) and the identified viscous and Coulomb
-/// friction as drives.
+/// The description with the identified bodies (standard parameters about the frame origins, of the
+/// robot alone: the identification moved the known loads to the torque side) and the identified
+/// viscous and Coulomb friction as drives.
 std::string identified_description(const Model& model, const IdentificationResult& r, const std::string& file) {
   YAML::Node root = YAML::LoadFile(file);
   YAML::Node bodies = root["bodies"];
   for (const IdentifiedBody& b : r.bodies) {
-    std::array<double, 10> x = b.standard;
-    if (model.payload && model.payload->frame == b.frame)
-      for (size_t k = 0; k < 10; ++k) x[k] -= model.payload->standard[k];
+    const std::array<double, 10>& x = b.standard;
     long at = -1;
     for (size_t i = 0; bodies && i < bodies.size(); ++i)
       if (bodies[i]["frame"] && bodies[i]["frame"].as<int>() == b.frame) at = static_cast<long>(i);
@@ -84,7 +82,7 @@ std::string identified_description(const Model& model, const IdentificationResul
       if (p.friction.viscous) d["viscous"] = fmt::format("{:.17g}", r.theta[c++]);
       if (p.friction.coulomb) d["coulomb"] = fmt::format("{:.17g}", r.theta[c++]);
       for (size_t i = 0; i < model.drives.size(); ++i)
-        if (model.drives[i].coord == k && i < r.rotor_inertias.size()) {
+        if (model.drives[i].coord == k && model.drives[i].has_rotor_inertia && i < r.rotor_inertias.size()) {
           const double g = model.drives[i].gear_ratio;
           d["rotor_inertia"] = fmt::format("{:.17g}", g != 0 ? r.rotor_inertias[i] / (g * g) : 0.0);
         }
@@ -186,7 +184,7 @@ std::vector<std::string> write_identification_report(const Model& model, const I
   const int n1 = model.n_active;
   check_owned_files("--report", dir, {"index.html"}, force);
   const std::string chartjs = chartjs_source();
-  const Eigen::MatrixXd predicted = per_sample(r.data.Phi * r.theta, n1);
+  const Eigen::MatrixXd predicted = per_sample(r.data.front().Phi * r.theta, n1) + r.data.front().load_tau;
   nlohmann::json charts = nlohmann::json::array();
   std::string figures;
   const std::string interact =
@@ -196,14 +194,14 @@ std::vector<std::string> write_identification_report(const Model& model, const I
     const std::string var = model.coord_name[static_cast<size_t>(j)], unit = model.is_revolute(j) ? "N m" : "N";
     figures += fmt::format("<h3>{}</h3>\n", esc(var));
     const std::string n = std::to_string(j + 1);
-    charts.push_back(
-        torque_chart("torque" + n, "Training: tau_" + var, r.data.t, r.data.tau, predicted, j, unit, false));
+    charts.push_back(torque_chart("torque" + n, "Training: tau_" + var, r.data.front().t, r.data.front().tau, predicted,
+                                  j, unit, false));
     figures += chart_figure("torque" + n,
                             fmt::format("Training recording: the measured torque of {} (low-pass filtered as for the "
                                         "identification) and the identified model's prediction ({}).{}",
                                         esc(var), esc(unit), interact));
-    charts.push_back(
-        torque_chart("residual" + n, "Training residual: tau_" + var, r.data.t, r.data.tau, predicted, j, unit, true));
+    charts.push_back(torque_chart("residual" + n, "Training residual: tau_" + var, r.data.front().t, r.data.front().tau,
+                                  predicted, j, unit, true));
     figures += chart_figure("residual" + n,
                             fmt::format("Training residual of {}: prediction − measurement ({}); its RMS is the "
                                         "table's residual RMS.{}",
@@ -233,8 +231,9 @@ std::vector<std::string> write_identification_report(const Model& model, const I
     joints += fmt::format(
         "<tr><td class=\"l\">{}</td><td>{}</td><td>{}</td>{}</tr>\n", esc(model.coord_name[static_cast<size_t>(j)]),
         sig3(r.torque_rms[static_cast<size_t>(j)]), sig3(r.residual_rms[static_cast<size_t>(j)]),
-        v ? fmt::format("<td>{}</td><td>{} %</td><td>{}</td>", sig3(v->rms[static_cast<size_t>(j)]),
-                        sig3(100 * v->rms_relative[static_cast<size_t>(j)]), sig3(v->max[static_cast<size_t>(j)]))
+        v ? fmt::format("<td>{}</td><td>{} %</td><td>{}</td>", sig3(v->errors.all.rms[static_cast<size_t>(j)]),
+                        sig3(100 * v->errors.all.rms_relative[static_cast<size_t>(j)]),
+                        sig3(v->errors.all.max[static_cast<size_t>(j)]))
           : "");
   std::string warnings;
   for (const std::string& w : r.warnings) warnings += "<li>" + esc(w) + "</li>\n";
@@ -261,8 +260,8 @@ td,th{{border:1px solid #ccc;padding:3px 8px;text-align:right}} .l{{text-align:l
 <p>{14} identify --report. Regenerate instead of editing. Charts: Chart.js (MIT license, inlined below).</p>
 {15}</body></html>
 )",
-      report_marker(), esc(model.name), estimation_method_name(r.method), r.samples_used, sig3(r.data.sample_hz),
-      sig3(r.data.cutoff_hz), r.data.decimation, sig3(r.condition),
+      report_marker(), esc(model.name), estimation_method_name(r.method), r.samples_used,
+      sig3(r.data.front().sample_hz), sig3(r.data.front().cutoff_hz), r.data.front().decimation, sig3(r.condition),
       warnings.empty() ? "" : "<h2>Warnings</h2><ul>\n" + warnings + "</ul>", rows,
       v ? "<th>validation error RMS</th><th>relative</th><th>max</th>" : "", joints, figures, chart_style(),
       esc(kOwnedFileMarker), charts_script(chartjs, charts));

@@ -106,15 +106,16 @@ int run_identify(const IdentifyArgs& a) {
                   {"file_value", number(p.file_values[static_cast<size_t>(c)])}});
   j["parameters"] = ps;
   j["condition"] = number(r.condition);
-  j["cutoff_hz"] = r.data.cutoff_hz;
+  j["cutoff_hz"] = r.data.front().cutoff_hz;
   j["samples_used"] = r.samples_used;
   j["residual_rms"] = r.residual_rms;
   j["torque_rms"] = r.torque_rms;
   j["coordinates"] = std::vector<std::string>(model.coord_name.begin(), model.coord_name.begin() + n1);
   if (v) {
     json rel = json::array();
-    for (double x : v->rms_relative) rel.push_back(number(x));  // null: undefined (measured torque 0)
-    j["validation"] = {{"recording", a.validate}, {"rms", v->rms}, {"rms_relative", rel}, {"max", v->max}};
+    for (double x : v->errors.all.rms_relative) rel.push_back(number(x));  // null: undefined (measured torque 0)
+    j["validation"] = {
+        {"recording", a.validate}, {"rms", v->errors.all.rms}, {"rms_relative", rel}, {"max", v->errors.all.max}};
   }
   if (r.method == EstimationMethod::Consistent) {
     json st = json::array();
@@ -132,7 +133,7 @@ int run_identify(const IdentifyArgs& a) {
     j["standard"] = st;
     j["cost_increase"] = r.cost_increase;
   }
-  std::vector<std::string> notes = r.data.notes, warnings = r.warnings;
+  std::vector<std::string> notes = r.data.front().notes, warnings = r.warnings;
   notes.insert(notes.end(), r.notes.begin(), r.notes.end());
   if (v) warnings.insert(warnings.end(), v->warnings.begin(), v->warnings.end());
   j["notes"] = notes;
@@ -154,7 +155,8 @@ int run_identify(const IdentifyArgs& a) {
   std::cout << fmt::format("{}: identified from {} by {}\n", model.name, a.recording, estimation_method_name(r.method));
   std::cout << fmt::format("  {} samples used ({:.4g} Hz recording, low-pass {:.3g} Hz, decimated by {}), condition "
                            "number {:.4g}\n",
-                           r.samples_used, r.data.sample_hz, r.data.cutoff_hz, r.data.decimation, r.condition);
+                           r.samples_used, r.data.front().sample_hz, r.data.front().cutoff_hz,
+                           r.data.front().decimation, r.condition);
   for (const std::string& n : notes) std::cout << "  note: " << n << "\n";
   std::cout << fmt::format("\n  {:<10} {:>16} {:>9} {:>16}\n", "parameter", "value", "%sigma", "file");
   for (int c = 0; c < p.size(); ++c)
@@ -179,12 +181,12 @@ int run_identify(const IdentifyArgs& a) {
   for (double x : r.residual_rms) std::cout << fmt::format(" {:>12.4g}", x);
   if (v) {
     std::cout << fmt::format("\n\n  validation on {}:\n  error RMS       ", a.validate);
-    for (double x : v->rms) std::cout << fmt::format(" {:>12.4g}", x);
+    for (double x : v->errors.all.rms) std::cout << fmt::format(" {:>12.4g}", x);
     std::cout << "\n  RMS / measured  ";
-    for (double x : v->rms_relative)
+    for (double x : v->errors.all.rms_relative)
       std::cout << (std::isfinite(x) ? fmt::format(" {:>11.3g}%", 100 * x) : fmt::format(" {:>12}", "undefined"));
     std::cout << "\n  max |error|     ";
-    for (double x : v->max) std::cout << fmt::format(" {:>12.4g}", x);
+    for (double x : v->errors.all.max) std::cout << fmt::format(" {:>12.4g}", x);
   }
   std::cout << "\n";
   if (!written.empty()) {

@@ -232,9 +232,42 @@ void read_drives(BuildContext& ctx) {
     seen[c] = true;
     Drive dr = spec.drive;
     dr.coord = c;
+    dr.speed.assign(static_cast<size_t>(ctx.m.n_active), 0.0);
+    dr.speed[static_cast<size_t>(c)] = 1;
+    for (size_t i = 0; i < spec.coupling.size(); ++i) {
+      const auto& [name, ratio] = spec.coupling[i];
+      const int j = ctx.m.coord_index(name);
+      if (j < 0 || j >= ctx.m.n_active)
+        ctx.fail(spec.coupling_locs[i],
+                 fmt::format("drives: the coupling of '{}' names '{}', which is no active coordinate (active: {})",
+                             spec.coord, name, active_names(ctx)));
+      if (j == c)
+        ctx.fail(spec.coupling_locs[i],
+                 fmt::format("drives: the coupling of '{}' names its own coordinate; its ratio is gear_ratio", name));
+      if (dr.speed[static_cast<size_t>(j)] != 0)
+        ctx.fail(spec.coupling_locs[i], fmt::format("drives: the coupling of '{}' names '{}' twice", spec.coord, name));
+      dr.coupling.emplace_back(j, ratio);
+      dr.speed[static_cast<size_t>(j)] = ratio / dr.gear_ratio;
+    }
     ctx.m.drives.push_back(dr);
   }
   std::sort(ctx.m.drives.begin(), ctx.m.drives.end(), [](const Drive& a, const Drive& b) { return a.coord < b.coord; });
+  // with a motor on every active coordinate the motor angles theta = G (q1 - zero) must determine
+  // the joints (a recording of motor angles is converted by G^-1)
+  if (!ctx.m.drives.empty() && static_cast<int>(ctx.m.drives.size()) == ctx.m.n_active) {
+    const int n1 = ctx.m.n_active;
+    Eigen::MatrixXd G = Eigen::MatrixXd::Zero(n1, n1);
+    for (int k = 0; k < n1; ++k)
+      for (int j = 0; j < n1; ++j)
+        G(k, j) = ctx.m.drives[static_cast<size_t>(k)].gear_ratio *
+                  ctx.m.drives[static_cast<size_t>(k)].speed[static_cast<size_t>(j)];
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(G);
+    const Eigen::VectorXd sv = svd.singularValues();
+    if (!(sv[n1 - 1] > 1e-12 * sv[0]))
+      ctx.fail(ctx.m.drives.front().loc,
+               "drives: the couplings make two motors turn alike (the matrix of motor angle per joint angle is "
+               "singular): the motor angles cannot tell the joints apart; check the coupling ratios");
+  }
 }
 
 void find_loops(BuildContext& ctx) {

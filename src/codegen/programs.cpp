@@ -1,5 +1,7 @@
 #include "programs.hpp"
 
+#include "loopdyn/dynamics/drive_train.hpp"
+
 #include <cmath>
 
 #include <fmt/format.h>
@@ -39,7 +41,7 @@ SplitX split_x(const Context& cx, const Vec& xb) {
   SplitX s;
   const size_t nb = 10 * m.bodies.size();
   s.bodies.assign(nb, Sym(0));
-  s.ia.assign(static_cast<size_t>(m.n_active), Sym(0));
+  s.ia.assign(m.drives.size(), Sym(0));
   s.fv = s.ia;
   s.fc = s.ia;
   const size_t ns = nb + 3 * m.drives.size();  // the first spring parameter
@@ -55,8 +57,7 @@ SplitX split_x(const Context& cx, const Vec& xb) {
       continue;
     }
     const size_t d = (pos - nb) / 3, kind = (pos - nb) % 3;
-    const auto c = static_cast<size_t>(m.drives[d].coord);
-    (kind == 0 ? s.ia : kind == 1 ? s.fv : s.fc)[c] = xb[j];
+    (kind == 0 ? s.ia : kind == 1 ? s.fv : s.fc)[d] = xb[j];
   }
   return s;
 }
@@ -66,14 +67,13 @@ SplitX split_standard(const Model& m, const Vec& x) {
   SplitX s;
   const size_t nb = 10 * m.bodies.size();
   s.bodies.assign(x.begin(), x.begin() + static_cast<long>(nb));
-  s.ia.assign(static_cast<size_t>(m.n_active), Sym(0));
+  s.ia.assign(m.drives.size(), Sym(0));
   s.fv = s.ia;
   s.fc = s.ia;
   for (size_t d = 0; d < m.drives.size(); ++d) {
-    const auto c = static_cast<size_t>(m.drives[d].coord);
-    s.ia[c] = x[nb + 3 * d];
-    s.fv[c] = x[nb + 3 * d + 1];
-    s.fc[c] = x[nb + 3 * d + 2];
+    if (m.drives[d].has_rotor_inertia) s.ia[d] = x[nb + 3 * d];
+    s.fv[d] = x[nb + 3 * d + 1];
+    s.fc[d] = x[nb + 3 * d + 2];
   }
   s.springs.assign(x.begin() + static_cast<long>(nb + 3 * m.drives.size()), x.end());
   return s;
@@ -233,7 +233,11 @@ Program ProgramBuilder::finish_feedforward(Program p, const std::shared_ptr<Grap
   const Kinematics k = tr.kinematics(t.q, channels(m, {Channel{t.qd, t.qdd}}));
   const Vec tau_o = tree_rnea(m, X.bodies, k.st, k.channels[0].d1, k.channels[0].d2, m.gravity);
   Vec tau = project(k, tau_o, n1, 1);
-  for (int a = 0; a < n1; ++a) tau[a] = tau[a] + X.ia[a] * t.qdd[a] + X.fv[a] * t.qd[a] + X.fc[a] * sign(t.qd[a]);
+  for (size_t d = 0; d < m.drives.size(); ++d) {  // tau += speed (IA sdd + FV s + FC sign(s))
+    const Drive& dr = m.drives[d];
+    const Sym s = drive_speed<Sym>(dr, t.qd);
+    add_drive_force(dr, X.ia[d] * drive_speed<Sym>(dr, t.qdd) + X.fv[d] * s + X.fc[d] * sign(s), tau);
+  }
   const Vec fs = spring_forces(k, 1, X);
   for (int a = 0; a < n1; ++a) tau[a] = tau[a] + fs[static_cast<size_t>(a)];
   p.outputs = {arr("tau", n1, 1, "joint forces of the active joints (N m or N)")};
@@ -306,8 +310,14 @@ Program ProgramBuilder::regressor() const {
       for (int a = 0; a < n1; ++a) Y[static_cast<size_t>(a * nb + j)] = pr[static_cast<size_t>(a)];
     } else {
       const size_t d = (pos - nbody) / 3, kind = (pos - nbody) % 3;
-      const int c = m.drives[d].coord;
-      Y[static_cast<size_t>(c * nb + j)] = kind == 0 ? qdd[c] : kind == 1 ? qd[c] : sign(qd[c]);
+      const Drive& dr = m.drives[d];
+      const Sym s = drive_speed<Sym>(dr, qd);
+      const Sym v = kind == 0 ? (dr.has_rotor_inertia ? drive_speed<Sym>(dr, qdd) : Sym(0)) : kind == 1 ? s : sign(s);
+      Vec col(static_cast<size_t>(n1), Sym(0));  // speed v: the column on the coordinates the drive turns
+      add_drive_force(dr, v, col);
+      for (int a = 0; a < n1; ++a)
+        if (a == dr.coord || dr.speed[static_cast<size_t>(a)] != 0)
+          Y[static_cast<size_t>(a * nb + j)] = col[static_cast<size_t>(a)];
     }
   }
   p.outputs = {arr("Y", n1, nb, "minimal regressor, columns in the order of xb")};
@@ -347,14 +357,26 @@ Program ProgramBuilder::term(Term t) const {
       const Vec tau_o = tree_rnea(m, X.bodies, k.st, nz, k.channels[1 + static_cast<size_t>(c)].d1, no_g);
       const Vec col = project(k, tau_o, n1, 1);
       for (int r = 0; r < n1; ++r) M[static_cast<size_t>(r * n1 + c)] = col[static_cast<size_t>(r)];
-      M[static_cast<size_t>(c * n1 + c)] = M[static_cast<size_t>(c * n1 + c)] + X.ia[c];
+    }
+    for (size_t d = 0; d < m.drives.size(); ++d) {  // the rotor: IA speed speed^T
+      const Drive& dr = m.drives[d];
+      for (int r = 0; r < n1; ++r)
+        for (int c = 0; c < n1; ++c) {
+          const double w = dr.speed[static_cast<size_t>(r)] * dr.speed[static_cast<size_t>(c)];
+          if (w != 0)
+            M[static_cast<size_t>(r * n1 + c)] = M[static_cast<size_t>(r * n1 + c)] + (w == 1 ? X.ia[d] : w * X.ia[d]);
+        }
     }
     p.outputs = {arr("M", n1, n1, "mass matrix (symmetric)")};
     p.output_nodes = {ids(M)};
   } else if (t == Term::Coriolis) {
     const Vec tau_o = tree_rnea(m, X.bodies, k.st, k.channels[0].d1, k.channels[0].d2, no_g);
     Vec c = project(k, tau_o, n1, 1);
-    for (int a = 0; a < n1; ++a) c[a] = c[a] + X.fv[a] * qd[a] + X.fc[a] * sign(qd[a]);
+    for (size_t d = 0; d < m.drives.size(); ++d) {
+      const Drive& dr = m.drives[d];
+      const Sym s = drive_speed<Sym>(dr, qd);
+      add_drive_force(dr, X.fv[d] * s + X.fc[d] * sign(s), c);
+    }
     p.outputs = {arr("c", n1, 1, "velocity-dependent forces including drive friction")};
     p.output_nodes = {ids(c)};
   } else {

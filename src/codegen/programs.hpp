@@ -32,7 +32,7 @@ struct Context {
 /// The standard parameter vector with the base parameters at their columns, 0 elsewhere.
 struct SplitX {
   Vec bodies;                   ///< 10 per body
-  std::vector<Sym> ia, fv, fc;  ///< per active coordinate (0 without a drive or when regrouped)
+  std::vector<Sym> ia, fv, fc;  ///< per drive (0 when regrouped, or without a rotor inertia parameter)
   Vec springs;                  ///< the springs' parameters (K, KL per linear spring, F0 per gas spring)
 };
 

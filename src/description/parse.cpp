@@ -586,19 +586,37 @@ Description parse_description(const std::string& text, const std::string& file) 
         const YAML::Node dn = ds[i];
         const std::string where = fmt::format("drives[{}]", i);
         r.require_map(dn, where);
-        r.check_keys(dn, {"coord", "gear_ratio", "rotor_inertia", "viscous", "coulomb"}, where);
+        r.check_keys(
+            dn, {"coord", "gear_ratio", "coupling", "zero", "rotor_inertia", "viscous", "coulomb", "torque_constant"},
+            where);
         if (!dn["coord"]) r.fail(dn, where + " needs 'coord: NAME' (the active coordinate it drives)");
         Description::DriveSpec spec;
         spec.coord = r.scalar(dn["coord"], where + ".coord");
         spec.drive.loc = loc_of(dn["coord"]);
         auto get = [&](const char* k, double def) { return dn[k] ? r.number(dn[k], where + "." + k) : def; };
         spec.drive.gear_ratio = get("gear_ratio", 1.0);
+        spec.drive.zero = get("zero", 0.0);
+        spec.drive.has_rotor_inertia = static_cast<bool>(dn["rotor_inertia"]);
         spec.drive.rotor_inertia = get("rotor_inertia", 0.0);
         spec.drive.viscous = get("viscous", 0.0);
         spec.drive.coulomb = get("coulomb", 0.0);
+        spec.drive.torque_constant = get("torque_constant", 0.0);
         for (const char* k : {"rotor_inertia", "viscous", "coulomb"})
           if (get(k, 0.0) < 0) r.fail(dn[k], fmt::format("{}.{} must not be negative", where, k));
         if (spec.drive.gear_ratio == 0) r.fail(dn["gear_ratio"], where + ".gear_ratio must not be zero");
+        if (dn["torque_constant"] && spec.drive.torque_constant == 0)
+          r.fail(dn["torque_constant"], where + ".torque_constant must not be zero (leave it out when not known)");
+        if (const YAML::Node cp = dn["coupling"]) {
+          r.require_map(cp, where + ".coupling");
+          for (const auto& kv : cp) {
+            const std::string name = r.scalar(kv.first, where + ".coupling");
+            const double ratio = r.number(kv.second, where + ".coupling." + name);
+            if (ratio == 0)
+              r.fail(kv.second, fmt::format("{}.coupling.{} must not be zero (leave the coordinate out)", where, name));
+            spec.coupling.emplace_back(name, ratio);
+            spec.coupling_locs.push_back(loc_of(kv.first));
+          }
+        }
         d.drives.push_back(spec);
       }
     }

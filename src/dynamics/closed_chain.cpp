@@ -1,5 +1,7 @@
 #include "loopdyn/dynamics/closed_chain.hpp"
 
+#include "loopdyn/dynamics/drive_train.hpp"
+
 #include <cmath>
 
 #include <fmt/format.h>
@@ -99,9 +101,10 @@ Eigen::VectorXd inverse_dynamics(const Model& model, const Eigen::VectorXd& X, c
     tau += s.W.transpose() * (spring_tree_regressor(model, s.q) * spring_part("inverse_dynamics", model, X));
   const auto nb = static_cast<Eigen::Index>(10 * model.bodies.size());
   for (size_t d = 0; d < model.drives.size(); ++d) {
-    const int c = model.drives[d].coord;
+    const Drive& dr = model.drives[d];
     const auto i = nb + 3 * static_cast<Eigen::Index>(d);
-    tau[c] += X[i] * qdd1[c] + X[i + 1] * qd1[c] + X[i + 2] * sign(qd1[c]);
+    const double s = drive_speed<double>(dr, qd1), sdd = drive_speed<double>(dr, qdd1);
+    add_drive_force(dr, (dr.has_rotor_inertia ? X[i] * sdd : 0.0) + X[i + 1] * s + X[i + 2] * sign(s), tau);
   }
   return tau;
 }
@@ -150,10 +153,12 @@ DynamicsTerms dynamics_terms(const Model& model, const Eigen::VectorXd& X, const
   t.g += t.springs;
   const auto nb = static_cast<Eigen::Index>(10 * model.bodies.size());
   for (size_t d = 0; d < model.drives.size(); ++d) {
-    const int c = model.drives[d].coord;
+    const Drive& dr = model.drives[d];
     const auto i = nb + 3 * static_cast<Eigen::Index>(d);
-    t.M(c, c) += X[i];
-    t.c[c] += X[i + 1] * qd1[c] + X[i + 2] * sign(qd1[c]);
+    const Eigen::Map<const Eigen::VectorXd> speed(dr.speed.data(), model.n_active);
+    if (dr.has_rotor_inertia) t.M += X[i] * speed * speed.transpose();  // the rotor couples its coordinates
+    const double s = drive_speed<double>(dr, qd1);
+    add_drive_force(dr, X[i + 1] * s + X[i + 2] * sign(s), t.c);
   }
   return t;
 }
@@ -174,11 +179,13 @@ Eigen::MatrixXd regressor(const Model& model, const ClosedState& s, std::span<co
   Y.leftCols(nb) = s.W.transpose() * Yt;
   if (ns > 0) Y.rightCols(ns) = s.W.transpose() * spring_tree_regressor(model, s.q);
   for (size_t d = 0; d < model.drives.size(); ++d) {
-    const int c = model.drives[d].coord;
+    const Drive& dr = model.drives[d];
     const auto i = nb + 3 * static_cast<Eigen::Index>(d);
-    Y(c, i) = qdd1[c];
-    Y(c, i + 1) = qd1[c];
-    Y(c, i + 2) = sign(qd1[c]);
+    const Eigen::Map<const Eigen::VectorXd> speed(dr.speed.data(), n1);
+    const double s = drive_speed<double>(dr, qd1);
+    if (dr.has_rotor_inertia) Y.col(i) = speed * drive_speed<double>(dr, qdd1);  // else no rotor inertia parameter
+    Y.col(i + 1) = speed * s;
+    Y.col(i + 2) = speed * sign(s);
   }
   return Y;
 }
@@ -223,8 +230,10 @@ Energy energy(const Model& model, const Eigen::VectorXd& X, std::span<const doub
   }
   const auto nb = static_cast<Eigen::Index>(10 * model.bodies.size());
   for (size_t d = 0; d < model.drives.size(); ++d) {
-    const int c = model.drives[d].coord;
-    e.kinetic += 0.5 * X[nb + 3 * static_cast<Eigen::Index>(d)] * qd[c] * qd[c];
+    const Drive& dr = model.drives[d];
+    if (!dr.has_rotor_inertia) continue;
+    const double s = drive_speed<double>(dr, qd);  // qd holds the active coordinates first
+    e.kinetic += 0.5 * X[nb + 3 * static_cast<Eigen::Index>(d)] * s * s;
   }
   return e;
 }

@@ -45,10 +45,9 @@ StandardForm standard_form(const Model& m, const IdentifiedParameters& p) {
 
 /// The standard-form regressor at one state: the bodies' columns and the drives' IA columns of the
 /// library's regressor, then the friction columns.
-Eigen::MatrixXd standard_rows(const Model& m, const IdentifiedParameters& p, const ClosedState& s,
-                              std::span<const double> qd1, std::span<const double> qdd1) {
+Eigen::MatrixXd standard_rows(const Model& m, const IdentifiedParameters& p, const Eigen::MatrixXd& Y,
+                              std::span<const double> qd1) {
   const StandardForm f = standard_form(m, p);
-  const Eigen::MatrixXd Y = regressor(m, s, qd1, qdd1);
   Eigen::MatrixXd A(m.n_active, f.size());
   A.leftCols(10 * f.bodies) = Y.leftCols(10 * f.bodies);
   for (int d = 0; d < f.drives; ++d) A.col(10 * f.bodies + d) = Y.col(10 * f.bodies + 3 * d);
@@ -280,7 +279,20 @@ std::string limit_clue(const Model& model, const Recording& r, bool& all_degrees
 }  // namespace
 
 Preprocessed preprocess(const Model& model, const IdentifiedParameters& p, const Recording& r,
-                        const PreprocessOptions& o) {
+                        const PreprocessOptions& o, const Payload* load) {
+  // the known load as a standard-parameter vector: its 10 values on the body of its frame
+  Eigen::VectorXd load_x;
+  if (load) {
+    load_x = Eigen::VectorXd::Zero(standard_parameter_count(model));
+    size_t b = 0;
+    while (b < model.bodies.size() && model.bodies[b].frame != load->frame) ++b;
+    if (b == model.bodies.size())
+      throw InputError(
+          fmt::format("error: {}: the load '{}' sits on frame {}, which carries no body in the description; "
+                      "give that frame a body (zero parameters will do) or the load another frame",
+                      r.file, load->name, load->frame));
+    for (int k = 0; k < 10; ++k) load_x[static_cast<Eigen::Index>(10 * b + k)] = load->standard[static_cast<size_t>(k)];
+  }
   const int n1 = model.n_active;
   check_size("preprocess", "the recording's columns", static_cast<size_t>(r.q.cols()), static_cast<size_t>(n1),
              "active coordinates");
@@ -335,13 +347,15 @@ Preprocessed preprocess(const Model& model, const IdentifiedParameters& p, const
   // 1. positions filtered at the full rate, their rates by the stencils at the kept samples (given
   // rates filtered the same way instead, and checked against the positions)
   Eigen::MatrixXd q(M, n1), qd(M, n1), qdd(M, n1);
-  Eigen::MatrixXd smooth(N, n1);  // the filtered positions (recorded velocities), for the Coulomb columns
+  // the filtered positions and recorded velocities at the full rate, for the Coulomb columns
+  Eigen::MatrixXd smooth_q(N, n1), smooth_qd = Eigen::MatrixXd::Zero(N, n1);
   for (int j = 0; j < n1; ++j) {
     const auto jj = static_cast<size_t>(j);
     const Eigen::VectorXd qf = filtfilt(plan.positions, Eigen::VectorXd(r.q.col(j)), plan.padding);
     Eigen::VectorXd qdf, qddf;
     if (r.has_qd[jj]) qdf = filtfilt(plan.positions, Eigen::VectorXd(r.qd.col(j)), plan.padding);
-    smooth.col(j) = r.has_qd[jj] ? qdf : qf;
+    smooth_q.col(j) = qf;
+    if (r.has_qd[jj]) smooth_qd.col(j) = qdf;
     if (r.has_qdd[jj]) qddf = filtfilt(plan.positions, Eigen::VectorXd(r.qdd.col(j)), plan.padding);
     Eigen::VectorXd qd_of_q(M), qdd_of_qd(M);
     for (Eigen::Index i = 0; i < M; ++i) {
@@ -372,10 +386,10 @@ Preprocessed preprocess(const Model& model, const IdentifiedParameters& p, const
     for (Eigen::Index i = 0; i < M; ++i) out[i] = y[kept[static_cast<size_t>(i)]];
     return out;
   };
-  Eigen::MatrixXd tau(M, n1), coulomb;
+  Eigen::MatrixXd tau(M, n1), coulomb(M, n1);
   for (int j = 0; j < n1; ++j) tau.col(j) = torque_chain(Eigen::VectorXd(r.tau.col(j)));
-  if (p.friction.coulomb) {
-    coulomb.resize(M, n1);
+  d.motion.resize(M, n1);
+  {
     // the half-windows: 1, 2, 4, ... up to half a cutoff period (the time resolution the filter
     // leaves to the torques), so that a slow start still shows beyond a quantum; only 1 for exact
     // positions (band 0), which show every start at once
@@ -383,12 +397,18 @@ Preprocessed preprocess(const Model& model, const IdentifiedParameters& p, const
     while (2 * half_period <= static_cast<Eigen::Index>(fs / (2 * d.cutoff_hz))) half_period *= 2;
     Eigen::VectorXd sign(N);
     for (int j = 0; j < n1; ++j) {
-      const bool given = r.has_qd[static_cast<size_t>(j)];
-      const Eigen::VectorXd raw = given ? Eigen::VectorXd(r.qd.col(j)) : Eigen::VectorXd(r.q.col(j));
-      const double band = rest_band(raw, smooth.col(j), 2 * plan.positions.cutoff_hz / fs);
+      // along the friction's direction: a coupled drive's Coulomb force switches with the sign of
+      // the sum of the joint speeds it turns with (friction_direction)
+      const Eigen::VectorXd dir = friction_direction(model, j);
+      bool given = true;
+      for (int a = 0; a < n1; ++a) given = given && (dir[a] == 0 || r.has_qd[static_cast<size_t>(a)]);
+      const Eigen::VectorXd raw = given ? Eigen::VectorXd(r.qd * dir) : Eigen::VectorXd(r.q * dir);
+      const double band = rest_band(raw, given ? smooth_qd * dir : smooth_q * dir, 2 * plan.positions.cutoff_hz / fs);
       d.rest_band.push_back(band);
       const auto sgn = [&](double change) { return change > band ? 1.0 : (change < -band ? -1.0 : 0.0); };
       const Eigen::Index window = band > 0 ? half_period : 1;
+      // the slowest motion that still shows: the band over the widest window (2 window samples)
+      d.rest_speed.push_back(given ? band : band / (2 * static_cast<double>(window) * dt));
       for (Eigen::Index k = 0; k < N; ++k) {
         if (given) {
           sign[k] = sgn(raw[k]);
@@ -406,7 +426,8 @@ Preprocessed preprocess(const Model& model, const IdentifiedParameters& p, const
           v = sgn(raw[std::min(N - 1, k + w)] - raw[std::max<Eigen::Index>(0, k - w)]);
         sign[k] = v;
       }
-      coulomb.col(j) = torque_chain(sign);
+      for (Eigen::Index i = 0; i < M; ++i) d.motion(i, j) = sign[kept[static_cast<size_t>(i)]];
+      if (p.friction.coulomb) coulomb.col(j) = torque_chain(sign);
     }
   }
   const int per = p.friction.count(), coulomb_at = p.friction.viscous ? 1 : 0;
@@ -416,6 +437,8 @@ Preprocessed preprocess(const Model& model, const IdentifiedParameters& p, const
   const Eigen::Index rows = M * n1;
   Eigen::MatrixXd Phi(rows, p.size());
   Eigen::MatrixXd Phis(o.standard_form ? rows : 0, o.standard_form ? standard_form(model, p).size() : 0);
+  // the load's torques, computed like a regressor column (and filtered with them below)
+  Eigen::MatrixXd known(load ? rows : 0, load ? 1 : 0);
   std::vector<double> q1(static_cast<size_t>(n1)), qd1(q1), qdd1(q1);
   for (Eigen::Index i = 0; i < M; ++i) {
     for (int j = 0; j < n1; ++j) {
@@ -428,13 +451,19 @@ Preprocessed preprocess(const Model& model, const IdentifiedParameters& p, const
       const ClosedState s = closed_state(model, q1, qd1, qdd1, method, previous, o.explicit_options);
       previous = s.q;
       const Eigen::Index row = i * n1;
-      Phi.middleRows(row, n1) = identification_regressor(model, p, s, qd1, qdd1);
-      if (o.standard_form) Phis.middleRows(row, n1) = standard_rows(model, p, s, qd1, qdd1);
+      const Eigen::MatrixXd Y = regressor(model, s, qd1, qdd1);
+      Phi.middleRows(row, n1) = identification_columns(model, p, Y, qd1);
+      if (o.standard_form) Phis.middleRows(row, n1) = standard_rows(model, p, Y, qd1);
+      if (load) known.middleRows(row, n1) = Y * load_x;
       if (p.friction.coulomb)
         for (int j = 0; j < n1; ++j) {
-          Phi(row + j, p.friction_begin + per * j + coulomb_at) = coulomb(i, j);
-          if (o.standard_form)
-            Phis(row + j, Phis.cols() - (p.size() - p.friction_begin) + per * j + coulomb_at) = coulomb(i, j);
+          const Eigen::VectorXd dir = friction_direction(model, j);
+          for (int a = 0; a < n1; ++a) {
+            Phi(row + a, p.friction_begin + per * j + coulomb_at) = dir[a] * coulomb(i, j);
+            if (o.standard_form)
+              Phis(row + a, Phis.cols() - (p.size() - p.friction_begin) + per * j + coulomb_at) =
+                  dir[a] * coulomb(i, j);
+          }
         }
     } catch (const NumericalError& e) {
       throw NumericalError(fmt::format("{}: sample {} (t = {:.6g} s): {}{}", r.file, k + 1, r.t[k], e.what(),
@@ -463,6 +492,11 @@ Preprocessed preprocess(const Model& model, const IdentifiedParameters& p, const
   };
   parallel(Phi);
   if (o.standard_form) parallel(Phis);
+  d.load_tau = Eigen::MatrixXd::Zero(M, n1);
+  if (load) {
+    parallel(known);
+    for (Eigen::Index i = 0; i < M; ++i) d.load_tau.row(i) = known.col(0).segment(i * n1, n1).transpose();
+  }
   for (int j = 0; j < n1; ++j) tau.col(j) = filtfilt_capped(plan.parallel, Eigen::VectorXd(tau.col(j)));
   d.Phi = std::move(Phi);
   if (o.standard_form) d.Phi_standard = std::move(Phis);
@@ -729,6 +763,8 @@ Eigen::VectorXd consistent_estimate(const Model& model, const BaseParameterSet& 
     if (p.friction.coulomb) nonnegative.push_back(c);
   }
   for (int i : nonnegative) x[i] = std::max(x[i], 0.0);  // to the solver's tolerance already
+  for (int d = 0; d < f.drives; ++d)                     // a drive without a rotor inertia parameter: its column is 0
+    if (!model.drives[static_cast<size_t>(d)].has_rotor_inertia) x[10 * f.bodies + d] = 0;
   if (!moved.empty())
     res.notes.push_back(fmt::format("the solver meets the constraints (pseudo-inertias, bounds) only to its tolerance; "
                                     "its point was projected onto them: {}",
@@ -790,33 +826,246 @@ void check_torques(const Model& model, const Recording& r, std::vector<std::stri
 
 }  // namespace
 
+namespace {
+
+/// A weighted least-squares problem min ||Pw theta - yw|| compressed by QR (Pw = Q R): ||Pw theta -
+/// yw||^2 = ||R theta - z||^2 + rest, with the number of rows it came from (the statistics need it).
+/// The fits and statistics below run on the b x b R instead of the r x b Pw.
+struct Compressed {
+  Eigen::MatrixXd R;
+  Eigen::VectorXd z;
+  double rest = 0;
+  Eigen::Index rows = 0;
+  double residual(const Eigen::VectorXd& theta) const { return (R * theta - z).squaredNorm() + rest; }
+};
+
+Compressed compress(const Eigen::MatrixXd& Pw, const Eigen::VectorXd& yw) {
+  Compressed c;
+  c.rows = Pw.rows();
+  const Eigen::Index b = std::min(Pw.rows(), Pw.cols());
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(Pw);
+  c.R = qr.matrixQR().topRows(b).triangularView<Eigen::Upper>();
+  const Eigen::VectorXd qty = qr.householderQ().transpose() * yw;
+  c.z = qty.head(b);
+  c.rest = qty.tail(qty.size() - b).squaredNorm();
+  return c;
+}
+
+/// The least-squares fit of the compressed problem with the parameters `fixed` held at `at`: the
+/// others estimated on unit-scaled columns.
+Eigen::VectorXd fit_with_fixed(const Compressed& cp, const std::vector<bool>& fixed, const Eigen::VectorXd& at) {
+  const Eigen::Index b = cp.R.cols();
+  std::vector<Eigen::Index> free;
+  Eigen::VectorXd y = cp.z;
+  for (Eigen::Index c = 0; c < b; ++c)
+    if (fixed[static_cast<size_t>(c)]) y -= cp.R.col(c) * at[c];
+    else free.push_back(c);
+  Eigen::VectorXd theta = at;
+  if (free.empty()) return theta;
+  Eigen::MatrixXd A(cp.R.rows(), static_cast<Eigen::Index>(free.size()));
+  for (size_t i = 0; i < free.size(); ++i) A.col(static_cast<Eigen::Index>(i)) = cp.R.col(free[i]);
+  const Eigen::VectorXd x = least_squares(A, y);
+  for (size_t i = 0; i < free.size(); ++i) theta[free[i]] = x[static_cast<Eigen::Index>(i)];
+  return theta;
+}
+
+/// The statistics of a weighted least-squares estimate: condition number, relative standard
+/// deviations (`fixed` parameters: NaN) and the correlation matrix of the free ones (identity rows
+/// for the fixed and unidentifiable ones).
+struct FitStatistics {
+  double condition = 0;
+  Eigen::VectorXd std_rel;
+  Eigen::MatrixXd correlation;
+};
+
+FitStatistics fit_statistics(const Compressed& cp, const Eigen::VectorXd& theta, const std::vector<bool>& fixed,
+                             double kappa) {
+  const Eigen::Index b = cp.R.cols();
+  std::vector<Eigen::Index> free;
+  for (Eigen::Index c = 0; c < b; ++c)
+    if (!fixed[static_cast<size_t>(c)]) free.push_back(c);
+  const auto nf = static_cast<Eigen::Index>(free.size());
+  FitStatistics st;
+  st.std_rel = Eigen::VectorXd::Constant(b, std::numeric_limits<double>::quiet_NaN());
+  st.correlation = Eigen::MatrixXd::Identity(b, b);
+  if (nf == 0) return st;
+  Eigen::MatrixXd A(cp.R.rows(), nf);
+  for (Eigen::Index i = 0; i < nf; ++i) A.col(i) = cp.R.col(free[static_cast<size_t>(i)]);
+  const Eigen::VectorXd scale = column_scales(A);
+  const Eigen::MatrixXd Ps = A * scale.cwiseInverse().asDiagonal();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Ps, Eigen::ComputeThinV);
+  const Eigen::VectorXd sv = svd.singularValues();
+  st.condition = sv[sv.size() - 1] > 0 ? sv[0] / sv[sv.size() - 1] : std::numeric_limits<double>::infinity();
+  // the residual variance per row, times the correlation of the filtered residuals (kappa)
+  const double sigma2 = kappa * cp.residual(theta) / std::max(1.0, static_cast<double>(cp.rows) - kappa * nf);
+  // C = sigma^2 (Ps^T Ps)^-1 on the identified directions; a parameter on a null direction: inf
+  Eigen::MatrixXd Cs = Eigen::MatrixXd::Zero(nf, nf);
+  std::vector<bool> null(static_cast<size_t>(nf), false);
+  for (Eigen::Index k = 0; k < sv.size(); ++k) {
+    if (sv[k] > 1e-12 * sv[0]) {
+      Cs += svd.matrixV().col(k) * svd.matrixV().col(k).transpose() / (sv[k] * sv[k]);
+    } else {
+      for (Eigen::Index c = 0; c < nf; ++c)
+        if (std::abs(svd.matrixV()(c, k)) > 1e-8) null[static_cast<size_t>(c)] = true;
+    }
+  }
+  for (Eigen::Index i = 0; i < nf; ++i) {
+    const Eigen::Index c = free[static_cast<size_t>(i)];
+    const double sd = std::sqrt(sigma2 * Cs(i, i)) / scale[i];
+    st.std_rel[c] = null[static_cast<size_t>(i)] || theta[c] == 0 ? std::numeric_limits<double>::infinity()
+                                                                  : 100 * sd / std::abs(theta[c]);
+    for (Eigen::Index jj = 0; jj < nf; ++jj)
+      if (!null[static_cast<size_t>(i)] && !null[static_cast<size_t>(jj)] && Cs(i, i) > 0 && Cs(jj, jj) > 0)
+        st.correlation(c, free[static_cast<size_t>(jj)]) = Cs(i, jj) / std::sqrt(Cs(i, i) * Cs(jj, jj));
+  }
+  return st;
+}
+
+/// Groups (connected components) of the parameters whose correlation exceeds `limit` in magnitude.
+std::vector<std::vector<int>> correlated_groups(const Eigen::MatrixXd& correlation, double limit) {
+  const auto b = static_cast<int>(correlation.rows());
+  std::vector<int> group(static_cast<size_t>(b), -1);
+  std::vector<std::vector<int>> groups;
+  for (int i = 0; i < b; ++i) {
+    if (group[static_cast<size_t>(i)] >= 0) continue;
+    std::vector<int> members{i}, todo{i};
+    group[static_cast<size_t>(i)] = static_cast<int>(groups.size());
+    while (!todo.empty()) {
+      const int a = todo.back();
+      todo.pop_back();
+      for (int c = 0; c < b; ++c)
+        if (group[static_cast<size_t>(c)] < 0 && c != a && std::abs(correlation(a, c)) > limit) {
+          group[static_cast<size_t>(c)] = group[static_cast<size_t>(i)];
+          members.push_back(c);
+          todo.push_back(c);
+        }
+    }
+    std::sort(members.begin(), members.end());
+    if (members.size() > 1) groups.push_back(members);
+    else group[static_cast<size_t>(i)] = -2;  // alone
+  }
+  return groups;
+}
+
+/// The stacked rows of several recordings' matrices (samples x n1 each), sample-major.
+Eigen::VectorXd stacked(const std::vector<Preprocessed>& data, Eigen::MatrixXd Preprocessed::*m) {
+  Eigen::Index n = 0;
+  for (const Preprocessed& d : data) n += (d.*m).size();
+  Eigen::VectorXd v(n);
+  Eigen::Index at = 0;
+  for (const Preprocessed& d : data) {
+    v.segment(at, (d.*m).size()) = stacked_torques(d.*m);
+    at += (d.*m).size();
+  }
+  return v;
+}
+
+/// "a.csv" or "a.csv, b.csv": the recordings, for messages.
+std::string recording_names(const std::vector<LoadedRecording>& recs) {
+  std::string s;
+  for (const LoadedRecording& r : recs) s += (s.empty() ? "" : ", ") + r.recording.file;
+  return s;
+}
+
+}  // namespace
+
+ErrorSplit split_errors(const Eigen::MatrixXd& predicted, const Eigen::MatrixXd& measured,
+                        const Eigen::MatrixXd& motion) {
+  const auto n1 = static_cast<size_t>(measured.cols());
+  ErrorSplit out;
+  for (ErrorStats* st : {&out.all, &out.moving, &out.rest}) {
+    st->rms.assign(n1, 0.0);
+    st->rms_relative.assign(n1, std::numeric_limits<double>::quiet_NaN());
+    st->max.assign(n1, 0.0);
+    st->samples.assign(n1, 0);
+  }
+  out.rest_fraction.assign(n1, 0.0);
+  for (size_t j = 0; j < n1; ++j) {
+    const auto jj = static_cast<Eigen::Index>(j);
+    for (int part = 0; part < 3; ++part) {
+      ErrorStats& st = part == 0 ? out.all : part == 1 ? out.moving : out.rest;
+      std::vector<double> e, m;
+      for (Eigen::Index k = 0; k < measured.rows(); ++k) {
+        const bool rest = motion.size() && motion(k, jj) == 0;
+        if ((part == 1 && rest) || (part == 2 && !rest)) continue;
+        e.push_back(predicted(k, jj) - measured(k, jj));
+        m.push_back(measured(k, jj));
+      }
+      st.samples[j] = static_cast<int>(e.size());
+      if (e.empty()) continue;
+      const Eigen::Map<const Eigen::VectorXd> ev(e.data(), static_cast<Eigen::Index>(e.size()));
+      const Eigen::Map<const Eigen::VectorXd> mv(m.data(), static_cast<Eigen::Index>(m.size()));
+      st.rms[j] = joint_rms(ev, 1)[0];
+      st.max[j] = ev.cwiseAbs().maxCoeff();
+      const double mr = joint_rms(mv, 1)[0];
+      if (mr > 0) st.rms_relative[j] = st.rms[j] / mr;
+    }
+    out.rest_fraction[j] =
+        measured.rows() ? static_cast<double>(out.rest.samples[j]) / static_cast<double>(measured.rows()) : 0;
+  }
+  return out;
+}
+
 IdentificationResult identify(const Model& model, const BaseParameterSet& base, const Recording& r,
                               const IdentificationOptions& o) {
+  return identify(model, base, std::vector<LoadedRecording>{{r, model.payload}}, o);
+}
+
+IdentificationResult identify(const Model& model, const BaseParameterSet& base,
+                              const std::vector<LoadedRecording>& recordings, const IdentificationOptions& o) {
+  if (recordings.empty()) throw std::invalid_argument("identify: no recording given");
+  // the robot alone: the description's payload is one of the known loads, not part of what is identified
+  Model robot = model;
+  robot.payload.reset();
   IdentificationResult res;
   res.method = o.method;
-  res.parameters = identified_parameters(model, base, o.friction);
-  const IdentifiedParameters& p = res.parameters;
+  res.parameters = identified_parameters(robot, base, o.friction);
+  IdentifiedParameters& p = res.parameters;
+  {
+    const Eigen::VectorXd xb = base_values(robot, base, standard_parameters(robot).values);
+    for (size_t i = 0; i < p.base.size(); ++i) p.file_values[i] = xb[p.base[i]];
+  }
   const int n1 = model.n_active, b = p.size();
-  check_torques(model, r, res.warnings);
+  const std::string files = recording_names(recordings);
   PreprocessOptions po = o.preprocess;
   po.standard_form = o.method == EstimationMethod::Consistent;
   res.preprocess = po;
-  res.data = preprocess(model, p, r, po);
-  res.warnings.insert(res.warnings.end(), res.data.warnings.begin(), res.data.warnings.end());
-  const Eigen::MatrixXd& Phi = res.data.Phi;
+  double kappa_rows = 0;
+  for (const LoadedRecording& lr : recordings) {
+    check_torques(model, lr.recording, res.warnings);
+    res.data.push_back(preprocess(robot, p, lr.recording, po, lr.load ? &*lr.load : nullptr));
+    const Preprocessed& d = res.data.back();
+    res.warnings.insert(res.warnings.end(), d.warnings.begin(), d.warnings.end());
+    kappa_rows += std::max(1.0, d.decimated_hz / (2 * d.noise_bandwidth_hz)) * static_cast<double>(d.tau.rows());
+  }
+  // the stacked rows of all recordings
+  Eigen::Index samples = 0;
+  for (const Preprocessed& d : res.data) samples += d.tau.rows();
+  Eigen::MatrixXd Phi(samples * n1, b), Phis;
+  if (po.standard_form) Phis.resize(samples * n1, res.data.front().Phi_standard.cols());
+  {
+    Eigen::Index at = 0;
+    for (const Preprocessed& d : res.data) {
+      Phi.middleRows(at, d.Phi.rows()) = d.Phi;
+      if (po.standard_form) Phis.middleRows(at, d.Phi.rows()) = d.Phi_standard;
+      at += d.Phi.rows();
+    }
+  }
+  const Eigen::VectorXd y_measured = stacked(res.data, &Preprocessed::tau);
+  const Eigen::VectorXd y_load = stacked(res.data, &Preprocessed::load_tau);
   // the torques in units of their size (a power of two: exact), so that neither the squares of the
   // residuals nor the weights over- or underflow (torques of 1e300 or 1e-300); theta, the weights
-  // and the residuals are given back in N m (N)
-  const Eigen::VectorXd y_measured = stacked_torques(res.data.tau);
+  // and the residuals are given back in N m (N). The known loads' torques are moved to the torque
+  // side: what is left is the robot's.
   const double torque_scale = power_of_two_scale(y_measured);
-  const Eigen::VectorXd y = y_measured / torque_scale;
-  const Eigen::Index samples = res.data.tau.rows();
+  const Eigen::VectorXd y = (y_measured - y_load) / torque_scale;
   res.samples_used = static_cast<int>(samples);
   // the filtered residuals of neighbouring decimated rows are correlated: one independent noise
-  // sample spans kappa rows (the decimated rate over twice the noise bandwidth); the b directions the
-  // estimate fits take kappa b rows' worth of the residual's noise (they lie in the pass band, where the
-  // noise's spectrum is kappa times its average), so the residual has r - kappa b degrees of freedom
-  res.correlation_factor = std::max(1.0, res.data.decimated_hz / (2 * res.data.noise_bandwidth_hz));
+  // sample spans kappa rows (the decimated rate over twice the noise bandwidth; the mean over the
+  // recordings, by rows); the b directions the estimate fits take kappa b rows' worth of the
+  // residual's noise (they lie in the pass band, where the noise's spectrum is kappa times its
+  // average), so the residual has r - kappa b degrees of freedom
+  res.correlation_factor = kappa_rows / static_cast<double>(samples);
   const double kappa = res.correlation_factor;
   // at least 5 independent equations per parameter beyond those the fit takes: fewer leave the
   // residual variance, and with it every %sigma and the WLS weights, to chance
@@ -825,8 +1074,8 @@ IdentificationResult identify(const Model& model, const BaseParameterSet& base, 
     throw InputError(fmt::format("error: {}: {} samples after preprocessing ({} equations, {:.3g} independent) for {} "
                                  "parameters; at least {} samples ({:.3g} s) are needed: record longer, or identify "
                                  "fewer friction terms",
-                                 r.file, samples, samples * n1, static_cast<double>(samples * n1) / kappa, b, needed,
-                                 static_cast<double>(needed) / res.data.decimated_hz));
+                                 files, samples, samples * n1, static_cast<double>(samples * n1) / kappa, b, needed,
+                                 static_cast<double>(needed) / res.data.front().decimated_hz));
   // OLS, then the per-joint weights (WLS)
   int rank = 0;
   Eigen::VectorXd theta = least_squares(Phi, y, &rank);
@@ -853,25 +1102,12 @@ IdentificationResult identify(const Model& model, const BaseParameterSet& base, 
   const Eigen::VectorXd yw = w.cwiseProduct(y);
   if (o.method != EstimationMethod::OLS) theta = least_squares(Pw, yw, &rank);
   // statistics of the least-squares estimate
-  const Eigen::VectorXd scale = column_scales(Pw);
-  const Eigen::MatrixXd Ps = Pw * scale.cwiseInverse().asDiagonal();
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Ps, Eigen::ComputeThinV);
-  const Eigen::VectorXd sv = svd.singularValues();
-  res.condition = sv[sv.size() - 1] > 0 ? sv[0] / sv[sv.size() - 1] : std::numeric_limits<double>::infinity();
-  const Eigen::VectorXd rho_w = yw - Pw * theta;
-  // the residual variance per row, times the correlation of the filtered residuals (kappa, above)
-  const double sigma2 = kappa * rho_w.squaredNorm() / std::max(1.0, static_cast<double>(Pw.rows()) - kappa * b);
-  res.std_rel.resize(b);
-  for (int c = 0; c < b; ++c) {
-    double var = 0;  // C = sigma^2 (Ps^T Ps)^-1, unscaled: C_cc / scale_c^2
-    for (Eigen::Index k = 0; k < sv.size(); ++k) {
-      if (sv[k] > 1e-12 * sv[0]) var += std::pow(svd.matrixV()(c, k) / sv[k], 2);
-      else if (std::abs(svd.matrixV()(c, k)) > 1e-8)  // the parameter moves along a null direction
-        var = std::numeric_limits<double>::infinity();
-    }
-    const double sd = std::sqrt(sigma2 * var) / scale[c];
-    res.std_rel[c] = theta[c] != 0 ? 100 * sd / std::abs(theta[c]) : std::numeric_limits<double>::infinity();
-  }
+  const std::vector<bool> none(static_cast<size_t>(b), false);
+  const Compressed cp = compress(Pw, yw);
+  FitStatistics st = fit_statistics(cp, theta, none, kappa);
+  res.condition = st.condition;
+  res.std_rel = st.std_rel;
+  res.correlated = correlated_groups(st.correlation, 0.99);
   if (rank < b) {
     std::string names;
     for (int c = 0; c < b; ++c)
@@ -880,22 +1116,22 @@ IdentificationResult identify(const Model& model, const BaseParameterSet& base, 
                                        "excite more (loopdyn excite) or identify fewer friction terms",
                                        b - rank, b, rank, names.empty() ? "" : "; concerned: " + names));
   }
+  Eigen::VectorXd file(b);  // the description's values (0 where it has none), in units of torque_scale
+  for (int c = 0; c < b; ++c) {
+    const double v = p.file_values[static_cast<size_t>(c)];
+    file[c] = std::isfinite(v) ? v / torque_scale : 0.0;
+  }
   // the size of the torques against what the description predicts along the same motion: a factor
   // far from 1 is a unit (a current, a percentage of the rated torque, a motor-side torque) or a
   // description of another size; the consistent estimate starts from and is pulled towards the
   // description's values, which must then be of the right size
   {
-    Eigen::VectorXd file(b);
-    for (int c = 0; c < b; ++c) {
-      const double v = p.file_values[static_cast<size_t>(c)];
-      file[c] = std::isfinite(v) ? v : 0.0;
-    }
-    const double predicted = (Phi * file).norm(), measured = y.norm();  // N m, and in units of torque_scale
+    const double predicted = (Phi * (file * torque_scale)).norm(), measured = y.norm();  // N m; units of torque_scale
     if (predicted > 0 && measured > 0) {
       const double ratio = measured / predicted * torque_scale;
       const std::string what =
           fmt::format("{}: the recorded torques are {:.3g} times those the description predicts along the same motion",
-                      r.file, ratio);
+                      files, ratio);
       if (o.method == EstimationMethod::Consistent && (ratio > 1e4 || ratio < 1e-4))
         throw InputError(
             fmt::format("error: {}; the physically consistent estimate starts from the description's "
@@ -908,46 +1144,142 @@ IdentificationResult identify(const Model& model, const BaseParameterSet& base, 
                                            what));
     }
   }
+  // the essential parameters (Pham & Gautier 1991): remove (fix at the description's value) the one
+  // with the largest relative standard deviation, refit, while the weighted residual grows by less
+  // than the noise of the parameters removed (2 kappa sigma^2 each: one degree of freedom costs kappa
+  // sigma^2 in expectation); what is left is essential
+  {
+    const double base_ss = cp.residual(theta);
+    const double sigma2 = kappa * base_ss / std::max(1.0, static_cast<double>(cp.rows) - kappa * b);
+    std::vector<bool> fixed(static_cast<size_t>(b), false);
+    Eigen::VectorXd current = theta, current_sd = res.std_rel;
+    int removed = 0;
+    while (removed < b - 1) {
+      int worst = -1;
+      for (int c = 0; c < b; ++c)
+        if (!fixed[static_cast<size_t>(c)] &&
+            (worst < 0 || !(current_sd[c] <= current_sd[worst])))  // the largest %sigma (inf and NaN first)
+          worst = c;
+      std::vector<bool> trial = fixed;
+      trial[static_cast<size_t>(worst)] = true;
+      const Eigen::VectorXd t = fit_with_fixed(cp, trial, file);
+      if (cp.residual(t) - base_ss > 2 * kappa * sigma2 * (removed + 1)) break;
+      fixed = trial;
+      current = t;
+      current_sd = fit_statistics(cp, t, trial, kappa).std_rel;
+      ++removed;
+    }
+    res.essential.resize(static_cast<size_t>(b));
+    for (int c = 0; c < b; ++c) res.essential[static_cast<size_t>(c)] = !fixed[static_cast<size_t>(c)];
+    if (o.essential && o.method != EstimationMethod::Consistent) {
+      theta = current;
+      st = fit_statistics(cp, theta, fixed, kappa);
+      res.std_rel = st.std_rel;
+      res.essential_only = true;
+      res.notes.push_back(fmt::format("{} of {} parameters are essential and were re-estimated; the other {} are fixed "
+                                      "at the description's values",
+                                      b - removed, b, removed));
+    }
+  }
   // physically consistent standard parameters: the same weighted objective under LMIs
   if (o.method == EstimationMethod::Consistent) {
     const double wls_cost = (yw - Pw * theta).norm();
-    theta = consistent_estimate(model, base, p, res, w.asDiagonal() * res.data.Phi_standard, yw, o, torque_scale) /
-            torque_scale;
+    theta = consistent_estimate(robot, base, p, res, w.asDiagonal() * Phis, yw, o, torque_scale) / torque_scale;
     res.cost_increase = wls_cost > 0 ? (yw - Pw * theta).norm() / wls_cost - 1 : 0;
   }
   res.theta = theta * torque_scale;
   for (double& weight : res.weights) weight /= torque_scale;
-  res.residual_rms = joint_rms(y_measured - Phi * res.theta, n1);
+  res.residual_rms = joint_rms(y_measured - y_load - Phi * res.theta, n1);
   res.torque_rms = joint_rms(y_measured, n1);
+  // the training residual, moving and resting samples apart
+  {
+    Eigen::MatrixXd predicted(samples, n1), measured(samples, n1), motion(samples, n1);
+    Eigen::Index at = 0;
+    for (const Preprocessed& d : res.data) {
+      const Eigen::Index m = d.tau.rows();
+      const Eigen::VectorXd pr = d.Phi * res.theta;
+      for (Eigen::Index i = 0; i < m; ++i) predicted.row(at + i) = pr.segment(i * n1, n1).transpose();
+      predicted.middleRows(at, m) += d.load_tau;
+      measured.middleRows(at, m) = d.tau;
+      motion.middleRows(at, m) = d.motion;
+      at += m;
+    }
+    res.training = split_errors(predicted, measured, motion);
+  }
   for (int c = 0; c < b; ++c)
     if (std::isfinite(res.std_rel[c]) && res.std_rel[c] > 20)
-      res.warnings.push_back(fmt::format("{} is badly identified (relative standard deviation {:.3g} %)",
-                                         p.names[static_cast<size_t>(c)], res.std_rel[c]));
+      res.warnings.push_back(fmt::format("{} is badly identified (relative standard deviation {:.3g} %){}",
+                                         p.names[static_cast<size_t>(c)], res.std_rel[c],
+                                         res.essential[static_cast<size_t>(c)] ? "" : "; it is not essential"));
+  for (const std::vector<int>& g : res.correlated) {
+    std::string names;
+    for (int c : g) names += (names.empty() ? "" : ", ") + p.names[static_cast<size_t>(c)];
+    res.warnings.push_back(fmt::format("{} are correlated above 0.99: the motion tells only their combination "
+                                       "(excite them apart, or fix all but one: --essential)",
+                                       names));
+  }
   return res;
 }
 
+std::vector<std::string> quality_problems(const Model& model, const IdentificationResult& id,
+                                          const Validation* validation, const QualityGate& gate) {
+  std::vector<std::string> why;
+  const IdentifiedParameters& p = id.parameters;
+  int unidentifiable = 0;
+  for (int c = 0; c < p.size(); ++c) unidentifiable += std::isinf(id.std_rel[c]) ? 1 : 0;
+  if (unidentifiable > 0)
+    why.push_back(fmt::format("the regressor is rank deficient: the motion leaves {} of {} parameters "
+                              "unidentifiable; excite more (a longer or richer excitation) or identify fewer terms",
+                              unidentifiable, p.size()));
+  if (!(id.condition <= gate.max_condition))
+    why.push_back(fmt::format("the condition number {:.3g} exceeds {:.3g}: the motion does not separate the "
+                              "parameters; excite longer and wider (loopdyn excite), or fix the non-essential ones",
+                              id.condition, gate.max_condition));
+  for (const IdentifiedBody& b : id.bodies) {
+    const Body* body = nullptr;
+    for (const Body& x : model.bodies)
+      if (x.frame == b.frame) body = &x;
+    if (!body || !body->mass_bounds) continue;
+    const double m = b.standard[9], lo = (*body->mass_bounds)[0], hi = (*body->mass_bounds)[1];
+    const double tol = 1e-6 * std::max(1.0, hi);
+    if (lo < hi && (std::abs(m - lo) <= tol || std::abs(m - hi) <= tol))
+      why.push_back(fmt::format("the mass of body '{}' (frame {}) is at its bound {:.6g} kg: the data want it outside "
+                                "[{:.6g}, {:.6g}]; check the bounds, the payload and the drive train",
+                                b.name, b.frame, m, lo, hi));
+  }
+  if (validation)
+    for (size_t j = 0; j < validation->errors.moving.rms_relative.size(); ++j) {
+      const double e = validation->errors.moving.rms_relative[j];
+      if (std::isfinite(e) && e > gate.max_validation_error)
+        why.push_back(fmt::format("the validation error of {} on its moving samples is {:.3g} % (more than {:.3g} %): "
+                                  "the model does not predict the other motion; check the drive train (coupling, "
+                                  "gear ratios) and excite more",
+                                  model.coord_name[j], 100 * e, 100 * gate.max_validation_error));
+    }
+  return why;
+}
+
 Validation validate(const Model& model, const IdentificationResult& id, const Recording& r, double cutoff_hz) {
+  return validate(model, id, LoadedRecording{r, model.payload}, cutoff_hz);
+}
+
+Validation validate(const Model& model, const IdentificationResult& id, const LoadedRecording& r, double cutoff_hz) {
+  Model robot = model;
+  robot.payload.reset();
   PreprocessOptions o = id.preprocess;
   o.standard_form = false;
   o.cutoff_hz = cutoff_hz;
   Validation v;
-  v.data = preprocess(model, id.parameters, r, o);
+  v.data = preprocess(robot, id.parameters, r.recording, o, r.load ? &*r.load : nullptr);
   const int n1 = model.n_active;
   const Eigen::VectorXd pred = v.data.Phi * id.theta;
-  const Eigen::VectorXd meas = stacked_torques(v.data.tau);
-  const Eigen::VectorXd e = pred - meas;
-  v.rms = joint_rms(e, n1);
-  const std::vector<double> m = joint_rms(meas, n1);
-  v.max.assign(static_cast<size_t>(n1), 0.0);
-  for (Eigen::Index i = 0; i < e.size(); ++i)
-    v.max[static_cast<size_t>(i % n1)] = std::max(v.max[static_cast<size_t>(i % n1)], std::abs(e[i]));
-  v.rms_relative.resize(static_cast<size_t>(n1));
-  // undefined (NaN) where the measured torque is zero: no ratio says how good a prediction of 0 is
-  for (size_t j = 0; j < v.rms.size(); ++j)
-    v.rms_relative[j] = m[j] > 0 ? v.rms[j] / m[j] : std::numeric_limits<double>::quiet_NaN();
-  v.warnings = v.data.warnings;
   v.predicted.resize(v.data.tau.rows(), n1);
   for (Eigen::Index k = 0; k < v.predicted.rows(); ++k) v.predicted.row(k) = pred.segment(k * n1, n1).transpose();
+  v.predicted += v.data.load_tau;
+  // relative errors undefined (NaN) where the measured torque is zero: no ratio says how good a
+  // prediction of 0 is
+  v.errors = split_errors(v.predicted, v.data.tau, v.data.motion);
+  v.warnings = v.data.warnings;
   return v;
 }
 

@@ -57,14 +57,25 @@ IdentifiedParameters identified_parameters(const Model& model, const BaseParamet
   return p;
 }
 
+Eigen::VectorXd friction_direction(const Model& model, int k) {
+  Eigen::VectorXd e = Eigen::VectorXd::Zero(model.n_active);
+  for (const Drive& d : model.drives)
+    if (d.coord == k) return Eigen::Map<const Eigen::VectorXd>(d.speed.data(), model.n_active);
+  e[k] = 1;
+  return e;
+}
+
 Eigen::MatrixXd friction_regressor(const Model& model, const FrictionTerms& friction, std::span<const double> qd1) {
   check_size("friction_regressor", "qd1", qd1.size(), static_cast<size_t>(model.n_active), "active coordinates");
   const int per = friction.count(), n1 = model.n_active;
   Eigen::MatrixXd F = Eigen::MatrixXd::Zero(n1, per * n1);
+  const Eigen::Map<const Eigen::VectorXd> v(qd1.data(), n1);
   for (int k = 0; k < n1; ++k) {
+    const Eigen::VectorXd speed = friction_direction(model, k);
+    const double s = speed.dot(v);
     int c = per * k;
-    if (friction.viscous) F(k, c++) = qd1[static_cast<size_t>(k)];
-    if (friction.coulomb) F(k, c++) = sign(qd1[static_cast<size_t>(k)]);
+    if (friction.viscous) F.col(c++) = speed * s;
+    if (friction.coulomb) F.col(c++) = speed * sign(s);
     if (friction.offset) F(k, c++) = 1;
   }
   return F;
@@ -72,7 +83,11 @@ Eigen::MatrixXd friction_regressor(const Model& model, const FrictionTerms& fric
 
 Eigen::MatrixXd identification_regressor(const Model& model, const IdentifiedParameters& p, const ClosedState& s,
                                          std::span<const double> qd1, std::span<const double> qdd1) {
-  const Eigen::MatrixXd Y = regressor(model, s, qd1, qdd1);
+  return identification_columns(model, p, regressor(model, s, qd1, qdd1), qd1);
+}
+
+Eigen::MatrixXd identification_columns(const Model& model, const IdentifiedParameters& p, const Eigen::MatrixXd& Y,
+                                       std::span<const double> qd1) {
   Eigen::MatrixXd Phi(model.n_active, p.size());
   for (int j = 0; j < p.friction_begin; ++j) {
     LOOPDYN_ASSERT(p.position[static_cast<size_t>(j)] < Y.cols(), "a base column outside the regressor");

@@ -1,5 +1,7 @@
 #include "loopdyn/identification/simulate.hpp"
 
+#include "loopdyn/identification/parametrization.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -96,11 +98,16 @@ Recording simulate_recording(const Model& model, const Eigen::VectorXd& X, const
     } catch (const NumericalError& e) {
       throw NumericalError(fmt::format("{}: sample {} (t = {:.6g} s): {}", motion.file, k + 1, motion.t[k], e.what()));
     }
+    // the added friction of coordinate j acts like its drive's: along the drive's speed
+    const Eigen::Map<const Eigen::VectorXd> v1(qd1.data(), n1);
     for (int j = 0; j < n1; ++j) {
       const auto jj = static_cast<size_t>(j);
-      const double v = qd1[jj];
-      if (!noise.viscous.empty()) r.tau(k, j) += noise.viscous[jj] * v;
-      if (!noise.coulomb.empty()) r.tau(k, j) += noise.coulomb[jj] * (v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0));
+      const Eigen::VectorXd dir = friction_direction(model, j);
+      const double v = dir.dot(v1);
+      double f = 0;
+      if (!noise.viscous.empty()) f += noise.viscous[jj] * v;
+      if (!noise.coulomb.empty()) f += noise.coulomb[jj] * (v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0));
+      r.tau.row(k) += f * dir.transpose();
       if (!noise.offset.empty()) r.tau(k, j) += noise.offset[jj];
     }
   }

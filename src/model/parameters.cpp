@@ -24,7 +24,7 @@ ParameterSet standard_parameters(const Model& model) {
     p.names.push_back(fmt::format("IA{}", dr.coord + 1));
     p.names.push_back(fmt::format("FV{}", dr.coord + 1));
     p.names.push_back(fmt::format("FC{}", dr.coord + 1));
-    p.values[i] = dr.gear_ratio * dr.gear_ratio * dr.rotor_inertia;
+    p.values[i] = dr.has_rotor_inertia ? dr.gear_ratio * dr.gear_ratio * dr.rotor_inertia : 0.0;
     p.values[i + 1] = dr.viscous;
     p.values[i + 2] = dr.coulomb;
   }

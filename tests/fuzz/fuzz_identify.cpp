@@ -22,8 +22,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 9 || size > 4096) return 0;
   static const loopdyn::Model model = loopdyn::load_model(LOOPDYN_SOURCE_DIR "/robots/lifting_fourbar.yaml");
-  static const loopdyn::BaseParameterSet base =
-      loopdyn::symbolic_base_parameters(model, loopdyn::GravityCase::File);
+  static const loopdyn::BaseParameterSet base = loopdyn::symbolic_base_parameters(model, loopdyn::GravityCase::File);
   const auto byte = [&](size_t i) { return data[i % size]; };
   const int N = 16 + byte(0);
   const double dt = std::pow(10.0, -static_cast<double>(byte(1) % 7));
@@ -56,7 +55,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     for (double s : id.std_rel)
       if (std::isnan(s)) throw std::logic_error("identify returned a NaN relative standard deviation");
     const loopdyn::Validation v = loopdyn::validate(model, id, r);
-    for (double e : v.rms)
+    for (double e : v.errors.all.rms)
       if (!std::isfinite(e)) throw std::logic_error("validate returned a non-finite error");
   } catch (const loopdyn::InputError&) {
   } catch (const loopdyn::NumericalError&) {

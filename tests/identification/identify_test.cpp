@@ -203,11 +203,12 @@ TEST(Identify, PalletizersPredictAPalletizingCycle) {
         const double measured = std::sqrt(test.tau.col(k).squaredNorm() / static_cast<double>(test.t.size()));
         const double limit = (rigid < 0.5 * measured ? 0.03 : 0.01) * (method == EstimationMethod::WLS ? 2.5 : 1.0);
         std::cout << "[   info   ] " << file << " " << estimation_method_name(method) << " joint " << k + 1
-                  << ": prediction error " << 100 * v.rms_relative[kk] << " % RMS (limit " << 100 * limit
-                  << " %, true parameters " << 100 * floor.rms_relative[kk] << " %)\n";
-        EXPECT_LT(v.rms_relative[kk], limit) << file << " " << estimation_method_name(method) << " joint " << k + 1;
-        if (method == EstimationMethod::WLS) wls_rms.push_back(v.rms[kk]);
-        else EXPECT_LT(v.rms[kk], 1.2 * wls_rms[kk]) << file << " joint " << k + 1;
+                  << ": prediction error " << 100 * v.errors.all.rms_relative[kk] << " % RMS (limit " << 100 * limit
+                  << " %, true parameters " << 100 * floor.errors.all.rms_relative[kk] << " %)\n";
+        EXPECT_LT(v.errors.all.rms_relative[kk], limit)
+            << file << " " << estimation_method_name(method) << " joint " << k + 1;
+        if (method == EstimationMethod::WLS) wls_rms.push_back(v.errors.all.rms[kk]);
+        else EXPECT_LT(v.errors.all.rms[kk], 1.2 * wls_rms[kk]) << file << " joint " << k + 1;
       }
       if (method == EstimationMethod::Consistent) {
         EXPECT_LT(r.cost_increase, 0.05) << file;
@@ -422,13 +423,13 @@ TEST_P(NoiseFreeSweep, DefaultSettingsRecoverTheParameters) {
     const IdentificationResult r = identify(m, base, rec, {});
     const Eigen::VectorXd expected = truth(r.parameters, n);
     const double scale = expected.cwiseAbs().maxCoeff();
-    const Eigen::VectorXd y = stacked_torques(r.data.tau);
+    const Eigen::VectorXd y = stacked_torques(r.data.front().tau);
     double worst = 0, worst_share = 0, residual = 0;
     int within = 0;
     std::string worst_name;
     for (int c = 0; c < r.parameters.size(); ++c) {
       const double error = std::abs(r.theta[c] - expected[c]), size = std::max(std::abs(expected[c]), 1e-3 * scale);
-      const double share = error * r.data.Phi.col(c).norm() / y.norm();  // of the torques it explains
+      const double share = error * r.data.front().Phi.col(c).norm() / y.norm();  // of the torques it explains
       const std::string& name = r.parameters.names[static_cast<size_t>(c)];
       within += error <= 1e-6 * size ? 1 : 0;
       if (error / size > worst) {
@@ -444,8 +445,8 @@ TEST_P(NoiseFreeSweep, DefaultSettingsRecoverTheParameters) {
     EXPECT_LT(residual, 1e-9) << GetParam() << " " << mo.name;
     std::printf("[   info   ] %s %s motion: cutoff %.3g Hz, residual %.2g of the torques, condition %.3g; %d of %d "
                 "parameters within 1e-6, the farthest %s %.2e relative (its error explains %.2g of the torques)\n",
-                GetParam().c_str(), mo.name, r.data.cutoff_hz, residual, r.condition, within, r.parameters.size(),
-                worst_name.c_str(), worst, worst_share);
+                GetParam().c_str(), mo.name, r.data.front().cutoff_hz, residual, r.condition, within,
+                r.parameters.size(), worst_name.c_str(), worst, worst_share);
   }
 }
 INSTANTIATE_TEST_SUITE_P(Robots, NoiseFreeSweep, ::testing::ValuesIn(robot_files()), param_name);
@@ -526,9 +527,9 @@ TEST(Identify, TheEstimateScalesWithTheTorques) {
   // validation against zero torques: the relative error is undefined, not 0
   const IdentificationResult r = identify(m, base, rec, {});
   const Validation v = validate(m, r, zero);
-  for (size_t j = 0; j < v.rms.size(); ++j) {
-    EXPECT_GT(v.rms[j], 0);
-    EXPECT_TRUE(std::isnan(v.rms_relative[j])) << j;
+  for (size_t j = 0; j < v.errors.all.rms.size(); ++j) {
+    EXPECT_GT(v.errors.all.rms[j], 0);
+    EXPECT_TRUE(std::isnan(v.errors.all.rms_relative[j])) << j;
   }
 }
 

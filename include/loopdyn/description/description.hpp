@@ -32,7 +32,9 @@ struct Description {
 
   struct DriveSpec {
     std::string coord;
-    Drive drive;  ///< coord unset
+    Drive drive;                                           ///< coord, coupling and speed unset
+    std::vector<std::pair<std::string, double>> coupling;  ///< coordinate names and ratios, as written
+    std::vector<SourceLoc> coupling_locs;                  ///< of each coupling entry
   };
   std::vector<DriveSpec> drives;
   std::optional<Payload> payload;

@@ -59,10 +59,25 @@ struct PreprocessOptions {
   bool standard_form = false;  ///< also the regressor in the standard parameters (the consistent estimate)
 };
 
+/// When an identification is too poor to hand to a PLC (quality_problems): the bounds, documented
+/// in docs/identification.md ("The quality gate").
+struct QualityGate {
+  /// the column-scaled condition number of the weighted regressor above which the motion does not
+  /// separate the parameters (good excitations: 1e2 .. 1e4; a relative torque error e can then move a
+  /// parameter by up to condition e relative to the largest)
+  double max_condition = 1e6;
+  /// the largest relative validation error (RMS over the moving samples, per joint) accepted
+  double max_validation_error = 0.2;
+};
+
 struct IdentificationOptions {
   EstimationMethod method = EstimationMethod::WLS;
   FrictionTerms friction;
   PreprocessOptions preprocess;
+  QualityGate quality;
+  /// re-estimate only the essential parameters (IdentificationResult::essential), the others fixed at
+  /// the description's values (WLS and OLS)
+  bool essential = false;
   /// consistent: a small pull of the standard parameters towards the description's values that
   /// makes the physical solution unique where the data cannot (parameters the torques see only
   /// regrouped, or not at all): a deviation of 100 % of every parameter costs this fraction of the
@@ -91,12 +106,53 @@ struct Preprocessed {
   std::vector<double> rest_band;
   std::vector<std::string> notes;
   std::vector<std::string> warnings;  ///< e.g. recorded rates that do not match the positions
+  /// Per kept sample and joint: the direction of the joint's friction speed (+1, -1), 0 at rest
+  /// (the position changes within rest_band, see the Coulomb columns: Coulomb friction at rest is
+  /// anything within the static friction band and not predictable).
+  Eigen::MatrixXd motion;
+  /// Per joint: the speed (rad/s, m/s) below which the joint counts as at rest: rest_band over the
+  /// time of the widest window that looks for a start (0 for exact positions: only a joint that
+  /// does not move at all rests).
+  std::vector<double> rest_speed;
+  /// The torques of the known load (the payload the robot carried; identify.hpp, LoadedRecording),
+  /// filtered like the torques, samples x n1; zero without a load.
+  Eigen::MatrixXd load_tau;
 };
 
+/// A training recording and the load the robot carried while it was made: its 10 standard
+/// parameters about the origin of its frame (Payload), known (weighed, from a drawing, or identified
+/// with identify-payload). The identification moves the load's torques to the torque side, so that
+/// the identified parameters describe the robot alone, the xb the generated feedforward takes with
+/// its payload as an input (payload_included: false).
+struct LoadedRecording {
+  Recording recording;
+  std::optional<Payload> load;  ///< none: the robot carried nothing
+};
+
+/// An error (prediction minus measurement) per joint over a set of samples.
+struct ErrorStats {
+  std::vector<double> rms;           ///< RMS of the error
+  std::vector<double> rms_relative;  ///< rms / RMS of the measured torque (NaN: undefined, no samples or torque 0)
+  std::vector<double> max;           ///< largest |error|
+  std::vector<int> samples;          ///< how many
+};
+
+/// The same error over all samples, over the samples where the joint moves and where it rests
+/// (Preprocessed::motion), and the fraction at rest per joint.
+struct ErrorSplit {
+  ErrorStats all, moving, rest;
+  std::vector<double> rest_fraction;
+};
+
+/// The error statistics of predicted against measured torques (both samples x n1) split by
+/// `motion` (samples x n1, 0 at rest).
+ErrorSplit split_errors(const Eigen::MatrixXd& predicted, const Eigen::MatrixXd& measured,
+                        const Eigen::MatrixXd& motion);
+
 /// Preprocesses a recording for `p` (throws NumericalError naming the sample and time where a loop
-/// cannot close or the pose is singular).
+/// cannot close or the pose is singular); with a known `load`, also its torques (load_tau).
 Preprocessed preprocess(const Model& model, const IdentifiedParameters& p, const Recording& r,
-                        const PreprocessOptions& o = {});
+                        const PreprocessOptions& o = {}, const Payload* load = nullptr);
 
 struct IdentifiedBody {
   int frame = 0;
@@ -115,11 +171,19 @@ struct IdentificationResult {
   /// independent noise sample spans; the covariance (std_rel) is multiplied by it
   double correlation_factor = 1;
   std::vector<double> weights;       ///< per joint, 1 / sigma_j (1 for OLS)
-  std::vector<double> residual_rms;  ///< per joint, of tau - Phi theta on the preprocessed data
+  std::vector<double> residual_rms;  ///< per joint, of tau - Phi theta on the preprocessed data (all recordings)
   std::vector<double> torque_rms;    ///< per joint, of the preprocessed torques
-  int samples_used = 0;
-  PreprocessOptions preprocess;  ///< as used (validate preprocesses the same way)
-  Preprocessed data;
+  ErrorSplit training;               ///< the residual on the training data, moving and resting samples apart
+  int samples_used = 0;              ///< over all recordings
+  PreprocessOptions preprocess;      ///< as used (validate preprocesses the same way)
+  std::vector<Preprocessed> data;    ///< one per training recording
+  /// Groups of parameters (indices into `parameters`) whose estimates are correlated above 0.99:
+  /// the motion tells only their combination (e.g. MY2 = -1442 and MY6 = +1452 cancelling).
+  std::vector<std::vector<int>> correlated;
+  /// Per parameter: essential (Pham & Gautier 1991, as in FloBaRoID): removing it (fixing it at the
+  /// description's value) changes the prediction by more than the noise; the others are not.
+  std::vector<bool> essential;
+  bool essential_only = false;         ///< the non-essential ones were fixed (IdentificationOptions::essential)
   std::vector<IdentifiedBody> bodies;  ///< consistent: every body's standard parameters
   std::vector<double> rotor_inertias;  ///< consistent: IAk per declared drive (drive order)
   std::vector<double> springs;         ///< consistent: the springs' standard parameters (X order: K, KL, F ...)
@@ -130,16 +194,30 @@ struct IdentificationResult {
   std::vector<std::string> warnings;   ///< with the preprocessing's (Preprocessed::warnings)
 };
 
-/// Identifies the parameters from one recording. Throws InputError for a recording that cannot
-/// identify anything (too few samples: names how many are needed) and NumericalError where the
-/// kinematics fails.
+/// Identifies the parameters of the robot (model without its payload) from recordings, each with the
+/// load it carried (LoadedRecording): the rows of all recordings stacked, each preprocessed on its
+/// own (its own default cutoff unless one is given). Throws InputError for recordings that cannot
+/// identify anything (too few samples: names how many are needed; a load on a frame without a body)
+/// and NumericalError where the kinematics fails.
+IdentificationResult identify(const Model& model, const BaseParameterSet& base,
+                              const std::vector<LoadedRecording>& recordings, const IdentificationOptions& o = {});
+
+/// One recording made with the description's payload (model.payload, when it has one) as its load.
 IdentificationResult identify(const Model& model, const BaseParameterSet& base, const Recording& r,
                               const IdentificationOptions& o = {});
 
+/// What makes an identification too poor to hand to a PLC, one sentence each with what to do
+/// (empty: none): a rank-deficient regressor, a condition number above the gate's bound, a mass of
+/// the consistent estimate at its bound, and with a validation a relative error on the moving
+/// samples above the bound.
+struct Validation;
+std::vector<std::string> quality_problems(const Model& model, const IdentificationResult& id,
+                                          const Validation* validation, const QualityGate& gate);
+
 struct Validation {
   /// per joint: prediction error RMS, that / the measured RMS (NaN where the measured torque is 0:
-  /// undefined), max |error|
-  std::vector<double> rms, rms_relative, max;
+  /// undefined), max |error|, over all samples, the moving ones and the resting ones
+  ErrorSplit errors;
   std::vector<std::string> warnings;  ///< the preprocessing's (Preprocessed::warnings)
   Preprocessed data;
   Eigen::MatrixXd predicted;  ///< samples x n1
@@ -149,6 +227,10 @@ struct Validation {
 /// data (filter order, decimation rule, loop solution) with the cutoff `cutoff_hz`; 0: the default
 /// cutoff of this recording's positions (a validation motion, e.g. a palletizing cycle, has its own
 /// bandwidth: the training's cutoff would distort it, and the distortion would count as error).
+/// The recording was made with the description's payload as its load (model.payload).
 Validation validate(const Model& model, const IdentificationResult& id, const Recording& r, double cutoff_hz = 0);
+
+/// The recording made with its own load.
+Validation validate(const Model& model, const IdentificationResult& id, const LoadedRecording& r, double cutoff_hz = 0);
 
 }  // namespace loopdyn

@@ -6,8 +6,9 @@
 /// The base parameters are those of symbolic_base_parameters (file gravity), in the order of
 /// `loopdyn base-params` and of the generated feedforward's xb, except that the drives' viscous and
 /// Coulomb coefficients (FVk, FCk of a `drives:` entry) are left out: friction is identified for
-/// every active coordinate k (1-based) as FVk qd_k (viscous), FCk sign(qd_k) (Coulomb) and FOk (a
-/// constant offset), whichever are asked for, whether or not the file declares drives. The rotor
+/// every active coordinate k (1-based) as FVk s_k (viscous), FCk sign(s_k) (Coulomb) and FOk (a
+/// constant offset), whichever are asked for, whether or not the file declares drives; s_k = qd_k, or
+/// the joint-side speed of the coordinate's drive when that drive is coupled (friction_direction). The rotor
 /// inertias IAk of declared drives stay among the base parameters (where the regrouping kept them).
 /// The columns of Phi are the base regressor's (Y_b = Y(:, position)) and the friction columns.
 
@@ -55,8 +56,19 @@ IdentifiedParameters identified_parameters(const Model& model, const BaseParamet
 Eigen::MatrixXd identification_regressor(const Model& model, const IdentifiedParameters& p, const ClosedState& s,
                                          std::span<const double> qd1, std::span<const double> qdd1);
 
-/// The friction columns alone (n1 x friction terms), as in identification_regressor.
+/// Phi from the standard regressor Y (regressor(), dynamics/closed_chain.hpp) at the same state.
+Eigen::MatrixXd identification_columns(const Model& model, const IdentifiedParameters& p, const Eigen::MatrixXd& Y,
+                                       std::span<const double> qd1);
+
+/// The friction columns alone (n1 x friction terms), as in identification_regressor. The viscous and
+/// Coulomb terms of coordinate k act along its drive's speed (friction_direction): FVk s_k, FCk sign(s_k)
+/// with s_k = direction . qd1 (a coupled drive's friction acts on the sum of the joint speeds it turns
+/// with), the offset FOk on coordinate k alone.
 Eigen::MatrixXd friction_regressor(const Model& model, const FrictionTerms& friction, std::span<const double> qd1);
+
+/// The direction of coordinate k's friction over the active coordinates: its drive's speed (Drive::speed,
+/// 1 at k and the coupling ratios / gear ratio at the coordinates it is coupled to), else the unit vector e_k.
+Eigen::VectorXd friction_direction(const Model& model, int k);
 
 /// The base parameters of the generated feedforward (xb, BaseParameterSet order) from identified
 /// values theta: the kept base parameters take their values, a drive's FVk / FCk the identified

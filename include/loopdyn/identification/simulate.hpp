@@ -22,8 +22,9 @@ struct SimulationNoise {
   /// Position resolution (rad or m): the recorded positions are rounded to its multiples; 0: exact.
   double quantization = 0;
   std::uint64_t seed = 1;
-  /// Friction added per active coordinate (to the drives' own): tau += FV qd + FC sign(qd) + FO.
-  /// Empty: none; else n_active entries each.
+  /// Friction added per active coordinate (to the drives' own): tau += FV qd + FC sign(qd) + FO, or,
+  /// on a coordinate whose drive is coupled, along that drive's speed as the drive's own friction
+  /// (friction_direction, parametrization.hpp). Empty: none; else n_active entries each.
   std::vector<double> viscous, coulomb, offset;
   /// Record the exact velocities and accelerations too (qd_, qdd_ columns); else positions only.
   bool with_rates = false;

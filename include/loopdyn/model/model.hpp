@@ -85,11 +85,24 @@ struct Body {
   SourceLoc loc;
 };
 
-/// A drive on an active coordinate: joint-side model tau_drive = IA qdd + FV qd + FC sign(qd),
-/// IA = gear_ratio^2 * rotor_inertia (the rotor inertia reflected to the joint).
+/// A drive train: the motor of an active coordinate, possibly coupled to others (`drives:` in the
+/// description, docs/format.md#drives). The motor angle is theta_k = sum_j G_kj (q1_j - zero_j): row k
+/// of G has gear_ratio at the drive's own coordinate and the coupling ratios at the others. The
+/// drive's joint-side speed is s_k = theta_dot_k / gear_ratio = speed . qd1 (speed = row k of G
+/// divided by gear_ratio: 1 at its own coordinate, coupling / gear_ratio at the others); its rotor
+/// inertia IA_k = gear_ratio^2 rotor_inertia and its friction FV_k, FC_k act on s_k:
+///   tau1 += speed (IA_k speed . qdd1 + FV_k s_k + FC_k sign(s_k)).
+/// Without coupling speed is the unit vector of the coordinate: tau_k += IA qdd_k + FV qd_k + FC sign(qd_k).
 struct Drive {
-  int coord = -1;  ///< active coordinate index
-  double gear_ratio = 1, rotor_inertia = 0, viscous = 0, coulomb = 0;
+  int coord = -1;         ///< the active coordinate the drive is named after (its own)
+  double gear_ratio = 1;  ///< motor angle per joint angle of its own coordinate; the sign is the motor's direction
+  /// further active coordinates the motor turns with: (coordinate, motor angle per joint angle)
+  std::vector<std::pair<int, double>> coupling;
+  double zero = 0;                ///< the own coordinate's value at motor angle 0 (the encoder zero)
+  bool has_rotor_inertia = true;  ///< false: `rotor_inertia` left out, no rotor inertia parameter (friction only)
+  double rotor_inertia = 0, viscous = 0, coulomb = 0;  ///< kg m^2 (motor side); joint side N m s/rad, N m
+  double torque_constant = 0;                          ///< N m/A on the motor side; 0: not given
+  std::vector<double> speed;                           ///< ds_k/dq1, n_active entries (set by build_model)
   SourceLoc loc;
 };
 
@@ -193,7 +206,7 @@ struct Model {
   std::vector<Constant> constants;
   std::vector<Frame> frames;  ///< frames[j] has id j; frames[0] is the base
   std::vector<Body> bodies;
-  std::vector<Drive> drives;  ///< in active-coordinate order
+  std::vector<Drive> drives;  ///< in active-coordinate order (of their own coordinates)
   std::optional<Payload> payload;
   std::vector<Spring> springs;          ///< in file order
   std::vector<int> coord_frame;         ///< coordinate index -> frame id
