@@ -4,6 +4,8 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -84,15 +86,24 @@ std::vector<std::string> required_names(const Model& m, bool torques) {
   return v;
 }
 
+/// At most this many names of a list are quoted in a message ("and N more" for the rest).
+constexpr size_t kListedNames = 12;
+
+/// "'a', 'b'", bounded as plain_list.
 std::string quoted_list(const std::vector<std::string>& names) {
   std::string s;
-  for (const std::string& n : names) s += fmt::format("{}'{}'", s.empty() ? "" : ", ", n);
+  for (size_t i = 0; i < names.size() && i < kListedNames; ++i)
+    s += fmt::format("{}'{}'", s.empty() ? "" : ", ", excerpt(names[i]));
+  if (names.size() > kListedNames) s += fmt::format(" and {} more", names.size() - kListedNames);
   return s;
 }
 
+/// "a, b, c" ("nothing" when empty); names past kListedNames are counted, not listed, and every
+/// name is an excerpt (a header of 40 000 characters is user text, not a list to repeat).
 std::string plain_list(const std::vector<std::string>& names) {
   std::string s;
-  for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
+  for (size_t i = 0; i < names.size() && i < kListedNames; ++i) s += (s.empty() ? "" : ", ") + excerpt(names[i]);
+  if (names.size() > kListedNames) s += fmt::format(" and {} more", names.size() - kListedNames);
   return s.empty() ? "nothing" : s;
 }
 
@@ -101,11 +112,64 @@ std::string lower(std::string s) {
   return s;
 }
 
+/// Levenshtein distance (for "did you mean").
+size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+/// A warning for an ignored column that reads as the rate or force of a coordinate the model does
+/// not have (`tau_psi`, `qd_x9`: a typo, or a recording of another robot), with the closest active
+/// coordinate's column when one is near; "" for other names.
+std::string unknown_coordinate_warning(const Model& m, const std::string& name, const std::string& kind) {
+  static const std::pair<const char*, const char*> prefixes[] = {
+      {"qdd_", "acceleration"}, {"qd_", "velocity"}, {"tau_", "force"}};
+  for (const auto& [prefix, what] : prefixes) {
+    const std::string_view p(prefix);
+    if (name.size() <= p.size() || name.compare(0, p.size(), p) != 0) continue;
+    const std::string coord = name.substr(p.size());
+    // the one active coordinate nearest to the name: the same in another case, or within 1 edit
+    // (2 for names of more than 3 characters)
+    std::string best;
+    size_t best_d = (coord.size() > 3 ? 2 : 1) + 1, ties = 0;
+    for (int i = 0; i < m.n_active; ++i) {
+      const std::string& v = m.coord_name[static_cast<size_t>(i)];
+      const size_t d = lower(v) == lower(coord) ? 0 : edit_distance(coord, v);
+      if (d < best_d) {
+        best_d = d;
+        best = v;
+        ties = 0;
+      } else if (d == best_d && !best.empty()) {
+        ++ties;
+      }
+    }
+    if (ties > 0) best.clear();  // several as near: no guess
+    return fmt::format("{} '{}' is ignored: it reads as the {} of a coordinate '{}', which '{}' does not have (its "
+                       "active coordinates: {}){}",
+                       kind, excerpt(name), what, excerpt(coord), m.name,
+                       plain_list(std::vector<std::string>(m.coord_name.begin(), m.coord_name.begin() + m.n_active)),
+                       best.empty() ? "" : fmt::format("; did you mean '{}{}'?", prefix, best));
+  }
+  return "";
+}
+
 /// The role of each of `names` (file order). Throws InputError at `where` when a required name is
 /// missing: every missing one, what is needed, and what the file has. `kind`: "column" or
-/// "variable".
+/// "variable". Ignored names that read as the rate or force of a coordinate the model does not
+/// have are added to `warnings`.
 std::vector<ColumnRole> classify(const Model& m, const std::vector<std::string>& names, const std::string& file,
-                                 SourceLoc where, const std::string& kind, bool torques) {
+                                 SourceLoc where, const std::string& kind, bool torques,
+                                 std::vector<std::string>& warnings) {
   const std::map<std::string, ColumnRole> expected = expected_names(m);
   std::vector<ColumnRole> roles;
   for (const std::string& n : names) {
@@ -113,14 +177,22 @@ std::vector<ColumnRole> classify(const Model& m, const std::vector<std::string>&
     roles.push_back(it == expected.end() ? ColumnRole{} : it->second);
   }
   std::vector<std::string> missing;
+  std::map<std::string, std::string> lowered;  // a name of the file in lower case -> the name
+  for (const std::string& n : names) lowered.emplace(lower(n), n);
   for (const std::string& r : required_names(m, torques))
     if (std::find(names.begin(), names.end(), r) == names.end()) missing.push_back(r);
-  if (missing.empty()) return roles;
+  if (missing.empty()) {
+    for (size_t j = 0; j < names.size(); ++j)
+      if (roles[j].role == Role::Ignored)
+        if (std::string w = unknown_coordinate_warning(m, names[j], kind); !w.empty()) warnings.push_back(std::move(w));
+    return roles;
+  }
   // names are case-sensitive: point at a name that differs only in case
   std::string hints;
+  size_t hinted = 0;
   for (const std::string& r : missing)
-    for (const std::string& n : names)
-      if (lower(n) == lower(r) && n != r) hints += fmt::format("; '{}' is not '{}' (names are case-sensitive)", n, r);
+    if (const auto it = lowered.find(lower(r)); it != lowered.end() && it->second != r && hinted++ < 4)
+      hints += fmt::format("; '{}' is not '{}' (names are case-sensitive)", excerpt(it->second), r);
   throw InputError(located_message(
       file, where,
       fmt::format("missing {}{} {}{}: a recording of '{}' needs {} (optional: qd_<var>, qdd_<var>, for <var> in {}); "
@@ -157,6 +229,7 @@ struct Columns {
   std::vector<ColumnRole> roles;
   std::vector<std::vector<double>> values;  ///< per column; empty for ignored and passive ones
   SamplePlaces places;
+  std::vector<std::string> warnings;  ///< Recording::warnings
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -230,6 +303,13 @@ double median(std::vector<double> v) {
   return 0.5 * (*std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid)) + upper);
 }
 
+/// A size in bytes for messages: "512 bytes", "3.5 MiB", "2 GiB".
+std::string size_text(double bytes) {
+  if (bytes >= 1024.0 * 1024 * 1024) return fmt::format("{:.3g} GiB", bytes / (1024.0 * 1024 * 1024));
+  if (bytes >= 1024.0 * 1024) return fmt::format("{:.3g} MiB", bytes / (1024.0 * 1024));
+  return fmt::format("{:.0f} bytes", bytes);
+}
+
 /// A time step for notes and messages, in ms below 1 s: "1 ms", "0.25 ms", "2 s".
 std::string show_step(double dt) { return dt < 1 ? fmt::format("{:.4g} ms", dt * 1e3) : fmt::format("{:.4g} s", dt); }
 
@@ -256,6 +336,7 @@ Recording assemble(const Model& m, Columns cols, const RecordingOptions& o, cons
   const SamplePlaces& at = cols.places;
   Recording r;
   r.file = at.file;
+  r.warnings = std::move(cols.warnings);
   const int na = m.n_active;
   Eigen::Index n = -1;
   for (size_t j = 0; j < cols.names.size(); ++j)
@@ -363,11 +444,14 @@ Recording assemble(const Model& m, Columns cols, const RecordingOptions& o, cons
 // ---------------------------------------------------------------------------------------------
 // CSV
 
-/// One field of a line: its text (without the padding spaces) and the 1-based column where it
-/// starts (for an empty field: the column after its delimiter).
+/// One field of a line: its text (without the padding spaces and, for a quoted field, without its
+/// quotes, "" read as ") and the 1-based column where it starts (for an empty field: the column
+/// after its delimiter).
 struct Field {
-  std::string_view text;
+  std::string_view text;  ///< into the line, or (quoted) into `unquoted`
   int col = 0;
+  bool quoted = false;
+  std::string unquoted;  ///< a quoted field's text
 };
 
 std::string_view trim(std::string_view s, size_t& offset) {
@@ -378,22 +462,69 @@ std::string_view trim(std::string_view s, size_t& offset) {
   return s.substr(offset, end - offset);
 }
 
-/// Splits a line at `delim`; a tab delimiter is not trimmed away as padding.
-std::vector<Field> split(std::string_view line, char delim) {
+struct Line {
+  std::string_view text;
+  int number = 0;
+};
+
+/// Splits a line at `delim`; a tab delimiter is not trimmed away as padding. A field that begins
+/// with a double quote (after padding) runs to the closing quote, may hold the delimiter, and
+/// writes a quote as "" (RFC 4180); it may not span lines. Throws InputError at the quote of a
+/// field that is not closed or is followed by more than padding.
+std::vector<Field> split(const Line& line, char delim, const std::string& file) {
+  const std::string_view text = line.text;
+  const auto pad = [&](char c) { return c == ' ' || (c == '\t' && delim != '\t'); };
   std::vector<Field> fields;
-  size_t start = 0;
+  size_t i = 0;
   while (true) {
-    const size_t end = std::min(line.find(delim, start), line.size());
-    std::string_view raw = line.substr(start, end - start);
-    size_t off = 0;
-    while (off < raw.size() && (raw[off] == ' ' || (raw[off] == '\t' && delim != '\t'))) ++off;
-    size_t stop = raw.size();
-    while (stop > off && (raw[stop - 1] == ' ' || (raw[stop - 1] == '\t' && delim != '\t'))) --stop;
-    // an empty field is placed right after its delimiter, a value at its first character
-    fields.push_back({raw.substr(off, stop - off), static_cast<int>(start + (stop > off ? off : 0)) + 1});
-    if (end == line.size()) break;
-    start = end + 1;
+    const size_t start = i;
+    while (i < text.size() && pad(text[i])) ++i;
+    Field f;
+    if (i < text.size() && text[i] == '"') {  // RFC 4180
+      const size_t open = i++;
+      f.quoted = true;
+      f.col = static_cast<int>(open) + 1;
+      bool closed = false;
+      while (i < text.size()) {
+        if (text[i] == '"') {
+          if (i + 1 < text.size() && text[i + 1] == '"') {
+            f.unquoted += '"';
+            i += 2;
+            continue;
+          }
+          closed = true;
+          ++i;
+          break;
+        }
+        f.unquoted += text[i++];
+      }
+      if (!closed)
+        throw InputError(located_message(
+            file, {line.number, f.col},
+            "the quoted field that begins here is not closed on this line: a quoted field ends with '\"' (a quote "
+            "inside it is written \"\"; a field cannot span lines)"));
+      while (i < text.size() && pad(text[i])) ++i;
+      if (i < text.size() && text[i] != delim)
+        throw InputError(located_message(
+            file, {line.number, static_cast<int>(i) + 1},
+            fmt::format("text after the closing quote of the field that begins at column {}: a quoted field is "
+                        "followed by the delimiter or the end of the line",
+                        f.col)));
+    } else {
+      const size_t end = std::min(text.find(delim, i), text.size());
+      size_t stop = end;
+      while (stop > i && pad(text[stop - 1])) --stop;
+      f.text = text.substr(i, stop - i);
+      // an empty field is placed right after its delimiter, a value at its first character
+      f.col = static_cast<int>(stop > i ? i : start) + 1;
+      i = end;
+    }
+    fields.push_back(std::move(f));
+    if (i >= text.size()) break;
+    ++i;  // the delimiter
   }
+  for (Field& f : fields)  // the vector is complete: its elements stay where they are
+    if (f.quoted) f.text = f.unquoted;
   return fields;
 }
 
@@ -411,22 +542,96 @@ Number parse_number(std::string_view s) {
   double v = 0;
   const auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
   const bool whole = ptr == digits.data() + digits.size() && !digits.empty() && digits.front() != '+';
-  if (ec == std::errc::result_out_of_range && whole) return {0, fmt::format("'{}' is out of the range of a double", s)};
-  if (ec != std::errc() || !whole) return {0, fmt::format("'{}' is not a number", s)};
+  if (ec == std::errc::result_out_of_range && whole)
+    return {0, fmt::format("'{}' is out of the range of a double", excerpt(s))};
+  if (ec != std::errc() || !whole) return {0, fmt::format("'{}' is not a number", excerpt(s))};
   if (!std::isfinite(v))
-    return {0, fmt::format("'{}' is not a finite number (NaN and infinities are not measurements)", s)};
+    return {0, fmt::format("'{}' is not a finite number (NaN and infinities are not measurements)", excerpt(s))};
   return {v, ""};
 }
 
-struct Line {
-  std::string_view text;
-  int number = 0;
-};
+/// The place LINE:COL (1-based) of byte `at` of `text`.
+SourceLoc place_of(std::string_view text, size_t at) {
+  const std::string_view before = text.substr(0, at);
+  const size_t nl = before.rfind('\n');
+  return {1 + static_cast<int>(std::count(before.begin(), before.end(), '\n')),
+          static_cast<int>(at - (nl == std::string_view::npos ? 0 : nl + 1)) + 1};
+}
+
+/// What a file that is no CSV text holds, when its first bytes tell: "" for text.
+std::string binary_kind(std::string_view head) {
+  if (head.substr(0, 7) == "MATLAB " && head.substr(0, 116).find("MAT-file") != std::string_view::npos) {
+    std::string_view sig = head.substr(0, std::min(head.find(','), std::min<size_t>(head.size(), 116)));
+    return fmt::format("a MATLAB .mat file (its header says '{}')", excerpt(sig, 40));
+  }
+  static constexpr std::string_view kHdf5("\x89HDF\r\n\x1a\n", 8);
+  if (head.substr(0, 8) == kHdf5 || (head.size() >= 520 && head.substr(512, 8) == kHdf5))
+    return "an HDF5 file (a MATLAB v7.3 .mat file is one)";
+  if (head.substr(0, 4) == std::string_view("PK\x03\x04", 4)) return "a ZIP archive (an .xlsx workbook is one)";
+  if (head.substr(0, 8) == std::string_view("\xD0\xCF\x11\xE0\xA1\xB1\x1A\xE1", 8))
+    return "an OLE compound file (an .xls workbook is one)";
+  return "";
+}
+
+/// Throws InputError when `text` is not CSV text: UTF-16 or UTF-32 (a byte-order mark, or NUL
+/// bytes between ASCII characters), a MATLAB .mat or another binary file, any NUL byte (with its
+/// byte offset and place).
+void check_text(std::string_view text, const std::string& file) {
+  const auto starts = [&](std::string_view bom) { return text.substr(0, bom.size()) == bom; };
+  const char* save_as = "save it as UTF-8 (or ASCII) text, e.g. iconv -f UTF-16 -t UTF-8 IN > OUT.csv";
+  if (starts(std::string_view("\xFF\xFE\0\0", 4)) || starts(std::string_view("\0\0\xFE\xFF", 4)))
+    throw InputError(located_message(
+        file, {},
+        "the file is UTF-32 text (it begins with a UTF-32 byte-order mark): save it as UTF-8 (or ASCII) "
+        "text, e.g. iconv -f UTF-32 -t UTF-8 IN > OUT.csv"));
+  if (starts("\xFF\xFE") || starts("\xFE\xFF"))
+    throw InputError(
+        located_message(file, {},
+                        fmt::format("the file is UTF-16 text (it begins with the {} byte-order mark {}): {}",
+                                    starts("\xFF\xFE") ? "little-endian" : "big-endian",
+                                    starts("\xFF\xFE") ? "FF FE" : "FE FF", save_as)));
+  if (const std::string kind = binary_kind(text); !kind.empty())
+    throw InputError(located_message(
+        file, {},
+        fmt::format("this is {}, not CSV text: a CSV recording is text; a MATLAB recording is read by the name "
+                    "FILE.mat",
+                    kind)));
+  const void* nul = std::memchr(text.data(), '\0', text.size());
+  if (!nul) return;
+  const size_t at = static_cast<size_t>(static_cast<const char*>(nul) - text.data());
+  // UTF-16 without a byte-order mark: ASCII characters with a NUL byte before or after each
+  const std::string_view head = text.substr(0, 4096);
+  size_t even = 0, odd = 0;
+  for (size_t i = 0; i < head.size(); ++i)
+    if (head[i] == '\0') ++(i % 2 ? odd : even);
+  const size_t pairs = head.size() / 2;
+  if (pairs >= 2 && std::max(even, odd) * 10 >= pairs * 9 && std::min(even, odd) * 10 < pairs)
+    throw InputError(located_message(
+        file, {},
+        fmt::format("the file looks like {} UTF-16 text without a byte-order mark (every second byte is NUL): {}",
+                    odd > even ? "little-endian" : "big-endian", save_as)));
+  throw InputError(located_message(
+      file, place_of(text, at),
+      fmt::format(
+          "binary content: a NUL byte at byte {} (counted from 0): a CSV recording is text (docs/recording.md); "
+          "a MATLAB recording is read by the name FILE.mat",
+          at)));
+}
 
 /// The lines that are neither blank nor comments, with their 1-based numbers; `comments_only` is
-/// set when there are lines but all are comments or blank.
-std::vector<Line> content_lines(std::string_view text, bool& comments_only) {
+/// set when there are lines but all are comments or blank. The comment lines before the first
+/// content line go to `leading_comments`. Throws InputError for line ends of CR alone (classic
+/// Mac OS) and a CR inside a line.
+std::vector<Line> content_lines(std::string_view text, const std::string& file, bool& comments_only,
+                                std::vector<Line>& leading_comments) {
   if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // UTF-8 byte-order mark
+  if (const size_t cr = text.find('\r');
+      cr != std::string_view::npos && text.find('\n') == std::string_view::npos && cr + 1 < text.size())
+    throw InputError(located_message(
+        file, {1, static_cast<int>(cr) + 1},
+        fmt::format("the lines end in a carriage return (CR) alone, the line end of classic Mac OS: {} CR and no line "
+                    "feed (LF) in the file; convert the line ends to LF or CRLF, e.g. tr '\\r' '\\n' < IN > OUT.csv",
+                    std::count(text.begin(), text.end(), '\r'))));
   std::vector<Line> lines;
   comments_only = false;
   int number = 0;
@@ -437,11 +642,17 @@ std::vector<Line> content_lines(std::string_view text, bool& comments_only) {
     ++number;
     start = nl + 1;
     if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+    if (const size_t cr = l.find('\r'); cr != std::string_view::npos)
+      throw InputError(located_message(
+          file, {number, static_cast<int>(cr) + 1},
+          "a carriage return (CR) inside the line: the file mixes line ends (a CR alone ends a line on classic Mac "
+          "OS only); convert them to LF or CRLF, e.g. tr '\\r' '\\n' < IN > OUT.csv"));
     size_t off = 0;
     const std::string_view t = trim(l, off);
     if (t.empty()) continue;
     if (t.front() == '#') {
       comments_only = true;
+      if (lines.empty()) leading_comments.push_back({l, number});
       continue;
     }
     lines.push_back({l, number});
@@ -450,14 +661,22 @@ std::vector<Line> content_lines(std::string_view text, bool& comments_only) {
   return lines;
 }
 
-/// The delimiter of a header line: the most frequent of ',' ';' and tab in it.
+/// The delimiter of a header line: the most frequent of ',' ';' and tab in it, outside double quotes.
 char detect_delimiter(const std::string& file, const Line& header) {
   const std::pair<char, const char*> candidates[] = {{',', "','"}, {';', "';'"}, {'\t', "tab"}};
+  long counts[3] = {0, 0, 0};
+  bool in_quotes = false;
+  for (const char c : header.text) {
+    if (c == '"') in_quotes = !in_quotes;
+    if (in_quotes) continue;
+    for (size_t k = 0; k < 3; ++k) counts[k] += c == candidates[k].first;
+  }
   char best = 0;
   long best_count = 0;
   std::string tie;
-  for (const auto& [c, name] : candidates) {
-    const long count = std::count(header.text.begin(), header.text.end(), c);
+  for (size_t k = 0; k < 3; ++k) {
+    const auto& [c, name] = candidates[k];
+    const long count = counts[k];
     if (count > best_count) {
       best = c;
       best_count = count;
@@ -472,7 +691,7 @@ char detect_delimiter(const std::string& file, const Line& header) {
     throw InputError(located_message(
         file, {header.number, 1},
         fmt::format("the header '{}' has no delimiter: the columns must be separated by ',', ';' or a tab{}",
-                    header.text, spaces ? " (spaces are not delimiters)" : "")));
+                    excerpt(header.text), spaces ? " (spaces are not delimiters)" : "")));
   }
   if (!tie.empty())
     throw InputError(located_message(file, {header.number, 1},
@@ -484,13 +703,40 @@ char detect_delimiter(const std::string& file, const Line& header) {
 
 std::string csv_example(const Model& m, bool torques) { return plain_list(required_names(m, torques)); }
 
+/// A warning when a comment `# loopdyn recording: NAME` (write_recording_csv) among `comments`
+/// names another robot than `m`; "" otherwise.
+std::string robot_name_warning(const Model& m, const std::vector<Line>& comments, const std::string& file) {
+  static constexpr std::string_view kTag = "loopdyn recording:";
+  for (const Line& c : comments) {
+    size_t off = 0;
+    std::string_view t = trim(c.text, off);
+    t.remove_prefix(1);  // '#'
+    t = trim(t, off);
+    if (t.substr(0, kTag.size()) != kTag) continue;
+    std::string_view name = t.substr(kTag.size());
+    name = trim(name, off);
+    if (name == m.name) return "";
+    return fmt::format("{} line {} says it is a recording of '{}', the description {} is '{}': a recording of "
+                       "another robot gives wrong results; check that the two belong together",
+                       file, c.number, excerpt(name), m.file, m.name);
+  }
+  return "";
+}
+
 }  // namespace
 
 Recording parse_recording_csv(const Model& m, const std::string& text, const std::string& file,
                               const RecordingOptions& o) {
   check_options(o);
+  if (text.size() > kMaxRecordingBytes)
+    throw InputError(located_message(file, {},
+                                     fmt::format("the text has {} bytes, more than the {} a recording may have "
+                                                 "(docs/recording.md): split it into shorter recordings",
+                                                 text.size(), size_text(static_cast<double>(kMaxRecordingBytes)))));
+  check_text(text, file);
   bool comments_only = false;
-  const std::vector<Line> lines = content_lines(text, comments_only);
+  std::vector<Line> comments;
+  const std::vector<Line> lines = content_lines(text, file, comments_only, comments);
   if (lines.empty())
     throw InputError(
         located_message(file, {},
@@ -501,25 +747,25 @@ Recording parse_recording_csv(const Model& m, const std::string& text, const std
   // the header
   const Line& header = lines.front();
   const char delim = detect_delimiter(file, header);
-  const std::vector<Field> head = split(header.text, delim);
+  const std::vector<Field> head = split(header, delim, file);
   Columns cols;
   cols.places.file = file;
+  if (std::string w = robot_name_warning(m, comments, file); !w.empty()) cols.warnings.push_back(std::move(w));
   std::map<std::string, size_t> seen;
   for (size_t j = 0; j < head.size(); ++j) {
-    std::string_view name = head[j].text;
-    if (name.size() >= 2 && name.front() == '"' && name.back() == '"') name = name.substr(1, name.size() - 2);
+    const std::string name(head[j].text);
     if (name.empty())
       throw InputError(located_message(file, {header.number, head[j].col},
                                        fmt::format("field {} of the header is empty: every column needs a name{}",
                                                    j + 1, j + 1 == head.size() ? " (a delimiter at the end?)" : "")));
-    const auto [it, fresh] = seen.emplace(std::string(name), j);
+    const auto [it, fresh] = seen.emplace(name, j);
     if (!fresh)
       throw InputError(located_message(file, {header.number, head[j].col},
                                        fmt::format("column '{}' (field {}) appears twice: field {} has the same name",
-                                                   name, j + 1, it->second + 1)));
-    cols.names.emplace_back(name);
+                                                   excerpt(name), j + 1, it->second + 1)));
+    cols.names.push_back(name);
   }
-  cols.roles = classify(m, cols.names, file, {header.number, 1}, "column", o.torques);
+  cols.roles = classify(m, cols.names, file, {header.number, 1}, "column", o.torques, cols.warnings);
   if (lines.size() == 1)
     throw InputError(located_message(file, {header.number, 1},
                                      "no samples: no line after the header holds values (every line after it is blank "
@@ -535,13 +781,13 @@ Recording parse_recording_csv(const Model& m, const std::string& text, const std
   // the samples
   for (size_t li = 1; li < lines.size(); ++li) {
     const Line& line = lines[li];
-    const std::vector<Field> f = split(line.text, delim);
+    const std::vector<Field> f = split(line, delim, file);
     if (f.size() < nf)
       throw InputError(located_message(
           file, {line.number, static_cast<int>(line.text.size()) + 1},
           fmt::format("the line has {} field{}, the header (line {}) has {}: no field for column '{}' (field {}){}",
-                      f.size(), f.size() == 1 ? "" : "s", header.number, nf, cols.names[f.size()], f.size() + 1,
-                      f.size() + 1 < nf ? " and the ones after it" : "")));
+                      f.size(), f.size() == 1 ? "" : "s", header.number, nf, excerpt(cols.names[f.size()]),
+                      f.size() + 1, f.size() + 1 < nf ? " and the ones after it" : "")));
     if (f.size() > nf)
       throw InputError(located_message(
           file, {line.number, f[nf].col},
@@ -553,14 +799,15 @@ Recording parse_recording_csv(const Model& m, const std::string& text, const std
       const Number num = parse_number(f[j].text);
       if (!num.problem.empty()) {
         std::string problem = num.problem == "empty" ? "is empty" : num.problem;
-        if (delim != ',' && f[j].text.find(',') != std::string_view::npos) {
+        if (f[j].text.find(',') != std::string_view::npos) {
           std::string dotted(f[j].text);
           std::replace(dotted.begin(), dotted.end(), ',', '.');
           if (parse_number(dotted).problem.empty())
-            problem = fmt::format("'{}' has a decimal comma: the decimal point must be '.' ({})", f[j].text, dotted);
+            problem =
+                fmt::format("'{}' has a decimal comma: the decimal point must be '.' ({})", excerpt(f[j].text), dotted);
         }
         throw InputError(located_message(file, {line.number, f[j].col},
-                                         fmt::format("column '{}' (field {}){}{}", cols.names[j], j + 1,
+                                         fmt::format("column '{}' (field {}){}{}", excerpt(cols.names[j]), j + 1,
                                                      num.problem == "empty" ? " " : ": ", problem)));
       }
       cols.values[j].push_back(num.value);
@@ -648,7 +895,156 @@ std::vector<double> read_mat_vector(mat_t* mat, const std::string& file, const s
   return values;
 }
 
-Recording read_recording_mat(const Model& m, const std::string& path, const RecordingOptions& o) {
+/// The unsigned 32-bit number at p, in the file's byte order.
+std::uint32_t u32(const unsigned char* p, bool big_endian) {
+  return big_endian ? (std::uint32_t{p[0]} << 24 | std::uint32_t{p[1]} << 16 | std::uint32_t{p[2]} << 8 | p[3])
+                    : (std::uint32_t{p[3]} << 24 | std::uint32_t{p[2]} << 16 | std::uint32_t{p[1]} << 8 | p[0]);
+}
+
+/// `n` bytes at offset `at` of `in` into `buf`; false when the file ends before.
+bool read_at(std::ifstream& in, std::uint64_t at, unsigned char* buf, size_t n) {
+  in.clear();
+  in.seekg(static_cast<std::streamoff>(at));
+  in.read(reinterpret_cast<char*>(buf), static_cast<std::streamsize>(n));
+  return static_cast<size_t>(in.gcount()) == n;
+}
+
+std::string ordinal(long k) {
+  const long r100 = k % 100, r10 = k % 10;
+  const char* suffix = r100 >= 11 && r100 <= 13 ? "th" : r10 == 1 ? "st" : r10 == 2 ? "nd" : r10 == 3 ? "rd" : "th";
+  return fmt::format("{}{}", k, suffix);
+}
+
+/// The unsigned little-endian number of `bytes` bytes at p (HDF5 addresses).
+std::uint64_t le_number(const unsigned char* p, unsigned bytes) {
+  std::uint64_t v = 0;
+  for (unsigned k = bytes; k-- > 0;) v = v << 8 | p[k];
+  return v;
+}
+
+/// Throws InputError when a v7.3 .mat file (HDF5) is shorter than its superblock says: the
+/// superblock (after the 512-byte user block) holds the end-of-file address after the base and two
+/// more addresses (HDF5 file format specification, superblock versions 0 to 3). Without the check
+/// HDF5 prints its error stack and libmatio says only that it cannot read the file.
+void check_hdf5_end(const std::string& path, std::uint64_t size, std::string_view head) {
+  static constexpr std::string_view kSignature("\x89HDF\r\n\x1a\n", 8);
+  if (size < 512 + 64)
+    throw InputError(located_message(
+        path, {},
+        fmt::format("the file is truncated: a v7.3 .mat file has a 512-byte header and then HDF5 data, this one "
+                    "ends after {} bytes; copy or save the file again",
+                    size)));
+  if (head.size() < 512 + 64 || head.substr(512, 8) != kSignature) return;
+  const auto* sb = reinterpret_cast<const unsigned char*>(head.data()) + 512;
+  const unsigned version = sb[8];
+  unsigned offsets = 0, base_at = 0;
+  if (version == 0 || version == 1) {
+    offsets = sb[13];
+    base_at = version == 0 ? 24 : 28;
+  } else if (version == 2 || version == 3) {
+    offsets = sb[9];
+    base_at = 12;
+  } else {
+    return;
+  }
+  if (offsets != 4 && offsets != 8) return;
+  if (512 + base_at + 3 * offsets > head.size()) return;
+  // the end-of-file address counts from the start of the file (libhdf5 writes it so with the user
+  // block: the file size of a complete file)
+  const double need = static_cast<double>(le_number(sb + base_at + 2 * offsets, offsets));
+  if (need > static_cast<double>(size) && need < 1e18)
+    throw InputError(located_message(
+        path, {},
+        fmt::format("the file is truncated: its HDF5 superblock (a v7.3 .mat file) says it ends at byte {:.0f}, it "
+                    "has {} bytes; copy or save the file again",
+                    need, size)));
+}
+
+/// Throws InputError when the .mat file ends inside a variable (a truncated copy or download):
+/// the layouts of versions 5 and 7 (a 128-byte header, then one tagged element of known length per
+/// variable) and of version 4 (per variable a 20-byte header, the name and the data) say how long
+/// each variable is. libmatio would read such a variable short without a word. A v7.3 file (HDF5)
+/// is left to libmatio and HDF5, and so is a layout this check does not recognise.
+void check_mat_layout(std::ifstream& in, const std::string& path, std::uint64_t size, std::string_view head) {
+  const auto truncated = [&](long index, std::uint64_t begin, double need) {
+    return InputError(located_message(
+        path, {},
+        fmt::format("the file is truncated: the {} variable (from byte {}) needs {:.0f} bytes, the file ends after {} "
+                    "of them; copy or save the file again",
+                    ordinal(index), begin, need, size > begin ? size - begin : 0)));
+  };
+  const auto* h = reinterpret_cast<const unsigned char*>(head.data());
+  if (head.size() >= 128 && (head.substr(126, 2) == "IM" || head.substr(126, 2) == "MI")) {
+    const bool big = head.substr(126, 2) == "MI";
+    const unsigned version = big ? (unsigned{h[124]} << 8 | h[125]) : (unsigned{h[125]} << 8 | h[124]);
+    if (version == 0x0200) {  // v7.3: an HDF5 file after a 512-byte user block
+      check_hdf5_end(path, size, head);
+      return;
+    }
+    if (version != 0x0100) return;
+    std::uint64_t at = 128;
+    long index = 0;
+    unsigned char tag[8];
+    while (at < size) {
+      ++index;
+      if (!read_at(in, at, tag, 8)) throw truncated(index, at, 8.0);
+      const std::uint32_t type = u32(tag, big), bytes = u32(tag + 4, big);
+      if (type != 14 && type != 15) return;  // miMATRIX, miCOMPRESSED: nothing else stands at the top
+      if (at + 8 + bytes > size) throw truncated(index, at, 8.0 + bytes);
+      at += 8 + std::uint64_t{bytes};
+    }
+    return;
+  }
+  // version 4: MOPT = 1000 M + 100 O + 10 P + T, M the byte order (0 little, 1 big endian), O 0,
+  // P the precision (double, single, int32, int16, uint16, uint8), T 0 full, 1 text, 2 sparse
+  if (head.size() < 4) return;
+  const bool big = u32(h, false) >= 1000;
+  static const std::uint64_t element_bytes[6] = {8, 4, 4, 2, 2, 1};
+  std::uint64_t at = 0;
+  long index = 0;
+  unsigned char header[20];
+  const auto known_type = [&](std::uint32_t mopt) {
+    return mopt < 5000 && mopt / 1000 == (big ? 1u : 0u) && mopt / 100 % 10 == 0 && mopt / 10 % 10 <= 5 &&
+           mopt % 10 <= 2;
+  };
+  while (at < size) {
+    ++index;
+    if (at + 4 <= size && read_at(in, at, header, 4) && !known_type(u32(header, big))) return;  // not v4
+    if (!read_at(in, at, header, 20)) throw truncated(index, at, 20.0);
+    const std::uint32_t mopt = u32(header, big), rows = u32(header + 4, big), cols = u32(header + 8, big),
+                        imag = u32(header + 12, big), name = u32(header + 16, big);
+    const unsigned prec = mopt / 10 % 10;
+    if (imag > 1 || name == 0 || name > 4096) return;  // not a layout this check knows
+    // in double: rows * cols may overflow 64 bits in a damaged header
+    const double bytes = 20.0 + name + static_cast<double>(rows) * cols * element_bytes[prec] * (1 + imag);
+    if (static_cast<double>(at) + bytes > static_cast<double>(size)) throw truncated(index, at, bytes);
+    at += static_cast<std::uint64_t>(bytes);
+  }
+}
+
+/// The beginning of a file's first line, for a message ("t,q1,q2", "t,q1,q2,q3,q4,tau_q1,...").
+std::string first_line(std::string_view head) {
+  std::string_view line = head.substr(0, head.find('\n'));
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  const std::string cut = excerpt(line, 40);
+  return cut == line ? cut : cut.substr(0, cut.rfind("... (")) + "...";
+}
+
+Recording read_recording_mat(const Model& m, const std::string& path, std::uint64_t size, const RecordingOptions& o) {
+  std::string head(std::min<std::uint64_t>(size, 4096), '\0');
+  {
+    std::ifstream in(path, std::ios::binary);
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<size_t>(in.gcount()));
+    // every .mat file has NUL bytes in its first 128 (the v5 header's version, the v4 header's numbers)
+    if (head.find('\0') == std::string::npos)
+      throw InputError(located_message(
+          path, {},
+          fmt::format("this is text, not a MATLAB .mat file (it begins '{}'): a CSV recording is read by the "
+                      "name FILE.csv or FILE.txt",
+                      first_line(head))));
+    check_mat_layout(in, path, size, head);
+  }
   const MatFile mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
   if (!mat)
     throw InputError(located_message(path, {},
@@ -656,9 +1052,25 @@ Recording read_recording_mat(const Model& m, const std::string& path, const Reco
                                      "read; save it with save(..., '-v7') or '-v7.3')"));
   Columns cols;
   cols.places.file = path;
+  std::vector<double> elements;  // per variable, from its dimensions
   while (const MatVar v{Mat_VarReadNextInfo(mat.get())})
-    if (v->name != nullptr) cols.names.emplace_back(v->name);
-  cols.roles = classify(m, cols.names, path, {}, "variable", o.torques);
+    if (v->name != nullptr) {
+      cols.names.emplace_back(v->name);
+      double count = 1;
+      for (int i = 0; i < v->rank; ++i) count *= static_cast<double>(v->dims[i]);
+      elements.push_back(count);
+    }
+  cols.roles = classify(m, cols.names, path, {}, "variable", o.torques, cols.warnings);
+  // what the used variables would take in memory, before any is read (a compressed file expands)
+  double used = 0;
+  for (size_t j = 0; j < cols.names.size(); ++j)
+    if (is_used(cols.roles[j].role)) used += 8 * elements[j];
+  if (used > static_cast<double>(kMaxRecordingBytes))
+    throw InputError(located_message(
+        path, {},
+        fmt::format("the variables a recording uses hold {:.4g} values ({} as doubles), more than the {} a recording "
+                    "may have (docs/recording.md): split it into shorter recordings",
+                    used / 8, size_text(used), size_text(static_cast<double>(kMaxRecordingBytes)))));
   cols.values.assign(cols.names.size(), {});
   const size_t t_index = static_cast<size_t>(std::find(cols.names.begin(), cols.names.end(), "t") - cols.names.begin());
   cols.values[t_index] = read_mat_vector(mat.get(), path, "t", -1);
@@ -669,32 +1081,74 @@ Recording read_recording_mat(const Model& m, const std::string& path, const Reco
   return assemble(m, std::move(cols), o, "variable");
 }
 
+const char* file_kind(const std::filesystem::file_status& st) {
+  namespace fs = std::filesystem;
+  switch (st.type()) {
+    case fs::file_type::character: return "a character device";
+    case fs::file_type::block: return "a block device";
+    case fs::file_type::fifo: return "a FIFO (named pipe)";
+    case fs::file_type::socket: return "a socket";
+    default: return "not a regular file";
+  }
+}
+
 }  // namespace
 
 Recording read_recording(const Model& m, const std::string& path, const RecordingOptions& o) {
   check_options(o);
   namespace fs = std::filesystem;
+  // what the path names, before anything is opened: a device or a FIFO would be read without end
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (!fs::exists(st))
+    throw InputError(located_message(path, {}, "cannot open the file: no such file or not readable"));
+  if (fs::is_directory(st))
+    throw InputError(
+        located_message(path, {}, "cannot read: this is a directory, not a recording (a CSV or .mat file)"));
+  if (!fs::is_regular_file(st))
+    throw InputError(located_message(
+        path, {},
+        fmt::format("this is {}, not a regular file: a recording is read from a file (a device or a pipe may "
+                    "deliver data without end); save the data to a file first",
+                    file_kind(st))));
   const std::string ext = lower(fs::path(path).extension().string());
   if (ext != ".csv" && ext != ".txt" && ext != ".mat")
     throw InputError(located_message(
         path, {},
         fmt::format("cannot tell the format from the extension '{}': a recording is .csv or .txt (CSV) or .mat "
                     "(MATLAB)",
-                    ext)));
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw InputError(located_message(path, {}, "cannot read: this is a directory"));
+                    excerpt(ext))));
+  const std::uint64_t size = fs::file_size(path, ec);
+  if (ec) throw InputError(located_message(path, {}, "cannot read the file: " + ec.message()));
+  const auto too_large = [&](std::uint64_t bytes) {
+    return InputError(located_message(
+        path, {},
+        fmt::format("the file has {} bytes ({}), more than the {} a recording may have (docs/recording.md): split "
+                    "it into shorter recordings",
+                    bytes, size_text(static_cast<double>(bytes)), size_text(static_cast<double>(kMaxRecordingBytes)))));
+  };
+  if (size > kMaxRecordingBytes) throw too_large(size);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(located_message(path, {}, "cannot open the file: no such file or not readable"));
   if (ext == ".mat") {
-    if (in.peek() == std::ifstream::traits_type::eof())
-      throw InputError(located_message(path, {}, "the file is empty: expected a MATLAB .mat file"));
+    if (size == 0) throw InputError(located_message(path, {}, "the file is empty: expected a MATLAB .mat file"));
     in.close();
-    return read_recording_mat(m, path, o);
+    return read_recording_mat(m, path, size, o);
   }
-  std::stringstream ss;
-  ss << in.rdbuf();
+  // in blocks, each checked for NUL bytes (binary content is refused at its first block), at most
+  // one block past the limit (the file may grow while it is read)
+  std::string text;
+  text.reserve(static_cast<size_t>(size));
+  std::vector<char> block(1 << 16);
+  while (in && text.size() <= kMaxRecordingBytes) {
+    in.read(block.data(), static_cast<std::streamsize>(block.size()));
+    const auto got = static_cast<size_t>(in.gcount());
+    text.append(block.data(), got);
+    if (std::memchr(block.data(), '\0', got)) check_text(text, path);
+  }
   if (in.bad()) throw InputError(located_message(path, {}, "cannot read the file (read error)"));
-  return parse_recording_csv(m, ss.str(), path, o);
+  if (text.size() > kMaxRecordingBytes) throw too_large(text.size());
+  return parse_recording_csv(m, text, path, o);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -5,8 +5,18 @@
 namespace loopdyn {
 
 std::string located_message(const std::string& file, SourceLoc loc, const std::string& message) {
-  if (loc.line > 0) return fmt::format("{}:{}:{}: error: {}", file, loc.line, loc.col, message);
-  return fmt::format("{}: error: {}", file, message);
+  const std::string name = file.size() > kMaxPathChars ? excerpt(file) : file;
+  if (loc.line > 0) return fmt::format("{}:{}:{}: error: {}", name, loc.line, loc.col, message);
+  return fmt::format("{}: error: {}", name, message);
+}
+
+std::string excerpt(std::string_view text, std::size_t max_chars) {
+  const auto starts_char = [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; };
+  std::size_t chars = 0, cut = text.size();
+  for (std::size_t i = 0; i < text.size(); ++i)
+    if (starts_char(text[i]) && chars++ == max_chars) cut = i;
+  if (chars <= max_chars) return std::string(text);
+  return fmt::format("{}... ({} characters)", text.substr(0, cut), chars);
 }
 
 void check_size(const char* function, const char* argument, size_t size, size_t expected, const char* what,

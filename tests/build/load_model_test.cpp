@@ -82,7 +82,7 @@ TEST(LoadModel, MalformedYamlFileUsesThePath) {
 
 TEST(LoadModel, MissingFileIsAnInputError) {
   const std::string path = source_path("tests/data/bad/does_not_exist.yaml");
-  EXPECT_EQ(file_error(path), "error: cannot open '" + path + "': no such file or not readable");
+  EXPECT_EQ(file_error(path), path + ": error: cannot open the file: no such file or not readable");
 }
 
 TEST(LoadModel, NotAMappingOrEmpty) {

@@ -800,7 +800,8 @@ TEST(Cli, JsonErrorsOnStdout) {
   EXPECT_EQ(missing.code, 2);
   const nlohmann::json b = nlohmann::json::parse(missing.out)["error"];
   EXPECT_FALSE(b.contains("line"));
-  EXPECT_TRUE(contains(b["message"].get<std::string>(), "cannot open 'no_such_robot.yaml'")) << b;
+  EXPECT_EQ(b["file"], "no_such_robot.yaml") << b;
+  EXPECT_TRUE(contains(b["message"].get<std::string>(), "cannot open the file")) << b;
   const CliRun outside = run("invdyn tests/data/mpl800_dc_domain.yaml --q 0,-0.6,0,0 --json");
   EXPECT_EQ(outside.code, 1);
   const nlohmann::json c = nlohmann::json::parse(outside.out)["error"];

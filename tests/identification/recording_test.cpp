@@ -506,7 +506,8 @@ TEST_F(TempDir, FilesThatCannotBeRead) {
   EXPECT_EQ(error(path("missing.csv")),
             path("missing.csv") + ": error: cannot open the file: no such file or not readable");
   fs::create_directories(path("dir.csv"));
-  EXPECT_EQ(error(path("dir.csv")), path("dir.csv") + ": error: cannot read: this is a directory");
+  EXPECT_EQ(error(path("dir.csv")),
+            path("dir.csv") + ": error: cannot read: this is a directory, not a recording (a CSV or .mat file)");
   std::ofstream(path("rec.xlsx")) << small_csv(m);
   EXPECT_EQ(error(path("rec.xlsx")),
             path("rec.xlsx") + ": error: cannot tell the format from the extension '.xlsx': a recording is .csv or "
@@ -671,7 +672,8 @@ struct MatVarSpec {
   enum Kind { Double, Int32, Text, Complex } kind = Double;
 };
 
-void write_mat(const std::string& path, const std::vector<MatVarSpec>& vars, mat_ft version) {
+void write_mat(const std::string& path, const std::vector<MatVarSpec>& vars, mat_ft version,
+               matio_compression compression = MAT_COMPRESSION_NONE) {
   mat_t* mat = Mat_CreateVer(path.c_str(), nullptr, version);
   ASSERT_NE(mat, nullptr) << path;
   for (const MatVarSpec& v : vars) {
@@ -699,7 +701,7 @@ void write_mat(const std::string& path, const std::vector<MatVarSpec>& vars, mat
         break;
     }
     ASSERT_NE(var, nullptr) << v.name;
-    EXPECT_EQ(Mat_VarWrite(mat, var, MAT_COMPRESSION_NONE), 0) << v.name;
+    EXPECT_EQ(Mat_VarWrite(mat, var, compression), 0) << v.name;
     Mat_VarFree(var);
   }
   Mat_Close(mat);
@@ -809,15 +811,245 @@ TEST_F(TempDir, MatFilesWithWrongVariables) {
 
 TEST_F(TempDir, FilesThatAreNoMatFiles) {
   const Model& m = kr700pa();
+  // text: a CSV file named .mat
   std::ofstream(path("text.mat")) << small_csv(m);
   EXPECT_EQ(input_error_of([&] { read_recording(m, path("text.mat")); }, "text.mat"),
-            path("text.mat") + ": error: not a MATLAB .mat file that libmatio can read (versions 4, 5 and 7.3 are "
-                               "read; save it with save(..., '-v7') or '-v7.3')");
+            path("text.mat") + ": error: this is text, not a MATLAB .mat file (it begins 't,q1,q2,q3,q4,tau_q1,tau_q2,"
+                               "tau_q3,tau_q...'): a CSV recording is read by the name FILE.csv or FILE.txt");
+  // binary, but no layout libmatio knows
+  std::ofstream(path("noise.mat"), std::ios::binary) << std::string("\x01\x02\0\0garbage\0\0\0", 15);
+  EXPECT_EQ(input_error_of([&] { read_recording(m, path("noise.mat")); }, "noise.mat"),
+            path("noise.mat") + ": error: not a MATLAB .mat file that libmatio can read (versions 4, 5 and 7.3 are "
+                                "read; save it with save(..., '-v7') or '-v7.3')");
   std::ofstream(path("empty.mat")).flush();
   EXPECT_EQ(input_error_of([&] { read_recording(m, path("empty.mat")); }, "empty.mat"),
             path("empty.mat") + ": error: the file is empty: expected a MATLAB .mat file");
   EXPECT_EQ(input_error_of([&] { read_recording(m, path("none.mat")); }, "none.mat"),
             path("none.mat") + ": error: cannot open the file: no such file or not readable");
+}
+
+// A .mat file cut short anywhere (a copy or download that stopped): never read as a shorter
+// recording. Versions 4, 5 and 7 (compressed) name the variable the file ends in, 7.3 (HDF5) the end
+// its superblock states; libmatio read a cut v7 file without a word (the last variable short, its
+// tail undefined) before, and HDF5 printed its error stack for a cut v7.3 file.
+TEST_F(TempDir, TruncatedMatFilesAreRefused) {
+  const Model& m = kr700pa();
+  std::mt19937_64 rng(8);
+  const Recording r =
+      random_recording(m, 60, 0, 0.004, rng, {false, false, false, false}, {false, false, false, false});
+  std::vector<MatVarSpec> vars;
+  const auto col = [&](const Eigen::MatrixXd& a, int i) {
+    return std::vector<double>(a.col(i).data(), a.col(i).data() + 60);
+  };
+  vars.push_back({"t", std::vector<double>(r.t.data(), r.t.data() + 60), 60, 1});
+  for (int i = 0; i < m.n_active; ++i) {
+    vars.push_back({m.coord_name[i], col(r.q, i), 60, 1});
+    vars.push_back({"tau_" + m.coord_name[i], col(r.tau, i), 60, 1});
+  }
+  const struct {
+    const char* name;
+    mat_ft version;
+    matio_compression compression;
+    const char* says;  // what the message of a cut after the header says
+  } kinds[] = {{"v4", MAT_FT_MAT4, MAT_COMPRESSION_NONE, "the file is truncated: the "},
+               {"v5", MAT_FT_MAT5, MAT_COMPRESSION_NONE, "the file is truncated: the "},
+               {"v7", MAT_FT_MAT5, MAT_COMPRESSION_ZLIB, "the file is truncated: the "},
+               {"v7.3", MAT_FT_MAT73, MAT_COMPRESSION_NONE, "the file is truncated: "}};
+  for (const auto& k : kinds) {
+    SCOPED_TRACE(k.name);
+    const std::string whole = path(std::string(k.name) + ".mat");
+    write_mat(whole, vars, k.version, k.compression);
+    expect_same_recording(r, read_recording(m, whole));
+    std::ifstream in(whole, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    int named = 0, cuts = 0;
+    for (size_t cut = 1; cut < bytes.size(); cut += 1 + bytes.size() / 40, ++cuts) {
+      const std::string p = path(fmt::format("cut{}.mat", cut));
+      std::ofstream(p, std::ios::binary) << bytes.substr(0, cut);
+      try {
+        read_recording(m, p);
+        ADD_FAILURE() << "a file cut at byte " << cut << " of " << bytes.size() << " was read";
+      } catch (const InputError& e) {
+        const std::string msg = e.what();
+        EXPECT_EQ(msg.rfind(p + ": error: ", 0), 0u) << msg;
+        if (msg.find(k.says) != std::string::npos) ++named;
+      }
+      fs::remove(p);
+    }
+    // past the header (v7.3: the user block and the superblock), every cut says where the file ends
+    EXPECT_GE(named, cuts - 2) << named << " of " << cuts;
+  }
+}
+
+// A compressed .mat file's variables may claim any size: the used ones are refused by their
+// dimensions before one is read (before, a 294-byte file of three variables of 3e8 elements took
+// 18.7 GB and 109 s). The file is written by hand: v5 header, then per variable a miCOMPRESSED
+// element holding a zlib stream of stored (uncompressed) deflate blocks.
+TEST_F(TempDir, MatVariablesLargerThanARecordingAreRefusedBeforeReading) {
+  const auto u32 = [](std::string& s, std::uint32_t v) {
+    for (int k = 0; k < 4; ++k) s += static_cast<char>(v >> (8 * k) & 0xff);
+  };
+  const auto element = [&](std::uint32_t type, const std::string& data) {
+    std::string e;
+    u32(e, type);
+    u32(e, static_cast<std::uint32_t>(data.size()));
+    e += data + std::string((8 - data.size() % 8) % 8, '\0');
+    return e;
+  };
+  const auto zlib_stored = [&](const std::string& data) {  // RFC 1950 around one stored block (RFC 1951)
+    std::string z = "\x78\x01";
+    z += '\x01';  // BFINAL, BTYPE 00
+    const auto len = static_cast<std::uint16_t>(data.size());
+    z += static_cast<char>(len & 0xff);
+    z += static_cast<char>(len >> 8);
+    z += static_cast<char>(~len & 0xff);
+    z += static_cast<char>((~len >> 8) & 0xff);
+    z += data;
+    std::uint32_t a = 1, b = 0;
+    for (unsigned char c : data) {
+      a = (a + c) % 65521;
+      b = (b + a) % 65521;
+    }
+    const std::uint32_t adler = b << 16 | a;
+    for (int k = 3; k >= 0; --k) z += static_cast<char>(adler >> (8 * k) & 0xff);
+    return z;
+  };
+  std::string file = std::string("MATLAB 5.0 MAT-file, loopdyn test: huge dimensions");
+  file.resize(116, ' ');
+  file += std::string(8, '\0') + std::string("\x00\x01IM", 4);
+  for (const char* name : {"t", "q1", "q2", "q3", "q4", "tau_q1", "tau_q2", "tau_q3", "tau_q4"}) {
+    std::string flags, dims, body;
+    u32(flags, 6);  // mxDOUBLE_CLASS
+    u32(flags, 0);
+    u32(dims, 300000000);
+    u32(dims, 1);
+    std::string data;
+    u32(data, 9);  // miDOUBLE, 2.4 GB claimed, 32 bytes there
+    u32(data, 2400000000u);
+    data += std::string(32, '\0');
+    body = element(6, flags) + element(5, dims) + element(1, name) + data;
+    std::string matrix;
+    u32(matrix, 14);
+    u32(matrix, static_cast<std::uint32_t>(body.size()));
+    const std::string z = zlib_stored(matrix + body);
+    u32(file, 15);
+    u32(file, static_cast<std::uint32_t>(z.size()));
+    file += z;
+  }
+  std::ofstream(path("huge.mat"), std::ios::binary) << file;
+  EXPECT_EQ(input_error_of([&] { read_recording(kr700pa(), path("huge.mat")); }, "huge.mat"),
+            path("huge.mat") + ": error: the variables a recording uses hold 2.7e+09 values (20.1 GiB as doubles), "
+                               "more than the 2 GiB a recording may have (docs/recording.md): split it into shorter "
+                               "recordings");
+}
+
+// What a file holds instead of CSV text, said with what to do.
+TEST(RecordingErrors, TextThatIsNoCsv) {
+  const Model& m = kr700pa();
+  const std::string csv = small_csv(m);
+  std::string le = "\xFF\xFE", be = "\xFE\xFF", plain;
+  for (char c : csv) {
+    le += std::string(1, c) + '\0';
+    be += std::string(1, '\0') + c;
+    plain += std::string(1, c) + '\0';
+  }
+  const auto error = [&](const std::string& text) {
+    return input_error_of([&] { parse_recording_csv(m, text, "rec.csv"); }, "the text");
+  };
+  EXPECT_EQ(error(le), "rec.csv: error: the file is UTF-16 text (it begins with the little-endian byte-order mark FF "
+                       "FE): save it as UTF-8 (or ASCII) text, e.g. iconv -f UTF-16 -t UTF-8 IN > OUT.csv");
+  EXPECT_NE(error(be).find("the big-endian byte-order mark FE FF"), std::string::npos) << error(be);
+  EXPECT_EQ(error(plain).rfind("rec.csv: error: the file looks like little-endian UTF-16 text without a byte-order "
+                               "mark (every second byte is NUL)",
+                               0),
+            0u)
+      << error(plain);
+  EXPECT_NE(error(std::string("\xFF\xFE\0\0t\0\0\0", 8)).find("the file is UTF-32 text"), std::string::npos);
+  std::string mat = "MATLAB 5.0 MAT-file, Platform: GLNXA64, Created on: today";
+  mat.resize(128, '\0');
+  EXPECT_EQ(error(mat), "rec.csv: error: this is a MATLAB .mat file (its header says 'MATLAB 5.0 MAT-file'), not CSV "
+                        "text: a CSV recording is text; a MATLAB recording is read by the name FILE.mat");
+  EXPECT_NE(error(std::string("\x89HDF\r\n\x1a\n\0\0", 10)).find("an HDF5 file"), std::string::npos);
+  EXPECT_NE(error(std::string("PK\x03\x04\x14\0", 6)).find("a ZIP archive (an .xlsx workbook is one)"),
+            std::string::npos);
+  const std::string nul = with(csv, "0.3020", std::string("0.3\0", 4) + "20");
+  EXPECT_EQ(
+      error(nul).rfind("rec.csv:" + place(nul, std::string("\0", 1)) + ": error: binary content: a NUL byte at byte " +
+                           std::to_string(nul.find('\0')) + " (counted from 0)",
+                       0),
+      0u)
+      << error(nul);
+}
+
+TEST(Recording, QuotedFieldsAreRead) {
+  const Model& m = kr700pa();
+  const std::string csv = small_csv(m, 5, ";");
+  // every field quoted, a quote inside a name of an ignored column, the delimiter inside a quoted name
+  std::string quoted;
+  for (const std::string& line : lines_of(csv)) {
+    std::string out;
+    size_t start = 0;
+    for (size_t end = 0; end <= line.size(); ++end)
+      if (end == line.size() || line[end] == ';') {
+        out += (start ? ";" : "") + std::string("\"") + line.substr(start, end - start) + "\"";
+        start = end + 1;
+      }
+    quoted += out + (quoted.empty() ? ";\"say \"\"hi\"\"; there\"\n" : ";\"x\"\n");
+  }
+  const Recording a = parse_recording_csv(m, csv, "a.csv");
+  const Recording b = parse_recording_csv(m, quoted, "b.csv");
+  expect_same_recording(a, b);
+  EXPECT_EQ(b.ignored_columns, (std::vector<std::string>{"say \"hi\"; there"}));
+  expect_csv_error(lines_of(small_csv(m))[0] + "\n\"0.000,0.1\n", "2:1",
+                   {"the quoted field that begins here is not closed on this line"});
+  expect_csv_error("t,\"q1\"x,q2\n", "1:7", {"text after the closing quote of the field that begins at column 3"});
+}
+
+TEST(RecordingErrors, LineEndsOfCrAlone) {
+  const Model& m = kr700pa();
+  std::string cr = small_csv(m);
+  for (char& c : cr)
+    if (c == '\n') c = '\r';
+  expect_csv_error(cr, place(cr, "\r"),
+                   {"the lines end in a carriage return (CR) alone, the line end of classic Mac OS: ",
+                    " CR and no line feed (LF) in the file; convert the line ends to LF or CRLF"});
+  const std::string mixed = with(small_csv(m), "\n0.002", "\r0.002");
+  expect_csv_error(mixed, place(mixed, "\r"), {"a carriage return (CR) inside the line: the file mixes line ends"});
+  // CRLF is fine, and so is a header line alone ending in CR (no samples is the error)
+  std::string crlf;
+  for (char c : small_csv(m)) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  EXPECT_NO_THROW(parse_recording_csv(m, crlf, "a.csv"));
+  expect_csv_error("t,q1,q2,q3,q4,tau_q1,tau_q2,tau_q3,tau_q4\r", "1:1", {"no samples"});
+}
+
+// A recording of another robot (the comment loopdyn writes) and columns of coordinates that do
+// not exist are warned about, with the nearest column of an active coordinate.
+TEST(Recording, WarnsAboutAnotherRobotAndUnknownCoordinates) {
+  const Model& m = kr700pa();
+  std::string csv = small_csv(m);
+  Recording r = parse_recording_csv(m, "# loopdyn recording: KR 700 PA type\n" + csv, "a.csv");
+  EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
+  r = parse_recording_csv(m, "# a note\n  # loopdyn recording:   MPL800 type  \n" + csv, "b.csv");
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_EQ(r.warnings[0], "b.csv line 2 says it is a recording of 'MPL800 type', the description " + m.file +
+                               " is 'KR 700 PA type': a recording of another robot gives wrong results; check that "
+                               "the two belong together");
+  // the comment after the header is no longer the file's own
+  r = parse_recording_csv(m, with(csv, "tau_q4\n", "tau_q4\n# loopdyn recording: MPL800 type\n"), "c.csv");
+  EXPECT_TRUE(r.warnings.empty());
+  // unknown coordinates
+  std::string cols = with(csv, "tau_q4", "tau_q4,tau_q5,qd_Q2,qdd_xyz,qd_,torque_q1");
+  for (const std::string& line : lines_of(csv))
+    if (line.rfind("t,", 0) != 0 && !line.empty() && line[0] != '#') cols = with(cols, line, line + ",1,2,3,4,5");
+  r = parse_recording_csv(m, cols, "d.csv");
+  ASSERT_EQ(r.warnings.size(), 3u) << fmt::format("{}", fmt::join(r.warnings, "\n"));
+  EXPECT_EQ(r.warnings[0], "column 'tau_q5' is ignored: it reads as the force of a coordinate 'q5', which 'KR 700 PA "
+                           "type' does not have (its active coordinates: q1, q2, q3, q4)");
+  EXPECT_EQ(r.warnings[1], "column 'qd_Q2' is ignored: it reads as the velocity of a coordinate 'Q2', which 'KR 700 "
+                           "PA type' does not have (its active coordinates: q1, q2, q3, q4); did you mean 'qd_q2'?");
+  EXPECT_EQ(r.warnings[2].rfind("column 'qdd_xyz' is ignored: it reads as the acceleration of a coordinate 'xyz'", 0),
+            0u);
+  EXPECT_EQ(r.ignored_columns, (std::vector<std::string>{"tau_q5", "qd_Q2", "qdd_xyz", "qd_", "torque_q1"}));
 }
 
 }  // namespace

@@ -13,9 +13,10 @@ namespace loopdyn {
 /// The largest description file loopdyn reads (64 MiB; robot descriptions are kilobytes).
 inline constexpr std::size_t kMaxDescriptionBytes = 64u << 20;
 
-/// Reads, parses and builds the model from a file. Throws InputError for a directory, a file
-/// larger than kMaxDescriptionBytes (read no further, so /dev/zero stops at once) and binary
-/// content (a NUL byte), naming the file.
+/// Reads, parses and builds the model from a file. Throws InputError `FILE: error: ...` for a
+/// missing file, a directory, a file larger than kMaxDescriptionBytes (read no further, so
+/// /dev/zero stops at once; a pipe such as <(generator) is read like a file) and binary content
+/// (a NUL byte).
 Model load_model(const std::string& path);
 
 /// Same, from text (tests, tools that generate descriptions). `file` is used in messages.

@@ -20,6 +20,7 @@
 /// column and the field number), `FILE: error: variable 'q2': ...` for a .mat file, `FILE: error:
 /// ...` for what concerns the whole file.
 
+#include <cstdint>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -45,6 +46,11 @@ struct Recording {
   std::vector<bool> has_qdd;                 ///< per active coordinate: qdd_<var> was in the file (else compute it)
   std::vector<std::string> ignored_columns;  ///< the other columns (variables), in file order
   std::vector<std::string> notes;            ///< what the reader did or noticed, one sentence each
+  /// What looks wrong but does not stop the reading, one sentence each: the file's comment
+  /// `# loopdyn recording: NAME` names another robot than the model; a column (variable) that
+  /// reads as the rate or force of a coordinate the model does not have (`tau_psi`), with the
+  /// nearest active coordinate's column ("did you mean").
+  std::vector<std::string> warnings;
 
   int samples() const { return static_cast<int>(t.size()); }
   /// The mean step (t_last - t_0) / (samples - 1) in s: the grid step of a resampled recording,
@@ -52,6 +58,12 @@ struct Recording {
   /// for fewer than 2 samples (never the case for a Recording from read_recording).
   double sample_period() const;
 };
+
+/// The largest recording read_recording and parse_recording_csv accept, in bytes (2 GiB): a CSV
+/// file of that size, or the used variables of a .mat file as doubles (a compressed file expands).
+/// A drive log of 10 minutes at 8 kHz (4.8 million samples) with 30 columns of 10 characters is
+/// about 1.4 GB; the reader holds the text and the used columns in memory (docs/recording.md).
+inline constexpr std::uint64_t kMaxRecordingBytes = std::uint64_t{1} << 31;
 
 /// What the reader accepts. The sampling policy, on the steps dt_k = t_{k+1} - t_k and their
 /// median h:
@@ -81,18 +93,24 @@ struct RecordingOptions {
 /// Reads a recording of the model's active coordinates from `path`, by its extension
 /// (case-insensitive): `.csv` or `.txt` as CSV (parse_recording_csv), `.mat` as MATLAB (v4, v5
 /// and v7.3 through libmatio: every used variable a real double vector, all of the same length,
-/// row or column). Throws InputError when the file cannot be read, has another extension, or
-/// fails a check (the list in docs/recording.md); std::invalid_argument for options out of range
-/// (min_samples < 0, uniform_tolerance outside [0, 0.5), max_step <= 1 + uniform_tolerance).
+/// row or column). Before anything is read, the path must name a regular file (not a directory,
+/// a device or a FIFO) of at most kMaxRecordingBytes; a CSV file must be text (no NUL byte, not
+/// UTF-16), a .mat file must not be text nor end inside a variable (v4, v5, v7). Throws InputError
+/// when the file cannot be read, has another extension, or fails a check (the list in
+/// docs/recording.md); std::invalid_argument for options out of range (min_samples < 0,
+/// uniform_tolerance outside [0, 0.5), max_step <= 1 + uniform_tolerance).
 Recording read_recording(const Model& model, const std::string& path, const RecordingOptions& o = {});
 
 /// Parses the text of a CSV recording; `file` names it in messages and in Recording::file.
 /// A header line of column names, then one line per sample. The delimiter is the one of `,`
-/// `;` and tab that occurs in the header (the most frequent if several do); `.` is the decimal
-/// point; fields may be padded with spaces; header names may be "quoted". Lines whose first
-/// non-blank character is `#` are comments (also before the header), blank lines are ignored,
-/// CRLF line ends and a UTF-8 byte-order mark are accepted. Fields of ignored columns are not
-/// interpreted (they may hold text); every used field must be a finite number.
+/// `;` and tab that occurs in the header outside quotes (the most frequent if several do); `.` is
+/// the decimal point; fields may be padded with spaces; any field may be "quoted" (RFC 4180: it
+/// may hold the delimiter, "" is a quote; not across lines). Lines whose first non-blank character
+/// is `#` are comments (also before the header), blank lines are ignored, CRLF line ends and a
+/// UTF-8 byte-order mark are accepted; line ends of CR alone, NUL bytes (binary content, a .mat
+/// file) and UTF-16 are refused with what was found. Fields of ignored columns are not
+/// interpreted (they may hold text); every used field must be a finite number. A comment
+/// `# loopdyn recording: NAME` of another robot than `model` is a warning (Recording::warnings).
 Recording parse_recording_csv(const Model& model, const std::string& text, const std::string& file,
                               const RecordingOptions& o = {});
 

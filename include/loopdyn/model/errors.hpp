@@ -12,8 +12,10 @@
 /// names the function and the argument.
 /// `std::logic_error` (from LOOPDYN_ASSERT): an internal invariant does not hold, a bug of loopdyn.
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace loopdyn {
 
@@ -31,8 +33,19 @@ struct SourceLoc {
   int col = 0;
 };
 
-/// Formats `FILE:LINE:COL: error: MESSAGE` (or `FILE: error: MESSAGE` without a position).
+/// Formats `FILE:LINE:COL: error: MESSAGE` (or `FILE: error: MESSAGE` without a position). A
+/// file name longer than kMaxPathChars (it cannot name a file) is shortened by excerpt().
 std::string located_message(const std::string& file, SourceLoc loc, const std::string& message);
+
+/// The longest path a message quotes in full (Linux's PATH_MAX: a longer one names no file).
+inline constexpr std::size_t kMaxPathChars = 4096;
+
+/// User text (a field, a name, an option value) as messages quote it: `text` itself when it has
+/// at most `max_chars` characters, else its first `max_chars` characters (cut at a UTF-8
+/// character boundary), "..." and how long it was: excerpt(a 40000-character header, 20) is
+/// "t,q1,q2,c3,c4,c5,c6,... (40000 characters)". Characters are UTF-8 code points (bytes that do
+/// not continue a multi-byte sequence), so the count is exact for UTF-8 text.
+std::string excerpt(std::string_view text, std::size_t max_chars = 60);
 
 /// Checks the size of a vector argument of a public function: throws std::invalid_argument
 /// "FUNCTION: ARGUMENT has N entries, the model has M WHAT" (e.g. "closed_state: qd1 has 3
