@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <set>
 #include <span>
@@ -89,6 +90,40 @@ bool is_zero(const std::array<double, 10>& x) {
   return std::all_of(x.begin(), x.end(), [](double v) { return v == 0; });
 }
 
+/// The inertia tensor about the centre of mass from the 10 standard parameters x (mass x[9] > 0):
+/// J_C = J_O - (|MS|^2 E - MS c^T), c = MS / M, each entry one subtraction of the shift MS_i c_j
+/// (no |c|^2 formed first, no overflow for huge masses), and `rounding`, the uncertainty of J_C's
+/// principal moments that the terms which cancel leave: J_O holds 16 digits of the larger of the
+/// origin's inertia and the shift m |c|^2, so a body whose shift is 1e24 times its own inertia (1e25
+/// kg at 0.1 m with moments of 0.01 kg m^2) has lost that inertia in its standard parameters.
+Eigen::Matrix3d inertia_about_com(const std::array<double, 10>& x, double& rounding) {
+  const Eigen::Matrix3d JO = tensor_of(x.data());
+  const Eigen::Vector3d MS(x[6], x[7], x[8]);
+  const Eigen::Vector3d c = MS / x[9];
+  const double shift = MS.dot(c);  // m |c|^2
+  Eigen::Matrix3d J;
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) J(i, k) = JO(i, k) - ((i == k ? shift : 0.0) - MS[i] * c[k]);
+  J = 0.5 * (J + J.transpose());
+  // a few ulps per entry (the stored J_O, the product, the subtraction), 3 entries per row
+  rounding = 16 * std::numeric_limits<double>::epsilon() * std::max(JO.cwiseAbs().maxCoeff(), std::abs(shift));
+  return J;
+}
+
+/// The eigen-decomposition of a symmetric 3x3 tensor scaled by its largest entry first (any
+/// magnitude a body may have, from grams to planets, decomposes alike); moments ascending.
+void principal_axes(const Eigen::Matrix3d& J, Eigen::Vector3d& moments, Eigen::Matrix3d& axes) {
+  const double s = J.cwiseAbs().maxCoeff();
+  if (!(s > 0)) {
+    moments.setZero();
+    axes.setIdentity();
+    return;
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(J / s);
+  moments = s * es.eigenvalues();
+  axes = es.eigenvectors();
+}
+
 /// Mass, centre of mass, principal axes and moments of a body's standard parameters.
 struct Inertial {
   double m = 0;
@@ -101,8 +136,9 @@ struct Inertial {
 
 MjcfModel export_mjcf(const Model& model, const MjcfOptions& o) {
   if (o.integrator != "Euler" && o.integrator != "RK4" && o.integrator != "implicit")
-    throw InputError(fmt::format("MuJoCo integrator '{}' is not known; use Euler, RK4 or implicit", o.integrator));
-  if (!(o.timestep > 0)) throw InputError(fmt::format("the timestep must be positive, got {}", o.timestep));
+    throw InputError(
+        fmt::format("error: MuJoCo integrator '{}' is not known; use Euler, RK4 or implicit", excerpt(o.integrator)));
+  if (!(o.timestep > 0)) throw InputError(fmt::format("error: the timestep must be positive, got {}", o.timestep));
   const int N = static_cast<int>(model.frames.size()) - 1;
   MjcfModel out;
 
@@ -110,10 +146,12 @@ MjcfModel export_mjcf(const Model& model, const MjcfOptions& o) {
   const Eigen::VectorXd X = standard_parameters(model).values;
   std::vector<std::array<double, 10>> params(static_cast<size_t>(N + 1));
   std::vector<std::string> body_label(static_cast<size_t>(N + 1));
+  std::vector<size_t> body_of(static_cast<size_t>(N + 1), 0);  // the model's body on a frame (for its place)
   for (size_t b = 0; b < model.bodies.size(); ++b) {
     const int f = model.bodies[b].frame;
     for (int k = 0; k < 10; ++k) params[f][k] = X[static_cast<Eigen::Index>(10 * b + k)];
     body_label[f] = model.bodies[b].name;
+    body_of[f] = b;
   }
   std::vector<bool> massive(static_cast<size_t>(N + 1), false);
   for (int j = 1; j <= N; ++j) massive[j] = !is_zero(params[j]);
@@ -200,6 +238,30 @@ MjcfModel export_mjcf(const Model& model, const MjcfOptions& o) {
     used_names.insert(name);
     out.frame_body[j] = name;
   }
+  // MuJoCo's XML reader (tinyxml2 in MuJoCo 2.2.2) refuses elements nested 100 deep ("Element
+  // nesting is too deep"): below <mujoco> and <worldbody>, 96 nested bodies load, 97 do not
+  // (measured with mj_loadXML; tests/export/mjcf_test.cpp loads a chain of 96)
+  {
+    std::vector<int> depth(static_cast<size_t>(N + 1), 0);
+    std::vector<int> stack{0};
+    int deepest = 0;
+    while (!stack.empty()) {
+      const int j = stack.back();
+      stack.pop_back();
+      for (int c : mj_children[j]) {
+        depth[c] = depth[j] + 1;
+        if (depth[c] > depth[deepest]) deepest = c;
+        stack.push_back(c);
+      }
+    }
+    if (depth[deepest] > kMjcfMaxBodyDepth)
+      throw InputError(located_message(
+          model.file, {},
+          fmt::format("the MuJoCo model would nest {} bodies (frame {} is {} bodies deep below the world), more than "
+                      "the {} MuJoCo 2.2 reads: its XML reader refuses elements nested more deeply ('Element nesting "
+                      "is too deep'); a chain this long cannot be exported to MuJoCo",
+                      depth[deepest], deepest, depth[deepest], kMjcfMaxBodyDepth)));
+  }
   out.frame_site.assign(static_cast<size_t>(N + 1), "");
   for (int j = 1; j <= N; ++j) out.frame_site[j] = fmt::format("frame{}", j);
 
@@ -210,25 +272,38 @@ MjcfModel export_mjcf(const Model& model, const MjcfOptions& o) {
     const auto& x = params[j];
     const std::string who = fmt::format("body '{}' (frame {})", out.frame_body[j], j);
     if (!(x[9] > 0))
-      throw InputError(fmt::format("{} has mass 0 but non-zero first moments or inertia (standard parameters {}): "
-                                   "MuJoCo needs a positive mass for them; correct the body's inertial data",
-                                   who, fmt::join(x, ", ")));
-    const MassProperties mp = com_from_standard(x.data());
+      throw InputError(located_message(
+          model.file, model.bodies[body_of[j]].loc,
+          fmt::format("{} has mass 0 but non-zero first moments or inertia (standard parameters {}): MuJoCo needs a "
+                      "positive mass for them; correct the body's inertial data",
+                      who, fmt::join(x, ", "))));
     Inertial in;
-    in.m = mp.m;
-    in.c = {mp.c.x(), mp.c.y(), mp.c.z()};
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(0.5 * (mp.Jc + mp.Jc.transpose()));
-    in.moments = es.eigenvalues();  // ascending
-    in.axes = es.eigenvectors();
+    in.m = x[9];
+    in.c = {x[6] / x[9], x[7] / x[9], x[8] / x[9]};
+    double rounding = 0;
+    principal_axes(inertia_about_com(x, rounding), in.moments, in.axes);
     if (in.axes.determinant() < 0) in.axes.col(2) *= -1;
-    const double scale = std::max(in.moments.cwiseAbs().maxCoeff(), o.inertia_floor);
-    if (in.moments[0] < -1e-9 * scale || in.moments[0] + in.moments[1] < in.moments[2] - 1e-9 * scale)
-      throw InputError(fmt::format("{}: its inertia about the centre of mass (principal moments {:.6g}, {:.6g}, "
-                                   "{:.6g} kg m^2) is not physically possible, and MuJoCo refuses it; correct the "
-                                   "body's inertia (each moment at most the sum of the other two)",
-                                   who, in.moments[0], in.moments[1], in.moments[2]));
-    // rounding: a rod or plate exactly at the triangle limit
+    const double tol = std::max(1e-9 * std::max(in.moments.cwiseAbs().maxCoeff(), o.inertia_floor), rounding);
+    if (in.moments[0] < -tol || in.moments[0] + in.moments[1] < in.moments[2] - tol)
+      throw InputError(located_message(
+          model.file, model.bodies[body_of[j]].loc,
+          fmt::format("{}: its inertia about the centre of mass (principal moments {:.6g}, {:.6g}, {:.6g} kg m^2) is "
+                      "not physically possible, and MuJoCo refuses it; correct the body's inertia (each moment at "
+                      "most the sum of the other two)",
+                      who, in.moments[0], in.moments[1], in.moments[2])));
+    // rounding: a rod or plate exactly at the triangle limit, a moment within the rounding of 0
+    for (int k = 0; k < 3; ++k) in.moments[k] = std::max(in.moments[k], 0.0);
     if (in.moments[0] + in.moments[1] < in.moments[2]) in.moments[2] = in.moments[0] + in.moments[1];
+    // worse than 0.1 % (a thin rod's zero moment with an ordinary mass is exact to far below the floor)
+    if (rounding > o.inertia_floor && rounding > 1e-3 * in.moments[0])
+      out.warnings.push_back(fmt::format(
+          "{}: its inertia about the centre of mass is {} in its standard parameters: the shift m |c|^2 = {:.3g} kg "
+          "m^2 from the frame origin to the centre of mass leaves the principal moments known to +-{:.2g} kg m^2 "
+          "only (16 digits), and they come out as {:.3g}, {:.3g}, {:.3g} kg m^2; the dynamics of the body is nearly "
+          "that of its mass at the centre of mass (check the mass: {:g} kg)",
+          who, in.moments[0] < rounding ? "lost to rounding" : "uncertain",
+          in.m * (in.c.x * in.c.x + in.c.y * in.c.y + in.c.z * in.c.z), rounding, in.moments[0], in.moments[1],
+          in.moments[2], in.m));
     std::vector<std::string> raised;
     for (int k = 0; k < 3; ++k)
       if (in.moments[k] < o.inertia_floor) {

@@ -15,8 +15,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -343,6 +345,101 @@ TEST(MjcfExport, AnImpossibleInertiaIsRefusedNamingTheBody) {
   MjcfOptions o;
   o.integrator = "Verlet";
   EXPECT_THROW(export_mjcf(load_model(source_path("robots/fourbar.yaml")), o), InputError);
+}
+
+/// A serial chain of `n` revolute frames with a body each (a description text).
+std::string chain_yaml(int n) {
+  std::string y = "loopdyn: 1\nname: chain\nframes:\n";
+  for (int j = 1; j <= n; ++j)
+    y += fmt::format("  - {{id: {}, pred: {}, joint: revolute, active: true, var: q{}, a: 0.1}}\n", j, j - 1, j);
+  y += "bodies:\n";
+  for (int j = 1; j <= n; ++j)
+    y += fmt::format("  - {{frame: {}, mass: 1, com: [0.05, 0, 0], inertia_com: {{xx: 0.01, yy: 0.02, zz: 0.02}}}}\n",
+                     j);
+  return y;
+}
+
+// MuJoCo 2.2's XML reader refuses elements nested 100 deep: a chain of kMjcfMaxBodyDepth (96)
+// bodies loads in MuJoCo, one more is refused by the export with the limit stated (before, a
+// 10 000-frame chain wrote 607 MB that MuJoCo refused, with exit code 0).
+TEST(MjcfExport, BodiesNestedDeeperThanMujocoReadsAreRefused) {
+  const MjcfModel e = export_mjcf(load_model_from_string(chain_yaml(kMjcfMaxBodyDepth), "chain96.yaml"));
+  const auto mj = load_mujoco(e.xml, "chain96");
+  ASSERT_TRUE(mj);
+  EXPECT_EQ(mj->m->nbody, kMjcfMaxBodyDepth + 1);
+  for (const int n : {kMjcfMaxBodyDepth + 1, 400}) {
+    const Model m = load_model_from_string(chain_yaml(n), "chain.yaml");
+    try {
+      export_mjcf(m);
+      ADD_FAILURE() << n << " nested bodies exported";
+    } catch (const InputError& x) {
+      const std::string msg = x.what();
+      EXPECT_EQ(msg.rfind("chain.yaml: error: the MuJoCo model would nest " + std::to_string(n) + " bodies", 0), 0u)
+          << msg;
+      EXPECT_NE(msg.find("more than the 96 MuJoCo 2.2 reads"), std::string::npos) << msg;
+    }
+  }
+}
+
+// The principal moments about the centre of mass come from the standard parameters without an
+// avoidable cancellation; where the shift m |c|^2 leaves them uncertain (a body of 1e15 kg with
+// moments of 0.004 kg m^2) or lost (1e25 kg: the standard parameters cannot hold them) a warning
+// says so with the uncertainty, and the moments written are within it of the file's. Before, they
+// came out as 0.00402 (silently) and 0, 0, 0.
+TEST(MjcfExport, PrincipalMomentsOfHeavyBodiesAreWithinTheirRoundingOrWarned) {
+  const std::string text = test::slurp(source_path("robots/lifting_fourbar.yaml"));
+  // crank AB: inertia_com xx 0.004, yy 0.035, zz 0.036, xz -0.0005 at com (0.12, 0, 0.02)
+  Eigen::Matrix3d Jc;
+  Jc << 0.004, 0, -0.0005, 0, 0.035, 0, -0.0005, 0, 0.036;
+  const Eigen::Vector3d exact = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(Jc).eigenvalues();
+  for (const double mass : {6.0, 1e6, 1e12, 1e15, 1e25}) {
+    SCOPED_TRACE(mass);
+    const Model m = load_model_from_string(
+        test::with(text, "mass: 6, com: [0.12, 0.0, 0.02]", fmt::format("mass: {:g}, com: [0.12, 0.0, 0.02]", mass)),
+        "heavy.yaml");
+    const MjcfModel e = export_mjcf(m);
+    // the uncertainty the export states: 16 ulps of the larger of |J_O| and m |c|^2
+    const double shift = mass * (0.12 * 0.12 + 0.02 * 0.02);
+    const double rounding = 16 * std::numeric_limits<double>::epsilon() * shift * 1.01;
+    const size_t at = e.xml.find("diaginertia=\"");
+    ASSERT_NE(at, std::string::npos);
+    std::istringstream in(e.xml.substr(at + 13));
+    double moments[3];
+    in >> moments[0] >> moments[1] >> moments[2];
+    bool warned = false;
+    for (const std::string& w : e.warnings)
+      warned = warned || (w.find("body 'crank AB' (frame 1): its inertia about the centre of mass is") == 0);
+    if (rounding <= 1e-3 * exact[0]) {
+      EXPECT_FALSE(warned) << e.warnings.front();
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(moments[k], exact[k], std::max(rounding, 1e-12 * exact[k])) << k;
+    } else {
+      EXPECT_TRUE(warned) << "no warning for moments known to +-" << rounding;
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(moments[k], std::max(exact[k], 1e-10), rounding) << k;
+    }
+    const auto mj = load_mujoco(e.xml, "heavy");
+    EXPECT_TRUE(mj);
+  }
+}
+
+// Every message of the export has the FILE[:LINE:COL]: error: form.
+TEST(MjcfExport, ErrorsNameTheFile) {
+  std::string text = test::slurp(source_path("robots/fourbar.yaml"));
+  text = test::with(text, "{xx: 0.35, yy: 13.5, zz: 13.6,", "{xx: 0.35, yy: 13.5, zz: 15.6,");
+  try {
+    export_mjcf(load_model_from_string(text, "bad_inertia.yaml"));
+    ADD_FAILURE() << "exported";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("bad_inertia.yaml:", 0), 0u) << e.what();
+    EXPECT_NE(std::string(e.what()).find(": error: body 'crank AB' (frame 1)"), std::string::npos) << e.what();
+  }
+  MjcfOptions o;
+  o.integrator = "Verlet";
+  try {
+    export_mjcf(load_model(source_path("robots/fourbar.yaml")), o);
+    ADD_FAILURE() << "exported";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("error: MuJoCo integrator 'Verlet'", 0), 0u) << e.what();
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

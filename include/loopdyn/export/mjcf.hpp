@@ -14,7 +14,8 @@
 ///   with its pose (also the folded ones, see below).
 /// - Inertia: the standard parameters of the frame's body (payload merged, as in
 ///   standard_parameters) as mass, centre of mass and principal axes of the inertia about it
-///   (Eigen's SelfAdjointEigenSolver): `<inertial pos quat mass diaginertia>`.
+///   (Eigen's SelfAdjointEigenSolver on the tensor scaled by its largest entry):
+///   `<inertial pos quat mass diaginertia>`.
 /// - Loops: a cut joint that is a passive revolute joint of a massless leaf frame (the target of a
 ///   `closes:`, or the predecessor of the closing frame) is folded: its coordinate has no MuJoCo
 ///   joint, and the loop becomes `connect` constraints at points of that joint's axis: one for a
@@ -86,9 +87,19 @@ struct MjcfModel {
   std::vector<std::string> warnings;
 };
 
-/// Writes the MuJoCo model of `model`. Throws InputError when a body's inertia cannot be given to
-/// MuJoCo (a mass of 0 with non-zero first moments or inertia, or principal moments that violate
-/// the triangle inequality), naming the body.
+/// The deepest nesting of bodies MuJoCo 2.2.2 reads (below the world): its XML reader (tinyxml2)
+/// refuses elements nested 100 deep ("Element nesting is too deep"); with <mujoco> and
+/// <worldbody> around them, 96 nested bodies load and 97 do not (measured with mj_loadXML).
+inline constexpr int kMjcfMaxBodyDepth = 96;
+
+/// Writes the MuJoCo model of `model`. Throws InputError `FILE[:LINE:COL]: error: ...` when a
+/// body's inertia cannot be given to MuJoCo (a mass of 0 with non-zero first moments or inertia,
+/// or principal moments that violate the triangle inequality beyond rounding), naming the body,
+/// and when the bodies would nest deeper than kMjcfMaxBodyDepth (a serial chain of more than 96
+/// moving frames), before any text is written. The principal moments come from the inertia about
+/// the centre of mass formed without an avoidable cancellation and decomposed in a scaled form; a
+/// body whose centre-of-mass shift m |c|^2 dwarfs its own inertia by 1e16 has lost that inertia
+/// in its standard parameters: a warning says so.
 MjcfModel export_mjcf(const Model& model, const MjcfOptions& options = {});
 
 }  // namespace loopdyn
