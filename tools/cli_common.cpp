@@ -1,6 +1,7 @@
 #include "cli_common.hpp"
 
 #include "loopdyn/kinematics/implicit_constraints.hpp"
+#include "loopdyn/model/errors.hpp"
 
 #include <cctype>
 #include <cerrno>
@@ -50,7 +51,7 @@ CLI::Validator one_of(const std::vector<std::string>& values, const std::string&
       [values, what](std::string& v) -> std::string {
         for (const std::string& ok : values)
           if (v == ok) return "";
-        return fmt::format("'{}' is not a {}; use {}", v, what, listing(values));
+        return fmt::format("'{}' is not a {}; use {}", excerpt(v), what, listing(values));
       },
       "", "one of");
 }
@@ -69,6 +70,24 @@ CLI::Validator at_least(int min) {
       "", "at least");
 }
 
+CLI::Validator count_in(long min, long max, const std::string& why) {
+  return CLI::Validator(
+      [min, max, why](std::string& v) -> std::string {
+        try {
+          size_t used = 0;
+          const long long x = std::stoll(v, &used);
+          if (used != v.size()) return "";  // not an integer: CLI11's conversion says so
+          if (x < min) return fmt::format("must be at least {}, got {}", min, x);
+          if (x > max) return fmt::format("must be at most {} ({}), got {}", max, why, x);
+        } catch (const std::out_of_range&) {
+          return fmt::format("must be at most {} ({}), got {}", max, why, excerpt(v));
+        } catch (const std::exception&) {
+        }
+        return "";
+      },
+      "", "count");
+}
+
 namespace {
 
 /// A validator of a number: `problem(x)` says what is wrong with it ("" when nothing); text that
@@ -79,7 +98,7 @@ CLI::Validator number_check(std::function<std::string(double)> problem, const st
         try {
           size_t used = 0;
           const double x = std::stod(v, &used);
-          if (used == v.size() && !std::isfinite(x)) return fmt::format("must be a finite number, got {}", v);
+          if (used == v.size() && !std::isfinite(x)) return fmt::format("must be a finite number, got {}", excerpt(v));
           if (used == v.size()) return problem(x);
         } catch (const std::exception&) {
         }
@@ -118,7 +137,8 @@ CLI::Validator unsigned_integer() {
           const unsigned long long x = std::strtoull(v.c_str(), nullptr, 10);
           if (errno == 0 && x <= std::numeric_limits<std::uint64_t>::max()) return "";
         }
-        return fmt::format("must be an integer from 0 to {}, got {}", std::numeric_limits<std::uint64_t>::max(), v);
+        return fmt::format("must be an integer from 0 to {}, got {}", std::numeric_limits<std::uint64_t>::max(),
+                           excerpt(v));
       },
       "", "unsigned integer");
 }
@@ -137,7 +157,7 @@ CLI::Validator friction_list() {
         for (const std::string& w : split_list(v))
           if (w != "viscous" && w != "coulomb" && w != "offset")
             return fmt::format("'{}' is not a friction term; use viscous, coulomb, offset (comma-separated) or none",
-                               w);
+                               excerpt(w));
         return "";
       },
       "", "friction terms");
@@ -191,7 +211,8 @@ std::vector<double> parse_vector(const std::string& text, size_t n, const std::s
     std::string lower;
     for (char ch : p) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
     if (lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos)
-      throw InputError(fmt::format("error: {}: value {} is '{}': NaN and Inf are not allowed", flag, i + 1, p));
+      throw InputError(
+          fmt::format("error: {}: value {} is '{}': NaN and Inf are not allowed", flag, i + 1, excerpt(p)));
     double x = NAN;
     try {
       GiNaC::parser reader(table, true);
@@ -201,8 +222,8 @@ std::vector<double> parse_vector(const std::string& text, size_t n, const std::s
     } catch (const std::exception&) {
     }
     if (!std::isfinite(x))
-      throw InputError(
-          fmt::format("error: {}: value {} '{}' is not a number (numbers or expressions like pi/2)", flag, i + 1, p));
+      throw InputError(fmt::format("error: {}: value {} '{}' is not a number (numbers or expressions like pi/2)", flag,
+                                   i + 1, excerpt(p)));
     v.push_back(x);
   }
   return v;
@@ -248,11 +269,17 @@ StateSolution solve_state(const Model& model, const RobotArgs& robot, const Stat
 }
 
 std::vector<std::string> limit_warnings(const Model& model, const std::vector<double>& q1) {
+  constexpr size_t kListed = 5;  // then one line for the rest
   std::vector<std::string> w;
+  size_t outside = 0;
   for (int i = 0; i < model.n_active; ++i)
     if (model.limits[i] && (q1[i] < (*model.limits[i])[0] || q1[i] > (*model.limits[i])[1]))
-      w.push_back(fmt::format("{} = {:.6g} lies outside its limits [{:.6g}, {:.6g}]", model.coord_name[i], q1[i],
-                              (*model.limits[i])[0], (*model.limits[i])[1]));
+      if (++outside <= kListed)
+        w.push_back(fmt::format("{} = {:.6g} lies outside its limits [{:.6g}, {:.6g}]", model.coord_name[i], q1[i],
+                                (*model.limits[i])[0], (*model.limits[i])[1]));
+  if (outside > kListed)
+    w.push_back(fmt::format("and {} more active coordinates lie outside their limits (of {})", outside - kListed,
+                            model.n_active));
   return w;
 }
 
@@ -298,7 +325,10 @@ std::string default_id(const std::string& file) {
 }
 
 void print_warnings(const std::vector<std::string>& warnings) {
-  for (const auto& w : warnings) std::cerr << "warning: " << w << "\n";
+  constexpr size_t kPrinted = 10;
+  for (size_t i = 0; i < warnings.size() && i < kPrinted; ++i) std::cerr << "warning: " << warnings[i] << "\n";
+  if (warnings.size() > kPrinted)
+    std::cerr << fmt::format("warning: and {} more warnings (--json lists them all)\n", warnings.size() - kPrinted);
 }
 
 std::string json_text(const nlohmann::json& j, int indent) {

@@ -38,6 +38,9 @@ CLI::App* add_robot_command(CLI::App& app, const char* name, const char* help, R
 CLI::Validator one_of(const std::vector<std::string>& values, const std::string& what);
 /// An integer >= `min`; else "must be at least MIN, got X" (non-integers are left to CLI11's conversion).
 CLI::Validator at_least(int min);
+/// A count in [min, max] (refused before anything is allocated per unit); else "must be at least
+/// MIN, got X" or "must be at most MAX (WHY), got X".
+CLI::Validator count_in(long min, long max, const std::string& why);
 /// A positive finite number; else "must be a positive number of UNIT, got X".
 CLI::Validator positive(const std::string& unit);
 /// A number >= 0 (not NaN); else the message `text` as it is (it names the option).
@@ -95,7 +98,8 @@ struct StateSolution {
 };
 StateSolution solve_state(const Model& model, const RobotArgs& robot, const StateArgs& state, const MethodArg& method);
 
-/// "q1 = 4 lies outside its limits [...]" for each coordinate of q1 outside its limits.
+/// "q1 = 4 lies outside its limits [...]" for each coordinate of q1 outside its limits, the first
+/// 5 of them, then "and N more active coordinates lie outside their limits (of M)".
 std::vector<std::string> limit_warnings(const Model& model, const std::vector<double>& q1);
 
 /// {name: value} of the active (or passive) entries of v (all coordinates); {} when v is empty.
@@ -121,7 +125,8 @@ std::string unit_of(const Model& model, int coord);
 /// 61131-3 identifier), "robot_..." when it does not start with a letter, at most 40 characters.
 std::string default_id(const std::string& file);
 
-/// Prints "warning: W" for each warning to stderr.
+/// Prints "warning: W" for each warning to stderr, the first 10, then "warning: and N more
+/// warnings (--json lists them all)".
 void print_warnings(const std::vector<std::string>& warnings);
 
 }  // namespace loopdyn::cli

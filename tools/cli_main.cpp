@@ -12,9 +12,9 @@
 
 #include <algorithm>
 #include <cstring>
+#include <filesystem>
 #include <functional>
 #include <iostream>
-#include <regex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -34,6 +34,7 @@
 #include "kinematics_command.hpp"
 #include "loopdyn/model/errors.hpp"
 #include "loopdyn/model/version.hpp"
+#include "owned_files.hpp"
 #include "regressor_command.hpp"
 #include "simulate_command.hpp"
 #include "trajectory_command.hpp"
@@ -59,31 +60,106 @@ size_t edit_distance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
+/// The place of an error message: "FILE:LINE:COL: error: MESSAGE", "FILE: error: MESSAGE" or
+/// "error: MESSAGE". FILE is what comes before the first ": error: " when it holds no line break
+/// and no ": " (a prefix such as "rec.csv: sample 5 (t = 1 s)" is a sentence, not a file name);
+/// LINE and COL are the digits of its last two ":N" parts. A linear scan: messages may quote user
+/// text of any length.
+struct ErrorPlace {
+  std::string file;  ///< empty: none
+  long line = 0, column = 0;
+  std::string message;
+};
+
+/// The digits of text[from, to) as a number, or -1 when the range is empty, not all digits or too long.
+long digits_value(const std::string& text, size_t from, size_t to) {
+  if (from >= to || to - from > 9) return -1;
+  long v = 0;
+  for (size_t i = from; i < to; ++i) {
+    if (text[i] < '0' || text[i] > '9') return -1;
+    v = 10 * v + (text[i] - '0');
+  }
+  return v;
+}
+
+ErrorPlace error_place(const std::string& text) {
+  static const std::string kError = "error: ", kMark = ": error: ";
+  ErrorPlace p;
+  p.message = text;
+  if (text.compare(0, kError.size(), kError) == 0) {
+    p.message = text.substr(kError.size());
+    return p;
+  }
+  const size_t at = text.find(kMark);
+  if (at == std::string::npos || at == 0) return p;
+  const std::string head = text.substr(0, at);
+  if (head.find('\n') != std::string::npos || head.find(": ") != std::string::npos) return p;
+  p.message = text.substr(at + kMark.size());
+  p.file = head;
+  // FILE:LINE:COL
+  const size_t c2 = head.rfind(':');
+  if (c2 == std::string::npos || c2 == 0) return p;
+  const size_t c1 = head.rfind(':', c2 - 1);
+  if (c1 == std::string::npos || c1 == 0) return p;
+  const long line = digits_value(head, c1 + 1, c2), column = digits_value(head, c2 + 1, head.size());
+  if (line < 0 || column < 0) return p;
+  p.file = head.substr(0, c1);
+  p.line = line;
+  p.column = column;
+  return p;
+}
+
+/// A message of CLI11 (which quotes the command line) with every word (a run without spaces) longer
+/// than 60 characters shortened by excerpt().
+std::string with_short_words(const std::string& text) {
+  std::string out;
+  size_t i = 0;
+  while (i < text.size()) {
+    size_t j = text.find(' ', i);
+    if (j == std::string::npos) j = text.size();
+    out += excerpt(std::string_view(text).substr(i, j - i));
+    if (j < text.size()) out += ' ';
+    i = j + 1;
+  }
+  return out;
+}
+
 /// Reports an error on stderr (as it is) and, with --json, on stdout as a JSON object with the
-/// place parsed from "FILE:LINE:COL: error: ..." or "FILE: error: ..."; returns `code`.
+/// place (error_place); returns `code`.
 int report_error(const std::string& text, int code, bool json, std::ostream& out, std::ostream& err) {
   err << text << "\n";
   if (!json) return code;
+  const ErrorPlace p = error_place(text);
   nlohmann::json e = nlohmann::json::object();
-  std::string message = text;
-  static const std::regex at_line(R"(^([^\n]+?):(\d+):(\d+): error: ([\s\S]*)$)");
-  static const std::regex at_file(R"(^([^\n]+?): error: ([\s\S]*)$)");
-  std::smatch m;
-  if (std::regex_match(text, m, at_line)) {
-    e["file"] = m[1].str();
-    e["line"] = std::stol(m[2].str());
-    e["column"] = std::stol(m[3].str());
-    message = m[4].str();
-  } else if (std::regex_match(text, m, at_file) && m[1].str().find(' ') == std::string::npos) {
-    e["file"] = m[1].str();
-    message = m[2].str();
-  } else if (message.rfind("error: ", 0) == 0) {
-    message = message.substr(7);
+  if (!p.file.empty()) e["file"] = p.file;
+  if (p.line > 0) {
+    e["line"] = p.line;
+    e["column"] = p.column;
   }
-  e["message"] = message;
+  e["message"] = p.message;
   e["kind"] = code == 2 ? "input" : "numeric";
   out << json_text(nlohmann::json{{"error", e}}) << "\n";
   return code;
+}
+
+/// The files a parsed command reads: the value of every positional argument and option that names
+/// an existing file (not a directory), except the output options (--out, --report, --svg). Flags
+/// take no value. Taking every value rather than a list of input options keeps a new input option
+/// from slipping through; a value that merely happens to name a file only matters if an output is
+/// that very file.
+std::vector<InputFile> input_files_of(const CLI::App& command) {
+  std::vector<InputFile> files;
+  for (const CLI::Option* o : command.get_options()) {
+    if (o->get_type_size_max() == 0) continue;  // a flag
+    const std::string name = o->get_name();
+    if (name == "--out" || name == "--report" || name == "--svg") continue;
+    for (const std::string& v : o->results()) {
+      std::error_code ec;
+      const std::filesystem::file_status st = std::filesystem::status(v, ec);
+      if (!ec && std::filesystem::exists(st) && !std::filesystem::is_directory(st)) files.push_back({name, v});
+    }
+  }
+  return files;
 }
 
 }  // namespace
@@ -144,7 +220,7 @@ int run_cli(int argc, const char* const* argv, CliMode mode, std::ostream& out, 
       }
     }
     if (!known)
-      return report_error(fmt::format("error: unknown command '{}'{} The commands: {} (loopdyn --help)", given,
+      return report_error(fmt::format("error: unknown command '{}'{} The commands: {} (loopdyn --help)", excerpt(given),
                                       best.empty() ? "." : fmt::format("; did you mean '{}'?", best), names),
                           2, json, out, err);
   }
@@ -159,19 +235,23 @@ int run_cli(int argc, const char* const* argv, CliMode mode, std::ostream& out, 
   } catch (const CLI::ValidationError& e) {
     // loopdyn's validators (cli_common.hpp) say what is wrong and what to use; CLI11 puts the
     // option's name first, unless the message names it itself
-    std::string m = e.what();
+    std::string m = with_short_words(e.what());
     const auto colon = m.find(": ");
     if (colon != std::string::npos && m.compare(colon + 2, 2, "--") == 0) m = m.substr(colon + 2);
     return report_error("error: " + m, 2, json, out, err);
   } catch (const CLI::ParseError& e) {
-    if (json) return report_error(std::string("error: ") + e.what(), 2, json, out, err);
-    err << "error: " << e.what() << "\nRun 'loopdyn --help' or 'loopdyn COMMAND --help'.\n";
+    const std::string m = with_short_words(e.what());
+    if (json) return report_error("error: " + m, 2, json, out, err);
+    err << "error: " << m << "\nRun 'loopdyn --help' or 'loopdyn COMMAND --help'.\n";
     return 2;
   }
   if (mode == CliMode::ParseOnly) return 0;
   try {
     for (const auto& [command, run] : commands)
-      if (command->parsed()) return run();
+      if (command->parsed()) {
+        set_input_files(input_files_of(*command));  // no output may be one of them (owned_files.hpp)
+        return run();
+      }
   } catch (const loopdyn::InputError& e) {
     return report_error(e.what(), 2, json, out, err);
   } catch (const loopdyn::NumericalError& e) {

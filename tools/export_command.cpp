@@ -35,6 +35,7 @@ CLI::App* add_export_command(CLI::App& app, ExportArgs& a) {
 
 int run_export(const ExportArgs& a) {
   const Model model = load_model(a.file);
+  check_owned_file("--out", a.out, a.force);
   MjcfOptions o;
   o.timestep = a.timestep;
   o.solref[0] = 2 * a.timestep;  // the stiffest MuJoCo's refsafe clamp keeps
@@ -43,9 +44,7 @@ int run_export(const ExportArgs& a) {
                           "do not edit, export again",
                           kOwnedFileMarker, version(), fs::path(a.file).filename().string())};
   const MjcfModel mj = export_mjcf(model, o);
-  const fs::path target = fs::path(a.out);
-  const std::string dir = target.has_parent_path() ? target.parent_path().string() : ".";
-  const auto written = write_owned_files("--out", dir, {{target.filename().string(), mj.xml}}, a.force);
+  const auto written = write_owned_file("--out", a.out, mj.xml, a.force);
   std::vector<std::string> qpos, folded;
   for (int c : mj.qpos_coord) qpos.push_back(model.coord_name[c]);
   for (const MjcfLoop& l : mj.loops)

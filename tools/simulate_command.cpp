@@ -45,9 +45,21 @@ CLI::App* add_simulate_command(CLI::App& app, SimulateArgs& a) {
 int run_simulate(const SimulateArgs& a) {
   const Model model = load_model(a.file);
   const auto n1 = static_cast<size_t>(model.n_active);
+  check_owned_file("--out", a.out, a.force);  // before the work: not the motion, not a user's file
   RecordingOptions ro;
   ro.torques = false;
   const Recording motion = read_recording(model, a.motion, ro);
+  print_warnings(motion.warnings);
+  {  // the recording must stay one that identify reads (kMaxRecordingBytes): 17 digits per number
+    const double columns = 1 + (a.rates ? 4 : 2) * static_cast<double>(model.n_active);
+    const double bytes = 25 * columns * motion.samples();
+    if (bytes > static_cast<double>(kMaxRecordingBytes))
+      throw InputError(located_message(
+          a.motion, {},
+          fmt::format("{} samples of {:g} columns would make a recording of about {:.3g} GB, more than the 2 GiB a "
+                      "recording may have (docs/recording.md): simulate a shorter motion{}",
+                      motion.samples(), columns, bytes / 1e9, a.rates ? " or without --rates" : "")));
+  }
   SimulationNoise noise;
   noise.torque_noise = a.noise;
   noise.quantization = a.quantization;
@@ -63,9 +75,7 @@ int run_simulate(const SimulateArgs& a) {
                      fs::path(a.motion).filename().string(), a.noise, a.quantization,
                      noise.viscous.empty() && noise.coulomb.empty() ? "" : ", with friction");
   write_recording_csv(model, r, out, a.rates);
-  const fs::path target = fs::path(a.out);
-  const std::string dir = target.has_parent_path() ? target.parent_path().string() : ".";
-  const auto written = write_owned_files("--out", dir, {{target.filename().string(), out.str()}}, a.force);
+  const auto written = write_owned_file("--out", a.out, out.str(), a.force);
   std::cout << fmt::format("{}: simulated {} samples along {} into {}\n", model.name, r.t.size(), a.motion,
                            written.front());
   return 0;

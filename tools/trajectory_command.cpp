@@ -19,7 +19,8 @@ CLI::App* add_trajectory_command(CLI::App& app, TrajectoryArgs& args) {
       app, "trajectory", "Passive coordinates along a quintic point-to-point move of the active coordinates", args);
   c->add_option("--from", args.from, "start, comma-separated (default: the reference)");
   c->add_option("--to", args.to, "end, comma-separated")->required();
-  c->add_option("--steps", args.steps, "number of intervals (default 10)")->check(at_least(1));
+  c->add_option("--steps", args.steps, "number of intervals (default 10, at most 20000)")
+      ->check(count_in(1, kMaxTrajectorySteps, "one table row or JSON point per step"));
   c->add_option("--duration", args.duration, "duration in s (default 2)")->check(positive("seconds"));
   add_method_option(c, args.method);
   c->add_flag("--torques", args.torques, "also the closed-chain inverse-dynamics torques of the active coordinates");

@@ -7,6 +7,11 @@
 
 namespace loopdyn::cli {
 
+/// The most --steps of `loopdyn trajectory`: the table or the JSON (which holds every point until
+/// the end, about 11 kB each for the KR 700 PA type: 220 MB here) grows with them; a step of 0.1 ms
+/// over the default 2 s move.
+inline constexpr long kMaxTrajectorySteps = 20000;
+
 struct TrajectoryArgs : RobotArgs {
   std::string from, to;
   int steps = 10;

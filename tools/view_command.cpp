@@ -1,5 +1,6 @@
 #include "view_command.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -22,18 +23,29 @@ using nlohmann::json;
 namespace {
 
 /// At most this many samples go into a page (a longer motion is thinned evenly; the page of a
-/// 13-frame robot takes about 1 kB per sample).
+/// 13-frame robot takes about 1 kB per sample) ...
 constexpr size_t kMaxPageSamples = 3000;
+/// ... and at most this many frame poses (samples x frames: about 100 bytes each, 12 MB), so that
+/// a robot of 10 000 frames gets a page of a few samples instead of gigabytes.
+constexpr size_t kMaxPagePoses = 120000;
+
+/// The most samples a page of `m` holds: kMaxPageSamples, fewer for a robot of more than 40 frames.
+size_t max_page_samples(const Model& m) {
+  return std::max<size_t>(1, std::min(kMaxPageSamples, kMaxPagePoses / std::max<size_t>(1, m.frames.size())));
+}
 
 std::string three_dir() {
   const char* env = std::getenv("LOOPDYN_THREE_DIR");
   return env && *env ? env : "/usr/share/javascript/three";
 }
 
-/// "q1 = 0, q2 = 1.5708" of an active pose.
+/// "q1 = 0, q2 = 1.5708" of an active pose; past 8 coordinates "..., q8 = 0 and 9992 more".
 std::string pose_text(const Model& m, const std::vector<double>& q1) {
+  constexpr int kListed = 8;
   std::string s;
-  for (int i = 0; i < m.n_active; ++i) s += fmt::format("{}{} = {:.6g}", i ? ", " : "", m.coord_name[i], q1[i]);
+  for (int i = 0; i < m.n_active && i < kListed; ++i)
+    s += fmt::format("{}{} = {:.6g}", i ? ", " : "", m.coord_name[i], q1[i]);
+  if (m.n_active > kListed) s += fmt::format(" and {} more", m.n_active - kListed);
   return s;
 }
 
@@ -58,7 +70,10 @@ CLI::App* add_view_command(CLI::App& app, ViewArgs& a) {
                                     "reference)");
   CLI::Option* to = c->add_option("--to", a.to, "end of a quintic move, comma-separated");
   c->add_option("--duration", a.duration, "duration of the move in s (default 2)")->check(positive("seconds"));
-  c->add_option("--steps", a.steps, "intervals of the move (default 100)")->check(at_least(1));
+  c->add_option("--steps", a.steps,
+                "intervals of the move (default 100; more than a page holds, at most 3000 samples, are shown at "
+                "that many)")
+      ->check(at_least(1));
   CLI::Option* traj =
       c->add_option("--trajectory", a.trajectory,
                     "a motion to animate: CSV (or .mat) with t and the active coordinates, the format of identify "
@@ -85,6 +100,10 @@ int run_view(const ViewArgs& a) {
   const ExplicitOptions eo = a.explicit_options();
   const KinematicsMethod method = a.method.resolve(model, eo);
   require_explicit(model, method, eo);
+  // every target checked before the work and before writing any
+  const std::string page_name = default_id(a.file) + ".html";
+  if (!a.out.empty()) check_owned_files("--out", a.out, {page_name}, a.force);
+  if (!a.svg.empty()) check_owned_file("--svg", a.svg, a.force);
   const auto n1 = static_cast<size_t>(model.n_active);
   const std::vector<double> ref(model.q_ref.begin(), model.q_ref.begin() + model.n_active);
 
@@ -92,14 +111,17 @@ int run_view(const ViewArgs& a) {
   std::vector<std::vector<double>> q1;
   std::string motion;
   std::vector<std::string> warnings;
+  const size_t max_samples = max_page_samples(model);
   if (!a.to.empty()) {
     const std::vector<double> qa = a.from.empty() ? ref : parse_vector(a.from, n1, "--from");
     const std::vector<double> qb = parse_vector(a.to, n1, "--to");
     warnings = limit_warnings(model, qa);
     for (const auto& w : limit_warnings(model, qb)) warnings.push_back(w);
+    // more steps than a page holds: the same move at fewer, evenly spaced samples (both ends kept)
+    const int steps = std::min(a.steps, std::max(1, static_cast<int>(max_samples) - 1));
     // the quintic of loopdyn trajectory: s = 10 tau^3 - 15 tau^4 + 6 tau^5
-    for (int k = 0; k <= a.steps; ++k) {
-      const double tau = static_cast<double>(k) / a.steps;
+    for (int k = 0; k <= steps; ++k) {
+      const double tau = static_cast<double>(k) / steps;
       const double s = tau * tau * tau * (10 - 15 * tau + 6 * tau * tau);
       std::vector<double> q(n1);
       for (size_t i = 0; i < n1; ++i) q[i] = qa[i] + s * (qb[i] - qa[i]);
@@ -107,13 +129,17 @@ int run_view(const ViewArgs& a) {
       q1.push_back(q);
     }
     motion =
-        fmt::format("quintic move in {:.6g} s from {} to {}", a.duration, pose_text(model, qa), pose_text(model, qb));
+        fmt::format("quintic move in {:.6g} s from {} to {}{}", a.duration, pose_text(model, qa), pose_text(model, qb),
+                    steps < a.steps ? fmt::format("; --steps {} shown at {} steps, the most a page of this robot "
+                                                  "holds ({} samples)",
+                                                  a.steps, steps, max_samples)
+                                    : "");
   } else if (!a.trajectory.empty()) {
     RecordingOptions ro;
     ro.torques = false;
     const Recording r = read_recording(model, a.trajectory, ro);
     const size_t n = static_cast<size_t>(r.samples());
-    const size_t stride = (n + kMaxPageSamples - 1) / kMaxPageSamples;
+    const size_t stride = (n + max_samples - 1) / max_samples;
     for (size_t k = 0; k < n; k += stride) {
       t.push_back(r.t[static_cast<Eigen::Index>(k)]);
       std::vector<double> q(n1);
@@ -123,6 +149,7 @@ int run_view(const ViewArgs& a) {
     // the sample count follows in the summary line; a thinned recording says so here
     motion = fmt::format("{} ({:.6g} s{})", fs::path(a.trajectory).filename().string(), r.t[r.samples() - 1] - r.t[0],
                          stride > 1 ? fmt::format("; {} samples recorded, one in {} shown", n, stride) : "");
+    for (const std::string& w : r.warnings) warnings.push_back(w);
     for (const std::string& note : r.notes) warnings.push_back(a.trajectory + ": " + note);
     for (size_t k = 0; k < q1.size(); ++k)
       if (const auto w = limit_warnings(model, q1[k]); !w.empty()) {
@@ -140,15 +167,6 @@ int run_view(const ViewArgs& a) {
   for (const std::string& w : scene.warnings) warnings.push_back(w);
   const std::string marker =
       fmt::format("{} {} (loopdyn view); regenerate instead of editing", kOwnedFileMarker, version());
-  // check every target before writing any
-  std::string page_name;
-  if (!a.out.empty()) {
-    page_name = default_id(a.file) + ".html";
-    check_owned_files("--out", a.out, {page_name}, a.force);
-  }
-  fs::path svg_path(a.svg);
-  const std::string svg_dir = svg_path.has_parent_path() ? svg_path.parent_path().string() : ".";
-  if (!a.svg.empty()) check_owned_files("--svg", svg_dir, {svg_path.filename().string()}, a.force);
   json files = json::array();
   std::string page_written, svg_written;
   if (!a.out.empty()) {
@@ -158,7 +176,7 @@ int run_view(const ViewArgs& a) {
   }
   if (!a.svg.empty()) {
     const std::string svg = view_svg(scene, 0, a.azimuth, a.elevation, marker);
-    svg_written = write_owned_files("--svg", svg_dir, {{svg_path.filename().string(), svg}}, a.force).front();
+    svg_written = write_owned_file("--svg", a.svg, svg, a.force).front();
     files.push_back({{"file", svg_written}, {"bytes", svg.size()}, {"kind", "svg"}});
   }
   if (a.as_json) {

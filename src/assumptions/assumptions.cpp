@@ -114,8 +114,8 @@ ModelVariant parse_variant(const Model& m, const std::string& spec) {
     const std::optional<Kind> named = assumption_kind_named(part);
     const Kind* kind = named ? &*named : nullptr;
     if (!kind)
-      throw InputError(
-          fmt::format("error: variant '{}': '{}' is not a variant; use full or {} (joined by '+')", spec, part, known));
+      throw InputError(fmt::format("error: variant '{}': '{}' is not a variant; use full or {} (joined by '+')",
+                                   excerpt(spec), excerpt(part), known));
     std::vector<int> frames;
     for (size_t b = 0; b < m.bodies.size(); ++b)
       for (const Assumption& a : m.bodies[b].assumptions)
