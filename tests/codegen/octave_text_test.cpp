@@ -68,22 +68,35 @@ TEST_P(EmittedText, RunsInOctaveAndMatchesEvaluate) {
       std::string outs, args;
       for (size_t k = 0; k < p.outputs.size(); ++k) outs += fmt::format("{}o{}", k ? ", " : "", k);
       for (size_t k = 0; k < in.size(); ++k) args += (k ? ", " : "") + literal(in[k], p.inputs[k]);
-      script += fmt::format("[{}] = {}({});\n", outs, name, args);
+      // an error or a warning of the call is printed on stdout as a line of its own (what Octave
+      // itself prints on stderr differs between its versions, so it is not looked at)
+      script += fmt::format("lastwarn('');\ntry\n  [{}] = {}({});\ncatch e\n  printf('ERROR {} %s\\n', e.message);\n"
+                            "  exit(0);\nend\n",
+                            outs, name, args, name);
+      script += fmt::format("if ~isempty(lastwarn())\n  printf('WARNING {} %s\\n', lastwarn());\nend\n", name);
       for (size_t k = 0; k < p.outputs.size(); ++k) script += fmt::format("printf('%.17g\\n', o{}.');\n", k);
       calls.push_back({&p, std::move(ref)});
     }
   }
+  script += "printf('DONE\\n');\n";
   std::ofstream(dir / "run_all.m") << script;
   const fs::path out = dir / "out.txt", err = dir / "err.txt";
   const std::string cmd =
       fmt::format("cd '{}' && octave-cli --no-gui --quiet --no-window-system --no-init-file run_all.m >'{}' 2>'{}'",
                   dir.string(), out.string(), err.string());
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(out) << slurp(err);
-  // Octave 7.3 of Debian 12 prints this line on stderr at every exit, with exit code 0; anything
-  // else on stderr is an error of the generated files
-  for (const std::string& line : lines(slurp(err)))
-    EXPECT_EQ(line, "error: ignoring const execution_exception& while preparing to exit") << slurp(err);
-  std::istringstream text(slurp(out));
+  // the verdict is the script's own output: every value, no ERROR or WARNING line, DONE at the end.
+  // Octave's exit code and stderr are not (Octave 7.3 of Debian 12 prints "error: ignoring const
+  // execution_exception& while preparing to exit" at every exit; other versions print other lines)
+  (void)std::system(cmd.c_str());
+  std::vector<std::string> printed = lines(slurp(out));
+  ASSERT_FALSE(printed.empty()) << "Octave printed nothing; its stderr:\n" << slurp(err);
+  for (const std::string& line : printed)
+    EXPECT_TRUE(line.rfind("ERROR ", 0) != 0 && line.rfind("WARNING ", 0) != 0) << line;
+  ASSERT_EQ(printed.back(), "DONE") << "the script did not run to its end; Octave's stderr:\n" << slurp(err);
+  printed.pop_back();
+  std::string values;
+  for (const std::string& line : printed) values += line + "\n";
+  std::istringstream text(values);
   double worst = 0;
   for (const Call& c : calls)
     for (size_t k = 0; k < c.ref.size(); ++k)

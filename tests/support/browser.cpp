@@ -4,11 +4,13 @@
 #include <png.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <random>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -80,6 +82,32 @@ int Screenshot::distinct_colors() const {
   for (size_t i = 0; i + 3 < rgba.size(); i += 4)
     colors.insert((rgba[i] >> 4) << 8 | (rgba[i + 1] >> 4) << 4 | (rgba[i + 2] >> 4));
   return static_cast<int>(colors.size());
+}
+
+namespace {
+
+/// Hue in degrees [0, 360) and saturation (HSV) of 8-bit RGB.
+std::pair<double, double> hue_saturation(int r, int g, int b) {
+  const int mx = std::max({r, g, b}), mn = std::min({r, g, b});
+  if (mx == 0 || mx == mn) return {0.0, 0.0};
+  const double d = mx - mn;
+  double h = mx == r ? (g - b) / d : mx == g ? 2 + (b - r) / d : 4 + (r - g) / d;
+  h *= 60;
+  if (h < 0) h += 360;
+  return {h, d / mx};
+}
+
+}  // namespace
+
+size_t Screenshot::pixels_of_hue(std::uint32_t rgb, double hue_degrees) const {
+  const auto [hue, sat] = hue_saturation(rgb >> 16 & 0xff, rgb >> 8 & 0xff, rgb & 0xff);
+  size_t n = 0;
+  for (size_t i = 0; i + 3 < rgba.size(); i += 4) {
+    const auto [h, s] = hue_saturation(rgba[i], rgba[i + 1], rgba[i + 2]);
+    const double dh = std::min(std::abs(h - hue), 360 - std::abs(h - hue));
+    if (s > 0.5 * sat && dh <= hue_degrees && std::max({rgba[i], rgba[i + 1], rgba[i + 2]}) > 40) ++n;
+  }
+  return n;
 }
 
 Screenshot read_png(const fs::path& file) {

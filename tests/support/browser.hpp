@@ -36,6 +36,10 @@ struct Screenshot {
   double drawn_fraction(int tolerance = 8) const;
   /// The number of distinct colours (quantised to 4 bits per channel), at most 4096.
   int distinct_colors() const;
+  /// The number of pixels of the colour family of `rgb` (0xRRGGBB, a saturated colour): hue within
+  /// `hue_degrees` of its hue and saturation above half of its own, any brightness (shading,
+  /// antialiasing and the browser's rendering change brightness, not the hue of a surface).
+  size_t pixels_of_hue(std::uint32_t rgb, double hue_degrees = 15) const;
 };
 
 /// What one page load showed.

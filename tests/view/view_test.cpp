@@ -172,8 +172,11 @@ TEST(ViewPage, CarriesTheSceneWithinItsRounding) {
 }
 
 // The page of the KR 700 PA type along a move, in a real browser: no console message at all, the
-// script ran to the end over every sample, the loops it shows are closed, and the screenshot shows
-// the robot (not a blank canvas).
+// script ran to the end over every sample, the loops it shows are closed, its meshes are there, and
+// the screenshot shows the robot (not a blank canvas) in its colours: the red of the active joints
+// and the colours of both loops. What the page shows, not its pixels: those change with the
+// Chromium version (3.1 % of them between two Debian updates); scripts/screenshots.sh regenerates
+// the picture in docs/images.
 TEST(ViewPage, RendersInChromiumWithoutConsoleMessages) {
   if (skip_without_browser()) GTEST_SKIP() << "no browser installed";
   const fs::path dir = temp_dir() / "page";
@@ -197,26 +200,24 @@ TEST(ViewPage, RendersInChromiumWithoutConsoleMessages) {
   EXPECT_GT(std::stoi(mt[1]), 30);
   EXPECT_FALSE(has(load.dom, "id=\"error\">")) << "the page shows an error";
   // drawn: the robot and the panel over a plain background, in many colours (shaded links)
+  EXPECT_EQ(load.shot.width, 1200);
+  EXPECT_EQ(load.shot.height, 800);
   EXPECT_GT(load.shot.drawn_fraction(), 0.05);
   EXPECT_GT(load.shot.distinct_colors(), 40);
-  // the images in the docs are today's: the sketch as text (after its first line, the marker with
-  // the version), the screenshot within a few pixels (another Chromium may antialias text otherwise)
+  // the colour families of what is drawn (tools/view_page.cpp): active joints and cuts red, loop 1
+  // orange, loop 2 violet; each covers thousands of pixels of the 1200 x 800 shot (Chromium 156:
+  // 2162, 5590, 5765), none is a third loop's green
+  for (const auto& [rgb, what] : {std::pair<std::uint32_t, const char*>{0xc92a2a, "the active joints' and cuts' red"},
+                                  {0xe8590c, "loop 1's orange"},
+                                  {0x7048e8, "loop 2's violet"}})
+    EXPECT_GT(load.shot.pixels_of_hue(rgb), 100u) << what << " is not in the screenshot";
+  EXPECT_LT(load.shot.pixels_of_hue(0x2f9e44), 100u) << "a third loop's green (the robot has two loops)";
+  // the sketch in the docs is today's (loopdyn's own text, after its first line, the marker with
+  // the version); the screenshot in the docs is refreshed by scripts/screenshots.sh, not compared
   const auto after_marker = [](const std::string& t) { return t.substr(std::min(t.size(), t.find('\n'))); };
   EXPECT_EQ(after_marker(slurp(dir / "view_kr700pa.svg")),
             after_marker(slurp(source_path("docs/images/view_kr700pa.svg"))))
-      << "docs/images/view_kr700pa.svg is stale: regenerate it with the command of docs/view.md";
-  const Screenshot docs = read_png(source_path("docs/images/view_kr700pa.png"));
-  ASSERT_EQ(docs.width, load.shot.width);
-  ASSERT_EQ(docs.height, load.shot.height);
-  size_t differ = 0;
-  for (size_t i = 0; i + 3 < docs.rgba.size(); i += 4)
-    for (size_t c = 0; c < 3; ++c)
-      if (std::abs(int(docs.rgba[i + c]) - int(load.shot.rgba[i + c])) > 32) {
-        ++differ;
-        break;
-      }
-  EXPECT_LT(static_cast<double>(differ) / (docs.width * docs.height), 0.03)
-      << "docs/images/view_kr700pa.png is stale: regenerate it with the command of docs/view.md";
+      << "docs/images/view_kr700pa.svg is stale: regenerate it with bash scripts/screenshots.sh";
 }
 
 // The sketch: well-formed SVG (xmllint), one line per link piece that is longer than a pixel, the
