@@ -184,8 +184,7 @@ TEST(IoRecordingFiles, DevicesFifosDirectoriesAndBinaryAreRefusedBeforeReading) 
   // the other commands that read recordings, through the same reader
   for (const std::string& cmd :
        {"view robots/lifting_fourbar.yaml --out " + q(d / "v") + " --trajectory " + q(d / "zero.csv"),
-        "simulate robots/lifting_fourbar.yaml " + q(d / "urandom.mat") + " --out " + q(d / "s.csv")})
-  {
+        "simulate robots/lifting_fourbar.yaml " + q(d / "urandom.mat") + " --out " + q(d / "s.csv")}) {
     const CliRun r = run(cmd);
     EXPECT_EQ(r.code, 2) << cmd;
     EXPECT_TRUE(has(r.err, ": error: this is a character device, not a regular file")) << cmd << "\n" << r.err;
@@ -294,8 +293,9 @@ TEST(IoRecordingText, Utf16MatCsvQuotesAndLineEnds) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["samples"], 300);
   const fs::path open_quote = write_file("text/open.csv", "t,phi,tau_phi\n0,\"1.5,2\n");
-  expect_input_error(identify(open_quote), open_quote.string() + ":2:3: error: the quoted field that begins here is "
-                                                                  "not closed on this line",
+  expect_input_error(identify(open_quote),
+                     open_quote.string() + ":2:3: error: the quoted field that begins here is "
+                                           "not closed on this line",
                      "unclosed quote");
   // CR line ends only, and a CR inside a line
   std::string cr = motion;
@@ -308,23 +308,24 @@ TEST(IoRecordingText, Utf16MatCsvQuotesAndLineEnds) {
                      "CR only");
   EXPECT_TRUE(has(r.err, "convert the line ends to LF")) << r.err;
   const fs::path mixed = write_file("text/mixed.csv", "t,phi,tau_phi\n0,1,2\r0.01,1,2\n");
-  expect_input_error(identify(mixed), mixed.string() + ":2:6: error: a carriage return (CR) inside the line",
-                     "mixed");
+  expect_input_error(identify(mixed), mixed.string() + ":2:6: error: a carriage return (CR) inside the line", "mixed");
 }
 
 // ---------------------------------------------------------------------------------------------
 // Item 16: a recording of another robot, columns of coordinates that do not exist
 
 TEST(IoRecordingClues, AnotherRobotsRecordingAndUnknownCoordinatesAreWarned) {
-  const fs::path other = write_file("clues/other.csv", lifting_motion(300, false, "# loopdyn recording: MPL800 type\n"));
+  const fs::path other =
+      write_file("clues/other.csv", lifting_motion(300, false, "# loopdyn recording: MPL800 type\n"));
   for (const std::string& cmd :
        {"view robots/lifting_fourbar.yaml --out " + q(temp_dir() / "clues/v") + " --trajectory " + q(other),
         "simulate robots/lifting_fourbar.yaml " + q(other) + " --out " + q(temp_dir() / "clues/s.csv")}) {
     const CliRun r = run(cmd);
     EXPECT_EQ(r.code, 0) << cmd << "\n" << r.err;
-    EXPECT_TRUE(has(r.err, "warning: " + other.string() + " line 1 says it is a recording of 'MPL800 type', the "
-                                                          "description robots/lifting_fourbar.yaml is 'lifting "
-                                                          "four-bar'"))
+    EXPECT_TRUE(has(r.err, "warning: " + other.string() +
+                               " line 1 says it is a recording of 'MPL800 type', the "
+                               "description robots/lifting_fourbar.yaml is 'lifting "
+                               "four-bar'"))
         << cmd << "\n"
         << r.err;
   }
@@ -394,9 +395,9 @@ TEST(IoOutputs, NoCommandWritesOverAFileItReads) {
             0);
   const fs::path identified = d / "out" / "X_identified.yaml";
   ASSERT_TRUE(fs::exists(identified));
-  refused("identify " + q(identified) + " " + q(d / "rec.csv") + " --method consistent --out " + q(d / "out") +
-              " --name X",
-          identified, "(ROBOT " + identified.string() + ")");
+  refused(
+      "identify " + q(identified) + " " + q(d / "rec.csv") + " --method consistent --out " + q(d / "out") + " --name X",
+      identified, "(ROBOT " + identified.string() + ")");
   // two inputs may be one file
   EXPECT_EQ(run("identify robots/lifting_fourbar.yaml " + q(d / "rec.csv") + " --validate " + q(d / "rec.csv") +
                 " --out " + q(d / "out") + " --name Y")
@@ -411,9 +412,10 @@ TEST(IoOutputs, EveryCommandRefusesToWriteOverItsDescription) {
   const auto robot_at = [&](const std::string& rel) { return write_file("same2/" + rel, robot); };
   const auto& refused = expect_refused;
   const fs::path rec = write_file("same2/rec.csv", lifting_motion(300, true));
-  refused("codegen " + q(robot_at("gen/kr_feedforward.c")) + " --lang c --out " + q(d / "gen") + " --name kr",
-          d / "gen/kr_feedforward.c", "--out " + (d / "gen").string() + ": the command reads " +
-                                          (d / "gen/kr_feedforward.c").string() + " (ROBOT ");
+  refused(
+      "codegen " + q(robot_at("gen/kr_feedforward.c")) + " --lang c --out " + q(d / "gen") + " --name kr",
+      d / "gen/kr_feedforward.c",
+      "--out " + (d / "gen").string() + ": the command reads " + (d / "gen/kr_feedforward.c").string() + " (ROBOT ");
   refused("excite " + q(robot_at("e.csv")) + " --out " + q(d / "e.csv"), d / "e.csv",
           "--out " + (d / "e.csv").string() + ": the command reads this file (ROBOT ");
   refused("excite " + q(robot_at("ex/lf_excitation.st")) + " --out " + q(d / "ex/e.csv") + " --lang st --name lf",
@@ -472,17 +474,20 @@ TEST(IoCosmetic, MessagesSayFileOrDirectoryAndSummariseLongLists) {
   const fs::path plain = write_file("words/plain.txt", "mine\n");
   for (const auto& [cmd, message] : std::vector<std::pair<std::string, std::string>>{
            {"view robots/fourbar.yaml --svg " + q(dir / "sub"),
-            "error: --svg " + (dir / "sub").string() + ": this is a directory, not a file: give a file name (e.g. --svg " +
-                (dir / "sub/NAME").string() + ")\n"},
+            "error: --svg " + (dir / "sub").string() +
+                ": this is a directory, not a file: give a file name (e.g. --svg " + (dir / "sub/NAME").string() +
+                ")\n"},
            {"view robots/fourbar.yaml --svg " + q(plain / "s.svg"),
             "error: --svg " + (plain / "s.svg").string() + ": " + plain.string() +
                 " is a file, not a directory: give a path in a directory\n"},
            {"export robots/fourbar.yaml --format mjcf --out " + q(dir / "sub"),
-            "error: --out " + (dir / "sub").string() + ": this is a directory, not a file: give a file name (e.g. --out " +
-                (dir / "sub/NAME").string() + ")\n"},
+            "error: --out " + (dir / "sub").string() +
+                ": this is a directory, not a file: give a file name (e.g. --out " + (dir / "sub/NAME").string() +
+                ")\n"},
            {"view robots/fourbar.yaml --svg " + q(plain),
-            "error: " + plain.string() + " exists and was not generated by loopdyn: not overwritten (choose another "
-                                         "--svg file, remove the file, or pass --force)\n"},
+            "error: " + plain.string() +
+                " exists and was not generated by loopdyn: not overwritten (choose another "
+                "--svg file, remove the file, or pass --force)\n"},
        }) {
     r = run(cmd);
     EXPECT_EQ(r.code, 2) << cmd;
