@@ -104,12 +104,14 @@ CLI::App* add_compare_command(CLI::App& app, CompareArgs& cmp) {
 int run_compare(const CompareArgs& a) {
   Model model = load_model(a.file);
   add_assume_options(model, a.assume);
-  if (model.n_active < 1) throw InputError("error: the robot has no active coordinate");
+  if (model.n_active < 1) throw InputError(located_message(a.file, {}, "the robot has no active coordinate"));
   for (int i = 0; i < model.n_active; ++i)
     if (!model.limits[static_cast<size_t>(i)])
-      throw InputError(fmt::format("error: {}: coordinate '{}' has no limits; the study's trajectories stay within the "
-                                   "limits: add 'limits:' to the description",
-                                   a.file, model.coord_name[static_cast<size_t>(i)]));
+      throw InputError(located_message(
+          a.file, {},
+          fmt::format("coordinate '{}' has no limits; the study's trajectories stay within the limits: add "
+                      "'limits:' to the description",
+                      model.coord_name[static_cast<size_t>(i)])));
   study::CompareOptions o;
   o.variants = split(a.variants);
   o.samples = a.samples;

@@ -161,6 +161,12 @@ TEST(IoLongText, JsonErrorsCarryTheFileWhereAFileIsConcerned) {
   EXPECT_EQ(e["file"], inertia.string()) << e;
   EXPECT_TRUE(has(e["message"].get<std::string>(), "body 'crank AB' (frame 1)")) << e;
   EXPECT_FALSE(fs::exists(temp_dir() / "x.xml"));
+  // a description that compare cannot study
+  const fs::path no_limits =
+      write_file("no_limits.yaml", loopdyn::test::with(slurp(loopdyn::test::source_path("robots/fourbar.yaml")),
+                                                       "limits: {phi: [-3.14159, 3.14159]}\n", ""));
+  e = error_of("compare " + q(no_limits));
+  EXPECT_EQ(e["file"], no_limits.string()) << e;
   // an option error names no file
   e = error_of("check robots/kr700pa.yaml --loops squares");
   EXPECT_FALSE(e.contains("file")) << e;
