@@ -185,18 +185,21 @@ FilterPlan plan_filters(const Recording& r, Eigen::Index N, double fs, double fc
   // the recording must outlast the filters' memory (checked before anything of the size of that
   // memory is allocated: at a cutoff far below the sample rate it would be huge)
   if (2 * memory_samples(f.positions) >= static_cast<double>(N))
-    throw InputError(fmt::format(
-        "error: {}: {} samples ({:.4g} s) are too short for the low-pass filter at {:.4g} Hz, which needs about {:.3g} s "
-        "at each end to settle: record longer (several periods of the motion) or choose a higher cutoff",
-        r.file, N, static_cast<double>(N) / fs, fc, memory_samples(f.positions) / fs));
+    throw InputError(located_message(
+        r.file, {},
+        fmt::format(
+            "{} samples ({:.4g} s) are too short for the low-pass filter at {:.4g} Hz, which needs about {:.3g} s "
+            "at each end to settle: record longer (several periods of the motion) or choose a higher cutoff",
+            N, static_cast<double>(N) / fs, fc, memory_samples(f.positions) / fs)));
   f.decimation = decimation > 0
                      ? decimation
                      : std::max(1, static_cast<int>(std::floor(fs / (FilterPlan::kSamplesPerCutoffPeriod * fc))));
   const double fs_dec = fs / f.decimation;
   if (!(fc < 0.4 * fs_dec))
-    throw InputError(fmt::format("error: {}: decimating by {} leaves {:.4g} Hz, too low for the cutoff {:.4g} Hz; "
-                                 "decimate less",
-                                 r.file, f.decimation, fs_dec, fc));
+    throw InputError(located_message(r.file, {},
+                                     fmt::format("decimating by {} leaves {:.4g} Hz, too low for the cutoff {:.4g} Hz; "
+                                                 "decimate less",
+                                                 f.decimation, fs_dec, fc)));
   f.antialiased = f.decimation > 1;
   if (f.antialiased) f.antialias = butterworth_lowpass(order, FilterPlan::kAntialiasFraction * fs_dec, fs);
   f.parallel = butterworth_lowpass(order, fc, fs_dec);
@@ -288,9 +291,10 @@ Preprocessed preprocess(const Model& model, const IdentifiedParameters& p, const
     while (b < model.bodies.size() && model.bodies[b].frame != load->frame) ++b;
     if (b == model.bodies.size())
       throw InputError(
-          fmt::format("error: {}: the load '{}' sits on frame {}, which carries no body in the description; "
-                      "give that frame a body (zero parameters will do) or the load another frame",
-                      r.file, load->name, load->frame));
+          located_message(r.file, {},
+                          fmt::format("the load '{}' sits on frame {}, which carries no body in the description; "
+                                      "give that frame a body (zero parameters will do) or the load another frame",
+                                      load->name, load->frame)));
     for (int k = 0; k < 10; ++k) load_x[static_cast<Eigen::Index>(10 * b + k)] = load->standard[static_cast<size_t>(k)];
   }
   const int n1 = model.n_active;
@@ -302,31 +306,37 @@ Preprocessed preprocess(const Model& model, const IdentifiedParameters& p, const
   d.sample_hz = fs;
   const Eigen::Index minimum = std::max<Eigen::Index>(16, 3 * (o.order + 1) + 1);
   if (N < minimum)
-    throw InputError(fmt::format("error: {}: {} samples are too few to filter and differentiate (at least {}, and in "
-                                 "practice several periods of the motion); record longer",
-                                 r.file, N, minimum));
+    throw InputError(
+        located_message(r.file, {},
+                        fmt::format("{} samples are too few to filter and differentiate (at least {}, and in "
+                                    "practice several periods of the motion); record longer",
+                                    N, minimum)));
   if (o.cutoff_hz > 0) {
     d.cutoff_hz = o.cutoff_hz;
   } else {
     try {
       d.cutoff_hz = identification::default_cutoff(r.q, fs);
     } catch (const NumericalError&) {
-      throw InputError(fmt::format("error: {}: no position moves above its noise floor ({} samples, {:.4g} s): the "
-                                   "robot stood still, there is nothing to identify; record a motion (e.g. an "
-                                   "excitation) or give the cutoff explicitly",
-                                   r.file, N, static_cast<double>(N) * dt));
+      throw InputError(
+          located_message(r.file, {},
+                          fmt::format("no position moves above its noise floor ({} samples, {:.4g} s): the "
+                                      "robot stood still, there is nothing to identify; record a motion (e.g. an "
+                                      "excitation) or give the cutoff explicitly",
+                                      N, static_cast<double>(N) * dt)));
     }
   }
   if (!(d.cutoff_hz < 0.4 * fs))
-    throw InputError(fmt::format("error: {}: the cutoff {:.4g} Hz is not below 0.4 times the sample rate {:.4g} Hz; "
-                                 "choose a lower cutoff",
-                                 r.file, d.cutoff_hz, fs));
+    throw InputError(
+        located_message(r.file, {},
+                        fmt::format("the cutoff {:.4g} Hz is not below 0.4 times the sample rate {:.4g} Hz; "
+                                    "choose a lower cutoff",
+                                    d.cutoff_hz, fs)));
   const FilterPlan plan = plan_filters(r, N, fs, d.cutoff_hz, o.order, o.decimation);
   bool degrees = false;
   const std::string clue = limit_clue(model, r, degrees);
   if (!clue.empty() && degrees)
     throw InputError(
-        fmt::format("error: {}: the positions look like degrees: {}; convert them to radians", r.file, clue));
+        located_message(r.file, {}, fmt::format("the positions look like degrees: {}; convert them to radians", clue)));
   if (!clue.empty()) d.warnings.push_back(fmt::format("{}: {}", r.file, clue));
   d.decimation = plan.decimation;
   d.decimated_hz = fs / plan.decimation;
@@ -337,11 +347,13 @@ Preprocessed preprocess(const Model& model, const IdentifiedParameters& p, const
   std::vector<Eigen::Index> kept;
   for (Eigen::Index k = plan.trim; k < N - plan.trim; k += plan.decimation) kept.push_back(k);
   if (static_cast<Eigen::Index>(kept.size()) * n1 < p.size())
-    throw InputError(fmt::format("error: {}: {} samples ({:.4g} s) leave {} after the filter's transients ({:.3g} s at "
-                                 "each end) and the decimation by {}: fewer equations than the {} parameters; "
-                                 "record longer",
-                                 r.file, N, static_cast<double>(N) * dt, kept.size(),
-                                 static_cast<double>(plan.trim) * dt, plan.decimation, p.size()));
+    throw InputError(
+        located_message(r.file, {},
+                        fmt::format("{} samples ({:.4g} s) leave {} after the filter's transients ({:.3g} s at "
+                                    "each end) and the decimation by {}: fewer equations than the {} parameters; "
+                                    "record longer",
+                                    N, static_cast<double>(N) * dt, kept.size(), static_cast<double>(plan.trim) * dt,
+                                    plan.decimation, p.size())));
   const auto M = static_cast<Eigen::Index>(kept.size());
 
   // 1. positions filtered at the full rate, their rates by the stencils at the kept samples (given
@@ -815,9 +827,10 @@ void check_torques(const Model& model, const Recording& r, std::vector<std::stri
     }
   if (zeros == model.n_active)
     throw InputError(
-        fmt::format("error: {}: every torque column is zero ({}): there is nothing to identify; check that "
-                    "the drives' torques were recorded",
-                    r.file, zero));
+        located_message(r.file, {},
+                        fmt::format("every torque column is zero ({}): there is nothing to identify; check that "
+                                    "the drives' torques were recorded",
+                                    zero)));
   if (zeros > 0)
     warnings.push_back(fmt::format("{}: {} {} zero in every sample: the parameters that act only there are "
                                    "identified as 0; check the recording",
@@ -1033,6 +1046,7 @@ IdentificationResult identify(const Model& model, const BaseParameterSet& base,
   double kappa_rows = 0;
   for (const LoadedRecording& lr : recordings) {
     check_torques(model, lr.recording, res.warnings);
+    res.warnings.insert(res.warnings.end(), lr.recording.warnings.begin(), lr.recording.warnings.end());
     res.data.push_back(preprocess(robot, p, lr.recording, po, lr.load ? &*lr.load : nullptr));
     const Preprocessed& d = res.data.back();
     res.warnings.insert(res.warnings.end(), d.warnings.begin(), d.warnings.end());
@@ -1071,11 +1085,13 @@ IdentificationResult identify(const Model& model, const BaseParameterSet& base,
   // residual variance, and with it every %sigma and the WLS weights, to chance
   const auto needed = static_cast<Eigen::Index>(std::ceil((kappa + 5) * b / n1));
   if (samples < needed)
-    throw InputError(fmt::format("error: {}: {} samples after preprocessing ({} equations, {:.3g} independent) for {} "
-                                 "parameters; at least {} samples ({:.3g} s) are needed: record longer, or identify "
-                                 "fewer friction terms",
-                                 files, samples, samples * n1, static_cast<double>(samples * n1) / kappa, b, needed,
-                                 static_cast<double>(needed) / res.data.front().decimated_hz));
+    throw InputError(
+        located_message(files, {},
+                        fmt::format("{} samples after preprocessing ({} equations, {:.3g} independent) for {} "
+                                    "parameters; at least {} samples ({:.3g} s) are needed: record longer, or identify "
+                                    "fewer friction terms",
+                                    samples, samples * n1, static_cast<double>(samples * n1) / kappa, b, needed,
+                                    static_cast<double>(needed) / res.data.front().decimated_hz)));
   // OLS, then the per-joint weights (WLS)
   int rank = 0;
   Eigen::VectorXd theta = least_squares(Phi, y, &rank);
@@ -1129,19 +1145,17 @@ IdentificationResult identify(const Model& model, const BaseParameterSet& base,
     const double predicted = (Phi * (file * torque_scale)).norm(), measured = y.norm();  // N m; units of torque_scale
     if (predicted > 0 && measured > 0) {
       const double ratio = measured / predicted * torque_scale;
-      const std::string what =
-          fmt::format("{}: the recorded torques are {:.3g} times those the description predicts along the same motion",
-                      files, ratio);
+      const std::string what = fmt::format(
+          "the recorded torques are {:.3g} times those the description predicts along the same motion", ratio);
       if (o.method == EstimationMethod::Consistent && (ratio > 1e4 || ratio < 1e-4))
-        throw InputError(
-            fmt::format("error: {}; the physically consistent estimate starts from the description's "
-                        "values and needs them of the right size: check the torques' unit (N m, N) and the "
-                        "description's masses",
-                        what));
+        throw InputError(located_message(
+            files, {},
+            what + "; the physically consistent estimate starts from the description's values and needs them of the "
+                   "right size: check the torques' unit (N m, N) and the description's masses"));
       if (ratio > 10 || ratio < 0.1)
-        res.warnings.push_back(fmt::format("{}: check the torques' unit (N m or N at the joint, not a current, a "
+        res.warnings.push_back(fmt::format("{}: {}: check the torques' unit (N m or N at the joint, not a current, a "
                                            "percentage or a motor-side torque) and the description's masses",
-                                           what));
+                                           files, what));
     }
   }
   // the essential parameters (Pham & Gautier 1991): remove (fix at the description's value) the one
@@ -1279,7 +1293,8 @@ Validation validate(const Model& model, const IdentificationResult& id, const Lo
   // relative errors undefined (NaN) where the measured torque is zero: no ratio says how good a
   // prediction of 0 is
   v.errors = split_errors(v.predicted, v.data.tau, v.data.motion);
-  v.warnings = v.data.warnings;
+  v.warnings = r.recording.warnings;
+  v.warnings.insert(v.warnings.end(), v.data.warnings.begin(), v.data.warnings.end());
   return v;
 }
 
