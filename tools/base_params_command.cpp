@@ -165,7 +165,7 @@ int run_base_params(const BaseParamsArgs& a) {
                            gravity == GravityCase::File ? "of the file" : "general (any direction)", method_s);
   // table like seed Table 4.10: a row per body, the base parameter standing at each position
   std::cout << fmt::format("  {:>3}", "j");
-  static const char* cols[10] = {"XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M"};
+  const auto& cols = kStandardKinds;
   for (const char* c : cols) std::cout << fmt::format(" {:>7}", c + std::string("_j"));
   std::cout << "\n";
   for (size_t b = 0; b < model.bodies.size(); ++b) {

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "build_context.hpp"
+#include "loopdyn/model/parameters.hpp"
 
 namespace loopdyn::build_detail {
 
@@ -35,7 +36,7 @@ constexpr double kMaxStandardParameter = 1e30;
 
 void check_physical(BuildContext& ctx, const std::string& name, int frame, const std::array<double, 10>& X,
                     SourceLoc loc) {
-  static const char* const kNames[10] = {"XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M"};
+  const auto& kNames = kStandardKinds;
   for (int k = 0; k < 10; ++k)
     if (!(std::abs(X[k]) <= kMaxStandardParameter))
       ctx.fail(loc, fmt::format("body '{}' (frame {}): its mass, centre of mass and inertia give the standard "

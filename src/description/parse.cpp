@@ -452,6 +452,32 @@ Description::SpringSpec read_spring(const Reader& r, const YAML::Node& n, const 
 
 }  // namespace
 
+Payload parse_payload(const std::string& text, const std::string& file) {
+  Reader r(file);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(located_message(file, {e.mark.line + 1, e.mark.column + 1}, "malformed YAML: " + e.msg));
+  }
+  if (!root.IsMap())
+    throw InputError(located_message(file, loc_of(root),
+                                     "a load file is a YAML mapping: 'payload: {frame: F, mass: M, com: [x, y, z], ...}' "
+                                     "as in a description (docs/format.md#payload)"));
+  YAML::Node pl = root;
+  if (root["payload"]) {
+    r.check_keys(root, {"payload", "name", "loopdyn"}, "the top level");
+    pl = root["payload"];
+  }
+  const Body b = read_body(r, pl, "payload");
+  Payload p;
+  p.frame = b.frame;
+  if (pl["name"]) p.name = b.name;
+  p.standard = b.standard;
+  p.loc = b.loc;
+  return p;
+}
+
 Description parse_description(const std::string& text, const std::string& file) {
   Reader r(file);
   YAML::Node root;

@@ -265,8 +265,8 @@ double derivative_at(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Index k,
   check_stencil("derivative_at", x.size(), k, spacing, dt);
   const Eigen::Index s = spacing;
   const double h = static_cast<double>(s) * dt;
-  return (-x[k - 3 * s] + 9 * x[k - 2 * s] - 45 * x[k - s] + 45 * x[k + s] - 9 * x[k + 2 * s] + x[k + 3 * s]) /
-         (60 * h);
+  // as differences, so that a constant gives exactly 0 (a joint at rest)
+  return (45 * (x[k + s] - x[k - s]) - 9 * (x[k + 2 * s] - x[k - 2 * s]) + (x[k + 3 * s] - x[k - 3 * s])) / (60 * h);
 }
 
 double second_derivative_at(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Index k, Eigen::Index spacing,
@@ -274,8 +274,9 @@ double second_derivative_at(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::I
   check_stencil("second_derivative_at", x.size(), k, spacing, dt);
   const Eigen::Index s = spacing;
   const double h = static_cast<double>(s) * dt;
-  return (2 * x[k - 3 * s] - 27 * x[k - 2 * s] + 270 * x[k - s] - 490 * x[k] + 270 * x[k + s] - 27 * x[k + 2 * s] +
-          2 * x[k + 3 * s]) /
+  const double c = x[k];  // as differences from x[k], so that a constant gives exactly 0
+  return (270 * ((x[k - s] - c) + (x[k + s] - c)) - 27 * ((x[k - 2 * s] - c) + (x[k + 2 * s] - c)) +
+          2 * ((x[k - 3 * s] - c) + (x[k + 3 * s] - c))) /
          (180 * h * h);
 }
 

@@ -438,7 +438,18 @@ Preprocessed preprocess(const Model& model, const IdentifiedParameters& p, const
           v = sgn(raw[std::min(N - 1, k + w)] - raw[std::max<Eigen::Index>(0, k - w)]);
         sign[k] = v;
       }
-      for (Eigen::Index i = 0; i < M; ++i) d.motion(i, j) = sign[kept[static_cast<size_t>(i)]];
+      // the statistics' mask: at rest, or within a cutoff period of rest (the filtered torque there
+      // still carries the static friction of the rest next to it: with half a period, a stiction
+      // step of 0.7 FC still doubled the moving RMS error of a wrist axis, with one 1.15 times)
+      std::vector<Eigen::Index> rests(static_cast<size_t>(N) + 1, 0);  // prefix counts of rest samples
+      for (Eigen::Index k = 0; k < N; ++k) rests[static_cast<size_t>(k) + 1] = rests[static_cast<size_t>(k)] + (sign[k] == 0);
+      const auto guard = static_cast<Eigen::Index>(std::ceil(fs / d.cutoff_hz));
+      for (Eigen::Index i = 0; i < M; ++i) {
+        const Eigen::Index k = kept[static_cast<size_t>(i)];
+        const auto lo = static_cast<size_t>(std::max<Eigen::Index>(0, k - guard));
+        const auto hi = static_cast<size_t>(std::min(N, k + guard + 1));
+        d.motion(i, j) = rests[hi] > rests[lo] ? 0.0 : sign[k];
+      }
       if (p.friction.coulomb) coulomb.col(j) = torque_chain(sign);
     }
   }
@@ -1092,31 +1103,54 @@ IdentificationResult identify(const Model& model, const BaseParameterSet& base,
                                     "fewer friction terms",
                                     samples, samples * n1, static_cast<double>(samples * n1) / kappa, b, needed,
                                     static_cast<double>(needed) / res.data.front().decimated_hz)));
-  // OLS, then the per-joint weights (WLS)
+  // OLS, then the weights per recording and joint (WLS): recordings differ in their noise (another
+  // drive, another load, another rate), and one weight per joint over all of them gives the noisier
+  // one the say of the quieter. The fit's degrees of freedom are shared out by rows. One recording:
+  // the weights from the OLS residual (Gautier's two-step WLS). Several: the OLS fit leans to the
+  // noisiest, and its residual on the quieter ones is its bias more than their noise; the weights are
+  // re-estimated from the weighted fit's residual until they settle (measured: 3 to 4 rounds to 1e-3)
   int rank = 0;
   Eigen::VectorXd theta = least_squares(Phi, y, &rank);
-  res.weights.assign(static_cast<size_t>(n1), 1.0);
-  if (o.method != EstimationMethod::OLS) {
-    const Eigen::VectorXd rho = y - Phi * theta;
-    for (int j = 0; j < n1; ++j) {
-      int acting = 0;
-      for (int c = 0; c < b; ++c) {
-        double col = 0;
-        for (Eigen::Index k = 0; k < samples; ++k) col = std::max(col, std::abs(Phi(k * n1 + j, c)));
-        acting += col > 0 ? 1 : 0;
+  res.weights.assign(res.data.size(), std::vector<double>(static_cast<size_t>(n1), 1.0));
+  std::vector<int> acting(static_cast<size_t>(n1), 0);
+  for (int j = 0; j < n1; ++j)
+    for (int c = 0; c < b; ++c) {
+      double col = 0;
+      for (Eigen::Index k = 0; k < samples; ++k) col = std::max(col, std::abs(Phi(k * n1 + j, c)));
+      acting[static_cast<size_t>(j)] += col > 0 ? 1 : 0;
+    }
+  Eigen::VectorXd w = Eigen::VectorXd::Ones(samples * n1);
+  const auto reweight = [&](const Eigen::VectorXd& fit) {  // the weights from fit's residual; their largest change
+    const Eigen::VectorXd rho = y - Phi * fit;
+    double change = 0;
+    Eigen::Index at = 0;
+    for (size_t r = 0; r < res.data.size(); ++r) {
+      const Eigen::Index m = res.data[r].tau.rows();
+      const double share = static_cast<double>(m) / static_cast<double>(samples);
+      for (int j = 0; j < n1; ++j) {
+        double ss = 0;
+        for (Eigen::Index k = at; k < at + m; ++k) ss += rho[k * n1 + j] * rho[k * n1 + j];
+        const double dof = std::max(1.0, static_cast<double>(m) - kappa * acting[static_cast<size_t>(j)] * share);
+        const double sigma = std::sqrt(ss / dof), weight = sigma > 0 ? 1 / sigma : 1.0;
+        double& old = res.weights[r][static_cast<size_t>(j)];
+        change = std::max(change, std::abs(weight - old) / std::max(weight, old));
+        old = weight;
+        for (Eigen::Index k = at; k < at + m; ++k) w[k * n1 + j] = weight;
       }
-      double ss = 0;
-      for (Eigen::Index k = 0; k < samples; ++k) ss += rho[k * n1 + j] * rho[k * n1 + j];
-      const double dof = std::max(1.0, static_cast<double>(samples) - kappa * acting);
-      const double sigma = std::sqrt(ss / dof);
-      res.weights[static_cast<size_t>(j)] = sigma > 0 ? 1 / sigma : 1.0;
+      at += m;
+    }
+    return change;
+  };
+  if (o.method != EstimationMethod::OLS) {
+    reweight(theta);
+    theta = least_squares(w.asDiagonal() * Phi, w.cwiseProduct(y), &rank);
+    for (int round = 0; round < 10; ++round) {
+      if (reweight(theta) < 1e-3) break;
+      theta = least_squares(w.asDiagonal() * Phi, w.cwiseProduct(y), &rank);
     }
   }
-  Eigen::VectorXd w(samples * n1);
-  for (Eigen::Index i = 0; i < w.size(); ++i) w[i] = res.weights[static_cast<size_t>(i % n1)];
   const Eigen::MatrixXd Pw = w.asDiagonal() * Phi;
   const Eigen::VectorXd yw = w.cwiseProduct(y);
-  if (o.method != EstimationMethod::OLS) theta = least_squares(Pw, yw, &rank);
   // statistics of the least-squares estimate
   const std::vector<bool> none(static_cast<size_t>(b), false);
   const Compressed cp = compress(Pw, yw);
@@ -1161,7 +1195,8 @@ IdentificationResult identify(const Model& model, const BaseParameterSet& base,
   // the essential parameters (Pham & Gautier 1991): remove (fix at the description's value) the one
   // with the largest relative standard deviation, refit, while the weighted residual grows by less
   // than the noise of the parameters removed (2 kappa sigma^2 each: one degree of freedom costs kappa
-  // sigma^2 in expectation); what is left is essential
+  // sigma^2 in expectation); what is left is essential. Terms the description has no value for (the
+  // friction of a coordinate without a drive) are not removed: there is nothing to fix them at
   {
     const double base_ss = cp.residual(theta);
     const double sigma2 = kappa * base_ss / std::max(1.0, static_cast<double>(cp.rows) - kappa * b);
@@ -1170,10 +1205,11 @@ IdentificationResult identify(const Model& model, const BaseParameterSet& base,
     int removed = 0;
     while (removed < b - 1) {
       int worst = -1;
-      for (int c = 0; c < b; ++c)
-        if (!fixed[static_cast<size_t>(c)] &&
-            (worst < 0 || !(current_sd[c] <= current_sd[worst])))  // the largest %sigma (inf and NaN first)
+      for (int c = 0; c < b; ++c)  // the largest %sigma (inf first) of those the description has a value for
+        if (!fixed[static_cast<size_t>(c)] && std::isfinite(p.file_values[static_cast<size_t>(c)]) &&
+            (worst < 0 || !(current_sd[c] <= current_sd[worst])))
           worst = c;
+      if (worst < 0) break;
       std::vector<bool> trial = fixed;
       trial[static_cast<size_t>(worst)] = true;
       const Eigen::VectorXd t = fit_with_fixed(cp, trial, file);
@@ -1202,7 +1238,8 @@ IdentificationResult identify(const Model& model, const BaseParameterSet& base,
     res.cost_increase = wls_cost > 0 ? (yw - Pw * theta).norm() / wls_cost - 1 : 0;
   }
   res.theta = theta * torque_scale;
-  for (double& weight : res.weights) weight /= torque_scale;
+  for (std::vector<double>& per : res.weights)
+    for (double& weight : per) weight /= torque_scale;
   res.residual_rms = joint_rms(y_measured - y_load - Phi * res.theta, n1);
   res.torque_rms = joint_rms(y_measured, n1);
   // the training residual, moving and resting samples apart

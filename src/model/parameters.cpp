@@ -5,7 +5,7 @@
 namespace loopdyn {
 
 ParameterSet standard_parameters(const Model& model) {
-  static const char* base[10] = {"XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M"};
+  const auto& base = kStandardKinds;
   ParameterSet p;
   const size_t nb = model.bodies.size(), nd = model.drives.size();
   p.values.resize(standard_parameter_count(model));

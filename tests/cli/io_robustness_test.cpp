@@ -394,19 +394,22 @@ TEST(IoOutputs, NoCommandWritesOverAFileItReads) {
   fs::create_hard_link(d / "rec.csv", d / "hard.csv");
   refused("simulate robots/lifting_fourbar.yaml " + q(d / "hard.csv") + " --out " + q(d / "rec.csv"), d / "rec.csv",
           "(MOTION " + (d / "hard.csv").string() + ", the same file through a link)");
-  // identify: the identified description as the input of the next run
-  ASSERT_EQ(run("identify robots/lifting_fourbar.yaml " + q(d / "rec.csv") + " --method consistent --out " +
-                q(d / "out") + " --name X")
-                .code,
-            0);
+  // identify: the identified description as the input of the next run (3 s of a slow sine: the
+  // quality gate refuses such an estimate for a PLC; here only which files are written matters)
+  {
+    const auto r0 = run("identify robots/lifting_fourbar.yaml " + q(d / "rec.csv") + " --method consistent --out " +
+                        q(d / "out") + " --name X --accept-poor");
+    ASSERT_EQ(r0.code, 0) << r0.err;
+  }
   const fs::path identified = d / "out" / "X_identified.yaml";
   ASSERT_TRUE(fs::exists(identified));
   refused(
-      "identify " + q(identified) + " " + q(d / "rec.csv") + " --method consistent --out " + q(d / "out") + " --name X",
+      "identify " + q(identified) + " " + q(d / "rec.csv") + " --method consistent --out " + q(d / "out") +
+          " --name X --accept-poor",
       identified, "(ROBOT " + identified.string() + ")");
   // two inputs may be one file
   EXPECT_EQ(run("identify robots/lifting_fourbar.yaml " + q(d / "rec.csv") + " --validate " + q(d / "rec.csv") +
-                " --out " + q(d / "out") + " --name Y")
+                " --out " + q(d / "out") + " --name Y --accept-poor")
                 .code,
             0);
 }

@@ -306,12 +306,12 @@ INSTANTIATE_TEST_SUITE_P(Rates, ReportedSpread,
                            return fmt::format("at_{:.0f}_Hz_for_{:.0f}_ms", i.param.hz, i.param.seconds * 1000);
                          });
 
-// A light flange (its inertial data scaled by 1/200: ZZ5 = 0.011 kg m^2) is seen through torques of
-// a thousand N m: with 5 % torque noise WLS returns, for some noise, a negative ZZ5, base parameters
-// that no physical robot has. The consistent estimate returns physical bodies (every pseudo-inertia
-// positive semidefinite), ZZ5 >= 0, and fits almost as well: its weighted residual exceeds the WLS
-// one by 0.2 to 4.3 % over 30 noise seeds (median 1.4 %; the constraints bind on other light bodies
-// too), by less than 5 % here.
+// A light flange (its inertial data scaled by 1/200: ZZ5 = 0.011 kg m^2) seen through drives of 5 N m
+// noise each: WLS returns, for 14 of 30 noise seeds, a negative ZZ5, base parameters that no physical
+// robot has. The consistent estimate returns physical bodies (every pseudo-inertia positive
+// semidefinite), ZZ5 >= 0 (within 4 % of the truth for all 14), and fits almost as well: its weighted
+// residual exceeds the WLS one by 0.3 to 7.1 % (median 1.8 %; the constraints bind on other light
+// bodies too), by less than 5 % for the first seed found (4: 0.8 %).
 TEST(Identify, ConsistentEstimateOfAnUnderExcitedBodyIsPhysical) {
   Model m = load_model(source_path("robots/kr700pa.yaml"));
   for (Body& b : m.bodies)
@@ -322,10 +322,12 @@ TEST(Identify, ConsistentEstimateOfAnUnderExcitedBodyIsPhysical) {
   const Recording motion = excitation(m, 200, 10);
   int found = 0;
   for (std::uint64_t seed = 1; seed <= 30 && found == 0; ++seed) {
-    SimulationNoise n;
-    n.torque_noise = 0.05;
-    n.seed = seed;
-    const Recording rec = simulate_recording(m, X, motion, n);
+    // the same noise on every drive (the torque resolution of a drive is its own, not the joint's
+    // share of the torques): 5 N m, of the order of the flange's inertial torques
+    Recording rec = simulate_recording(m, X, motion);
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> noise(0, 5);
+    for (Eigen::Index k = 0; k < rec.tau.size(); ++k) rec.tau.data()[k] += noise(rng);
     IdentificationOptions o;
     o.friction = {false, false, false};
     const IdentificationResult wls = identify(m, base, rec, o);
@@ -625,6 +627,168 @@ TEST(Identify, UnidentifiableRecordingsAreInputErrors) {
   const std::string d = message(degrees);
   EXPECT_NE(d.find("the positions look like degrees: q1 ranges over"), std::string::npos) << d;
   EXPECT_NE(d.find("convert them to radians"), std::string::npos) << d;
+}
+
+/// A box of `mass` kg on frame `frame`, its centre `com` (m, frame axes), sides a x b x c (m).
+Payload box(int frame, double mass, Vec3<double> com, double a, double b, double c) {
+  Payload p;
+  p.frame = frame;
+  p.name = "box";
+  const double Ixx = mass * (b * b + c * c) / 12, Iyy = mass * (a * a + c * c) / 12, Izz = mass * (a * a + b * b) / 12;
+  // about the frame origin (Steiner): I_O = I_C + m (|c|^2 E - c c^T); off-diagonals -integral(x y dm)
+  const double cc = dot(com, com);
+  p.standard = {Ixx + mass * (cc - com.x * com.x), -mass * com.x * com.y, -mass * com.x * com.z,
+                Iyy + mass * (cc - com.y * com.y), -mass * com.y * com.z, Izz + mass * (cc - com.z * com.z),
+                mass * com.x, mass * com.y, mass * com.z, mass};
+  return p;
+}
+
+// Issue 21 (4): identified from a recording with a known 630 kg box on the flange, the parameters
+// describe the robot alone (the description's values without the box, to the noise), where an
+// identification that ignores the box gets the flange's base parameters with the box in them (ZZ5
+// 111 instead of 2.2): the xb the generated feedforward takes with the box as its run-time input.
+// The same box given per recording (LoadedRecording) and as the description's payload agree.
+TEST(Identify, AKnownLoadIsMovedToTheTorqueSide) {
+  const Model robot = load_model(source_path("robots/kr700pa.yaml"));
+  Model loaded = robot;
+  loaded.payload = box(5, 630, {0.05, -0.1, 0.4}, 1.2, 0.8, 0.6);
+  const BaseParameterSet base = symbolic_base_parameters(robot, GravityCase::File);
+  SimulationNoise n = realistic_noise(robot, 4);
+  const Recording rec = simulate_recording(loaded, standard_parameters(loaded).values, excitation(robot, 200, 20), n);
+  const IdentificationResult with_load = identify(loaded, base, rec, {});  // the description's payload is the load
+  const IdentificationResult given = identify(robot, base, {{rec, loaded.payload}}, {});
+  const IdentificationResult ignored = identify(robot, base, {{rec, std::nullopt}}, {});
+  const int zz5 = index_of(with_load.parameters, "ZZ5");
+  ASSERT_LT(zz5, with_load.parameters.size());
+  const double truth_zz5 = with_load.parameters.file_values[static_cast<size_t>(zz5)];
+  EXPECT_NEAR(truth_zz5, 2.2275, 1e-9);  // the robot's own value, without the box
+  EXPECT_NEAR(with_load.theta[zz5], truth_zz5, 4 * with_load.std_rel[zz5] / 100 * truth_zz5);
+  EXPECT_GT(ignored.theta[zz5], 50);  // the box's inertia about the flange axis in it
+  for (int c = 0; c < given.parameters.size(); ++c)
+    EXPECT_NEAR(given.theta[c], with_load.theta[c], 1e-9 * (1 + std::abs(with_load.theta[c])))
+        << given.parameters.names[static_cast<size_t>(c)];
+  // the prediction with the box put back reproduces the recording
+  const Validation v = validate(loaded, with_load, simulate_recording(loaded, standard_parameters(loaded).values,
+                                                                       cycle(robot, 200), realistic_noise(robot, 9)));
+  for (size_t j = 0; j < 3; ++j) EXPECT_LT(v.errors.moving.rms_relative[j], 0.02) << j;
+}
+
+// Issue 21 (4): two recordings, without and with a known load, in one identification: the rows of
+// both, each load on its torque side; the estimate agrees with the truth to its reported spread, and
+// the load-dependent parameters (of the flange) come out better determined than from either alone.
+TEST(Identify, RecordingsWithDifferentLoadsIdentifyTogether) {
+  const Model robot = load_model(source_path("robots/kr700pa.yaml"));
+  Model loaded = robot;
+  loaded.payload = box(5, 400, {0.2, 0.1, 0.3}, 1.0, 0.6, 0.5);
+  const BaseParameterSet base = symbolic_base_parameters(robot, GravityCase::File);
+  const Recording empty = simulate_recording(robot, standard_parameters(robot).values, excitation(robot, 200, 10, 3),
+                                             realistic_noise(robot, 1));
+  const Recording full = simulate_recording(loaded, standard_parameters(loaded).values, excitation(robot, 200, 10, 5),
+                                            realistic_noise(robot, 2));
+  const IdentificationResult both = identify(robot, base, {{empty, std::nullopt}, {full, loaded.payload}}, {});
+  const IdentificationResult alone = identify(robot, base, {{empty, std::nullopt}}, {});
+  ASSERT_EQ(both.data.size(), 2u);
+  EXPECT_EQ(both.samples_used, static_cast<int>(both.data[0].tau.rows() + both.data[1].tau.rows()));
+  const Eigen::VectorXd expected = truth(both.parameters, realistic_noise(robot, 1));
+  for (const char* name : {"ZZ5", "MX5", "MY5"}) {
+    const int c = index_of(both.parameters, name);
+    ASSERT_LT(c, both.parameters.size()) << name;
+    const double sd = both.std_rel[c] / 100 * std::abs(both.theta[c]);
+    EXPECT_LT(std::abs(both.theta[c] - expected[c]), 4 * sd) << name;
+    EXPECT_LT(both.std_rel[c], alone.std_rel[c]) << name;
+  }
+}
+
+// Issue 21 (3): a palletizing cycle dwells at pick and place. There the recorded torque holds a
+// static friction anywhere within +-FC (stiction), which sign(0) = 0 cannot predict: the errors are
+// reported for the moving samples and the resting ones apart, with the fraction at rest; the moving
+// samples carry the model's accuracy. Exact positions: a joint rests where it does not move at all.
+TEST(Identify, MovingAndRestingSamplesAreReportedApart) {
+  const Model m = load_model(source_path("robots/kr700pa.yaml"));
+  const BaseParameterSet base = symbolic_base_parameters(m, GravityCase::File);
+  const Eigen::VectorXd X = standard_parameters(m).values;
+  SimulationNoise n;
+  n.torque_noise = 0.005;
+  n.coulomb = {60, 80, 100, 120};
+  n.viscous = {40, 55, 70, 85};
+  const IdentificationResult r = identify(m, base, simulate_recording(m, X, excitation(m, 200, 20), n), {});
+  Recording test = simulate_recording(m, X, cycle(m, 200), n);
+  // stiction: at rest the friction torque is anywhere within +-FC, here a slowly varying value
+  // (the recording has positions only: a joint rests where its position does not change)
+  int resting = 0;
+  for (Eigen::Index k = 1; k + 1 < test.t.size(); ++k)
+    for (int j = 0; j < m.n_active; ++j)
+      if (test.q(k - 1, j) == test.q(k, j) && test.q(k + 1, j) == test.q(k, j)) {
+        test.tau(k, j) += 0.7 * n.coulomb[static_cast<size_t>(j)] * std::sin(3.0 * test.t[k] + j);
+        ++resting;
+      }
+  ASSERT_GT(resting, 0) << "the cycle has no dwell";
+  const Validation v = validate(m, r, test);
+  const Validation clean = validate(m, r, simulate_recording(m, X, cycle(m, 200), n));
+  for (int j = 0; j < m.n_active; ++j) {
+    const auto jj = static_cast<size_t>(j);
+    EXPECT_GT(v.errors.rest.samples[jj], 0) << j;
+    EXPECT_GT(v.errors.rest_fraction[jj], 0.05) << j;
+    EXPECT_EQ(v.errors.rest.samples[jj] + v.errors.moving.samples[jj], v.errors.all.samples[jj]);
+    // the rest errors carry the stiction (up to 0.7 FC, RMS 0.49 FC), the moving ones the model's
+    // accuracy: as without stiction, apart from the filter's spread of the steps at starts and
+    // stops beyond the cutoff period the mask leaves out (measured: at most 1.15 times)
+    EXPECT_GT(v.errors.rest.rms[jj], 0.3 * n.coulomb[jj]) << j;
+    EXPECT_LT(v.errors.moving.rms[jj], 1.3 * clean.errors.moving.rms[jj]) << j;
+    EXPECT_LT(v.errors.moving.rms_relative[jj], 0.03) << j;
+    EXPECT_EQ(v.data.rest_speed[jj], 0.0);  // exact positions
+  }
+}
+
+// Issue 21 (5): the quality gate: a short recording (condition number above 1e6), a mass of the
+// consistent estimate at its bound, and a validation error above 20 % are problems, each named; a
+// good identification has none. Correlated parameters are named together, the essential ones
+// found, and --essential re-estimates only those.
+TEST(Identify, TheQualityGateNamesWhatIsPoor) {
+  const Model m = load_model(source_path("robots/kr700pa.yaml"));
+  const BaseParameterSet base = symbolic_base_parameters(m, GravityCase::File);
+  const Eigen::VectorXd X = standard_parameters(m).values;
+  const Recording rec = simulate_recording(m, X, excitation(m, 200, 20), realistic_noise(m, 6));
+  const IdentificationResult good = identify(m, base, rec, {});
+  const Validation v = validate(m, good, simulate_recording(m, X, cycle(m, 200), realistic_noise(m, 7)));
+  EXPECT_TRUE(quality_problems(m, good, &v, {}).empty()) << ::testing::PrintToString(quality_problems(m, good, &v, {}));
+  // a validation on another robot's torques (the torques doubled): the error is named per joint
+  Validation bad = v;
+  for (double& e : bad.errors.moving.rms_relative) e = 0.4;
+  const std::vector<std::string> pv = quality_problems(m, good, &bad, {});
+  ASSERT_EQ(pv.size(), 4u);
+  EXPECT_NE(pv[0].find("the validation error of q1 on its moving samples is 40 %"), std::string::npos) << pv[0];
+  // too short: condition number
+  const IdentificationResult short_one = identify(m, base, first_samples(rec, 900), {});
+  const std::vector<std::string> ps = quality_problems(m, short_one, nullptr, {});
+  ASSERT_FALSE(ps.empty());
+  EXPECT_NE(ps[0].find("the condition number"), std::string::npos) << ps[0];
+  EXPECT_GT(short_one.condition, 1e6);
+  // a mass at its bound
+  Model bounded = m;
+  for (Body& b : bounded.bodies)
+    if (b.frame == 5) b.mass_bounds = std::array<double, 2>{7, 9};
+  IdentificationOptions c;
+  c.method = EstimationMethod::Consistent;
+  const IdentificationResult at_bound = identify(bounded, base, rec, c);
+  const std::vector<std::string> pb = quality_problems(bounded, at_bound, nullptr, {});
+  ASSERT_EQ(pb.size(), 1u) << ::testing::PrintToString(pb);
+  EXPECT_NE(pb[0].find("the mass of body 'flange' (frame 5) is at its bound 9 kg"), std::string::npos) << pb[0];
+  // correlated groups and essential parameters
+  for (const auto& g : good.correlated) EXPECT_GE(g.size(), 2u);
+  int essential = 0;
+  for (bool e : good.essential) essential += e;
+  EXPECT_GT(essential, 0);
+  EXPECT_LT(essential, good.parameters.size());
+  IdentificationOptions e;
+  e.essential = true;
+  const IdentificationResult only = identify(m, base, rec, e);
+  EXPECT_TRUE(only.essential_only);
+  for (int k = 0; k < only.parameters.size(); ++k)
+    if (!good.essential[static_cast<size_t>(k)]) {
+      EXPECT_EQ(only.theta[k], good.parameters.file_values[static_cast<size_t>(k)]);
+      EXPECT_TRUE(std::isnan(only.std_rel[k]));
+    }
 }
 }  // namespace
 }  // namespace loopdyn::test

@@ -22,4 +22,9 @@ Model load_model(const std::string& path);
 /// Same, from text (tests, tools that generate descriptions). `file` is used in messages.
 Model load_model_from_string(const std::string& text, const std::string& file = "<string>");
 
+/// Reads a load file (description/parse.hpp, parse_payload: a description's `payload:` block on its
+/// own) for `model`: its frame must exist, and it must be a physical body. Throws InputError naming
+/// the file (and the place).
+Payload load_payload(const Model& model, const std::string& path);
+
 }  // namespace loopdyn

@@ -14,4 +14,10 @@ namespace loopdyn {
 /// unresolved names, NaN/Inf.
 Description parse_description(const std::string& text, const std::string& file);
 
+/// Parses a load file: a YAML mapping `payload: {frame, mass, com, inertia_com | inertia_origin |
+/// standard, name}` (or those keys at the top level), the rules of a description's payload
+/// (docs/format.md#payload); numbers may be expressions (pi, sqrt, ...), not a description's constants.
+/// Throws InputError("FILE:LINE:COL: error: ...").
+Payload parse_payload(const std::string& text, const std::string& file);
+
 }  // namespace loopdyn

@@ -108,7 +108,8 @@ struct Preprocessed {
   std::vector<std::string> warnings;  ///< e.g. recorded rates that do not match the positions
   /// Per kept sample and joint: the direction of the joint's friction speed (+1, -1), 0 at rest
   /// (the position changes within rest_band, see the Coulomb columns: Coulomb friction at rest is
-  /// anything within the static friction band and not predictable).
+  /// anything within the static friction band and not predictable) or within a cutoff period
+  /// of rest (the filtered torque there still carries the static friction of the rest next to it).
   Eigen::MatrixXd motion;
   /// Per joint: the speed (rad/s, m/s) below which the joint counts as at rest: rest_band over the
   /// time of the widest window that looks for a start (0 for exact positions: only a joint that
@@ -170,7 +171,8 @@ struct IdentificationResult {
   /// decimated rate / (2 x the filter's noise bandwidth), at least 1: how many decimated rows one
   /// independent noise sample spans; the covariance (std_rel) is multiplied by it
   double correlation_factor = 1;
-  std::vector<double> weights;       ///< per joint, 1 / sigma_j (1 for OLS)
+  /// per training recording and joint, 1 / sigma (1 / (N m), 1 / N; 1 for OLS)
+  std::vector<std::vector<double>> weights;
   std::vector<double> residual_rms;  ///< per joint, of tau - Phi theta on the preprocessed data (all recordings)
   std::vector<double> torque_rms;    ///< per joint, of the preprocessed torques
   ErrorSplit training;               ///< the residual on the training data, moving and resting samples apart
