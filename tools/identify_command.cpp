@@ -82,12 +82,16 @@ std::string load_text(const std::optional<Payload>& l) {
 
 json load_json(const std::optional<Payload>& l) {
   if (!l) return nullptr;
-  return {{"name", l->name}, {"frame", l->frame}, {"mass", l->standard[9]},
+  return {{"name", l->name},
+          {"frame", l->frame},
+          {"mass", l->standard[9]},
           {"standard", std::vector<double>(l->standard.begin(), l->standard.end())}};
 }
 
 json stats_json(const ErrorStats& s) {
-  return {{"rms", numbers(s.rms)}, {"rms_relative", numbers(s.rms_relative)}, {"max", numbers(s.max)},
+  return {{"rms", numbers(s.rms)},
+          {"rms_relative", numbers(s.rms_relative)},
+          {"max", numbers(s.max)},
           {"samples", s.samples}};
 }
 
@@ -108,7 +112,9 @@ void joint_row(const std::string& label, const std::vector<std::string>& cells) 
 std::vector<std::string> cells(const std::vector<double>& v, bool percent = false) {
   std::vector<std::string> c;
   for (double x : v)
-    c.push_back(!std::isfinite(x) ? "undefined" : percent ? fmt::format("{:.3g} %", 100 * x) : fmt::format("{:.4g}", x));
+    c.push_back(!std::isfinite(x) ? "undefined"
+                : percent         ? fmt::format("{:.3g} %", 100 * x)
+                                  : fmt::format("{:.4g}", x));
   return c;
 }
 
@@ -199,7 +205,8 @@ int run_identify(const IdentifyArgs& a) {
     (void)chartjs_source();
   }
   std::optional<Payload> default_load = model.payload;
-  if (!a.payload.empty()) default_load = a.payload == "none" ? std::nullopt : std::optional(load_payload(model, a.payload));
+  if (!a.payload.empty())
+    default_load = a.payload == "none" ? std::nullopt : std::optional(load_payload(model, a.payload));
   std::vector<RecordingArg> args;
   for (const std::string& r : a.recordings) args.push_back(recording_arg(model, r, default_load, "RECORDING"));
   const BaseParameterSet base = symbolic_base_parameters(model, GravityCase::File);
@@ -264,7 +271,8 @@ int run_identify(const IdentifyArgs& a) {
     json st = json::array();
     for (const IdentifiedBody& b : r.bodies)
       for (int k = 0; k < 10; ++k)
-        st.push_back({{"name", fmt::format("{}{}", kStandardKinds[k], b.frame)}, {"value", b.standard[static_cast<size_t>(k)]}});
+        st.push_back(
+            {{"name", fmt::format("{}{}", kStandardKinds[k], b.frame)}, {"value", b.standard[static_cast<size_t>(k)]}});
     for (size_t d = 0; d < r.rotor_inertias.size(); ++d)
       if (model.drives[d].has_rotor_inertia)
         st.push_back({{"name", fmt::format("IA{}", model.drives[d].coord + 1)}, {"value", r.rotor_inertias[d]}});
@@ -321,7 +329,9 @@ int run_identify(const IdentifyArgs& a) {
   for (int c = 0; c < p.size(); ++c) {
     const double s = r.std_rel[c];
     std::cout << fmt::format("  {:<10} {:>16} {:>9} {:>16}  {}\n", p.names[static_cast<size_t>(c)], fmt_num(r.theta[c]),
-                             std::isnan(s) ? "fixed" : std::isfinite(s) ? fmt::format("{:.3g}", s) : "inf",
+                             std::isnan(s)      ? "fixed"
+                             : std::isfinite(s) ? fmt::format("{:.3g}", s)
+                                                : "inf",
                              num(p.file_values[static_cast<size_t>(c)]),
                              r.essential[static_cast<size_t>(c)] ? "yes" : "no");
   }
@@ -372,8 +382,9 @@ int run_identify(const IdentifyArgs& a) {
                "rad/s or m/s); Coulomb friction at rest is anything within +-FC (stiction), which no model predicts: "
                "judge the moving samples.\n";
   if (problems.empty()) {
-    std::cout << "\n  quality: good (rank, condition number" << (r.method == EstimationMethod::Consistent ? ", bounds" : "")
-              << (v ? ", validation" : "") << " within the gate)\n";
+    std::cout << "\n  quality: good (rank, condition number"
+              << (r.method == EstimationMethod::Consistent ? ", bounds" : "") << (v ? ", validation" : "")
+              << " within the gate)\n";
   } else {
     std::cout << "\n  quality: poor:\n";
     for (const std::string& why : problems) std::cout << "    - " << why << "\n";

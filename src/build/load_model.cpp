@@ -28,8 +28,8 @@ std::string yaml_file_text(const std::string& path, const char* what) {
   if (!fs::exists(st))
     throw InputError(located_message(path, {}, "cannot open the file: no such file or not readable"));
   if (fs::is_directory(st))
-    throw InputError(
-        located_message(path, {}, fmt::format("this is a directory, not a {} file (a YAML file, docs/format.md)", what)));
+    throw InputError(located_message(
+        path, {}, fmt::format("this is a directory, not a {} file (a YAML file, docs/format.md)", what)));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(located_message(path, {}, "cannot open the file: no such file or not readable"));
   // read at most one byte more than the limit, in blocks, stopping at a NUL byte
@@ -39,19 +39,18 @@ std::string yaml_file_text(const std::string& path, const char* what) {
     in.read(block, sizeof block);
     const auto got = static_cast<size_t>(in.gcount());
     if (const void* nul = std::memchr(block, '\0', got))
-      throw InputError(located_message(
-          path, {},
-          fmt::format("binary content (a NUL byte at byte {}): a {} file is YAML text (docs/format.md)",
-                      text.size() + static_cast<size_t>(static_cast<const char*>(nul) - block), what)));
+      throw InputError(
+          located_message(path, {},
+                          fmt::format("binary content (a NUL byte at byte {}): a {} file is YAML text (docs/format.md)",
+                                      text.size() + static_cast<size_t>(static_cast<const char*>(nul) - block), what)));
     text.append(block, got);
   }
   if (in.bad()) throw InputError(located_message(path, {}, "cannot read the file (read error)"));
   if (text.size() > kMaxDescriptionBytes)
-    throw InputError(
-        located_message(path, {},
-                        fmt::format("the file is larger than {} MiB; a {} file is a few kilobytes "
-                                    "of YAML (docs/format.md)",
-                                    kMaxDescriptionBytes >> 20, what)));
+    throw InputError(located_message(path, {},
+                                     fmt::format("the file is larger than {} MiB; a {} file is a few kilobytes "
+                                                 "of YAML (docs/format.md)",
+                                                 kMaxDescriptionBytes >> 20, what)));
   return text;
 }
 
@@ -78,6 +77,5 @@ Payload load_payload(const Model& model, const std::string& path) {
                                      "distribution has: check mass, com and inertia_com)"));
   return p;
 }
-
 
 }  // namespace loopdyn

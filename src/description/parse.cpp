@@ -461,9 +461,10 @@ Payload parse_payload(const std::string& text, const std::string& file) {
     throw InputError(located_message(file, {e.mark.line + 1, e.mark.column + 1}, "malformed YAML: " + e.msg));
   }
   if (!root.IsMap())
-    throw InputError(located_message(file, loc_of(root),
-                                     "a load file is a YAML mapping: 'payload: {frame: F, mass: M, com: [x, y, z], ...}' "
-                                     "as in a description (docs/format.md#payload)"));
+    throw InputError(
+        located_message(file, loc_of(root),
+                        "a load file is a YAML mapping: 'payload: {frame: F, mass: M, com: [x, y, z], ...}' "
+                        "as in a description (docs/format.md#payload)"));
   YAML::Node pl = root;
   if (root["payload"]) {
     r.check_keys(root, {"payload", "name", "loopdyn"}, "the top level");

@@ -442,7 +442,8 @@ Preprocessed preprocess(const Model& model, const IdentifiedParameters& p, const
       // still carries the static friction of the rest next to it: with half a period, a stiction
       // step of 0.7 FC still doubled the moving RMS error of a wrist axis, with one 1.15 times)
       std::vector<Eigen::Index> rests(static_cast<size_t>(N) + 1, 0);  // prefix counts of rest samples
-      for (Eigen::Index k = 0; k < N; ++k) rests[static_cast<size_t>(k) + 1] = rests[static_cast<size_t>(k)] + (sign[k] == 0);
+      for (Eigen::Index k = 0; k < N; ++k)
+        rests[static_cast<size_t>(k) + 1] = rests[static_cast<size_t>(k)] + (sign[k] == 0);
       const auto guard = static_cast<Eigen::Index>(std::ceil(fs / d.cutoff_hz));
       for (Eigen::Index i = 0; i < M; ++i) {
         const Eigen::Index k = kept[static_cast<size_t>(i)];

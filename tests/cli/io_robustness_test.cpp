@@ -403,10 +403,9 @@ TEST(IoOutputs, NoCommandWritesOverAFileItReads) {
   }
   const fs::path identified = d / "out" / "X_identified.yaml";
   ASSERT_TRUE(fs::exists(identified));
-  refused(
-      "identify " + q(identified) + " " + q(d / "rec.csv") + " --method consistent --out " + q(d / "out") +
-          " --name X --accept-poor",
-      identified, "(ROBOT " + identified.string() + ")");
+  refused("identify " + q(identified) + " " + q(d / "rec.csv") + " --method consistent --out " + q(d / "out") +
+              " --name X --accept-poor",
+          identified, "(ROBOT " + identified.string() + ")");
   // two inputs may be one file
   EXPECT_EQ(run("identify robots/lifting_fourbar.yaml " + q(d / "rec.csv") + " --validate " + q(d / "rec.csv") +
                 " --out " + q(d / "out") + " --name Y --accept-poor")

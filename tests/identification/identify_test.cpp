@@ -637,9 +637,16 @@ Payload box(int frame, double mass, Vec3<double> com, double a, double b, double
   const double Ixx = mass * (b * b + c * c) / 12, Iyy = mass * (a * a + c * c) / 12, Izz = mass * (a * a + b * b) / 12;
   // about the frame origin (Steiner): I_O = I_C + m (|c|^2 E - c c^T); off-diagonals -integral(x y dm)
   const double cc = dot(com, com);
-  p.standard = {Ixx + mass * (cc - com.x * com.x), -mass * com.x * com.y, -mass * com.x * com.z,
-                Iyy + mass * (cc - com.y * com.y), -mass * com.y * com.z, Izz + mass * (cc - com.z * com.z),
-                mass * com.x, mass * com.y, mass * com.z, mass};
+  p.standard = {Ixx + mass * (cc - com.x * com.x),
+                -mass * com.x * com.y,
+                -mass * com.x * com.z,
+                Iyy + mass * (cc - com.y * com.y),
+                -mass * com.y * com.z,
+                Izz + mass * (cc - com.z * com.z),
+                mass * com.x,
+                mass * com.y,
+                mass * com.z,
+                mass};
   return p;
 }
 
@@ -668,8 +675,9 @@ TEST(Identify, AKnownLoadIsMovedToTheTorqueSide) {
     EXPECT_NEAR(given.theta[c], with_load.theta[c], 1e-9 * (1 + std::abs(with_load.theta[c])))
         << given.parameters.names[static_cast<size_t>(c)];
   // the prediction with the box put back reproduces the recording
-  const Validation v = validate(loaded, with_load, simulate_recording(loaded, standard_parameters(loaded).values,
-                                                                       cycle(robot, 200), realistic_noise(robot, 9)));
+  const Validation v = validate(
+      loaded, with_load,
+      simulate_recording(loaded, standard_parameters(loaded).values, cycle(robot, 200), realistic_noise(robot, 9)));
   for (size_t j = 0; j < 3; ++j) EXPECT_LT(v.errors.moving.rms_relative[j], 0.02) << j;
 }
 

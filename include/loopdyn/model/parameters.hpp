@@ -14,8 +14,8 @@ namespace loopdyn {
 
 /// The kinds of a body's 10 standard parameters in Khalil's order (their names are KIND + frame id:
 /// XX5, MY2, ...): inertia tensor entries about the frame origin, first moments, mass.
-inline constexpr std::array<const char*, 10> kStandardKinds = {"XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M"};
-
+inline constexpr std::array<const char*, 10> kStandardKinds = {"XX", "XY", "XZ", "YY", "YZ",
+                                                               "ZZ", "MX", "MY", "MZ", "M"};
 
 /// The standard parameter vector X of the model: 10 per body (payload merged into the body on
 /// its frame) in model.bodies order, then IA, FV, FC per drive, then the spring parameters in
