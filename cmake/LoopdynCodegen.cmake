@@ -1,7 +1,8 @@
 # loopdyn_generate_c(<var> ROBOT <file relative to the source tree> ID <id> [REAL32] [PAYLOAD])
 # Runs `loopdyn codegen --lang c` at build time into ${CMAKE_CURRENT_BINARY_DIR}/generated/<id>
 # and sets <var> to the generated C sources and <var>_DIR to their directory. The files are
-# build outputs (regenerated when the CLI or the description changes), never committed.
+# build outputs (regenerated when the CLI or the description changes), never committed. The robot
+# needs loops (a serial robot has no passive function) and base parameters.
 function(loopdyn_generate_c var)
   cmake_parse_arguments(G "REAL32;PAYLOAD" "ROBOT;ID" "" ${ARGN})
   set(dir ${CMAKE_CURRENT_BINARY_DIR}/generated/${G_ID})

@@ -186,6 +186,21 @@ Formulation first_options(const Model& m) {
   return f;
 }
 
+/// The generated functions need at least one base parameter: with none, the feedforward, regressor,
+/// mass, coriolis and gravity are identically zero and xb is empty, which neither a C array nor an
+/// IEC 61131-3 ARRAY[1..n] can declare.
+[[noreturn]] void refuse_empty_base(const Model& model, int standard) {
+  throw InputError(fmt::format(
+      "{}: error: code generation: {}: the feedforward, regressor, mass, coriolis and gravity functions would be "
+      "identically zero with an empty xb (C arrays and IEC 61131-3 ARRAY[1..n] cannot be empty); {}",
+      model.file.empty() ? model.name : model.file,
+      standard == 0
+          ? std::string("the robot has no inertial parameters (no bodies, payload, drives or springs)")
+          : fmt::format("none of its {} inertial parameters acts on the torques (0 base parameters)", standard),
+      standard == 0 ? "add 'bodies:' (mass, com, inertia_com per moving frame, docs/format.md) to the description"
+                    : "put the bodies on frames that move with the active coordinates"));
+}
+
 }  // namespace
 
 GeneratedCode generate_code(const Model& file_model, const CodegenOptions& options) {
@@ -217,6 +232,7 @@ GeneratedCode generate_code(const Model& file_model, const CodegenOptions& optio
       options.payload_input ? without_payload(file_model, payload_input_frame(file_model, options)) : Model{};
   const Model& model = options.payload_input ? without : file_model;
   out.base = options.base ? *options.base : symbolic_base_parameters(model, GravityCase::File);
+  if (out.base.parameters.empty()) refuse_empty_base(model, out.base.standard);
   const ParameterSet standard = standard_parameters(model);
   const Eigen::VectorXd xbv = base_values(model, out.base, standard.values);
   out.base_values.assign(xbv.data(), xbv.data() + xbv.size());
@@ -305,6 +321,7 @@ GeneratedCode generate_code(const Model& file_model, const CodegenOptions& optio
   out.programs.push_back(ff.program);
   out.program_loops.push_back(chosen);
   for (int k = 1; k < 7; ++k) {
+    if (k == 5 && model.n_passive == 0) continue;        // no loops: no passive coordinates, no passive function
     const bool search = options.loops.empty() && k < 6;  // the base map has no kinematics
     Cheapest c = cheapest(cx, search ? Formulation{} : chosen, chosen, true, options.exhaustive_limit,
                           [&](const ProgramBuilder& b) { return build(b, k); });
@@ -326,6 +343,7 @@ Program generate_linear_feedforward(const Model& model, const Eigen::MatrixXd& A
                                     const CodegenOptions& options) {
   if (!model.has_explicit)
     throw InputError("error: code generation needs an explicit solution of every loop's positions");
+  if (A.cols() == 0) refuse_empty_base(model, static_cast<int>(A.rows()));
   const BaseParameterSet none;
   const ParameterSet standard = standard_parameters(model);
   const std::vector<double> no_values;

@@ -450,6 +450,10 @@ ExcitationQuality excitation_quality(const Model& model, const IdentifiedParamet
         fmt::format("excitation_quality: criterion_samples must be at least 2, got {}", criterion_samples));
   check_size("excitation_quality", "series.q0", series.q0.size(), static_cast<size_t>(model.n_active),
              "active coordinates");
+  if (p.size() == 0)
+    throw InputError(fmt::format("{}: error: excitation: the parameter set is empty (no base parameters and no "
+                                 "friction terms): there is nothing to excite",
+                                 model.file.empty() ? model.name : model.file));
   const Stacked s = stack(model, p, series, criterion_samples, loop_method(model), -1, true);
   if (s.failed >= 0)
     throw NumericalError(fmt::format("error: excitation: a loop cannot close at t = {:.6g} s of the trajectory",

@@ -36,6 +36,20 @@ IdentifiedParameters identified_parameters(const Model& model, const BaseParamet
     p.file_values.push_back(bp.value);
   }
   p.friction_begin = static_cast<int>(p.names.size());
+  if (p.names.empty() && friction.count() == 0) {
+    const std::string file = model.file.empty() ? model.name : model.file;
+    throw InputError(
+        base.standard == 0
+            ? fmt::format("{}: error: nothing to identify: the robot has no inertial parameters (no bodies, payload, "
+                          "drives or springs) and no friction terms are asked for; add 'bodies:' (mass, com, "
+                          "inertia_com per moving frame, docs/format.md) or 'drives:' to the description, or "
+                          "identify friction terms",
+                          file)
+            : fmt::format("{}: error: nothing to identify: none of the robot's {} inertial parameters acts on the "
+                          "torques of the active joints (0 base parameters) and no friction terms are asked for; put "
+                          "the bodies on moving frames in the description, or identify friction terms",
+                          file, base.standard));
+  }
   const double none = std::numeric_limits<double>::quiet_NaN();
   for (int k = 0; k < model.n_active; ++k) {
     const Drive* d = nullptr;

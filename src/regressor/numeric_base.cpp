@@ -115,6 +115,12 @@ int default_samples(const Model& model) {
 NumericBase analyse_columns(const Model& model, const Eigen::MatrixXd& stacked, const std::vector<int>& order,
                             const std::vector<std::string>* column_names) {
   NumericBase nb;
+  // no columns (a robot without bodies, drives, payload or springs): rank 0, nothing to choose
+  if (stacked.cols() == 0) {
+    nb.gap = std::numeric_limits<double>::infinity();
+    nb.K = Eigen::MatrixXd(0, 0);
+    return nb;
+  }
   // A stacked regressor has many more rows than columns (5 p by default). Its triangular factor R of
   // stacked = Q R (Householder, Q with orthonormal columns) has the same column norms, singular values
   // and linear relations between columns, so the analysis runs on the p x p matrix R: five times
@@ -154,6 +160,12 @@ NumericBase analyse_columns(const Model& model, const Eigen::MatrixXd& stacked, 
   int r = 0;
   while (r < sv.size() && sv(r) > tol) ++r;
   nb.rank = r;
+  // every column identically zero (e.g. bodies only on frames fixed to the base): rank 0, all zero
+  if (r == 0) {
+    nb.gap = std::numeric_limits<double>::infinity();
+    nb.K = Eigen::MatrixXd(0, 0);
+    return nb;
+  }
   const double next = r < sv.size() ? sv(r) : 0.0;
   nb.gap = next > 0 ? sv(r - 1) / next : std::numeric_limits<double>::infinity();
   const double smallest = r > 0 ? sv(r - 1) / sv(0) : 1.0;

@@ -169,6 +169,18 @@ CompareResult compare_variants(const Model& model_in, const CompareOptions& o) {
   // symbolic regrouping composed with the parametrization, rank(B A)
   const Eigen::MatrixXd Wr = stacked_regressor(m, GravityCase::File, default_samples(m), 1);
   const BaseParameterSet sym = symbolic_base_parameters(m, GravityCase::File);
+  const std::string file = m.file.empty() ? m.name : m.file;
+  if (sym.parameters.empty())
+    throw InputError(fmt::format(
+        "{}: error: compare: {}: the torques of the active joints are identically zero, so there is no model to "
+        "simplify; {}",
+        file,
+        sym.standard == 0 ? "the robot has no inertial parameters (no bodies, payload, drives or springs)"
+                          : fmt::format("none of the robot's {} inertial parameters acts on the torques (0 base "
+                                        "parameters)",
+                                        sym.standard),
+        sym.standard == 0 ? "add 'bodies:' (mass, com, inertia_com per moving frame, docs/format.md) to the description"
+                          : "put the bodies on frames that move with the active coordinates"));
   const Eigen::MatrixXd B = base_coefficients(m, sym);
 
   struct Prepared {
@@ -178,6 +190,10 @@ CompareResult compare_variants(const Model& model_in, const CompareOptions& o) {
   std::vector<Prepared> prep;
   for (const std::string& n : names) {
     const VariantBase vb = variant_base(m, n, Wr, B);
+    if (vb.numeric.rank == 0)
+      throw InputError(fmt::format("{}: error: compare: variant '{}' leaves no base parameters: its model predicts "
+                                   "zero torques everywhere; compare the other variants without it",
+                                   file, vb.variant.name));
     VariantResult vr;
     vr.name = vb.variant.name;
     vr.description = vb.variant.description;

@@ -27,7 +27,7 @@ VariantBase variant_base(const Model& model, const std::string& spec, const Eige
   v.values = base_values(nb, pm.theta);
   const Eigen::MatrixXd C =
       (B_given.size() ? B_given : base_coefficients(model, symbolic_base_parameters(model, GravityCase::File))) * pm.A;
-  if (C.cols() > 0) {
+  if (C.rows() > 0 && C.cols() > 0) {  // (no base parameters: rank 0; Eigen's SVD needs both sizes)
     const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(C).singularValues();
     while (v.rank_symbolic < sv.size() && sv[v.rank_symbolic] > 1e-10 * sv[0]) ++v.rank_symbolic;
   }

@@ -80,6 +80,32 @@ TEST(ParametrizationLifting, NamesAndFeedforwardValues) {
   }
 }
 
+// theta empty (no base parameters, no friction terms asked for) is an input error naming the file;
+// friction terms alone are a valid parametrization.
+TEST(ParametrizationDegenerate, EmptyThetaIsRefused) {
+  const Model m = load_model_from_string(R"(loopdyn: 1
+name: pendulum on a fixed stand
+frames:
+  - {id: 1, pred: 0, joint: revolute, active: true, var: q1}
+  - {id: 2, pred: 0, joint: fixed, a: 0.5}
+bodies:
+  - {frame: 2, mass: 3, com: [0.1, 0, 0]}
+reference: {q: [0]}
+)",
+                                         "stand.yaml");
+  const BaseParameterSet base = symbolic_base_parameters(m, GravityCase::File);
+  ASSERT_TRUE(base.parameters.empty());
+  try {
+    (void)identified_parameters(m, base, FrictionTerms{false, false, false});
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("stand.yaml: error: nothing to identify"), std::string::npos) << e.what();
+  }
+  const IdentifiedParameters f = identified_parameters(m, base, FrictionTerms{true, false, true});
+  EXPECT_EQ(f.names, (std::vector<std::string>{"FV1", "FO1"}));
+  EXPECT_EQ(f.friction_begin, 0);
+}
+
 INSTANTIATE_TEST_SUITE_P(Robots, Parametrization, testing::ValuesIn(robot_files()), param_name);
 
 }  // namespace

@@ -216,4 +216,51 @@ TEST(BaseParamsSprings, SpringParametersJoinTheBaseSetUnlessTheirColumnIsZeroOrD
   }
 }
 
+// Degenerate sizes: a model without standard parameters (no bodies, drives, payload or springs)
+// and one whose only body sits on a frame fixed to the base (10 parameters, none acting) have 0
+// base parameters, numerically and symbolically, and agree; nothing crashes on the empty matrices.
+TEST(BaseParamsDegenerate, NoParametersAndNoActingParameterGiveAnEmptyBase) {
+  const std::string geometry = R"(loopdyn: 1
+name: four-bar without inertia
+gravity: [0, -9.81, 0]
+constants: {AB: 0.25, AD: 0.6, BC: 0.5, DC: 0.45}
+frames:
+  - {id: 1, pred: 0, joint: revolute, active: true, var: phi}
+  - {id: 2, pred: 1, joint: revolute, active: false, var: rho, offset: pi, a: AB}
+  - {id: 3, pred: 0, joint: revolute, active: false, var: eta, a: AD}
+  - {id: 4, pred: 2, joint: revolute, active: false, var: xi, a: BC}
+  - {id: 5, pred: 3, joint: fixed, a: DC, closes: 4}
+)";
+  const std::string tail =
+      R"(reference: {q: [1.5707963267948966], passive: {rho: 1.9385552, eta: 1.8718390, xi: 1.5040802}}
+limits: {phi: [-3.14159, 3.14159]}
+)";
+  const Model none = load_model_from_string(geometry + tail, "none.yaml");
+  const Model idle = load_model_from_string(
+      geometry + "  - {id: 6, pred: 0, joint: fixed, a: 0.1}\nbodies:\n  - {frame: 6, mass: 6, com: [0.1, 0, 0]}\n" +
+          tail,
+      "idle.yaml");
+  for (const Model* m : {&none, &idle}) {
+    const int p = standard_parameter_count(*m);
+    EXPECT_EQ(p, m == &none ? 0 : 10);
+    for (GravityCase g : {GravityCase::File, GravityCase::General}) {
+      NumericBaseOptions o;
+      o.gravity = g;
+      const NumericBase nb = numeric_base_parameters(*m, o);
+      EXPECT_EQ(nb.standard, p);
+      EXPECT_EQ(nb.rank, 0);
+      EXPECT_TRUE(nb.base.empty());
+      EXPECT_TRUE(nb.dependent.empty());
+      EXPECT_EQ(static_cast<int>(nb.zero.size()), p);
+      EXPECT_EQ(base_values(nb, Eigen::VectorXd::Ones(p)).size(), 0);
+      const BaseParameterSet b = symbolic_base_parameters(*m, g);
+      EXPECT_EQ(b.base, 0);
+      EXPECT_TRUE(b.parameters.empty());
+      EXPECT_TRUE(b.agree);
+      EXPECT_EQ(b.torque_check, 0.0);
+      EXPECT_EQ(base_coefficients(*m, b).rows(), 0);
+    }
+  }
+}
+
 }  // namespace

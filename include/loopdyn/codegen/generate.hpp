@@ -64,7 +64,8 @@ struct Variant {
 
 struct GeneratedCode {
   /// feedforward, regressor, mass, coriolis, gravity, passive, base_parameters (in this order),
-  /// and payload_box with a payload input.
+  /// and payload_box with a payload input. A robot without loops has no passive coordinates and
+  /// no passive function (its outputs would be empty arrays).
   std::vector<Program> programs;
   std::vector<LoopMethod> loops;                       ///< the formulation of the feedforward
   std::vector<std::vector<LoopMethod>> program_loops;  ///< the formulation of each program

@@ -129,7 +129,7 @@ Excitation design_excitation(const Model& model, const ExcitationOptions& option
 
 /// The figures of the criterion for a series (the same computation as the optimiser's): Phi of
 /// `p` stacked at `criterion_samples` points of one period. Throws NumericalError where a loop
-/// cannot close.
+/// cannot close, InputError when `p` is empty.
 ExcitationQuality excitation_quality(const Model& model, const IdentifiedParameters& p,
                                      const study::FourierSeries& series, int criterion_samples);
 

@@ -47,7 +47,9 @@ struct IdentifiedParameters {
 };
 
 /// The parametrization of `model` with its base parameters `base` (symbolic_base_parameters of the
-/// same model, file gravity).
+/// same model, file gravity). Throws InputError naming the description file when theta would be
+/// empty (no base parameters, e.g. a robot without bodies, drives, payload or springs, and no
+/// friction terms); with friction terms alone theta is the friction terms.
 IdentifiedParameters identified_parameters(const Model& model, const BaseParameterSet& base,
                                            const FrictionTerms& friction);
 

@@ -1,0 +1,185 @@
+// The command line on degenerate models and hostile options of the model, code generation and
+// excitation commands (issue 20): no crash, no runaway, a clear input error (exit 2) naming the
+// place and the fix, or a valid result where one exists.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "support/test_support.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using loopdyn::test::CliRun;
+using loopdyn::test::slurp;
+
+fs::path temp_dir() { return loopdyn::test::process_temp_dir("loopdyn_model_robustness_test"); }
+
+CliRun run(const std::string& args) { return loopdyn::test::run_cli(args, temp_dir()); }
+
+fs::path write_file(const std::string& name, const std::string& text) {
+  const fs::path p = temp_dir() / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+/// A description text without the top-level sections `keys` (each a "key:" line and the indented
+/// lines that continue it).
+std::string without_sections(const std::string& text, const std::vector<std::string>& keys) {
+  std::string out;
+  bool skipping = false;
+  for (const std::string& line : loopdyn::test::lines(text)) {
+    bool starts = false;
+    for (const std::string& k : keys) starts = starts || line.rfind(k + ":", 0) == 0;
+    if (starts) {
+      skipping = true;
+      continue;
+    }
+    if (skipping && !line.empty() && line[0] == ' ') continue;
+    skipping = false;
+    out += line + "\n";
+  }
+  return out;
+}
+
+/// The lifting four-bar without inertial parameters: no bodies, drives, payload or springs.
+fs::path no_inertia_robot() {
+  static const fs::path p =
+      write_file("no_inertia.yaml", without_sections(slurp(loopdyn::test::source_path("robots/lifting_fourbar.yaml")),
+                                                     {"bodies", "drives", "payload", "springs"}));
+  return p;
+}
+
+/// The lifting four-bar geometry with its only body on a frame fixed to the base: 10 standard
+/// parameters, none of which acts on the torques (0 base parameters).
+fs::path idle_body_robot() {
+  std::string text = without_sections(slurp(loopdyn::test::source_path("robots/lifting_fourbar.yaml")),
+                                      {"bodies", "drives", "payload", "springs"});
+  const std::string closing = "  - {id: 5, pred: 3, joint: fixed, a: DC, closes: 4}\n";
+  const size_t at = text.find(closing);
+  EXPECT_NE(at, std::string::npos);
+  text.insert(at + closing.size(), "  - {id: 6, pred: 0, joint: fixed, a: 0.1}\nbodies:\n"
+                                   "  - {frame: 6, name: stand, mass: 6, com: [0.12, 0.0, 0.02]}\n");
+  static const fs::path p = write_file("idle_body.yaml", text);
+  return p;
+}
+
+/// A recording of the lifting four-bar's coordinate phi with a torque column (any torques: the
+/// commands below refuse the model before they use them).
+fs::path small_recording() {
+  std::string csv = "t,phi,tau_phi\n";
+  for (int k = 0; k < 400; ++k) {
+    const double t = 0.01 * k;
+    csv += fmt::format("{},{},{}\n", t, 0.5 * std::sin(2 * t), 3 * std::cos(2 * t));
+  }
+  static const fs::path p = write_file("small_recording.csv", csv);
+  return p;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Item 1: a robot without inertial parameters, or with none that acts (0 base parameters)
+
+TEST(NoInertialParameters, BaseParamsIsAnEmptyValidResult) {
+  for (const fs::path& robot : {no_inertia_robot(), idle_body_robot()}) {
+    const CliRun r = run("base-params " + q(robot) + " --json");
+    ASSERT_EQ(r.code, 0) << robot << "\n" << r.err << r.out;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["base"], 0);
+    EXPECT_EQ(j["numeric_rank"], 0);
+    EXPECT_TRUE(j["agree"].get<bool>());
+    EXPECT_TRUE(j["parameters"].empty());
+    EXPECT_EQ(j["standard"], robot == no_inertia_robot() ? 0 : 10);
+    const CliRun t = run("base-params " + q(robot) + " --reduction numeric");
+    EXPECT_EQ(t.code, 0) << t.err;
+    EXPECT_TRUE(contains(t.out, "-> 0 base parameters")) << t.out;
+  }
+}
+
+TEST(NoInertialParameters, CodegenCompareIdentifyExciteRefuseWithTheFix) {
+  const std::string rec = q(small_recording());
+  for (const fs::path& robot : {no_inertia_robot(), idle_body_robot()}) {
+    const bool none = robot == no_inertia_robot();
+    const std::string what = none ? "the robot has no inertial parameters" : "0 base parameters";
+    const std::string fix = none ? "add 'bodies:'" : "put the bodies on";
+    const std::string out = q(temp_dir() / "no_inertia_out");
+    for (const std::string& c :
+         {"codegen " + q(robot) + " --out " + out, "codegen " + q(robot) + " --out " + out + " --variant full",
+          "compare " + q(robot) + " --samples 5", "identify " + q(robot) + " " + rec + " --friction none",
+          "excite " + q(robot) + " --out " + q(temp_dir() / "no_inertia.csv") + " --friction none"}) {
+      const CliRun r = run(c);
+      EXPECT_EQ(r.code, 2) << c << "\n" << r.err << r.out;
+      EXPECT_TRUE(contains(r.err, robot.filename().string() + ": error:")) << c << "\n" << r.err;
+      EXPECT_TRUE(contains(r.err, what)) << c << "\n" << r.err;
+      EXPECT_TRUE(contains(r.err, fix) || contains(r.err, "friction terms")) << c << "\n" << r.err;
+      EXPECT_FALSE(contains(r.err, "internal error")) << c << "\n" << r.err;
+    }
+    EXPECT_FALSE(fs::exists(temp_dir() / "no_inertia_out"));
+    EXPECT_FALSE(fs::exists(temp_dir() / "no_inertia.csv"));
+  }
+}
+
+TEST(NoInertialParameters, FrictionAloneIsIdentified) {
+  // theta = (FV1, FC1): a valid, if small, problem; the excitation designs for it
+  const fs::path csv = temp_dir() / "friction_only.csv";
+  const CliRun e = run("excite " + q(no_inertia_robot()) + " --out " + q(csv) +
+                       " --starts 1 --max-evaluations 20 --duration 4 --json");
+  ASSERT_EQ(e.code, 0) << e.err;
+  EXPECT_EQ(nlohmann::json::parse(e.out)["parameters"], nlohmann::json({"FV1", "FC1"}));
+}
+
+TEST(DegenerateSizes, SerialRobotWithoutLoopsHasNoPassiveFunction) {
+  const fs::path robot = write_file("serial2r.yaml", R"(loopdyn: 1
+name: serial 2R
+gravity: [0, -9.81, 0]
+frames:
+  - {id: 1, pred: 0, joint: revolute, active: true, var: q1}
+  - {id: 2, pred: 1, joint: revolute, active: true, var: q2, a: 0.5}
+bodies:
+  - {frame: 1, name: l1, mass: 6, com: [0.2, 0.0, 0.0]}
+  - {frame: 2, name: l2, mass: 3, com: [0.2, 0.0, 0.0]}
+reference: {q: [0.1, 0.2]}
+limits: {q1: [-3, 3], q2: [-2, 2]}
+)");
+  const fs::path out = temp_dir() / "serial_code";
+  const CliRun r = run("codegen " + q(robot) + " --lang all --out " + q(out) + " --name s2r");
+  ASSERT_EQ(r.code, 0) << r.err;
+  // no zero-length array anywhere (ARRAY[1..0] is no IEC 61131-3 type, q2[0] no C array)
+  for (const auto& e : fs::directory_iterator(out)) {
+    const std::string text = slurp(e.path());
+    EXPECT_FALSE(contains(text, "1..0]")) << e.path();
+    EXPECT_FALSE(contains(text, "q2[0]")) << e.path();
+  }
+  EXPECT_FALSE(fs::exists(out / "s2r_passive.c"));
+  EXPECT_FALSE(fs::exists(out / "s2r_passive.st"));
+  EXPECT_TRUE(fs::exists(out / "s2r_feedforward.st"));
+}
+
+TEST(DegenerateSizes, NoActiveCoordinateIsRefusedAtLoad) {
+  const fs::path robot = write_file("no_active.yaml", R"(loopdyn: 1
+name: no active
+frames:
+  - {id: 1, pred: 0, joint: revolute, var: q1}
+bodies:
+  - {frame: 1, name: l1, mass: 6, com: [0.2, 0.0, 0.0]}
+)");
+  for (const char* c : {"check", "base-params", "codegen --out x"}) {
+    const CliRun r = run(fmt::format("{} {}", c, q(robot)));
+    EXPECT_EQ(r.code, 2) << c;
+    EXPECT_TRUE(contains(r.err, "no_active.yaml:4:5: error: no frame is 'active: true'")) << r.err;
+  }
+}
+
+}  // namespace
