@@ -98,6 +98,30 @@ CLI::Validator positive(const std::string& unit) {
       "positive");
 }
 
+CLI::Validator positive_at_most(double max, const std::string& unit, const std::string& why) {
+  return number_check(
+      [max, unit, why](double x) {
+        if (!(x > 0)) return fmt::format("must be a positive number of {}, got {}", unit, x);
+        return x <= max ? std::string() : fmt::format("must be at most {} {} ({}), got {}", max, unit, why, x);
+      },
+      "positive, at most");
+}
+
+CLI::Validator int_range(int min, int max, const std::string& why) {
+  return CLI::Validator(
+      [min, max, why](std::string& v) -> std::string {
+        try {
+          size_t used = 0;
+          const long x = std::stol(v, &used);
+          if (used == v.size() && x < min) return fmt::format("must be at least {}, got {}", min, x);
+          if (used == v.size() && x > max) return fmt::format("must be at most {} ({}), got {}", max, why, x);
+        } catch (const std::exception&) {
+        }
+        return "";  // not an integer: CLI11's conversion says so
+      },
+      "", "integer range");
+}
+
 CLI::Validator not_negative(const std::string& text) {
   return number_check([text](double x) { return x >= 0 ? std::string() : text; }, "not negative");
 }

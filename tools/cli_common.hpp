@@ -40,6 +40,12 @@ CLI::Validator one_of(const std::vector<std::string>& values, const std::string&
 CLI::Validator at_least(int min);
 /// A positive finite number; else "must be a positive number of UNIT, got X".
 CLI::Validator positive(const std::string& unit);
+/// A positive finite number at most `max`; else "must be a positive number of UNIT, got X" or
+/// "must be at most MAX UNIT (WHY), got X".
+CLI::Validator positive_at_most(double max, const std::string& unit, const std::string& why);
+/// An integer in [min, max]; else "must be at least MIN, got X" or "must be at most MAX (WHY), got X"
+/// (non-integers are left to CLI11's conversion).
+CLI::Validator int_range(int min, int max, const std::string& why);
 /// A number >= 0 (not NaN); else the message `text` as it is (it names the option).
 CLI::Validator not_negative(const std::string& text);
 /// A non-empty text (paths, names): "" is refused with "must not be empty (WHAT)".

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -121,13 +122,17 @@ CLI::App* add_excite_command(CLI::App& app, ExciteArgs& a) {
   c->add_option("--out", a.out, "the trajectory as CSV: t, positions, qd_<var>, qdd_<var> (recording format)")
       ->required()
       ->check(non_empty("a CSV file for the trajectory"));
-  c->add_option("--duration", a.duration, "period = length of the trajectory, s (default 10)")
-      ->check(positive("seconds"));
-  c->add_option("--base-frequency", a.base_frequency, "fundamental frequency 1 / period, Hz (instead of --duration)")
+  c->add_option("--duration", a.duration, "period = length of the trajectory, s (default 10, at most 3600)")
+      ->check(positive_at_most(kMaxExcitationPeriod, "seconds", "one hour, the longest period loopdyn designs"));
+  c->add_option("--base-frequency", a.base_frequency,
+                "fundamental frequency 1 / period, Hz (instead of --duration; at least 1/3600)")
       ->check(positive("Hz"));
-  c->add_option("--harmonics", a.harmonics, "harmonics per coordinate (default 5)")->check(at_least(2));
-  c->add_option("--sample-rate", a.sample_rate, "samples of the CSV per second, Hz (default 100)")
-      ->check(positive("Hz"));
+  c->add_option("--harmonics", a.harmonics, "harmonics per coordinate (default 5, at most 50)")
+      ->check(int_range(2, kMaxExcitationHarmonics, "each adds 2 free coefficients per coordinate"));
+  c->add_option("--sample-rate", a.sample_rate,
+                "samples of the CSV per second, Hz (default 100, at most 1e6; the optimisation does not depend on "
+                "it, period times rate at most 2000000 samples)")
+      ->check(positive_at_most(kMaxExcitationSampleRate, "Hz", "1 MHz; drive controllers sample at 1 to 16 kHz"));
   c->add_option("--seed", a.seed, "seed of the random start coefficients (default 1)")->check(unsigned_integer());
   c->add_option("--criterion", a.criterion,
                 "d (maximise log det, default) or condition (minimise the condition number)")
@@ -154,6 +159,9 @@ CLI::App* add_excite_command(CLI::App& app, ExciteArgs& a) {
       ->check(at_least(1));
   c->add_option("--max-evaluations", a.max_evaluations, "criterion evaluations per start (default 1500)")
       ->check(at_least(1));
+  c->add_option("--max-condition", a.max_condition,
+                "the largest condition number of the scaled regressor accepted: a worse design is an error (exit "
+                "code 1) naming the parameters it cannot separate (default 1e6)");
   c->add_option("--max-time", a.max_time,
                 "time limit of the optimisation, s (default none; with a limit the result depends on the machine)")
       ->check(positive("seconds"));
@@ -178,6 +186,20 @@ int run_excite(const ExciteArgs& a) {
   if (out.filename().empty() || out.filename() == "." || out.filename() == "..")
     throw InputError(fmt::format("error: --out {}: give a file name, e.g. --out excitation.csv", a.out));
 
+  const double period = a.base_frequency > 0 ? 1 / a.base_frequency : (a.duration > 0 ? a.duration : 10.0);
+  if (period > kMaxExcitationPeriod)
+    throw InputError(fmt::format("error: --base-frequency {} Hz gives a period of {:.6g} s, longer than {:.0f} s (one "
+                                 "hour, the longest loopdyn designs); an excitation period is typically 10 to 60 s",
+                                 a.base_frequency, period, kMaxExcitationPeriod));
+  if (period * a.sample_rate > static_cast<double>(kMaxExcitationSamples))
+    throw InputError(fmt::format(
+        "error: --sample-rate {:.6g} Hz over the period of {:.6g} s ({}) gives {:.6g} "
+        "samples, more than {} (e.g. 2 s at 1 MHz, 2000 s at 1 kHz; every sample is checked "
+        "and written); shorten the period or lower the sample rate",
+        a.sample_rate, period,
+        a.base_frequency > 0 ? "1 / --base-frequency" : (a.duration > 0 ? "--duration" : "the default --duration"),
+        period * a.sample_rate, kMaxExcitationSamples));
+
   const Model model = load_model(a.file);
   ExcitationOptions o;
   if (a.base_frequency > 0) o.base_frequency = a.base_frequency;
@@ -195,8 +217,19 @@ int run_excite(const ExciteArgs& a) {
   o.starts = a.starts;
   o.max_evaluations = a.max_evaluations;
   o.max_seconds = a.max_time;
+  if (!(a.max_condition >= 1))
+    throw InputError(
+        fmt::format("error: --max-condition must be at least 1 (a condition number), got {}", a.max_condition));
+  o.max_condition = std::numeric_limits<double>::infinity();  // checked below, naming the option
 
   const Excitation ex = design_excitation(model, o);
+  if (!(ex.optimised.condition <= a.max_condition))
+    throw NumericalError(fmt::format(
+        "error: excite: the best trajectory found leaves the parameters practically unidentifiable: the condition "
+        "number of the scaled regressor is {:.3g} (start {:.3g}), above --max-condition {:.3g}; its weakest direction "
+        "combines {}. Widen the position limits, --velocity-limit or --acceleration-limit, add --harmonics, or "
+        "identify fewer --friction terms; nothing was written (raise --max-condition to keep such a trajectory)",
+        ex.optimised.condition, ex.initial.condition, a.max_condition, ex.weakest));
 
   // the files, all checked before any is written
   std::vector<std::pair<std::string, std::string>> files{{out.filename().string(), csv_text(model, a.file, ex, o)}};
@@ -250,6 +283,7 @@ int run_excite(const ExciteArgs& a) {
     j["condition"] = q["condition"];
     j["log_det"] = q["log_det"];
     j["start"] = quality_json(ex.initial);
+    j["weakest"] = ex.weakest;
     j["singularity"] = {{"min", ex.singularity},
                         {"t", ex.singularity_time},
                         {"threshold", o.singularity_threshold},

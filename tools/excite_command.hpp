@@ -11,7 +11,8 @@ namespace loopdyn::cli {
 
 struct ExciteArgs {
   std::string file, out, criterion = "d", velocity, acceleration, friction = "viscous,coulomb", lang, name;
-  double duration = 0, base_frequency = 0, sample_rate = 100, margin = 0.05, singular = 0.005, max_time = 0;
+  double duration = 0, base_frequency = 0, sample_rate = 100, margin = 0.05, singular = 0.005, max_time = 0,
+         max_condition = 1e6;
   int harmonics = 5, criterion_samples = 200, starts = 4, max_evaluations = 1500;
   std::uint64_t seed = 1;
   bool force = false, as_json = false;

@@ -23,15 +23,17 @@ namespace loopdyn {
 
 const char* criterion_name(ExcitationCriterion c) { return c == ExcitationCriterion::DOptimal ? "d" : "condition"; }
 
+long excitation_grid(int harmonics) { return std::max(1024L, 64L * static_cast<long>(std::max(harmonics, 1))); }
+
 namespace {
 
 using study::FourierSeries;
 
-/// The options resolved: period, output grid, per-coordinate bounds.
+/// The options resolved: period, output grid, the internal grid of the bounds, per-coordinate bounds.
 struct Resolved {
   double period = 0, dt = 0;
   long steps = 0;  ///< output samples 0 ... steps
-  long sub = 8;    ///< grid points per output interval for the bounds
+  long grid = 0;   ///< intervals of the internal grid on which the bounds are checked (excitation_grid)
   int n = 0, H = 0;
   std::vector<double> lo, hi, margin, vmax, amax;
 };
@@ -63,9 +65,25 @@ Resolved resolve(const Model& model, const ExcitationOptions& o) {
   if (o.harmonics < 2)
     bad(fmt::format("harmonics must be at least 2 (rest at start and end fixes the first), got {}", o.harmonics));
   r.H = o.harmonics;
+  if (r.period > kMaxExcitationPeriod)
+    bad(fmt::format("the period {:.6g} s is longer than {:.0f} s (one hour), the longest loopdyn designs; an "
+                    "excitation period is typically 10 to 60 s",
+                    r.period, kMaxExcitationPeriod));
+  if (r.H > kMaxExcitationHarmonics)
+    bad(fmt::format("{} harmonics are more than {}, the most loopdyn designs (every harmonic adds 2 free "
+                    "coefficients per coordinate to the optimisation); a few harmonics suffice",
+                    r.H, kMaxExcitationHarmonics));
   if (!(o.sample_rate > 0) || !std::isfinite(o.sample_rate))
     bad(fmt::format("sample_rate must be positive, got {}", o.sample_rate));
+  if (o.sample_rate > kMaxExcitationSampleRate)
+    bad(fmt::format("the sample rate {:.6g} Hz is above {:.0e} Hz (1 MHz), the highest loopdyn writes (drive "
+                    "controllers sample at 1 to 16 kHz)",
+                    o.sample_rate, kMaxExcitationSampleRate));
   const double steps = r.period * o.sample_rate;
+  if (steps > static_cast<double>(kMaxExcitationSamples))
+    bad(fmt::format("the period {:.6g} s at {:.6g} Hz gives {:.6g} samples, more than {} (e.g. 2 s at 1 MHz, 2000 "
+                    "s at 1 kHz; every sample is checked and written); shorten the period or lower the sample rate",
+                    r.period, o.sample_rate, steps, kMaxExcitationSamples));
   r.steps = std::lround(steps);
   if (r.steps < 2 || std::abs(steps - static_cast<double>(r.steps)) > 1e-9 * std::max(1.0, steps))
     bad(fmt::format("the period {} s times the sample rate {} Hz must be a whole number of samples (at least 2), "
@@ -76,7 +94,7 @@ Resolved resolve(const Model& model, const ExcitationOptions& o) {
                     "harmonic ({} Hz); raise the sample rate or lower the harmonics",
                     o.sample_rate, r.steps, r.H / r.period));
   r.dt = r.period / static_cast<double>(r.steps);
-  r.sub = std::max(8L, static_cast<long>(std::ceil(4000.0 / static_cast<double>(r.steps))));
+  r.grid = excitation_grid(r.H);
   if (!(o.margin >= 0 && o.margin < 0.5)) bad(fmt::format("margin must be in [0, 0.5), got {}", o.margin));
   if (!(o.singularity_threshold >= 0 && o.singularity_threshold < 1))
     bad(fmt::format("singularity_threshold must be in [0, 1), got {}", o.singularity_threshold));
@@ -85,6 +103,7 @@ Resolved resolve(const Model& model, const ExcitationOptions& o) {
   if (o.starts < 1) bad(fmt::format("starts must be at least 1, got {}", o.starts));
   if (!(o.max_seconds >= 0) || !std::isfinite(o.max_seconds))
     bad(fmt::format("max_seconds must be >= 0, got {}", o.max_seconds));
+  if (!(o.max_condition >= 1)) bad(fmt::format("max_condition must be at least 1, got {}", o.max_condition));
   r.vmax = per_coordinate(o.velocity_limit, 1.5, r.n, "velocity_limit");
   r.amax = per_coordinate(o.acceleration_limit, 6.0, r.n, "acceleration_limit");
   for (int i = 0; i < r.n; ++i) {
@@ -111,6 +130,33 @@ Resolved resolve(const Model& model, const ExcitationOptions& o) {
 
 int stride(int H) { return 1 + 2 * (H - 1); }
 
+/// Bounds of the extremes of f over the whole period (every t, not only grid points): the extremes
+/// on the internal grid t_j = j h, h = T / r.grid, widened by the Taylor bound of what a smooth
+/// periodic function can do between grid points. At an extremum t* of g (g'(t*) = 0) the nearest
+/// grid point is within h / 2, so g(t*) - g(t_j) <= h^2 / 8 max|g''|; with the harmonics' amplitudes
+/// A_l = sqrt(a_l^2 + b_l^2), max|qdd| <= sum (w l) A_l, max|qddd| <= sum (w l)^2 A_l and
+/// max|q''''| <= sum (w l)^3 A_l bound g'' for g = q, qd and qdd. The grid depends on the period and
+/// the harmonics only: the optimiser's cost does not grow with the output sample rate, and bounds
+/// that hold for every t hold at every output sample.
+study::SeriesExtremes continuous_extremes(const FourierSeries& f, const Resolved& r) {
+  const double h = r.period / static_cast<double>(r.grid), w = f.omega(), slack = h * h / 8;
+  study::SeriesExtremes e = study::series_extremes(f, h, r.grid, 1);
+  for (size_t i = 0; i < f.a.size(); ++i) {
+    double d2 = 0, d3 = 0, d4 = 0;
+    for (size_t l = 0; l < f.a[i].size(); ++l) {
+      const double wl = w * static_cast<double>(l + 1), A = std::hypot(f.a[i][l], f.b[i][l]);
+      d2 += wl * A;
+      d3 += wl * wl * A;
+      d4 += wl * wl * wl * A;
+    }
+    e.q_min[i] -= slack * d2;
+    e.q_max[i] += slack * d2;
+    e.qd_peak[i] += slack * d3;
+    e.qdd_peak[i] += slack * d4;
+  }
+  return e;
+}
+
 class SeriesMap {
  public:
   SeriesMap(const Resolved& r, std::vector<double> scale) : r_(r), scale_(std::move(scale)) {}
@@ -119,7 +165,7 @@ class SeriesMap {
   FourierSeries operator()(const std::vector<double>& x) const {
     const int n = r_.n, H = r_.H, st = stride(H);
     FourierSeries f = raw(x);
-    const study::SeriesExtremes e = study::series_extremes(f, r_.dt, r_.steps, r_.sub);
+    const study::SeriesExtremes e = continuous_extremes(f, r_);
     for (int i = 0; i < n; ++i) {
       const auto iz = static_cast<size_t>(i);
       const double room = r_.hi[iz] - r_.lo[iz] - 2 * r_.margin[iz];
@@ -270,6 +316,26 @@ ExcitationQuality quality_from_regressor(const Eigen::MatrixXd& Phi) {
   return figures(sv.cwiseAbs2(), log_norms, static_cast<int>(Phi.rows()), Phi.cols());
 }
 
+/// The parameters that dominate the weakest direction of the column-scaled Phi (the right singular
+/// vector of its smallest singular value): "FV1 (0.71), FC1 (-0.70)", components of magnitude
+/// 0.2 or more, largest first.
+std::string weakest_direction(const IdentifiedParameters& p, const Eigen::MatrixXd& Phi) {
+  Eigen::MatrixXd Ps = Phi;
+  for (Eigen::Index c = 0; c < Ps.cols(); ++c)
+    if (const double nrm = Ps.col(c).norm(); nrm > 0) Ps.col(c) /= nrm;
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Ps, Eigen::ComputeFullV);
+  const Eigen::VectorXd v = svd.matrixV().col(svd.matrixV().cols() - 1);
+  std::vector<Eigen::Index> order;
+  for (Eigen::Index k = 0; k < v.size(); ++k)
+    if (std::abs(v[k]) >= 0.2) order.push_back(k);
+  std::sort(order.begin(), order.end(),
+            [&](Eigen::Index a, Eigen::Index b) { return std::abs(v[a]) > std::abs(v[b]); });
+  std::string s;
+  for (Eigen::Index k : order)
+    s += fmt::format("{}{} ({:.2f})", s.empty() ? "" : ", ", p.names[static_cast<size_t>(k)], v[k]);
+  return s;
+}
+
 KinematicsMethod loop_method(const Model& model) {
   return explicit_form_problem(model).empty() ? KinematicsMethod::TE : KinematicsMethod::IC;
 }
@@ -367,7 +433,7 @@ std::optional<Start> feasible_start(const Model& model, const IdentifiedParamete
       x0[static_cast<size_t>(st * i + (H - 1) + l)] = drawn.b[static_cast<size_t>(i)][static_cast<size_t>(l)];
     }
   std::vector<double> scale(static_cast<size_t>(n), 1.0);
-  const study::SeriesExtremes e = study::series_extremes(SeriesMap(r, scale).raw(x0), r.dt, r.steps, r.sub);
+  const study::SeriesExtremes e = continuous_extremes(SeriesMap(r, scale).raw(x0), r);
   for (int i = 0; i < n; ++i) {
     const auto iz = static_cast<size_t>(i);
     double k = std::numeric_limits<double>::infinity();
@@ -523,6 +589,18 @@ Excitation design_excitation(const Model& model, const ExcitationOptions& o) {
     ex.optimised = ex.initial;
     ex.warnings.push_back("the optimiser found nothing better than the start; the start is returned");
   }
+  // a design whose regressor is (nearly) rank deficient identifies nothing in its weakest direction
+  {
+    const Stacked s = stack(model, ex.parameters, ex.series, o.criterion_samples, ex.method, -1, true);
+    ex.weakest = s.failed < 0 ? weakest_direction(ex.parameters, s.Phi) : std::string("(not computed)");
+  }
+  if (!(ex.optimised.condition <= o.max_condition))
+    throw NumericalError(fmt::format(
+        "error: excitation: the best trajectory found leaves the parameters practically unidentifiable: the "
+        "condition number of the scaled regressor is {:.3g} (start {:.3g}), above max_condition {:.3g}; its weakest "
+        "direction combines {}. Widen the position limits or the velocity and acceleration bounds, add harmonics, "
+        "or identify fewer friction terms; raise max_condition to keep such a trajectory",
+        ex.optimised.condition, ex.initial.condition, o.max_condition, ex.weakest));
 
   // the output samples, checked: loops closed, clear of singular poses, within the bounds
   ex.trajectory = study::sample_series(ex.series, r.dt, r.steps, "excitation");

@@ -182,4 +182,51 @@ bodies:
   }
 }
 
+// ---------------------------------------------------------------------------------------------
+// Item 6: the output sample rate does not enter the optimisation; absurd rates, periods and
+// sample counts stop at once with the limit
+
+TEST(ExciteRates, AbsurdRatesPeriodsAndHarmonicsNameTheOptionAndTheLimit) {
+  const std::string robot = "robots/lifting_fourbar.yaml";
+  const std::string out = q(temp_dir() / "absurd.csv");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--sample-rate 1e9", "--sample-rate: must be at most 1000000 Hz"},
+      {"--sample-rate 2e6 --duration 1", "--sample-rate: must be at most 1000000 Hz"},
+      {"--sample-rate 1e6", "--sample-rate 1e+06 Hz over the period of 10 s (the default --duration) gives 1e+07 "
+                            "samples, more than 2000000"},
+      {"--sample-rate 1e6 --duration 3", "more than 2000000"},
+      {"--duration 1e300", "--duration: must be at most 3600 seconds"},
+      {"--base-frequency 1e-9", "--base-frequency 1e-09 Hz gives a period of 1e+09 s, longer than 3600 s"},
+      {"--harmonics 100000", "--harmonics: must be at most 50"},
+  };
+  for (const auto& [args, message] : cases) {
+    const CliRun r = run("excite " + robot + " --out " + out + " " + args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, message)) << args << "\n" << r.err;
+  }
+  EXPECT_FALSE(fs::exists(temp_dir() / "absurd.csv"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Item 16: a useless excitation says so (exit 1, nothing written) unless --max-condition accepts it
+
+TEST(ExciteCondition, AUselessDesignIsAnErrorNamingTheWeakDirection) {
+  const fs::path csv = temp_dir() / "useless.csv";
+  const std::string base =
+      "excite robots/lifting_fourbar.yaml --out " + q(csv) + " --starts 1 --max-evaluations 30 --velocity-limit 1e-4";
+  const CliRun r = run(base);
+  EXPECT_EQ(r.code, 1) << r.err << r.out;
+  EXPECT_TRUE(contains(r.err, "above --max-condition 1e+06")) << r.err;
+  EXPECT_TRUE(contains(r.err, "its weakest direction combines MY")) << r.err;
+  EXPECT_TRUE(contains(r.err, "nothing was written")) << r.err;
+  EXPECT_FALSE(fs::exists(csv));
+  const CliRun kept = run(base + " --max-condition 1e17 --json");
+  ASSERT_EQ(kept.code, 0) << kept.err;
+  const nlohmann::json j = nlohmann::json::parse(kept.out);
+  EXPECT_GT(j["condition"].get<double>(), 1e6);
+  EXPECT_TRUE(contains(j["weakest"].get<std::string>(), "MY")) << j["weakest"];
+  EXPECT_TRUE(fs::exists(csv));
+  EXPECT_EQ(run(base + " --max-condition 0.5").code, 2);
+}
+
 }  // namespace

@@ -134,5 +134,81 @@ TEST(ExcitationErrors, OptionsOutOfRange) {
   EXPECT_THROW(design_excitation(m, o), InputError);
 }
 
+// The optimiser works on an internal grid fixed by the period and the harmonics, not on the
+// output samples: the designed series is the same at every sample rate (bit for bit), and its
+// bounds hold at every time t, not only at the output samples (checked on a grid 16 times finer
+// than the internal one, by the textbook formula).
+TEST(ExcitationGrid, TheDesignDoesNotDependOnTheSampleRateAndHoldsForEveryT) {
+  const Model m = load_model(source_path("robots/lifting_fourbar.yaml"));
+  ExcitationOptions o;
+  o.duration = 4;
+  o.harmonics = 4;
+  o.starts = 1;
+  o.max_evaluations = 120;
+  o.criterion_samples = 60;
+  o.velocity_limit = {1.2};
+  o.acceleration_limit = {5.0};
+  std::vector<Excitation> designs;
+  for (double rate : {25.0, 50.0, 1000.0}) {
+    o.sample_rate = rate;
+    designs.push_back(design_excitation(m, o));
+    EXPECT_EQ(designs.back().trajectory.t.size(), static_cast<size_t>(4 * rate + 1));
+  }
+  for (size_t k = 1; k < designs.size(); ++k) {
+    EXPECT_EQ(designs[k].series.q0, designs[0].series.q0) << k;
+    EXPECT_EQ(designs[k].series.a, designs[0].series.a) << k;
+    EXPECT_EQ(designs[k].series.b, designs[0].series.b) << k;
+    EXPECT_EQ(designs[k].optimised.log_det, designs[0].optimised.log_det) << k;
+  }
+  const study::FourierSeries& f = designs[0].series;
+  const auto& lim = *m.limits[0];
+  const double margin = o.margin * (lim[1] - lim[0]);
+  const long N = 16 * excitation_grid(o.harmonics);
+  double q_lo = 1e300, q_hi = -1e300, v = 0, a = 0;
+  std::vector<double> q, qd, qdd;
+  for (long j = 0; j <= N; ++j) {
+    textbook(f, f.period * static_cast<double>(j) / static_cast<double>(N), q, qd, qdd);
+    q_lo = std::min(q_lo, q[0]);
+    q_hi = std::max(q_hi, q[0]);
+    v = std::max(v, std::abs(qd[0]));
+    a = std::max(a, std::abs(qdd[0]));
+  }
+  EXPECT_GE(q_lo, lim[0] + margin - 1e-12);
+  EXPECT_LE(q_hi, lim[1] - margin + 1e-12);
+  EXPECT_LE(v, 1.2 + 1e-12);
+  EXPECT_LE(a, 5.0 + 1e-12);
+  // the bound that binds is nearly reached (the Taylor allowance between grid points costs little)
+  EXPECT_GT(std::max({(q_hi - q_lo) / (lim[1] - lim[0] - 2 * margin), v / 1.2, a / 5.0}), 0.99);
+}
+
+// A period, sample rate, sample count or number of harmonics beyond what loopdyn designs is an
+// input error that states the limit (instead of hours of optimisation or an overflowing grid).
+TEST(ExcitationErrors, AbsurdRatesPeriodsAndHarmonicsStateTheLimit) {
+  const Model m = load_model(source_path("robots/lifting_fourbar.yaml"));
+  auto message = [&](const ExcitationOptions& o) {
+    try {
+      (void)design_excitation(m, o);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no InputError");
+  };
+  ExcitationOptions o;
+  o.sample_rate = 1e9;
+  EXPECT_NE(message(o).find("above 1e+06 Hz (1 MHz)"), std::string::npos) << message(o);
+  o = {};
+  o.sample_rate = 1e6;  // 10 s at 1 MHz
+  EXPECT_NE(message(o).find("more than 2000000"), std::string::npos) << message(o);
+  o = {};
+  o.duration = 1e300;
+  EXPECT_NE(message(o).find("longer than 3600 s"), std::string::npos) << message(o);
+  o = {};
+  o.base_frequency = 1e-9;
+  EXPECT_NE(message(o).find("longer than 3600 s"), std::string::npos) << message(o);
+  o = {};
+  o.harmonics = 1000;
+  EXPECT_NE(message(o).find("more than 50"), std::string::npos) << message(o);
+}
+
 }  // namespace
 }  // namespace loopdyn::test

@@ -20,12 +20,16 @@
 /// designs.
 ///
 /// Constraints: position limits of the file with a margin, |qd_i| <= velocity limit, |qdd_i| <=
-/// acceleration limit on a grid that contains every output sample and 8 (or more) points per
-/// sample interval; they hold by construction (each candidate's coefficients of coordinate i are
+/// acceleration limit at every time t of the period (so at every output sample, whatever the
+/// sample rate): checked on an internal grid of excitation_grid(H) intervals per period, fixed by
+/// the bandwidth and independent of the output rate, with the Taylor bound h^2 / 8 max|g''| of the
+/// excursion between grid points added (h the grid step, max|g''| bounded by the harmonics'
+/// amplitudes); they hold by construction (each candidate's coefficients of coordinate i are
 /// scaled down by the largest factor <= 1 that satisfies its three bounds, and q0_i is placed in
-/// the interval left for it). The loops must close at every criterion sample and keep the
-/// singularity measure above `singularity_threshold` there (a candidate that leaves the workspace
-/// is infeasible, not an error); the result is checked again at every output sample.
+/// the interval left for it). The optimiser's cost does not depend on the output sample rate, and
+/// neither does the designed series: only the written samples do. The loops must close at every criterion sample and
+/// keep the singularity measure above `singularity_threshold` there (a candidate that leaves the workspace is
+/// infeasible, not an error); the result is checked again at every output sample.
 ///
 /// Singularity measure: s(q) = sigma_min(J2) / sigma_max(J2), the passive constraint Jacobian
 /// J2 = dh/dq2 (implicit_constraints.hpp; rows in m and rad, so the measure depends on the
@@ -33,9 +37,9 @@
 /// MPL800 type, 0.017 on the 0.8 x 0.3 parallelogram 10 deg from its collinear pose); 0 at a
 /// singular pose, where qd2 = -J2^-1 J1 qd1 is undefined and an assembly mode branches off.
 ///
-/// Optimiser: NLopt's BOBYQA (Powell's derivative-free trust-region method with quadratic models,
-/// bound constraints on the free coefficients); infeasible candidates get a value worse than any
-/// feasible one. Deterministic for a seed unless max_seconds stops it.
+/// Optimiser: NLopt's SBPLX (Rowan's subplex, derivative-free, bound constraints on the free
+/// coefficients), `starts` local runs from random starts, the best kept; infeasible candidates get
+/// a value worse than any feasible one. Deterministic for a seed unless max_seconds stops it.
 
 #include <algorithm>
 #include <cstdint>
@@ -52,6 +56,22 @@
 #include "loopdyn/study/trajectories.hpp"
 
 namespace loopdyn {
+
+/// The longest period designed (s): one hour (an excitation period is typically 10 to 60 s).
+inline constexpr double kMaxExcitationPeriod = 3600;
+/// The highest output sample rate (Hz): 1 MHz (drive controllers sample at 1 to 16 kHz).
+inline constexpr double kMaxExcitationSampleRate = 1e6;
+/// The most output samples per period (period times rate; the file has one more, the end at rest
+/// repeating the start): 2 000 000, e.g. 2 s at 1 MHz or 2000 s at 1 kHz; each is checked (loops
+/// closed, singular poses) and kept in memory.
+inline constexpr long kMaxExcitationSamples = 2'000'000;
+/// The most harmonics per coordinate: 50 (the free coefficients are 2 H - 1 per coordinate).
+inline constexpr int kMaxExcitationHarmonics = 50;
+
+/// Intervals per period of the grid on which the bounds are checked: max(1024, 64 H), at least 64
+/// points per period of the highest harmonic: the bound between grid points then widens an
+/// extreme by at most (2 pi / 64)^2 / 8 = 1.2e-3 of the summed amplitudes of its harmonics.
+long excitation_grid(int harmonics);
 
 enum class ExcitationCriterion {
   DOptimal,  ///< maximise log det(Phi^T Phi / rows)
@@ -80,6 +100,12 @@ struct ExcitationOptions {
   int starts = 4;                        ///< local runs from different random starts (>= 1); the best is kept
   int max_evaluations = 1500;            ///< of the criterion per local run (>= 1)
   double max_seconds = 0;  ///< time limit of the whole design; 0: none (a limit makes the result machine-dependent)
+  /// The largest condition number of the scaled regressor accepted (>= 1): a design above it leaves
+  /// some combination of the parameters practically unidentifiable (with 1 % torque noise and
+  /// thousands of rows its relative standard deviation is hundreds of percent at 1e4 and beyond
+  /// 1e4 % at 1e6), and design_excitation throws NumericalError naming that combination instead
+  /// of returning it. The shipped robots' designs reach 3 to 2e4.
+  double max_condition = 1e6;
 };
 
 /// The criterion's figures of one design.
@@ -119,12 +145,18 @@ struct Excitation {
   int evaluations = 0;                             ///< criterion evaluations (infeasible ones included)
   int infeasible = 0;  ///< candidates where a loop did not close or came too near a singular pose
   double seconds = 0;  ///< the whole design
+  /// The parameters of the weakest direction of the scaled regressor (the right singular vector of
+  /// its smallest singular value), components of magnitude >= 0.2: "MY3 (0.71), MY2 (-0.71)".
+  std::string weakest;
   std::vector<std::string> warnings;
 };
 
 /// Designs the excitation of `model` (every active coordinate needs limits). Throws InputError
-/// for options out of range (naming the field) or a coordinate without limits; NumericalError
-/// when no start trajectory keeps the loops closed and away from singular poses.
+/// for options out of range (naming the field; the period, sample rate, samples and harmonics
+/// beyond the kMaxExcitation limits above) or a coordinate without limits; NumericalError
+/// when no start trajectory keeps the loops closed and away from singular poses, or when the best
+/// design's condition number exceeds max_condition (the message names the parameters of the
+/// weakest direction).
 Excitation design_excitation(const Model& model, const ExcitationOptions& options = {});
 
 /// The figures of the criterion for a series (the same computation as the optimiser's): Phi of
