@@ -6,6 +6,7 @@
 #include "assume_option.hpp"
 #include "cli_common.hpp"
 #include "owned_files.hpp"
+#include "parameter_set.hpp"
 
 #include <chrono>
 #include <cstdlib>
@@ -207,34 +208,42 @@ int run_codegen_variant(const CodegenArgs& a, Model& model, const std::vector<st
   eo.real32 = a.real32;
   std::vector<std::string> docs;  // the base-parameter order, e.g. "MXR2 = MX2 + 1.3*M3"
   for (size_t j = 0; j < vb.names.size(); ++j) docs.push_back(vb.names[j] + " = " + vb.expressions[j]);
+  const XbSet set{"variant " + vb.variant.name, vb.names};
   const PrecisionReport precision = float32_error(ff, state_sampler(model, ff, values, {}), 200, 20261217);
   const OpCount c = count_ops(ff);
   eo.banner = fmt::format(
-      "Robot: {} ({}), simplified model '{}': {}.\n{} active and {} passive coordinates, {} base parameters of the "
-      "variant (gravity of the file).\nThis function: {} additions, {} multiplications, {} divisions, {} function "
+      "Robot: {} ({}), simplified model '{}': {}.\n{}\n{} active and {} passive coordinates, {} base parameters of "
+      "the variant (gravity of the file).\nThis function: {} additions, {} multiplications, {} divisions, {} function "
       "calls.\nSingle precision (--real32): relative error {} against double at {} random states within the "
       "limits.\nBase parameter order (as loopdyn base-params --variant {} prints them):",
-      model.name, fs::path(a.file).filename().string(), vb.variant.name, vb.variant.description, model.n_active,
-      model.n_passive, vb.names.size(), c.add, c.mul, c.div, c.fcn, precision_text(precision), precision.samples,
-      vb.variant.name);
+      model.name, fs::path(a.file).filename().string(), vb.variant.name, vb.variant.description,
+      parameter_set_line(set), model.n_active, model.n_passive, vb.names.size(), c.add, c.mul, c.div, c.fcn,
+      precision_text(precision), precision.samples, vb.variant.name);
   std::vector<std::pair<std::string, std::string>> files;
   add_program_files(files, langs, ff, eo, docs, id + "_feedforward");
   EmitOptions ev = eo;
   ev.banner = fmt::format("Base parameters of the simplified model '{}' of {} from the file's inertial data (the "
-                          "assumptions' least-squares projection); replace by identified values.",
-                          vb.variant.name, model.name);
+                          "assumptions' least-squares projection); replace by identified values.\n{}",
+                          vb.variant.name, model.name, parameter_set_line(set));
   for (const std::string& l : langs) {
     if (l == "c") files.emplace_back(id + "_xb.h", emit_c_constant_array("xb", values, docs, ev));
     if (l == "st") files.emplace_back(id + "_xb.st", emit_st_constant_array("xb", values, docs, ev));
   }
   if (std::find(langs.begin(), langs.end(), "plcopen") != langs.end())
     files.emplace_back(id + ".xml", emit_plcopen({ff}, {eo.banner + xb_lines(docs, 1)}, docs, eo, creation_time()));
+  std::vector<std::string> names;
+  for (const auto& f : files) names.push_back(f.first);
+  const std::vector<StaleFile> stale = check_parameter_set("codegen", "--out", a.out, id, set, names);
   const std::vector<std::string> written = write_owned_files("--out", a.out, files, a.force);
+  std::vector<std::string> removed;
+  const std::string removal = remove_stale_files(stale, id, removed);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (a.as_json) {
     json j;
     j["robot"] = model.name;
     j["id"] = id;
+    j["parameter_set"] = {{"model", set.model}, {"xb", set.names}};
+    j["removed"] = removed;
     j["variant"] = vb.variant.name;
     j["description"] = vb.variant.description;
     j["lang"] = a.lang;
@@ -260,6 +269,7 @@ int run_codegen_variant(const CodegenArgs& a, Model& model, const std::vector<st
   std::cout << fmt::format("  feedforward: {} add, {} mul, {} div, {} fcn\n", c.add, c.mul, c.div, c.fcn);
   std::cout << fmt::format("\nwrote {} files to {} in {:.2f} s:\n", files.size(), a.out, seconds);
   for (const auto& f : files) std::cout << "  " << f.first << "\n";
+  if (!removal.empty()) std::cout << "\n" << removal << "\n";
   return 0;
 }
 
@@ -311,6 +321,10 @@ int run_codegen(const CodegenArgs& a) {
   eo.real32 = a.real32;
   std::vector<std::string> xb_entries;  // the base-parameter order
   const ParameterSet standard = standard_parameters(model);
+  XbSet set{g.payload_frame < 0 ? std::string("full model")
+                                : fmt::format("full model, payload input on frame {}", g.payload_frame),
+            {}};
+  for (const BaseParameter& b : g.base.parameters) set.names.push_back(b.name);
   for (const BaseParameter& b : g.base.parameters)
     xb_entries.push_back(
         fmt::format("{} (standard column {})", b.name, standard.names[static_cast<size_t>(b.position)]));
@@ -327,12 +341,13 @@ int run_codegen(const CodegenArgs& a) {
     const Program& p = g.programs[k];
     const OpCount c = count_ops(p);
     eo.banner = fmt::format(
-        "Robot: {} ({}). {} active and {} passive coordinates, {} base parameters (gravity of the file).\n"
+        "Robot: {} ({}). {} active and {} passive coordinates, {} base parameters (gravity of the file).\n{}\n"
         "Loop formulation: {}.\n"
         "This function: {} additions, {} multiplications, {} divisions, {} function calls.\n"
         "Single precision (--real32): relative error {} against double at {} random states within the limits.\n{}"
         "Base parameter order (as loopdyn base-params prints them):",
         model.name, fs::path(a.file).filename().string(), model.n_active, model.n_passive, g.base.parameters.size(),
+        parameter_set_line(set),
         p.function == "base_parameters" ? "none (no kinematics)" : methods_text(g.program_loops[k]), c.add, c.mul,
         c.div, c.fcn, precision_text(precision[k]), precision[k].samples,
         g.payload_frame < 0
@@ -353,13 +368,20 @@ int run_codegen(const CodegenArgs& a) {
     for (const BaseParameter& b : g.base.parameters) xb_doc.push_back(b.name);
     files.emplace_back(id + ".xml", emit_plcopen(g.programs, banners, xb_doc, eo, creation_time()));
   }
+  std::vector<std::string> names;
+  for (const auto& f : files) names.push_back(f.first);
+  const std::vector<StaleFile> stale = check_parameter_set("codegen", "--out", a.out, id, set, names);
   const std::vector<std::string> written = write_owned_files("--out", a.out, files, a.force);
+  std::vector<std::string> removed;
+  const std::string removal = remove_stale_files(stale, id, removed);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   if (a.as_json) {
     json j;
     j["robot"] = model.name;
     j["id"] = id;
+    j["parameter_set"] = {{"model", set.model}, {"xb", set.names}};
+    j["removed"] = removed;
     j["lang"] = a.lang;
     j["real32"] = a.real32;
     j["out"] = a.out;
@@ -439,6 +461,7 @@ int run_codegen(const CodegenArgs& a) {
                              v.feedforward.mul, v.feedforward.div, v.feedforward.fcn, methods_text(v.loops));
   std::cout << fmt::format("\nwrote {} files to {} in {:.2f} s:\n", files.size(), a.out, seconds);
   for (const auto& f : files) std::cout << "  " << f.first << "\n";
+  if (!removal.empty()) std::cout << "\n" << removal << "\n";
   return 0;
 }
 

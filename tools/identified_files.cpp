@@ -15,6 +15,7 @@
 #include "loopdyn/model/version.hpp"
 #include "loopdyn/regressor/symbolic_base.hpp"
 #include "owned_files.hpp"
+#include "parameter_set.hpp"
 
 namespace loopdyn::cli {
 
@@ -109,14 +110,15 @@ std::vector<std::string> write_identified_files(const Model& model, const BasePa
   const std::vector<double> xb = feedforward_base_values(model, base, r.parameters, r.theta);
   std::vector<std::string> docs;
   for (const BaseParameter& b : base.parameters) docs.push_back(b.name);
+  const XbSet set{"full model", docs};  // the set of codegen without --variant and --payload-input
   codegen::EmitOptions eo;
   eo.id = id;
   eo.command = "loopdyn identify";
   eo.banner =
       fmt::format("Robot: {} ({}). Base parameters xb identified from a recording ({}), in the order of the generated\n"
-                  "feedforward (loopdyn codegen {} --name {}): pass this array as its xb input.",
+                  "feedforward (loopdyn codegen {} --name {}): pass this array as its xb input.\n{}",
                   model.name, fs::path(file).filename().string(), estimation_method_name(r.method),
-                  fs::path(file).filename().string(), id);
+                  fs::path(file).filename().string(), id, parameter_set_line(set));
   std::vector<std::pair<std::string, std::string>> files = {
       {id + "_identified.json", json_file(result)},
       {id + "_xb.h", codegen::emit_c_constant_array("xb", xb, docs, eo)},
@@ -124,6 +126,9 @@ std::vector<std::string> write_identified_files(const Model& model, const BasePa
   };
   if (r.method == EstimationMethod::Consistent)
     files.emplace_back(id + "_identified.yaml", identified_description(model, r, file));
+  std::vector<std::string> names;
+  for (const auto& f : files) names.push_back(f.first);
+  (void)check_parameter_set("identify", "--out", dir, id, set, names);  // refuses code of another set there
   return write_owned_files("--out", dir, files, force);
 }
 

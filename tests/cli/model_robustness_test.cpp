@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -227,6 +228,133 @@ TEST(ExciteCondition, AUselessDesignIsAnErrorNamingTheWeakDirection) {
   EXPECT_TRUE(contains(j["weakest"].get<std::string>(), "MY")) << j["weakest"];
   EXPECT_TRUE(fs::exists(csv));
   EXPECT_EQ(run(base + " --max-condition 0.5").code, 2);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Item 11: codegen and identify never leave an xb beside code of another parameter set
+
+/// The "Parameter set: MODEL; xb = [...]" line of a generated file ("" when it has none).
+std::string set_line(const fs::path& file) {
+  for (const std::string& line : loopdyn::test::lines(slurp(file))) {
+    const size_t at = line.find("Parameter set: ");
+    if (at != std::string::npos) return line.substr(at, line.find(']', at) + 1 - at);
+  }
+  return "";
+}
+
+/// The names of the regular files in `dir`, sorted.
+std::vector<std::string> listing(const fs::path& dir) {
+  std::vector<std::string> v;
+  for (const auto& e : fs::directory_iterator(dir)) v.push_back(e.path().filename().string());
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+/// A recording of the lifting four-bar simulated along a short excitation (made once per process).
+fs::path lifting_recording() {
+  static const fs::path rec = [] {
+    const fs::path motion = temp_dir() / "lf_motion.csv", out = temp_dir() / "lf_rec.csv";
+    EXPECT_EQ(run("excite robots/lifting_fourbar.yaml --out " + q(motion) +
+                  " --duration 4 --sample-rate 200 "
+                  "--starts 1 --max-evaluations 40")
+                  .code,
+              0);
+    EXPECT_EQ(run("simulate robots/lifting_fourbar.yaml " + q(motion) + " --out " + q(out)).code, 0);
+    return out;
+  }();
+  return rec;
+}
+
+const std::string kLifting = "robots/lifting_fourbar.yaml";
+const std::string kRods = " --variant massless-rods --assume 2:massless_rod";
+
+TEST(ParameterSets, EveryGeneratedFileNamesItsVariantAndXbOrder) {
+  const fs::path dir = temp_dir() / "sets_named";
+  fs::remove_all(dir);
+  const CliRun full = run("codegen " + kLifting + " --lang all --out " + q(dir) + " --name lf --json");
+  ASSERT_EQ(full.code, 0) << full.err;
+  const nlohmann::json j = nlohmann::json::parse(full.out);
+  std::string names;
+  for (const auto& n : j["base_parameters"]) names += (names.empty() ? "" : ", ") + n.get<std::string>();
+  const std::string expected = "Parameter set: full model; xb = [" + names + "]";
+  EXPECT_EQ(j["parameter_set"]["model"], "full model");
+  for (const std::string& f : listing(dir)) {
+    if (f.size() > 2 && f.substr(f.size() - 2) == ".c") continue;  // a C source is its header's
+    EXPECT_EQ(set_line(dir / f), expected) << f;
+  }
+  const fs::path vdir = temp_dir() / "sets_named_variant";
+  fs::remove_all(vdir);
+  const CliRun v = run("codegen " + kLifting + kRods + " --lang all --out " + q(vdir) + " --name lf --json");
+  ASSERT_EQ(v.code, 0) << v.err;
+  const nlohmann::json vj = nlohmann::json::parse(v.out);
+  std::string vnames;
+  for (const auto& n : vj["base_parameters"]) vnames += (vnames.empty() ? "" : ", ") + n["name"].get<std::string>();
+  for (const char* f : {"lf_feedforward.h", "lf_feedforward.st", "lf_feedforward.m", "lf_xb.h", "lf_xb.st", "lf.xml"})
+    EXPECT_EQ(set_line(vdir / f), "Parameter set: variant massless-rods; xb = [" + vnames + "]") << f;
+  EXPECT_NE(names, vnames);
+}
+
+// codegen --variant then identify into the same --out and --name: identify's full-model xb would
+// sit beside the variant's feedforward; refused, the directory unchanged.
+TEST(ParameterSets, IdentifyRefusesADirectoryWithCodeOfAnotherSet) {
+  const fs::path dir = temp_dir() / "sets_variant_identify";
+  fs::remove_all(dir);
+  ASSERT_EQ(run("codegen " + kLifting + kRods + " --out " + q(dir) + " --name kr").code, 0);
+  const std::vector<std::string> before = listing(dir);
+  const std::string xb = slurp(dir / "kr_xb.h");
+  const CliRun r = run("identify " + kLifting + " " + q(lifting_recording()) + " --out " + q(dir) + " --name kr");
+  EXPECT_EQ(r.code, 2) << r.err << r.out;
+  EXPECT_TRUE(contains(r.err, "kr_feedforward.c")) << r.err;
+  EXPECT_TRUE(contains(r.err, "another parameter set (variant massless-rods")) << r.err;
+  EXPECT_TRUE(contains(r.err, "than identify writes (full model")) << r.err;
+  EXPECT_EQ(listing(dir), before);
+  EXPECT_EQ(slurp(dir / "kr_xb.h"), xb);
+  // another --name is fine
+  EXPECT_EQ(run("identify " + kLifting + " " + q(lifting_recording()) + " --out " + q(dir) + " --name kr_full").code,
+            0);
+}
+
+// identify then codegen --variant: the identified values would be overwritten by the variant's
+// file values and no longer fit; refused. codegen of the full model keeps them (the same set).
+TEST(ParameterSets, CodegenKeepsIdentifiedValuesOfItsSetAndRefusesToReplaceThem) {
+  const fs::path dir = temp_dir() / "sets_identify_codegen";
+  fs::remove_all(dir);
+  ASSERT_EQ(run("identify " + kLifting + " " + q(lifting_recording()) + " --out " + q(dir) + " --name kr").code, 0);
+  const std::string identified = slurp(dir / "kr_xb.h");
+  EXPECT_TRUE(contains(identified, "Parameter set: full model; xb = [")) << identified;
+  const CliRun v = run("codegen " + kLifting + kRods + " --out " + q(dir) + " --name kr");
+  EXPECT_EQ(v.code, 2) << v.err << v.out;
+  EXPECT_TRUE(contains(v.err, "identified by loopdyn identify")) << v.err;
+  EXPECT_TRUE(contains(v.err, "would be replaced by the description's values")) << v.err;
+  EXPECT_FALSE(fs::exists(dir / "kr_feedforward.c"));
+  const CliRun full = run("codegen " + kLifting + " --lang all --out " + q(dir) + " --name kr --json");
+  ASSERT_EQ(full.code, 0) << full.err;
+  EXPECT_TRUE(nlohmann::json::parse(full.out)["removed"].empty());
+  EXPECT_EQ(slurp(dir / "kr_xb.h"), identified);
+  // and identify again into the full model's code
+  EXPECT_EQ(run("identify " + kLifting + " " + q(lifting_recording()) + " --out " + q(dir) + " --name kr").code, 0);
+}
+
+// A variant codegen into a directory with the full set (and back): codegen's own files of the other
+// set that the run does not rewrite are removed and listed, so every file of the ID is of one set.
+TEST(ParameterSets, CodegenRemovesItsStaleFilesOfAnotherSet) {
+  const fs::path dir = temp_dir() / "sets_stale";
+  fs::remove_all(dir);
+  ASSERT_EQ(run("codegen " + kLifting + " --lang all --out " + q(dir) + " --name kr").code, 0);
+  std::ofstream(dir / "kr_notes.txt") << "the user's file\n";  // not loopdyn's: never touched
+  const CliRun v = run("codegen " + kLifting + kRods + " --lang c --out " + q(dir) + " --name kr --json");
+  ASSERT_EQ(v.code, 0) << v.err;
+  const nlohmann::json vj = nlohmann::json::parse(v.out);
+  EXPECT_EQ(listing(dir),
+            (std::vector<std::string>{"kr_feedforward.c", "kr_feedforward.h", "kr_notes.txt", "kr_xb.h"}));
+  EXPECT_EQ(vj["removed"].size(), 27u) << vj["removed"];  // 29 files of the full model less the 2 rewritten
+  const CliRun t = run("codegen " + kLifting + " --lang st --out " + q(dir) + " --name kr");
+  ASSERT_EQ(t.code, 0) << t.err;
+  EXPECT_TRUE(contains(t.out, "removed 3 stale files of an earlier codegen of 'kr' with another parameter set "
+                              "(variant massless-rods, "))
+      << t.out;
+  for (const std::string& f : listing(dir)) EXPECT_TRUE(f == "kr_notes.txt" || f.substr(f.size() - 3) == ".st") << f;
+  EXPECT_EQ(slurp(dir / "kr_notes.txt"), "the user's file\n");
 }
 
 }  // namespace
