@@ -70,9 +70,9 @@ std::optional<XbSet> read_parameter_set(const fs::path& file) {
   const size_t at = text.find(kTag);
   if (at == std::string::npos) return std::nullopt;
   const size_t end = text.find('\n', at);
-  const std::string line = text.substr(at + std::char_traits<char>::length(kTag),
-                                       (end == std::string::npos ? text.size() : end) - at -
-                                           std::char_traits<char>::length(kTag));
+  const std::string line =
+      text.substr(at + std::char_traits<char>::length(kTag),
+                  (end == std::string::npos ? text.size() : end) - at - std::char_traits<char>::length(kTag));
   const size_t semi = line.find("; xb = [");
   const size_t close = line.find(']', semi == std::string::npos ? 0 : semi);
   if (semi == std::string::npos || close == std::string::npos) return std::nullopt;
@@ -138,8 +138,8 @@ std::vector<StaleFile> check_parameter_set(const std::string& command, const std
         "error: {} {}: {} {} code generated for '{}' with another parameter set ({}) than {} writes ({}): its xb would "
         "not fit that code; choose another {} directory or --name, or generate the code of this set there first "
         "(loopdyn codegen ... --out {} --name {})",
-        option, dir, some(other_code), other_code.size() == 1 ? "holds" : "hold", id, set_text(other_code_set),
-        command, set.summary(), option, dir, id));
+        option, dir, some(other_code), other_code.size() == 1 ? "holds" : "hold", id, set_text(other_code_set), command,
+        set.summary(), option, dir, id));
   if (!identified.empty()) {
     std::vector<fs::path> replaced;
     for (const fs::path& f : identified)

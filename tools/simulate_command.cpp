@@ -30,11 +30,12 @@ CLI::App* add_simulate_command(CLI::App& app, SimulateArgs& a) {
   c->add_option("--noise", a.noise,
                 "torque noise, std. deviation as a fraction of each joint's RMS torque (default 0.01)")
       ->check(not_negative("--noise must not be negative"));
-  c->add_option("--quantize", a.quantization, "position resolution, rad or m (default 0: exact)")
+  c->add_option("--quantize", a.quantization,
+                "position resolution, rad or m, below the range of every coordinate's motion (default 0: exact)")
       ->check(not_negative("--quantize must not be negative"));
   c->add_option("--viscous", a.viscous,
-                "viscous friction per active coordinate, comma-separated (added to the drives')");
-  c->add_option("--coulomb", a.coulomb, "Coulomb friction per active coordinate, comma-separated");
+                "viscous friction per active coordinate, comma-separated, not negative (added to the drives')");
+  c->add_option("--coulomb", a.coulomb, "Coulomb friction per active coordinate, comma-separated, not negative");
   c->add_option("--offset", a.offset, "constant torque offset per active coordinate, comma-separated");
   c->add_option("--seed", a.seed, "seed of the noise (default 1)")->check(unsigned_integer());
   c->add_flag("--rates", a.rates, "also write the exact velocities and accelerations (qd_, qdd_)");
@@ -56,6 +57,15 @@ int run_simulate(const SimulateArgs& a) {
   if (!a.viscous.empty()) noise.viscous = parse_vector(a.viscous, n1, "--viscous");
   if (!a.coulomb.empty()) noise.coulomb = parse_vector(a.coulomb, n1, "--coulomb");
   if (!a.offset.empty()) noise.offset = parse_vector(a.offset, n1, "--offset");
+  // the description's rule for drives, named by the option
+  for (const auto& [v, flag] : {std::pair{&noise.viscous, "--viscous"}, std::pair{&noise.coulomb, "--coulomb"}})
+    for (size_t k = 0; k < v->size(); ++k)
+      if ((*v)[k] < 0)
+        throw InputError(fmt::format("error: {}: value {} ({}) is {}: friction coefficients must not be negative (as "
+                                     "a drive's viscous and coulomb in the description); --offset takes either sign",
+                                     flag, k + 1, model.coord_name[k], (*v)[k]));
+  if (const std::string why = quantization_problem(motion, a.quantization); !why.empty())
+    throw InputError(fmt::format("error: --quantize {}: {}", a.quantization, why));
   const Recording r = simulate_recording(model, standard_parameters(model).values, with_rates(motion), noise);
   std::ostringstream out;
   out << "# " << kOwnedFileMarker << " " << version() << " (loopdyn simulate); a recording made by the model\n";

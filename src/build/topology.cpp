@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "build_context.hpp"
+#include "loopdyn/model/inertia.hpp"
 
 namespace loopdyn::build_detail {
 
@@ -28,11 +29,6 @@ std::string frame_range(const BuildContext& ctx) { return fmt::format("frames ar
 
 /// Warning (not an error: identified parameter sets may violate it) when the inertia about the
 /// centre of mass is not that of a real body.
-/// Largest magnitude of a standard inertial parameter loopdyn accepts: far beyond any robot (a 1e6 kg body
-/// 1e3 m from its frame gives 1e12), yet far enough from the double range that the dynamics (products
-/// of these with squared rates and lengths) cannot overflow.
-constexpr double kMaxStandardParameter = 1e30;
-
 void check_physical(BuildContext& ctx, const std::string& name, int frame, const std::array<double, 10>& X,
                     SourceLoc loc) {
   static const char* const kNames[10] = {"XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M"};

@@ -304,12 +304,24 @@ std::vector<Assumption> read_assumptions(const Reader& r, const YAML::Node& n, c
   return out;
 }
 
-/// A range [lo, hi] with lo <= hi (and lo >= 0 for a mass).
+/// The largest mass bound (kg) and centre-of-mass bound (m) of `bounds:`: 1000 t and 1 km, far beyond
+/// any robot link, and within what the consistent identification's SDP solves (at 1e9 kg SDPA
+/// finds no point at all).
+constexpr double kMaxMassBound = 1e6, kMaxComBound = 1e3;
+
+/// A range [lo, hi] with lo <= hi (and lo >= 0 for a mass), within kMaxMassBound / kMaxComBound.
 std::array<double, 2> read_range(const Reader& r, const YAML::Node& n, const std::string& what, bool mass) {
   const auto v = r.vector(n, 2, what);
   if (!(v[0] <= v[1]))
     r.fail(n, fmt::format("{}: the lower bound {} must not exceed the upper bound {}", what, v[0], v[1]));
   if (mass && v[0] < 0) r.fail(n, fmt::format("{}: a mass cannot be negative (lower bound {})", what, v[0]));
+  const double limit = mass ? kMaxMassBound : kMaxComBound;
+  for (double x : v)
+    if (!(std::abs(x) <= limit))
+      r.fail(n, fmt::format("{}: the bound {:.6g} {} is beyond {:.0e} {} ({}), the largest loopdyn accepts; give {} "
+                            "(docs/format.md)",
+                            what, x, mass ? "kg" : "m", limit, mass ? "kg" : "m", mass ? "1000 t" : "1 km",
+                            mass ? "masses in kg" : "centre-of-mass coordinates in m, in the body's frame"));
   return {v[0], v[1]};
 }
 
@@ -428,24 +440,45 @@ Description::SpringSpec read_spring(const Reader& r, const YAML::Node& n, const 
   auto positive = [&](const char* k, double v) {
     if (!(v > 0)) r.fail(n[k], fmt::format("{}.{} is {}; it must be positive", where, k, v));
   };
+  // magnitudes as for bodies: a spring parameter (K, KL = K free_length, F) at most
+  // kMaxStandardParameter, a length, area or volume at most 1e6 (m, m^2, m^3), the polytropic
+  // exponent at most 10 (1 isothermal, 1.4 adiabatic air): beyond, the forces overflow
+  auto at_most = [&](const char* k, double v, double max, const char* unit, const char* what) {
+    if (!(std::abs(v) <= max))
+      r.fail(n[k], fmt::format("{}.{} is {:.6g}{}, beyond {:.0e}{}: {}", where, k, v, unit, max, unit, what));
+  };
+  const char* overflow = "the spring forces would overflow; give forces in N, lengths in m (docs/format.md)";
   if (sp.law == Spring::Law::Linear) {
     sp.stiffness = required("stiffness", "N/m");
     positive("stiffness", sp.stiffness);
+    at_most("stiffness", sp.stiffness, kMaxStandardParameter, " N/m", overflow);
     sp.free_length = required("free_length", "m, the unloaded length");
     if (sp.free_length < 0)
       r.fail(n["free_length"],
              fmt::format("{}.free_length is {}; a length must not be negative", where, sp.free_length));
+    at_most("free_length", sp.free_length, 1e6, " m", overflow);
+    if (!(sp.stiffness * sp.free_length <= kMaxStandardParameter))
+      r.fail(n["free_length"],
+             fmt::format("{}: stiffness times free_length is {:.6g} N, beyond {:.0e} N (the "
+                         "spring parameter KL_{}): {}",
+                         where, sp.stiffness * sp.free_length, kMaxStandardParameter, sp.name, overflow));
   } else {
     sp.force = required("force", "N, the force at reference_length");
     positive("force", sp.force);
+    at_most("force", sp.force, kMaxStandardParameter, " N", overflow);
     sp.reference_length = required("reference_length", "m, the length at which it pushes with 'force'");
     positive("reference_length", sp.reference_length);
+    at_most("reference_length", sp.reference_length, 1e6, " m", overflow);
     sp.area = required("area", "m^2, the piston area");
     positive("area", sp.area);
+    at_most("area", sp.area, 1e6, " m^2", overflow);
     sp.volume = required("volume", "m^3, the gas volume at reference_length");
     positive("volume", sp.volume);
+    at_most("volume", sp.volume, 1e6, " m^3", overflow);
     sp.exponent = n["exponent"] ? r.number(n["exponent"], where + ".exponent") : 1.0;
     positive("exponent", sp.exponent);
+    at_most("exponent", sp.exponent, 10, "",
+            "a polytropic exponent is 1 (isothermal) to 1.4 (adiabatic air); the force law would overflow");
   }
   return spec;
 }
@@ -599,6 +632,18 @@ Description parse_description(const std::string& text, const std::string& file) 
         for (const char* k : {"rotor_inertia", "viscous", "coulomb"})
           if (get(k, 0.0) < 0) r.fail(dn[k], fmt::format("{}.{} must not be negative", where, k));
         if (spec.drive.gear_ratio == 0) r.fail(dn["gear_ratio"], where + ".gear_ratio must not be zero");
+        // magnitudes as for bodies (kMaxStandardParameter): the drive's parameters IA, FV, FC
+        for (const char* k : {"viscous", "coulomb"})
+          if (!(get(k, 0.0) <= kMaxStandardParameter))
+            r.fail(dn[k], fmt::format("{}.{} is {:.6g}, beyond {:.0e}: the joint forces would overflow; give "
+                                      "friction in N m s/rad (N s/m) and N m (N)",
+                                      where, k, get(k, 0.0), kMaxStandardParameter));
+        const double ia = spec.drive.gear_ratio * spec.drive.gear_ratio * spec.drive.rotor_inertia;
+        if (!(std::abs(ia) <= kMaxStandardParameter))
+          r.fail(dn[dn["rotor_inertia"] ? "rotor_inertia" : "gear_ratio"],
+                 fmt::format("{}: gear_ratio^2 rotor_inertia (the reflected inertia IA) is {:.6g}, beyond {:.0e}: the "
+                             "joint forces would overflow; give rotor_inertia in kg m^2 at the motor",
+                             where, ia, kMaxStandardParameter));
         d.drives.push_back(spec);
       }
     }

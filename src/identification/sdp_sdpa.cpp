@@ -103,9 +103,6 @@ BackendResult solve_with_sdpa(const ScaledSdp& p) {
   sdpa.setParameterMaxIteration(p.max_iterations);
   sdpa.setParameterEpsilonStar(p.tolerance);
   sdpa.setParameterEpsilonDash(p.tolerance * gamma);  // its residuals are absolute: ~gamma, ~kappa
-  sdpa.setParameterMaxIteration(p.max_iterations);
-  sdpa.setParameterEpsilonStar(p.tolerance);
-  sdpa.setParameterEpsilonDash(p.tolerance * gamma);  // its residuals are absolute: ~gamma, ~kappa
   sdpa.setNumThreads(1);
 
   const int nsdp = static_cast<int>(p.sdp.size());
@@ -158,8 +155,11 @@ BackendResult solve_with_sdpa(const ScaledSdp& p) {
   out.status = fmt::format("SDPA: {} after {} iterations, relative gap {:.2g}, feasibility errors {:.2g} (primal), "
                            "{:.2g} (dual)",
                            phase_words(phase), out.iterations, gap, sdpa.getPrimalError(), sdpa.getDualError());
+  // SDPA's own last line adds to the phase only when it says something else ("Strange behavior :
+  // primal < dual"); "pdINF criteria" would repeat it
+  const std::string words = phase_words(phase), token = words.substr(0, words.find(' '));
   if (out.verdict != Verdict::Optimal)
-    if (const std::string said = last_message(capture.text()); !said.empty())
+    if (const std::string said = last_message(capture.text()); !said.empty() && said.find(token) == std::string::npos)
       out.status += fmt::format("; SDPA said: {}", said);
   return out;
 }

@@ -38,6 +38,16 @@ Recording motion_recording(const study::Trajectory& tr, size_t samples) {
 
 Recording with_rates(const Recording& r) {
   Recording out = r;
+  // second-order differences: 3 samples for a first derivative, 4 for a second one
+  int need = 0;
+  for (size_t k = 0; k < r.has_qd.size(); ++k)
+    need = std::max(need, !r.has_qd[k] && !r.has_qdd[k] ? 4 : (!r.has_qd[k] || !r.has_qdd[k] ? 3 : 0));
+  if (r.samples() < need)
+    throw InputError(fmt::format(
+        "{}: error: {} sample{}: the velocities and accelerations the file does not give are differentiated from "
+        "its positions, which takes at least {} samples (second-order differences); give a longer motion, or the "
+        "qd_<var> and qdd_<var> columns",
+        r.file, r.samples(), r.samples() == 1 ? "" : "s", need));
   const double dt = r.sample_period();
   for (Eigen::Index k = 0; k < r.q.cols(); ++k) {
     const auto kk = static_cast<size_t>(k);
@@ -50,6 +60,19 @@ Recording with_rates(const Recording& r) {
   return out;
 }
 
+std::string quantization_problem(const Recording& motion, double quantization) {
+  if (!(quantization > 0)) return "";
+  for (Eigen::Index k = 0; k < motion.q.cols(); ++k) {
+    const double range = motion.q.rows() ? motion.q.col(k).maxCoeff() - motion.q.col(k).minCoeff() : 0.0;
+    if (range > 0 && quantization >= range)
+      return fmt::format("the position resolution {:.6g} is not below the range {:.6g} of coordinate {} in the "
+                         "motion: every recorded position would round to one or two multiples of it (the motion "
+                         "lost); give a resolution well below the motion, e.g. {:.1g}",
+                         quantization, range, k + 1, range * 1e-4);
+  }
+  return "";
+}
+
 Recording simulate_recording(const Model& model, const Eigen::VectorXd& X, const Recording& motion,
                              const SimulationNoise& noise) {
   const int n1 = model.n_active;
@@ -57,6 +80,25 @@ Recording simulate_recording(const Model& model, const Eigen::VectorXd& X, const
   for (const auto* v : {&noise.viscous, &noise.coulomb, &noise.offset})
     check_size("simulate_recording", "friction", v->size(), n, "active coordinates", true);
   check_size("simulate_recording", "motion (columns)", static_cast<size_t>(motion.q.cols()), n, "active coordinates");
+  // the description's rule for drives: friction coefficients are not negative (offsets may be)
+  for (const auto& [v, what] : {std::pair{&noise.viscous, "viscous"}, std::pair{&noise.coulomb, "coulomb"}})
+    for (size_t k = 0; k < v->size(); ++k)
+      if (!((*v)[k] >= 0) || !std::isfinite((*v)[k]))
+        throw InputError(fmt::format("error: simulate: the added {} friction of coordinate {} is {}; friction "
+                                     "coefficients must be finite and not negative (as a drive's in the description)",
+                                     what, k + 1, (*v)[k]));
+  for (size_t k = 0; k < noise.offset.size(); ++k)
+    if (!std::isfinite(noise.offset[k]))
+      throw InputError(fmt::format("error: simulate: the torque offset of coordinate {} is {}; give a finite number",
+                                   k + 1, noise.offset[k]));
+  if (!(noise.torque_noise >= 0) || !std::isfinite(noise.torque_noise))
+    throw InputError(
+        fmt::format("error: simulate: the torque noise {} must be a finite fraction >= 0", noise.torque_noise));
+  if (!(noise.quantization >= 0) || !std::isfinite(noise.quantization))
+    throw InputError(
+        fmt::format("error: simulate: the position resolution {} must be finite and >= 0", noise.quantization));
+  if (const std::string why = quantization_problem(motion, noise.quantization); !why.empty())
+    throw InputError(fmt::format("{}: error: {}", motion.file, why));
   const Eigen::Index N = motion.t.size();
   Recording r;
   r.file = motion.file;
@@ -97,7 +139,8 @@ Recording simulate_recording(const Model& model, const Eigen::VectorXd& X, const
       const double rms = std::sqrt(r.tau.col(j).squaredNorm() / static_cast<double>(std::max<Eigen::Index>(N, 1)));
       for (Eigen::Index k = 0; k < N; ++k) r.tau(k, j) += noise.torque_noise * rms * gauss(rng);
     }
-  if (noise.quantization > 0) r.q = (r.q / noise.quantization).array().round().matrix() * noise.quantization;
+  // rounded to multiples of the resolution; + 0.0 turns the -0 of small negative positions into 0
+  if (noise.quantization > 0) r.q = ((r.q / noise.quantization).array().round() * noise.quantization + 0.0).matrix();
   if (!noise.with_rates) {
     r.qd.setZero();
     r.qdd.setZero();

@@ -340,6 +340,27 @@ TEST(LoadModel, NegativeMassRejected) {
   expect_error(s, place(s, "[1, 0, 0, 1, 0, 1, 0, 0, 0, -2]"), {"the mass M (10th value) must not be negative"});
 }
 
+// A drive's standard parameters (IA = gear_ratio^2 rotor_inertia, FV, FC) and the identification
+// bounds of a body are bounded like its inertial data, naming the value's place (before, a
+// viscous friction of 1e300 loaded, and a mass bound of 1e30 kg reached the SDP, which failed).
+TEST(LoadModel, DriveValuesAndBoundsBeyondTheLimitsAreRefused) {
+  const std::string drives = "drives: [{coord: phi, gear_ratio: 50, rotor_inertia: 0.002, viscous: 3, coulomb: 7}]\n";
+  const std::string base = with(kFourBar, "reference:", drives + "reference:");
+  ASSERT_NO_THROW(load_model_from_string(base, "ok.yaml"));
+  const std::string v = with(base, "viscous: 3", "viscous: 1e300");
+  expect_error(v, place(v, "1e300"), {"drives[0].viscous is 1e+300, beyond 1e+30: the joint forces would overflow"});
+  const std::string c = with(base, "coulomb: 7", "coulomb: 5e30");
+  expect_error(c, place(c, "5e30"), {"drives[0].coulomb is 5e+30, beyond 1e+30"});
+  const std::string g = with(base, "gear_ratio: 50", "gear_ratio: 1e20");
+  expect_error(g, place(g, "0.002"), {"drives[0]: gear_ratio^2 rotor_inertia (the reflected inertia IA) is 2e+37"});
+  const std::string m = with(kFourBar, kCrank, kCrank + ", bounds: {mass: [1e30, 1e31]}");
+  expect_error(m, place(m, "[1e30"), {"bodies[0].bounds.mass: the bound 1e+30 kg is beyond 1e+06 kg (1000 t)"});
+  const std::string com = with(kFourBar, kCrank, kCrank + ", bounds: {com: {y: [-5, 2e3]}}");
+  expect_error(com, place(com, "[-5"), {"bodies[0].bounds.com.y: the bound 2000 m is beyond 1e+03 m (1 km)"});
+  EXPECT_NO_THROW(
+      load_model_from_string(with(kFourBar, kCrank, kCrank + ", bounds: {mass: [0, 1e6], com: {x: [-1e3, 1e3]}}")));
+}
+
 TEST(LoadModel, BodyNeedsMassOrStandardNotBoth) {
   const std::string both = with(kFourBar, "mass: 40,", "standard: [1, 0, 0, 1, 0, 1, 0, 0, 0, 1], mass: 40,");
   expect_error(both, place(both, "{frame: 1"), {"give either 'standard:", "not both"});

@@ -125,6 +125,29 @@ TEST(Springs, BadValues) {
   expect_error(neg, place(neg, "-1, point"), {"spring 'hydro': from.frame -1 does not exist"});
 }
 
+// Values whose forces would overflow are refused like a body's standard parameters beyond 1e30: a
+// stiffness or force, stiffness times free length (the parameter KL), lengths, area and volume
+// beyond 1e6, an exponent beyond 10 (before, a stiffness of 1e300 loaded, and simulate wrote -inf).
+TEST(Springs, ValuesThatWouldOverflowAreRefused) {
+  const std::string k = with(kSprings, "stiffness: 2.0e3", "stiffness: 1e300");
+  expect_error(k, place(k, "1e300"), {"springs[0].stiffness is 1e+300 N/m, beyond 1e+30 N/m", "would overflow"});
+  const std::string kl = with(kSprings, "stiffness: 2.0e3, free_length: 0.5", "stiffness: 1e28, free_length: 500");
+  expect_error(kl, place(kl, "500"), {"springs[0]: stiffness times free_length is 5e+30 N, beyond 1e+30 N", "KL_coil"});
+  for (const auto& [key, value, text] :
+       {std::tuple{"force: 300", "force: 2e31", "springs[1].force is 2e+31 N, beyond 1e+30 N"},
+        std::tuple{"free_length: 0.5", "free_length: 1e7", "springs[0].free_length is 1e+07 m, beyond 1e+06 m"},
+        std::tuple{"reference_length: 2", "reference_length: 1e9", "springs[1].reference_length is 1e+09 m"},
+        std::tuple{"area: 1.0e-3", "area: 1e7", "springs[1].area is 1e+07 m^2, beyond 1e+06 m^2"},
+        std::tuple{"volume: 5.0e-3", "volume: 1e300", "springs[1].volume is 1e+300 m^3"},
+        std::tuple{"exponent: 1.2", "exponent: 1e3", "springs[1].exponent is 1000, beyond 1e+01"}}) {
+    const std::string t = with(kSprings, key, value);
+    const std::string v = std::string(value).substr(std::string(value).find(' ') + 1);
+    expect_error(t, place(t, v, value), {text});
+  }
+  // the largest accepted values load
+  EXPECT_NO_THROW(load_model_from_string(with(kSprings, "stiffness: 2.0e3", "stiffness: 1e29"), "ok.yaml"));
+}
+
 TEST(Springs, TwoPointsMustBeDistinct) {
   // the rocker's own pivot D = (AD, 0) on both ends
   const std::string t = with(kSprings, "from: {frame: 0, point: [AD, -1, 0]}, to: {frame: 3, point: [DC/2, 0, 0]}",

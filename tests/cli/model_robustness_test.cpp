@@ -357,4 +357,56 @@ TEST(ParameterSets, CodegenRemovesItsStaleFilesOfAnotherSet) {
   EXPECT_EQ(slurp(dir / "kr_notes.txt"), "the user's file\n");
 }
 
+// ---------------------------------------------------------------------------------------------
+// Items 15 and 16 (simulate): too few samples, negative friction, a resolution coarser than the
+// motion are input errors naming the place; quantised positions never print as -0
+
+/// A motion of phi (t, phi): `samples` samples of 0.02 sin(2 t) (small values of both signs).
+fs::path small_motion(int samples, const std::string& name) {
+  std::string csv = "t,phi\n";
+  for (int k = 0; k < samples; ++k) csv += fmt::format("{},{}\n", 0.01 * k, 0.02 * std::sin(2 * 0.01 * k));
+  return write_file(name, csv);
+}
+
+TEST(SimulateInputs, TooFewSamplesNegativeFrictionAndCoarseResolutionAreInputErrors) {
+  const std::string out = " --out " + q(temp_dir() / "sim_bad.csv");
+  for (int n : {2, 3}) {
+    const fs::path m = small_motion(n, fmt::format("motion{}.csv", n));
+    const CliRun r = run("simulate " + kLifting + " " + q(m) + out);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_TRUE(contains(r.err, fmt::format("motion{}.csv: error: {} samples", n, n))) << r.err;
+    EXPECT_TRUE(contains(r.err, "at least 4 samples")) << r.err;
+    EXPECT_FALSE(contains(r.err, "internal error")) << r.err;
+  }
+  // with the rates given nothing is differentiated: 2 samples do
+  const fs::path rated = write_file("motion_rated.csv", "t,phi,qd_phi,qdd_phi\n0,0,0,0\n0.01,0.001,0.1,1\n");
+  EXPECT_EQ(run("simulate " + kLifting + " " + q(rated) + " --out " + q(temp_dir() / "sim_rated.csv")).code, 0);
+  const fs::path motion = small_motion(200, "motion200.csv");
+  for (const auto& [args, message] :
+       {std::pair{"--viscous=-5", "--viscous: value 1 (phi) is -5: friction coefficients must not be negative"},
+        std::pair{"--coulomb=-0.5", "--coulomb: value 1 (phi) is -0.5"},
+        std::pair{"--quantize 10", "--quantize 10: the position resolution 10 is not below the range"},
+        std::pair{"--quantize 0.04",
+                  "the position resolution 0.04 is not below the range 0.0348707 of coordinate 1"}}) {
+    const CliRun r = run("simulate " + kLifting + " " + q(motion) + out + " " + args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, message)) << args << "\n" << r.err;
+  }
+  EXPECT_FALSE(fs::exists(temp_dir() / "sim_bad.csv"));
+  EXPECT_EQ(run("simulate " + kLifting + " " + q(motion) + out + " --offset=-2 --quantize 0.001").code, 0);
+}
+
+TEST(SimulateInputs, QuantisedPositionsNeverPrintMinusZero) {
+  const fs::path motion = small_motion(200, "motion_zero.csv"), rec = temp_dir() / "sim_zero.csv";
+  ASSERT_EQ(run("simulate " + kLifting + " " + q(motion) + " --out " + q(rec) + " --quantize 0.01").code, 0);
+  int zeros = 0;
+  for (const std::string& line : loopdyn::test::lines(slurp(rec))) {
+    if (line.empty() || line[0] == '#' || line[0] == 't') continue;
+    const std::string phi = line.substr(line.find(',') + 1, line.find(',', line.find(',') + 1) - line.find(',') - 1);
+    EXPECT_NE(phi, "-0") << line;
+    zeros += phi == "0";
+  }
+  EXPECT_GT(zeros, 10);  // the small negative positions round to 0, not -0
+}
+
 }  // namespace

@@ -769,6 +769,11 @@ TEST_P(BothSolvers, InfeasibleProblemsAreNumericalErrors) {
   std::string msg = numerical_error_of(bounds, options());
   EXPECT_NE(msg.find("infeasible"), std::string::npos) << msg;
   EXPECT_NE(msg.find(solver_name(GetParam())), std::string::npos) << msg;
+  // the solver's phase is said once (SDPA's own "pdINF criteria" line repeated it)
+  for (const char* phase : {"pdINF", "pINF", "dINF", "pUNBD", "dUNBD"}) {
+    const size_t first = msg.find(phase);
+    if (first != std::string::npos) EXPECT_EQ(msg.find(phase, first + 1), std::string::npos) << msg;
+  }
   // [[x0, x2 + 1], [x2 + 1, -x0 - 1]] >= 0 needs x0 >= 0 and -x0 - 1 >= 0
   LmiLeastSquares block = p;
   Eigen::MatrixXd C(2, 2), A0(2, 2), A2(2, 2);

@@ -35,11 +35,19 @@ Recording motion_recording(const study::Trajectory& tr, size_t samples = static_
 
 /// `r` with the velocities and accelerations it lacks, by second-order central differences of the
 /// positions (motions are smooth; for measured, noisy positions the identification filters first).
+/// Throws InputError naming the file when it has too few samples for that (3 for a first
+/// derivative, 4 for a second).
 Recording with_rates(const Recording& r);
+
+/// Why positions quantised to `quantization` lose the motion: a resolution not below the range of
+/// a coordinate that moves ("" when it is 0 or below every moving coordinate's range).
+std::string quantization_problem(const Recording& motion, double quantization);
 
 /// The recording of `motion` (t, q, qd, qdd of the active coordinates; its torques are ignored)
 /// on the model with standard parameters X (standard_parameters order). Throws NumericalError
-/// naming the sample where a loop cannot close.
+/// naming the sample where a loop cannot close; InputError for negative or non-finite friction
+/// (the description's rule for drives), a negative torque noise or resolution, or a resolution
+/// that is not below the motion (quantization_problem). Quantised positions never print as -0.
 Recording simulate_recording(const Model& model, const Eigen::VectorXd& X, const Recording& motion,
                              const SimulationNoise& noise = {});
 

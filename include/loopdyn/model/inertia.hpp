@@ -10,6 +10,12 @@ namespace loopdyn {
 
 using StandardParameters = Eigen::Matrix<double, 10, 1>;
 
+/// Largest magnitude of a standard parameter loopdyn accepts (a body's 10, a drive's IA = gear_ratio^2
+/// rotor_inertia, FV, FC, a spring's K, KL = K free_length, F): far beyond any robot (a 1e6 kg body
+/// 1e3 m from its frame gives 1e12), yet far enough from the double range that the dynamics
+/// (products of these with squared rates and lengths) cannot overflow.
+inline constexpr double kMaxStandardParameter = 1e30;
+
 inline StandardParameters standard_from_com(double m, const Eigen::Vector3d& c, const Eigen::Matrix3d& Jc) {
   const Eigen::Matrix3d J = Jc + m * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
   StandardParameters x;
