@@ -248,6 +248,29 @@ ActiveState read_state(const Model& model, const StateArgs& state) {
   return in;
 }
 
+std::string named_overflow(const std::string& options, const OverflowError& e) {
+  const std::string m = e.what();
+  return fmt::format("error: {}: {}", options, m.rfind("error: ", 0) == 0 ? m.substr(7) : m);
+}
+
+std::string overflowing_options(const ActiveState& in) {
+  double v = 0, a = 0;
+  for (double x : in.qd1) v = std::max(v, std::abs(x));
+  for (double x : in.qdd1) a = std::max(a, std::abs(x));
+  // orders of magnitude, qd1 counted twice (it enters squared)
+  const double lv = v > 0 ? 2 * std::log10(v) : -1e300, la = a > 0 ? std::log10(a) : -1e300;
+  if (std::abs(lv - la) < 1) return "--qd and --qdd";
+  return lv > la ? "--qd" : "--qdd";
+}
+
+void throw_not_finite_result(const Model& model, const StateSolution& st, const std::string& what) {
+  try {
+    throw_not_finite(model, st.s.q, st.in.qd1, st.in.qdd1, what);
+  } catch (const OverflowError& e) {
+    throw OverflowError(named_overflow(overflowing_options(st.in), e));
+  }
+}
+
 StateSolution solve_state(const Model& model, const RobotArgs& robot, const StateArgs& state, const MethodArg& method) {
   const ExplicitOptions eo = robot.explicit_options();
   StateSolution r;
@@ -256,6 +279,8 @@ StateSolution solve_state(const Model& model, const RobotArgs& robot, const Stat
   require_explicit(model, r.method, eo);
   try {
     r.s = closed_state(model, r.in.q1, r.in.qd1, r.in.qdd1, r.method, {}, eo);
+  } catch (const OverflowError& e) {  // rates that overflow (closed_state, throw_not_finite): name the option
+    throw OverflowError(named_overflow(overflowing_options(r.in), e));
   } catch (const NumericalError&) {
     // TE and DE fail at a dead point on the rates: name the singular pose as IC does
     if (r.method != KinematicsMethod::IC) {

@@ -101,6 +101,15 @@ struct StateSolution {
 };
 StateSolution solve_state(const Model& model, const RobotArgs& robot, const StateArgs& state, const MethodArg& method);
 
+/// The options that overflow a result that is not finite at a pose that is not singular: "--qd",
+/// "--qdd" or "--qd and --qdd" (qd1 enters squared, so 1e200 rad/s overflows before qdd1 = 1e200).
+std::string overflowing_options(const ActiveState& in);
+/// "error: OPTIONS: " + the message of `e` (without its own "error: "): the options that overflowed.
+std::string named_overflow(const std::string& options, const OverflowError& e);
+/// Throws the error for `what` ("torques", "regressor") not finite at the solved state: the
+/// singular-pose NumericalError at a singular pose, else an OverflowError naming overflowing_options.
+[[noreturn]] void throw_not_finite_result(const Model& model, const StateSolution& st, const std::string& what);
+
 /// "q1 = 4 lies outside its limits [...]" for each coordinate of q1 outside its limits.
 std::vector<std::string> limit_warnings(const Model& model, const std::vector<double>& q1);
 

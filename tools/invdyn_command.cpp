@@ -31,9 +31,11 @@ int run_invdyn(const InvdynArgs& a) {
   const auto& [in, method, s, warnings] = st;
   const ParameterSet P = standard_parameters(model);
   const Eigen::VectorXd tau = inverse_dynamics(model, P.values, s, in.qd1, in.qdd1);
-  if (!tau.allFinite()) throw NumericalError("error: the torques are not finite here (singular pose)");
+  if (!tau.allFinite()) throw_not_finite_result(model, st, "torques");
   std::optional<DynamicsTerms> t;
   if (a.terms) t = dynamics_terms(model, P.values, s, in.qd1);
+  if (t && !(t->M.allFinite() && t->c.allFinite() && t->g.allFinite()))
+    throw_not_finite_result(model, st, "terms M, c, g");
   if (a.as_json) {
     json j;
     j["robot"] = model.name;

@@ -36,7 +36,13 @@ int run_kinematics(const KinematicsArgs& a) {
   const bool rates = !qd1.empty(), accelerations = !qdd1.empty();
   const KinematicsMethod method = a.method.resolve(model, eo);
   require_explicit(model, method, eo);
-  const PointSolution p = solve_point(model, q1, qd1, qdd1, method, eo);
+  const PointSolution p = [&] {
+    try {
+      return solve_point(model, q1, qd1, qdd1, method, eo);
+    } catch (const OverflowError& e) {  // rates of absurd size: name the option
+      throw OverflowError(named_overflow(overflowing_options({q1, qd1, qdd1}), e));
+    }
+  }();
   const auto T0 = forward_kinematics(model, p.q);
   std::vector<std::string> warnings = limit_warnings(model, q1);
   warnings.insert(warnings.end(), p.warnings.begin(), p.warnings.end());

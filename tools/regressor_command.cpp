@@ -24,7 +24,7 @@ int run_regressor(const RegressorArgs& a) {
   const auto& [in, method, s, warnings] = st;
   const ParameterSet P = standard_parameters(model);
   const Eigen::MatrixXd Y = regressor(model, s, in.qd1, in.qdd1);
-  if (!Y.allFinite()) throw NumericalError("error: the regressor is not finite here (singular pose)");
+  if (!Y.allFinite()) throw_not_finite_result(model, st, "regressor entries");
   print_warnings(warnings);
   if (a.as_json) {
     json j;

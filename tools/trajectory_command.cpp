@@ -1,6 +1,7 @@
 #include "trajectory_command.hpp"
 #include "cli_common.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
@@ -64,6 +65,14 @@ int run_trajectory(const TrajectoryArgs& a) {
     std::cout << head << fmt::format(" {:>9}\n", "max|h|");
   }
   require_explicit(model, method, eo);
+  {  // the quintic's peak rate 1.875 d / T and acceleration 5.774 d / T^2 (d the largest step) must be numbers
+    double d = 0;
+    for (size_t i = 0; i < n1; ++i) d = std::max(d, std::abs(qb[i] - qa[i]));
+    if (d > 0 && !(std::isfinite(5.774 * d / (duration * duration)) && duration * duration > 0))
+      throw InputError(fmt::format("error: --duration {}: a move of {:.6g} in that time has accelerations beyond the "
+                                   "double range ({:.3g} / T^2); give a duration of a physical size",
+                                   duration, d, 5.774 * d));
+  }
   // start with a continuation from the reference to the first point
   for (int k = 0; k <= steps; ++k) {
     const double tau = static_cast<double>(k) / steps, t = tau * duration;
@@ -78,14 +87,19 @@ int run_trajectory(const TrajectoryArgs& a) {
     }
     PointSolution p;
     Eigen::VectorXd torque;
-    if (a.torques) {  // the closed state carries the kinematics too
-      const ClosedState cs = closed_state(model, q1, qd1, qdd1, method, prev, eo);
-      torque = inverse_dynamics(model, X, cs, qd1, qdd1);
-      const double s = model.loops.empty() ? 1.0 : singularity_measure(model, cs.q);
-      p = {cs.q, cs.qd, cs.qdd, max_residual(model, cs.q), s, {}};
-      if (const std::string w = check_singularity(model, cs.q, s); !w.empty()) p.warnings.push_back(w);
-    } else {
-      p = solve_point(model, q1, qd1, qdd1, method, eo, prev);
+    try {
+      if (a.torques) {  // the closed state carries the kinematics too
+        const ClosedState cs = closed_state(model, q1, qd1, qdd1, method, prev, eo);
+        torque = inverse_dynamics(model, X, cs, qd1, qdd1);
+        const double s = model.loops.empty() ? 1.0 : singularity_measure(model, cs.q);
+        if (!torque.allFinite()) throw_not_finite(model, cs.q, qd1, qdd1, "torques");
+        p = {cs.q, cs.qd, cs.qdd, max_residual(model, cs.q), s, {}};
+        if (const std::string w = check_singularity(model, cs.q, s); !w.empty()) p.warnings.push_back(w);
+      } else {
+        p = solve_point(model, q1, qd1, qdd1, method, eo, prev);
+      }
+    } catch (const OverflowError& e) {  // the move's rates come from --duration
+      throw OverflowError(named_overflow(fmt::format("--duration {} (at t = {:.6g} s of the move)", duration, t), e));
     }
     if (!p.warnings.empty() && !near_singular) {  // once, where the move first comes near it
       near_singular = true;

@@ -1,5 +1,6 @@
 #include "loopdyn/dynamics/closed_chain.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -50,11 +51,27 @@ ClosedState closed_state(const Model& model, std::span<const double> q1, std::sp
   const Eigen::VectorXd qd = s.W * v, qdd = s.W * a + s.Wd_qd1;
   s.qd.assign(qd.data(), qd.data() + n);
   s.qdd.assign(qdd.data(), qdd.data() + n);
-  for (double x : s.qd)
-    if (!std::isfinite(x)) throw NumericalError("error: the passive rates are not finite here (singular pose)");
-  for (double x : s.qdd)
-    if (!std::isfinite(x)) throw NumericalError("error: the passive accelerations are not finite here (singular pose)");
+  const bool rates = std::all_of(s.qd.begin(), s.qd.end(), [](double x) { return std::isfinite(x); });
+  const bool accelerations = std::all_of(s.qdd.begin(), s.qdd.end(), [](double x) { return std::isfinite(x); });
+  if (!rates || !accelerations) throw_not_finite(model, s.q, qd1, qdd1, rates ? "accelerations" : "rates");
   return s;
+}
+
+void throw_not_finite(const Model& model, std::span<const double> q, std::span<const double> qd1,
+                      std::span<const double> qdd1, const std::string& what) {
+  // a singular pose amplifies finite rates without bound; away from one, only inputs of absurd
+  // size overflow (qd1^2 and qdd1 enter products with the geometry and the parameters)
+  const double s = singularity_measure(model, q);
+  if (!(s >= kSingularError))
+    throw NumericalError(fmt::format("error: the passive {} are not finite here (singular pose)", what));
+  double v = 0, a = 0;  // (a NaN counts as infinite)
+  for (double x : qd1) v = std::isnan(x) ? HUGE_VAL : std::max(v, std::abs(x));
+  for (double x : qdd1) a = std::isnan(x) ? HUGE_VAL : std::max(a, std::abs(x));
+  throw OverflowError(
+      fmt::format("error: the {} overflow: they are not finite in double precision at active rates up to "
+                  "{:.3g} and accelerations up to {:.3g}, while the pose is not singular (sigma_min / "
+                  "sigma_max of J2 = {:.3g}); give rates and accelerations of a physical size",
+                  what, v, a, s));
 }
 
 namespace {

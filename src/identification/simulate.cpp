@@ -123,6 +123,8 @@ Recording simulate_recording(const Model& model, const Eigen::VectorXd& X, const
       r.tau.row(k) = inverse_dynamics(model, X, s, qd1, qdd1).transpose();
     } catch (const NumericalError& e) {
       throw NumericalError(fmt::format("{}: sample {} (t = {:.6g} s): {}", motion.file, k + 1, motion.t[k], e.what()));
+    } catch (const OverflowError& e) {  // rates of absurd size in the motion
+      throw OverflowError(fmt::format("{}: sample {} (t = {:.6g} s): {}", motion.file, k + 1, motion.t[k], e.what()));
     }
     for (int j = 0; j < n1; ++j) {
       const auto jj = static_cast<size_t>(j);

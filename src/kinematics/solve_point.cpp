@@ -1,11 +1,24 @@
 #include "loopdyn/kinematics/solve_point.hpp"
 
+#include <algorithm>
 #include <cmath>
+
+#include <fmt/format.h>
 
 #include "loopdyn/kinematics/assembly.hpp"
 #include "loopdyn/kinematics/implicit_constraints.hpp"
 
 namespace loopdyn {
+
+namespace {
+
+double max_abs(std::span<const double> v) {
+  double m = 0;
+  for (double x : v) m = std::isnan(x) ? HUGE_VAL : std::max(m, std::abs(x));  // a NaN counts as infinite
+  return m;
+}
+
+}  // namespace
 
 const char* method_name(KinematicsMethod m) {
   switch (m) {
@@ -56,9 +69,16 @@ PointSolution solve_point(const Model& model, std::span<const double> q1, std::s
   // one criterion for every method: TE and DE would otherwise return huge rates at a dead point
   p.singularity = singularity_measure(model, p.q);
   if (const std::string w = check_singularity(model, p.q, p.singularity); !w.empty()) p.warnings.push_back(w);
+  // not singular (check_singularity throws there): rates that are not finite overflowed
   for (const auto* v : {&p.qd, &p.qdd})
     for (double x : *v)
-      if (!std::isfinite(x)) throw NumericalError("error: the passive rates are not finite here (singular pose)");
+      if (!std::isfinite(x))
+        throw OverflowError(
+            fmt::format("error: the passive rates overflow: they are not finite in double precision at "
+                        "active rates up to {:.3g} and accelerations up to {:.3g}, while the pose is not "
+                        "singular (sigma_min / sigma_max of J2 = {:.3g}); give rates and accelerations "
+                        "of a physical size",
+                        max_abs(qd1), max_abs(qdd1), p.singularity));
   return p;
 }
 

@@ -409,4 +409,36 @@ TEST(SimulateInputs, QuantisedPositionsNeverPrintMinusZero) {
   EXPECT_GT(zeros, 10);  // the small negative positions round to 0, not -0
 }
 
+// ---------------------------------------------------------------------------------------------
+// Item 15: rates of absurd size overflow; that is an input error naming the option, not a
+// "singular pose" (which stays a numerical failure where the pose is singular)
+
+TEST(Overflow, AbsurdRatesNameTheOptionAndArePoseIndependent) {
+  const std::string kr = "robots/kr700pa.yaml --q 0.3,1.2,1.3,0.5";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"invdyn " + kr + " --qd 1e200,0,0,0", "error: --qd: the torques overflow"},
+      {"invdyn " + kr + " --qd 1e200,0,0,0 --method ic", "error: --qd: the accelerations overflow"},
+      {"invdyn " + kr + " --qd 1e200,0,0,0 --method de", "error: --qd: the torques overflow"},
+      {"invdyn " + kr + " --qdd 1e308,0,0,0", "error: --qdd: the torques overflow"},
+      {"invdyn " + kr + " --qd 1e154,0,0,0 --qdd 1e308,0,0,0 --terms", "error: --qd and --qdd:"},
+      {"regressor " + kr + " --qd 0,1e160,0,0", "error: --qd: the accelerations overflow"},
+      {"kinematics " + kr + " --qd 1e200,0,0,0 --qdd 1e300,0,0,0 --method ic",
+       "error: --qd: the passive rates overflow"},
+      {"trajectory robots/kr700pa.yaml --to 1.57,0.9,1.0,1.0 --duration 1e-200 --torques",
+       "error: --duration 1e-200: a move of 1.57 in that time has accelerations beyond the double range"},
+  };
+  for (const auto& [args, message] : cases) {
+    const CliRun r = run(args + " --json");
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, message)) << args << "\n" << r.err;
+    EXPECT_FALSE(contains(r.err, "singular pose")) << args << "\n" << r.err;
+    if (args.rfind("trajectory", 0) != 0) EXPECT_TRUE(contains(r.err, "the pose is not singular")) << r.err;
+    EXPECT_TRUE(contains(r.out, "\"kind\": \"input\"")) << r.out;
+  }
+  // a singular pose stays a numerical failure
+  const CliRun sing = run("invdyn robots/parallelogram.yaml --q 0 --qd 1");
+  EXPECT_EQ(sing.code, 1) << sing.err;
+  EXPECT_TRUE(contains(sing.err, "singular pose")) << sing.err;
+}
+
 }  // namespace

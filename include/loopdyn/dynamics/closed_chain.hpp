@@ -33,10 +33,19 @@ struct ClosedState {
 
 /// Solves the loops at (q1, qd1, qdd1) (n1 entries each). IC continues from `previous` (all n
 /// coordinates; empty: the reference); TE/DE use the explicit form (hint: previous; parallelogram
-/// plans per `options`). Throws NumericalError at singular poses.
+/// plans per `options`). Throws NumericalError at singular poses; OverflowError (an InputError)
+/// when the passive rates or accelerations are not finite at a pose that is not singular
+/// (throw_not_finite: the rates given overflow double precision).
 ClosedState closed_state(const Model& model, std::span<const double> q1, std::span<const double> qd1,
                          std::span<const double> qdd1, KinematicsMethod method, std::span<const double> previous = {},
                          const ExplicitOptions& options = {});
+
+/// The error for results that are not finite at pose q (all n coordinates) reached with active rates
+/// qd1 and accelerations qdd1: NumericalError "... not finite here (singular pose)" when q is
+/// (numerically) singular (singularity_measure < kSingularError), else OverflowError saying that the
+/// `what` ("rates", "torques", ...) overflow, with the size of the rates given.
+[[noreturn]] void throw_not_finite(const Model& model, std::span<const double> q, std::span<const double> qd1,
+                                   std::span<const double> qdd1, const std::string& what);
 
 /// Active-coordinate forces tau1 = Y X (bodies, payload, drives and springs), n1 entries; X has 10
 /// entries per body, 3 per drive and 2 or 1 per spring (standard_parameters), s is the closed

@@ -25,6 +25,13 @@ struct NumericalError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Results that are not finite although the pose is regular: the rates or accelerations given are
+/// of a size that overflows double precision. An input error (exit code 2); the message names the
+/// values, a caller that knows where they came from (a command-line option) says so.
+struct OverflowError : InputError {
+  using InputError::InputError;
+};
+
 /// A position in a description file, 1-based; line 0 means "no position known".
 struct SourceLoc {
   int line = 0;
