@@ -98,7 +98,16 @@ CLI::App* add_codegen_command(CLI::App& app, CodegenArgs& cg) {
   gen->add_option("--payload-frame", cg.payload_frame,
                   "with --payload-input: the frame that carries the payload (default: the file's payload frame, else "
                   "the frame of the last active coordinate)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            bool digits = !v.empty() && v.size() <= 9;
+            for (char ch : v) digits = digits && ch >= '0' && ch <= '9';
+            if (digits) return "";
+            return fmt::format("'{}' is no frame id: give the id of the frame that carries the payload, an integer "
+                               "(1 or more; frame 0 is the base; loopdyn check lists the frames)",
+                               v);
+          },
+          "", "frame id"));
   gen->add_option("--variant", cg.variant,
                   "generate the feedforward of a simplified model instead: a variant of loopdyn compare (full, "
                   "massless-rods, thin-plates+symmetric, ...), with its own base parameters (as base-params "
@@ -303,6 +312,9 @@ int run_codegen(const CodegenArgs& a) {
                                    i + 1));
   }
   if (a.payload_frame >= 0 && !a.payload_input) throw InputError("error: --payload-frame applies with --payload-input");
+  if (a.payload_frame >= 0)
+    if (const std::string why = payload_frame_problem(model, a.payload_frame); !why.empty())
+      throw InputError("error: --payload-frame: " + why);
   options.payload_input = a.payload_input;
   options.payload_frame = a.payload_frame;
   if (!a.variant.empty()) {

@@ -371,13 +371,40 @@ Model without_payload(const Model& model, int frame) {
   return m;
 }
 
+std::vector<int> payload_carriers(const Model& model) {
+  std::vector<int> out;
+  for (int f = 1; f < static_cast<int>(model.frames.size()); ++f) {
+    int j = f;  // up to the first moving joint: a frame rigidly fixed to the base never moves
+    while (j > 0 && model.frames[static_cast<size_t>(j)].type == JointType::Fixed)
+      j = model.frames[static_cast<size_t>(j)].pred;
+    if (j > 0) out.push_back(f);
+  }
+  return out;
+}
+
+std::string payload_frame_problem(const Model& model, int frame) {
+  const std::vector<int> ok = payload_carriers(model);
+  if (std::find(ok.begin(), ok.end(), frame) != ok.end()) return "";
+  std::string list;
+  for (int f : ok) {
+    std::string body;
+    for (const Body& b : model.bodies)
+      if (b.frame == f) body = " (" + b.name + ")";
+    list += (list.empty() ? "" : ", ") + std::to_string(f) + body;
+  }
+  const std::string why = frame == 0 ? "is the base, which does not move"
+                          : frame < 0 || frame >= static_cast<int>(model.frames.size())
+                              ? fmt::format("does not exist (frames are 0..{})", model.frames.size() - 1)
+                              : "is fixed to the base: a payload there never moves and acts on no joint";
+  return fmt::format("the payload frame {} {}; a payload sits on a frame that moves: {}", frame, why,
+                     list.empty() ? "none" : list);
+}
+
 int payload_input_frame(const Model& model, const CodegenOptions& options) {
   int f = options.payload_frame;
   if (f < 0)
     f = model.payload ? model.payload->frame : (model.n_active > 0 ? model.coord_frame[model.n_active - 1] : 0);
-  if (f < 1 || f >= static_cast<int>(model.frames.size()))
-    throw InputError(fmt::format("error: the payload frame {} does not exist (moving frames are 1..{})", f,
-                                 model.frames.size() - 1));
+  if (const std::string why = payload_frame_problem(model, f); !why.empty()) throw InputError("error: " + why);
   return f;
 }
 

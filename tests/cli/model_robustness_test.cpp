@@ -441,4 +441,34 @@ TEST(Overflow, AbsurdRatesNameTheOptionAndArePoseIndependent) {
   EXPECT_TRUE(contains(sing.err, "singular pose")) << sing.err;
 }
 
+// ---------------------------------------------------------------------------------------------
+// Item 15: --payload-frame names the frames that can carry a payload (not CLI11's "Value 0 not in
+// range 0.000000 to 1797693...")
+
+TEST(PayloadFrame, AFrameThatCannotCarryAPayloadListsThoseThatCan) {
+  const std::string base = "codegen " + kLifting + " --out " + q(temp_dir() / "payload_frame") + " --payload-input";
+  const std::string carriers =
+      "a payload sits on a frame that moves: 1 (crank AB), 2 (coupler BC), 3 (rocker DC), 4, 5";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"0", "error: --payload-frame: the payload frame 0 is the base, which does not move; " + carriers},
+      {"9", "error: --payload-frame: the payload frame 9 does not exist (frames are 0..5); " + carriers},
+      {"-3", "error: --payload-frame: '-3' is no frame id"},
+      {"1.5", "error: --payload-frame: '1.5' is no frame id"},
+  };
+  for (const auto& [value, message] : cases) {
+    const CliRun r = run(base + " --payload-frame=" + value);
+    EXPECT_EQ(r.code, 2) << value << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, message)) << value << "\n" << r.err;
+    EXPECT_FALSE(contains(r.err, "not in range")) << r.err;
+  }
+  // a frame fixed to the base moves nothing
+  const CliRun fixed = run("codegen " + q(idle_body_robot()) + " --out " + q(temp_dir() / "payload_frame") +
+                           " --payload-input --payload-frame 6");
+  EXPECT_EQ(fixed.code, 2) << fixed.err;
+  EXPECT_TRUE(contains(fixed.err, "the payload frame 6 is fixed to the base: a payload there never moves"))
+      << fixed.err;
+  EXPECT_FALSE(fs::exists(temp_dir() / "payload_frame"));
+  EXPECT_EQ(run(base + " --payload-frame 3").code, 0);
+}
+
 }  // namespace

@@ -96,7 +96,17 @@ Program generate_linear_feedforward(const Model& model, const Eigen::MatrixXd& A
 Model without_payload(const Model& model, int frame);
 
 /// The payload frame of CodegenOptions: `payload_frame`, or the file's payload frame, or the frame
-/// of the last active coordinate. Throws InputError for a frame that does not exist.
+/// of the last active coordinate. Throws InputError for a frame that cannot carry a payload
+/// (payload_frame_problem).
 int payload_input_frame(const Model& model, const CodegenOptions& options);
+
+/// The frames that can carry a payload: those that move (frames 1..n that are not fixed to the
+/// base through fixed frames only), in id order.
+std::vector<int> payload_carriers(const Model& model);
+
+/// Why `frame` cannot carry a payload ("" when it can): "the payload frame F is the base ...", "...
+/// does not exist ...", "... is fixed to the base ..."; the message lists payload_carriers with
+/// their bodies' names.
+std::string payload_frame_problem(const Model& model, int frame);
 
 }  // namespace loopdyn::codegen
