@@ -81,6 +81,35 @@ void check_variants_declared(const Model& m, const std::vector<std::string>& var
   }
 }
 
+void check_assumptions_used(const std::vector<std::string>& options, const std::vector<std::string>& variants,
+                            const std::string& flag) {
+  if (variants.empty()) return;
+  std::vector<Kind> named;  // the kinds the variants apply
+  for (const std::string& spec : variants) {
+    size_t start = 0;
+    while (start <= spec.size()) {
+      const size_t plus = std::min(spec.find('+', start), spec.size());
+      if (const auto k = assumption_kind_named(spec.substr(start, plus - start))) named.push_back(*k);
+      start = plus + 1;
+    }
+  }
+  std::string list;
+  for (const std::string& v : variants) list += (list.empty() ? "'" : ", '") + v + "'";
+  for (const std::string& o : options)
+    for (const std::string& one : split_list(o)) {
+      const auto colon = one.find(':');
+      if (one.empty() || colon == std::string::npos) continue;  // add_assume_option refused it already
+      const std::string kind = one.substr(colon + 1), name = kind.substr(0, kind.find('='));
+      const std::optional<Kind> k = assumption_kind_named(name);
+      if (!k || std::find(named.begin(), named.end(), *k) != named.end()) continue;
+      throw InputError(fmt::format(
+          "error: --assume '{}': the variant{} {} {} not apply '{}' assumptions, so the declaration would change "
+          "nothing; name the kind in the variant (e.g. {} {}) or leave --assume '{}' out",
+          one, variants.size() == 1 ? "" : "s", list, variants.size() == 1 ? "does" : "do", assumption_key(*k), flag,
+          assumption_variant(*k), one));
+    }
+}
+
 void add_assume_options(Model& m, const std::vector<std::string>& options) {
   for (const std::string& o : options)
     for (const std::string& one : split_list(o))

@@ -50,6 +50,7 @@ int run_variant_base(const BaseParamsArgs& a, Model model) {
     throw InputError("error: --variant uses the file's gravity (as loopdyn compare and codegen --variant); drop "
                      "--gravity general");
   add_assume_options(model, a.assume);
+  check_assumptions_used(a.assume, {a.variant}, "--variant");
   check_variants_declared(model, {a.variant});
   const study::VariantBase vb = study::variant_base(model, a.variant);
   const NumericBase& nb = vb.numeric;

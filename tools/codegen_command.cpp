@@ -203,6 +203,7 @@ int run_codegen_variant(const CodegenArgs& a, Model& model, const std::vector<st
                         const std::string& id, const CodegenOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   add_assume_options(model, a.assume);
+  check_assumptions_used(a.assume, {a.variant}, "--variant");
   check_variants_declared(model, {a.variant});
   const study::VariantBase vb = study::variant_base(model, a.variant);
   const std::vector<double> values(vb.values.data(), vb.values.data() + vb.values.size());

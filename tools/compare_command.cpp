@@ -112,6 +112,7 @@ int run_compare(const CompareArgs& a) {
                                    a.file, model.coord_name[static_cast<size_t>(i)]));
   study::CompareOptions o;
   o.variants = split(a.variants);
+  check_assumptions_used(a.assume, o.variants, "--variants");
   o.samples = a.samples;
   o.seed = a.seed;
   o.payload_mass = a.payload_mass;

@@ -471,4 +471,37 @@ TEST(PayloadFrame, AFrameThatCannotCarryAPayloadListsThoseThatCan) {
   EXPECT_EQ(run(base + " --payload-frame 3").code, 0);
 }
 
+// ---------------------------------------------------------------------------------------------
+// Item 16: an --assume declaration that the chosen variant(s) do not apply is refused, not ignored
+
+TEST(AssumeOption, ADeclarationTheVariantDoesNotApplyIsRefused) {
+  const std::string kr = "robots/kr700pa.yaml";
+  const std::string out = " --out " + q(temp_dir() / "assume_ignored");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"codegen " + kr + out + " --variant full --assume 3:symmetric",
+       "error: --assume '3:symmetric': the variant 'full' does not apply 'symmetric' assumptions, so the declaration "
+       "would change nothing; name the kind in the variant (e.g. --variant symmetric)"},
+      {"base-params " + kr + " --variant massless-rods --assume 3:symmetric",
+       "the variant 'massless-rods' does not apply 'symmetric' assumptions"},
+      {"base-params " + kr + " --variant full --assume 2:point_mass,3:symmetric",
+       "--assume '2:point_mass': the variant 'full' does not apply 'point_mass' assumptions"},
+      {"compare " + kr + " --variants massless-rods,thin-plates --assume 3:com_on_axis=z --samples 5",
+       "the variants 'massless-rods', 'thin-plates' do not apply 'com_on_axis' assumptions"},
+      {"compare " + kr + " --variants massless-rods --assume 3:com_on_axis=z --samples 5",
+       "name the kind in the variant (e.g. --variants com-on-axis)"},
+  };
+  for (const auto& [args, message] : cases) {
+    const CliRun r = run(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, message)) << args << "\n" << r.err;
+  }
+  EXPECT_FALSE(fs::exists(temp_dir() / "assume_ignored"));
+  // applied: the declaration changes the variant's base parameters (frame 6 declares no symmetry in the file)
+  const CliRun sym = run("base-params " + kr + " --variant symmetric --assume 6:symmetric --json");
+  ASSERT_EQ(sym.code, 0) << sym.err;
+  const CliRun without = run("base-params " + kr + " --variant symmetric --json");
+  ASSERT_EQ(without.code, 0) << without.err;
+  EXPECT_LT(nlohmann::json::parse(sym.out)["base"].get<int>(), nlohmann::json::parse(without.out)["base"].get<int>());
+}
+
 }  // namespace
