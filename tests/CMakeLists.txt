@@ -51,6 +51,7 @@ loopdyn_test(kinematics_test
   kinematics/assembly_test.cpp
   kinematics/explicit_constraints_test.cpp
   kinematics/solve_point_test.cpp
+  kinematics/workspace_test.cpp
   kinematics/robots_crosscheck_test.cpp)
 # 10 000 random moves per shipped robot (label long: a few minutes; ctest -L long)
 set(loopdyn_test_label long)

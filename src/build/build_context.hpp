@@ -58,6 +58,9 @@ void read_springs(BuildContext& ctx);    ///< springs: the frames they name (spr
 
 // Springs at the reference and at the limits' poses: distinct points, gas volume left (springs.cpp).
 void check_springs(BuildContext& ctx);
+// Gas springs at the poses of the limits box (kinematics/workspace.hpp: corners, edges, interior
+// grid), after the loop plans (springs.cpp): gas volume left everywhere within the limits.
+void check_springs_in_limits(BuildContext& ctx);
 
 // The reference configuration (reference.cpp).
 void refine_reference(BuildContext& ctx);           ///< planarity, Newton refinement, closure check

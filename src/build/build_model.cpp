@@ -67,6 +67,7 @@ Model build_model(const Description& d) {
   warn_nearly_parallel_axes(ctx);
   classify_loops(ctx);
   plan_loops(ctx);
+  check_springs_in_limits(ctx);
   mark_used_constants(m);
   return std::move(ctx.m);
 }

@@ -96,4 +96,69 @@ std::vector<std::string> workspace_warnings(const Model& model, const ExplicitOp
   return out;
 }
 
+std::vector<LimitsBoxPose> limits_box_poses(const Model& model, int max_poses) {
+  const std::vector<double> ref(model.q_ref.begin(), model.q_ref.begin() + model.n_active);
+  std::vector<int> limited;
+  for (int c = 0; c < model.n_active; ++c)
+    if (model.limits[static_cast<size_t>(c)]) limited.push_back(c);
+  const auto k = static_cast<int>(limited.size());
+  if (k == 0) return {{ref, "the reference (no coordinate has limits)"}};
+  max_poses = std::max(max_poses, 2);
+  int m = std::max(2, static_cast<int>(std::floor(std::pow(static_cast<double>(max_poses), 1.0 / k) + 1e-9)));
+  std::vector<LimitsBoxPose> out;
+  std::vector<int> level(static_cast<size_t>(k), 0);
+  while (static_cast<int>(out.size()) < max_poses) {
+    LimitsBoxPose p;
+    p.q1 = ref;
+    std::string list;
+    int inside = 0;
+    for (int i = 0; i < k; ++i) {
+      const int c = limited[static_cast<size_t>(i)];
+      const auto& lim = *model.limits[static_cast<size_t>(c)];
+      const int l = level[static_cast<size_t>(i)];
+      const double x = l == 0 ? lim[0] : (l == m - 1 ? lim[1] : lim[0] + (lim[1] - lim[0]) * l / (m - 1));
+      p.q1[static_cast<size_t>(c)] = x;
+      inside += (l != 0 && l != m - 1) ? 1 : 0;
+      list += fmt::format("{}{} = {:.6g}{}", list.empty() ? "" : ", ", model.coord_name[static_cast<size_t>(c)], x,
+                          l == 0 ? " (lower limit)" : (l == m - 1 ? " (upper limit)" : ""));
+    }
+    if (k == 1) p.where = list + (inside == 0 ? "" : " (between its limits)");
+    else
+      p.where = list + (inside == 0 ? ": a corner of the limits box"
+                                    : (inside == 1 ? ": on an edge of the limits box" : ": inside the limits box"));
+    out.push_back(std::move(p));
+    int i = k - 1;  // the next combination (lexicographic)
+    while (i >= 0 && ++level[static_cast<size_t>(i)] == m) level[static_cast<size_t>(i--)] = 0;
+    if (i < 0) break;
+  }
+  return out;
+}
+
+std::vector<std::string> box_workspace_warnings(const Model& model, const ExplicitOptions& options) {
+  std::vector<std::string> out;
+  if (model.loops.empty() || !explicit_form_problem(model, options).empty()) return out;
+  int limited = 0;
+  for (const auto& l : model.limits) limited += l ? 1 : 0;
+  if (limited < 2) return out;
+  const std::vector<LimitsBoxPose> poses = limits_box_poses(model);
+  int failed = 0;
+  std::string first, loop;
+  for (const LimitsBoxPose& p : poses) {
+    std::vector<double> q1 = p.q1;
+    std::string why;
+    if (closes(model, q1, options, &why)) continue;
+    if (failed++ == 0) {
+      first = p.where;
+      loop = why.empty() ? "a loop" : why;
+    }
+  }
+  if (failed > 0)
+    out.push_back(fmt::format("the limits box reaches outside the workspace of {}: it does not close at {} of {} "
+                              "sampled poses (corners, edges and an interior grid), the first {}; a motion through "
+                              "such poses (a trajectory of compare or excite, a recording) fails there: narrow the "
+                              "limits",
+                              loop, failed, poses.size(), first));
+  return out;
+}
+
 }  // namespace loopdyn

@@ -176,4 +176,52 @@ TEST(Springs, GasVolumeAtTheLimitsPoses) {
                 "reference)"});
 }
 
+// A gas spring that runs out of stroke within the limits, not at them: the loader samples the box of
+// the limits (limits_box_poses) and names the pose of least gas volume (before, the reference and
+// the poses with one coordinate at a limit passed, and invdyn failed at the pose).
+TEST(Springs, GasVolumeWithinTheLimits) {
+  // from (0, -1) to the crank's tip: l = sqrt(5) + ... at the reference phi = pi/2 (l = 3), 1 at
+  // phi = -pi/2, sqrt(5) = 2.24 at the limits +-3.14159; volume / area = 1.5: nothing left below 1.5
+  const std::string t = with(kSprings,
+                             "from: {frame: 0, point: [0, -1, 0]}, to: {frame: 2, point: [1.5, 0, 0]}, law: gas, "
+                             "force: 300, reference_length: 2, area: 1.0e-3, volume: 5.0e-3",
+                             "from: {frame: 0, point: [0, -1, 0]}, to: {frame: 1, point: [AB, 0, 0]}, law: gas, "
+                             "force: 300, reference_length: 3, area: 1.0e-3, volume: 1.5e-3");
+  expect_error(t, place(t, "{name: hydro"),
+               {"gas spring 'hydro' has no gas volume left at phi = -1.5",
+                "(between its limits), the least gas volume "
+                "of the poses sampled within the limits",
+                "or narrow the limits"});
+  // narrowed to where it has volume: loads
+  EXPECT_NO_THROW(load_model_from_string(with(t, "limits: {phi: [-3.14159, 3.14159]}", "limits: {phi: [0, 3.14159]}")));
+}
+
+// Two coordinates: a spring between the crank tips of a five-bar is shortest at a corner of the
+// limits box, where neither coordinate alone at its limit reaches.
+TEST(Springs, GasVolumeAtACornerOfTheLimitsBox) {
+  const std::string five = R"(loopdyn: 1
+name: five-bar
+gravity: [0, -9.81, 0]
+constants: {AB: 1, AE: 1, ED: 1, BC: 1.3, DC: 1.3}
+frames:
+  - {id: 1, pred: 0, joint: revolute, active: true, var: th1}
+  - {id: 2, pred: 1, joint: revolute, active: false, var: r1, a: AB}
+  - {id: 3, pred: 0, joint: revolute, active: true, var: th2, a: AE}
+  - {id: 4, pred: 3, joint: revolute, active: false, var: r2, a: ED}
+  - {id: 5, pred: 2, joint: revolute, active: false, var: xi, a: BC}
+  - {id: 6, pred: 4, joint: fixed, a: DC, closes: 5}
+springs:
+  - {name: tips, from: {frame: 2, point: [0, 0, 0]}, to: {frame: 4, point: [0, 0, 0]}, law: gas, force: 100, reference_length: 1.685, area: 1.0e-3, volume: 1.2e-3}
+reference: {q: [1.9, 1.2], passive: {r1: -1.043077741423, r2: 1.067750293985, xi: 1.410828035409}}
+limits: {th1: [1.5, 2.3], th2: [0.8, 1.6]}
+)";
+  EXPECT_NO_THROW(load_model_from_string(five));  // tips at least 0.49 apart: volume left everywhere
+  const std::string t =
+      with(five, "limits: {th1: [1.5, 2.3], th2: [0.8, 1.6]}", "limits: {th1: [1.1, 2.3], th2: [0.8, 2.0]}");
+  expect_error(
+      t, place(t, "{name: tips"),
+      {"gas spring 'tips' has no gas volume left at th1 = 1.1 (lower limit), th2 = 2 (upper limit): a corner of "
+       "the limits box, the least gas volume"});
+}
+
 }  // namespace

@@ -504,4 +504,50 @@ TEST(AssumeOption, ADeclarationTheVariantDoesNotApplyIsRefused) {
   EXPECT_LT(nlohmann::json::parse(sym.out)["base"].get<int>(), nlohmann::json::parse(without.out)["base"].get<int>());
 }
 
+// ---------------------------------------------------------------------------------------------
+// Item 16 (check): limits past a loop's workspace at a corner of the limits box, and a gas spring
+// that runs out of stroke within the limits, are named with the pose and where it lies
+
+const std::string kFiveBarHead = R"(loopdyn: 1
+name: five-bar
+gravity: [0, -9.81, 0]
+constants: {AB: 1, AE: 1, ED: 1, BC: 1.3, DC: 1.3}
+frames:
+  - {id: 1, pred: 0, joint: revolute, active: true, var: th1}
+  - {id: 2, pred: 1, joint: revolute, active: false, var: r1, a: AB}
+  - {id: 3, pred: 0, joint: revolute, active: true, var: th2, a: AE}
+  - {id: 4, pred: 3, joint: revolute, active: false, var: r2, a: ED}
+  - {id: 5, pred: 2, joint: revolute, active: false, var: xi, a: BC}
+  - {id: 6, pred: 4, joint: fixed, a: DC, closes: 5}
+bodies:
+  - {frame: 1, name: left crank, mass: 2, com: [0.5, 0, 0]}
+  - {frame: 3, name: right crank, mass: 2, com: [0.5, 0, 0]}
+reference: {q: [1.9, 1.2], passive: {r1: -1.043077741423, r2: 1.067750293985, xi: 1.410828035409}}
+)";
+
+TEST(CheckLimitsBox, NamesTheCornerOutsideTheWorkspaceAndTheSpringOutOfStroke) {
+  const fs::path five = write_file("fivebar_box.yaml", kFiveBarHead + "limits: {th1: [1.1, 2.7], th2: [0.4, 2.0]}\n");
+  const CliRun r = run("check " + q(five) + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::string box;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const auto& w : j["warnings"])
+    if (contains(w.get<std::string>(), "limits box")) box = w.get<std::string>();
+  EXPECT_TRUE(contains(box, "the limits box reaches outside the workspace of loop 1 (frame 6 closes frame 5): it does "
+                            "not close at "))
+      << r.out;
+  EXPECT_TRUE(contains(box, "th2 = 0.4 (lower limit)")) << box;
+  // a gas spring whose stroke ends inside the limits (at phi = -pi/2 of the lifting four-bar)
+  std::string text = slurp(loopdyn::test::source_path(kLifting));
+  text.replace(text.find("reference:"), 0,
+               "springs:\n  - {name: hydro, from: {frame: 0, point: [0, -0.5, 0]}, to: {frame: 1, point: [AB, 0, 0]}, "
+               "law: gas, force: 300, reference_length: 0.75, area: 1.0e-3, volume: 0.4e-3}\n");
+  const fs::path gas = write_file("gas_within.yaml", text);
+  const CliRun g = run("check " + q(gas));
+  EXPECT_EQ(g.code, 2) << g.out;
+  EXPECT_TRUE(contains(g.err, "gas_within.yaml:")) << g.err;
+  EXPECT_TRUE(contains(g.err, "gas spring 'hydro' has no gas volume left at phi = -1.5")) << g.err;
+  EXPECT_TRUE(contains(g.err, "or narrow the limits")) << g.err;
+}
+
 }  // namespace

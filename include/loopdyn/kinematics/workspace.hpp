@@ -35,4 +35,30 @@ std::vector<CoordinateWorkspace> limits_workspace(const Model& model, const Expl
 /// coordinates at the reference)".
 std::vector<std::string> workspace_warnings(const Model& model, const ExplicitOptions& options = {});
 
+/// A pose of the box spanned by the active coordinates' limits, and where it lies in the box.
+struct LimitsBoxPose {
+  std::vector<double> q1;  ///< the active coordinates (those without limits at the reference)
+  /// "phi = 3.14159 (upper limit), q2 = 0.2 (lower limit): a corner of the limits box" (also "on an
+  /// edge of", "inside"; with one coordinate "phi = 0.5 (between its limits)"); coordinates at the
+  /// reference are left out of the list
+  std::string where;
+};
+
+/// The poses at which the limits box is sampled: every combination of m levels per coordinate with
+/// limits (its limits and m - 2 points between, m = max(2, floor(max_poses^(1/k))) for k limited
+/// coordinates), so the corners, points on every edge and an interior grid: 1024 levels for one
+/// coordinate, 32 x 32 for two, 5^4 for four, the corners alone from 7 coordinates on (the first
+/// max_poses of them from 11 on). Coordinates without limits stay at the reference. Deterministic,
+/// in lexicographic order of the levels.
+std::vector<LimitsBoxPose> limits_box_poses(const Model& model, int max_poses = 1024);
+
+/// One warning per loop that does not close at some poses of limits_box_poses (explicit solution;
+/// none without an explicit form, without loops or with fewer than two coordinates with limits,
+/// where workspace_warnings' sweeps cover the box), naming how many of the poses fail and the
+/// first of them with where it lies, e.g. "the limits box reaches outside the workspace of loop 1
+/// (frame 6 closes frame 5): it does not close at 96 of 1024 sampled poses (corners, edges and an
+/// interior grid), the first th1 = 3.14159 (upper limit), th2 = 0 (lower limit): a corner of the
+/// limits box; a motion through such poses (...) fails there: narrow the limits".
+std::vector<std::string> box_workspace_warnings(const Model& model, const ExplicitOptions& options = {});
+
 }  // namespace loopdyn
