@@ -55,16 +55,30 @@ CLI::Validator one_of(const std::vector<std::string>& values, const std::string&
       "", "one of");
 }
 
+namespace {
+
+/// An integer option's text: "" when it is an integer in [min, max], else what is wrong (not an
+/// integer, e.g. 1e3 or 2.5; below min; above max, at most the int range, with `why`).
+std::string integer_problem(const std::string& text, long long min, long long max, const std::string& why) {
+  const size_t first = text.find_first_not_of(" \t"), last = text.find_last_not_of(" \t");
+  const std::string v = first == std::string::npos ? "" : text.substr(first, last - first + 1);
+  errno = 0;
+  char* end = nullptr;
+  const long long x = std::strtoll(v.c_str(), &end, 10);
+  const bool whole = !v.empty() && end == v.c_str() + v.size();
+  if (!whole) return fmt::format("must be an integer (at least {}), got '{}'", min, v);
+  if (errno == ERANGE || x > max)
+    return fmt::format("must be at most {}{}, got {}", max, why.empty() ? "" : " (" + why + ")", v);
+  if (x < min) return fmt::format("must be at least {}, got {}", min, x);
+  return "";
+}
+
+}  // namespace
+
 CLI::Validator at_least(int min) {
   return CLI::Validator(
-      [min](std::string& v) -> std::string {
-        try {
-          size_t used = 0;
-          const long x = std::stol(v, &used);
-          if (used == v.size() && x < min) return fmt::format("must be at least {}, got {}", min, x);
-        } catch (const std::exception&) {
-        }
-        return "";  // not an integer: CLI11's conversion says so
+      [min](std::string& v) {
+        return integer_problem(v, min, std::numeric_limits<int>::max(), "the largest integer option value");
       },
       "", "at least");
 }
@@ -108,18 +122,8 @@ CLI::Validator positive_at_most(double max, const std::string& unit, const std::
 }
 
 CLI::Validator int_range(int min, int max, const std::string& why) {
-  return CLI::Validator(
-      [min, max, why](std::string& v) -> std::string {
-        try {
-          size_t used = 0;
-          const long x = std::stol(v, &used);
-          if (used == v.size() && x < min) return fmt::format("must be at least {}, got {}", min, x);
-          if (used == v.size() && x > max) return fmt::format("must be at most {} ({}), got {}", max, why, x);
-        } catch (const std::exception&) {
-        }
-        return "";  // not an integer: CLI11's conversion says so
-      },
-      "", "integer range");
+  return CLI::Validator([min, max, why](std::string& v) { return integer_problem(v, min, max, why); }, "",
+                        "integer range");
 }
 
 CLI::Validator not_negative(const std::string& text) {

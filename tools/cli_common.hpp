@@ -36,15 +36,16 @@ CLI::App* add_robot_command(CLI::App& app, const char* name, const char* help, R
 // as it is (main).
 /// One of `values`; else "'X' is not a WHAT; use a, b or c".
 CLI::Validator one_of(const std::vector<std::string>& values, const std::string& what);
-/// An integer >= `min`; else "must be at least MIN, got X" (non-integers are left to CLI11's conversion).
+/// An integer >= `min` (and within the int range); else "must be at least MIN, got X", "must be an
+/// integer (at least MIN), got '1e3'" or "must be at most 2147483647 (...), got X".
 CLI::Validator at_least(int min);
 /// A positive finite number; else "must be a positive number of UNIT, got X".
 CLI::Validator positive(const std::string& unit);
 /// A positive finite number at most `max`; else "must be a positive number of UNIT, got X" or
 /// "must be at most MAX UNIT (WHY), got X".
 CLI::Validator positive_at_most(double max, const std::string& unit, const std::string& why);
-/// An integer in [min, max]; else "must be at least MIN, got X" or "must be at most MAX (WHY), got X"
-/// (non-integers are left to CLI11's conversion).
+/// An integer in [min, max]; else "must be at least MIN, got X", "must be at most MAX (WHY), got X" or
+/// "must be an integer (at least MIN), got 'X'".
 CLI::Validator int_range(int min, int max, const std::string& why);
 /// A number >= 0 (not NaN); else the message `text` as it is (it names the option).
 CLI::Validator not_negative(const std::string& text);

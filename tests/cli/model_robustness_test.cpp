@@ -471,6 +471,25 @@ TEST(PayloadFrame, AFrameThatCannotCarryAPayloadListsThoseThatCan) {
   EXPECT_EQ(run(base + " --payload-frame 3").code, 0);
 }
 
+// Integer options beyond int or written as decimals say so (CLI11 said "Could not convert: --starts =
+// 99999999999").
+TEST(IntegerOptions, OutOfRangeOrNotIntegersNameTheOptionAndTheRange) {
+  const std::string excite = "excite " + kLifting + " --out " + q(temp_dir() / "int_options.csv");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {excite + " --starts 99999999999", "error: --starts: must be at most 2147483647"},
+      {excite + " --starts 1e3", "error: --starts: must be an integer (at least 1), got '1e3'"},
+      {excite + " --criterion-samples 2.5", "error: --criterion-samples: must be an integer (at least 2), got '2.5'"},
+      {excite + " --harmonics 0", "error: --harmonics: must be at least 2, got 0"},
+      {"trajectory " + kLifting + " --to 1 --steps 5000000000", "error: --steps: must be at most 2147483647"},
+  };
+  for (const auto& [args, message] : cases) {
+    const CliRun r = run(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, message)) << args << "\n" << r.err;
+    EXPECT_FALSE(contains(r.err, "Could not convert")) << r.err;
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Item 16: an --assume declaration that the chosen variant(s) do not apply is refused, not ignored
 

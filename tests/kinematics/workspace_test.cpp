@@ -73,7 +73,7 @@ TEST(LimitsBox, PosesAreTheCornersEdgesAndAGrid) {
   EXPECT_NE(sweep[3].where.find("(between its limits)"), std::string::npos) << sweep[3].where;
   // many coordinates: at most max_poses
   const Model kr = load_model(source_path("robots/kr700pa.yaml"));
-  EXPECT_EQ(limits_box_poses(kr).size(), 625u);  // 5^4
+  EXPECT_EQ(limits_box_poses(kr).size(), 625u);     // 5^4
   EXPECT_EQ(limits_box_poses(kr, 16).size(), 16u);  // the corners
 }
 
@@ -94,8 +94,8 @@ TEST(LimitsBox, TheWarningNamesTheFirstPoseThatDoesNotCloseAndCountsThem) {
       << w[0];
   EXPECT_NE(w[0].find("the first " + first), std::string::npos) << w[0];
   // within the closable region: no warning; shipped robots: none
-  EXPECT_TRUE(box_workspace_warnings(load_model_from_string(
-                                         with(kFiveBar, "th1: [1.1, 2.7], th2: [0.4, 2.0]", "th1: [1.5, 2.3], th2: [0.8, 1.6]")))
+  EXPECT_TRUE(box_workspace_warnings(load_model_from_string(with(kFiveBar, "th1: [1.1, 2.7], th2: [0.4, 2.0]",
+                                                                 "th1: [1.5, 2.3], th2: [0.8, 1.6]")))
                   .empty());
   for (const char* robot : {"robots/kr700pa.yaml", "robots/mpl800.yaml", "robots/kr700pa_balanced.yaml"})
     EXPECT_TRUE(box_workspace_warnings(load_model(source_path(robot))).empty()) << robot;
