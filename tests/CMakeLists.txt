@@ -172,7 +172,8 @@ loopdyn_test(export_settings_test export/mjcf_settings_test.cpp)
 unset(loopdyn_test_label)
 target_link_libraries(export_settings_test PRIVATE mujoco::mujoco)
 
-loopdyn_test(cli_test cli/cli_test.cpp cli/model_robustness_test.cpp)
+loopdyn_test(cli_test cli/cli_test.cpp cli/identify_robustness_test.cpp cli/io_robustness_test.cpp
+             cli/model_robustness_test.cpp)
 add_dependencies(cli_test loopdyn_cli)
 
 # The whole study of docs/simplifications.md on both palletizers (about a minute): label long,
@@ -196,7 +197,8 @@ set(fuzz_corpus_description ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/description 
     ${CMAKE_CURRENT_SOURCE_DIR}/data ${CMAKE_CURRENT_SOURCE_DIR}/data/bad)
 set(fuzz_corpus_recording ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/recording)
 set(fuzz_corpus_cli ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/cli)
-foreach(target description recording cli)
+set(fuzz_corpus_identify ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/identify)
+foreach(target description recording cli identify)
   set(libs loopdyn::loopdyn)
   if(target STREQUAL "cli")
     set(libs loopdyn_cli_lib)

@@ -39,6 +39,9 @@ CLI::Validator one_of(const std::vector<std::string>& values, const std::string&
 /// An integer >= `min` (and within the int range); else "must be at least MIN, got X", "must be an
 /// integer (at least MIN), got '1e3'" or "must be at most 2147483647 (...), got X".
 CLI::Validator at_least(int min);
+/// A count in [min, max] (refused before anything is allocated per unit); else "must be at least
+/// MIN, got X", "must be at most MAX (WHY), got X" or "must be an integer (at least MIN), got 'X'".
+CLI::Validator count_in(long min, long max, const std::string& why);
 /// A positive finite number; else "must be a positive number of UNIT, got X".
 CLI::Validator positive(const std::string& unit);
 /// A positive finite number at most `max`; else "must be a positive number of UNIT, got X" or
@@ -111,7 +114,8 @@ std::string named_overflow(const std::string& options, const OverflowError& e);
 /// singular-pose NumericalError at a singular pose, else an OverflowError naming overflowing_options.
 [[noreturn]] void throw_not_finite_result(const Model& model, const StateSolution& st, const std::string& what);
 
-/// "q1 = 4 lies outside its limits [...]" for each coordinate of q1 outside its limits.
+/// "q1 = 4 lies outside its limits [...]" for each coordinate of q1 outside its limits, the first
+/// 5 of them, then "and N more active coordinates lie outside their limits (of M)".
 std::vector<std::string> limit_warnings(const Model& model, const std::vector<double>& q1);
 
 /// {name: value} of the active (or passive) entries of v (all coordinates); {} when v is empty.
@@ -137,7 +141,8 @@ std::string unit_of(const Model& model, int coord);
 /// 61131-3 identifier), "robot_..." when it does not start with a letter, at most 40 characters.
 std::string default_id(const std::string& file);
 
-/// Prints "warning: W" for each warning to stderr.
+/// Prints "warning: W" for each warning to stderr, the first 10, then "warning: and N more
+/// warnings (--json lists them all)".
 void print_warnings(const std::vector<std::string>& warnings);
 
 }  // namespace loopdyn::cli

@@ -619,30 +619,52 @@ Description parse_description(const std::string& text, const std::string& file) 
         const YAML::Node dn = ds[i];
         const std::string where = fmt::format("drives[{}]", i);
         r.require_map(dn, where);
-        r.check_keys(dn, {"coord", "gear_ratio", "rotor_inertia", "viscous", "coulomb"}, where);
+        r.check_keys(
+            dn, {"coord", "gear_ratio", "coupling", "zero", "rotor_inertia", "viscous", "coulomb", "torque_constant"},
+            where);
         if (!dn["coord"]) r.fail(dn, where + " needs 'coord: NAME' (the active coordinate it drives)");
         Description::DriveSpec spec;
         spec.coord = r.scalar(dn["coord"], where + ".coord");
         spec.drive.loc = loc_of(dn["coord"]);
         auto get = [&](const char* k, double def) { return dn[k] ? r.number(dn[k], where + "." + k) : def; };
         spec.drive.gear_ratio = get("gear_ratio", 1.0);
+        spec.drive.zero = get("zero", 0.0);
+        spec.drive.has_rotor_inertia = static_cast<bool>(dn["rotor_inertia"]);
         spec.drive.rotor_inertia = get("rotor_inertia", 0.0);
         spec.drive.viscous = get("viscous", 0.0);
         spec.drive.coulomb = get("coulomb", 0.0);
+        spec.drive.torque_constant = get("torque_constant", 0.0);
         for (const char* k : {"rotor_inertia", "viscous", "coulomb"})
           if (get(k, 0.0) < 0) r.fail(dn[k], fmt::format("{}.{} must not be negative", where, k));
         if (spec.drive.gear_ratio == 0) r.fail(dn["gear_ratio"], where + ".gear_ratio must not be zero");
+        if (dn["torque_constant"] && spec.drive.torque_constant == 0)
+          r.fail(dn["torque_constant"], where + ".torque_constant must not be zero (leave it out when not known)");
+        if (const YAML::Node cp = dn["coupling"]) {
+          r.require_map(cp, where + ".coupling");
+          for (const auto& kv : cp) {
+            const std::string name = r.scalar(kv.first, where + ".coupling");
+            const double ratio = r.number(kv.second, where + ".coupling." + name);
+            if (ratio == 0)
+              r.fail(kv.second, fmt::format("{}.coupling.{} must not be zero (leave the coordinate out)", where, name));
+            spec.coupling.emplace_back(name, ratio);
+            spec.coupling_locs.push_back(loc_of(kv.first));
+          }
+        }
         // magnitudes as for bodies (kMaxStandardParameter): the drive's parameters IA, FV, FC
         for (const char* k : {"viscous", "coulomb"})
           if (!(get(k, 0.0) <= kMaxStandardParameter))
             r.fail(dn[k], fmt::format("{}.{} is {:.6g}, beyond {:.0e}: the joint forces would overflow; give "
                                       "friction in N m s/rad (N s/m) and N m (N)",
                                       where, k, get(k, 0.0), kMaxStandardParameter));
-        const double ia = spec.drive.gear_ratio * spec.drive.gear_ratio * spec.drive.rotor_inertia;
+        // the rotor's inertia reflected through the gear ratio and every coupling ratio (J ratio^2)
+        double ratio = std::abs(spec.drive.gear_ratio);
+        for (const auto& c : spec.coupling) ratio = std::max(ratio, std::abs(c.second));
+        const double ia = ratio * ratio * spec.drive.rotor_inertia;
         if (!(std::abs(ia) <= kMaxStandardParameter))
           r.fail(dn[dn["rotor_inertia"] ? "rotor_inertia" : "gear_ratio"],
-                 fmt::format("{}: gear_ratio^2 rotor_inertia (the reflected inertia IA) is {:.6g}, beyond {:.0e}: the "
-                             "joint forces would overflow; give rotor_inertia in kg m^2 at the motor",
+                 fmt::format("{}: gear_ratio^2 rotor_inertia (the reflected inertia IA; with coupling the largest "
+                             "ratio) is {:.6g}, beyond {:.0e}: the joint forces would overflow; give rotor_inertia in "
+                             "kg m^2 at the motor",
                              where, ia, kMaxStandardParameter));
         d.drives.push_back(spec);
       }

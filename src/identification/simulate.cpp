@@ -1,5 +1,7 @@
 #include "loopdyn/identification/simulate.hpp"
 
+#include "loopdyn/identification/parametrization.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -36,25 +38,39 @@ Recording motion_recording(const study::Trajectory& tr, size_t samples) {
   return r;
 }
 
+namespace {
+
+/// The derivative (second: `second`) of x at spacing dt: sixth-order central differences where the
+/// seven-point stencil fits (identification::derivative_at), second order at the three samples of
+/// each end (identification::derivative, second_derivative).
+Eigen::VectorXd sixth_order(const Eigen::VectorXd& x, double dt, bool second) {
+  Eigen::VectorXd v = second ? identification::second_derivative(x, dt) : identification::derivative(x, dt);
+  for (Eigen::Index k = 3; k + 3 < x.size(); ++k)
+    v[k] = second ? identification::second_derivative_at(x, k, 1, dt) : identification::derivative_at(x, k, 1, dt);
+  return v;
+}
+
+}  // namespace
+
 Recording with_rates(const Recording& r) {
   Recording out = r;
-  // second-order differences: 3 samples for a first derivative, 4 for a second one
+  // the differences at the ends take 3 samples for a first derivative, 4 for a second one
   int need = 0;
   for (size_t k = 0; k < r.has_qd.size(); ++k)
     need = std::max(need, !r.has_qd[k] && !r.has_qdd[k] ? 4 : (!r.has_qd[k] || !r.has_qdd[k] ? 3 : 0));
   if (r.samples() < need)
     throw InputError(fmt::format(
         "{}: error: {} sample{}: the velocities and accelerations the file does not give are differentiated from "
-        "its positions, which takes at least {} samples (second-order differences); give a longer motion, or the "
+        "its positions, which takes at least {} samples; give a longer motion, or the "
         "qd_<var> and qdd_<var> columns",
         r.file, r.samples(), r.samples() == 1 ? "" : "s", need));
   const double dt = r.sample_period();
   for (Eigen::Index k = 0; k < r.q.cols(); ++k) {
     const auto kk = static_cast<size_t>(k);
-    if (!r.has_qd[kk]) out.qd.col(k) = identification::derivative(r.q.col(k), dt);
+    const Eigen::VectorXd q = r.q.col(k);
+    if (!r.has_qd[kk]) out.qd.col(k) = sixth_order(q, dt, false);
     if (!r.has_qdd[kk])
-      out.qdd.col(k) = r.has_qd[kk] ? identification::derivative(r.qd.col(k), dt)
-                                    : identification::second_derivative(r.q.col(k), dt);
+      out.qdd.col(k) = r.has_qd[kk] ? sixth_order(Eigen::VectorXd(r.qd.col(k)), dt, false) : sixth_order(q, dt, true);
     out.has_qd[kk] = out.has_qdd[kk] = true;
   }
   return out;
@@ -126,11 +142,16 @@ Recording simulate_recording(const Model& model, const Eigen::VectorXd& X, const
     } catch (const OverflowError& e) {  // rates of absurd size in the motion
       throw OverflowError(fmt::format("{}: sample {} (t = {:.6g} s): {}", motion.file, k + 1, motion.t[k], e.what()));
     }
+    // the added friction of coordinate j acts like its drive's: along the drive's speed
+    const Eigen::Map<const Eigen::VectorXd> v1(qd1.data(), n1);
     for (int j = 0; j < n1; ++j) {
       const auto jj = static_cast<size_t>(j);
-      const double v = qd1[jj];
-      if (!noise.viscous.empty()) r.tau(k, j) += noise.viscous[jj] * v;
-      if (!noise.coulomb.empty()) r.tau(k, j) += noise.coulomb[jj] * (v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0));
+      const Eigen::VectorXd dir = friction_direction(model, j);
+      const double v = dir.dot(v1);
+      double f = 0;
+      if (!noise.viscous.empty()) f += noise.viscous[jj] * v;
+      if (!noise.coulomb.empty()) f += noise.coulomb[jj] * (v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0));
+      r.tau.row(k) += f * dir.transpose();
       if (!noise.offset.empty()) r.tau(k, j) += noise.offset[jj];
     }
   }

@@ -195,10 +195,11 @@ TEST(ExciteRates, AbsurdRatesPeriodsAndHarmonicsNameTheOptionAndTheLimit) {
       {"--sample-rate 2e6 --duration 1", "--sample-rate: must be at most 1000000 Hz"},
       {"--sample-rate 1e6", "--sample-rate 1e+06 Hz over the period of 10 s (the default --duration) gives 1e+07 "
                             "samples, more than 2000000"},
-      {"--sample-rate 1e6 --duration 3", "more than 2000000"},
+      {"--sample-rate 1e6 --duration 3", "--sample-rate 1e+06 Hz over the period of 3 s (--duration) gives 3e+06 "
+                                         "samples, more than 2000000"},
       {"--duration 1e300", "--duration: must be at most 3600 seconds"},
       {"--base-frequency 1e-9", "--base-frequency 1e-09 Hz gives a period of 1e+09 s, longer than 3600 s"},
-      {"--harmonics 100000", "--harmonics: must be at most 50"},
+      {"--harmonics 100000", "--harmonics: must be at most 100"},
   };
   for (const auto& [args, message] : cases) {
     const CliRun r = run("excite " + robot + " --out " + out + " " + args);
@@ -480,7 +481,8 @@ TEST(IntegerOptions, OutOfRangeOrNotIntegersNameTheOptionAndTheRange) {
       {excite + " --starts 1e3", "error: --starts: must be an integer (at least 1), got '1e3'"},
       {excite + " --criterion-samples 2.5", "error: --criterion-samples: must be an integer (at least 2), got '2.5'"},
       {excite + " --harmonics 0", "error: --harmonics: must be at least 2, got 0"},
-      {"trajectory " + kLifting + " --to 1 --steps 5000000000", "error: --steps: must be at most 2147483647"},
+      {"trajectory " + kLifting + " --to 1 --steps 5000000000", "error: --steps: must be at most 20000"},
+      {"trajectory " + kLifting + " --to 1 --steps 1e3", "error: --steps: must be an integer (at least 1), got '1e3'"},
   };
   for (const auto& [args, message] : cases) {
     const CliRun r = run(args);

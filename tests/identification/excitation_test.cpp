@@ -207,7 +207,7 @@ TEST(ExcitationErrors, AbsurdRatesPeriodsAndHarmonicsStateTheLimit) {
   EXPECT_NE(message(o).find("longer than 3600 s"), std::string::npos) << message(o);
   o = {};
   o.harmonics = 1000;
-  EXPECT_NE(message(o).find("more than 50"), std::string::npos) << message(o);
+  EXPECT_NE(message(o).find("more than 100"), std::string::npos) << message(o);
 }
 
 }  // namespace

@@ -65,8 +65,9 @@ inline constexpr double kMaxExcitationSampleRate = 1e6;
 /// repeating the start): 2 000 000, e.g. 2 s at 1 MHz or 2000 s at 1 kHz; each is checked (loops
 /// closed, singular poses) and kept in memory.
 inline constexpr long kMaxExcitationSamples = 2'000'000;
-/// The most harmonics per coordinate: 50 (the free coefficients are 2 H - 1 per coordinate).
-inline constexpr int kMaxExcitationHarmonics = 50;
+/// The most harmonics per coordinate: 100 (the free coefficients are 2 H - 1 per coordinate; 5 to 10
+/// excite well).
+inline constexpr int kMaxExcitationHarmonics = 100;
 
 /// Intervals per period of the grid on which the bounds are checked: max(1024, 64 H), at least 64
 /// points per period of the highest harmonic: the bound between grid points then widens an

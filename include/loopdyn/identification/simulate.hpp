@@ -22,8 +22,9 @@ struct SimulationNoise {
   /// Position resolution (rad or m): the recorded positions are rounded to its multiples; 0: exact.
   double quantization = 0;
   std::uint64_t seed = 1;
-  /// Friction added per active coordinate (to the drives' own): tau += FV qd + FC sign(qd) + FO.
-  /// Empty: none; else n_active entries each.
+  /// Friction added per active coordinate (to the drives' own): tau += FV qd + FC sign(qd) + FO, or,
+  /// on a coordinate whose drive is coupled, along that drive's speed as the drive's own friction
+  /// (friction_direction, parametrization.hpp). Empty: none; else n_active entries each.
   std::vector<double> viscous, coulomb, offset;
   /// Record the exact velocities and accelerations too (qd_, qdd_ columns); else positions only.
   bool with_rates = false;
@@ -33,9 +34,10 @@ struct SimulationNoise {
 /// t, q, qd, qdd exact (has_qd, has_qdd set), torques zero; `file` is the trajectory's name.
 Recording motion_recording(const study::Trajectory& tr, size_t samples = static_cast<size_t>(-1));
 
-/// `r` with the velocities and accelerations it lacks, by second-order central differences of the
-/// positions (motions are smooth; for measured, noisy positions the identification filters first).
-/// Throws InputError naming the file when it has too few samples for that (3 for a first
+/// `r` with the velocities and accelerations it lacks, by sixth-order central differences of the
+/// positions (second order at the three samples of each end; motions are smooth, a sine of 1 Hz at
+/// 1 kHz comes out to 1e-15 relative; for measured, noisy positions the identification filters
+/// first). Throws InputError naming the file when it has too few samples for that (3 for a first
 /// derivative, 4 for a second).
 Recording with_rates(const Recording& r);
 
