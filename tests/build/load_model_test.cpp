@@ -352,7 +352,9 @@ TEST(LoadModel, DriveValuesAndBoundsBeyondTheLimitsAreRefused) {
   const std::string c = with(base, "coulomb: 7", "coulomb: 5e30");
   expect_error(c, place(c, "5e30"), {"drives[0].coulomb is 5e+30, beyond 1e+30"});
   const std::string g = with(base, "gear_ratio: 50", "gear_ratio: 1e20");
-  expect_error(g, place(g, "0.002"), {"drives[0]: gear_ratio^2 rotor_inertia (the reflected inertia IA) is 2e+37"});
+  expect_error(
+      g, place(g, "0.002"),
+      {"drives[0]: gear_ratio^2 rotor_inertia (the reflected inertia IA; with coupling the largest ratio) is 2e+37"});
   const std::string m = with(kFourBar, kCrank, kCrank + ", bounds: {mass: [1e30, 1e31]}");
   expect_error(m, place(m, "[1e30"), {"bodies[0].bounds.mass: the bound 1e+30 kg is beyond 1e+06 kg (1000 t)"});
   const std::string com = with(kFourBar, kCrank, kCrank + ", bounds: {com: {y: [-5, 2e3]}}");
