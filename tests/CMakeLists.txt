@@ -51,6 +51,7 @@ loopdyn_test(kinematics_test
   kinematics/assembly_test.cpp
   kinematics/explicit_constraints_test.cpp
   kinematics/solve_point_test.cpp
+  kinematics/workspace_test.cpp
   kinematics/robots_crosscheck_test.cpp)
 # 10 000 random moves per shipped robot (label long: a few minutes; ctest -L long)
 set(loopdyn_test_label long)
@@ -171,7 +172,8 @@ loopdyn_test(export_settings_test export/mjcf_settings_test.cpp)
 unset(loopdyn_test_label)
 target_link_libraries(export_settings_test PRIVATE mujoco::mujoco)
 
-loopdyn_test(cli_test cli/cli_test.cpp cli/identify_robustness_test.cpp cli/io_robustness_test.cpp)
+loopdyn_test(cli_test cli/cli_test.cpp cli/identify_robustness_test.cpp cli/io_robustness_test.cpp
+             cli/model_robustness_test.cpp)
 add_dependencies(cli_test loopdyn_cli)
 
 # The whole study of docs/simplifications.md on both palletizers (about a minute): label long,

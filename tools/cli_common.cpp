@@ -56,36 +56,36 @@ CLI::Validator one_of(const std::vector<std::string>& values, const std::string&
       "", "one of");
 }
 
+namespace {
+
+/// An integer option's text: "" when it is an integer in [min, max], else what is wrong (not an
+/// integer, e.g. 1e3 or 2.5; below min; above max, at most the int range, with `why`).
+std::string integer_problem(const std::string& text, long long min, long long max, const std::string& why) {
+  const size_t first = text.find_first_not_of(" \t"), last = text.find_last_not_of(" \t");
+  const std::string v = first == std::string::npos ? "" : text.substr(first, last - first + 1);
+  errno = 0;
+  char* end = nullptr;
+  const long long x = std::strtoll(v.c_str(), &end, 10);
+  const bool whole = !v.empty() && end == v.c_str() + v.size();
+  if (!whole) return fmt::format("must be an integer (at least {}), got '{}'", min, excerpt(v));
+  if (errno == ERANGE || x > max)
+    return fmt::format("must be at most {}{}, got {}", max, why.empty() ? "" : " (" + why + ")", excerpt(v));
+  if (x < min) return fmt::format("must be at least {}, got {}", min, x);
+  return "";
+}
+
+}  // namespace
+
 CLI::Validator at_least(int min) {
   return CLI::Validator(
-      [min](std::string& v) -> std::string {
-        try {
-          size_t used = 0;
-          const long x = std::stol(v, &used);
-          if (used == v.size() && x < min) return fmt::format("must be at least {}, got {}", min, x);
-        } catch (const std::exception&) {
-        }
-        return "";  // not an integer: CLI11's conversion says so
+      [min](std::string& v) {
+        return integer_problem(v, min, std::numeric_limits<int>::max(), "the largest integer option value");
       },
       "", "at least");
 }
 
 CLI::Validator count_in(long min, long max, const std::string& why) {
-  return CLI::Validator(
-      [min, max, why](std::string& v) -> std::string {
-        try {
-          size_t used = 0;
-          const long long x = std::stoll(v, &used);
-          if (used != v.size()) return "";  // not an integer: CLI11's conversion says so
-          if (x < min) return fmt::format("must be at least {}, got {}", min, x);
-          if (x > max) return fmt::format("must be at most {} ({}), got {}", max, why, x);
-        } catch (const std::out_of_range&) {
-          return fmt::format("must be at most {} ({}), got {}", max, why, excerpt(v));
-        } catch (const std::exception&) {
-        }
-        return "";
-      },
-      "", "count");
+  return CLI::Validator([min, max, why](std::string& v) { return integer_problem(v, min, max, why); }, "", "count");
 }
 
 namespace {
@@ -115,6 +115,20 @@ CLI::Validator positive(const std::string& unit) {
         return x > 0 && std::isfinite(x) ? "" : fmt::format("must be a positive number of {}, got {}", unit, x);
       },
       "positive");
+}
+
+CLI::Validator positive_at_most(double max, const std::string& unit, const std::string& why) {
+  return number_check(
+      [max, unit, why](double x) {
+        if (!(x > 0)) return fmt::format("must be a positive number of {}, got {}", unit, x);
+        return x <= max ? std::string() : fmt::format("must be at most {} {} ({}), got {}", max, unit, why, x);
+      },
+      "positive, at most");
+}
+
+CLI::Validator int_range(int min, int max, const std::string& why) {
+  return CLI::Validator([min, max, why](std::string& v) { return integer_problem(v, min, max, why); }, "",
+                        "integer range");
 }
 
 CLI::Validator not_negative(const std::string& text) {
@@ -245,6 +259,29 @@ ActiveState read_state(const Model& model, const StateArgs& state) {
   return in;
 }
 
+std::string named_overflow(const std::string& options, const OverflowError& e) {
+  const std::string m = e.what();
+  return fmt::format("error: {}: {}", options, m.rfind("error: ", 0) == 0 ? m.substr(7) : m);
+}
+
+std::string overflowing_options(const ActiveState& in) {
+  double v = 0, a = 0;
+  for (double x : in.qd1) v = std::max(v, std::abs(x));
+  for (double x : in.qdd1) a = std::max(a, std::abs(x));
+  // orders of magnitude, qd1 counted twice (it enters squared)
+  const double lv = v > 0 ? 2 * std::log10(v) : -1e300, la = a > 0 ? std::log10(a) : -1e300;
+  if (std::abs(lv - la) < 1) return "--qd and --qdd";
+  return lv > la ? "--qd" : "--qdd";
+}
+
+void throw_not_finite_result(const Model& model, const StateSolution& st, const std::string& what) {
+  try {
+    throw_not_finite(model, st.s.q, st.in.qd1, st.in.qdd1, what);
+  } catch (const OverflowError& e) {
+    throw OverflowError(named_overflow(overflowing_options(st.in), e));
+  }
+}
+
 StateSolution solve_state(const Model& model, const RobotArgs& robot, const StateArgs& state, const MethodArg& method) {
   const ExplicitOptions eo = robot.explicit_options();
   StateSolution r;
@@ -253,6 +290,8 @@ StateSolution solve_state(const Model& model, const RobotArgs& robot, const Stat
   require_explicit(model, r.method, eo);
   try {
     r.s = closed_state(model, r.in.q1, r.in.qd1, r.in.qdd1, r.method, {}, eo);
+  } catch (const OverflowError& e) {  // rates that overflow (closed_state, throw_not_finite): name the option
+    throw OverflowError(named_overflow(overflowing_options(r.in), e));
   } catch (const NumericalError&) {
     // TE and DE fail at a dead point on the rates: name the singular pose as IC does
     if (r.method != KinematicsMethod::IC) {

@@ -36,13 +36,20 @@ CLI::App* add_robot_command(CLI::App& app, const char* name, const char* help, R
 // as it is (main).
 /// One of `values`; else "'X' is not a WHAT; use a, b or c".
 CLI::Validator one_of(const std::vector<std::string>& values, const std::string& what);
-/// An integer >= `min`; else "must be at least MIN, got X" (non-integers are left to CLI11's conversion).
+/// An integer >= `min` (and within the int range); else "must be at least MIN, got X", "must be an
+/// integer (at least MIN), got '1e3'" or "must be at most 2147483647 (...), got X".
 CLI::Validator at_least(int min);
 /// A count in [min, max] (refused before anything is allocated per unit); else "must be at least
-/// MIN, got X" or "must be at most MAX (WHY), got X".
+/// MIN, got X", "must be at most MAX (WHY), got X" or "must be an integer (at least MIN), got 'X'".
 CLI::Validator count_in(long min, long max, const std::string& why);
 /// A positive finite number; else "must be a positive number of UNIT, got X".
 CLI::Validator positive(const std::string& unit);
+/// A positive finite number at most `max`; else "must be a positive number of UNIT, got X" or
+/// "must be at most MAX UNIT (WHY), got X".
+CLI::Validator positive_at_most(double max, const std::string& unit, const std::string& why);
+/// An integer in [min, max]; else "must be at least MIN, got X", "must be at most MAX (WHY), got X" or
+/// "must be an integer (at least MIN), got 'X'".
+CLI::Validator int_range(int min, int max, const std::string& why);
 /// A number >= 0 (not NaN); else the message `text` as it is (it names the option).
 CLI::Validator not_negative(const std::string& text);
 /// A non-empty text (paths, names): "" is refused with "must not be empty (WHAT)".
@@ -97,6 +104,15 @@ struct StateSolution {
   std::vector<std::string> warnings;  ///< outside the limits, near a singular pose (check_singularity)
 };
 StateSolution solve_state(const Model& model, const RobotArgs& robot, const StateArgs& state, const MethodArg& method);
+
+/// The options that overflow a result that is not finite at a pose that is not singular: "--qd",
+/// "--qdd" or "--qd and --qdd" (qd1 enters squared, so 1e200 rad/s overflows before qdd1 = 1e200).
+std::string overflowing_options(const ActiveState& in);
+/// "error: OPTIONS: " + the message of `e` (without its own "error: "): the options that overflowed.
+std::string named_overflow(const std::string& options, const OverflowError& e);
+/// Throws the error for `what` ("torques", "regressor") not finite at the solved state: the
+/// singular-pose NumericalError at a singular pose, else an OverflowError naming overflowing_options.
+[[noreturn]] void throw_not_finite_result(const Model& model, const StateSolution& st, const std::string& what);
 
 /// "q1 = 4 lies outside its limits [...]" for each coordinate of q1 outside its limits, the first
 /// 5 of them, then "and N more active coordinates lie outside their limits (of M)".
