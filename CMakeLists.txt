@@ -39,6 +39,7 @@ find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)  # MATLAB .mat recordings (identification/recording)
+find_package(ZLIB REQUIRED)  # the headers of compressed .mat variables, checked before libmatio reads them
 # The SDP solvers of the identification (cmake/FindSDPA.cmake, cmake/FindDSDP.cmake: SDPA::SDPA
 # with MUMPS, LAPACK, BLAS and pthreads; DSDP::DSDP).
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
@@ -107,7 +108,7 @@ add_library(loopdyn::loopdyn ALIAS loopdyn)
 target_include_directories(loopdyn PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(loopdyn PUBLIC Eigen3::Eigen PkgConfig::GINAC fmt::fmt PRIVATE yaml-cpp PkgConfig::MATIO SDPA::SDPA DSDP::DSDP ${LOOPDYN_NLOPT})
+target_link_libraries(loopdyn PUBLIC Eigen3::Eigen PkgConfig::GINAC fmt::fmt PRIVATE yaml-cpp PkgConfig::MATIO ZLIB::ZLIB SDPA::SDPA DSDP::DSDP ${LOOPDYN_NLOPT})
 target_compile_options(loopdyn PRIVATE -Wall -Wextra)
 target_compile_definitions(loopdyn PRIVATE LOOPDYN_VERSION_STRING="${PROJECT_VERSION}")
 

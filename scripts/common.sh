@@ -17,7 +17,7 @@ LOOPDYN_PACKAGES=(
   g++ gcc cmake make pkg-config
   libeigen3-dev libginac-dev libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
-  libsdpa-dev libdsdp-dev libnlopt-cxx-dev libmatio-dev libmumps-seq-dev libopenblas-pthread-dev
+  libsdpa-dev libdsdp-dev libnlopt-cxx-dev libmatio-dev zlib1g-dev libmumps-seq-dev libopenblas-pthread-dev
   libxml2-utils libjs-three libjs-chart.js libpng-dev libmujoco-dev
 )
 

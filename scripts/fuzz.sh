@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs the libFuzzer targets of tests/fuzz (the description loader with its expression parser, the
-# CSV recording reader, the command-line parser, the identification pipeline on small random
+# CSV and MATLAB recording readers, the command-line parser, the identification pipeline on small random
 # recordings) for SECONDS seconds each (default 600), one after
 # the other, from the seed corpus in tests/fuzz/corpus/NAME (plus robots/ and tests/data/ for the
 # description loader). New inputs that reach new code accumulate in build-sanitize/fuzz-corpus/NAME
@@ -26,7 +26,7 @@ export LOOPDYN_BUILD_DIR=build-sanitize LOOPDYN_BUILD_TYPE=Debug
 # shellcheck source=common.sh source-path=SCRIPTDIR
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
-targets=(description recording cli identify)
+targets=(description recording mat cli identify)
 if ((build)); then
   LOOPDYN_PACKAGES+=(clang libclang-rt-14-dev)
   loopdyn_install_dependencies

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <map>
 #include <memory>
@@ -20,6 +21,7 @@
 
 #include <fmt/format.h>
 #include <matio.h>
+#include <zlib.h>
 
 #include "loopdyn/model/errors.hpp"
 
@@ -414,7 +416,28 @@ Recording assemble(const Model& m, Columns cols, const RecordingOptions& o, cons
     all.middleCols(na, na) = r.qd;
     all.middleCols(2 * na, na) = r.qdd;
     all.rightCols(na) = r.tau;
-    const Eigen::MatrixXd res = spline_resample(r.t, all, grid);
+    // each column in units of a power of two near its largest value (exact), so that the spline's
+    // differences cannot overflow for values near the double range; what still does not fit after
+    // the interpolation's overshoot is named
+    Eigen::VectorXd unit = Eigen::VectorXd::Ones(all.cols());
+    for (Eigen::Index c = 0; c < all.cols(); ++c) {
+      const double top = all.col(c).cwiseAbs().maxCoeff();
+      if (top > 0) unit[c] = std::ldexp(1.0, std::ilogb(top));
+      all.col(c) /= unit[c];
+    }
+    Eigen::MatrixXd res = spline_resample(r.t, all, grid);
+    for (Eigen::Index c = 0; c < all.cols(); ++c) {
+      res.col(c) *= unit[c];
+      if (!res.col(c).allFinite()) {
+        static const char* const kPrefix[4] = {"", "qd_", "qdd_", "tau_"};
+        const std::string column = kPrefix[c / na] + m.coord_name[static_cast<size_t>(c % na)];
+        throw InputError(located_message(
+            at.file, {},
+            fmt::format("column '{}': its values (up to {:.3g} in magnitude) overflow when resampled to a uniform "
+                        "grid: a value of that size is no measurement; check the file",
+                        column, unit[c] * all.col(c).cwiseAbs().maxCoeff())));
+      }
+    }
     r.q = res.leftCols(na);
     r.qd = res.middleCols(na, na);
     r.qdd = res.middleCols(2 * na, na);
@@ -960,6 +983,79 @@ void check_hdf5_end(const std::string& path, std::uint64_t size, std::string_vie
                     need, size)));
 }
 
+/// Why the header of a v5 matrix element is damaged, or "" when it is sound or cannot be judged from
+/// the `n` bytes at p (the element's content after its miMATRIX tag, `bytes` long): the array
+/// flags, the dimensions and the name are tagged sub-elements (MAT-File Format, "miMATRIX Format":
+/// a tag of type and byte count, or a small-element tag with the count in its upper 16 bits), each
+/// within the element. libmatio allocates what a damaged count says (4 GB for a dimensions tag whose
+/// top byte flipped) before it notices.
+std::string damaged_matrix_header(const unsigned char* p, std::uint64_t n, std::uint64_t bytes, bool big) {
+  std::uint64_t at = 0;
+  static const char* const kParts[3] = {"array flags", "dimensions", "name"};
+  static const std::uint32_t kTypes[3] = {6, 5, 1};  // miUINT32, miINT32, miINT8
+  unsigned array_class = 0;
+  double values = 1;  // the product of the dimensions
+  for (int part = 0; part < 4; ++part) {
+    if (at + 8 > n) return "";  // not read this far: nothing to say
+    const std::uint32_t word = u32(p + at, big);
+    const bool small = (word >> 16) != 0;
+    const std::uint32_t type = small ? (word & 0xffff) : word, count = small ? (word >> 16) : u32(p + at + 4, big);
+    const std::uint64_t total = small ? 8 : 8 + (std::uint64_t{count} + 7) / 8 * 8;
+    if (part == 3) {
+      // the data of a char, sparse or numeric array (classes 4 ... 15; cells, structures and objects
+      // hold sub-elements of their own) lies within the variable; the real part of a numeric one
+      // (mxDOUBLE 6 ... mxUINT64 15) has the dimensions' product times the size of its type
+      // (MATLAB may store doubles as a narrower type)
+      if (array_class < 4 || array_class > 15) return "";
+      if (at + total > bytes)
+        return fmt::format("its data claim {} bytes, beyond the variable's {} bytes", count, bytes);
+      static const unsigned kSize[14] = {0, 1, 1, 2, 2, 4, 4, 4, 0, 8, 0, 0, 8, 8};
+      if (array_class < 6) return "";
+      if (type >= 14 || kSize[type] == 0)
+        return fmt::format("its data have the type code {}, which is no numeric type", type);
+      const double expect = values * kSize[type];
+      if (static_cast<double>(count) != expect)
+        return fmt::format("its dimensions say {:.0f} values ({:.0f} bytes), its data holds {} bytes", values, expect,
+                           count);
+      return "";
+    }
+    if (type != kTypes[part] || (small && count > 4))
+      return fmt::format("where its {} should begin, the type code {} stands (not {})", kParts[part], type,
+                         kTypes[part]);
+    if ((part == 0 && count != 8) || (part == 1 && (count < 8 || count % 4 != 0)))
+      return fmt::format("its {} claim {} bytes", kParts[part], count);
+    if (at + total > bytes)
+      return fmt::format("its {} claim {} bytes, beyond the variable's {} bytes", kParts[part], count, bytes);
+    if (part == 0) array_class = static_cast<unsigned>(u32(p + at + 8, big) & 0xff);
+    if (part == 1 && at + 8 + count <= n)
+      for (std::uint32_t d = 0; d < count / 4; ++d) values *= static_cast<double>(u32(p + at + 8 + 4 * d, big));
+    at += total;
+  }
+  return "";
+}
+
+/// The first up to 4096 bytes that the zlib stream of `in` from offset `at` (`bytes` long) inflates
+/// to; throws `damaged` with zlib's message when the stream is corrupt.
+std::vector<unsigned char> inflate_head(std::ifstream& in, std::uint64_t at, std::uint64_t bytes,
+                                        const std::function<InputError(const std::string&)>& damaged) {
+  std::vector<unsigned char> input(static_cast<size_t>(std::min<std::uint64_t>(bytes, 65536)));
+  if (!read_at(in, at, input.data(), input.size())) return {};
+  std::vector<unsigned char> out(4096);
+  z_stream z{};
+  if (inflateInit(&z) != Z_OK) return {};
+  z.next_in = input.data();
+  z.avail_in = static_cast<uInt>(input.size());
+  z.next_out = out.data();
+  z.avail_out = static_cast<uInt>(out.size());
+  const int rc = inflate(&z, Z_SYNC_FLUSH);
+  const std::string message = z.msg != nullptr ? z.msg : "corrupt data";
+  out.resize(out.size() - z.avail_out);
+  inflateEnd(&z);
+  if (rc != Z_OK && rc != Z_STREAM_END && rc != Z_BUF_ERROR)
+    throw damaged("its compressed data is corrupt (zlib: " + message + ")");
+  return out;
+}
+
 /// Throws InputError when the .mat file ends inside a variable (a truncated copy or download):
 /// the layouts of versions 5 and 7 (a 128-byte header, then one tagged element of known length per
 /// variable) and of version 4 (per variable a 20-byte header, the name and the data) say how long
@@ -974,14 +1070,17 @@ void check_mat_layout(std::ifstream& in, const std::string& path, std::uint64_t 
                     ordinal(index), begin, need, size > begin ? size - begin : 0)));
   };
   const auto* h = reinterpret_cast<const unsigned char*>(head.data());
-  if (head.size() >= 128 && (head.substr(126, 2) == "IM" || head.substr(126, 2) == "MI")) {
+  const bool v5_mark = head.size() >= 128 && (head.substr(126, 2) == "IM" || head.substr(126, 2) == "MI");
+  const unsigned v5_version = !v5_mark                      ? 0
+                              : head.substr(126, 2) == "MI" ? (unsigned{h[124]} << 8 | h[125])
+                                                            : (unsigned{h[125]} << 8 | h[124]);
+  // (a mark with another version: libmatio then reads the file as version 4, and so does the check)
+  if (v5_mark && (v5_version == 0x0100 || v5_version == 0x0200)) {
     const bool big = head.substr(126, 2) == "MI";
-    const unsigned version = big ? (unsigned{h[124]} << 8 | h[125]) : (unsigned{h[125]} << 8 | h[124]);
-    if (version == 0x0200) {  // v7.3: an HDF5 file after a 512-byte user block
+    if (v5_version == 0x0200) {  // v7.3: an HDF5 file after a 512-byte user block
       check_hdf5_end(path, size, head);
       return;
     }
-    if (version != 0x0100) return;
     std::uint64_t at = 128;
     long index = 0;
     unsigned char tag[8];
@@ -989,32 +1088,77 @@ void check_mat_layout(std::ifstream& in, const std::string& path, std::uint64_t 
       ++index;
       if (!read_at(in, at, tag, 8)) throw truncated(index, at, 8.0);
       const std::uint32_t type = u32(tag, big), bytes = u32(tag + 4, big);
-      if (type != 14 && type != 15) return;  // miMATRIX, miCOMPRESSED: nothing else stands at the top
+      const auto damaged = [&](const std::string& why) {
+        return InputError(
+            located_message(path, {},
+                            fmt::format("the {} variable (from byte {}) is damaged: {}; copy or save the file again",
+                                        ordinal(index), at, why)));
+      };
+      // miMATRIX, miCOMPRESSED: nothing else stands at the top (libmatio reads on, and allocates what
+      // the bytes there say)
+      if (type != 14 && type != 15)
+        throw damaged(fmt::format("its type code is {}, where a variable (14 or 15) begins", type));
       if (at + 8 + bytes > size) throw truncated(index, at, 8.0 + bytes);
+      std::string why;
+      if (type == 14 && bytes < 40)  // array flags (16 bytes), dimensions (16), name (8 at least)
+        why = fmt::format("it claims {} bytes, less than the 40 of a variable's header", bytes);
+      else if (type == 14) {
+        unsigned char body[4096];
+        const auto n = std::min<std::uint64_t>(bytes, sizeof body);
+        if (read_at(in, at + 8, body, static_cast<size_t>(n))) why = damaged_matrix_header(body, n, bytes, big);
+      } else {
+        // compressed: the inflated stream begins with the miMATRIX tag of the variable
+        const std::vector<unsigned char> inner = inflate_head(in, at + 8, bytes, damaged);
+        if (inner.size() >= 8) {
+          const std::uint32_t inner_type = u32(inner.data(), big), inner_bytes = u32(inner.data() + 4, big);
+          if (inner_type != 14)
+            why = fmt::format("its compressed data begin with the type code {}, not a variable's (14)", inner_type);
+          else if (inner_bytes < 40)
+            why = fmt::format("it claims {} bytes, less than the 40 of a variable's header", inner_bytes);
+          else why = damaged_matrix_header(inner.data() + 8, inner.size() - 8, inner_bytes, big);
+        }
+      }
+      if (!why.empty()) throw damaged(why);
       at += 8 + std::uint64_t{bytes};
     }
     return;
   }
   // version 4: MOPT = 1000 M + 100 O + 10 P + T, M the byte order (0 little, 1 big endian), O 0,
   // P the precision (double, single, int32, int16, uint16, uint8), T 0 full, 1 text, 2 sparse
+  // The byte order as libmatio finds it: the first type code read as is, else byte-swapped, whichever
+  // is a number a version-4 type code can be (whatever its M digit says)
   if (head.size() < 4) return;
-  const bool big = u32(h, false) >= 1000;
+  const bool big = u32(h, false) > 4052 && u32(h, true) <= 4052;
   static const std::uint64_t element_bytes[6] = {8, 4, 4, 2, 2, 1};
   std::uint64_t at = 0;
   long index = 0;
   unsigned char header[20];
   const auto known_type = [&](std::uint32_t mopt) {
-    return mopt < 5000 && mopt / 1000 == (big ? 1u : 0u) && mopt / 100 % 10 == 0 && mopt / 10 % 10 <= 5 &&
-           mopt % 10 <= 2;
+    return mopt <= 4052 && mopt / 100 % 10 == 0 && mopt / 10 % 10 <= 5 && mopt % 10 <= 2;
+  };
+  // the first header's type code decides whether this is a v4 file; then a header that is none is
+  // damage (libmatio would allocate and read what its name length says: 2 GB for a fuzzed one)
+  const auto damaged = [&](const std::string& why) {
+    return InputError(
+        located_message(path, {},
+                        fmt::format("the {} variable (from byte {}) is damaged: {}; copy or save the file again",
+                                    ordinal(index), at, why)));
   };
   while (at < size) {
     ++index;
-    if (at + 4 <= size && read_at(in, at, header, 4) && !known_type(u32(header, big))) return;  // not v4
+    if (at + 4 <= size && read_at(in, at, header, 4) && !known_type(u32(header, big))) {
+      if (index == 1) return;  // not v4
+      throw damaged(fmt::format("its type code {} is none of version 4", u32(header, big)));
+    }
     if (!read_at(in, at, header, 20)) throw truncated(index, at, 20.0);
     const std::uint32_t mopt = u32(header, big), rows = u32(header + 4, big), cols = u32(header + 8, big),
                         imag = u32(header + 12, big), name = u32(header + 16, big);
     const unsigned prec = mopt / 10 % 10;
-    if (imag > 1 || name == 0 || name > 4096) return;  // not a layout this check knows
+    if (imag > 1 || name == 0 || name > 4096) {
+      // (also the first: libmatio reads a file that begins with a version-4 type code as one)
+      throw damaged(imag > 1 ? fmt::format("its complex flag is {} (0 or 1)", imag)
+                             : fmt::format("its name claims {} bytes (1 to 4096)", name));
+    }
     // in double: rows * cols may overflow 64 bits in a damaged header
     const double bytes = 20.0 + name + static_cast<double>(rows) * cols * element_bytes[prec] * (1 + imag);
     if (static_cast<double>(at) + bytes > static_cast<double>(size)) throw truncated(index, at, bytes);

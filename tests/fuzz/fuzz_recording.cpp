@@ -25,6 +25,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       // what the reader returns is finite (the identification relies on it)
       for (double t : r.t)
         if (!std::isfinite(t)) throw std::logic_error("parse_recording_csv returned a non-finite time");
+      if (!r.q.allFinite() || !r.tau.allFinite())
+        throw std::logic_error("parse_recording_csv returned a non-finite position or torque");
     } catch (const loopdyn::InputError&) {
     }
   }

@@ -19,6 +19,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <fmt/format.h>
@@ -618,6 +619,29 @@ TEST(RecordingSampling, LargeJitterIsResampledByCubicSpline) {
   EXPECT_GT(linear_err, 100 * spline_err) << "spline " << spline_err << ", linear " << linear_err;
 }
 
+// A value near the double range in a column that is resampled: the spline's differences overflowed
+// and every sample of the column came out NaN (a fuzzed .mat file, fuzz_mat); each column is now
+// interpolated in units of its own size, and the result is finite.
+TEST(RecordingSampling, HugeValuesAreResampledWithoutOverflow) {
+  const Model m = load_model(source_path("robots/lifting_fourbar.yaml"));
+  std::string csv = "t,phi,tau_phi\n";
+  for (int k = 0; k < 20; ++k)
+    csv += fmt::format("{:.17g},{:.17g},{:.17g}\n", 0.01 * k + (k == 10 ? 0.0003 : 0.0),
+                       k == 0 ? -7e307 : 0.3 * std::sin(k), k == 5 ? 1.5e308 : 1.0);
+  const Recording r = parse_recording_csv(m, csv, "huge.csv");
+  ASSERT_EQ(r.notes.size(), 1u);
+  EXPECT_EQ(r.notes[0].rfind("resampled to a uniform grid", 0), 0u) << r.notes[0];
+  EXPECT_TRUE(r.q.allFinite());
+  EXPECT_NEAR(r.q(0, 0), -7e307, 7e307 * 1e-15);  // the grid's first point is the first sample
+  // a value so near the largest double that the interpolation's overshoot leaves the range: named
+  std::string over = "t,phi,tau_phi\n";
+  for (int k = 0; k < 20; ++k)
+    over += fmt::format("{:.17g},{:.17g},1\n", 0.01 * k + (k % 3 == 1 ? 0.004 : 0.0), k % 2 ? 1.7e308 : -1.7e308);
+  EXPECT_EQ(input_error_of([&] { parse_recording_csv(m, over, "over.csv"); }, "over.csv"),
+            "over.csv: error: column 'phi': its values (up to 1.7e+308 in magnitude) overflow when resampled to a "
+            "uniform grid: a value of that size is no measurement; check the file");
+}
+
 TEST(RecordingSampling, FewSamplesAreResampledExactly) {
   const Model& m = kr700pa();
   // 3 samples: the parabola through them; 4: the cubic
@@ -881,42 +905,77 @@ TEST_F(TempDir, TruncatedMatFilesAreRefused) {
   }
 }
 
+/// Hand-written v5 .mat content (MAT-File Format): a number as 4 little-endian bytes, a tagged
+/// element padded to 8 bytes, a zlib stream of one stored (uncompressed) deflate block (RFC 1950,
+/// RFC 1951), and the 128-byte header.
+namespace mat5 {
+void u32(std::string& s, std::uint32_t v) {
+  for (int k = 0; k < 4; ++k) s += static_cast<char>(v >> (8 * k) & 0xff);
+}
+std::string element(std::uint32_t type, const std::string& data) {
+  std::string e;
+  u32(e, type);
+  u32(e, static_cast<std::uint32_t>(data.size()));
+  e += data + std::string((8 - data.size() % 8) % 8, '\0');
+  return e;
+}
+std::string zlib_stored(const std::string& data) {
+  std::string z = "\x78\x01";
+  z += '\x01';  // BFINAL, BTYPE 00
+  const auto len = static_cast<std::uint16_t>(data.size());
+  z += static_cast<char>(len & 0xff);
+  z += static_cast<char>(len >> 8);
+  z += static_cast<char>(~len & 0xff);
+  z += static_cast<char>((~len >> 8) & 0xff);
+  z += data;
+  std::uint32_t a = 1, b = 0;
+  for (unsigned char c : data) {
+    a = (a + c) % 65521;
+    b = (b + a) % 65521;
+  }
+  const std::uint32_t adler = b << 16 | a;
+  for (int k = 3; k >= 0; --k) z += static_cast<char>(adler >> (8 * k) & 0xff);
+  return z;
+}
+std::string header(const std::string& text) {
+  std::string file = "MATLAB 5.0 MAT-file, " + text;
+  file.resize(116, ' ');
+  return file + std::string(8, '\0') + std::string("\x00\x01IM", 4);
+}
+/// A double column vector `name` of `n` values (all 0.5 + k), its dimensions tag claiming
+/// `dims_bytes` bytes (8 when sound) and its rows `rows` (n when 0), as a miMATRIX element or
+/// compressed (miCOMPRESSED).
+std::string column(const std::string& name, std::uint32_t n, bool compressed, std::uint32_t dims_bytes = 8,
+                   std::uint32_t rows = 0) {
+  std::string flags, dims, values;
+  u32(flags, 6);  // mxDOUBLE_CLASS
+  u32(flags, 0);
+  u32(dims, rows != 0 ? rows : n);
+  u32(dims, 1);
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const double v = 0.5 + k;
+    values.append(reinterpret_cast<const char*>(&v), 8);
+  }
+  std::string dims_element = element(5, dims);
+  dims_element.replace(4, 4, std::string(reinterpret_cast<const char*>(&dims_bytes), 4));  // little endian
+  const std::string body = element(6, flags) + dims_element + element(1, name) + element(9, values);
+  const std::string matrix = element(14, body);
+  if (!compressed) return matrix;
+  const std::string z = zlib_stored(matrix);  // a compressed element is not padded
+  std::string e;
+  u32(e, 15);
+  u32(e, static_cast<std::uint32_t>(z.size()));
+  return e + z;
+}
+}  // namespace mat5
+
 // A compressed .mat file's variables may claim any size: the used ones are refused by their
 // dimensions before one is read (before, a 294-byte file of three variables of 3e8 elements took
 // 18.7 GB and 109 s). The file is written by hand: v5 header, then per variable a miCOMPRESSED
 // element holding a zlib stream of stored (uncompressed) deflate blocks.
 TEST_F(TempDir, MatVariablesLargerThanARecordingAreRefusedBeforeReading) {
-  const auto u32 = [](std::string& s, std::uint32_t v) {
-    for (int k = 0; k < 4; ++k) s += static_cast<char>(v >> (8 * k) & 0xff);
-  };
-  const auto element = [&](std::uint32_t type, const std::string& data) {
-    std::string e;
-    u32(e, type);
-    u32(e, static_cast<std::uint32_t>(data.size()));
-    e += data + std::string((8 - data.size() % 8) % 8, '\0');
-    return e;
-  };
-  const auto zlib_stored = [&](const std::string& data) {  // RFC 1950 around one stored block (RFC 1951)
-    std::string z = "\x78\x01";
-    z += '\x01';  // BFINAL, BTYPE 00
-    const auto len = static_cast<std::uint16_t>(data.size());
-    z += static_cast<char>(len & 0xff);
-    z += static_cast<char>(len >> 8);
-    z += static_cast<char>(~len & 0xff);
-    z += static_cast<char>((~len >> 8) & 0xff);
-    z += data;
-    std::uint32_t a = 1, b = 0;
-    for (unsigned char c : data) {
-      a = (a + c) % 65521;
-      b = (b + a) % 65521;
-    }
-    const std::uint32_t adler = b << 16 | a;
-    for (int k = 3; k >= 0; --k) z += static_cast<char>(adler >> (8 * k) & 0xff);
-    return z;
-  };
-  std::string file = std::string("MATLAB 5.0 MAT-file, loopdyn test: huge dimensions");
-  file.resize(116, ' ');
-  file += std::string(8, '\0') + std::string("\x00\x01IM", 4);
+  using mat5::element, mat5::u32, mat5::zlib_stored;
+  std::string file = mat5::header("loopdyn test: huge dimensions");
   for (const char* name : {"t", "q1", "q2", "q3", "q4", "tau_q1", "tau_q2", "tau_q3", "tau_q4"}) {
     std::string flags, dims, body;
     u32(flags, 6);  // mxDOUBLE_CLASS
@@ -928,9 +987,11 @@ TEST_F(TempDir, MatVariablesLargerThanARecordingAreRefusedBeforeReading) {
     u32(data, 2400000000u);
     data += std::string(32, '\0');
     body = element(6, flags) + element(5, dims) + element(1, name) + data;
+    // the variable's size as its data claim it (the stream ends early: a variable of that size,
+    // uncompressed, holds 2.4 GB)
     std::string matrix;
     u32(matrix, 14);
-    u32(matrix, static_cast<std::uint32_t>(body.size()));
+    u32(matrix, static_cast<std::uint32_t>(body.size() - 32 + 2400000000u));
     const std::string z = zlib_stored(matrix + body);
     u32(file, 15);
     u32(file, static_cast<std::uint32_t>(z.size()));
@@ -941,6 +1002,93 @@ TEST_F(TempDir, MatVariablesLargerThanARecordingAreRefusedBeforeReading) {
             path("huge.mat") + ": error: the variables a recording uses hold 2.7e+09 values (20.1 GiB as doubles), "
                                "more than the 2 GiB a recording may have (docs/recording.md): split it into shorter "
                                "recordings");
+}
+
+// A variable whose header's sub-elements claim more than the variable holds: libmatio allocated what
+// the dimensions tag says before it noticed (a fuzzed 784-byte file whose tag's top byte flipped
+// asked for 4 GB, fuzz_mat); the header is checked first, plain and compressed (the compressed one
+// inflated), and named with its place.
+TEST_F(TempDir, MatVariablesWithDamagedHeadersAreRefusedBeforeLibmatioReadsThem) {
+  const Model m = load_model(source_path("robots/lifting_fourbar.yaml"));
+  for (const bool compressed : {false, true}) {
+    SCOPED_TRACE(compressed ? "compressed" : "plain");
+    const std::string sound = mat5::header("loopdyn test") + mat5::column("t", 20, compressed) +
+                              mat5::column("phi", 20, compressed) + mat5::column("tau_phi", 20, compressed);
+    std::ofstream(path("sound.mat"), std::ios::binary) << sound;
+    EXPECT_EQ(read_recording(m, path("sound.mat")).samples(), 20);
+    for (const std::uint32_t claim : {0xEE000008u, 0x100u, 4u, 12u}) {
+      const std::string file = mat5::header("loopdyn test") + mat5::column("t", 20, compressed) +
+                               mat5::column("phi", 20, compressed) + mat5::column("tau_phi", 20, compressed, claim);
+      std::ofstream(path("damaged.mat"), std::ios::binary) << file;
+      // 12 bytes (three dimensions) fit in the variable; the name's tag is then read where the
+      // dimensions end, and what stands there is no name
+      const std::string third = fmt::format("the 3rd variable (from byte {}) is damaged: {}",
+                                            128 + 2 * mat5::column("t", 20, compressed).size(),
+                                            claim == 12 ? "where its name should begin, the type code"
+                                                        : fmt::format("its dimensions claim {} bytes", claim));
+      const std::string msg = input_error_of([&] { read_recording(m, path("damaged.mat")); }, "damaged.mat");
+      EXPECT_EQ(msg.rfind(path("damaged.mat") + ": error: " + third, 0), 0u) << msg;
+      EXPECT_NE(msg.find("copy or save the file again"), std::string::npos) << msg;
+    }
+    // dimensions of 1.3e9 bytes over 160 bytes of data (libmatio allocated the 1.3 GB)
+    const std::string file = mat5::header("loopdyn test") + mat5::column("t", 20, compressed, 8, 0x0A000014u) +
+                             mat5::column("phi", 20, compressed) + mat5::column("tau_phi", 20, compressed);
+    std::ofstream(path("damaged.mat"), std::ios::binary) << file;
+    EXPECT_EQ(input_error_of([&] { read_recording(m, path("damaged.mat")); }, "damaged.mat"),
+              path("damaged.mat") + ": error: the 1st variable (from byte 128) is damaged: its dimensions say "
+                                    "167772180 values (1342177440 bytes), its data holds 160 bytes; copy or save "
+                                    "the file again");
+  }
+  // what stands where a variable should, found by fuzz_mat (libmatio allocated 1 to 4 GB for each):
+  // another type code at the top, a variable shorter than its header, data of no numeric type
+  {
+    const std::string t = mat5::column("t", 20, false), phi = mat5::column("phi", 20, false),
+                      tau = mat5::column("tau_phi", 20, false);
+    std::string other = mat5::header("loopdyn test") + t + phi + tau;
+    other[128 + t.size()] = 7;  // phi's tag: miSINGLE
+    std::string short_header = mat5::header("loopdyn test") + t + phi + tau;
+    short_header.replace(128 + 4, 4, std::string("\x01\0\0\0", 4));  // t claims 1 byte
+    std::string no_number = mat5::header("loopdyn test") + t + phi + tau;
+    no_number[128 + 8 + 16 + 16 + 16] = 0;  // t's data type: 0 (after its tag, flags, dimensions, name)
+    for (const auto& [bytes, says] :
+         {std::pair<std::string, std::string>{other, fmt::format("the 2nd variable (from byte {}) is damaged: its type "
+                                                                 "code is 7, where a variable (14 or 15) begins",
+                                                                 128 + t.size())},
+          {short_header, "the 1st variable (from byte 128) is damaged: it claims 1 bytes, less than the 40 of a "
+                         "variable's header"},
+          {no_number, "the 1st variable (from byte 128) is damaged: its data have the type code 0, which is no numeric "
+                      "type"}}) {
+      std::ofstream(path("d5.mat"), std::ios::binary) << bytes;
+      EXPECT_EQ(input_error_of([&] { read_recording(m, path("d5.mat")); }, "d5.mat"),
+                path("d5.mat") + ": error: " + says + "; copy or save the file again");
+    }
+  }
+  // version 4: per variable a 20-byte header (type, rows, columns, complex flag, name length); a
+  // second header whose name length flipped to 2 GB took libmatio 12 s (it allocated and cleared it)
+  std::vector<MatVarSpec> vars;
+  for (const char* name : {"t", "phi", "tau_phi"}) {
+    std::vector<double> v(20);
+    for (size_t k = 0; k < v.size(); ++k) v[k] = 0.01 * static_cast<double>(k) + (name[0] == 't' ? 0 : 0.5);
+    vars.push_back({name, v, 20, 1});
+  }
+  write_mat(path("v4.mat"), vars, MAT_FT_MAT4);
+  std::string bytes;
+  {
+    std::ifstream in(path("v4.mat"), std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const size_t second = 20 + 2 + 20 * 8;  // after t's header, name ("t" and its NUL) and data
+  for (const auto& [offset, value, says] :
+       {std::tuple<size_t, std::uint32_t, std::string>{16, 0x7F000004u, "its name claims 2130706436 bytes (1 to 4096)"},
+        {12, 7u, "its complex flag is 7 (0 or 1)"},
+        {0, 7777u, "its type code 7777 is none of version 4"}}) {
+    std::string damaged = bytes;
+    for (int k = 0; k < 4; ++k) damaged[second + offset + k] = static_cast<char>(value >> (8 * k) & 0xff);
+    std::ofstream(path("v4d.mat"), std::ios::binary) << damaged;
+    EXPECT_EQ(input_error_of([&] { read_recording(m, path("v4d.mat")); }, "v4d.mat"),
+              path("v4d.mat") + ": error: the 2nd variable (from byte 182) is damaged: " + says +
+                  "; copy or save the file again");
+  }
 }
 
 // What a file holds instead of CSV text, said with what to do.
