@@ -424,6 +424,87 @@ TEST(LoadModel, DuplicateKeyInAFrameIsRejected) {
       << msg << "'";
 }
 
+// ---------------------------------------------------------------------------------------------
+// Drive trains (docs/format.md#drives): coupling, zero, torque constant, optional rotor inertia
+
+/// The four-bar with a two-axis wrist on its rocker (active phi, q5, q6; as tests/data/coupled_wrist.yaml)
+/// and the drives `drives` (a YAML flow list).
+std::string wrist_with(const std::string& drives) {
+  return R"(loopdyn: 1
+name: test wrist
+gravity: [0, -9.81, 0]
+constants: {AB: 2, AD: 4.5, BC: 3, DC: 4}
+)" + kFourBarFrames +
+         R"(  - {id: 6, pred: 3, joint: revolute, active: true, var: q5, a: DC}
+  - {id: 7, pred: 6, joint: revolute, active: true, var: q6, alpha: -pi/2, a: 0.1}
+bodies:
+  - {frame: 1, name: crank, mass: 40, com: [1.0, 0.02, 0.05], inertia_com: {}}
+  - {frame: 3, name: rocker, mass: 70, com: [2.1, 0.04, -0.06], inertia_com: {}}
+  - {frame: 7, name: flange, mass: 2, com: [0, 0, 0.05], inertia_com: {}}
+drives: )" + drives + R"(
+reference: {q: [1.5707963267948966, 0, 0], passive: {rho: 2.0999374560, eta: 2.0686823675, xi: 1.5395412383}}
+)";
+}
+
+TEST(LoadDrives, CouplingZeroTorqueConstantAndOptionalRotorInertiaAreRead) {
+  const Model m = load_model_from_string(
+      wrist_with("[{coord: phi, gear_ratio: 80, torque_constant: 1.1, rotor_inertia: 1e-4}, {coord: q5, gear_ratio: "
+                 "-50, zero: -pi/2, viscous: 0.8}, {coord: q6, gear_ratio: 30, coupling: {q5: 30}, coulomb: 2}]"),
+      "w.yaml");
+  ASSERT_EQ(m.n_active, 3);
+  ASSERT_EQ(m.drives.size(), 3u);
+  const Drive &d1 = m.drives[0], &d5 = m.drives[1], &d6 = m.drives[2];
+  EXPECT_EQ(d1.torque_constant, 1.1);
+  EXPECT_TRUE(d1.has_rotor_inertia);
+  EXPECT_FALSE(d5.has_rotor_inertia);  // left out: no rotor inertia parameter
+  EXPECT_EQ(d5.gear_ratio, -50);       // the sign is kept (motor direction)
+  EXPECT_NEAR(d5.zero, -M_PI / 2, 1e-15);
+  EXPECT_EQ(d6.torque_constant, 0);  // not given
+  ASSERT_EQ(d6.coupling.size(), 1u);
+  EXPECT_EQ(d6.coupling[0], (std::pair<int, double>{1, 30.0}));
+  EXPECT_EQ(d6.speed, (std::vector<double>{0, 1, 1}));  // s = qd6 + 30/30 qd5
+}
+
+TEST(LoadDrives, CouplingErrorsNameThePlace) {
+  // a passive coordinate, an unknown one, its own coordinate, one named twice
+  const std::string passive = wrist_with("[{coord: q6, gear_ratio: 30, coupling: {eta: 30}}]");
+  expect_error(passive, place(passive, "eta: 30"),
+               {"the coupling of 'q6' names 'eta', which is no active coordinate (active: phi, q5, q6)"});
+  const std::string unknown = wrist_with("[{coord: q6, gear_ratio: 30, coupling: {q7: 30}}]");
+  expect_error(unknown, place(unknown, "q7: 30"), {"the coupling of 'q6' names 'q7', which is no active coordinate"});
+  const std::string own = wrist_with("[{coord: q6, gear_ratio: 30, coupling: {q6: 30}}]");
+  expect_error(own, place(own, "q6: 30"), {"the coupling of 'q6' names its own coordinate; its ratio is gear_ratio"});
+  const std::string twice = wrist_with("[{coord: q6, gear_ratio: 30, coupling: {q5: 30, q5: 20}}]");
+  const std::string msg = load_error(twice);
+  EXPECT_EQ(msg.rfind("bad.yaml:" + place(twice, "q5: 20") + ": error: ", 0), 0u) << msg;
+  EXPECT_NE(msg.find("q5"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("twice"), std::string::npos) << msg;
+  // zero ratios
+  const std::string ratio0 = wrist_with("[{coord: q6, gear_ratio: 30, coupling: {q5: 0}}]");
+  expect_error(ratio0, place(ratio0, "0}", "q5: "),
+               {"drives[0].coupling.q5 must not be zero (leave the coordinate out)"});
+  const std::string gear0 = wrist_with("[{coord: q6, gear_ratio: 0}]");
+  expect_error(gear0, place(gear0, "0}", "gear_ratio: "), {"drives[0].gear_ratio must not be zero"});
+  const std::string kt0 = wrist_with("[{coord: q5, gear_ratio: 50}, {coord: q6, torque_constant: 0}]");
+  expect_error(kt0, place(kt0, "0}", "torque_constant: "),
+               {"drives[1].torque_constant must not be zero (leave it out when not known)"});
+  const std::string coupling_list = wrist_with("[{coord: q6, coupling: [q5, 30]}]");
+  expect_error(coupling_list, place(coupling_list, "[q5"), {"drives[0].coupling"});
+}
+
+TEST(LoadDrives, MotorsThatTurnAlikeAreRefused) {
+  // every coordinate driven and G = [80 0 0; 0 30 30; 0 30 30]: motors 5 and 6 cannot tell q5 from q6
+  const std::string t = wrist_with(
+      "[{coord: phi, gear_ratio: 80}, {coord: q5, gear_ratio: 30, coupling: {q6: 30}}, {coord: q6, gear_ratio: 30, "
+      "coupling: {q5: 30}}]");
+  expect_error(t, place(t, "phi, gear_ratio: 80"),
+               {"the couplings make two motors turn alike", "singular", "check the coupling ratios"});
+  // not every coordinate driven: no motor side, so no such check (the drives' terms alone)
+  EXPECT_NO_THROW(load_model_from_string(
+      wrist_with("[{coord: q5, gear_ratio: 30, coupling: {q6: 30}}, {coord: q6, gear_ratio: 30, coupling: {q5: 30}}]"),
+      "ok.yaml"));
+}
+
 // parse_description keeps what the user wrote, with places, before any semantic check
 TEST(ParseDescription, KeepsFramesReferenceAndPlaces) {
   const Description d = parse_description(kFourBar, "d.yaml");
