@@ -21,6 +21,9 @@
 #include <fmt/format.h>
 #include <matio.h>
 
+#include <Eigen/LU>
+
+#include "loopdyn/dynamics/drive_train.hpp"
 #include "loopdyn/model/errors.hpp"
 
 namespace loopdyn {
@@ -35,15 +38,58 @@ namespace {
 // ---------------------------------------------------------------------------------------------
 // Column names and their meaning (both formats)
 
-enum class Role { Time, Position, Velocity, Acceleration, Force, Passive, Ignored };
+enum class Role {
+  Time,
+  Position,
+  Velocity,
+  Acceleration,
+  Force,
+  MotorAngle,         ///< motor_<var>
+  MotorVelocity,      ///< motor_qd_<var>
+  MotorAcceleration,  ///< motor_qdd_<var>
+  MotorTorque,        ///< motor_tau_<var>
+  MotorCurrent,       ///< motor_current_<var>
+  Passive,
+  MotorOfPassive,  ///< a motor column named after a passive coordinate (refused)
+  Ignored
+};
 
 struct ColumnRole {
   Role role = Role::Ignored;
-  int coord = -1;  ///< active coordinate index (Position ... Force), coordinate index (Passive)
+  int coord = -1;  ///< active coordinate index (Position ... MotorCurrent), coordinate index (Passive ...)
 };
 
 /// Whether a column of this role is read into the Recording.
-bool is_used(Role r) { return r != Role::Passive && r != Role::Ignored; }
+bool is_used(Role r) { return r != Role::Passive && r != Role::MotorOfPassive && r != Role::Ignored; }
+
+bool is_motor(Role r) { return r >= Role::MotorAngle && r <= Role::MotorCurrent; }
+
+/// The quantities a recording holds, each given on the joint or on the motor side.
+enum Kind { kPositions, kVelocities, kAccelerations, kForces, kKinds };
+
+/// The kind of a used role.
+Kind kind_of(Role r) {
+  switch (r) {
+    case Role::Position:
+    case Role::MotorAngle: return kPositions;
+    case Role::Velocity:
+    case Role::MotorVelocity: return kVelocities;
+    case Role::Acceleration:
+    case Role::MotorAcceleration: return kAccelerations;
+    default: return kForces;
+  }
+}
+
+/// Per kind: its name in messages, the joint-side and the motor-side column names of coordinate <var>.
+struct KindNames {
+  const char* what;
+  const char* joint;
+  const char* motor;
+};
+constexpr KindNames kKindNames[kKinds] = {{"positions", "<var>", "motor_<var>"},
+                                          {"velocities", "qd_<var>", "motor_qd_<var>"},
+                                          {"accelerations", "qdd_<var>", "motor_qdd_<var>"},
+                                          {"forces", "tau_<var>", "motor_tau_<var> (or motor_current_<var>)"}};
 
 /// Every name the model gives a meaning: t, <var>, qd_<var>, qdd_<var>, tau_<var> of the active
 /// coordinates and the same of the passive ones (ignored with a note). Coordinate names that make
@@ -53,15 +99,17 @@ std::map<std::string, ColumnRole> expected_names(const Model& m) {
   std::map<std::string, ColumnRole> names;
   const auto add = [&](const std::string& name, ColumnRole role) {
     const auto [it, fresh] = names.emplace(name, role);
-    if (!fresh && !(role.role == Role::Passive && it->second.role == Role::Passive))
+    const auto unused = [](Role r) { return r == Role::Passive || r == Role::MotorOfPassive; };
+    if (!fresh && !(unused(role.role) && unused(it->second.role)))
       throw InputError(located_message(
           m.file, {},
           fmt::format("the coordinate names make the recording column '{}' ambiguous (it would name two "
-                      "quantities); rename a coordinate so that no name is 't' or another's name with qd_, qdd_ "
-                      "or tau_ before it",
+                      "quantities); rename a coordinate so that no name is 't' or another's name with qd_, qdd_, "
+                      "tau_ or motor_ before it",
                       name)));
   };
   add("t", {Role::Time, -1});
+  static const char* const motor_prefixes[] = {"motor_", "motor_qd_", "motor_qdd_", "motor_tau_", "motor_current_"};
   for (int i = 0; i < m.n(); ++i) {
     const std::string& v = m.coord_name[static_cast<size_t>(i)];
     if (i < m.n_active) {
@@ -69,8 +117,14 @@ std::map<std::string, ColumnRole> expected_names(const Model& m) {
       add("qd_" + v, {Role::Velocity, i});
       add("qdd_" + v, {Role::Acceleration, i});
       add("tau_" + v, {Role::Force, i});
+      add("motor_" + v, {Role::MotorAngle, i});
+      add("motor_qd_" + v, {Role::MotorVelocity, i});
+      add("motor_qdd_" + v, {Role::MotorAcceleration, i});
+      add("motor_tau_" + v, {Role::MotorTorque, i});
+      add("motor_current_" + v, {Role::MotorCurrent, i});
     } else {
       for (const char* prefix : {"", "qd_", "qdd_", "tau_"}) add(prefix + v, {Role::Passive, i});
+      for (const char* prefix : motor_prefixes) add(prefix + v, {Role::MotorOfPassive, i});
     }
   }
   return names;
@@ -128,45 +182,81 @@ size_t edit_distance(std::string_view a, std::string_view b) {
   return row[b.size()];
 }
 
-/// A warning for an ignored column that reads as the rate or force of a coordinate the model does
-/// not have (`tau_psi`, `qd_x9`: a typo, or a recording of another robot), with the closest active
-/// coordinate's column when one is near; "" for other names.
+/// The one active coordinate nearest to `coord`: the same in another case, or within 1 edit (2 for
+/// names of more than 3 characters); "" when none is that near or several are as near.
+std::string nearest_active(const Model& m, const std::string& coord) {
+  std::string best;
+  size_t best_d = (coord.size() > 3 ? 2 : 1) + 1, ties = 0;
+  for (int i = 0; i < m.n_active; ++i) {
+    const std::string& v = m.coord_name[static_cast<size_t>(i)];
+    const size_t d = lower(v) == lower(coord) ? 0 : edit_distance(coord, v);
+    if (d < best_d) {
+      best_d = d;
+      best = v;
+      ties = 0;
+    } else if (d == best_d && !best.empty()) {
+      ++ties;
+    }
+  }
+  return ties > 0 ? "" : best;  // several as near: no guess
+}
+
+std::vector<std::string> active_list(const Model& m) {
+  return std::vector<std::string>(m.coord_name.begin(), m.coord_name.begin() + m.n_active);
+}
+
+/// A warning for an ignored column that reads as the rate, force or motor quantity of a coordinate
+/// the model does not have (`tau_psi`, `qd_x9`, `motor_tau_q7`: a typo, or a recording of another
+/// robot), with the closest active coordinate's column when one is near; "" for other names. A bare
+/// `motor_<x>` warns only when such a near coordinate exists (a log has other motor_ columns:
+/// motor_temperature_q1).
 std::string unknown_coordinate_warning(const Model& m, const std::string& name, const std::string& kind) {
-  static const std::pair<const char*, const char*> prefixes[] = {
-      {"qdd_", "acceleration"}, {"qd_", "velocity"}, {"tau_", "force"}};
+  static const std::pair<const char*, const char*> prefixes[] = {{"motor_current_", "motor current"},
+                                                                 {"motor_qdd_", "motor acceleration"},
+                                                                 {"motor_qd_", "motor velocity"},
+                                                                 {"motor_tau_", "motor torque"},
+                                                                 {"motor_", "motor angle"},
+                                                                 {"qdd_", "acceleration"},
+                                                                 {"qd_", "velocity"},
+                                                                 {"tau_", "force"}};
   for (const auto& [prefix, what] : prefixes) {
     const std::string_view p(prefix);
     if (name.size() <= p.size() || name.compare(0, p.size(), p) != 0) continue;
     const std::string coord = name.substr(p.size());
-    // the one active coordinate nearest to the name: the same in another case, or within 1 edit
-    // (2 for names of more than 3 characters)
-    std::string best;
-    size_t best_d = (coord.size() > 3 ? 2 : 1) + 1, ties = 0;
-    for (int i = 0; i < m.n_active; ++i) {
-      const std::string& v = m.coord_name[static_cast<size_t>(i)];
-      const size_t d = lower(v) == lower(coord) ? 0 : edit_distance(coord, v);
-      if (d < best_d) {
-        best_d = d;
-        best = v;
-        ties = 0;
-      } else if (d == best_d && !best.empty()) {
-        ++ties;
-      }
-    }
-    if (ties > 0) best.clear();  // several as near: no guess
+    const std::string best = nearest_active(m, coord);
+    if (p == "motor_" && best.empty()) return "";
     return fmt::format("{} '{}' is ignored: it reads as the {} of a coordinate '{}', which '{}' does not have (its "
                        "active coordinates: {}){}",
-                       kind, excerpt(name), what, excerpt(coord), m.name,
-                       plain_list(std::vector<std::string>(m.coord_name.begin(), m.coord_name.begin() + m.n_active)),
+                       kind, excerpt(name), what, excerpt(coord), m.name, plain_list(active_list(m)),
                        best.empty() ? "" : fmt::format("; did you mean '{}{}'?", prefix, best));
   }
   return "";
 }
 
-/// The role of each of `names` (file order). Throws InputError at `where` when a required name is
-/// missing: every missing one, what is needed, and what the file has. `kind`: "column" or
-/// "variable". Ignored names that read as the rate or force of a coordinate the model does not
-/// have are added to `warnings`.
+/// The names of `names` whose role satisfies `pred`, in file order.
+template <class Pred>
+std::vector<std::string> names_where(const std::vector<std::string>& names, const std::vector<ColumnRole>& roles,
+                                     Pred pred) {
+  std::vector<std::string> v;
+  for (size_t j = 0; j < names.size(); ++j)
+    if (pred(roles[j])) v.push_back(names[j]);
+  return v;
+}
+
+/// "the drive of 'q2' (robot.yaml:31:13)".
+std::string drive_place(const Model& m, const Drive& d) {
+  return fmt::format("the drive of '{}' ({})", m.coord_name[static_cast<size_t>(d.coord)],
+                     d.loc.line > 0 ? fmt::format("{}:{}:{}", m.file, d.loc.line, d.loc.col) : m.file);
+}
+
+/// The role of each of `names` (file order). Throws InputError at `where` when the columns do not
+/// make a recording: a motor column of a passive coordinate; a kind (positions, velocities,
+/// accelerations, forces) given partly on the joint and partly on the motor side; a motor column
+/// while some active coordinate has no drive; motor velocities or accelerations of only some
+/// drives; a drive's torque and current both, or a current without the drive's torque constant;
+/// a missing required name (every missing one, what is needed, and what the file has). `kind`:
+/// "column" or "variable". Ignored names that read as the rate or force of a coordinate the model
+/// does not have are added to `warnings`.
 std::vector<ColumnRole> classify(const Model& m, const std::vector<std::string>& names, const std::string& file,
                                  SourceLoc where, const std::string& kind, bool torques,
                                  std::vector<std::string>& warnings) {
@@ -176,11 +266,123 @@ std::vector<ColumnRole> classify(const Model& m, const std::vector<std::string>&
     const auto it = expected.find(n);
     roles.push_back(it == expected.end() ? ColumnRole{} : it->second);
   }
-  std::vector<std::string> missing;
-  std::map<std::string, std::string> lowered;  // a name of the file in lower case -> the name
-  for (const std::string& n : names) lowered.emplace(lower(n), n);
-  for (const std::string& r : required_names(m, torques))
-    if (std::find(names.begin(), names.end(), r) == names.end()) missing.push_back(r);
+  const auto fail = [&](const std::string& msg) { return InputError(located_message(file, where, msg)); };
+  const size_t na = static_cast<size_t>(m.n_active);
+  const std::string actives = plain_list(active_list(m));
+  const auto s = [](size_t n) { return n == 1 ? "" : "s"; };
+
+  // a motor on a passive coordinate: the description and the recording disagree on what is driven
+  if (const auto passive = names_where(names, roles, [](ColumnRole r) { return r.role == Role::MotorOfPassive; });
+      !passive.empty()) {
+    std::vector<std::string> vars;
+    for (size_t j = 0; j < names.size(); ++j)
+      if (roles[j].role == Role::MotorOfPassive) {
+        const std::string& var = m.coord_name[static_cast<size_t>(roles[j].coord)];
+        if (std::find(vars.begin(), vars.end(), var) == vars.end()) vars.push_back(var);
+      }
+    throw fail(fmt::format("{}{} {} {} a motor of {} {}, passive in '{}': motors drive active coordinates ({}); "
+                           "remove or rename the {}{}, or make {} active in {}",
+                           kind, s(passive.size()), quoted_list(passive), passive.size() == 1 ? "names" : "name",
+                           vars.size() == 1 ? "the coordinate" : "the coordinates", quoted_list(vars), m.name, actives,
+                           kind, s(passive.size()), quoted_list(vars), m.file));
+  }
+
+  // each kind on one side
+  std::vector<std::string> joint[kKinds], motor[kKinds];
+  for (size_t j = 0; j < names.size(); ++j)
+    if (is_used(roles[j].role) && roles[j].role != Role::Time)
+      (is_motor(roles[j].role) ? motor : joint)[kind_of(roles[j].role)].push_back(names[j]);
+  for (int k = 0; k < kKinds; ++k)
+    if (!joint[k].empty() && !motor[k].empty())
+      throw fail(fmt::format(
+          "the {} mix the joint side and the motor side: {} {} (joint side) and {} {} (motor side); give the {} of "
+          "every active coordinate ({}) on one side: {} for all of them, or {} for all of them (converted by the "
+          "drives, docs/recording.md)",
+          kKindNames[k].what, kind + s(joint[k].size()), quoted_list(joint[k]), kind + s(motor[k].size()),
+          quoted_list(motor[k]), kKindNames[k].what, actives, kKindNames[k].joint, kKindNames[k].motor));
+  std::vector<std::string> all_motor;
+  for (size_t j = 0; j < names.size(); ++j)
+    if (is_motor(roles[j].role)) all_motor.push_back(names[j]);
+  if (!all_motor.empty()) {
+    // the joint side follows from all motors at once (G^-1): every active coordinate needs its drive
+    if (!has_motor_side(m)) {
+      std::vector<bool> driven(na, false);
+      for (const Drive& d : m.drives) driven[static_cast<size_t>(d.coord)] = true;
+      std::vector<std::string> undriven, undriven_columns;
+      for (size_t i = 0; i < na; ++i)
+        if (!driven[i]) undriven.push_back(m.coord_name[i]);
+      for (size_t j = 0; j < names.size(); ++j)
+        if (is_motor(roles[j].role) && !driven[static_cast<size_t>(roles[j].coord)])
+          undriven_columns.push_back(names[j]);
+      const std::vector<std::string>& shown = undriven_columns.empty() ? all_motor : undriven_columns;
+      throw fail(fmt::format(
+          "{}{} {} {} motor side, and a motor-side recording needs a drive on every active coordinate (the joint "
+          "side follows from all motor angles, q1 = G^-1 theta + zero): {} {} no drive in {}; add {} under drives: "
+          "(gear_ratio, coupling, zero; docs/format.md#drives), or record the joint side (<var>, tau_<var>)",
+          kind, s(shown.size()), quoted_list(shown), shown.size() == 1 ? "is" : "are", quoted_list(undriven),
+          undriven.size() == 1 ? "has" : "have", m.file, undriven.size() == 1 ? "its drive" : "their drives"));
+    }
+    // motor rates of all drives or of none
+    for (const int k : {kVelocities, kAccelerations})
+      if (!motor[k].empty() && motor[k].size() != na) {
+        const char* prefix = k == kVelocities ? "motor_qd_" : "motor_qdd_";
+        std::vector<std::string> lacking;
+        for (size_t i = 0; i < na; ++i)
+          if (std::find(names.begin(), names.end(), prefix + m.coord_name[i]) == names.end())
+            lacking.push_back(prefix + m.coord_name[i]);
+        throw fail(fmt::format("the motor {} {} are given for {} of the {} drives ({} missing): the joint {} follow "
+                               "from all of them ({} = G^-1 {}); give {} for every active coordinate ({}) or for none "
+                               "(then they are computed from the positions)",
+                               kKindNames[k].what, quoted_list(motor[k]), motor[k].size(), na, quoted_list(lacking),
+                               kKindNames[k].what, k == kVelocities ? "qd1" : "qdd1",
+                               k == kVelocities ? "theta_dot" : "theta_ddot", kKindNames[k].motor, actives));
+      }
+    // a motor torque or a current per drive; a current needs the torque constant
+    for (size_t i = 0; i < na; ++i) {
+      const std::string tau = "motor_tau_" + m.coord_name[i], current = "motor_current_" + m.coord_name[i];
+      const bool has_tau = std::find(names.begin(), names.end(), tau) != names.end();
+      const bool has_current = std::find(names.begin(), names.end(), current) != names.end();
+      if (has_tau && has_current)
+        throw fail(fmt::format("{}s '{}' and '{}' both give the motor torque of '{}': keep one of them (rename the "
+                               "other, so that it is ignored)",
+                               kind, tau, current, m.coord_name[i]));
+      const Drive& d = m.drives[i];
+      if (has_current && d.torque_constant == 0)
+        throw fail(fmt::format("{} '{}' is a motor current (A), and {} has no torque constant to make it a torque "
+                               "(tau_m = Kt i): add 'torque_constant: Kt' (N m/A, motor side) to that entry of "
+                               "drives:, or record the motor torque '{}'",
+                               kind, current, drive_place(m, d), tau));
+    }
+  }
+
+  // the required names: t, the positions and (torques) the forces, each on the side the file uses
+  // (forces not given at all: on the side of the positions)
+  const bool motor_positions = !motor[kPositions].empty();
+  const bool motor_forces = !motor[kForces].empty() || (joint[kForces].empty() && motor_positions);
+  // needed: as in the message; missing: the required names the file lacks (a motor torque's
+  // alternative, the current, in `alternative`)
+  std::vector<std::string> needed{"t"}, missing, alternative;
+  for (size_t i = 0; i < na; ++i) needed.push_back((motor_positions ? "motor_" : "") + m.coord_name[i]);
+  const auto has = [&](const std::string& n) { return std::find(names.begin(), names.end(), n) != names.end(); };
+  for (size_t j = 1; j < needed.size(); ++j)
+    if (!has(needed[j])) {
+      missing.push_back(needed[j]);
+      alternative.emplace_back();
+    }
+  if (torques)
+    for (size_t i = 0; i < na; ++i) {
+      const std::string& v = m.coord_name[i];
+      needed.push_back(motor_forces ? fmt::format("motor_tau_{} (or motor_current_{})", v, v) : "tau_" + v);
+      const std::string name = (motor_forces ? "motor_tau_" : "tau_") + v;
+      if (!has(name) && !(motor_forces && has("motor_current_" + v))) {
+        missing.push_back(name);
+        alternative.push_back(motor_forces ? "motor_current_" + v : "");
+      }
+    }
+  if (!has("t")) {
+    missing.insert(missing.begin(), "t");
+    alternative.insert(alternative.begin(), "");
+  }
   if (missing.empty()) {
     for (size_t j = 0; j < names.size(); ++j)
       if (roles[j].role == Role::Ignored)
@@ -188,19 +390,23 @@ std::vector<ColumnRole> classify(const Model& m, const std::vector<std::string>&
     return roles;
   }
   // names are case-sensitive: point at a name that differs only in case
+  std::map<std::string, std::string> lowered;  // a name of the file in lower case -> the name
+  for (const std::string& n : names) lowered.emplace(lower(n), n);
   std::string hints;
   size_t hinted = 0;
   for (const std::string& r : missing)
     if (const auto it = lowered.find(lower(r)); it != lowered.end() && it->second != r && hinted++ < 4)
       hints += fmt::format("; '{}' is not '{}' (names are case-sensitive)", excerpt(it->second), r);
-  throw InputError(located_message(
-      file, where,
-      fmt::format("missing {}{} {}{}: a recording of '{}' needs {} (optional: qd_<var>, qdd_<var>, for <var> in {}); "
-                  "the file has {}",
-                  kind, missing.size() == 1 ? "" : "s", quoted_list(missing), hints, m.name,
-                  plain_list(required_names(m, torques)),
-                  plain_list(std::vector<std::string>(m.coord_name.begin(), m.coord_name.begin() + m.n_active)),
-                  plain_list(names))));
+  std::string listed;  // 'a', 'motor_tau_q1' (or 'motor_current_q1'), ...
+  for (size_t i = 0; i < missing.size() && i < kListedNames; ++i)
+    listed += fmt::format("{}'{}'{}", i ? ", " : "", excerpt(missing[i]),
+                          alternative[i].empty() ? "" : fmt::format(" (or '{}')", alternative[i]));
+  if (missing.size() > kListedNames) listed += fmt::format(" and {} more", missing.size() - kListedNames);
+  throw fail(fmt::format("missing {}{} {}{}: a {}recording of '{}' needs {} (optional: {}, {}, for <var> in {}); "
+                         "the file has {}",
+                         kind, s(missing.size()), listed, hints, motor_positions ? "motor-side " : "",
+                         m.name, plain_list(needed), motor_positions ? "motor_qd_<var>" : "qd_<var>",
+                         motor_positions ? "motor_qdd_<var>" : "qdd_<var>", actives, plain_list(names)));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -330,6 +536,51 @@ void check_options(const RecordingOptions& o) {
                     o.max_step, 1 + o.uniform_tolerance));
 }
 
+/// A matrix for a note: "[80, 0, 0; 0, -50, 0; 0, 30, 30]".
+std::string matrix_text(const Eigen::MatrixXd& A) {
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < A.rows(); ++i)
+    for (Eigen::Index j = 0; j < A.cols(); ++j)
+      s += fmt::format("{}{:.10g}", j ? ", " : (i ? "; " : ""), A(i, j) == 0 ? 0.0 : A(i, j));
+  return s + "]";
+}
+
+/// The joint side of the motor-side kinds into r (samples x n_active each): q1 = G^-1 theta + zero,
+/// qd1 = G^-1 theta_dot, qdd1 = G^-1 theta_ddot, tau1 = G^T tau_m (one sample per row: q1^T = theta^T
+/// G^-T + zero^T, tau1^T = tau_m^T G). Returns the note that says so.
+std::string to_joint_side(const Model& m, const Eigen::MatrixXd (&motor)[kKinds], const bool (&is_motor_kind)[kKinds],
+                          const std::vector<std::string>& currents, Recording& r) {
+  const Eigen::MatrixXd G = motor_matrix(m);  // invertible: checked by build_model
+  const Eigen::MatrixXd G_inv_T = G.partialPivLu().inverse().transpose();
+  std::vector<std::string> done;
+  if (is_motor_kind[kPositions]) {
+    r.q.noalias() = motor[kPositions] * G_inv_T;
+    r.q.rowwise() += drive_zeros(m).transpose();
+    done.emplace_back("q = G^-1 theta + zero");
+  }
+  if (is_motor_kind[kVelocities]) {
+    r.qd.noalias() = motor[kVelocities] * G_inv_T;
+    r.has_qd.assign(static_cast<size_t>(m.n_active), true);
+    done.emplace_back("qd = G^-1 theta_dot");
+  }
+  if (is_motor_kind[kAccelerations]) {
+    r.qdd.noalias() = motor[kAccelerations] * G_inv_T;
+    r.has_qdd.assign(static_cast<size_t>(m.n_active), true);
+    done.emplace_back("qdd = G^-1 theta_ddot");
+  }
+  if (is_motor_kind[kForces]) {
+    r.tau.noalias() = motor[kForces] * G;
+    done.emplace_back("tau = G^T tau_m");
+  }
+  r.motor_side = true;
+  std::string note = "converted from the motor side: ";
+  for (size_t i = 0; i < done.size(); ++i) note += (i ? ", " : "") + done[i];
+  note += fmt::format("; G = {}", matrix_text(G));
+  if (is_motor_kind[kPositions]) note += fmt::format(", zero = {}", matrix_text(drive_zeros(m).transpose()));
+  if (!currents.empty()) note += "; motor torques from currents, tau_m = Kt i: " + plain_list(currents);
+  return note;
+}
+
 /// The Recording from the columns: t strictly increasing, the sampling policy (RecordingOptions),
 /// the number of samples, the notes.
 Recording assemble(const Model& m, Columns cols, const RecordingOptions& o, const std::string& kind) {
@@ -349,10 +600,27 @@ Recording assemble(const Model& m, Columns cols, const RecordingOptions& o, cons
   r.q = r.qd = r.qdd = r.tau = Eigen::MatrixXd::Zero(n, na);
   r.has_qd.assign(static_cast<size_t>(na), false);
   r.has_qdd.assign(static_cast<size_t>(na), false);
+  // the motor side, per kind (classify: each kind complete on one side, every coordinate driven)
+  Eigen::MatrixXd motor[kKinds];
+  bool motor_kind[kKinds] = {false, false, false, false};
+  std::vector<std::string> currents;  // "motor_current_q6 (Kt = 0.45 N m/A)"
   std::vector<std::string> passive;
   for (size_t j = 0; j < cols.names.size(); ++j) {
     const ColumnRole cr = cols.roles[j];
     const auto values = [&] { return Eigen::Map<const Eigen::VectorXd>(cols.values[j].data(), n); };
+    if (is_motor(cr.role)) {
+      const Kind k = kind_of(cr.role);
+      if (!motor_kind[k]) motor[k] = Eigen::MatrixXd::Zero(n, na);
+      motor_kind[k] = true;
+      if (cr.role == Role::MotorCurrent) {
+        const double Kt = m.drives[static_cast<size_t>(cr.coord)].torque_constant;  // tau_m = Kt i
+        motor[k].col(cr.coord) = Kt * values();
+        currents.push_back(fmt::format("{} (Kt = {:.10g} N m/A)", cols.names[j], Kt));
+      } else {
+        motor[k].col(cr.coord) = values();
+      }
+      continue;
+    }
     switch (cr.role) {
       case Role::Time: r.t = values(); break;
       case Role::Position: r.q.col(cr.coord) = values(); break;
@@ -370,8 +638,11 @@ Recording assemble(const Model& m, Columns cols, const RecordingOptions& o, cons
         r.ignored_columns.push_back(cols.names[j]);
         break;
       case Role::Ignored: r.ignored_columns.push_back(cols.names[j]); break;
+      default: LOOPDYN_ASSERT(false, "a motor column or one classify refuses"); break;
     }
   }
+  if (std::find(std::begin(motor_kind), std::end(motor_kind), true) != std::end(motor_kind))
+    r.notes.push_back(to_joint_side(m, motor, motor_kind, currents, r));
   if (!passive.empty())
     r.notes.push_back(fmt::format("{} {} {} ignored: the passive coordinates follow from the active ones by "
                                   "the loop closure",
@@ -1154,8 +1425,9 @@ Recording read_recording(const Model& m, const std::string& path, const Recordin
 // ---------------------------------------------------------------------------------------------
 // Writing
 
-void write_recording_csv(const Model& m, const Recording& r, std::ostream& out, bool with_rates) {
+void write_recording_csv(const Model& m, const Recording& r, std::ostream& out, const RecordingColumns& columns) {
   const char* fn = "write_recording_csv";
+  const bool with_rates = columns.rates, motor_side = columns.motor_side;
   const size_t na = static_cast<size_t>(m.n_active);
   const Eigen::Index n = r.t.size();
   for (const auto& [name, mat] : {std::pair<const char*, const Eigen::MatrixXd*>{"r.q", &r.q},
@@ -1173,29 +1445,47 @@ void write_recording_csv(const Model& m, const Recording& r, std::ostream& out, 
     check_size(fn, "r.has_qd", r.has_qd.size(), na, "active coordinates");
     check_size(fn, "r.has_qdd", r.has_qdd.size(), na, "active coordinates");
   }
+  // which rates: joint side per coordinate; motor side all or none (each motor rate is a
+  // combination of the joint rates it turns with)
+  std::vector<bool> write_qd(na, false), write_qdd(na, false);
+  if (with_rates) {
+    write_qd = r.has_qd;
+    write_qdd = r.has_qdd;
+  }
+  Eigen::MatrixXd theta, theta_d, theta_dd, tau_m, G;
+  if (motor_side) {
+    if (!has_motor_side(m))
+      throw std::invalid_argument(fmt::format("{}: the motor side needs a drive on every active coordinate; '{}' has {} "
+                                              "drives for {} active coordinates",
+                                              fn, m.name, m.drives.size(), na));
+    const auto all = [](const std::vector<bool>& v) { return std::all_of(v.begin(), v.end(), [](bool b) { return b; }); };
+    const auto none = [](const std::vector<bool>& v) { return std::none_of(v.begin(), v.end(), [](bool b) { return b; }); };
+    if (with_rates && ((!all(r.has_qd) && !none(r.has_qd)) || (!all(r.has_qdd) && !none(r.has_qdd))))
+      throw std::invalid_argument(fmt::format("{}: the motor rates need the rates of every active coordinate (theta_dot "
+                                              "= G qd1); r has them for some only",
+                                              fn));
+    // theta = G (q1 - zero), theta_dot = G qd1, theta_ddot = G qdd1, tau_m = G^-T tau1 (rows: samples)
+    G = motor_matrix(m);
+    theta = (r.q.rowwise() - drive_zeros(m).transpose()) * G.transpose();
+    if (with_rates && all(r.has_qd)) theta_d = r.qd * G.transpose();
+    if (with_rates && all(r.has_qdd)) theta_dd = r.qdd * G.transpose();
+    tau_m = G.transpose().partialPivLu().solve(r.tau.transpose()).transpose();
+  }
   // the columns: t, q, (qd, qdd where present), tau
   std::vector<std::string> names{"t"};
   std::vector<const double*> data{r.t.data()};  // the columns' first values (column-major)
-  for (size_t i = 0; i < na; ++i) {
-    names.push_back(m.coord_name[i]);
-    data.push_back(r.q.col(static_cast<Eigen::Index>(i)).data());
-  }
-  if (with_rates) {
-    for (size_t i = 0; i < na; ++i)
-      if (r.has_qd[i]) {
-        names.push_back("qd_" + m.coord_name[i]);
-        data.push_back(r.qd.col(static_cast<Eigen::Index>(i)).data());
-      }
-    for (size_t i = 0; i < na; ++i)
-      if (r.has_qdd[i]) {
-        names.push_back("qdd_" + m.coord_name[i]);
-        data.push_back(r.qdd.col(static_cast<Eigen::Index>(i)).data());
-      }
-  }
-  for (size_t i = 0; i < na; ++i) {
-    names.push_back("tau_" + m.coord_name[i]);
-    data.push_back(r.tau.col(static_cast<Eigen::Index>(i)).data());
-  }
+  const auto add = [&](const std::string& name, const Eigen::MatrixXd& mat, size_t i) {
+    names.push_back(name);
+    data.push_back(mat.col(static_cast<Eigen::Index>(i)).data());
+  };
+  const std::string p = motor_side ? "motor_" : "";
+  for (size_t i = 0; i < na; ++i) add(p + m.coord_name[i], motor_side ? theta : r.q, i);
+  for (size_t i = 0; i < na; ++i)
+    if (write_qd[i] && (!motor_side || theta_d.size() > 0)) add(p + "qd_" + m.coord_name[i], motor_side ? theta_d : r.qd, i);
+  for (size_t i = 0; i < na; ++i)
+    if (write_qdd[i] && (!motor_side || theta_dd.size() > 0))
+      add(p + "qdd_" + m.coord_name[i], motor_side ? theta_dd : r.qdd, i);
+  for (size_t i = 0; i < na; ++i) add(p + "tau_" + m.coord_name[i], motor_side ? tau_m : r.tau, i);
   for (size_t c = 0; c < names.size(); ++c)
     for (Eigen::Index k = 0; k < n; ++k)
       if (!std::isfinite(data[c][k]))
@@ -1203,9 +1493,15 @@ void write_recording_csv(const Model& m, const Recording& r, std::ostream& out, 
             "{}: column '{}' sample {} is {}: not written (it could not be read back)", fn, names[c], k, data[c][k]));
   fmt::memory_buffer buf;
   fmt::format_to(std::back_inserter(buf), "# loopdyn recording: {}\n", m.name);
-  fmt::format_to(std::back_inserter(buf),
-                 "# t in s; <var> in rad or m, qd_ and qdd_ per s and s^2, tau_<var> in N m or N (revolute or "
-                 "prismatic)\n");
+  if (motor_side)
+    fmt::format_to(std::back_inserter(buf),
+                   "# motor side: t in s; motor_<var> motor angle theta = G (q - zero) in rad, motor_qd_ and motor_qdd_ "
+                   "per s and s^2, motor_tau_<var> motor torque tau_m = G^-T tau in N m; G = {}, zero = {}\n",
+                   matrix_text(G), matrix_text(drive_zeros(m).transpose()));
+  else
+    fmt::format_to(std::back_inserter(buf),
+                   "# t in s; <var> in rad or m, qd_ and qdd_ per s and s^2, tau_<var> in N m or N (revolute or "
+                   "prismatic)\n");
   for (size_t c = 0; c < names.size(); ++c) fmt::format_to(std::back_inserter(buf), "{}{}", c ? "," : "", names[c]);
   buf.push_back('\n');
   for (Eigen::Index k = 0; k < n; ++k) {
@@ -1214,6 +1510,10 @@ void write_recording_csv(const Model& m, const Recording& r, std::ostream& out, 
     buf.push_back('\n');
   }
   out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
+}
+
+void write_recording_csv(const Model& m, const Recording& r, std::ostream& out, bool with_rates) {
+  write_recording_csv(m, r, out, RecordingColumns{with_rates, false});
 }
 
 }  // namespace loopdyn

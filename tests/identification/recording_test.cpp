@@ -16,6 +16,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 #include <string>
@@ -24,7 +25,11 @@
 #include <fmt/format.h>
 #include <matio.h>
 
+#include "loopdyn/dynamics/closed_chain.hpp"
+#include "loopdyn/dynamics/drive_train.hpp"
 #include "loopdyn/identification/recording.hpp"
+#include "loopdyn/identification/simulate.hpp"
+#include "loopdyn/model/parameters.hpp"
 #include "support/test_support.hpp"
 
 namespace {
@@ -1050,6 +1055,467 @@ TEST(Recording, WarnsAboutAnotherRobotAndUnknownCoordinates) {
   EXPECT_EQ(r.warnings[2].rfind("column 'qdd_xyz' is ignored: it reads as the acceleration of a coordinate 'xyz'", 0),
             0u);
   EXPECT_EQ(r.ignored_columns, (std::vector<std::string>{"tau_q5", "qd_Q2", "qdd_xyz", "qd_", "torque_q1"}));
+}
+
+// ---------------------------------------------------------------------------------------------
+// The motor side: motor_<var>, motor_tau_<var>, motor_current_<var>, motor_qd_<var>, motor_qdd_<var>
+//
+// Oracles: the fixtures' drive trains written out by hand from their files (theta_6 = 30 (q6 + q5 +
+// pi/2) ...), not through motor_matrix; the writer and the reader against each other (joint -> motor
+// -> joint); the library's inverse dynamics on the joint side and the power balance
+// theta_dot . tau_m = qd1 . tau1.
+
+const Model& coupled_wrist() {
+  static const Model m = load_model(source_path("tests/data/coupled_wrist.yaml"));
+  return m;
+}
+
+const Model& kr700pa_coupled() {
+  static const Model m = load_model(source_path("tests/data/kr700pa_coupled_axis3.yaml"));
+  return m;
+}
+
+/// max |a - b| / (1 + max |b|).
+double rel_diff(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return (a - b).cwiseAbs().maxCoeff() / (1.0 + b.cwiseAbs().maxCoeff());
+}
+
+/// A smooth joint-side motion of `n` samples at 1 ms: sines within a radian, exact rates, and random
+/// forces of the size of a robot's (1e3).
+Recording smooth_recording(const Model& m, int n, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  const int na = m.n_active;
+  Recording r;
+  r.t.resize(n);
+  r.q = r.qd = r.qdd = r.tau = Eigen::MatrixXd::Zero(n, na);
+  for (int i = 0; i < na; ++i) {
+    const double a = 0.5 + 0.4 * u(rng), w = 2 + u(rng), p = 3 * u(rng), c = 0.3 * u(rng);
+    for (int k = 0; k < n; ++k) {
+      const double t = 1e-3 * k;
+      r.t[k] = t;
+      r.q(k, i) = c + a * std::sin(w * t + p);
+      r.qd(k, i) = a * w * std::cos(w * t + p);
+      r.qdd(k, i) = -a * w * w * std::sin(w * t + p);
+      r.tau(k, i) = 1e3 * u(rng);
+    }
+  }
+  r.has_qd.assign(static_cast<size_t>(na), true);
+  r.has_qdd.assign(static_cast<size_t>(na), true);
+  return r;
+}
+
+std::string motor_csv(const Model& m, const Recording& r, bool with_rates) {
+  std::ostringstream out;
+  write_recording_csv(m, r, out, RecordingColumns{with_rates, true});
+  return out.str();
+}
+
+/// The columns of a CSV text written by write_recording_csv, by name (comments skipped).
+std::map<std::string, std::vector<double>> csv_columns(const std::string& text) {
+  std::vector<std::string> header;
+  std::map<std::string, std::vector<double>> cols;
+  for (const std::string& line : lines_of(text)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    if (header.empty()) {
+      header = f;
+      continue;
+    }
+    for (size_t j = 0; j < f.size(); ++j) cols[header[j]].push_back(std::stod(f[j]));
+  }
+  return cols;
+}
+
+TEST(MotorSide, RoundTripJointMotorJoint) {
+  for (const Model* m : {&coupled_wrist(), &kr700pa_coupled()}) {
+    SCOPED_TRACE(m->name);
+    ASSERT_TRUE(has_motor_side(*m));
+    std::mt19937_64 rng(21);
+    const Recording r = smooth_recording(*m, 300, rng);
+    const std::string text = motor_csv(*m, r, true);
+    const Recording back = parse_recording_csv(*m, text, "motor.csv");
+    EXPECT_TRUE(back.motor_side);
+    EXPECT_TRUE(same_bits(back.t, r.t));
+    // theta = G (q - zero) rounds once and G^-1 once more: 1e-12 relative to the motor angles
+    EXPECT_LT(rel_diff(back.q, r.q), 1e-12);
+    EXPECT_LT(rel_diff(back.qd, r.qd), 1e-12);
+    EXPECT_LT(rel_diff(back.qdd, r.qdd), 1e-12);
+    EXPECT_LT(rel_diff(back.tau, r.tau), 1e-12);
+    EXPECT_EQ(back.has_qd, std::vector<bool>(static_cast<size_t>(m->n_active), true));
+    EXPECT_EQ(back.has_qdd, std::vector<bool>(static_cast<size_t>(m->n_active), true));
+    EXPECT_TRUE(back.ignored_columns.empty());
+    ASSERT_EQ(back.notes.size(), 1u);
+    EXPECT_EQ(back.notes[0].rfind("converted from the motor side: q = G^-1 theta + zero, qd = G^-1 theta_dot, qdd = "
+                                  "G^-1 theta_ddot, tau = G^T tau_m; G = [",
+                                  0),
+              0u)
+        << back.notes[0];
+    // without rates: positions and forces only
+    const Recording bare = parse_recording_csv(*m, motor_csv(*m, r, false), "motor.csv");
+    EXPECT_LT(rel_diff(bare.q, r.q), 1e-12);
+    EXPECT_LT(rel_diff(bare.tau, r.tau), 1e-12);
+    EXPECT_EQ(bare.has_qd, std::vector<bool>(static_cast<size_t>(m->n_active), false));
+    // and a joint-side recording is not motor side
+    EXPECT_FALSE(parse_recording_csv(*m, to_csv(*m, r, false), "joint.csv").motor_side);
+  }
+}
+
+TEST(MotorSide, HeaderAndNoteOfTheCoupledWrist) {
+  const Model& m = coupled_wrist();
+  std::mt19937_64 rng(2);
+  const Recording r = smooth_recording(m, 4, rng);
+  const std::vector<std::string> l = lines_of(motor_csv(m, r, true));
+  ASSERT_GE(l.size(), 4u);
+  EXPECT_EQ(l[0], "# loopdyn recording: coupled wrist");
+  EXPECT_EQ(l[1].rfind("# motor side: ", 0), 0u) << l[1];
+  EXPECT_NE(l[1].find("G = [80, 0, 0; 0, -50, 0; 0, 30, 30], zero = [0, -1.570796327, 0]"), std::string::npos) << l[1];
+  EXPECT_EQ(l[2],
+            "t,motor_phi,motor_q5,motor_q6,motor_qd_phi,motor_qd_q5,motor_qd_q6,motor_qdd_phi,motor_qdd_q5,motor_qdd_q6,"
+            "motor_tau_phi,motor_tau_q5,motor_tau_q6");
+  const Recording back = parse_recording_csv(m, motor_csv(m, r, false), "w.csv");
+  ASSERT_EQ(back.notes.size(), 1u);
+  EXPECT_EQ(back.notes[0], "converted from the motor side: q = G^-1 theta + zero, tau = G^T tau_m; G = [80, 0, 0; 0, "
+                           "-50, 0; 0, 30, 30], zero = [0, -1.570796327, 0]");
+}
+
+/// The motor side of a joint-side recording of the coupled wrist, by hand from its file: theta_phi =
+/// 80 phi, theta_5 = -50 (q5 + pi/2), theta_6 = 30 (q6 + q5 + pi/2) (theta = G (q - zero), zero_5 =
+/// -pi/2), the same without the zeros for the rates, and tau1 = G^T tau_m solved for tau_m:
+/// tau_m6 = tau_q6 / 30, tau_m5 = (tau_q5 - 30 tau_m6) / -50, tau_mphi = tau_phi / 80.
+struct WristMotor {
+  Eigen::MatrixXd theta, theta_d, theta_dd, tau_m;
+};
+WristMotor wrist_motor_by_hand(const Recording& r) {
+  const Eigen::Index n = r.t.size();
+  WristMotor w{Eigen::MatrixXd(n, 3), Eigen::MatrixXd(n, 3), Eigen::MatrixXd(n, 3), Eigen::MatrixXd(n, 3)};
+  for (Eigen::Index k = 0; k < n; ++k) {
+    w.theta.row(k) << 80 * r.q(k, 0), -50 * (r.q(k, 1) + M_PI / 2), 30 * (r.q(k, 2) + r.q(k, 1) + M_PI / 2);
+    w.theta_d.row(k) << 80 * r.qd(k, 0), -50 * r.qd(k, 1), 30 * (r.qd(k, 2) + r.qd(k, 1));
+    w.theta_dd.row(k) << 80 * r.qdd(k, 0), -50 * r.qdd(k, 1), 30 * (r.qdd(k, 2) + r.qdd(k, 1));
+    const double m6 = r.tau(k, 2) / 30, m5 = (r.tau(k, 1) - 30 * m6) / -50, m1 = r.tau(k, 0) / 80;
+    w.tau_m.row(k) << m1, m5, m6;
+  }
+  return w;
+}
+
+/// A CSV text of columns `names` (each a column of `values`, samples x columns) and t.
+std::string csv_of(const Eigen::VectorXd& t, const std::vector<std::string>& names,
+                   const std::vector<Eigen::VectorXd>& values) {
+  std::string s = "t";
+  for (const std::string& n : names) s += "," + n;
+  s += "\n";
+  for (Eigen::Index k = 0; k < t.size(); ++k) {
+    s += fmt::format("{:.17g}", t[k]);
+    for (const Eigen::VectorXd& v : values) s += fmt::format(",{:.17g}", v[k]);
+    s += "\n";
+  }
+  return s;
+}
+
+TEST(MotorSide, TheCoupledWristsMotorsByHand) {
+  const Model& m = coupled_wrist();
+  std::mt19937_64 rng(8);
+  const Recording r = smooth_recording(m, 50, rng);
+  const WristMotor w = wrist_motor_by_hand(r);
+  // what the writer writes is the drives' motor side
+  const auto cols = csv_columns(motor_csv(m, r, true));
+  const char* vars[3] = {"phi", "q5", "q6"};
+  for (int i = 0; i < 3; ++i) {
+    const auto col = [&](const std::string& name) {
+      const std::vector<double>& v = cols.at(name);
+      return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())).eval();
+    };
+    EXPECT_LT(rel_diff(col(fmt::format("motor_{}", vars[i])), w.theta.col(i)), 1e-14) << vars[i];
+    EXPECT_LT(rel_diff(col(fmt::format("motor_qd_{}", vars[i])), w.theta_d.col(i)), 1e-14) << vars[i];
+    EXPECT_LT(rel_diff(col(fmt::format("motor_qdd_{}", vars[i])), w.theta_dd.col(i)), 1e-14) << vars[i];
+    EXPECT_LT(rel_diff(col(fmt::format("motor_tau_{}", vars[i])), w.tau_m.col(i)), 1e-14) << vars[i];
+  }
+  // and what the reader makes of columns written by hand, in another order, is the joint side
+  const std::string text =
+      csv_of(r.t, {"motor_tau_q6", "motor_q6", "motor_phi", "motor_tau_phi", "motor_q5", "motor_tau_q5"},
+             {w.tau_m.col(2), w.theta.col(2), w.theta.col(0), w.tau_m.col(0), w.theta.col(1), w.tau_m.col(1)});
+  const Recording back = parse_recording_csv(m, text, "hand.csv");
+  EXPECT_TRUE(back.motor_side);
+  EXPECT_LT(rel_diff(back.q, r.q), 1e-12);
+  EXPECT_LT(rel_diff(back.tau, r.tau), 1e-12);
+}
+
+TEST(MotorSide, MotorTorquesAreTheJointSideInverseDynamicsByPower) {
+  // the KR 700 PA type with its axis-3 motor on the column: joint forces from the library's inverse
+  // dynamics along an exact motion, written on the motor side and read back
+  const Model& m = kr700pa_coupled();
+  std::mt19937_64 rng(5);
+  Recording motion = smooth_recording(m, 200, rng);
+  for (Eigen::Index k = 0; k < motion.q.rows(); ++k) {  // within the limits of q2, q3
+    motion.q(k, 1) = 1.17 + 0.3 * std::sin(motion.q(k, 1));
+    motion.q(k, 2) = 1.17 + 0.3 * std::sin(motion.q(k, 2));
+  }
+  motion.has_qd.assign(4, false);  // rates of the positions by sixth-order differences
+  motion.has_qdd.assign(4, false);
+  SimulationNoise exact;
+  exact.with_rates = true;
+  const Recording joint = simulate_recording(m, standard_parameters(m).values, with_rates(motion), exact);
+  const std::string text = motor_csv(m, joint, true);
+  const Recording back = parse_recording_csv(m, text, "kr.csv");
+  const auto cols = csv_columns(text);
+  const ParameterSet P = standard_parameters(m);
+  double worst_tau = 0, worst_power = 0, worst_theta = 0;
+  std::vector<double> previous = m.q_ref;
+  for (Eigen::Index k = 0; k < back.t.size(); ++k) {
+    std::vector<double> q1(4), qd1(4), qdd1(4);
+    for (int i = 0; i < 4; ++i) {
+      q1[i] = back.q(k, i);
+      qd1[i] = back.qd(k, i);
+      qdd1[i] = back.qdd(k, i);
+    }
+    const ClosedState s = closed_state(m, q1, qd1, qdd1, KinematicsMethod::TE, previous);
+    previous = s.q;
+    const Eigen::VectorXd tau1 = inverse_dynamics(m, P.values, s, qd1, qdd1);
+    worst_tau = std::max(worst_tau, rel_diff(back.tau.row(k).transpose(), tau1));
+    // theta_dot . tau_m (the file's motor columns) = qd1 . tau1 (the joint side)
+    double motor_power = 0, joint_power = 0, scale = 0;
+    for (int i = 0; i < 4; ++i) {
+      const std::string& v = m.coord_name[static_cast<size_t>(i)];
+      motor_power += cols.at("motor_qd_" + v)[static_cast<size_t>(k)] * cols.at("motor_tau_" + v)[static_cast<size_t>(k)];
+      joint_power += qd1[i] * tau1[i];
+      scale += std::abs(qd1[i] * tau1[i]);
+    }
+    worst_power = std::max(worst_power, std::abs(motor_power - joint_power) / (1 + scale));
+    // theta_3 = 200 (q3 + q2) and theta_2 = -240 q2, by hand from the file
+    worst_theta = std::max({worst_theta,
+                            std::abs(cols.at("motor_q3")[static_cast<size_t>(k)] - 200 * (q1[2] + q1[1])) / 600,
+                            std::abs(cols.at("motor_q2")[static_cast<size_t>(k)] + 240 * q1[1]) / 600});
+  }
+  EXPECT_LT(worst_tau, 1e-12);
+  EXPECT_LT(worst_power, 1e-12);
+  EXPECT_LT(worst_theta, 1e-14);
+}
+
+TEST(MotorSide, CurrentsNeedTheTorqueConstant) {
+  const Model& m = coupled_wrist();
+  std::mt19937_64 rng(4);
+  const Recording r = smooth_recording(m, 20, rng);
+  const WristMotor w = wrist_motor_by_hand(r);
+  // phi and q6 as currents (Kt 1.1 and 0.45 N m/A in the file), q5 as a torque
+  const Eigen::VectorXd i_phi = w.tau_m.col(0) / 1.1, i_q6 = w.tau_m.col(2) / 0.45;
+  const std::string text =
+      csv_of(r.t, {"motor_phi", "motor_q5", "motor_q6", "motor_current_phi", "motor_tau_q5", "motor_current_q6"},
+             {w.theta.col(0), w.theta.col(1), w.theta.col(2), i_phi, w.tau_m.col(1), i_q6});
+  const Recording back = parse_recording_csv(m, text, "i.csv");
+  EXPECT_LT(rel_diff(back.q, r.q), 1e-12);
+  EXPECT_LT(rel_diff(back.tau, r.tau), 1e-12);
+  ASSERT_EQ(back.notes.size(), 1u);
+  EXPECT_NE(back.notes[0].find("; motor torques from currents, tau_m = Kt i: motor_current_phi (Kt = 1.1 N m/A), "
+                               "motor_current_q6 (Kt = 0.45 N m/A)"),
+            std::string::npos)
+      << back.notes[0];
+  // a current of the drive without a torque constant: the drive's place and the key to add
+  const std::string no_kt = with(text, "motor_tau_q5", "motor_current_q5");
+  const std::string msg = input_error_of([&] { parse_recording_csv(m, no_kt, "i.csv"); }, no_kt);
+  const std::string yaml = slurp(source_path("tests/data/coupled_wrist.yaml"));
+  EXPECT_EQ(msg, "i.csv:1:1: error: column 'motor_current_q5' is a motor current (A), and the drive of 'q5' (" + m.file +
+                     ":" + place(yaml, "q5, gear_ratio: -50") +
+                     ") has no torque constant to make it a torque (tau_m = Kt i): add 'torque_constant: Kt' (N m/A, "
+                     "motor side) to that entry of drives:, or record the motor torque 'motor_tau_q5'");
+  // a torque and a current of one drive
+  std::string both_text = "t,motor_phi,motor_q5,motor_q6,motor_current_phi,motor_tau_q5,motor_current_q6,motor_tau_q6\n";
+  for (const std::string& line : lines_of(text))
+    if (line.rfind("t,", 0) != 0) both_text += line + ",1\n";
+  EXPECT_NE(input_error_of([&] { parse_recording_csv(m, both_text, "b.csv"); }, both_text)
+                .find("columns 'motor_tau_q6' and 'motor_current_q6' both give the motor torque of 'q6': keep one"),
+            std::string::npos);
+}
+
+/// The coupled wrist's small motor-side text: header `t,<names>`, 5 samples of small values.
+std::string wrist_text(const std::vector<std::string>& names) {
+  std::string s = "t";
+  for (const std::string& n : names) s += "," + n;
+  s += "\n";
+  for (int k = 0; k < 5; ++k) {
+    s += fmt::format("{:.3f}", 0.001 * k);
+    for (size_t j = 0; j < names.size(); ++j) s += fmt::format(",{:.3f}", 0.1 * (j + 1) + 0.01 * k);
+    s += "\n";
+  }
+  return s;
+}
+
+std::string wrist_error(const std::string& text, const RecordingOptions& o = {}) {
+  return input_error_of([&] { parse_recording_csv(coupled_wrist(), text, "rec.csv", o); }, text);
+}
+
+TEST(MotorSide, MixingTheSidesOfAKindIsRefused) {
+  // positions: phi and q6 on the motor side, q5 on the joint side
+  EXPECT_EQ(wrist_error(wrist_text({"motor_phi", "q5", "motor_q6", "motor_tau_phi", "motor_tau_q5", "motor_tau_q6"})),
+            "rec.csv:1:1: error: the positions mix the joint side and the motor side: column 'q5' (joint side) and "
+            "columns 'motor_phi', 'motor_q6' (motor side); give the positions of every active coordinate (phi, q5, q6) "
+            "on one side: <var> for all of them, or motor_<var> for all of them (converted by the drives, "
+            "docs/recording.md)");
+  // forces
+  EXPECT_NE(wrist_error(wrist_text({"motor_phi", "motor_q5", "motor_q6", "tau_phi", "motor_current_q5", "tau_q6"}))
+                .find("the forces mix the joint side and the motor side: columns 'tau_phi', 'tau_q6' (joint side) and "
+                      "column 'motor_current_q5' (motor side)"),
+            std::string::npos);
+  // velocities
+  EXPECT_NE(wrist_error(wrist_text({"phi", "q5", "q6", "tau_phi", "tau_q5", "tau_q6", "qd_phi", "motor_qd_q5"}))
+                .find("the velocities mix the joint side and the motor side"),
+            std::string::npos);
+  // motor velocities of some drives only
+  EXPECT_EQ(
+      wrist_error(wrist_text({"motor_phi", "motor_q5", "motor_q6", "motor_tau_phi", "motor_tau_q5", "motor_tau_q6",
+                              "motor_qd_q5", "motor_qd_q6"})),
+      "rec.csv:1:1: error: the motor velocities 'motor_qd_q5', 'motor_qd_q6' are given for 2 of the 3 drives "
+      "('motor_qd_phi' missing): the joint velocities follow from all of them (qd1 = G^-1 theta_dot); give "
+      "motor_qd_<var> for every active coordinate (phi, q5, q6) or for none (then they are computed from the "
+      "positions)");
+  // a kind on each side is fine: motor angles with joint forces (a torque sensor on the joint)
+  const Recording r = parse_recording_csv(
+      coupled_wrist(), wrist_text({"motor_phi", "motor_q5", "motor_q6", "tau_phi", "tau_q5", "tau_q6"}), "a.csv");
+  EXPECT_TRUE(r.motor_side);
+  EXPECT_EQ(r.tau(0, 1), 0.5);  // as in the file
+  EXPECT_NEAR(r.q(0, 0), 0.1 / 80, 1e-17);
+  EXPECT_NEAR(r.q(0, 1), 0.2 / -50 - M_PI / 2, 1e-15);
+  EXPECT_NEAR(r.q(0, 2), 0.3 / 30 - r.q(0, 1) - M_PI / 2, 1e-15);  // theta_6 = 30 (q6 + q5 + pi/2)
+  ASSERT_EQ(r.notes.size(), 1u);
+  EXPECT_EQ(r.notes[0].rfind("converted from the motor side: q = G^-1 theta + zero; G = ", 0), 0u) << r.notes[0];
+}
+
+TEST(MotorSide, MissingMotorColumnsAreListed) {
+  EXPECT_EQ(wrist_error(wrist_text({"motor_phi", "motor_q5", "motor_q6", "motor_tau_phi"})),
+            "rec.csv:1:1: error: missing columns 'motor_tau_q5' (or 'motor_current_q5'), 'motor_tau_q6' (or "
+            "'motor_current_q6'): a motor-side recording of 'coupled wrist' needs t, motor_phi, motor_q5, motor_q6, "
+            "motor_tau_phi (or motor_current_phi), motor_tau_q5 (or motor_current_q5), motor_tau_q6 (or "
+            "motor_current_q6) (optional: motor_qd_<var>, motor_qdd_<var>, for <var> in phi, q5, q6); the file has t, "
+            "motor_phi, motor_q5, motor_q6, motor_tau_phi");
+  EXPECT_NE(wrist_error(wrist_text({"motor_phi", "motor_Q5", "motor_q6"}))
+                .find("missing columns 'motor_q5', 'motor_tau_phi' (or 'motor_current_phi'), 'motor_tau_q5' (or "
+                      "'motor_current_q5'), 'motor_tau_q6' (or 'motor_current_q6'); 'motor_Q5' is not 'motor_q5' "
+                      "(names are case-sensitive)"),
+            std::string::npos);
+  // a motion (no forces needed) reads without them
+  RecordingOptions motion;
+  motion.torques = false;
+  EXPECT_NO_THROW(parse_recording_csv(coupled_wrist(), wrist_text({"motor_phi", "motor_q5", "motor_q6"}), "m.csv",
+                                      motion));
+}
+
+TEST(MotorSide, MotorColumnsNeedADriveOnEveryActiveCoordinate) {
+  // no drives at all
+  const Model& plain = kr700pa();
+  std::string text = "t,motor_q1,motor_q2,motor_q3,motor_q4,motor_tau_q1,motor_tau_q2,motor_tau_q3,motor_tau_q4\n"
+                     "0,1,2,3,4,5,6,7,8\n0.001,1,2,3,4,5,6,7,8\n";
+  std::string msg = input_error_of([&] { parse_recording_csv(plain, text, "rec.csv"); }, text);
+  EXPECT_EQ(msg, "rec.csv:1:1: error: columns 'motor_q1', 'motor_q2', 'motor_q3', 'motor_q4', 'motor_tau_q1', "
+                 "'motor_tau_q2', 'motor_tau_q3', 'motor_tau_q4' are motor side, and a motor-side recording needs a "
+                 "drive on every active coordinate (the joint side follows from all motor angles, q1 = G^-1 theta + "
+                 "zero): 'q1', 'q2', 'q3', 'q4' have no drive in " +
+                     plain.file +
+                     "; add their drives under drives: (gear_ratio, coupling, zero; docs/format.md#drives), or record "
+                     "the joint side (<var>, tau_<var>)");
+  // every drive but one: the columns of that coordinate are named (and a joint-side motion with a
+  // motor torque column also needs the drives)
+  std::string yaml = slurp(source_path("tests/data/kr700pa_coupled_axis3.yaml"));
+  yaml = with(yaml, "  - {coord: q4, gear_ratio: 150, rotor_inertia: 1.2e-3, viscous: 15, coulomb: 25, torque_constant: 1.6}\n",
+              "");
+  const Model three = load_model_from_string(yaml, "three.yaml");
+  ASSERT_EQ(three.drives.size(), 3u);
+  msg = input_error_of([&] { parse_recording_csv(three, text, "rec.csv"); }, text);
+  EXPECT_EQ(msg.rfind("rec.csv:1:1: error: columns 'motor_q4', 'motor_tau_q4' are motor side, and a motor-side "
+                      "recording needs a drive on every active coordinate",
+                      0),
+            0u)
+      << msg;
+  EXPECT_NE(msg.find("'q4' has no drive in three.yaml; add its drive under drives:"), std::string::npos) << msg;
+  text = "t,q1,q2,q3,q4,tau_q1,tau_q2,tau_q3,motor_tau_q1,motor_tau_q2,motor_tau_q3,motor_tau_q4\n0,1,2,3,4,5,6,7,8,9,"
+         "10,11\n";
+  RecordingOptions motion;
+  motion.torques = false;
+  msg = input_error_of([&] { parse_recording_csv(three, text, "rec.csv", motion); }, text);
+  EXPECT_NE(msg.find("the forces mix the joint side and the motor side"), std::string::npos) << msg;
+  // a motor named after a passive coordinate
+  text = wrist_text({"motor_phi", "motor_q5", "motor_q6", "motor_tau_phi", "motor_tau_q5", "motor_tau_q6", "motor_eta"});
+  EXPECT_EQ(wrist_error(text),
+            "rec.csv:1:1: error: column 'motor_eta' names a motor of the coordinate 'eta', passive in 'coupled wrist': "
+            "motors drive active coordinates (phi, q5, q6); remove or rename the column, or make 'eta' active in " +
+                coupled_wrist().file);
+}
+
+TEST(MotorSide, UnknownMotorColumnsWarn) {
+  const Recording r = parse_recording_csv(
+      coupled_wrist(),
+      wrist_text({"motor_phi", "motor_q5", "motor_q6", "motor_tau_phi", "motor_tau_q5", "motor_tau_q6", "motor_tau_q7",
+                  "motor_Q6", "motor_temperature_q5"}),
+      "u.csv");
+  ASSERT_EQ(r.warnings.size(), 2u) << fmt::format("{}", fmt::join(r.warnings, "\n"));
+  EXPECT_EQ(r.warnings[0], "column 'motor_tau_q7' is ignored: it reads as the motor torque of a coordinate 'q7', which "
+                           "'coupled wrist' does not have (its active coordinates: phi, q5, q6)");
+  EXPECT_EQ(r.warnings[1], "column 'motor_Q6' is ignored: it reads as the motor angle of a coordinate 'Q6', which "
+                           "'coupled wrist' does not have (its active coordinates: phi, q5, q6); did you mean "
+                           "'motor_q6'?");
+  EXPECT_EQ(r.ignored_columns, (std::vector<std::string>{"motor_tau_q7", "motor_Q6", "motor_temperature_q5"}));
+}
+
+TEST(MotorSide, ResampledLikeTheJointSide) {
+  // uneven time stamps: the motor columns are resampled like joint columns (the conversion is
+  // affine per sample, and the not-a-knot spline reproduces constants, so the order does not matter)
+  const Model& m = coupled_wrist();
+  std::mt19937_64 rng(9);
+  Recording r = smooth_recording(m, 40, rng);
+  for (Eigen::Index k = 1; k + 1 < r.t.size(); k += 2) r.t[k] += 2e-4;  // 20 % jitter
+  const Recording motor = parse_recording_csv(m, motor_csv(m, r, false), "m.csv");
+  const Recording joint = parse_recording_csv(m, to_csv(m, r, false), "j.csv");
+  ASSERT_EQ(motor.samples(), joint.samples());
+  EXPECT_LT(rel_diff(motor.q, joint.q), 1e-12);
+  EXPECT_LT(rel_diff(motor.tau, joint.tau), 1e-12);
+  EXPECT_EQ(motor.notes.size(), 2u);
+}
+
+TEST(MotorSide, WriterChecksTheMotorSide) {
+  std::mt19937_64 rng(3);
+  const Recording r = smooth_recording(kr700pa(), 5, rng);
+  std::ostringstream out;
+  EXPECT_THROW(write_recording_csv(kr700pa(), r, out, RecordingColumns{false, true}), std::invalid_argument);
+  Recording some = smooth_recording(coupled_wrist(), 5, rng);
+  some.has_qd[1] = false;  // theta_dot = G qd1 needs every qd
+  EXPECT_THROW(write_recording_csv(coupled_wrist(), some, out, RecordingColumns{true, true}), std::invalid_argument);
+  EXPECT_NO_THROW(write_recording_csv(coupled_wrist(), some, out, RecordingColumns{false, true}));
+}
+
+TEST_F(TempDir, MotorSideMatFilesReadLikeCsv) {
+  const Model& m = kr700pa_coupled();
+  std::mt19937_64 rng(12);
+  const Recording r = smooth_recording(m, 80, rng);
+  const std::string text = motor_csv(m, r, true);
+  const auto cols = csv_columns(text);
+  std::vector<MatVarSpec> vars;
+  for (const auto& [name, values] : cols) vars.push_back({name, values, values.size(), 1});
+  // axis 4 as a current (Kt = 1.6 N m/A in the file)
+  for (MatVarSpec& v : vars)
+    if (v.name == "motor_tau_q4") {
+      v.name = "motor_current_q4";
+      for (double& x : v.values) x /= 1.6;
+    }
+  for (const mat_ft version : {MAT_FT_MAT5, MAT_FT_MAT73}) {
+    SCOPED_TRACE(version == MAT_FT_MAT5 ? "v5" : "v7.3");
+    const std::string p = path(version == MAT_FT_MAT5 ? "motor.mat" : "motor73.mat");
+    write_mat(p, vars, version);
+    const Recording back = read_recording(m, p);
+    EXPECT_TRUE(back.motor_side);
+    EXPECT_LT(rel_diff(back.q, r.q), 1e-12);
+    EXPECT_LT(rel_diff(back.qd, r.qd), 1e-12);
+    EXPECT_LT(rel_diff(back.qdd, r.qdd), 1e-12);
+    EXPECT_LT(rel_diff(back.tau, r.tau), 1e-12);
+    // a mixed file: the .mat reader checks the variables like the CSV reader the columns
+    std::vector<MatVarSpec> mixed = vars;
+    for (MatVarSpec& v : mixed)
+      if (v.name == "motor_q2") v.name = "q2";
+    write_mat(p, mixed, version);
+    const std::string msg = input_error_of([&] { read_recording(m, p); }, p);
+    EXPECT_EQ(msg.rfind(p + ": error: the positions mix the joint side and the motor side: variable 'q2' (joint side)", 0),
+              0u)
+        << msg;
+  }
 }
 
 }  // namespace

@@ -11,6 +11,18 @@
 ///   tau_<var>    measured joint force (N m revolute, N prismatic)             required, each active
 ///   qd_<var>     velocity (rad/s, m/s)                                        optional
 ///   qdd_<var>    acceleration (rad/s^2, m/s^2)                                optional
+/// or, from a drive log, the motor side of the same quantities (`<var>` names the drive by its own
+/// coordinate; every active coordinate needs a drive, Model::drives, has_motor_side):
+///   motor_<var>          motor angle theta (rad)                               instead of <var>
+///   motor_tau_<var>      motor torque tau_m (N m)                              instead of tau_<var>
+///   motor_current_<var>  motor current i (A; tau_m = Kt i, Drive::torque_constant) or motor_tau_<var>
+///   motor_qd_<var>       motor velocity (rad/s)                                optional, all or none
+///   motor_qdd_<var>      motor acceleration (rad/s^2)                          optional, all or none
+/// converted to the joint side with G (motor_matrix, dynamics/drive_train.hpp) and the encoder
+/// zeros (drive_zeros): q1 = G^-1 theta + zero, qd1 = G^-1 theta_dot, qdd1 = G^-1 theta_ddot,
+/// tau1 = G^T tau_m. Each kind (positions, velocities, accelerations, forces) is given on one side:
+/// a file that mixes joint and motor columns of a kind is refused, so is a motor column of a
+/// coordinate without a drive or a current of a drive without a torque constant.
 /// Anything else is ignored and listed (Recording::ignored_columns); columns named after a
 /// passive coordinate (`<passive>`, `qd_`, `qdd_`, `tau_<passive>`) are ignored with a note, since
 /// the passive coordinates follow from the active ones by the loop closure.
@@ -34,7 +46,8 @@ namespace loopdyn {
 /// A recording of the active coordinates. `t` has one entry per sample; q, qd, qdd and tau have
 /// one row per sample and one column per active coordinate, in the model's order (column i is
 /// Model::coord_name[i]). As returned by read_recording the samples are uniform in time (see
-/// RecordingOptions for the policy) and there are at least 2 of them.
+/// RecordingOptions for the policy) and there are at least 2 of them. A recording of the motor side
+/// holds its joint side (converted on reading; motor_side tells).
 struct Recording {
   std::string file;                          ///< where it was read from (for messages)
   Eigen::VectorXd t;                         ///< time (s), strictly increasing
@@ -51,6 +64,9 @@ struct Recording {
   /// reads as the rate or force of a coordinate the model does not have (`tau_psi`), with the
   /// nearest active coordinate's column ("did you mean").
   std::vector<std::string> warnings;
+  /// The file held motor-side columns (motor_<var>, motor_tau_<var>, ...): q, qd, qdd and tau are their
+  /// joint side, converted by the drives' G (a note says which columns and G).
+  bool motor_side = false;
 
   int samples() const { return static_cast<int>(t.size()); }
   /// The mean step (t_last - t_0) / (samples - 1) in s: the grid step of a resampled recording,
@@ -114,12 +130,29 @@ Recording read_recording(const Model& model, const std::string& path, const Reco
 Recording parse_recording_csv(const Model& model, const std::string& text, const std::string& file,
                               const RecordingOptions& o = {});
 
+/// Which columns write_recording_csv writes.
+struct RecordingColumns {
+  /// The velocities and accelerations too: qd_<var> where Recording::has_qd, qdd_<var> where has_qdd
+  /// (motor side: motor_qd_<var> when every has_qd, motor_qdd_<var> when every has_qdd).
+  bool rates = false;
+  /// The motor side of r (as a drive logs it) instead of the joint side: motor_<var> = theta = G (q1 -
+  /// zero), motor_qd_<var> = G qd1, motor_qdd_<var> = G qdd1 and motor_tau_<var> = tau_m = G^-T tau1
+  /// (motor_matrix, drive_zeros); needs a drive on every active coordinate (has_motor_side).
+  bool motor_side = false;
+};
+
 /// Writes `r` in the format parse_recording_csv reads: a comment line `# loopdyn recording:
-/// <robot name>`, a comment line on the units, the header, then one line per sample, comma
-/// delimited, every number with 17 significant digits (reading it back gives the same doubles).
-/// Columns: t, the positions, with `with_rates` qd_<var> where r.has_qd and qdd_<var> where
-/// r.has_qdd, then tau_<var>. Throws std::invalid_argument when r's sizes do not fit the model or
-/// it holds a value that is not finite.
+/// <robot name>`, a comment line on the units (on the motor side also one with G and the zeros),
+/// the header, then one line per sample, comma delimited, every number with 17 significant digits
+/// (reading it back gives the same doubles; on the motor side the conversion back to the joint
+/// side rounds, to about 1e-16 relative). Joint-side columns: t, the positions, with `rates`
+/// qd_<var> where r.has_qd and qdd_<var> where r.has_qdd, then tau_<var>; motor-side columns: see
+/// RecordingColumns. Throws std::invalid_argument when r's sizes do not fit the model, it holds a
+/// value that is not finite, or the motor side is asked for without a drive on every active
+/// coordinate or with the rates of only some coordinates.
+void write_recording_csv(const Model& model, const Recording& r, std::ostream& out, const RecordingColumns& columns);
+
+/// write_recording_csv(model, r, out, {with_rates, false}): the joint side.
 void write_recording_csv(const Model& model, const Recording& r, std::ostream& out, bool with_rates);
 
 }  // namespace loopdyn
