@@ -171,7 +171,8 @@ loopdyn_test(export_settings_test export/mjcf_settings_test.cpp)
 unset(loopdyn_test_label)
 target_link_libraries(export_settings_test PRIVATE mujoco::mujoco)
 
-loopdyn_test(cli_test cli/cli_test.cpp cli/identify_robustness_test.cpp cli/io_robustness_test.cpp)
+loopdyn_test(cli_test cli/cli_test.cpp cli/identify_robustness_test.cpp cli/io_robustness_test.cpp
+             cli/motor_side_test.cpp)
 add_dependencies(cli_test loopdyn_cli)
 
 # The whole study of docs/simplifications.md on both palletizers (about a minute): label long,

@@ -1,13 +1,16 @@
 #include "simulate_command.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "cli_common.hpp"
 #include "loopdyn/build/load_model.hpp"
+#include "loopdyn/dynamics/drive_train.hpp"
 #include "loopdyn/identification/simulate.hpp"
 #include "loopdyn/model/parameters.hpp"
 #include "loopdyn/model/version.hpp"
@@ -30,14 +33,22 @@ CLI::App* add_simulate_command(CLI::App& app, SimulateArgs& a) {
   c->add_option("--noise", a.noise,
                 "torque noise, std. deviation as a fraction of each joint's RMS torque (default 0.01)")
       ->check(not_negative("--noise must not be negative"));
-  c->add_option("--quantize", a.quantization, "position resolution, rad or m (default 0: exact)")
+  c->add_option("--quantize", a.quantization,
+                "position resolution, rad or m (default 0: exact); with --motor-side the resolution of the motor "
+                "encoders, rad of the motor angle (what a drive measures)")
       ->check(not_negative("--quantize must not be negative"));
   c->add_option("--viscous", a.viscous,
                 "viscous friction per active coordinate, comma-separated (added to the drives')");
   c->add_option("--coulomb", a.coulomb, "Coulomb friction per active coordinate, comma-separated");
   c->add_option("--offset", a.offset, "constant torque offset per active coordinate, comma-separated");
   c->add_option("--seed", a.seed, "seed of the noise (default 1)")->check(unsigned_integer());
-  c->add_flag("--rates", a.rates, "also write the exact velocities and accelerations (qd_, qdd_)");
+  c->add_flag("--rates", a.rates,
+              "also write the exact velocities and accelerations (qd_, qdd_; with --motor-side motor_qd_, motor_qdd_)");
+  c->add_flag("--motor-side", a.motor_side,
+              "write what the drives measure: motor angles motor_<var> = G (q - zero) and motor torques "
+              "motor_tau_<var> = G^-T tau (G: gear ratios and couplings of drives:; needs a drive on every active "
+              "coordinate); --quantize then quantises the motor encoders and --noise is a fraction of each motor's "
+              "RMS torque");
   c->add_flag("--force", a.force, "overwrite a file loopdyn did not write");
   return c;
 }
@@ -46,6 +57,19 @@ int run_simulate(const SimulateArgs& a) {
   const Model model = load_model(a.file);
   const auto n1 = static_cast<size_t>(model.n_active);
   check_owned_file("--out", a.out, a.force);  // before the work: not the motion, not a user's file
+  if (a.motor_side && !has_motor_side(model)) {
+    std::vector<std::string> undriven;
+    for (int i = 0; i < model.n_active; ++i)
+      if (std::none_of(model.drives.begin(), model.drives.end(), [&](const Drive& d) { return d.coord == i; }))
+        undriven.push_back(model.coord_name[static_cast<size_t>(i)]);
+    throw InputError(located_message(
+        a.file, {},
+        fmt::format("--motor-side needs a drive on every active coordinate (the motor angles are G (q - zero) of "
+                    "all of them); {} {} no drive: add {} under drives: (gear_ratio, coupling, zero; "
+                    "docs/format.md#drives), or leave out --motor-side",
+                    fmt::join(undriven, ", "), undriven.size() == 1 ? "has" : "have",
+                    undriven.size() == 1 ? "its drive" : "their drives")));
+  }
   RecordingOptions ro;
   ro.torques = false;
   const Recording motion = read_recording(model, a.motion, ro);
@@ -65,16 +89,18 @@ int run_simulate(const SimulateArgs& a) {
   noise.quantization = a.quantization;
   noise.seed = a.seed;
   noise.with_rates = a.rates;
+  noise.motor_side = a.motor_side;
   if (!a.viscous.empty()) noise.viscous = parse_vector(a.viscous, n1, "--viscous");
   if (!a.coulomb.empty()) noise.coulomb = parse_vector(a.coulomb, n1, "--coulomb");
   if (!a.offset.empty()) noise.offset = parse_vector(a.offset, n1, "--offset");
   const Recording r = simulate_recording(model, standard_parameters(model).values, with_rates(motion), noise);
   std::ostringstream out;
   out << "# " << kOwnedFileMarker << " " << version() << " (loopdyn simulate); a recording made by the model\n";
-  out << fmt::format("# {} along {}: torque noise {} of the RMS, position resolution {}{}\n", model.name,
-                     fs::path(a.motion).filename().string(), a.noise, a.quantization,
+  out << fmt::format("# {} along {}: torque noise {} of the {}RMS, {} resolution {}{}\n", model.name,
+                     fs::path(a.motion).filename().string(), a.noise, a.motor_side ? "motor torques' " : "",
+                     a.motor_side ? "motor encoder" : "position", a.quantization,
                      noise.viscous.empty() && noise.coulomb.empty() ? "" : ", with friction");
-  write_recording_csv(model, r, out, a.rates);
+  write_recording_csv(model, r, out, RecordingColumns{a.rates, a.motor_side});
   const auto written = write_owned_file("--out", a.out, out.str(), a.force);
   std::cout << fmt::format("{}: simulated {} samples along {} into {}\n", model.name, r.t.size(), a.motion,
                            written.front());

@@ -8,7 +8,10 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/LU>
+
 #include "loopdyn/dynamics/closed_chain.hpp"
+#include "loopdyn/dynamics/drive_train.hpp"
 #include "loopdyn/identification/filter.hpp"
 
 namespace loopdyn {
@@ -73,6 +76,10 @@ Recording simulate_recording(const Model& model, const Eigen::VectorXd& X, const
   for (const auto* v : {&noise.viscous, &noise.coulomb, &noise.offset})
     check_size("simulate_recording", "friction", v->size(), n, "active coordinates", true);
   check_size("simulate_recording", "motion (columns)", static_cast<size_t>(motion.q.cols()), n, "active coordinates");
+  if (noise.motor_side && !has_motor_side(model))
+    throw std::invalid_argument(fmt::format("simulate_recording: motor_side needs a drive on every active "
+                                            "coordinate; '{}' has {} drives for {} active coordinates",
+                                            model.name, model.drives.size(), n1));
   const Eigen::Index N = motion.t.size();
   Recording r;
   r.file = motion.file;
@@ -113,18 +120,42 @@ Recording simulate_recording(const Model& model, const Eigen::VectorXd& X, const
   }
   std::mt19937_64 rng(noise.seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
-  if (noise.torque_noise > 0)
-    for (int j = 0; j < n1; ++j) {
-      const double rms = std::sqrt(r.tau.col(j).squaredNorm() / static_cast<double>(std::max<Eigen::Index>(N, 1)));
-      for (Eigen::Index k = 0; k < N; ++k) r.tau(k, j) += noise.torque_noise * rms * gauss(rng);
+  const auto add_noise = [&](Eigen::MatrixXd& f) {  // per column: noise of its RMS
+    for (Eigen::Index j = 0; j < f.cols(); ++j) {
+      const double rms = std::sqrt(f.col(j).squaredNorm() / static_cast<double>(std::max<Eigen::Index>(N, 1)));
+      for (Eigen::Index k = 0; k < N; ++k) f(k, j) += noise.torque_noise * rms * gauss(rng);
     }
-  if (noise.quantization > 0) r.q = (r.q / noise.quantization).array().round().matrix() * noise.quantization;
+  };
+  const auto quantised = [&](const Eigen::MatrixXd& x) {
+    return Eigen::MatrixXd((x / noise.quantization).array().round().matrix() * noise.quantization);
+  };
+  if (noise.motor_side) {
+    // what the drives measure: theta = G (q1 - zero) and tau_m = G^-T tau1 (rows: samples), back to
+    // the joint side q1 = G^-1 theta + zero, tau1 = G^T tau_m
+    const Eigen::MatrixXd G = motor_matrix(model);
+    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(G);
+    const Eigen::RowVectorXd zero = drive_zeros(model).transpose();
+    if (noise.torque_noise > 0) {
+      Eigen::MatrixXd tau_m = G.transpose().partialPivLu().solve(r.tau.transpose()).transpose();
+      add_noise(tau_m);
+      r.tau = tau_m * G;
+    }
+    if (noise.quantization > 0) {
+      const Eigen::MatrixXd theta = quantised((r.q.rowwise() - zero) * G.transpose());
+      r.q = lu.solve(theta.transpose()).transpose();
+      r.q.rowwise() += zero;
+    }
+  } else {
+    if (noise.torque_noise > 0) add_noise(r.tau);
+    if (noise.quantization > 0) r.q = quantised(r.q);
+  }
   if (!noise.with_rates) {
     r.qd.setZero();
     r.qdd.setZero();
   }
-  r.notes.push_back(fmt::format("simulated by loopdyn on {} (torque noise {:.3g} of the RMS, quantisation {:.3g})",
-                                model.name, noise.torque_noise, noise.quantization));
+  r.notes.push_back(fmt::format("simulated by loopdyn on {} (torque noise {:.3g} of the RMS{}, quantisation {:.3g}{})",
+                                model.name, noise.torque_noise, noise.motor_side ? " motor torque" : "",
+                                noise.quantization, noise.motor_side ? " of the motor encoders" : ""));
   return r;
 }
 

@@ -17,10 +17,19 @@
 namespace loopdyn {
 
 struct SimulationNoise {
-  /// Torque noise: Gaussian, standard deviation this fraction of each joint's RMS torque.
+  /// Torque noise: Gaussian, standard deviation this fraction of each joint's RMS torque (with
+  /// motor_side: of each motor's).
   double torque_noise = 0;
   /// Position resolution (rad or m): the recorded positions are rounded to its multiples; 0: exact.
+  /// With motor_side the resolution of the motor encoders instead (rad of the motor angle).
   double quantization = 0;
+  /// Simulate what the drives measure (a recording to be written on the motor side): the motor
+  /// angles theta = G (q1 - zero) (motor_matrix, drive_zeros) are rounded to multiples of
+  /// `quantization` and the recorded positions are their joint side q1 = G^-1 theta + zero; the
+  /// torque noise is added to the motor torques tau_m = G^-T tau1 (a fraction of each motor's RMS
+  /// torque). The Recording keeps the joint side. Needs a drive on every active coordinate
+  /// (has_motor_side), else std::invalid_argument.
+  bool motor_side = false;
   std::uint64_t seed = 1;
   /// Friction added per active coordinate (to the drives' own): tau += FV qd + FC sign(qd) + FO, or,
   /// on a coordinate whose drive is coupled, along that drive's speed as the drive's own friction
