@@ -27,6 +27,14 @@ double rel(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   return (a - b).cwiseAbs().maxCoeff() / (1.0 + b.cwiseAbs().maxCoeff());
 }
 
+/// A drive's joint-side speed s = qd_c + sum_j (coupling_j / gear_ratio) qd_j (docs/format.md#drives),
+/// from the description's values (not Drive::speed): its rotor turns at gear_ratio s.
+double drive_speed_of(const Drive& d, const std::vector<double>& v) {
+  double s = v[static_cast<size_t>(d.coord)];
+  for (const auto& [j, ratio] : d.coupling) s += ratio / d.gear_ratio * v[static_cast<size_t>(j)];
+  return s;
+}
+
 /// Energy of the bodies (and springs) from forward-kinematics jets only (no RNEA, no tree_motion): positions
 /// q(t) = q + qd t + qdd t^2/2 give the frame poses with their first and second time derivatives;
 /// omega_0 = vee(Rdot R^T), v_0 = pdot. Returns (T, U, dT/dt, dU/dt).
@@ -76,10 +84,11 @@ EnergyJet fk_energy(const Model& m, const Eigen::VectorXd& X, const std::vector<
   }
   const auto nb = static_cast<Eigen::Index>(10 * m.bodies.size());
   for (size_t d = 0; d < m.drives.size(); ++d) {
-    const int c = m.drives[d].coord;
+    if (!m.drives[d].has_rotor_inertia) continue;
     const double IA = X[nb + 3 * static_cast<Eigen::Index>(d)];
-    e.T += 0.5 * IA * qd[c] * qd[c];
-    e.Td += IA * qd[c] * qdd[c];
+    const double s = drive_speed_of(m.drives[d], qd), sd = drive_speed_of(m.drives[d], qdd);
+    e.T += 0.5 * IA * s * s;
+    e.Td += IA * s * sd;
   }
   // springs: the length and its rate from the FK jets of the two points, V and dV/dl by the
   // closed forms of docs/format.md (linear: 1/2 K (l - KL/K)^2; gas: -F0 times the integral of
@@ -122,16 +131,19 @@ EnergyJet fk_energy(const Model& m, const Eigen::VectorXd& X, const std::vector<
 }
 
 /// Lagrangian through the explicit constraints (TE) and the FK-jet energy.
-/// The drives' friction forces FV qd1 + FC sign(qd1) per active coordinate: dissipative, so
-/// neither in the Lagrangian nor in the energy balance.
+/// The drives' friction forces per active coordinate: FV s + FC sign(s) along each drive's speed s
+/// (on its own coordinate and, by the virtual power f s, coupling / gear_ratio of it on the coupled
+/// ones): dissipative, so neither in the Lagrangian nor in the energy balance.
 Eigen::VectorXd drive_friction(const Model& m, const Eigen::VectorXd& X, const std::vector<double>& qd1) {
   Eigen::VectorXd f = Eigen::VectorXd::Zero(m.n_active);
   const auto nb = static_cast<Eigen::Index>(10 * m.bodies.size());
   for (size_t d = 0; d < m.drives.size(); ++d) {
-    const int c = m.drives[d].coord;
+    const Drive& dr = m.drives[d];
     const Eigen::Index i = nb + 3 * static_cast<Eigen::Index>(d);
-    const double v = qd1[static_cast<size_t>(c)];
-    f[c] = X[i + 1] * v + X[i + 2] * (v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0));
+    const double v = drive_speed_of(dr, qd1);
+    const double force = X[i + 1] * v + X[i + 2] * (v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0));
+    f[dr.coord] += force;
+    for (const auto& [j, ratio] : dr.coupling) f[j] += ratio / dr.gear_ratio * force;
   }
   return f;
 }
@@ -295,8 +307,7 @@ TEST_P(ClosedChain, PowerBalanceAlongASimulation) {
     else work += 0.5 * (power + prev_power) * (s.t - traj[k - 1].t);  // trapezoid
     if (k > 0)  // Coulomb friction jumps where a driven velocity changes sign
       for (const Drive& d : m.drives)
-        if (d.coulomb > 0 && s.qd1[static_cast<size_t>(d.coord)] * traj[k - 1].qd1[static_cast<size_t>(d.coord)] <= 0)
-          kink = true;
+        if (d.coulomb > 0 && drive_speed_of(d, s.qd1) * drive_speed_of(d, traj[k - 1].qd1) <= 0) kink = true;
     prev_power = power;
     Eend = e.T + e.U;
   }

@@ -91,8 +91,8 @@ inline const std::vector<std::string>& expected_robot_files() {
       "robots/fourbar.yaml", "robots/fourbar_rotating_base.yaml", "robots/kr700pa.yaml", "robots/kr700pa_table.yaml",
       "robots/lifting_fourbar.yaml", "robots/mpl800.yaml", "robots/parallelogram.yaml",
       // tests/data/
-      "tests/data/bennett.yaml", "tests/data/mpl800_dc_domain.yaml", "tests/data/prismatic_fourbar.yaml",
-      "tests/data/slider_crank.yaml"};
+      "tests/data/bennett.yaml", "tests/data/coupled_wrist.yaml", "tests/data/kr700pa_coupled_axis3.yaml",
+      "tests/data/mpl800_dc_domain.yaml", "tests/data/prismatic_fourbar.yaml", "tests/data/slider_crank.yaml"};
   return files;
 }
 
