@@ -57,6 +57,16 @@ Eigen::VectorXd sixth_order(const Eigen::VectorXd& x, double dt, bool second) {
 
 Recording with_rates(const Recording& r) {
   Recording out = r;
+  // the differences at the ends take 3 samples for a first derivative, 4 for a second one
+  int need = 0;
+  for (size_t k = 0; k < r.has_qd.size(); ++k)
+    need = std::max(need, !r.has_qd[k] && !r.has_qdd[k] ? 4 : (!r.has_qd[k] || !r.has_qdd[k] ? 3 : 0));
+  if (r.samples() < need)
+    throw InputError(fmt::format(
+        "{}: error: {} sample{}: the velocities and accelerations the file does not give are differentiated from "
+        "its positions, which takes at least {} samples; give a longer motion, or the "
+        "qd_<var> and qdd_<var> columns",
+        r.file, r.samples(), r.samples() == 1 ? "" : "s", need));
   const double dt = r.sample_period();
   for (Eigen::Index k = 0; k < r.q.cols(); ++k) {
     const auto kk = static_cast<size_t>(k);
@@ -67,6 +77,36 @@ Recording with_rates(const Recording& r) {
     out.has_qd[kk] = out.has_qdd[kk] = true;
   }
   return out;
+}
+
+std::string quantization_problem(const Recording& motion, double quantization) {
+  if (!(quantization > 0)) return "";
+  for (Eigen::Index k = 0; k < motion.q.cols(); ++k) {
+    const double range = motion.q.rows() ? motion.q.col(k).maxCoeff() - motion.q.col(k).minCoeff() : 0.0;
+    if (range > 0 && quantization >= range)
+      return fmt::format("the position resolution {:.6g} is not below the range {:.6g} of coordinate {} in the "
+                         "motion: every recorded position would round to one or two multiples of it (the motion "
+                         "lost); give a resolution well below the motion, e.g. {:.1g}",
+                         quantization, range, k + 1, range * 1e-4);
+  }
+  return "";
+}
+
+std::string quantization_problem(const Model& model, const Recording& motion, double quantization, bool motor_side) {
+  if (motor_side && motion.q.rows() > 0 && has_motor_side(model) && motion.q.cols() == model.n_active) {
+    // the encoders measure theta = G (q1 - zero): the range of each motor's angle
+    const Eigen::MatrixXd theta = (motion.q.rowwise() - drive_zeros(model).transpose()) * motor_matrix(model).transpose();
+    for (Eigen::Index k = 0; k < theta.cols(); ++k) {
+      const double range = theta.col(k).maxCoeff() - theta.col(k).minCoeff();
+      if (range > 0 && quantization >= range)
+        return fmt::format("the motor encoder resolution {:.6g} is not below the range {:.6g} of the motor angle of "
+                           "'{}' in the motion: every recorded motor angle would round to one or two multiples of it "
+                           "(the motion lost); give a resolution well below the motion, e.g. {:.1g}",
+                           quantization, range, model.coord_name[static_cast<size_t>(k)], range * 1e-4);
+    }
+    return "";
+  }
+  return quantization_problem(motion, quantization);
 }
 
 Recording simulate_recording(const Model& model, const Eigen::VectorXd& X, const Recording& motion,
@@ -80,6 +120,25 @@ Recording simulate_recording(const Model& model, const Eigen::VectorXd& X, const
     throw std::invalid_argument(fmt::format("simulate_recording: motor_side needs a drive on every active "
                                             "coordinate; '{}' has {} drives for {} active coordinates",
                                             model.name, model.drives.size(), n1));
+  // the description's rule for drives: friction coefficients are not negative (offsets may be)
+  for (const auto& [v, what] : {std::pair{&noise.viscous, "viscous"}, std::pair{&noise.coulomb, "coulomb"}})
+    for (size_t k = 0; k < v->size(); ++k)
+      if (!((*v)[k] >= 0) || !std::isfinite((*v)[k]))
+        throw InputError(fmt::format("error: simulate: the added {} friction of coordinate {} is {}; friction "
+                                     "coefficients must be finite and not negative (as a drive's in the description)",
+                                     what, k + 1, (*v)[k]));
+  for (size_t k = 0; k < noise.offset.size(); ++k)
+    if (!std::isfinite(noise.offset[k]))
+      throw InputError(fmt::format("error: simulate: the torque offset of coordinate {} is {}; give a finite number",
+                                   k + 1, noise.offset[k]));
+  if (!(noise.torque_noise >= 0) || !std::isfinite(noise.torque_noise))
+    throw InputError(
+        fmt::format("error: simulate: the torque noise {} must be a finite fraction >= 0", noise.torque_noise));
+  if (!(noise.quantization >= 0) || !std::isfinite(noise.quantization))
+    throw InputError(
+        fmt::format("error: simulate: the position resolution {} must be finite and >= 0", noise.quantization));
+  if (const std::string why = quantization_problem(model, motion, noise.quantization, noise.motor_side); !why.empty())
+    throw InputError(fmt::format("{}: error: {}", motion.file, why));
   const Eigen::Index N = motion.t.size();
   Recording r;
   r.file = motion.file;
@@ -104,6 +163,8 @@ Recording simulate_recording(const Model& model, const Eigen::VectorXd& X, const
       r.tau.row(k) = inverse_dynamics(model, X, s, qd1, qdd1).transpose();
     } catch (const NumericalError& e) {
       throw NumericalError(fmt::format("{}: sample {} (t = {:.6g} s): {}", motion.file, k + 1, motion.t[k], e.what()));
+    } catch (const OverflowError& e) {  // rates of absurd size in the motion
+      throw OverflowError(fmt::format("{}: sample {} (t = {:.6g} s): {}", motion.file, k + 1, motion.t[k], e.what()));
     }
     // the added friction of coordinate j acts like its drive's: along the drive's speed
     const Eigen::Map<const Eigen::VectorXd> v1(qd1.data(), n1);
@@ -127,7 +188,8 @@ Recording simulate_recording(const Model& model, const Eigen::VectorXd& X, const
     }
   };
   const auto quantised = [&](const Eigen::MatrixXd& x) {
-    return Eigen::MatrixXd((x / noise.quantization).array().round().matrix() * noise.quantization);
+    // rounded to multiples of the resolution; + 0.0 turns the -0 of small negative values into 0
+    return Eigen::MatrixXd(((x / noise.quantization).array().round() * noise.quantization + 0.0).matrix());
   };
   if (noise.motor_side) {
     // what the drives measure: theta = G (q1 - zero) and tau_m = G^-T tau1 (rows: samples), back to

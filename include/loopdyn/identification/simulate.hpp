@@ -46,12 +46,24 @@ Recording motion_recording(const study::Trajectory& tr, size_t samples = static_
 /// `r` with the velocities and accelerations it lacks, by sixth-order central differences of the
 /// positions (second order at the three samples of each end; motions are smooth, a sine of 1 Hz at
 /// 1 kHz comes out to 1e-15 relative; for measured, noisy positions the identification filters
-/// first). Fewer than 4 samples: std::invalid_argument.
+/// first). Throws InputError naming the file when it has too few samples for that (3 for a first
+/// derivative, 4 for a second).
 Recording with_rates(const Recording& r);
+
+/// Why positions quantised to `quantization` lose the motion: a resolution not below the range of
+/// a coordinate that moves ("" when it is 0 or below every moving coordinate's range).
+std::string quantization_problem(const Recording& motion, double quantization);
+
+/// The same for the positions simulate_recording quantises: with `motor_side` (and a drive on every
+/// active coordinate) the motor angles theta = G (q1 - zero) against a motor encoder's resolution,
+/// named by the drive's coordinate; else quantization_problem(motion, quantization).
+std::string quantization_problem(const Model& model, const Recording& motion, double quantization, bool motor_side);
 
 /// The recording of `motion` (t, q, qd, qdd of the active coordinates; its torques are ignored)
 /// on the model with standard parameters X (standard_parameters order). Throws NumericalError
-/// naming the sample where a loop cannot close.
+/// naming the sample where a loop cannot close; InputError for negative or non-finite friction
+/// (the description's rule for drives), a negative torque noise or resolution, or a resolution
+/// that is not below the motion (quantization_problem; with motor_side of the motor angles). Quantised positions never print as -0.
 Recording simulate_recording(const Model& model, const Eigen::VectorXd& X, const Recording& motion,
                              const SimulationNoise& noise = {});
 
