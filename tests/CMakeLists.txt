@@ -137,7 +137,7 @@ loopdyn_test(study_test study/trajectories_test.cpp study/compare_test.cpp)
 # parametrization, the SDP, estimators, excitation design.
 loopdyn_test(identification_test identification/recording_test.cpp identification/filter_test.cpp
   identification/parametrization_test.cpp identification/sdp_test.cpp identification/identify_test.cpp
-  identification/excitation_test.cpp)
+  identification/excitation_test.cpp identification/coupled_drive_test.cpp)
 target_link_libraries(identification_test PRIVATE PkgConfig::MATIO)
 
 # The report pages of `loopdyn compare --report` and `loopdyn identify --report` (tools/): their

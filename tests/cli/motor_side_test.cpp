@@ -21,6 +21,8 @@
 
 #include "loopdyn/build/load_model.hpp"
 #include "loopdyn/identification/recording.hpp"
+#include "loopdyn/identification/simulate.hpp"
+#include "loopdyn/study/trajectories.hpp"
 #include "support/test_support.hpp"
 
 namespace loopdyn::test {
@@ -234,6 +236,100 @@ TEST(CliMotorSide, IdentifyAndValidateReadTheMotorSide) {
   EXPECT_TRUE(contains(e["error"]["message"].get<std::string>(), "the positions mix the joint side and the motor side"))
       << x.out;
   EXPECT_TRUE(contains(e["error"]["file"].get<std::string>(), "mixed.csv")) << x.out;
+}
+
+// --quantize on the motor side is the motor encoders' resolution: it is checked against the range
+// of the motor angles (gear ratio times the joint's), and its error says so
+TEST(CliMotorSide, QuantizeIsCheckedAgainstTheMotorAngles) {
+  const std::string motion = wrist_motion("motion_big_q.csv", 1);
+  const std::string out = (dir() / "big_q.csv").string();
+  // 2 rad: above phi's joint range in this motion (0.70 rad) but below every motor's (80 x 0.70 rad and more)
+  const CliRun ok =
+      run(fmt::format("simulate {} '{}' --quantize 2 --motor-side --force --out '{}'", kWrist, motion, out));
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  const CliRun joint = run(fmt::format("simulate {} '{}' --quantize 2 --force --out '{}'", kWrist, motion, out));
+  EXPECT_EQ(joint.code, 2);
+  EXPECT_TRUE(contains(joint.err, "the position resolution 2 is not below the range")) << joint.err;
+  const CliRun big =
+      run(fmt::format("simulate {} '{}' --quantize 1000 --motor-side --force --out '{}'", kWrist, motion, out));
+  EXPECT_EQ(big.code, 2);
+  EXPECT_TRUE(contains(big.err, "error: --quantize 1000: the motor encoder resolution 1000 is not below the range"))
+      << big.err;
+  EXPECT_TRUE(contains(big.err, "of the motor angle of 'phi'")) << big.err;
+}
+
+/// Issue 21 (2) acceptance on the command line: a motor-side recording of the fixture `file`
+/// (simulate --motor-side: 1 % torque noise, a 16-bit motor encoder, friction added on every axis)
+/// along a Fourier excitation of 10 s at `hz` (the comparison study's, as tests/identification/identify_test.cpp),
+/// identified with --validate on another one: within 1 % per joint on the moving samples with the
+/// coupling declared; the same files with the description without `coupling` give a validation
+/// error several times larger, over 5 % (also tests/identification/coupled_drive_test.cpp).
+/// With `with_text`, also the text output of the poor one (its per-joint validation rows).
+void identify_round_trip(const std::string& file, const std::string& coupling, bool with_text,
+                         double hz) {
+  const std::string stem = fs::path(file).stem().string();
+  const std::string text = slurp(source_path(file));
+  ASSERT_TRUE(contains(text, coupling)) << file;
+  const Model m = load_model(source_path(file));
+  const std::string uncoupled = (dir() / (stem + "_uncoupled.yaml")).string();
+  std::ofstream(uncoupled) << with(text, coupling, "");
+  const auto motion = [&](std::uint64_t seed) {
+    study::FourierOptions o;
+    o.dt = 1 / hz;
+    o.period = 10;
+    const std::string path = (dir() / fmt::format("{}_excitation_{}.csv", stem, seed)).string();
+    std::ofstream out(path);
+    write_recording_csv(m, motion_recording(study::fourier_excitation(m, seed, o)), out, true);
+    return path;
+  };
+  std::string friction_v, friction_c;
+  for (int k = 0; k < m.n_active; ++k) {
+    friction_v += fmt::format("{}{}", k ? "," : "", 2 + k);
+    friction_c += fmt::format("{}{}", k ? "," : "", 3 + k);
+  }
+  const auto simulate = [&](const std::string& mot, const std::string& name, int seed) {
+    const std::string out = (dir() / name).string();
+    const CliRun r = run(fmt::format("simulate {} '{}' --motor-side --noise 0.01 --quantize {:.17g} --viscous {} "
+                                     "--coulomb {} --seed {} --force --out '{}'",
+                                     file, mot, 2 * M_PI / 65536, friction_v, friction_c, seed, out));
+    EXPECT_EQ(r.code, 0) << r.err;
+    return out;
+  };
+  const std::string train = simulate(motion(3), stem + "_train_motor.csv", 11);
+  const std::string valid = simulate(motion(5), stem + "_valid_motor.csv", 12);
+  EXPECT_TRUE(contains(slurp(train), ",motor_tau_")) << train;
+  const auto validation = [&](const std::string& robot) {
+    const CliRun r = run(fmt::format("identify {} '{}' --validate '{}' --json", robot, train, valid));
+    EXPECT_EQ(r.code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    return j.at("validation").at("moving").at("rms_relative").get<std::vector<double>>();
+  };
+  const std::vector<double> good = validation(file), bad = validation("'" + uncoupled + "'");
+  ASSERT_EQ(good.size(), static_cast<size_t>(m.n_active));
+  ASSERT_EQ(bad.size(), good.size());
+  double worst_good = 0, worst_bad = 0;
+  for (size_t j = 0; j < good.size(); ++j) {
+    EXPECT_LT(good[j], 0.01) << file << " " << m.coord_name[j];
+    worst_good = std::max(worst_good, good[j]);
+    worst_bad = std::max(worst_bad, bad[j]);
+  }
+  EXPECT_GT(worst_bad, 4 * worst_good) << file;
+  EXPECT_GT(worst_bad, 0.05) << file;
+  std::printf("[   info   ] %s: worst validation error (moving) %.3f %% with the coupling, %.3f %% without\n",
+              file.c_str(), 100 * worst_good, 100 * worst_bad);
+  if (!with_text) return;
+  // the text output shows the validation per joint
+  const CliRun t = run(fmt::format("identify '{}' '{}' --validate '{}'", uncoupled, train, valid));
+  EXPECT_EQ(t.code, 0) << t.err;
+  EXPECT_TRUE(contains(t.out, "/ measured, moving")) << t.out;
+}
+
+TEST(CliMotorSide, TheCoupledWristIdentifiesFromSimulateMotorSide) {
+  identify_round_trip(kWrist, ", coupling: {q5: 30}", true, 200);
+}
+
+TEST(CliMotorSide, TheKr700paCoupledAxis3IdentifiesFromSimulateMotorSide) {
+  identify_round_trip("tests/data/kr700pa_coupled_axis3.yaml", ", coupling: {q2: 200}", false, 100);
 }
 
 }  // namespace

@@ -45,6 +45,6 @@ drives:
   - {coord: q5, gear_ratio: -50, zero: -pi/2, rotor_inertia: 2.0e-5, viscous: 0.8, coulomb: 1.5}
   - {coord: q6, gear_ratio: 30, coupling: {q5: 30}, rotor_inertia: 9.4e-6, viscous: 0.5, coulomb: 1.2,
      torque_constant: 0.45}
-payload: {frame: 7, name: tool, mass: 2.5, com: [0, 0, 0.08]}
+payload: {frame: 7, name: tool, mass: 2.5, com: [0.04, 0.02, 0.08]}
 reference: {q: [1.5707963267948966, 0, 0], passive: {rho: 1.9385552, eta: 1.8718390, xi: 1.5040802}}
 limits: {phi: [-3.14159, 3.14159], q5: [-2, 2], q6: [-3, 3]}
