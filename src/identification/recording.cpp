@@ -404,8 +404,8 @@ std::vector<ColumnRole> classify(const Model& m, const std::vector<std::string>&
   if (missing.size() > kListedNames) listed += fmt::format(" and {} more", missing.size() - kListedNames);
   throw fail(fmt::format("missing {}{} {}{}: a {}recording of '{}' needs {} (optional: {}, {}, for <var> in {}); "
                          "the file has {}",
-                         kind, s(missing.size()), listed, hints, motor_positions ? "motor-side " : "",
-                         m.name, plain_list(needed), motor_positions ? "motor_qd_<var>" : "qd_<var>",
+                         kind, s(missing.size()), listed, hints, motor_positions ? "motor-side " : "", m.name,
+                         plain_list(needed), motor_positions ? "motor_qd_<var>" : "qd_<var>",
                          motor_positions ? "motor_qdd_<var>" : "qdd_<var>", actives, plain_list(names)));
 }
 
@@ -1455,15 +1455,21 @@ void write_recording_csv(const Model& m, const Recording& r, std::ostream& out, 
   Eigen::MatrixXd theta, theta_d, theta_dd, tau_m, G;
   if (motor_side) {
     if (!has_motor_side(m))
-      throw std::invalid_argument(fmt::format("{}: the motor side needs a drive on every active coordinate; '{}' has {} "
-                                              "drives for {} active coordinates",
-                                              fn, m.name, m.drives.size(), na));
-    const auto all = [](const std::vector<bool>& v) { return std::all_of(v.begin(), v.end(), [](bool b) { return b; }); };
-    const auto none = [](const std::vector<bool>& v) { return std::none_of(v.begin(), v.end(), [](bool b) { return b; }); };
+      throw std::invalid_argument(
+          fmt::format("{}: the motor side needs a drive on every active coordinate; '{}' has {} "
+                      "drives for {} active coordinates",
+                      fn, m.name, m.drives.size(), na));
+    const auto all = [](const std::vector<bool>& v) {
+      return std::all_of(v.begin(), v.end(), [](bool b) { return b; });
+    };
+    const auto none = [](const std::vector<bool>& v) {
+      return std::none_of(v.begin(), v.end(), [](bool b) { return b; });
+    };
     if (with_rates && ((!all(r.has_qd) && !none(r.has_qd)) || (!all(r.has_qdd) && !none(r.has_qdd))))
-      throw std::invalid_argument(fmt::format("{}: the motor rates need the rates of every active coordinate (theta_dot "
-                                              "= G qd1); r has them for some only",
-                                              fn));
+      throw std::invalid_argument(
+          fmt::format("{}: the motor rates need the rates of every active coordinate (theta_dot "
+                      "= G qd1); r has them for some only",
+                      fn));
     // theta = G (q1 - zero), theta_dot = G qd1, theta_ddot = G qdd1, tau_m = G^-T tau1 (rows: samples)
     G = motor_matrix(m);
     theta = (r.q.rowwise() - drive_zeros(m).transpose()) * G.transpose();
@@ -1481,7 +1487,8 @@ void write_recording_csv(const Model& m, const Recording& r, std::ostream& out, 
   const std::string p = motor_side ? "motor_" : "";
   for (size_t i = 0; i < na; ++i) add(p + m.coord_name[i], motor_side ? theta : r.q, i);
   for (size_t i = 0; i < na; ++i)
-    if (write_qd[i] && (!motor_side || theta_d.size() > 0)) add(p + "qd_" + m.coord_name[i], motor_side ? theta_d : r.qd, i);
+    if (write_qd[i] && (!motor_side || theta_d.size() > 0))
+      add(p + "qd_" + m.coord_name[i], motor_side ? theta_d : r.qd, i);
   for (size_t i = 0; i < na; ++i)
     if (write_qdd[i] && (!motor_side || theta_dd.size() > 0))
       add(p + "qdd_" + m.coord_name[i], motor_side ? theta_dd : r.qdd, i);
@@ -1494,10 +1501,11 @@ void write_recording_csv(const Model& m, const Recording& r, std::ostream& out, 
   fmt::memory_buffer buf;
   fmt::format_to(std::back_inserter(buf), "# loopdyn recording: {}\n", m.name);
   if (motor_side)
-    fmt::format_to(std::back_inserter(buf),
-                   "# motor side: t in s; motor_<var> motor angle theta = G (q - zero) in rad, motor_qd_ and motor_qdd_ "
-                   "per s and s^2, motor_tau_<var> motor torque tau_m = G^-T tau in N m; G = {}, zero = {}\n",
-                   matrix_text(G), matrix_text(drive_zeros(m).transpose()));
+    fmt::format_to(
+        std::back_inserter(buf),
+        "# motor side: t in s; motor_<var> motor angle theta = G (q - zero) in rad, motor_qd_ and motor_qdd_ "
+        "per s and s^2, motor_tau_<var> motor torque tau_m = G^-T tau in N m; G = {}, zero = {}\n",
+        matrix_text(G), matrix_text(drive_zeros(m).transpose()));
   else
     fmt::format_to(std::back_inserter(buf),
                    "# t in s; <var> in rad or m, qd_ and qdd_ per s and s^2, tau_<var> in N m or N (revolute or "

@@ -95,7 +95,8 @@ std::string quantization_problem(const Recording& motion, double quantization) {
 std::string quantization_problem(const Model& model, const Recording& motion, double quantization, bool motor_side) {
   if (motor_side && motion.q.rows() > 0 && has_motor_side(model) && motion.q.cols() == model.n_active) {
     // the encoders measure theta = G (q1 - zero): the range of each motor's angle
-    const Eigen::MatrixXd theta = (motion.q.rowwise() - drive_zeros(model).transpose()) * motor_matrix(model).transpose();
+    const Eigen::MatrixXd theta =
+        (motion.q.rowwise() - drive_zeros(model).transpose()) * motor_matrix(model).transpose();
     for (Eigen::Index k = 0; k < theta.cols(); ++k) {
       const double range = theta.col(k).maxCoeff() - theta.col(k).minCoeff();
       if (range > 0 && quantization >= range)

@@ -464,7 +464,8 @@ bodies:
   - {frame: 1, name: crank, mass: 40, com: [1.0, 0.02, 0.05], inertia_com: {}}
   - {frame: 3, name: rocker, mass: 70, com: [2.1, 0.04, -0.06], inertia_com: {}}
   - {frame: 7, name: flange, mass: 2, com: [0, 0, 0.05], inertia_com: {}}
-drives: )" + drives + R"(
+drives: )" +
+         drives + R"(
 reference: {q: [1.5707963267948966, 0, 0], passive: {rho: 2.0999374560, eta: 2.0686823675, xi: 1.5395412383}}
 )";
 }

@@ -84,7 +84,8 @@ double rel_diff(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
 TEST(CliMotorSide, SimulateWritesTheMotorSideThatReadsBackAsTheJointSide) {
   const std::string motion = wrist_motion("motion.csv");
   const std::string joint = (dir() / "joint.csv").string(), motor = (dir() / "motor.csv").string();
-  const std::string common = fmt::format("simulate {} '{}' --noise 0 --rates --viscous 1,0.5,0.3 --force", kWrist, motion);
+  const std::string common =
+      fmt::format("simulate {} '{}' --noise 0 --rates --viscous 1,0.5,0.3 --force", kWrist, motion);
   const CliRun j = run(common + " --out '" + joint + "'");
   ASSERT_EQ(j.code, 0) << j.err;
   const CliRun m = run(common + " --motor-side --out '" + motor + "'");
@@ -94,9 +95,10 @@ TEST(CliMotorSide, SimulateWritesTheMotorSideThatReadsBackAsTheJointSide) {
   ASSERT_GE(l.size(), 5u);
   EXPECT_TRUE(contains(l[1], "motor encoder resolution 0")) << l[1];
   EXPECT_EQ(l[2], "# loopdyn recording: coupled wrist");
-  EXPECT_EQ(l[4],
-            "t,motor_phi,motor_q5,motor_q6,motor_qd_phi,motor_qd_q5,motor_qd_q6,motor_qdd_phi,motor_qdd_q5,motor_qdd_q6,"
-            "motor_tau_phi,motor_tau_q5,motor_tau_q6");
+  EXPECT_EQ(
+      l[4],
+      "t,motor_phi,motor_q5,motor_q6,motor_qd_phi,motor_qd_q5,motor_qd_q6,motor_qdd_phi,motor_qdd_q5,motor_qdd_q6,"
+      "motor_tau_phi,motor_tau_q5,motor_tau_q6");
   // the motor angles are the drives' (by hand from the file), and the file reads as the joint side
   const auto jc = columns(joint), mc = columns(motor);
   for (size_t k = 0; k < jc.at("t").size(); ++k) {
@@ -148,12 +150,13 @@ TEST(CliMotorSide, SimulateRefusesARobotWithoutADriveOnEveryCoordinate) {
   std::ofstream(dir() / "kr_motion.csv") << "t,q1,q2,q3,q4\n0,0,1.2,1.3,0\n0.01,0,1.2,1.3,0\n0.02,0,1.2,1.3,0\n"
                                             "0.03,0,1.2,1.3,0\n0.04,0,1.2,1.3,0\n";
   const std::string out = (dir() / "kr_motor.csv").string();
-  const CliRun r = run("simulate robots/kr700pa.yaml '" + (dir() / "kr_motion.csv").string() + "' --motor-side --out '" +
-                       out + "'");
+  const CliRun r =
+      run("simulate robots/kr700pa.yaml '" + (dir() / "kr_motion.csv").string() + "' --motor-side --out '" + out + "'");
   EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.err, "robots/kr700pa.yaml: error: --motor-side needs a drive on every active coordinate (the motor angles "
-                   "are G (q - zero) of all of them); q1, q2, q3, q4 have no drive: add their drives under drives: "
-                   "(gear_ratio, coupling, zero; docs/format.md#drives), or leave out --motor-side\n");
+  EXPECT_EQ(r.err,
+            "robots/kr700pa.yaml: error: --motor-side needs a drive on every active coordinate (the motor angles "
+            "are G (q - zero) of all of them); q1, q2, q3, q4 have no drive: add their drives under drives: "
+            "(gear_ratio, coupling, zero; docs/format.md#drives), or leave out --motor-side\n");
   EXPECT_FALSE(fs::exists(out));
 }
 
@@ -177,11 +180,11 @@ TEST(CliMotorSide, ViewShowsTheConvertedMotion) {
   ASSERT_EQ(run(fmt::format("simulate {} '{}' --noise 0 --force --out '{}'", kWrist, motion, joint)).code, 0);
   ASSERT_EQ(run(fmt::format("simulate {} '{}' --noise 0 --force --motor-side --out '{}'", kWrist, motion, motor)).code,
             0);
-  const CliRun vj = run(fmt::format("view {} --trajectory '{}' --out '{}' --force", kWrist, joint,
-                                    (dir() / "joint_side").string()));
+  const CliRun vj =
+      run(fmt::format("view {} --trajectory '{}' --out '{}' --force", kWrist, joint, (dir() / "joint_side").string()));
   ASSERT_EQ(vj.code, 0) << vj.err;
-  const CliRun vm = run(fmt::format("view {} --trajectory '{}' --out '{}' --force", kWrist, motor,
-                                    (dir() / "motor_side").string()));
+  const CliRun vm =
+      run(fmt::format("view {} --trajectory '{}' --out '{}' --force", kWrist, motor, (dir() / "motor_side").string()));
   ASSERT_EQ(vm.code, 0) << vm.err;
   EXPECT_TRUE(contains(vm.err, "converted from the motor side")) << vm.err;  // the reader's note
   const auto pj = page_positions(dir() / "joint_side" / "coupled_wrist.html");
@@ -222,7 +225,8 @@ TEST(CliMotorSide, IdentifyAndValidateReadTheMotorSide) {
   // on the motor torques, the same fraction of another RMS: close, not equal)
   ASSERT_EQ(a["validation"]["rms_relative"].size(), 3u);
   for (size_t i = 0; i < 3; ++i) {
-    const double ra = a["validation"]["rms_relative"][i].get<double>(), rb = b["validation"]["rms_relative"][i].get<double>();
+    const double ra = a["validation"]["rms_relative"][i].get<double>(),
+                 rb = b["validation"]["rms_relative"][i].get<double>();
     EXPECT_LT(rb, 0.05) << i;
     EXPECT_NEAR(rb, ra, 0.5 * ra + 1e-3) << i;
   }
@@ -265,8 +269,7 @@ TEST(CliMotorSide, QuantizeIsCheckedAgainstTheMotorAngles) {
 /// coupling declared; the same files with the description without `coupling` give a validation
 /// error several times larger, over 5 % (also tests/identification/coupled_drive_test.cpp).
 /// With `with_text`, also the text output of the poor one (its per-joint validation rows).
-void identify_round_trip(const std::string& file, const std::string& coupling, bool with_text,
-                         double hz) {
+void identify_round_trip(const std::string& file, const std::string& coupling, bool with_text, double hz) {
   const std::string stem = fs::path(file).stem().string();
   const std::string text = slurp(source_path(file));
   ASSERT_TRUE(contains(text, coupling)) << file;

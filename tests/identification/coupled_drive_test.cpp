@@ -84,8 +84,10 @@ void check_fixture(const std::string& file, const std::string& coupling, double 
   ASSERT_NE(text.find(coupling), std::string::npos) << file;
   const Model coupled = load_model_from_string(text, file);
   const Model uncoupled = load_model_from_string(with(text, coupling, ""), file);
-  ASSERT_TRUE(std::any_of(coupled.drives.begin(), coupled.drives.end(), [](const Drive& d) { return !d.coupling.empty(); }));
-  ASSERT_TRUE(std::none_of(uncoupled.drives.begin(), uncoupled.drives.end(), [](const Drive& d) { return !d.coupling.empty(); }));
+  ASSERT_TRUE(
+      std::any_of(coupled.drives.begin(), coupled.drives.end(), [](const Drive& d) { return !d.coupling.empty(); }));
+  ASSERT_TRUE(std::none_of(uncoupled.drives.begin(), uncoupled.drives.end(),
+                           [](const Drive& d) { return !d.coupling.empty(); }));
   const std::string train = motor_side_file(coupled, excitation(coupled, hz, period, 3), 11);
   const std::string valid = motor_side_file(coupled, excitation(coupled, hz, period, 5), 12);
   const Outcome good = identify_and_validate(coupled, train, valid);

@@ -1171,9 +1171,10 @@ TEST(MotorSide, HeaderAndNoteOfTheCoupledWrist) {
   EXPECT_EQ(l[0], "# loopdyn recording: coupled wrist");
   EXPECT_EQ(l[1].rfind("# motor side: ", 0), 0u) << l[1];
   EXPECT_NE(l[1].find("G = [80, 0, 0; 0, -50, 0; 0, 30, 30], zero = [0, -1.570796327, 0]"), std::string::npos) << l[1];
-  EXPECT_EQ(l[2],
-            "t,motor_phi,motor_q5,motor_q6,motor_qd_phi,motor_qd_q5,motor_qd_q6,motor_qdd_phi,motor_qdd_q5,motor_qdd_q6,"
-            "motor_tau_phi,motor_tau_q5,motor_tau_q6");
+  EXPECT_EQ(
+      l[2],
+      "t,motor_phi,motor_q5,motor_q6,motor_qd_phi,motor_qd_q5,motor_qd_q6,motor_qdd_phi,motor_qdd_q5,motor_qdd_q6,"
+      "motor_tau_phi,motor_tau_q5,motor_tau_q6");
   const Recording back = parse_recording_csv(m, motor_csv(m, r, false), "w.csv");
   ASSERT_EQ(back.notes.size(), 1u);
   EXPECT_EQ(back.notes[0], "converted from the motor side: q = G^-1 theta + zero, tau = G^T tau_m; G = [80, 0, 0; 0, "
@@ -1278,15 +1279,16 @@ TEST(MotorSide, MotorTorquesAreTheJointSideInverseDynamicsByPower) {
     double motor_power = 0, joint_power = 0, scale = 0;
     for (int i = 0; i < 4; ++i) {
       const std::string& v = m.coord_name[static_cast<size_t>(i)];
-      motor_power += cols.at("motor_qd_" + v)[static_cast<size_t>(k)] * cols.at("motor_tau_" + v)[static_cast<size_t>(k)];
+      motor_power +=
+          cols.at("motor_qd_" + v)[static_cast<size_t>(k)] * cols.at("motor_tau_" + v)[static_cast<size_t>(k)];
       joint_power += qd1[i] * tau1[i];
       scale += std::abs(qd1[i] * tau1[i]);
     }
     worst_power = std::max(worst_power, std::abs(motor_power - joint_power) / (1 + scale));
     // theta_3 = 200 (q3 + q2) and theta_2 = -240 q2, by hand from the file
-    worst_theta = std::max({worst_theta,
-                            std::abs(cols.at("motor_q3")[static_cast<size_t>(k)] - 200 * (q1[2] + q1[1])) / 600,
-                            std::abs(cols.at("motor_q2")[static_cast<size_t>(k)] + 240 * q1[1]) / 600});
+    worst_theta =
+        std::max({worst_theta, std::abs(cols.at("motor_q3")[static_cast<size_t>(k)] - 200 * (q1[2] + q1[1])) / 600,
+                  std::abs(cols.at("motor_q2")[static_cast<size_t>(k)] + 240 * q1[1]) / 600});
   }
   EXPECT_LT(worst_tau, 1e-12);
   EXPECT_LT(worst_power, 1e-12);
@@ -1315,12 +1317,13 @@ TEST(MotorSide, CurrentsNeedTheTorqueConstant) {
   const std::string no_kt = with(text, "motor_tau_q5", "motor_current_q5");
   const std::string msg = input_error_of([&] { parse_recording_csv(m, no_kt, "i.csv"); }, no_kt);
   const std::string yaml = slurp(source_path("tests/data/coupled_wrist.yaml"));
-  EXPECT_EQ(msg, "i.csv:1:1: error: column 'motor_current_q5' is a motor current (A), and the drive of 'q5' (" + m.file +
-                     ":" + place(yaml, "q5, gear_ratio: -50") +
+  EXPECT_EQ(msg, "i.csv:1:1: error: column 'motor_current_q5' is a motor current (A), and the drive of 'q5' (" +
+                     m.file + ":" + place(yaml, "q5, gear_ratio: -50") +
                      ") has no torque constant to make it a torque (tau_m = Kt i): add 'torque_constant: Kt' (N m/A, "
                      "motor side) to that entry of drives:, or record the motor torque 'motor_tau_q5'");
   // a torque and a current of one drive
-  std::string both_text = "t,motor_phi,motor_q5,motor_q6,motor_current_phi,motor_tau_q5,motor_current_q6,motor_tau_q6\n";
+  std::string both_text =
+      "t,motor_phi,motor_q5,motor_q6,motor_current_phi,motor_tau_q5,motor_current_q6,motor_tau_q6\n";
   for (const std::string& line : lines_of(text))
     if (line.rfind("t,", 0) != 0) both_text += line + ",1\n";
   EXPECT_NE(input_error_of([&] { parse_recording_csv(m, both_text, "b.csv"); }, both_text)
@@ -1362,13 +1365,12 @@ TEST(MotorSide, MixingTheSidesOfAKindIsRefused) {
                 .find("the velocities mix the joint side and the motor side"),
             std::string::npos);
   // motor velocities of some drives only
-  EXPECT_EQ(
-      wrist_error(wrist_text({"motor_phi", "motor_q5", "motor_q6", "motor_tau_phi", "motor_tau_q5", "motor_tau_q6",
-                              "motor_qd_q5", "motor_qd_q6"})),
-      "rec.csv:1:1: error: the motor velocities 'motor_qd_q5', 'motor_qd_q6' are given for 2 of the 3 drives "
-      "('motor_qd_phi' missing): the joint velocities follow from all of them (qd1 = G^-1 theta_dot); give "
-      "motor_qd_<var> for every active coordinate (phi, q5, q6) or for none (then they are computed from the "
-      "positions)");
+  EXPECT_EQ(wrist_error(wrist_text({"motor_phi", "motor_q5", "motor_q6", "motor_tau_phi", "motor_tau_q5",
+                                    "motor_tau_q6", "motor_qd_q5", "motor_qd_q6"})),
+            "rec.csv:1:1: error: the motor velocities 'motor_qd_q5', 'motor_qd_q6' are given for 2 of the 3 drives "
+            "('motor_qd_phi' missing): the joint velocities follow from all of them (qd1 = G^-1 theta_dot); give "
+            "motor_qd_<var> for every active coordinate (phi, q5, q6) or for none (then they are computed from the "
+            "positions)");
   // a kind on each side is fine: motor angles with joint forces (a torque sensor on the joint)
   const Recording r = parse_recording_csv(
       coupled_wrist(), wrist_text({"motor_phi", "motor_q5", "motor_q6", "tau_phi", "tau_q5", "tau_q6"}), "a.csv");
@@ -1396,8 +1398,8 @@ TEST(MotorSide, MissingMotorColumnsAreListed) {
   // a motion (no forces needed) reads without them
   RecordingOptions motion;
   motion.torques = false;
-  EXPECT_NO_THROW(parse_recording_csv(coupled_wrist(), wrist_text({"motor_phi", "motor_q5", "motor_q6"}), "m.csv",
-                                      motion));
+  EXPECT_NO_THROW(
+      parse_recording_csv(coupled_wrist(), wrist_text({"motor_phi", "motor_q5", "motor_q6"}), "m.csv", motion));
 }
 
 TEST(MotorSide, MotorColumnsNeedADriveOnEveryActiveCoordinate) {
@@ -1416,8 +1418,9 @@ TEST(MotorSide, MotorColumnsNeedADriveOnEveryActiveCoordinate) {
   // every drive but one: the columns of that coordinate are named (and a joint-side motion with a
   // motor torque column also needs the drives)
   std::string yaml = slurp(source_path("tests/data/kr700pa_coupled_axis3.yaml"));
-  yaml = with(yaml, "  - {coord: q4, gear_ratio: 150, rotor_inertia: 1.2e-3, viscous: 15, coulomb: 25, torque_constant: 1.6}\n",
-              "");
+  yaml = with(
+      yaml, "  - {coord: q4, gear_ratio: 150, rotor_inertia: 1.2e-3, viscous: 15, coulomb: 25, torque_constant: 1.6}\n",
+      "");
   const Model three = load_model_from_string(yaml, "three.yaml");
   ASSERT_EQ(three.drives.size(), 3u);
   msg = input_error_of([&] { parse_recording_csv(three, text, "rec.csv"); }, text);
@@ -1434,7 +1437,8 @@ TEST(MotorSide, MotorColumnsNeedADriveOnEveryActiveCoordinate) {
   msg = input_error_of([&] { parse_recording_csv(three, text, "rec.csv", motion); }, text);
   EXPECT_NE(msg.find("the forces mix the joint side and the motor side"), std::string::npos) << msg;
   // a motor named after a passive coordinate
-  text = wrist_text({"motor_phi", "motor_q5", "motor_q6", "motor_tau_phi", "motor_tau_q5", "motor_tau_q6", "motor_eta"});
+  text =
+      wrist_text({"motor_phi", "motor_q5", "motor_q6", "motor_tau_phi", "motor_tau_q5", "motor_tau_q6", "motor_eta"});
   EXPECT_EQ(wrist_error(text),
             "rec.csv:1:1: error: column 'motor_eta' names a motor of the coordinate 'eta', passive in 'coupled wrist': "
             "motors drive active coordinates (phi, q5, q6); remove or rename the column, or make 'eta' active in " +
@@ -1442,11 +1446,11 @@ TEST(MotorSide, MotorColumnsNeedADriveOnEveryActiveCoordinate) {
 }
 
 TEST(MotorSide, UnknownMotorColumnsWarn) {
-  const Recording r = parse_recording_csv(
-      coupled_wrist(),
-      wrist_text({"motor_phi", "motor_q5", "motor_q6", "motor_tau_phi", "motor_tau_q5", "motor_tau_q6", "motor_tau_q7",
-                  "motor_Q6", "motor_temperature_q5"}),
-      "u.csv");
+  const Recording r =
+      parse_recording_csv(coupled_wrist(),
+                          wrist_text({"motor_phi", "motor_q5", "motor_q6", "motor_tau_phi", "motor_tau_q5",
+                                      "motor_tau_q6", "motor_tau_q7", "motor_Q6", "motor_temperature_q5"}),
+                          "u.csv");
   ASSERT_EQ(r.warnings.size(), 2u) << fmt::format("{}", fmt::join(r.warnings, "\n"));
   EXPECT_EQ(r.warnings[0], "column 'motor_tau_q7' is ignored: it reads as the motor torque of a coordinate 'q7', which "
                            "'coupled wrist' does not have (its active coordinates: phi, q5, q6)");
@@ -1512,8 +1516,9 @@ TEST_F(TempDir, MotorSideMatFilesReadLikeCsv) {
       if (v.name == "motor_q2") v.name = "q2";
     write_mat(p, mixed, version);
     const std::string msg = input_error_of([&] { read_recording(m, p); }, p);
-    EXPECT_EQ(msg.rfind(p + ": error: the positions mix the joint side and the motor side: variable 'q2' (joint side)", 0),
-              0u)
+    EXPECT_EQ(
+        msg.rfind(p + ": error: the positions mix the joint side and the motor side: variable 'q2' (joint side)", 0),
+        0u)
         << msg;
   }
 }

@@ -63,7 +63,8 @@ std::string quantization_problem(const Model& model, const Recording& motion, do
 /// on the model with standard parameters X (standard_parameters order). Throws NumericalError
 /// naming the sample where a loop cannot close; InputError for negative or non-finite friction
 /// (the description's rule for drives), a negative torque noise or resolution, or a resolution
-/// that is not below the motion (quantization_problem; with motor_side of the motor angles). Quantised positions never print as -0.
+/// that is not below the motion (quantization_problem; with motor_side of the motor angles). Quantised positions never
+/// print as -0.
 Recording simulate_recording(const Model& model, const Eigen::VectorXd& X, const Recording& motion,
                              const SimulationNoise& noise = {});
 
