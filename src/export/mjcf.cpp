@@ -402,6 +402,44 @@ MjcfModel export_mjcf(const Model& model, const MjcfOptions& o) {
                                   loop.target, loop.planar ? "planar" : "spatial", what))
       << " -->\n";
   }
+  // The drives. One whose speed is its own joint's (no coupling) is that joint's armature
+  // (IA = gear_ratio^2 rotor_inertia), damping (FV) and frictionloss (FC). A coupled drive's speed
+  // s = speed . qd1 is a fixed tendon's velocity (coefficients speed): its FV and FC are the
+  // tendon's damping and frictionloss, exact; its IA acts as IA speed speed^T on the active
+  // coordinates, which MuJoCo 2.2.2 (no tendon armature) can only take on the diagonal: the joint
+  // armatures get IA speed_a^2, the cross terms IA speed_a speed_b are left out (a warning says how
+  // large they are).
+  const auto coupled = [&](const Drive& d) {
+    for (int a = 0; a < model.n_active; ++a)
+      if (a != d.coord && d.speed[static_cast<size_t>(a)] != 0) return true;
+    return false;
+  };
+  std::vector<double> armature(static_cast<size_t>(model.n_active), 0.0), damping(armature), friction(armature);
+  std::vector<const Drive*> coupled_drives;
+  for (const Drive& d : model.drives) {
+    const double ia = d.gear_ratio * d.gear_ratio * d.rotor_inertia;
+    if (!coupled(d)) {
+      armature[static_cast<size_t>(d.coord)] += ia;
+      damping[static_cast<size_t>(d.coord)] += d.viscous;
+      friction[static_cast<size_t>(d.coord)] += d.coulomb;
+      continue;
+    }
+    coupled_drives.push_back(&d);
+    double cross = 0;
+    for (int a = 0; a < model.n_active; ++a) {
+      const double sa = d.speed[static_cast<size_t>(a)];
+      armature[static_cast<size_t>(a)] += ia * sa * sa;
+      for (int b = 0; b < model.n_active; ++b)
+        if (b != a) cross = std::max(cross, std::abs(ia * sa * d.speed[static_cast<size_t>(b)]));
+    }
+    if (cross != 0)
+      out.warnings.push_back(fmt::format(
+          "the drive of '{}' is coupled: its rotor inertia ({:.6g} kg m^2 at the joint) enters MuJoCo 2.2.2 on the "
+          "diagonal only (joint armature), the cross terms of up to {:.6g} kg m^2 between the coupled joints are "
+          "left out (MuJoCo 2.2.2 has no tendon armature); its friction is exact (a fixed tendon's damping and "
+          "frictionloss)",
+          model.coord_name[static_cast<size_t>(d.coord)], ia, cross));
+  }
   for (const std::string& w : out.warnings) x << "  <!-- warning: " << comment_text(w) << " -->\n";
   x << "  <compiler angle=\"radian\" inertiafromgeom=\"false\" balanceinertia=\"false\" boundmass=\"0\" "
        "boundinertia=\"0\" settotalmass=\"-1\" fusestatic=\"false\"/>\n";
@@ -426,11 +464,6 @@ MjcfModel export_mjcf(const Model& model, const MjcfOptions& o) {
                          "group=\"1\"/>\n",
                          indent, vec(e), num(radius));
   };
-  const auto drive_of = [&](int coord) -> const Drive* {
-    for (const Drive& d : model.drives)
-      if (d.coord == coord) return &d;
-    return nullptr;
-  };
   std::function<void(int, int)> write_body = [&](int j, int depth) {
     const std::string in(static_cast<size_t>(2 * depth + 2), ' ');
     const Frame& f = F[j];
@@ -445,13 +478,12 @@ MjcfModel export_mjcf(const Model& model, const MjcfOptions& o) {
         attrs +=
             fmt::format(" limited=\"true\" range=\"{} {}\"", num((*model.limits[c])[0]), num((*model.limits[c])[1]));
       else attrs += " limited=\"false\"";
-      if (f.active)
-        if (const Drive* d = drive_of(c)) {
-          const double ia = d->gear_ratio * d->gear_ratio * d->rotor_inertia;
-          if (ia != 0) attrs += fmt::format(" armature=\"{}\"", num(ia));
-          if (d->viscous != 0) attrs += fmt::format(" damping=\"{}\"", num(d->viscous));
-          if (d->coulomb != 0) attrs += fmt::format(" frictionloss=\"{}\"", num(d->coulomb));
-        }
+      if (f.active) {
+        const auto a = static_cast<size_t>(c);
+        if (armature[a] != 0) attrs += fmt::format(" armature=\"{}\"", num(armature[a]));
+        if (damping[a] != 0) attrs += fmt::format(" damping=\"{}\"", num(damping[a]));
+        if (friction[a] != 0) attrs += fmt::format(" frictionloss=\"{}\"", num(friction[a]));
+      }
       x << fmt::format("{}  <joint {}/>\n", in, attrs);
     }
     if (inertial[j]) {
@@ -468,8 +500,20 @@ MjcfModel export_mjcf(const Model& model, const MjcfOptions& o) {
   for (int c : mj_children[0]) write_body(c, 1);
   x << "  </worldbody>\n";
 
-  if (!tendons.empty()) {
+  if (!tendons.empty() || !coupled_drives.empty()) {
     x << "  <tendon>\n";
+    for (const Drive* d : coupled_drives) {
+      x << fmt::format("    <fixed name=\"{}\"{}{}>\n",
+                       xml_escaped("drive " + model.coord_name[static_cast<size_t>(d->coord)]),
+                       d->viscous != 0 ? fmt::format(" damping=\"{}\"", num(d->viscous)) : "",
+                       d->coulomb != 0 ? fmt::format(" frictionloss=\"{}\"", num(d->coulomb)) : "");
+      for (int a = 0; a < model.n_active; ++a)
+        if (d->speed[static_cast<size_t>(a)] != 0)
+          x << fmt::format("      <joint joint=\"{}\" coef=\"{}\"/>\n",
+                           xml_escaped(model.coord_name[static_cast<size_t>(a)]),
+                           num(d->speed[static_cast<size_t>(a)]));
+      x << "    </fixed>\n";
+    }
     for (const Spring* s : tendons) {
       x << fmt::format("    <spatial name=\"{}\" stiffness=\"{}\" springlength=\"{}\" limited=\"false\">\n",
                        xml_escaped(s->name), num(s->stiffness), num(s->free_length));

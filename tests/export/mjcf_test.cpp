@@ -156,7 +156,17 @@ Deviation check_against_loopdyn(const Model& model, const std::string& label) {
     dev.pose = std::max(dev.pose, pose_error(model, e, *mj, s.s.q));
     dev.residual = std::max(dev.residual, equality_residual(mj->d));
     // tau1 = W^T (M qacc + bias - passive [- J^T f]): the constraint forces do no work along W
-    const Eigen::VectorXd tau = inverse_dynamics(model, X, s.s, s.qd1, s.qdd1);
+    Eigen::VectorXd tau = inverse_dynamics(model, X, s.s, s.qd1, s.qdd1);
+    // a coupled drive's rotor inertia IA speed speed^T reaches MuJoCo 2.2.2 on the diagonal only
+    // (export_mjcf's documented approximation): its cross terms are taken out of loopdyn's forces
+    for (const Drive& d : model.drives) {
+      const double ia = d.gear_ratio * d.gear_ratio * d.rotor_inertia;
+      const Eigen::Map<const Eigen::VectorXd> speed(d.speed.data(), model.n_active);
+      const Eigen::Map<const Eigen::VectorXd> qdd1(s.qdd1.data(), model.n_active);
+      Eigen::MatrixXd cross = ia * speed * speed.transpose();
+      cross.diagonal().setZero();
+      tau -= cross * qdd1;
+    }
     const Eigen::MatrixXd W = mujoco_W(e, s.s);
     for (const bool with_constraints : {false, true}) {
       mj->m->opt.disableflags = mjDSBL_FRICTIONLOSS | (with_constraints ? 0 : mjDSBL_EQUALITY);
@@ -311,6 +321,44 @@ TEST(MjcfExport, GasSpringsAreLeftOutWithAWarningLinearOnesAreTendons) {
       << s.xml;
   EXPECT_NE(s.xml.find("<spatial name=\"axial\""), std::string::npos);
   EXPECT_EQ(s.xml.find("<spatial name=\"hydro\""), std::string::npos);
+}
+
+// A coupled drive (motor 6 turns with joints 5 and 6: s = q6 + q5): its friction acts along s, as a
+// fixed tendon's damping and frictionloss with the coefficients of its speed; its rotor inertia
+// reaches the joint armatures as IA speed_a^2, the cross term is left out with a warning (MuJoCo
+// 2.2.2 has no tendon armature). The inverse dynamics then agree with loopdyn's without that cross
+// term to rounding (KinematicsAndInverseDynamicsAgreeWithLoopdyn); before, the export put the whole
+// drive on joint 6 (8 % off on the coupled KR 700 PA).
+TEST(MjcfExport, ACoupledDriveIsAFixedTendonWithItsArmatureOnTheDiagonal) {
+  const Model m = load_model(source_path("tests/data/coupled_wrist.yaml"));
+  const MjcfModel e = export_mjcf(m);
+  const auto mj = load_mujoco(e.xml, "coupled_wrist_tendon");
+  ASSERT_TRUE(mj);
+  const Drive* d6 = nullptr;
+  for (const Drive& d : m.drives)
+    if (m.coord_name[static_cast<size_t>(d.coord)] == "q6") d6 = &d;
+  ASSERT_NE(d6, nullptr);
+  const int t = id_of(*mj, mjOBJ_TENDON, "drive q6");
+  ASSERT_GE(t, 0) << e.xml;
+  EXPECT_EQ(mj->m->tendon_damping[t], d6->viscous);
+  EXPECT_EQ(mj->m->tendon_frictionloss[t], d6->coulomb);
+  EXPECT_EQ(mj->m->tendon_num[t], 2);
+  for (int k = 0; k < mj->m->tendon_num[t]; ++k) {
+    const int adr = mj->m->tendon_adr[t] + k, joint = mj->m->wrap_objid[adr];
+    const std::string name = mj_id2name(mj->m, mjOBJ_JOINT, joint);
+    const int coord =
+        static_cast<int>(std::find(m.coord_name.begin(), m.coord_name.end(), name) - m.coord_name.begin());
+    EXPECT_EQ(mj->m->wrap_prm[adr], d6->speed[static_cast<size_t>(coord)]) << name;
+  }
+  const int q6 = id_of(*mj, mjOBJ_JOINT, "q6");
+  EXPECT_EQ(mj->m->dof_frictionloss[q6], 0.0);  // the coupled drive's friction is the tendon's only
+  EXPECT_EQ(mj->m->dof_damping[q6], 0.0);
+  const double ia = d6->gear_ratio * d6->gear_ratio * d6->rotor_inertia;
+  EXPECT_NEAR(mj->m->dof_armature[q6], ia, 1e-15 * ia);
+  bool warned = false;
+  for (const std::string& w : e.warnings)
+    warned = warned || w.find("the drive of 'q6' is coupled") != std::string::npos;
+  EXPECT_TRUE(warned);
 }
 
 TEST(MjcfExport, NamesAreEscapedAndUniqueAndTheHeaderIsAComment) {
