@@ -199,6 +199,9 @@ int run_identify(const IdentifyArgs& a) {
   if (a.essential && o.method == EstimationMethod::Consistent)
     throw InputError("error: --essential fixes base parameters, which the consistent estimate does not have on its "
                      "own: use it with --method wls or ols");
+  if (!a.out.empty() && o.friction.offset)  // said before the identification
+    throw InputError("error: --out: the friction offsets FOk (--friction offset) have no place in the generated "
+                     "feedforward or in a description; identify without 'offset' for --out");
   const Model model = load_model(a.file);
   if (!a.report.empty()) {  // what would stop the report, said before the identification
     check_owned_files("--report", a.report, {"index.html"}, a.force);
