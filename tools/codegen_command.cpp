@@ -168,6 +168,11 @@ std::string precision_text(const PrecisionReport& r) {
                        : std::string("not measured (no state closed the loops)");
 }
 
+std::string upper_id(std::string s) {
+  for (char& ch : s) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  return s;
+}
+
 /// The banner's base-parameter order: a line "  xb[k] ENTRY" per entry, k from `first` (0 in C,
 /// 1 in ST and Octave, as each indexes).
 std::string xb_lines(const std::vector<std::string>& entries, int first) {
@@ -237,10 +242,16 @@ int run_codegen_variant(const CodegenArgs& a, Model& model, const std::vector<st
                           vb.variant.name, model.name, parameter_set_line(set));
   for (const std::string& l : langs) {
     if (l == "c") files.emplace_back(id + "_xb.h", emit_c_constant_array("xb", values, docs, ev));
-    if (l == "st") files.emplace_back(id + "_xb.st", emit_st_constant_array("xb", values, docs, ev));
+    if (l == "st") {
+      files.emplace_back(id + "_xb.st", emit_st_constant_array("xb", values, docs, ev));
+      EmitOptions et = ev;
+      et.banner += "\nBase parameter order of T_" + upper_id(id) + "_XB:" + xb_lines(docs, 1);
+      files.emplace_back(id + "_types.st", emit_st_types({ff}, et));
+    }
   }
   if (std::find(langs.begin(), langs.end(), "plcopen") != langs.end())
-    files.emplace_back(id + ".xml", emit_plcopen({ff}, {eo.banner + xb_lines(docs, 1)}, docs, eo, creation_time()));
+    files.emplace_back(
+        id + ".xml", emit_plcopen({ff}, {eo.banner + xb_lines(docs, 1)}, docs, eo, creation_time(), values, ev.banner));
   std::vector<std::string> names;
   for (const auto& f : files) names.push_back(f.first);
   const std::vector<StaleFile> stale = check_parameter_set("codegen", "--out", a.out, id, set, names);
@@ -376,10 +387,20 @@ int run_codegen(const CodegenArgs& a) {
     banners.push_back(eo.banner + xb_lines(xb_entries, 1));
     add_program_files(files, langs, p, eo, xb_entries, id + "_" + p.function);
   }
+  if (std::find(langs.begin(), langs.end(), "st") != langs.end()) {
+    EmitOptions et = eo;
+    et.banner = fmt::format("Robot: {} ({}).\n{}\nBase parameter order of T_{}_XB:{}", model.name,
+                            fs::path(a.file).filename().string(), parameter_set_line(set), upper_id(id),
+                            xb_lines(xb_entries, 1));
+    files.emplace_back(id + "_types.st", emit_st_types(g.programs, et));
+  }
   if (std::find(langs.begin(), langs.end(), "plcopen") != langs.end()) {
     std::vector<std::string> xb_doc;
     for (const BaseParameter& b : g.base.parameters) xb_doc.push_back(b.name);
-    files.emplace_back(id + ".xml", emit_plcopen(g.programs, banners, xb_doc, eo, creation_time()));
+    files.emplace_back(id + ".xml",
+                       emit_plcopen(g.programs, banners, xb_doc, eo, creation_time(), xb_values,
+                                    fmt::format("Base parameters xb from the inertial data of {} ({}):",
+                                                fs::path(a.file).filename().string(), parameter_set_line(set))));
   }
   std::vector<std::string> names;
   for (const auto& f : files) names.push_back(f.first);

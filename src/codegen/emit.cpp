@@ -189,6 +189,7 @@ struct Printer {
     const ArraySpec& a = specs[static_cast<size_t>(array)];
     const int r = index / a.cols, c = index % a.cols;
     if (t == Target::C) return fmt::format("{}[{}]", a.name, index);
+    if (t == Target::ST && a.size() == 1) return a.name;  // a scalar in ST (st_type_of)
     if (a.cols == 1)
       return t == Target::ST ? fmt::format("{}[{}]", a.name, r + 1) : fmt::format("{}({})", a.name, r + 1);
     return t == Target::ST ? fmt::format("{}[{}, {}]", a.name, r + 1, c + 1)
@@ -670,6 +671,56 @@ std::string emit_c_source(const Program& p, const EmitOptions& o) {
   return c;
 }
 
+std::string st_type_of(const std::string& id, const ArraySpec& a, bool real32) {
+  if (a.size() == 1) return real32 ? "REAL" : "LREAL";
+  if (a.name == "xb") return fmt::format("T_{}_XB", upper(id));
+  if (a.cols == 1) return fmt::format("T_{}_VEC{}", upper(id), a.rows);
+  return fmt::format("T_{}_MAT{}X{}", upper(id), a.rows, a.cols);
+}
+
+std::vector<StType> st_types(const std::vector<Program>& programs, const std::string& id, bool real32) {
+  std::vector<StType> types;
+  const auto add = [&](const ArraySpec& a) {
+    if (a.size() == 1) return;
+    const std::string name = st_type_of(id, a, real32);
+    for (const StType& t : types)
+      if (t.name == name) return;
+    StType t;
+    t.name = name;
+    t.rows = a.rows;
+    t.cols = a.cols;
+    t.spec = (a.cols == 1 ? fmt::format("ARRAY[1..{}] OF ", a.rows)
+                          : fmt::format("ARRAY[1..{}, 1..{}] OF ", a.rows, a.cols)) +
+             (real32 ? "REAL" : "LREAL");
+    types.push_back(t);
+  };
+  for (const Program& p : programs) {
+    for (const ArraySpec& a : p.inputs)
+      if (a.name == "xb") add(a);
+    for (const ArraySpec& a : p.outputs)
+      if (a.name == "xb") add(a);
+  }
+  for (const Program& p : programs) {
+    for (const ArraySpec& a : p.inputs) add(a);
+    for (const ArraySpec& a : p.outputs) add(a);
+  }
+  return types;
+}
+
+std::string emit_st_types(const std::vector<Program>& programs, const EmitOptions& o) {
+  const std::vector<StType> types = st_types(programs, o.id, o.real32);
+  std::string st = "(* " + generated_marker(o.command) + " *)\n";
+  st += commented(o.banner, "(* ", " *)");
+  st += commented(fmt::format("The array types of the function blocks FB_{}_... (and of {}_xb.st): declare them once "
+                              "in the project, before the blocks.",
+                              upper(o.id), o.id),
+                  "(* ", " *)");
+  if (types.empty()) return st + "(* No array types: every interface variable is a scalar. *)\n";
+  st += "TYPE\n";
+  for (const StType& t : types) st += fmt::format("  {} : {};\n", t.name, t.spec);
+  return st + "END_TYPE\n";
+}
+
 std::string emit_st(const Program& p, const EmitOptions& o) {
   const Schedule s = schedule(p);
   const Printer pr{p, s, Target::ST, o.real32, ""};
@@ -677,10 +728,12 @@ std::string emit_st(const Program& p, const EmitOptions& o) {
   std::string st = "(* " + generated_marker() + " *)\n";
   st += commented(o.banner, "(* ", " *)");
   st += commented(interface_doc(p, o.real32, Target::ST), "(* ", " *)");
+  if (!st_types({p}, o.id, o.real32).empty())
+    st += fmt::format("(* The array types T_{}_... are declared in {}_types.st (TYPE ... END_TYPE). *)\n", upper(o.id),
+                      o.id);
   st += fmt::format("FUNCTION_BLOCK FB_{}_{}\n", upper(o.id), upper(p.function));
   auto decl = [&](const ArraySpec& a) {
-    const std::string dims = a.cols == 1 ? fmt::format("1..{}", a.rows) : fmt::format("1..{}, 1..{}", a.rows, a.cols);
-    return fmt::format("  {} : ARRAY[{}] OF {}; (* {} *)\n", a.name, dims, type, comment_safe(a.doc));
+    return fmt::format("  {} : {}; (* {} *)\n", a.name, st_type_of(o.id, a, o.real32), comment_safe(a.doc));
   };
   st += "VAR_INPUT\n";
   for (const ArraySpec& a : p.inputs) st += decl(a);
@@ -706,6 +759,16 @@ std::string emit_st(const Program& p, const EmitOptions& o) {
 }
 
 namespace {
+
+void check_finite_values(const std::string& name, const std::vector<double>& values,
+                         const std::vector<std::string>& docs) {
+  if (docs.size() != values.size())
+    throw std::invalid_argument(
+        fmt::format("constant array {}: {} values and {} comments", name, values.size(), docs.size()));
+  for (size_t i = 0; i < values.size(); ++i)
+    if (!std::isfinite(values[i]))
+      throw std::invalid_argument(fmt::format("constant array {}: entry {} ({}) is not finite", name, i + 1, docs[i]));
+}
 
 /// A formattedText element (XHTML paragraph) of `tag` with the lines of `text`.
 std::string xml_documentation(const std::string& tag, const std::string& text, const std::string& indent) {
@@ -736,8 +799,8 @@ std::string xml_variable(const std::string& name, const std::string& type_xml, c
 }  // namespace
 
 std::string emit_plcopen(const std::vector<Program>& programs, const std::vector<std::string>& banners,
-                         const std::vector<std::string>& xb_doc, const EmitOptions& o,
-                         const std::string& creation_time) {
+                         const std::vector<std::string>& xb_doc, const EmitOptions& o, const std::string& creation_time,
+                         const std::vector<double>& xb_values, const std::string& xb_banner) {
   if (!banners.empty() && banners.size() != programs.size())
     throw std::invalid_argument(
         fmt::format("emit_plcopen: {} banners for {} programs", banners.size(), programs.size()));
@@ -755,18 +818,17 @@ std::string emit_plcopen(const std::vector<Program>& programs, const std::vector
   for (const char* lang : {"fbd", "ld", "sfc"})
     x += fmt::format("      <{0}>\n        <scaling x=\"1\" y=\"1\"/>\n      </{0}>\n", lang);
   x += "    </coordinateInfo>\n  </contentHeader>\n  <types>\n    <dataTypes>\n";
-  // the parameter array type, from the first program that takes xb
-  for (const Program& p : programs) {
-    const auto it = std::find_if(p.inputs.begin(), p.inputs.end(), [](const ArraySpec& a) { return a.name == "xb"; });
-    if (it == p.inputs.end()) continue;
-    x += fmt::format("      <dataType name=\"T_{}_XB\">\n        <baseType>\n", upper(o.id));
-    x += xml_array_type(*it, o.real32, "          ");
+  // the named array types of the interfaces (st_types), T_<ID>_XB documented with the order
+  for (const StType& t : st_types(programs, o.id, o.real32)) {
+    x += fmt::format("      <dataType name=\"{}\">\n        <baseType>\n", t.name);
+    x += xml_array_type(ArraySpec{"", t.rows, t.cols, ""}, o.real32, "          ");
     x += "        </baseType>\n";
-    std::string doc = "Base parameters xb in the order the function blocks expect:";
-    for (size_t k = 0; k < xb_doc.size(); ++k) doc += fmt::format("\n[{}] {}", k + 1, xb_doc[k]);
-    x += xml_documentation("documentation", doc, "        ");
+    if (t.name == fmt::format("T_{}_XB", upper(o.id))) {
+      std::string doc = "Base parameters xb in the order the function blocks expect:";
+      for (size_t k = 0; k < xb_doc.size(); ++k) doc += fmt::format("\n[{}] {}", k + 1, xb_doc[k]);
+      x += xml_documentation("documentation", doc, "        ");
+    }
     x += "      </dataType>\n";
-    break;
   }
   x += "    </dataTypes>\n    <pous>\n";
   for (size_t k = 0; k < programs.size(); ++k) {
@@ -775,16 +837,15 @@ std::string emit_plcopen(const std::vector<Program>& programs, const std::vector
     const Printer pr{p, s, Target::ST, o.real32, ""};
     x += fmt::format("      <pou name=\"FB_{}_{}\" pouType=\"functionBlock\">\n        <interface>\n", upper(o.id),
                      upper(p.function));
-    const auto vars = [&](const char* tag, const std::vector<ArraySpec>& arrays) {
-      x += fmt::format("          <{}>\n", tag);
-      for (const ArraySpec& a : arrays)
-        x += xml_variable(a.name, xml_array_type(a, o.real32, "                "), a.doc, "            ");
-      x += fmt::format("          </{}>\n", tag);
+    const auto type_of = [&](const ArraySpec& a) {
+      return a.size() == 1 ? fmt::format("                <{}/>\n", type)
+                           : fmt::format("                <derived name=\"{}\"/>\n", st_type_of(o.id, a, o.real32));
     };
-    vars("inputVars", p.inputs);
+    x += "          <inputVars>\n";
+    for (const ArraySpec& a : p.inputs) x += xml_variable(a.name, type_of(a), a.doc, "            ");
+    x += "          </inputVars>\n";
     x += "          <outputVars>\n";
-    for (const ArraySpec& a : p.outputs)
-      x += xml_variable(a.name, xml_array_type(a, o.real32, "                "), a.doc, "            ");
+    for (const ArraySpec& a : p.outputs) x += xml_variable(a.name, type_of(a), a.doc, "            ");
     x += xml_variable("VALID", "                <BOOL/>\n",
                       "TRUE: the outputs are valid; FALSE: they are 0, see STATUS", "            ");
     x += xml_variable("STATUS", "                <INT/>\n",
@@ -809,7 +870,37 @@ std::string emit_plcopen(const std::vector<Program>& programs, const std::vector
     x += xml_documentation("documentation", doc + "\n" + interface_doc(p, o.real32, Target::ST), "        ");
     x += "      </pou>\n";
   }
-  x += "    </pous>\n  </types>\n  <instances>\n    <configurations/>\n  </instances>\n</project>\n";
+  x += "    </pous>\n  </types>\n  <instances>\n";
+  if (xb_values.empty()) return x + "    <configurations/>\n  </instances>\n</project>\n";
+  if (xb_values.size() != xb_doc.size())
+    throw std::invalid_argument(
+        fmt::format("emit_plcopen: {} xb values for {} base parameters", xb_values.size(), xb_doc.size()));
+  check_finite_values("xb", xb_values, xb_doc);
+  // the base-parameter values as a constant global of a configuration's resource, for the project
+  const std::string ID = upper(o.id);
+  x += fmt::format("    <configurations>\n      <configuration name=\"CFG_{0}\">\n        <resource name=\"RES_{0}\">\n"
+                   "          <globalVars constant=\"true\">\n            <variable name=\"{0}_XB\">\n"
+                   "              <type>\n",
+                   ID);
+  x += xb_values.size() == 1 ? fmt::format("                <{}/>\n", type)
+                             : fmt::format("                <derived name=\"T_{}_XB\"/>\n", ID);
+  x += "              </type>\n              <initialValue>\n";
+  if (xb_values.size() == 1) {
+    x += fmt::format("                <simpleValue value=\"{}\"/>\n", literal(xb_values[0], o.real32, Target::ST));
+  } else {
+    x += "                <arrayValue>\n";
+    for (double v : xb_values)
+      x += fmt::format("                  <value>\n                    <simpleValue value=\"{}\"/>\n"
+                       "                  </value>\n",
+                       literal(v, o.real32, Target::ST));
+    x += "                </arrayValue>\n";
+  }
+  x += "              </initialValue>\n";
+  std::string doc = xb_banner.empty() ? std::string("Base parameters xb:") : xb_banner;
+  for (size_t k = 0; k < xb_doc.size(); ++k) doc += fmt::format("\n[{}] {}", k + 1, xb_doc[k]);
+  x += xml_documentation("documentation", doc, "              ");
+  x += "            </variable>\n          </globalVars>\n        </resource>\n      </configuration>\n"
+       "    </configurations>\n  </instances>\n</project>\n";
   return x;
 }
 
@@ -841,22 +932,9 @@ std::string identifier_problem(const std::string& id) {
   return "";
 }
 
-namespace {
-
-void check_array(const std::string& name, const std::vector<double>& values, const std::vector<std::string>& docs) {
-  if (docs.size() != values.size())
-    throw std::invalid_argument(
-        fmt::format("constant array {}: {} values and {} comments", name, values.size(), docs.size()));
-  for (size_t i = 0; i < values.size(); ++i)
-    if (!std::isfinite(values[i]))
-      throw std::invalid_argument(fmt::format("constant array {}: entry {} ({}) is not finite", name, i + 1, docs[i]));
-}
-
-}  // namespace
-
 std::string emit_c_constant_array(const std::string& name, const std::vector<double>& values,
                                   const std::vector<std::string>& entry_docs, const EmitOptions& o) {
-  check_array(name, values, entry_docs);
+  check_finite_values(name, values, entry_docs);
   const std::string id = o.id + "_" + name, type = o.real32 ? "float" : "double";
   std::string guard;
   for (char ch : id) guard += static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
@@ -873,17 +951,39 @@ std::string emit_c_constant_array(const std::string& name, const std::vector<dou
 
 std::string emit_st_constant_array(const std::string& name, const std::vector<double>& values,
                                    const std::vector<std::string>& entry_docs, const EmitOptions& o) {
-  check_array(name, values, entry_docs);
-  std::string id;
-  for (char ch : o.id + "_" + name) id += static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  check_finite_values(name, values, entry_docs);
+  const std::string ID = upper(o.id), id = upper(o.id + "_" + name), NAME = upper(name);
+  const std::string type =
+      values.size() == 1 ? std::string(o.real32 ? "REAL" : "LREAL") : fmt::format("T_{}_{}", ID, NAME);
   std::string st = "(* " + generated_marker(o.command) + " *)\n";
   st += commented(o.banner, "(* ", " *)");
-  st += fmt::format("VAR_GLOBAL CONSTANT\n  {} : ARRAY[1..{}] OF {} := [\n", id, values.size(),
-                    o.real32 ? "REAL" : "LREAL");
-  for (size_t i = 0; i < values.size(); ++i)
-    st += fmt::format("    {}{} (* [{}] {} *)\n", literal(values[i], o.real32, Target::ST),
-                      i + 1 < values.size() ? "," : "", i + 1, comment_safe(entry_docs[i]));
-  st += "  ];\nEND_VAR\n";
+  st += commented(
+      fmt::format("{0} is a constant global variable of the resource RES_{1} of the configuration CFG_{1}; the "
+                  "program PRG_{1} (which only reads it) makes the configuration complete.{2} A project with its own "
+                  "configuration takes the VAR_GLOBAL CONSTANT block into its resource (and "
+                  "VAR_EXTERNAL CONSTANT {0} : {3}; END_VAR where a POU reads it).",
+                  id, id,
+                  values.size() == 1 ? std::string() : fmt::format(" {} is declared in {}_types.st.", type, o.id),
+                  type),
+      "(* ", " *)");
+  st +=
+      fmt::format("PROGRAM PRG_{0}\nVAR_EXTERNAL CONSTANT\n  {0} : {1};\nEND_VAR\nVAR_OUTPUT\n  VALUE : {1}; (* a copy "
+                  "of {0} *)\nEND_VAR\n  VALUE := {0};\nEND_PROGRAM\n\n",
+                  id, type);
+  st += fmt::format(
+      "CONFIGURATION CFG_{0}\n  RESOURCE RES_{0} ON PLC\n    VAR_GLOBAL CONSTANT\n      {0} : {1} := ", id, type);
+  if (values.size() == 1) {
+    st += fmt::format("{}; (* [1] {} *)\n", literal(values[0], o.real32, Target::ST), comment_safe(entry_docs[0]));
+  } else {
+    st += "[\n";
+    for (size_t i = 0; i < values.size(); ++i)
+      st += fmt::format("        {}{} (* [{}] {} *)\n", literal(values[i], o.real32, Target::ST),
+                        i + 1 < values.size() ? "," : "", i + 1, comment_safe(entry_docs[i]));
+    st += "      ];\n";
+  }
+  st += fmt::format("    END_VAR\n    TASK TASK_{0}(INTERVAL := T#100ms, PRIORITY := 1);\n    PROGRAM INST_{0} WITH "
+                    "TASK_{0} : PRG_{0};\n  END_RESOURCE\nEND_CONFIGURATION\n",
+                    id);
   return st;
 }
 

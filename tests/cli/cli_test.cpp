@@ -421,7 +421,7 @@ TEST(CliCodegen, StFilesJsonOpsAndRegenerationIsIdentical) {
   ASSERT_TRUE(fs::exists(fb));
   const std::string first = slurp(fb);
   EXPECT_TRUE(contains(first, "FUNCTION_BLOCK FB_KR700PA_FEEDFORWARD")) << first.substr(0, 400);
-  EXPECT_TRUE(contains(first, "xb : ARRAY[1..22] OF LREAL;"));
+  EXPECT_TRUE(contains(first, "xb : T_KR700PA_XB;"));  // declared in kr700pa_types.st
   // the same command again: loopdyn's own files are regenerated, byte for byte the same
   const CliRun again = run("codegen robots/kr700pa.yaml --lang st --out '" + dir.string() + "'");
   ASSERT_EQ(again.code, 0) << again.err;

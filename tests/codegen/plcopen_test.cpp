@@ -30,7 +30,9 @@ const char* kTime = "2026-01-01T00:00:00";
 std::string st_type(const std::string& xml) {
   static const std::regex dim(R"re(<dimension lower="(\d+)" upper="(\d+)"/>)re");
   static const std::regex base(R"re(<(LREAL|REAL|BOOL|INT)/>)re");
+  static const std::regex derived(R"re(<derived name="([A-Za-z0-9_]+)"/>)re");
   std::smatch m;
+  if (std::regex_search(xml, m, derived)) return m[1].str();
   std::string dims;
   for (auto it = std::sregex_iterator(xml.begin(), xml.end(), dim); it != std::sregex_iterator(); ++it)
     dims += (dims.empty() ? "" : ", ") + (*it)[1].str() + ".." + (*it)[2].str();
@@ -57,7 +59,13 @@ std::string st_from_plcopen(const codegen::Program& p, const codegen::EmitOption
   if (a == std::string::npos || b == std::string::npos) return "no pou";
   const std::string pou = xml.substr(a, b - a);
   const size_t name_end = pou.find('"', 11);
-  std::string st = "FUNCTION_BLOCK " + pou.substr(11, name_end - 11) + "\n";
+  // the project's data types as a TYPE block
+  std::string st;
+  static const std::regex type(R"re(<dataType name="([A-Za-z0-9_]+)">([\s\S]*?)</dataType>)re");
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), type); it != std::sregex_iterator(); ++it)
+    st += "  " + (*it)[1].str() + " : " + st_type((*it)[2].str()) + ";\n";
+  if (!st.empty()) st = "TYPE\n" + st + "END_TYPE\n";
+  st += "FUNCTION_BLOCK " + pou.substr(11, name_end - 11) + "\n";
   st += st_section(pou, "inputVars", "VAR_INPUT");
   st += st_section(pou, "outputVars", "VAR_OUTPUT");
   st += st_section(pou, "tempVars", "VAR_TEMP");
@@ -100,6 +108,52 @@ TEST_P(EmittedText, PlcopenProjectValidatesAgainstTheSchema) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, EmittedText, testing::ValuesIn(robot_files()), param_name);
+
+// What a project imports: the interface variables of every block are of the named data types
+// (declared in <dataTypes>, never an anonymous <array>), one-element arrays are scalars, and with
+// values the base parameters are a constant global of a configuration's resource; the project
+// with its configuration validates.
+TEST(PlcopenProject, NamedTypesAndTheXbGlobal) {
+  const std::string robot = "robots/kr700pa.yaml";
+  const codegen::GeneratedCode& g = generated(robot);
+  const codegen::EmitOptions o = options_for(robot, false);
+  std::vector<std::string> names;
+  for (const auto& b : g.base.parameters) names.push_back(b.name);
+  const std::string xml = codegen::emit_plcopen(g.programs, {}, names, o, kTime, g.base_values, "file values");
+  const size_t pous = xml.find("<pous>"), end = xml.find("</pous>");
+  ASSERT_NE(pous, std::string::npos);
+  const std::string blocks = xml.substr(pous, end - pous);
+  EXPECT_EQ(blocks.find("<array>"), std::string::npos) << "an anonymous array type in a block's interface";
+  static const std::regex derived(R"re(<derived name="([A-Za-z0-9_]+)"/>)re");
+  int uses = 0;
+  for (auto it = std::sregex_iterator(blocks.begin(), blocks.end(), derived); it != std::sregex_iterator(); ++it) {
+    ++uses;
+    const size_t decl = xml.find("<dataType name=\"" + (*it)[1].str() + "\">");
+    EXPECT_LT(decl, pous) << (*it)[1].str() << " is not declared among the data types";
+  }
+  EXPECT_GT(uses, 20);
+  const size_t cfg = xml.find("<configuration name=\"" + std::string("CFG_KR700PA") + "\">");
+  ASSERT_NE(cfg, std::string::npos) << xml.substr(end);
+  const size_t glob = xml.find("<globalVars constant=\"true\">", cfg);
+  ASSERT_NE(glob, std::string::npos);
+  EXPECT_LT(xml.find("<resource name=\"RES_KR700PA\">", cfg), glob);
+  EXPECT_NE(xml.find("<derived name=\"T_KR700PA_XB\"/>", glob), std::string::npos);
+  size_t values = 0;
+  for (size_t at = xml.find("<simpleValue", glob); at != std::string::npos; at = xml.find("<simpleValue", at + 1))
+    ++values;
+  EXPECT_EQ(values, g.base_values.size());
+  const fs::path schema = source_path("tests/data/plcopen/tc6_xml_v201.xsd");
+  const fs::path file = fs::temp_directory_path() / ("loopdyn_plcopen_cfg_" + std::to_string(::getpid()) + ".xml");
+  std::ofstream(file) << xml;
+  const std::string cmd = "xmllint --noout --schema '" + schema.string() + "' '" + file.string() + "' >/dev/null 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << file;
+  fs::remove(file);
+  // the one-coordinate lifting four-bar: q, qd, qdd, tau scalars
+  const std::string lf = "robots/lifting_fourbar.yaml";
+  const std::string x1 =
+      codegen::emit_plcopen({generated(lf).program("feedforward")}, {}, {}, options_for(lf, false), kTime);
+  EXPECT_EQ(x1.find("upper=\"1\""), std::string::npos) << "an ARRAY[1..1]";
+}
 
 // The validation is not vacuous: a project with an element the schema does not know fails.
 TEST(PlcopenSchema, AnInvalidProjectFails) {

@@ -28,6 +28,12 @@ using codegen::EmitOptions;
 using codegen::GeneratedCode;
 using codegen::Program;
 
+/// The block as a project compiles it: its named array types (emit_st_types, <id>_types.st), then
+/// the block.
+std::string st_project(const Program& p, const EmitOptions& o) {
+  return codegen::emit_st_types({p}, o) + codegen::emit_st(p, o);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Per-robot tests
 
@@ -37,7 +43,7 @@ TEST_P(EmittedText, StConformsToIec61131_3InLrealAndReal) {
   for (const Program& p : g.programs)
     for (bool real32 : {false, true}) {
       const EmitOptions o = options_for(GetParam(), real32);
-      const std::string text = codegen::emit_st(p, o);
+      const std::string text = st_project(p, o);
       Problems pr;
       const Code c = check_st(text, p, o, pr);
       EXPECT_TRUE(pr.empty()) << p.function << (real32 ? " (REAL)" : " (LREAL)") << ":\n" << pr.str();
@@ -49,7 +55,7 @@ TEST_P(EmittedText, StConformsToIec61131_3InLrealAndReal) {
 }
 
 TEST_P(EmittedText, StInterpreterMatchesEvaluate) {
-  expect_interpreter_matches_evaluate(codegen::emit_st, check_st, 20240611, "ST", "st_worst_relative_error");
+  expect_interpreter_matches_evaluate(st_project, check_st, 20240611, "ST", "st_worst_relative_error");
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, EmittedText, testing::ValuesIn(robot_files()), param_name);
@@ -59,12 +65,16 @@ INSTANTIATE_TEST_SUITE_P(Robots, EmittedText, testing::ValuesIn(robot_files()), 
 
 TEST(StTextInterpreters, StandardPrecedence) {
   const std::string st = R"((* precedence *)
+TYPE
+  T_T_VEC2 : ARRAY[1..2] OF LREAL;
+  T_T_MAT2X3 : ARRAY[1..2, 1..3] OF LREAL;
+END_TYPE
 FUNCTION_BLOCK FB_T_PREC
 VAR_INPUT
-  a : ARRAY[1..2] OF LREAL;
+  a : T_T_VEC2;
 END_VAR
 VAR_OUTPUT
-  y : ARRAY[1..2, 1..3] OF LREAL;
+  y : T_T_MAT2X3;
   VALID : BOOL;
   STATUS : INT;
 END_VAR
@@ -103,7 +113,7 @@ size_t body_start(const std::string& text) {
 
 TEST(StTextInterpreters, InterpretersSeeAChangedOperator) {
   // The comparison with evaluate is not vacuous: one '+' turned into '-' (still valid text) is seen.
-  expect_a_changed_operator_seen(codegen::emit_st, check_st, body_start);
+  expect_a_changed_operator_seen(st_project, check_st, body_start);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -140,7 +150,7 @@ class StCheckerFails : public testing::Test {
   void SetUp() override {
     p_ = &generated(kRobot).program("feedforward");
     o_ = options_for(kRobot, false);
-    text_ = codegen::emit_st(*p_, o_);
+    text_ = st_project(*p_, o_);
     Problems pr;
     check_st(text_, *p_, o_, pr);
     ASSERT_TRUE(pr.empty()) << "the unmodified text must pass:\n" << pr.str();
@@ -180,9 +190,10 @@ TEST_F(StCheckerFails, OnATemporaryMissingFromVarTemp) {
 }
 
 TEST_F(StCheckerFails, OnAWrongArrayDimension) {
-  const std::string decl = "q : ARRAY[1..4]";
-  const auto [t, line] = edit(find(text_, decl), decl.size(), "q : ARRAY[1..3]");
-  expect_problem(t, line, "declared ARRAY[1..3], the program's array is 4 x 1: expected ARRAY[1..4]");
+  const std::string decl = "T_KR700PA_VEC4 : ARRAY[1..4]";
+  const auto [t, line] = edit(find(text_, decl), decl.size(), "T_KR700PA_VEC4 : ARRAY[1..3]");
+  expect_problem(t, line_at(text_, find(text_, "q : T_KR700PA_VEC4")),
+                 "declared ARRAY[1..3], the program's array is 4 x 1: expected ARRAY[1..4]");
   // and every use of q[4] is now out of range
   const int use = line_at(text_, find(text_, "q[4]", body_start(text_)));
   expect_problem(t, use, "index 4 of 'q' out of range [1..3]");
@@ -243,7 +254,7 @@ TEST_F(StCheckerFails, OnAssignmentRules) {
   std::string no_tau4 = text_;  // without its value and its initial 0.0
   for (size_t at; (at = no_tau4.find("\n  tau[4] := ")) != std::string::npos;)
     no_tau4.erase(at + 1, no_tau4.find('\n', at + 1) - at);
-  expect_problem(no_tau4, line_at(text_, find(text_, "tau : ARRAY")),
+  expect_problem(no_tau4, line_at(text_, find(text_, "tau : T_KR700PA_VEC4")),
                  "output element tau[4] (row-major index) is never assigned");
   // a temporary read before it is assigned
   const size_t first = body_start(text_);
@@ -272,11 +283,34 @@ TEST_F(StCheckerFails, OnStructure) {
   expect_problem(edit(semi, 0, " # 2.0").first, line_at(text_, semi), "unexpected character '#'");
   const size_t in = find(text_, "VAR_INPUT");
   expect_problem(edit(in, 9, "VAR_IN_OUT").first, line_at(text_, in), "VAR_IN_OUT section not expected");
+  // an anonymous ARRAY in the interface (a caller's named type does not match it), a type used
+  // before (or without) its declaration
+  const size_t q = find(text_, "q : T_KR700PA_VEC4");
+  expect_problem(edit(q, 18, "q : ARRAY[1..4] OF LREAL").first, line_at(text_, q),
+                 "anonymous ARRAY type in the interface");
+  const std::string fb_only = codegen::emit_st(*p_, o_);
+  expect_problem(fb_only, line_at(fb_only, find(fb_only, "q : T_KR700PA_VEC4")),
+                 "type 'T_KR700PA_VEC4' is not declared before its use");
+}
+
+// A one-element array is a scalar (IEC 61131-3 code indexes no ARRAY[1..1]); the one-coordinate
+// lifting four-bar's q, qd, qdd and tau.
+TEST(StScalars, OneElementArraysAreScalars) {
+  const std::string robot = "robots/lifting_fourbar.yaml";
+  const Program& p = generated(robot).program("feedforward");
+  const EmitOptions o = options_for(robot, false);
+  const std::string text = st_project(p, o);
+  EXPECT_EQ(text.find("ARRAY[1..1]"), std::string::npos) << text;
+  EXPECT_NE(text.find("  q : LREAL;"), std::string::npos) << text;
+  EXPECT_EQ(text.find("q[1]", text.find("FUNCTION_BLOCK")), std::string::npos);  // (the comments may name it)
+  Problems pr;
+  check_st(text, p, o, pr);
+  EXPECT_TRUE(pr.empty()) << pr.str();
 }
 
 TEST_F(StCheckerFails, OnLrealInRealText) {
   const EmitOptions o32 = options_for(kRobot, true);
-  const std::string t32 = codegen::emit_st(*p_, o32);
+  const std::string t32 = st_project(*p_, o32);
   Problems ok;
   check_st(t32, *p_, o32, ok);
   ASSERT_TRUE(ok.empty()) << ok.str();
@@ -285,7 +319,8 @@ TEST_F(StCheckerFails, OnLrealInRealText) {
   t.replace(at, 8, "OF LREAL;");
   expect_problem(t, line_at(t32, at), "element type LREAL, expected REAL", p_, &o32);
   // and the LREAL text checked as REAL fails on every declaration
-  expect_problem(text_, line_at(text_, find(text_, "q : ARRAY")), "element type LREAL, expected REAL", p_, &o32);
+  expect_problem(text_, line_at(text_, find(text_, "T_KR700PA_VEC4 : ARRAY")), "element type LREAL, expected REAL", p_,
+                 &o32);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -299,7 +334,7 @@ class StStatus : public testing::Test {
     g_ = codegen::generate_code(m_);
     p_ = &g_.program("feedforward");
     o_.id = "mpl800dc";
-    text_ = codegen::emit_st(*p_, o_);
+    text_ = st_project(*p_, o_);
     Problems pr;
     code_ = check_st(text_, *p_, o_, pr);
     ASSERT_TRUE(pr.empty()) << pr.str();
@@ -307,7 +342,7 @@ class StStatus : public testing::Test {
       codegen::EmitOptions o = o_;
       o.real32 = real32;
       Problems pr32;
-      check_st(codegen::emit_st(*p_, o), *p_, o, pr32);
+      check_st(st_project(*p_, o), *p_, o, pr32);
       EXPECT_TRUE(pr32.empty()) << pr32.str();
     }
     xb_ = g_.base_values;
@@ -400,7 +435,7 @@ TEST(StCheckerFailsOnIf, WhenABranchIsMissing) {
   const std::string robot = "robots/fourbar.yaml";
   const Program& p = generated(robot).program("passive");
   const EmitOptions o = options_for(robot, false);
-  const std::string text = codegen::emit_st(p, o);
+  const std::string text = st_project(p, o);
   Problems ok;
   check_st(text, p, o, ok);
   ASSERT_TRUE(ok.empty()) << ok.str();
@@ -429,6 +464,37 @@ TEST(StCheckerFailsOnIf, WhenABranchIsMissing) {
   Problems pr3;
   check_st(t3, p, o, pr3);
   EXPECT_TRUE(pr3.has(line_at(text, if_at), "the condition is not a boolean expression")) << pr3.str();
+}
+
+}  // namespace
+}  // namespace loopdyn::test
+
+namespace loopdyn::test {
+namespace {
+
+// ID_xb.st (emit_st_constant_array): the global variable list inside a CONFIGURATION's RESOURCE
+// (a top-level VAR_GLOBAL is no POU and no configuration: MatIEC rejects it), of the named type
+// T_<ID>_XB of emit_st_types; one value a scalar.
+TEST(StConstantArray, GlobalInsideAResourceOfTheNamedType) {
+  codegen::EmitOptions o;
+  o.id = "kr";
+  const std::string st = codegen::emit_st_constant_array("xb", {1.5, -2.25, 3.0}, {"ZZR1", "MX2", "FV1"}, o);
+  const size_t cfg = st.find("CONFIGURATION CFG_KR_XB"), res = st.find("RESOURCE RES_KR_XB ON PLC"),
+               glob = st.find("    VAR_GLOBAL CONSTANT\n"), end_res = st.find("END_RESOURCE"),
+               end_cfg = st.find("END_CONFIGURATION");
+  ASSERT_NE(glob, std::string::npos) << st;
+  EXPECT_LT(cfg, res);
+  EXPECT_LT(res, glob);
+  EXPECT_LT(glob, end_res);
+  EXPECT_LT(end_res, end_cfg);
+  EXPECT_EQ(st.find("\nVAR_GLOBAL"), std::string::npos) << "a top-level VAR_GLOBAL";  // (the comments name it)
+  EXPECT_EQ(st.find("VAR_GLOBAL", glob + 15), std::string::npos);
+  EXPECT_NE(st.find("KR_XB : T_KR_XB := ["), std::string::npos) << st;
+  EXPECT_NE(st.find("PROGRAM INST_KR_XB WITH TASK_KR_XB : PRG_KR_XB;"), std::string::npos) << st;
+  EXPECT_LT(st.find("END_PROGRAM"), cfg);  // the program is declared before the configuration uses it
+  EXPECT_EQ(st.find("ARRAY"), std::string::npos) << "the type is T_KR_XB of kr_types.st";
+  const std::string one = codegen::emit_st_constant_array("xb", {1.5}, {"ZZR1"}, o);
+  EXPECT_NE(one.find("KR_XB : LREAL := 1.5"), std::string::npos) << one;
 }
 
 }  // namespace

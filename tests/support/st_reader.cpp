@@ -266,6 +266,7 @@ class StReader {
   Problems& pr_;
   Code code_;
   std::unordered_map<std::string, int> index_;  // lower-case name -> code_.vars index
+  std::map<std::string, std::vector<std::pair<long, long>>> types_;  // upper-case type name -> its dimensions
 
   const Token& tok() const { return toks_[pos_]; }
   const Token& ahead(size_t k = 1) const { return toks_[std::min(pos_ + k, toks_.size() - 1)]; }
@@ -296,7 +297,53 @@ class StReader {
   }
   std::string type_name() const { return o_.real32 ? "REAL" : "LREAL"; }
 
+  /// TYPE name : ARRAY[lo..hi(, lo..hi)] OF <real type>; ... END_TYPE blocks (data_type_declaration:
+  /// TYPE type_declaration ';' {type_declaration ';'} END_TYPE), before the block that uses them.
+  void type_blocks() {
+    while (kw(tok(), "TYPE")) {
+      ++pos_;
+      if (kw(tok(), "END_TYPE")) pr_.add(tok().line, "TYPE END_TYPE without declarations");
+      while (!kw(tok(), "END_TYPE")) {
+        if (tok().kind == Tk::End) fail("missing END_TYPE");
+        const Token name = ident();
+        expect_sym(":");
+        const int line = tok().line;
+        if (!kw(tok(), "ARRAY")) fail("expected an ARRAY type");
+        std::vector<std::pair<long, long>> dims = array_dims(line);
+        if (tok().kind != Tk::Ident) fail("expected a type name");
+        if (upper(tok().text) != type_name())
+          pr_.add(tok().line, fmt::format("element type {}, expected {}", tok().text, type_name()));
+        ++pos_;
+        expect_sym(";");
+        if (types_.count(upper(name.text)))
+          pr_.add(name.line, fmt::format("type '{}' declared twice", name.text));
+        types_[upper(name.text)] = dims;
+      }
+      ++pos_;
+    }
+  }
+
+  /// ARRAY '[' subrange {',' subrange} ']' OF (the element type follows).
+  std::vector<std::pair<long, long>> array_dims(int line) {
+    std::vector<std::pair<long, long>> dims;
+    expect_kw("ARRAY");
+    expect_sym("[");
+    while (true) {
+      const long lo = signed_integer();
+      expect_sym("..");
+      const long hi = signed_integer();
+      if (hi < lo) pr_.add(line, fmt::format("empty subrange {}..{}", lo, hi));
+      dims.emplace_back(lo, hi);
+      if (!sym(tok(), ",")) break;
+      ++pos_;
+    }
+    expect_sym("]");
+    expect_kw("OF");
+    return dims;
+  }
+
   void parse() {
+    type_blocks();
     const int fb_line = tok().line;
     expect_kw("FUNCTION_BLOCK");
     const Token name = ident();
@@ -359,21 +406,24 @@ class StReader {
       std::vector<std::pair<long, long>> dims;
       const int line = tok().line;
       if (kw(tok(), "ARRAY")) {
-        ++pos_;
-        expect_sym("[");
-        while (true) {
-          const long lo = signed_integer();
-          expect_sym("..");
-          const long hi = signed_integer();
-          if (hi < lo) pr_.add(line, fmt::format("empty subrange {}..{}", lo, hi));
-          dims.emplace_back(lo, hi);
-          if (!sym(tok(), ",")) break;
-          ++pos_;
-        }
-        expect_sym("]");
-        expect_kw("OF");
+        dims = array_dims(line);
+        // an anonymous array type in the interface cannot take a variable of a named type
+        // (MatIEC: "Data type incompatibility between parameter ... and value being passed")
+        if (kind != Var::Temp) pr_.add(line, "anonymous ARRAY type in the interface; declare a named type (TYPE)");
       }
       if (tok().kind != Tk::Ident) fail("expected a type name");
+      if (dims.empty()) {
+        if (const auto it = types_.find(upper(tok().text)); it != types_.end()) {
+          dims = it->second;
+          ++pos_;
+          if (sym(tok(), ":=")) fail("initial values are not expected in the generated declarations");
+          expect_sym(";");
+          for (const Token& t : names) declare(t, kind, dims, Var::Real);
+          continue;
+        }
+        const std::string tn = upper(tok().text);
+        if (tn.rfind("T_", 0) == 0) pr_.add(tok().line, fmt::format("type '{}' is not declared before its use", tok().text));
+      }
       // VALID : BOOL and STATUS : INT are the status outputs; everything else is real
       Var::Type type = Var::Real;
       const std::string tn = upper(tok().text);
@@ -416,8 +466,7 @@ class StReader {
     if (st_standard_functions().count(upper(t.text)))
       pr_.add(t.line, fmt::format("'{}' shadows a standard function", t.text));
     if (!implicit && keyword(t)) pr_.add(t.line, fmt::format("'{}' is a keyword and cannot be declared", t.text));
-    if (kind != Var::Temp && dims.empty() && type == Var::Real)
-      pr_.add(t.line, fmt::format("interface variable '{}' is not an array", t.text));
+
     if (kind == Var::Temp && !dims.empty()) pr_.add(t.line, fmt::format("temporary '{}' is not a scalar", t.text));
     Var v;
     v.kind = kind;
@@ -446,13 +495,14 @@ class StReader {
       offsets[k] = v.offset;
       if (v.name != s.name)
         pr_.add(v.line, fmt::format("{} {} declared as '{}', the program calls it '{}'", what, k + 1, v.name, s.name));
-      std::vector<std::pair<long, long>> want{{1, s.rows}};
+      std::vector<std::pair<long, long>> want{{1, s.rows}};  // a scalar for one element
       if (s.cols > 1) want.emplace_back(1, s.cols);
+      if (s.size() == 1) want.clear();
       if (v.dims != want) {
         auto show = [](const std::vector<std::pair<long, long>>& d) {
           std::string r;
           for (const auto& [lo, hi] : d) r += fmt::format("{}{}..{}", r.empty() ? "" : ", ", lo, hi);
-          return "ARRAY[" + r + "]";
+          return d.empty() ? std::string("a scalar") : "ARRAY[" + r + "]";
         };
         pr_.add(v.line, fmt::format("{} '{}' declared {}, the program's array is {} x {}: expected {}", what, v.name,
                                     show(v.dims), s.rows, s.cols, show(want)));

@@ -128,8 +128,27 @@ std::string generated_marker(const std::string& command = "loopdyn codegen");
 /// C99: header (<id>_<function>.h) and source (<id>_<function>.c).
 std::string emit_c_header(const Program& p, const EmitOptions& o);
 std::string emit_c_source(const Program& p, const EmitOptions& o);
-/// IEC 61131-3 (3rd edition) Structured Text: FUNCTION_BLOCK FB_<ID>_<FUNCTION>.
+/// IEC 61131-3 (3rd edition) Structured Text: FUNCTION_BLOCK FB_<ID>_<FUNCTION>. Its interface
+/// arrays have named types (st_type_of), declared by emit_st_types (<id>_types.st); an array of
+/// one element is a scalar (LREAL / REAL), indexed nowhere.
 std::string emit_st(const Program& p, const EmitOptions& o);
+
+/// A named array type of the ST and PLCopen interfaces.
+struct StType {
+  std::string name;  ///< e.g. T_KR700PA_XB, T_KR700PA_VEC6, T_KR700PA_MAT6X13
+  std::string spec;  ///< ARRAY[1..6] OF LREAL, ARRAY[1..6, 1..13] OF LREAL
+  int rows = 0, cols = 1;
+};
+
+/// The ST type of an interface array of code `id`: LREAL (REAL) for one element, else
+/// T_<ID>_XB for the base parameters xb, T_<ID>_VEC<n> for a vector, T_<ID>_MAT<r>X<c> for a matrix.
+std::string st_type_of(const std::string& id, const ArraySpec& a, bool real32);
+
+/// The named types of the programs' interfaces, each once (T_<ID>_XB first when xb occurs).
+std::vector<StType> st_types(const std::vector<Program>& programs, const std::string& id, bool real32);
+
+/// <id>_types.st: one TYPE ... END_TYPE block declaring st_types(programs), the banner of `o` on top.
+std::string emit_st_types(const std::vector<Program>& programs, const EmitOptions& o);
 /// PLCopen XML (TC6-XML 2.01, namespace http://www.plcopen.org/xml/tc6_0201): one project
 /// <id>.xml holding every program as a function block FB_<ID>_<FUNCTION> with its interface
 /// (inputVars, outputVars, tempVars) and its Structured Text body (the body of emit_st), each with
@@ -138,16 +157,21 @@ std::string emit_st(const Program& p, const EmitOptions& o);
 /// one per program (documentation; empty: none); `xb_doc`: the base-parameter order, one line
 /// per entry; `creation_time`: the fileHeader's creationDateTime (xsd:dateTime, e.g.
 /// 2026-12-17T12:00:00). Valid against the schema (tests: xmllint --schema).
+/// With `xb_values` (one per xb_doc entry, finite), the project's instances hold them as the
+/// constant global <ID>_XB (type T_<ID>_XB; a scalar for one entry) of resource RES_<ID> in
+/// configuration CFG_<ID>, documented with `xb_banner` and the order; without, no configuration.
 std::string emit_plcopen(const std::vector<Program>& programs, const std::vector<std::string>& banners,
-                         const std::vector<std::string>& xb_doc, const EmitOptions& o,
-                         const std::string& creation_time);
+                         const std::vector<std::string>& xb_doc, const EmitOptions& o, const std::string& creation_time,
+                         const std::vector<double>& xb_values = {}, const std::string& xb_banner = "");
 /// Octave/MATLAB function file <id>_<function>.m.
 std::string emit_octave(const Program& p, const EmitOptions& o);
 
 /// A constant array for the generated code, e.g. identified base parameters xb: one value per
 /// entry with a comment each (`entry_docs`, same length), the banner of `o` on top.
 ///   C99: a header defining ID_NAME_COUNT and `static const double ID_NAME[]` (float with real32);
-///   IEC 61131-3: VAR_GLOBAL CONSTANT ID_NAME : ARRAY[1..n] OF LREAL := [...]; END_VAR (REAL).
+///   IEC 61131-3: CONFIGURATION CFG_ID_NAME with RESOURCE RES_ID_NAME holding VAR_GLOBAL CONSTANT
+///   ID_NAME : T_ID_NAME := [...]; END_VAR (the type of emit_st_types for NAME xb; LREAL / REAL
+///   for one value), and a PROGRAM PRG_ID_NAME reading it (a resource needs a program instance).
 /// `name` is appended to o.id ("xb" -> kr700pa_xb); values must be finite (std::invalid_argument).
 std::string emit_c_constant_array(const std::string& name, const std::vector<double>& values,
                                   const std::vector<std::string>& entry_docs, const EmitOptions& o);
