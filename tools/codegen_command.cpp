@@ -108,6 +108,10 @@ CLI::App* add_codegen_command(CLI::App& app, CodegenArgs& cg) {
                                v);
           },
           "", "frame id"));
+  gen->add_flag(
+      "--motor-torques", cg.motor_torques,
+      "the feedforward outputs motor torques tau_m = G^-T tau (N m, motor side, output tau_m) for drives that "
+      "take a motor torque feedforward; needs a drive (drives:) on every active coordinate");
   gen->add_option("--variant", cg.variant,
                   "generate the feedforward of a simplified model instead: a variant of loopdyn compare (full, "
                   "massless-rods, thin-plates+symmetric, ...), with its own base parameters (as base-params "
@@ -328,6 +332,7 @@ int run_codegen(const CodegenArgs& a) {
     if (const std::string why = payload_frame_problem(model, a.payload_frame); !why.empty())
       throw InputError("error: --payload-frame: " + why);
   options.payload_input = a.payload_input;
+  options.motor_torques = a.motor_torques;
   options.payload_frame = a.payload_frame;
   if (!a.variant.empty()) {
     if (a.payload_input)
@@ -418,6 +423,7 @@ int run_codegen(const CodegenArgs& a) {
     j["removed"] = removed;
     j["lang"] = a.lang;
     j["real32"] = a.real32;
+    j["motor_torques"] = a.motor_torques;  // the feedforward outputs tau_m = G^-T tau
     j["out"] = a.out;
     j["base"] = g.base.parameters.size();
     json names = json::array();

@@ -12,7 +12,7 @@ namespace loopdyn::cli {
 struct CodegenArgs {
   std::string file, lang = "c", out, name, loops, variant;
   std::vector<std::string> assume;
-  bool real32 = false, force = false, as_json = false, payload_input = false;
+  bool real32 = false, force = false, as_json = false, payload_input = false, motor_torques = false;
   int payload_frame = -1;
 };
 

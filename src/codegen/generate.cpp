@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "loopdyn/dynamics/drive_train.hpp"
 #include "loopdyn/kinematics/explicit_constraints.hpp"
 #include "loopdyn/model/parameters.hpp"
 #include "programs.hpp"
@@ -201,6 +202,28 @@ Formulation first_options(const Model& m) {
                     : "put the bodies on frames that move with the active coordinates"));
 }
 
+/// G^-T of the drive trains for CodegenOptions::motor_torques (empty without). Throws InputError
+/// naming the coordinates without a drive.
+Eigen::MatrixXd motor_inverse_transpose(const Model& model, const CodegenOptions& options) {
+  if (!options.motor_torques) return {};
+  if (!has_motor_side(model)) {
+    std::string missing;
+    for (int k = 0; k < model.n_active; ++k)
+      if (std::none_of(model.drives.begin(), model.drives.end(), [&](const Drive& d) { return d.coord == k; }))
+        missing += (missing.empty() ? "" : ", ") + model.coord_name[static_cast<size_t>(k)];
+    throw InputError(fmt::format(
+        "{}: error: motor torques need a drive on every active coordinate (the motor side tau_m = G^-T tau); no "
+        "drive on {}: add one per coordinate to 'drives:' (docs/format.md#drives), or generate joint torques",
+        model.file.empty() ? model.name : model.file, missing.empty() ? std::string("a coordinate") : missing));
+  }
+  const Eigen::MatrixXd G = motor_matrix(model);
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(G);
+  if (!lu.isInvertible())
+    throw InputError(fmt::format("{}: error: the drive trains' matrix G is singular: no motor torques exist",
+                                 model.file.empty() ? model.name : model.file));
+  return lu.inverse().transpose();
+}
+
 }  // namespace
 
 GeneratedCode generate_code(const Model& file_model, const CodegenOptions& options) {
@@ -237,6 +260,7 @@ GeneratedCode generate_code(const Model& file_model, const CodegenOptions& optio
   const Eigen::VectorXd xbv = base_values(model, out.base, standard.values);
   out.base_values.assign(xbv.data(), xbv.data() + xbv.size());
   Context cx{model, out.base, out.base_values, standard, "", "", "", -1, {}, -1};
+  cx.motor_inverse_transpose = motor_inverse_transpose(file_model, options);
   if (options.payload_input) {
     out.payload_frame = cx.payload_frame = payload_input_frame(file_model, options);
     for (size_t b = 0; b < model.bodies.size(); ++b)
@@ -348,6 +372,7 @@ Program generate_linear_feedforward(const Model& model, const Eigen::MatrixXd& A
   const ParameterSet standard = standard_parameters(model);
   const std::vector<double> no_values;
   Context cx{model, none, no_values, standard, "", "", "", -1, {}, -1};
+  cx.motor_inverse_transpose = motor_inverse_transpose(model, options);
   for (int i = 0; i < model.n_active; ++i) cx.coord_list += (i ? ", " : "") + model.coord_name[static_cast<size_t>(i)];
   return cheapest(cx, options.loops, first_options(model), false, options.exhaustive_limit,
                   [&](const ProgramBuilder& b) { return b.feedforward_linear(A, theta); })

@@ -240,6 +240,27 @@ Program ProgramBuilder::finish_feedforward(Program p, const std::shared_ptr<Grap
   }
   const Vec fs = spring_forces(k, 1, X);
   for (int a = 0; a < n1; ++a) tau[a] = tau[a] + fs[static_cast<size_t>(a)];
+  if (cx.motor_inverse_transpose.size() > 0) {  // tau_m = G^-T tau1 (drive_train.hpp)
+    const Eigen::MatrixXd& T = cx.motor_inverse_transpose;
+    Vec tau_m(static_cast<size_t>(n1), Sym(0));
+    for (int r = 0; r < n1; ++r) {
+      bool first = true;
+      for (int c = 0; c < n1; ++c) {
+        if (T(r, c) == 0) continue;
+        const Sym term = T(r, c) == 1 ? tau[static_cast<size_t>(c)] : Sym(T(r, c)) * tau[static_cast<size_t>(c)];
+        tau_m[static_cast<size_t>(r)] = first ? term : tau_m[static_cast<size_t>(r)] + term;
+        first = false;
+      }
+    }
+    std::string motors;
+    for (int r = 0; r < n1; ++r) motors += (r ? ", " : "") + m.coord_name[static_cast<size_t>(r)];
+    p.doc += " Output as motor torques tau_m = G^-T tau (G: motor angle per joint angle of the drive trains).";
+    p.outputs = {arr("tau_m", n1, 1,
+                     fmt::format("motor torques (N m, motor side) of the drives of {} (tau_m = G^-T tau)", motors))};
+    p.output_nodes = {ids(tau_m)};
+    p.graph = g;
+    return p;
+  }
   p.outputs = {arr("tau", n1, 1, "joint forces of the active joints (N m or N)")};
   p.output_nodes = {ids(tau)};
   p.graph = g;

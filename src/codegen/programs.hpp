@@ -27,6 +27,8 @@ struct Context {
   int payload_body = -1;               ///< index into m.bodies that takes the payload input (-1: none)
   std::vector<double> payload_values;  ///< its trace values
   int payload_frame = -1;
+  /// With CodegenOptions::motor_torques: G^-T (n_active x n_active, motor_matrix), else empty.
+  Eigen::MatrixXd motor_inverse_transpose{};
 };
 
 /// The standard parameter vector with the base parameters at their columns, 0 elsewhere.

@@ -52,6 +52,11 @@ struct CodegenOptions {
   /// box sides.
   bool payload_input = false;
   int payload_frame = -1;  ///< -1: the file's payload frame, else the frame of the last active coordinate
+  /// The feedforward outputs motor torques tau_m = G^-T tau (n_active, in the order of the drives'
+  /// coordinates; G = motor_matrix, dynamics/drive_train.hpp) instead of the joint forces tau, for
+  /// drives that take a motor torque feedforward. Needs a drive on every active coordinate
+  /// (has_motor_side); InputError otherwise.
+  bool motor_torques = false;
 };
 
 /// Operation counts of one formulation.
