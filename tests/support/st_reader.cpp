@@ -265,7 +265,7 @@ class StReader {
   const EmitOptions& o_;
   Problems& pr_;
   Code code_;
-  std::unordered_map<std::string, int> index_;  // lower-case name -> code_.vars index
+  std::unordered_map<std::string, int> index_;                       // lower-case name -> code_.vars index
   std::map<std::string, std::vector<std::pair<long, long>>> types_;  // upper-case type name -> its dimensions
 
   const Token& tok() const { return toks_[pos_]; }
@@ -315,8 +315,7 @@ class StReader {
           pr_.add(tok().line, fmt::format("element type {}, expected {}", tok().text, type_name()));
         ++pos_;
         expect_sym(";");
-        if (types_.count(upper(name.text)))
-          pr_.add(name.line, fmt::format("type '{}' declared twice", name.text));
+        if (types_.count(upper(name.text))) pr_.add(name.line, fmt::format("type '{}' declared twice", name.text));
         types_[upper(name.text)] = dims;
       }
       ++pos_;
@@ -422,7 +421,8 @@ class StReader {
           continue;
         }
         const std::string tn = upper(tok().text);
-        if (tn.rfind("T_", 0) == 0) pr_.add(tok().line, fmt::format("type '{}' is not declared before its use", tok().text));
+        if (tn.rfind("T_", 0) == 0)
+          pr_.add(tok().line, fmt::format("type '{}' is not declared before its use", tok().text));
       }
       // VALID : BOOL and STATUS : INT are the status outputs; everything else is real
       Var::Type type = Var::Real;
