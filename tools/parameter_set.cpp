@@ -90,7 +90,7 @@ std::optional<XbSet> read_parameter_set(const fs::path& file) {
 
 bool takes_parameter_set(const std::string& filename, const std::string& id) {
   if (filename == id + ".xml") return true;
-  if (filename == id + "_xb.h" || filename == id + "_xb.st") return true;
+  if (filename == id + "_xb.h" || filename == id + "_xb.st" || filename == id + "_types.st") return true;
   for (const char* fn :
        {"feedforward", "regressor", "mass", "coriolis", "gravity", "passive", "base_parameters", "payload_box"})
     for (const char* ext : {".h", ".c", ".st", ".m"})

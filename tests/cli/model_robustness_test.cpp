@@ -348,7 +348,7 @@ TEST(ParameterSets, CodegenRemovesItsStaleFilesOfAnotherSet) {
   const nlohmann::json vj = nlohmann::json::parse(v.out);
   EXPECT_EQ(listing(dir),
             (std::vector<std::string>{"kr_feedforward.c", "kr_feedforward.h", "kr_notes.txt", "kr_xb.h"}));
-  EXPECT_EQ(vj["removed"].size(), 27u) << vj["removed"];  // 29 files of the full model less the 2 rewritten
+  EXPECT_EQ(vj["removed"].size(), 28u) << vj["removed"];  // 30 files of the full model less the 2 rewritten
   const CliRun t = run("codegen " + kLifting + " --lang st --out " + q(dir) + " --name kr");
   ASSERT_EQ(t.code, 0) << t.err;
   EXPECT_TRUE(contains(t.out, "removed 3 stale files of an earlier codegen of 'kr' with another parameter set "
