@@ -416,7 +416,7 @@ TEST(CliCodegen, StFilesJsonOpsAndRegenerationIsIdentical) {
     for (const char* k : {"add", "mul", "div", "fcn"}) EXPECT_TRUE(d["ops"][fn].contains(k)) << fn << " " << k;
   const auto& ff = d["ops"]["feedforward"];
   EXPECT_LE(ff["add"].get<int>() + ff["mul"].get<int>(), 600);  // the goal for this robot
-  ASSERT_EQ(d["files"].size(), 8u);  // 7 blocks and kr700pa_types.st
+  ASSERT_EQ(d["files"].size(), 8u);                             // the 7 blocks and kr700pa_types.st
   const fs::path fb = dir / "kr700pa_feedforward.st";
   ASSERT_TRUE(fs::exists(fb));
   const std::string first = slurp(fb);

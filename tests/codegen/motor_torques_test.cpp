@@ -22,7 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kFixture = "tests/data/plc_coupled.yaml";
+constexpr const char* kFixture = "tests/data/codegen/plc_coupled.yaml";
 
 /// The C feedforward compiled with a main that reads q, qd, qdd, xb from stdin and prints tau_m.
 fs::path compile_c(const codegen::Program& p, const codegen::EmitOptions& o, const fs::path& dir) {

@@ -1,4 +1,5 @@
-# A spatial 3R arm with coupled drive trains (fixture of tests/codegen/motor_torques_test.cpp): the
+# A serial 3R arm with coupled drive trains (fixture of tests/codegen/motor_torques_test.cpp; in a
+# subdirectory: no loops, so not one of the per-robot fixtures that expect a passive function): the
 # motor of q3 turns with q2 as well (theta3 = 30 q3 + 30 q2, a wrist-like coupling), and the q2
 # gear reverses the motor direction (gear_ratio -40). Inertial data: EXAMPLE VALUES.
 loopdyn: 1
