@@ -108,6 +108,10 @@ CLI::App* add_codegen_command(CLI::App& app, CodegenArgs& cg) {
                                v);
           },
           "", "frame id"));
+  gen->add_flag(
+      "--motor-torques", cg.motor_torques,
+      "the feedforward outputs motor torques tau_m = G^-T tau (N m, motor side, output tau_m) for drives that "
+      "take a motor torque feedforward; needs a drive (drives:) on every active coordinate");
   gen->add_option("--variant", cg.variant,
                   "generate the feedforward of a simplified model instead: a variant of loopdyn compare (full, "
                   "massless-rods, thin-plates+symmetric, ...), with its own base parameters (as base-params "
@@ -166,6 +170,11 @@ InputSampler state_sampler(const Model& model, const Program& p, const std::vect
 std::string precision_text(const PrecisionReport& r) {
   return r.samples > 0 ? fmt::format("max {:.2g}, mean {:.2g}", r.max_relative, r.mean_relative)
                        : std::string("not measured (no state closed the loops)");
+}
+
+std::string upper_id(std::string s) {
+  for (char& ch : s) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  return s;
 }
 
 /// The banner's base-parameter order: a line "  xb[k] ENTRY" per entry, k from `first` (0 in C,
@@ -237,10 +246,16 @@ int run_codegen_variant(const CodegenArgs& a, Model& model, const std::vector<st
                           vb.variant.name, model.name, parameter_set_line(set));
   for (const std::string& l : langs) {
     if (l == "c") files.emplace_back(id + "_xb.h", emit_c_constant_array("xb", values, docs, ev));
-    if (l == "st") files.emplace_back(id + "_xb.st", emit_st_constant_array("xb", values, docs, ev));
+    if (l == "st") {
+      files.emplace_back(id + "_xb.st", emit_st_constant_array("xb", values, docs, ev));
+      EmitOptions et = ev;
+      et.banner += "\nBase parameter order of T_" + upper_id(id) + "_XB:" + xb_lines(docs, 1);
+      files.emplace_back(id + "_types.st", emit_st_types({ff}, et));
+    }
   }
   if (std::find(langs.begin(), langs.end(), "plcopen") != langs.end())
-    files.emplace_back(id + ".xml", emit_plcopen({ff}, {eo.banner + xb_lines(docs, 1)}, docs, eo, creation_time()));
+    files.emplace_back(
+        id + ".xml", emit_plcopen({ff}, {eo.banner + xb_lines(docs, 1)}, docs, eo, creation_time(), values, ev.banner));
   std::vector<std::string> names;
   for (const auto& f : files) names.push_back(f.first);
   const std::vector<StaleFile> stale = check_parameter_set("codegen", "--out", a.out, id, set, names);
@@ -317,6 +332,7 @@ int run_codegen(const CodegenArgs& a) {
     if (const std::string why = payload_frame_problem(model, a.payload_frame); !why.empty())
       throw InputError("error: --payload-frame: " + why);
   options.payload_input = a.payload_input;
+  options.motor_torques = a.motor_torques;
   options.payload_frame = a.payload_frame;
   if (!a.variant.empty()) {
     if (a.payload_input)
@@ -376,10 +392,20 @@ int run_codegen(const CodegenArgs& a) {
     banners.push_back(eo.banner + xb_lines(xb_entries, 1));
     add_program_files(files, langs, p, eo, xb_entries, id + "_" + p.function);
   }
+  if (std::find(langs.begin(), langs.end(), "st") != langs.end()) {
+    EmitOptions et = eo;
+    et.banner = fmt::format("Robot: {} ({}).\n{}\nBase parameter order of T_{}_XB:{}", model.name,
+                            fs::path(a.file).filename().string(), parameter_set_line(set), upper_id(id),
+                            xb_lines(xb_entries, 1));
+    files.emplace_back(id + "_types.st", emit_st_types(g.programs, et));
+  }
   if (std::find(langs.begin(), langs.end(), "plcopen") != langs.end()) {
     std::vector<std::string> xb_doc;
     for (const BaseParameter& b : g.base.parameters) xb_doc.push_back(b.name);
-    files.emplace_back(id + ".xml", emit_plcopen(g.programs, banners, xb_doc, eo, creation_time()));
+    files.emplace_back(id + ".xml",
+                       emit_plcopen(g.programs, banners, xb_doc, eo, creation_time(), xb_values,
+                                    fmt::format("Base parameters xb from the inertial data of {} ({}):",
+                                                fs::path(a.file).filename().string(), parameter_set_line(set))));
   }
   std::vector<std::string> names;
   for (const auto& f : files) names.push_back(f.first);
@@ -397,6 +423,7 @@ int run_codegen(const CodegenArgs& a) {
     j["removed"] = removed;
     j["lang"] = a.lang;
     j["real32"] = a.real32;
+    j["motor_torques"] = a.motor_torques;  // the feedforward outputs tau_m = G^-T tau
     j["out"] = a.out;
     j["base"] = g.base.parameters.size();
     json names = json::array();

@@ -416,12 +416,12 @@ TEST(CliCodegen, StFilesJsonOpsAndRegenerationIsIdentical) {
     for (const char* k : {"add", "mul", "div", "fcn"}) EXPECT_TRUE(d["ops"][fn].contains(k)) << fn << " " << k;
   const auto& ff = d["ops"]["feedforward"];
   EXPECT_LE(ff["add"].get<int>() + ff["mul"].get<int>(), 600);  // the goal for this robot
-  ASSERT_EQ(d["files"].size(), 7u);
+  ASSERT_EQ(d["files"].size(), 8u);                             // the 7 blocks and kr700pa_types.st
   const fs::path fb = dir / "kr700pa_feedforward.st";
   ASSERT_TRUE(fs::exists(fb));
   const std::string first = slurp(fb);
   EXPECT_TRUE(contains(first, "FUNCTION_BLOCK FB_KR700PA_FEEDFORWARD")) << first.substr(0, 400);
-  EXPECT_TRUE(contains(first, "xb : ARRAY[1..22] OF LREAL;"));
+  EXPECT_TRUE(contains(first, "xb : T_KR700PA_XB;"));  // declared in kr700pa_types.st
   // the same command again: loopdyn's own files are regenerated, byte for byte the same
   const CliRun again = run("codegen robots/kr700pa.yaml --lang st --out '" + dir.string() + "'");
   ASSERT_EQ(again.code, 0) << again.err;
