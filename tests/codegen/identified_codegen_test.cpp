@@ -18,6 +18,7 @@
 #include "loopdyn/build/load_model.hpp"
 #include "loopdyn/codegen/generate.hpp"
 #include "loopdyn/identification/parametrization.hpp"
+#include "loopdyn/identification/recording.hpp"
 #include "support/test_support.hpp"
 
 namespace loopdyn::test {
@@ -220,3 +221,88 @@ TEST(IdentifiedCodegenRefusals, OffsetsHaveNoPlace) {
 
 }  // namespace
 }  // namespace loopdyn::test
+
+// Issue 21 (4), acceptance: the payload round trip on the KR 700 PA type. Recorded with a known
+// 630 kg box on the flange (the description's payload), identified (the box moved to the torque
+// side: xb of the robot alone), then the generated feedforward of ID_identified.yaml with the same box
+// as its run-time payload input reproduces a validation recording with the box to its noise (1 %).
+// Before, xb held the box already and the round trip gave +60 % on axis 2; the same mistake made
+// on purpose (identify told the robot carried nothing) is shown to be far off.
+TEST(PayloadRoundTrip, TheIdentifiedRobotWithTheBoxAsInputReproducesTheRecording) {
+  const fs::path d = process_temp_dir("payload_round_trip");
+  fs::create_directories(d);
+  std::string text = slurp(source_path("robots/kr700pa.yaml"));
+  text += "\npayload: {frame: 5, mass: 630, com: [0.05, -0.1, 0.4], inertia_com: {xx: 52, yy: 94, zz: 109}}\n";
+  std::ofstream(d / "kr700pa_box.yaml") << text;
+  const Model model = load_model((d / "kr700pa_box.yaml").string());
+  ASSERT_TRUE(model.payload);
+  // four sums of sines about the middle of the limits (q2, q3 in [0.785, 1.571]), 20 s at 100 Hz
+  const auto motion = [&](const fs::path& file, double seconds, double shift) {
+    std::ofstream out(file);
+    out << "t,q1,q2,q3,q4,qd_q1,qd_q2,qd_q3,qd_q4,qdd_q1,qdd_q2,qdd_q3,qdd_q4\n";
+    const double centre[4] = {0, 1.178, 1.178, 0}, amp[4] = {0.8, 0.22, 0.22, 1.0};
+    for (int i = 0; i <= static_cast<int>(seconds * 100); ++i) {
+      const double t = i / 100.0;
+      double v[12];
+      for (int j = 0; j < 4; ++j) {
+        double q = centre[j], qd = 0, qdd = 0;
+        for (int h = 1; h <= 3; ++h) {
+          const double w = 2 * M_PI * (0.11 * (j + 1) + 0.23 * h + shift), a = amp[j] / (h * 1.9), ph = 0.7 * h + j;
+          q += a * std::sin(w * t + ph);
+          qd += a * w * std::cos(w * t + ph);
+          qdd -= a * w * w * std::sin(w * t + ph);
+        }
+        v[j] = q;
+        v[4 + j] = qd;
+        v[8 + j] = qdd;
+      }
+      out << fmt::format("{:.17g}", t);
+      for (double x : v) out << fmt::format(",{:.17g}", x);
+      out << "\n";
+    }
+  };
+  motion(d / "exc.csv", 20, 0);
+  motion(d / "valexc.csv", 6, 0.05);
+  const std::string rob = "'" + (d / "kr700pa_box.yaml").string() + "'";
+  const std::string noise = " --noise 0.01 --viscous 40,55,70,85 --coulomb 60,80,100,120";
+  ASSERT_EQ(run_cli("simulate " + rob + " exc.csv --out rec.csv" + noise, d).code, 0);
+  ASSERT_EQ(run_cli("simulate " + rob + " valexc.csv --out val.csv --seed 3" + noise, d).code, 0);
+  // the feedforward of each identification's description, with the box as the payload input, on val.csv
+  const Recording val = read_recording(model, (d / "val.csv").string());
+  const std::vector<std::vector<double>> rows = excitation_rows(d / "valexc.csv", model);
+  ASSERT_EQ(static_cast<Eigen::Index>(rows.size()), val.samples());
+  const std::vector<double> box(model.payload->standard.begin(), model.payload->standard.end());
+  const auto errors = [&](const std::string& recording, const std::string& out) {
+    const CliRun r = run_cli("identify " + rob + " " + recording + " --out " + out + " --accept-poor", d);
+    EXPECT_EQ(r.code, 0) << r.err;
+    const Model identified = load_model((d / out / "kr700pa_box_identified.yaml").string());
+    EXPECT_FALSE(identified.payload) << "the identified description carries no payload";
+    codegen::CodegenOptions o;
+    o.payload_input = true;
+    o.payload_frame = 5;
+    const codegen::GeneratedCode g = codegen::generate_code(identified, o);
+    std::vector<double> xb;
+    for (const auto& [name, value] : read_xb_header(d / out / "kr700pa_box_xb.h")) xb.push_back(value);
+    EXPECT_EQ(xb.size(), g.base.parameters.size());
+    Eigen::VectorXd se = Eigen::VectorXd::Zero(4), st = se;
+    for (size_t i = 0; i < rows.size(); ++i) {
+      const std::vector<double>& v = rows[i];
+      const std::vector<double> q1(v.begin(), v.begin() + 4), qd1(v.begin() + 4, v.begin() + 8),
+          qdd1(v.begin() + 8, v.end());
+      const codegen::CheckedResult got = codegen::evaluate_checked(g.program("feedforward"), {q1, qd1, qdd1, xb, box});
+      EXPECT_EQ(got.status, codegen::Status::Valid);
+      for (int j = 0; j < 4; ++j) {
+        const double e = got.outputs[0][static_cast<size_t>(j)] - val.tau(static_cast<Eigen::Index>(i), j);
+        se[j] += e * e;
+        st[j] += val.tau(static_cast<Eigen::Index>(i), j) * val.tau(static_cast<Eigen::Index>(i), j);
+      }
+    }
+    return Eigen::VectorXd(se.cwiseQuotient(st).cwiseSqrt());
+  };
+  const Eigen::VectorXd known = errors("rec.csv", "known"), ignored = errors("rec.csv:none", "ignored");
+  std::cout << "[   info   ] relative RMS error on val.csv with the box known: " << known.transpose()
+            << "; told it carried nothing: " << ignored.transpose() << "\n";
+  // the noise is 1 % of each joint's RMS, the friction at the reversals a little more
+  for (int j = 0; j < 4; ++j) EXPECT_LT(known[j], 0.02) << j;
+  EXPECT_GT(ignored.maxCoeff(), 0.2);  // the box twice in the torques
+}
