@@ -356,6 +356,7 @@ struct Problem {
   KinematicsMethod method;
   double worse = 0;  ///< worse than any feasible value: infeasible candidates start here
   int evaluations = 0, infeasible = 0;
+  int start = 0;  ///< which start this run is (0-based), for the progress
   double best = std::numeric_limits<double>::infinity();
   std::vector<double> best_x;
   std::exception_ptr error;  ///< an unexpected exception of value(), rethrown after NLopt returns
@@ -363,6 +364,9 @@ struct Problem {
 
   double value(const std::vector<double>& x) {
     ++evaluations;
+    if (o.progress)
+      o.progress((start + std::min(1.0, static_cast<double>(evaluations) / o.max_evaluations)) / (o.starts + 1),
+                 fmt::format("optimising, start {} of {}", start + 1, o.starts));
     const FourierSeries f = map(x);
     const int M = o.criterion_samples;
     const Stacked s = stack(model, p, f, M, method, o.singularity_threshold, false);
@@ -473,8 +477,9 @@ struct LocalRun {
 
 /// One local run of Subplex from a start (objective value `start_value` there).
 LocalRun optimise(const Model& model, const IdentifiedParameters& p, const ExcitationOptions& o,
-                  KinematicsMethod method, const Start& start, double start_value, double seconds) {
+                  KinematicsMethod method, const Start& start, int start_index, double start_value, double seconds) {
   Problem pr(model, p, start.map, o, method);
+  pr.start = start_index;
   pr.worse = start_value + 1e3;
   const size_t nx = start.x.size();
   const int st = stride(o.harmonics);
@@ -570,7 +575,7 @@ Excitation design_excitation(const Model& model, const ExcitationOptions& o) {
     }
     const double remaining = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
     if (o.max_seconds > 0 && remaining <= 0) break;
-    const LocalRun run = optimise(model, ex.parameters, o, ex.method, *sk, objective(o.criterion, q0),
+    const LocalRun run = optimise(model, ex.parameters, o, ex.method, *sk, k, objective(o.criterion, q0),
                                   o.max_seconds > 0 ? remaining : 0);
     ex.evaluations += run.evaluations;
     ex.infeasible += run.infeasible;
@@ -604,11 +609,26 @@ Excitation design_excitation(const Model& model, const ExcitationOptions& o) {
 
   // the output samples, checked: loops closed, clear of singular poses, within the bounds
   ex.trajectory = study::sample_series(ex.series, r.dt, r.steps, "excitation");
+  // at rest at t = 0 and t = T (rest_at_ends: qd(0) = sum a_l = 0 and qdd(0) = w sum l b_l = 0
+  // exactly, and the series is periodic), but the sums and sin(2 pi) round to ~1e-16: written as
+  // such a resting sample would be moving for sign(qd) and the Coulomb friction of `simulate`
+  // (a full +-FC at standstill). The exact values: qd = qdd = 0 there, q(T) = q(0).
+  if (!ex.trajectory.t.empty()) {
+    auto& tr = ex.trajectory;
+    for (const size_t k : {size_t{0}, tr.t.size() - 1}) {
+      std::fill(tr.qd[k].begin(), tr.qd[k].end(), 0.0);
+      std::fill(tr.qdd[k].begin(), tr.qdd[k].end(), 0.0);
+    }
+    tr.q.back() = tr.q.front();
+  }
   ex.singularity_reference = singularity_measure(model, model.q_ref);
   ex.singularity = std::numeric_limits<double>::infinity();
   std::vector<double> previous;
   const std::vector<double> zero(static_cast<size_t>(n), 0.0);
   for (size_t k = 0; k < ex.trajectory.t.size(); ++k) {
+    if (o.progress && k % 256 == 0)
+      o.progress((o.starts + static_cast<double>(k) / static_cast<double>(ex.trajectory.t.size())) / (o.starts + 1),
+                 "checking the samples");
     const auto& q1 = ex.trajectory.q[k];
     ClosedState cs;
     try {
