@@ -11,6 +11,7 @@
 #include "loopdyn/model/parameters.hpp"
 #include "loopdyn/regressor/symbolic_base.hpp"
 #include "loopdyn/study/variant_base.hpp"
+#include "progress.hpp"
 #include "report.hpp"
 
 namespace loopdyn::cli {
@@ -36,6 +37,8 @@ CLI::App* add_base_params_command(CLI::App& app, BaseParamsArgs& args) {
   c->add_option("--method", args.method, "the older spelling of --reduction")
       ->check(one_of({"numeric", "symbolic", "both"}, "reduction"))
       ->excludes(reduction);
+  c->add_flag("--quiet", args.quiet,
+              "no progress line on a terminal (it is never written when stderr is no terminal)");
   c->add_option("--variant", args.variant,
                 "the base parameters of a simplified model: a variant of loopdyn compare (massless-rods, "
                 "thin-plates+symmetric, ...), the set loopdyn codegen --variant generates");
@@ -52,7 +55,10 @@ int run_variant_base(const BaseParamsArgs& a, Model model) {
   add_assume_options(model, a.assume);
   check_assumptions_used(a.assume, {a.variant}, "--variant");
   check_variants_declared(model, {a.variant});
+  Progress progress("base-params", a.quiet);
+  progress.update("base parameters of the variant " + a.variant);
   const study::VariantBase vb = study::variant_base(model, a.variant);
+  progress.done();
   const NumericBase& nb = vb.numeric;
   if (a.as_json) {
     json j;
@@ -101,6 +107,8 @@ int run_base_params(const BaseParamsArgs& a) {
   const bool symbolic = method_s != "numeric";
   NumericBase num;
   BaseParameterSet sym;
+  Progress progress("base-params", a.quiet);
+  progress.update(symbolic ? "numeric rank and symbolic regrouping" : "numeric rank");
   if (symbolic) {
     sym = symbolic_base_parameters(model, gravity, 1, eo);
     num = sym.numeric;
@@ -110,6 +118,7 @@ int run_base_params(const BaseParamsArgs& a) {
     o.explicit_options = eo;
     num = numeric_base_parameters(model, o);
   }
+  progress.done();
   // the list in X_b order: symbolic when computed, else numeric
   struct Row {
     std::string name, expression;

@@ -10,6 +10,7 @@ namespace loopdyn::cli {
 struct BaseParamsArgs : RobotArgs {
   std::string gravity = "file", method = "both", variant;
   std::vector<std::string> assume;
+  bool quiet = false;
 };
 
 CLI::App* add_base_params_command(CLI::App& app, BaseParamsArgs& args);

@@ -3,10 +3,7 @@
 
 #include "compare_command.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <cstdio>
 #include <iostream>
 
 #include <fmt/format.h>
@@ -21,6 +18,7 @@
 #include "loopdyn/build/load_model.hpp"
 #include "loopdyn/study/compare.hpp"
 #include "owned_files.hpp"
+#include "progress.hpp"
 
 using nlohmann::json;
 
@@ -98,6 +96,8 @@ CLI::App* add_compare_command(CLI::App& app, CompareArgs& cmp) {
   compare->add_flag("--force", cmp.force, "let --report overwrite files loopdyn did not write");
   compare->add_flag("--no-timing", cmp.no_timing, "do not compile and time the generated feedforwards");
   compare->add_flag("--json", cmp.as_json, "machine-readable output");
+  compare->add_flag("--quiet", cmp.quiet,
+                    "no progress line on a terminal (it is never written when stderr is no terminal)");
   return compare;
 }
 
@@ -122,16 +122,11 @@ int run_compare(const CompareArgs& a) {
   o.noise = a.noise;
   o.time_calls = !a.no_timing;
   o.time_feedforward = time_compiled;
-  const bool bar = ::isatty(fileno(stderr)) != 0;
-  o.progress = [&](int done, int total) {
-    if (!bar) return;
-    if (done != total && done % std::max(1, total / 100) != 0) return;
-    const int width = 40, fill = static_cast<int>(static_cast<double>(width) * done / total);
-    std::fprintf(stderr, "\rMonte Carlo [%s%s] %3d%% %d/%d", std::string(static_cast<size_t>(fill), '#').c_str(),
-                 std::string(static_cast<size_t>(width - fill), '.').c_str(), 100 * done / total, done, total);
-    if (done == total) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  };
+  Progress progress("compare", a.quiet);
+  if (progress.shown())
+    o.progress = [&](int done, int total) {
+      progress.update(fmt::format("Monte Carlo {}/{}", done, total), static_cast<double>(done) / total);
+    };
   // what the study checks, in its order, with the options' names
   if (!model.has_explicit)
     throw InputError("error: compare needs an explicit solution of every loop (it generates each variant's "
@@ -144,7 +139,9 @@ int run_compare(const CompareArgs& a) {
     check_owned_files("--report", a.report, {"index.html"}, a.force);
     (void)chartjs_source();  // the page needs Chart.js: a missing package said before the study, too
   }
+  progress.update("the variants' feedforward and trajectories");
   study::CompareResult r = study::compare_variants(model, o);
+  progress.done();
   if (a.no_timing) r.timing_note = "not measured (--no-timing)";
   std::vector<std::string> written;
   if (!a.report.empty()) {

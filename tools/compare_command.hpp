@@ -16,7 +16,7 @@ struct CompareArgs {
   int samples = 1000;
   std::uint64_t seed = 1;
   double payload_mass = 0, payload_offset = 0.3, noise = 0.01;
-  bool no_timing = false, force = false, as_json = false;
+  bool no_timing = false, force = false, as_json = false, quiet = false;
 };
 
 /// Adds `loopdyn compare` to `app`; its options fill `args`.

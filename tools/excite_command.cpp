@@ -19,6 +19,7 @@
 #include "loopdyn/identification/recording.hpp"
 #include "loopdyn/model/version.hpp"
 #include "owned_files.hpp"
+#include "progress.hpp"
 
 using nlohmann::json;
 
@@ -179,6 +180,7 @@ CLI::App* add_excite_command(CLI::App& app, ExciteArgs& a) {
       ->check(non_empty("a prefix; leave the option out for the file's base name"));
   c->add_flag("--force", a.force, "overwrite files that loopdyn did not write (its own are always rewritten)");
   c->add_flag("--json", a.as_json, "machine-readable output");
+  c->add_flag("--quiet", a.quiet, "no progress line on a terminal (it is never written when stderr is no terminal)");
   return c;
 }
 
@@ -253,7 +255,11 @@ int run_excite(const ExciteArgs& a) {
         fmt::format("error: --max-condition must be at least 1 (a condition number), got {}", a.max_condition));
   o.max_condition = std::numeric_limits<double>::infinity();  // checked below, naming the option
 
+  Progress progress("excite", a.quiet);
+  if (progress.shown()) o.progress = [&](double done, const std::string& stage) { progress.update(stage, done); };
+  progress.update("designing the trajectory", 0);
   const Excitation ex = design_excitation(model, o);
+  progress.done();
   if (!(ex.optimised.condition <= a.max_condition))
     throw NumericalError(fmt::format(
         "error: excite: the best trajectory found leaves the parameters practically unidentifiable: the condition "

@@ -15,7 +15,7 @@ struct ExciteArgs {
          max_condition = 1e6;
   int harmonics = 5, criterion_samples = 200, starts = 4, max_evaluations = 1500;
   std::uint64_t seed = 1;
-  bool force = false, as_json = false;
+  bool force = false, as_json = false, quiet = false;
 };
 
 /// Adds `loopdyn excite` to `app`; its options fill `args`.

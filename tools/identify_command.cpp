@@ -17,6 +17,7 @@
 #include "loopdyn/identification/identify.hpp"
 #include "loopdyn/regressor/symbolic_base.hpp"
 #include "owned_files.hpp"
+#include "progress.hpp"
 
 namespace loopdyn::cli {
 
@@ -184,6 +185,7 @@ CLI::App* add_identify_command(CLI::App& app, IdentifyArgs& a) {
       ->check(non_empty("a prefix; leave the option out for the file's base name"));
   c->add_flag("--force", a.force, "let --out and --report overwrite files loopdyn did not write");
   c->add_flag("--json", a.as_json, "machine-readable output");
+  c->add_flag("--quiet", a.quiet, "no progress line on a terminal (it is never written when stderr is no terminal)");
   return c;
 }
 
@@ -209,18 +211,26 @@ int run_identify(const IdentifyArgs& a) {
     default_load = a.payload == "none" ? std::nullopt : std::optional(load_payload(model, a.payload));
   std::vector<RecordingArg> args;
   for (const std::string& r : a.recordings) args.push_back(recording_arg(model, r, default_load, "RECORDING"));
+  Progress progress("identify", a.quiet);
+  progress.update("base parameters");
   const BaseParameterSet base = symbolic_base_parameters(model, GravityCase::File);
   RecordingOptions ro;
   ro.min_samples = 1;
   std::vector<LoadedRecording> recs;
-  for (const RecordingArg& r : args) recs.push_back({read_recording(model, r.file, ro), r.load});
+  for (const RecordingArg& r : args) {
+    progress.update("reading " + r.file);
+    recs.push_back({read_recording(model, r.file, ro), r.load});
+  }
+  progress.update(fmt::format("estimating ({})", estimation_method_name(o.method)));
   const IdentificationResult r = identify(model, base, recs, o);
   std::optional<Validation> v;
   std::optional<RecordingArg> varg;
   if (!a.validate.empty()) {
     varg = recording_arg(model, a.validate, default_load, "--validate");
+    progress.update("validating on " + varg->file);
     v = validate(model, r, LoadedRecording{read_recording(model, varg->file, ro), varg->load});
   }
+  progress.done();
   const std::vector<std::string> problems = quality_problems(model, r, v ? &*v : nullptr, o.quality);
   const IdentifiedParameters& p = r.parameters;
   const int n1 = model.n_active;

@@ -17,7 +17,7 @@ struct IdentifyArgs {
   std::string file, method = "wls", friction = "viscous,coulomb", validate, out, report, name, payload;
   std::vector<std::string> recordings;
   double cutoff = 0;
-  bool as_json = false, force = false, accept_poor = false, essential = false;
+  bool as_json = false, force = false, accept_poor = false, essential = false, quiet = false;
 };
 
 CLI::App* add_identify_command(CLI::App& app, IdentifyArgs& args);

@@ -43,6 +43,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -107,6 +108,9 @@ struct ExcitationOptions {
   /// 1e4 % at 1e6), and design_excitation throws NumericalError naming that combination instead
   /// of returning it. The shipped robots' designs reach 3 to 2e4.
   double max_condition = 1e6;
+  /// Called now and then during the design with the fraction done (0 to 1) and what is being done
+  /// ("start 2 of 4", "checking the samples"); empty: nothing is reported.
+  std::function<void(double, const std::string&)> progress;
 };
 
 /// The criterion's figures of one design.
