@@ -273,6 +273,7 @@ std::string check_text(const Model& m, const ExplicitOptions& eo) {
   std::vector<std::string> warnings = model_warnings(m, eo);
   for (const std::string& w : workspace_warnings(m, eo)) warnings.push_back(w);
   for (const std::string& w : box_workspace_warnings(m, eo)) warnings.push_back(w);
+  for (const std::string& w : singular_pose_warnings(m, eo)) warnings.push_back(w);
   if (warnings.empty()) o += "\nwarnings: none\n";
   else {
     o += fmt::format("\nwarnings: {}\n", warnings.size());
@@ -373,6 +374,7 @@ nlohmann::json check_json(const Model& m, const ExplicitOptions& eo) {
   std::vector<std::string> warnings = model_warnings(m, eo);
   for (const std::string& w : workspace_warnings(m, eo)) warnings.push_back(w);
   for (const std::string& w : box_workspace_warnings(m, eo)) warnings.push_back(w);
+  for (const std::string& w : singular_pose_warnings(m, eo)) warnings.push_back(w);
   j["warnings"] = warnings;
   return j;
 }

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
+#include <random>
 #include <set>
 
 #include <Eigen/Dense>
@@ -111,6 +113,69 @@ void check_actuation(const BuildContext& ctx) {
                          rank, m.n_passive, rank - m.n_passive, rank - m.n_passive == 1 ? "" : "s"));
 }
 
+
+/// Why the given passive values must be near the closed ones, and what the proposal is.
+constexpr const char* kModeNote =
+    "the given values select the assembly mode and must lie within 0.01 of the closed configuration";
+
+/// q with every revolute passive coordinate moved by whole turns to the value nearest `guess`.
+std::vector<double> nearest_turn(const Model& m, std::vector<double> q, const std::vector<double>& guess) {
+  constexpr double kTurn = 6.283185307179586;
+  for (int c = m.n_active; c < m.n(); ++c)
+    if (m.is_revolute(c)) q[c] -= kTurn * std::round((q[c] - guess[c]) / kTurn);
+  return q;
+}
+
+double passive_distance(const Model& m, const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0;
+  for (int c = m.n_active; c < m.n(); ++c) d = std::max(d, std::abs(a[c] - b[c]));
+  return d;
+}
+
+/// The closed configuration at the active values q1 nearest the passive values of `guess`, when
+/// Newton from `guess` itself fails: Newton from deterministic starts spread around it, more
+/// widely until one closes (0.1 to pi rad, 0.1 to 3 times the value's size or 0.1 m for a
+/// prismatic coordinate), the nearest of the solutions of the first spread that has any, each
+/// revolute value by whole turns nearest the guess. Nothing when none closes.
+std::optional<std::vector<double>> nearest_closed(const Model& m, const std::vector<double>& q1,
+                                                  const std::vector<double>& guess) {
+  std::mt19937_64 rng(1);
+  auto uniform = [&rng] { return 2.0 * (static_cast<double>(rng() >> 11) * 0x1.0p-53) - 1.0; };
+  for (const double spread : {0.1, 0.3, 1.0, 3.14159}) {
+    std::optional<std::vector<double>> best;
+    for (int k = 0; k < 64; ++k) {
+      std::vector<double> start = guess;
+      for (int c = m.n_active; c < m.n(); ++c)
+        start[c] += spread * uniform() * (m.is_revolute(c) ? 1.0 : std::max(0.1, std::abs(guess[c])));
+      try {
+        const std::vector<double> q = nearest_turn(m, newton_passive(m, q1, start), guess);
+        if (!best || passive_distance(m, q, guess) < passive_distance(m, *best, guess)) best = q;
+      } catch (const NumericalError&) {
+      }
+    }
+    if (best) return best;
+  }
+  return std::nullopt;
+}
+
+/// "rho = 2.09994 (given 2.3)" for each passive coordinate more than `tol` from the reference's value.
+std::string deviations(const Model& m, const std::vector<double>& q, double tol) {
+  std::string s;
+  for (int c = m.n_active; c < m.n(); ++c)
+    if (std::abs(q[c] - m.q_ref[c]) > tol)
+      s += fmt::format("{}{} = {:.6g} (given {:.6g})", s.empty() ? "" : ", ", m.coord_name[c], q[c], m.q_ref[c]);
+  return s;
+}
+
+/// The closed reference in the description's syntax, ready to paste over `reference:`.
+std::string reference_text(const Model& m, const std::vector<double>& q) {
+  std::string active, passive;
+  for (int c = 0; c < m.n_active; ++c) active += fmt::format("{}{:.17g}", c ? ", " : "", q[c]);
+  for (int c = m.n_active; c < m.n(); ++c)
+    passive += fmt::format("{}{}: {:.12g}", c > m.n_active ? ", " : "", m.coord_name[c], q[c]);
+  return fmt::format("reference: {{q: [{}], passive: {{{}}}}}", active, passive);
+}
+
 }  // namespace
 
 void refine_reference(BuildContext& ctx) {
@@ -127,18 +192,33 @@ void refine_reference(BuildContext& ctx) {
   try {
     q = newton_passive(ctx.m, q1, ctx.m.q_ref);
   } catch (const NumericalError& e) {
-    ctx.fail(ctx.d.reference_loc, fmt::format("the reference is not consistent: starting from its passive values, {}",
-                                              std::string(e.what()).substr(7)));
+    // the given values are too far for Newton: the closed configuration nearest them, if any, to paste
+    const std::optional<std::vector<double>> near = nearest_closed(ctx.m, q1, ctx.m.q_ref);
+    ctx.fail(ctx.d.reference_loc,
+             fmt::format("the reference is not consistent: starting from its passive values, {}{}",
+                         std::string(e.what()).substr(7),
+                         near ? fmt::format("; the loops close nearest the given values at {} ({}):\n  {}",
+                                            deviations(ctx.m, *near, 0), kModeNote, reference_text(ctx.m, *near))
+                              : std::string()));
   }
-  for (int c = ctx.m.n_active; c < ctx.m.n(); ++c) {
-    const double dev = std::abs(q[c] - ctx.m.q_ref[c]);
-    if (dev > 0.01)
-      ctx.fail(
-          ctx.d.reference_loc,
-          fmt::format("the reference is not consistent: the loops close with {} = {:.6g}, not at the given {:.6g} "
-                      "(difference {:.4g} > 0.01); correct reference.passive (the given values select the assembly "
-                      "mode and must lie within 0.01 of the closed configuration)",
-                      ctx.m.coord_name[c], q[c], ctx.m.q_ref[c], dev));
+  if (const std::string far = deviations(ctx.m, q, 0.01); !far.empty()) {
+    // the proposal: of the closed configuration Newton reached and those around the given values,
+    // the nearest (the assembly mode the given values meant)
+    std::vector<double> proposal = nearest_turn(ctx.m, q, ctx.m.q_ref);
+    if (const auto near = nearest_closed(ctx.m, q1, ctx.m.q_ref);
+        near && passive_distance(ctx.m, *near, ctx.m.q_ref) < passive_distance(ctx.m, proposal, ctx.m.q_ref))
+      proposal = *near;
+    const std::string off = deviations(ctx.m, proposal, 0.01);
+    if (off.empty()) {
+      q = proposal;  // Newton had left the assembly mode the given values are near
+    } else {
+      ctx.fail(ctx.d.reference_loc,
+               fmt::format("the reference is not consistent: the loops close with {}, more than 0.01 from the given "
+                           "value{} ({}); the closed reference nearest the given values, all passive values at once:\n"
+                           "  {}",
+                           off, off.find(',') == std::string::npos ? "" : "s", kModeNote,
+                           reference_text(ctx.m, proposal)));
+    }
   }
   ctx.m.q_ref = q;
   const auto T = forward_kinematics(ctx.m, q);

@@ -1,10 +1,14 @@
 #include "loopdyn/kinematics/workspace.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <regex>
 
 #include <fmt/format.h>
 
+#include "loopdyn/kinematics/implicit_constraints.hpp"
 #include "loopdyn/model/errors.hpp"
 
 namespace loopdyn {
@@ -27,6 +31,52 @@ bool closes(const Model& model, std::vector<double>& q1, const ExplicitOptions& 
     }
     return false;
   }
+}
+
+
+/// s(q) (sigma_min / sigma_max of J2) at the active values q1 where every loop closes (explicit
+/// solution), else nothing; `loop` gets the most singular loop.
+std::optional<double> closed_measure(const Model& model, const std::vector<double>& q1, const ExplicitOptions& options,
+                                     std::string* loop = nullptr) {
+  try {
+    const ExplicitSolution s = explicit_solution(model, q1, ExplicitMode::TE, options);
+    for (double x : s.q)
+      if (!std::isfinite(x)) return std::nullopt;
+    if (loop) *loop = most_singular_loop(model, s.q);
+    return singularity_measure(model, s.q);
+  } catch (const NumericalError&) {
+    return std::nullopt;
+  }
+}
+
+/// The smallest s along coordinate c of q1 in [a, b] (golden section to 1e-13 of `range`; where a
+/// loop does not close counts as not singular), the pose in q1.
+double golden_minimum(const Model& model, std::vector<double>& q1, int c, double a, double b, double range,
+                      const ExplicitOptions& options) {
+  const auto f = [&](double x) {
+    q1[static_cast<size_t>(c)] = x;
+    return closed_measure(model, q1, options).value_or(std::numeric_limits<double>::infinity());
+  };
+  const double g = 0.5 * (std::sqrt(5.0) - 1);
+  double x1 = b - g * (b - a), x2 = a + g * (b - a), f1 = f(x1), f2 = f(x2);
+  for (int k = 0; k < 200 && b - a > 1e-13 * range; ++k) {
+    if (f1 <= f2) {
+      b = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = b - g * (b - a);
+      f1 = f(x1);
+    } else {
+      a = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = a + g * (b - a);
+      f2 = f(x2);
+    }
+  }
+  const double x = f1 <= f2 ? x1 : x2;
+  const double v = f(x);
+  return v;
 }
 
 }  // namespace
@@ -158,6 +208,107 @@ std::vector<std::string> box_workspace_warnings(const Model& model, const Explic
                               "such poses (a trajectory of compare or excite, a recording) fails there: narrow the "
                               "limits",
                               loop, failed, poses.size(), first));
+  return out;
+}
+
+std::vector<std::string> singular_pose_warnings(const Model& model, const ExplicitOptions& options, int samples) {
+  std::vector<std::string> out;
+  if (model.loops.empty() || !explicit_form_problem(model, options).empty()) return out;
+  samples = std::max(samples, 3);
+  // the poses sampled: the limits box (corners, edges, an interior grid), and along each limited
+  // coordinate a finer sweep; around the least singular-looking sample of each, the minimum of s
+  // refined coordinate by coordinate (golden section between the neighbouring grid points)
+  struct Start {
+    std::vector<double> q1;
+    std::vector<double> step;  ///< per active coordinate: the grid step around the sample (0: fixed)
+  };
+  std::vector<Start> starts;
+  const std::vector<double> ref(model.q_ref.begin(), model.q_ref.begin() + model.n_active);
+  for (int c = 0; c < model.n_active; ++c) {
+    const auto& lim = model.limits[static_cast<size_t>(c)];
+    if (!lim) continue;
+    const double lo = (*lim)[0], hi = (*lim)[1], h = (hi - lo) / (samples - 1);
+    std::vector<double> q1 = ref;
+    std::vector<double> s(static_cast<size_t>(samples), std::numeric_limits<double>::infinity());
+    for (int k = 0; k < samples; ++k) {
+      q1[static_cast<size_t>(c)] = k == samples - 1 ? hi : lo + h * k;
+      s[static_cast<size_t>(k)] = closed_measure(model, q1, options).value_or(s[static_cast<size_t>(k)]);
+    }
+    std::vector<std::pair<double, int>> minima;  // the sweep's local minima (a plateau is none)
+    for (int k = 0; k < samples; ++k) {
+      const auto at = [&](int j) { return s[static_cast<size_t>(std::clamp(j, 0, samples - 1))]; };
+      const double here = at(k), left = at(k - 1), right = at(k + 1);
+      if (std::isfinite(here) && here <= left && here <= right && (here < left || here < right))
+        minima.emplace_back(here, k);
+    }
+    std::sort(minima.begin(), minima.end());
+    if (minima.size() > 4) minima.resize(4);  // the 4 deepest
+    for (const auto& [value, k] : minima) {
+      Start st{ref, std::vector<double>(static_cast<size_t>(model.n_active), 0.0)};
+      st.q1[static_cast<size_t>(c)] = k == samples - 1 ? hi : lo + h * k;
+      st.step[static_cast<size_t>(c)] = h;
+      starts.push_back(std::move(st));
+    }
+  }
+  int limited = 0;
+  for (const auto& l : model.limits) limited += l ? 1 : 0;
+  if (limited >= 2) {
+    const std::vector<LimitsBoxPose> poses = limits_box_poses(model);
+    const LimitsBoxPose* best = nullptr;
+    double low = std::numeric_limits<double>::infinity();
+    for (const LimitsBoxPose& p : poses)
+      if (const auto s = closed_measure(model, p.q1, options); s && *s < low) {
+        low = *s;
+        best = &p;
+      }
+    if (best) {
+      const int m = std::max(2, static_cast<int>(std::floor(std::pow(1024.0, 1.0 / limited) + 1e-9)));
+      Start st{best->q1, std::vector<double>(static_cast<size_t>(model.n_active), 0.0)};
+      for (int c = 0; c < model.n_active; ++c)
+        if (const auto& lim = model.limits[static_cast<size_t>(c)]) st.step[static_cast<size_t>(c)] = ((*lim)[1] - (*lim)[0]) / (m - 1);
+      starts.push_back(std::move(st));
+    }
+  }
+  // refined: the most singular pose over all starts
+  double worst = std::numeric_limits<double>::infinity();
+  std::vector<double> pose;
+  for (Start& st : starts) {
+    double s = std::numeric_limits<double>::infinity();
+    for (int round = 0; round < 3; ++round)
+      for (int c = 0; c < model.n_active; ++c) {
+        const double h = st.step[static_cast<size_t>(c)];
+        if (h <= 0) continue;
+        const auto& lim = *model.limits[static_cast<size_t>(c)];
+        const double x = st.q1[static_cast<size_t>(c)];
+        std::vector<double> q1 = st.q1;
+        const double v = golden_minimum(model, q1, c, std::max(lim[0], x - h), std::min(lim[1], x + h), lim[1] - lim[0], options);
+        if (v <= s) {
+          s = v;
+          st.q1 = q1;
+        }
+      }
+    if (s < worst) {
+      worst = s;
+      pose = st.q1;
+    }
+  }
+  if (!(worst < kSingularWarning)) return out;
+  std::string loop, where;
+  (void)closed_measure(model, pose, options, &loop);
+  for (int c = 0; c < model.n_active; ++c) {
+    const auto& lim = model.limits[static_cast<size_t>(c)];
+    if (!lim) continue;
+    // a refined 1e-15 shown as the 0 it is (the refinement's resolution is 1e-13 of the range)
+    const double x = pose[static_cast<size_t>(c)];
+    where += fmt::format("{}{} = {:.6g}", where.empty() ? "" : ", ", model.coord_name[static_cast<size_t>(c)],
+                         std::abs(x) < 1e-12 * ((*lim)[1] - (*lim)[0]) ? 0.0 : x);
+  }
+  out.push_back(fmt::format(
+      "the limits include a singular pose of {}: sigma_min / sigma_max of J2 falls to {:.2g} at {}{} (links collinear: "
+      "a dead point or a parallelogram's change point, where the assembly modes meet); invdyn, simulate and the "
+      "generated code fail at it and amplify the passive rates near it, and a motion through it may change the "
+      "assembly mode: narrow the limits to keep clear of it",
+      loop, worst, where, limited < model.n_active ? " (the other active coordinates at the reference)" : ""));
   return out;
 }
 

@@ -61,4 +61,16 @@ std::vector<LimitsBoxPose> limits_box_poses(const Model& model, int max_poses = 
 /// limits box; a motion through such poses (...) fails there: narrow the limits".
 std::vector<std::string> box_workspace_warnings(const Model& model, const ExplicitOptions& options = {});
 
+/// A warning when the limits include a singular pose of a loop (sigma_min / sigma_max of J2 below
+/// kSingularWarning where the loops close: a dead point or a parallelogram's change point inside
+/// the limits, which load passes and invdyn then fails at): each limited coordinate swept over
+/// `samples` points with the others at the reference, and the limits box of limits_box_poses; the
+/// minimum of the measure refined around the sampled local minima by golden section, coordinate
+/// by coordinate, to 1e-13 of the range. The warning names the loop, the measure and the pose, e.g.
+/// "the limits include a singular pose of loop 1 (frame 5 closes frame 4): sigma_min / sigma_max
+/// of J2 falls to 3.1e-14 at phi = 0 (...)". None without loops or an explicit form under `options`.
+/// Singular poses narrower than the grid between two samples that both look regular can be missed.
+std::vector<std::string> singular_pose_warnings(const Model& model, const ExplicitOptions& options = {},
+                                                int samples = 257);
+
 }  // namespace loopdyn
