@@ -117,7 +117,7 @@ add_library(loopdyn_cli_lib STATIC tools/cli_main.cpp tools/cli_common.cpp tools
   tools/regressor_command.cpp tools/base_params_command.cpp tools/codegen_command.cpp tools/compare_command.cpp
   tools/excite_command.cpp tools/identify_command.cpp tools/identified_files.cpp tools/simulate_command.cpp tools/export_command.cpp
   tools/assume_option.cpp tools/parameter_set.cpp tools/compiled_timer.cpp tools/html_report.cpp tools/chart_page.cpp tools/owned_files.cpp
-  tools/view_command.cpp tools/view_scene.cpp tools/view_page.cpp tools/view_svg.cpp tools/progress.cpp)
+  tools/view_command.cpp tools/view_scene.cpp tools/view_page.cpp tools/view_svg.cpp tools/progress.cpp tools/identify_report.cpp)
 target_link_libraries(loopdyn_cli_lib PUBLIC loopdyn nlohmann_json::nlohmann_json CLI11::CLI11 yaml-cpp ${CMAKE_DL_LIBS})
 target_compile_options(loopdyn_cli_lib PRIVATE -Wall -Wextra)
 add_executable(loopdyn_cli tools/loopdyn.cpp)

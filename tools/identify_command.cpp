@@ -12,6 +12,7 @@
 #include "chart_page.hpp"
 #include "cli_common.hpp"
 #include "identified_files.hpp"
+#include "identify_report.hpp"
 #include "loopdyn/build/load_model.hpp"
 #include "loopdyn/codegen/program.hpp"
 #include "loopdyn/identification/identify.hpp"
@@ -177,7 +178,7 @@ CLI::App* add_identify_command(CLI::App& app, IdentifyArgs& a) {
       ->check(non_empty("a directory"));
   c->add_flag("--accept-poor", a.accept_poor, "write --out even when the quality gate finds the identification poor");
   c->add_option("--report", a.report,
-                "directory for an HTML report (measured and predicted torques, residuals, %sigma)")
+                "directory for an HTML report (measured and predicted torques, residuals, %sigma, the consistent estimate's bodies)")
       ->check(non_empty("a directory"));
   c->add_option("--name", a.name,
                 "prefix of the files of --out and of the generated feedforward (default: the "
@@ -306,7 +307,7 @@ int run_identify(const IdentifyArgs& a) {
   std::vector<std::string> written;
   if (!a.out.empty() && !refuse) written = write_identified_files(model, base, r, j, a.file, id, a.out, a.force);
   if (!a.report.empty()) {
-    const auto rep = write_identification_report(model, r, v ? &*v : nullptr, a.report, a.force);
+    const auto rep = write_identify_report(model, r, v ? &*v : nullptr, a.report, a.force);
     written.insert(written.end(), rep.begin(), rep.end());
     if (const std::string note = stale_report_note(a.report); !note.empty()) std::cerr << note << "\n";
   }

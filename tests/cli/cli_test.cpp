@@ -646,7 +646,7 @@ TEST(CliIdentify, ExciteSimulateIdentifyAndFiles) {
   // the report: one page whose residual charts are the reported residuals; an older report's plot
   // is left in place and named in a note
   const nlohmann::json charts = embedded_charts(slurp(report / "index.html"));
-  ASSERT_EQ(charts.size(), 3u);  // training, residual, validation of the one joint
+  ASSERT_EQ(charts.size(), 5u);  // training, residual, validation, validation residual of the one joint; %sigma
   ASSERT_EQ(charts[1]["id"], "residual1");
   EXPECT_NEAR(rms(charts[1]["series"][0]["y"]), j["residual_rms"][0].get<double>(),
               1e-4 * j["residual_rms"][0].get<double>());

@@ -7,9 +7,11 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -267,5 +269,114 @@ TEST(CliUx, ProgressOnATerminalOnly) {
     const CliRun f = run(w);
     EXPECT_EQ(f.code, 0) << f.err;
     EXPECT_FALSE(contains(f.err, "\r")) << f.err;
+  }
+}
+
+namespace {
+
+/// The charts' data a report page embeds (tools/chart_page.hpp), parsed.
+nlohmann::json embedded_charts(const std::string& page) {
+  const std::string open = "<script type=\"application/json\" id=\"loopdyn-charts\">";
+  const size_t a = page.find(open), b = page.find("</script>", a);
+  return a == std::string::npos ? nlohmann::json()
+                                : nlohmann::json::parse(page.substr(a + open.size(), b - a - open.size()));
+}
+
+const nlohmann::json* chart(const nlohmann::json& charts, const std::string& id) {
+  for (const auto& c : charts)
+    if (c["id"] == id) return &c;
+  return nullptr;
+}
+
+}  // namespace
+
+// identify --report with the consistent estimate and --validate: the page holds the identified
+// bodies (mass, centre of mass, inertia of each, beside the description's), a validation residual
+// chart whose RMS is the reported validation error, and a %sigma chart on a log scale with every
+// value as identified (one above 100 % among them: not capped).
+TEST(CliUx, IdentifyReportShowsBodiesValidationResidualAndUncappedSigma) {
+  const fs::path dir = temp_dir() / "report_ux";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path exc = dir / "exc.csv", val = dir / "val.csv", rec = dir / "rec.csv", recv = dir / "recv.csv";
+  ASSERT_EQ(run("excite robots/lifting_fourbar.yaml --out " + q(exc) +
+                " --duration 4 --harmonics 3 --sample-rate 100 --starts 1 --max-evaluations 100")
+                .code,
+            0);
+  ASSERT_EQ(run("excite robots/lifting_fourbar.yaml --out " + q(val) +
+                " --duration 3 --harmonics 3 --sample-rate 100 --starts 1 --max-evaluations 50 --seed 4")
+                .code,
+            0);
+  ASSERT_EQ(run("simulate robots/lifting_fourbar.yaml " + q(exc) + " --out " + q(rec) +
+                " --noise 0.005 --viscous 3 --coulomb 5")
+                .code,
+            0);
+  ASSERT_EQ(run("simulate robots/lifting_fourbar.yaml " + q(val) + " --out " + q(recv) +
+                " --noise 0.005 --viscous 3 --coulomb 5 --seed 2")
+                .code,
+            0);
+  const CliRun r = run("identify robots/lifting_fourbar.yaml " + q(rec) + " --method consistent --validate " +
+                       q(recv) + " --report " + q(dir / "report") + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const std::string page = slurp(dir / "report" / "index.html");
+  const nlohmann::json charts = embedded_charts(page);
+
+  // the validation residual: prediction - measurement on the validation recording
+  const nlohmann::json* vr = chart(charts, "validation_residual1");
+  ASSERT_NE(vr, nullptr) << charts.size();
+  const nlohmann::json& y = (*vr)["series"][0]["y"];
+  ASSERT_EQ(y.size(), (*vr)["t"].size());
+  double ss = 0;
+  for (const auto& e : y) ss += e.get<double>() * e.get<double>();
+  const double rms = std::sqrt(ss / static_cast<double>(y.size())), want = j["validation"]["rms"][0].get<double>();
+  EXPECT_NEAR(rms, want, 1e-4 * want);  // the page's numbers have 6 digits
+
+  // %sigma: log scale, one point per finite value, each the identified one (6 digits)
+  const nlohmann::json* sg = chart(charts, "sigma");
+  ASSERT_NE(sg, nullptr);
+  EXPECT_EQ((*sg)["y"]["log"], true);
+  std::map<std::string, double> shown;
+  for (const auto& s : (*sg)["series"])
+    for (size_t k = 0; k < s["y"].size(); ++k) shown[s["tips"][k].get<std::string>()] = s["y"][k].get<double>();
+  double largest = 0;
+  for (const auto& p : j["parameters"]) {
+    if (p["std_rel"].is_null()) continue;
+    const double s = p["std_rel"].get<double>();
+    largest = std::max(largest, s);
+    ASSERT_TRUE(shown.count(p["name"].get<std::string>())) << p;
+    EXPECT_NEAR(shown[p["name"].get<std::string>()], s, 1e-5 * s) << p;
+  }
+  EXPECT_GT(largest, 100) << "the fixture should have a %sigma above 100 % (the cap this checks is gone)";
+
+  // the bodies: every body of the consistent estimate with its mass and centre of mass
+  const size_t table = page.find("<table id=\"bodies\">");
+  ASSERT_NE(table, std::string::npos);
+  std::map<std::string, double> standard;
+  for (const auto& s : j["standard"]) standard[s["name"].get<std::string>()] = s["value"].get<double>();
+  for (const int frame : {1, 2, 3}) {
+    const size_t row = page.find(fmt::format("<tr class=\"identified\" data-frame=\"{}\">", frame), table);
+    ASSERT_NE(row, std::string::npos) << frame;
+    const std::string line = page.substr(row, page.find('\n', row) - row);
+    // the numeric cells: mass, com x, y, z, XX, XY, XZ, YY, YZ, ZZ (3 significant digits)
+    std::vector<double> cells;
+    for (size_t a = line.find("<td>"); a != std::string::npos; a = line.find("<td>", a + 4)) {
+      const std::string cell = line.substr(a + 4, line.find("</td>", a) - a - 4);
+      cells.push_back(std::stod(cell));
+    }
+    ASSERT_GE(cells.size(), 10u) << line;
+    const double m = standard[fmt::format("M{}", frame)];
+    const std::vector<double> want = {m,
+                                      standard[fmt::format("MX{}", frame)] / m,
+                                      standard[fmt::format("MY{}", frame)] / m,
+                                      standard[fmt::format("MZ{}", frame)] / m,
+                                      standard[fmt::format("XX{}", frame)],
+                                      standard[fmt::format("XY{}", frame)],
+                                      standard[fmt::format("XZ{}", frame)],
+                                      standard[fmt::format("YY{}", frame)],
+                                      standard[fmt::format("YZ{}", frame)],
+                                      standard[fmt::format("ZZ{}", frame)]};
+    for (size_t k = 0; k < want.size(); ++k)  // 3 digits: within half a unit of the third
+      EXPECT_NEAR(cells[k], want[k], 5e-3 * std::abs(want[k]) + 1e-300) << frame << " cell " << k << ": " << line;
   }
 }
