@@ -173,7 +173,7 @@ unset(loopdyn_test_label)
 target_link_libraries(export_settings_test PRIVATE mujoco::mujoco)
 
 loopdyn_test(cli_test cli/cli_test.cpp cli/identify_robustness_test.cpp cli/io_robustness_test.cpp
-             cli/model_robustness_test.cpp cli/ux_test.cpp)
+             cli/model_robustness_test.cpp cli/ux_test.cpp cli/docs_test.cpp)
 add_dependencies(cli_test loopdyn_cli)
 target_link_libraries(cli_test PRIVATE util)  # forkpty: the progress line on a pseudo-terminal (tests/cli/ux_test.cpp)
 
