@@ -37,8 +37,7 @@ CLI::App* add_base_params_command(CLI::App& app, BaseParamsArgs& args) {
   c->add_option("--method", args.method, "the older spelling of --reduction")
       ->check(one_of({"numeric", "symbolic", "both"}, "reduction"))
       ->excludes(reduction);
-  c->add_flag("--quiet", args.quiet,
-              "no progress line on a terminal (it is never written when stderr is no terminal)");
+  c->add_flag("--quiet", args.quiet, "no progress line on a terminal (it is never written when stderr is no terminal)");
   c->add_option("--variant", args.variant,
                 "the base parameters of a simplified model: a variant of loopdyn compare (massless-rods, "
                 "thin-plates+symmetric, ...), the set loopdyn codegen --variant generates");

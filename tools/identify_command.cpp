@@ -177,8 +177,9 @@ CLI::App* add_identify_command(CLI::App& app, IdentifyArgs& a) {
                 "identification is poor (the reasons are listed) unless --accept-poor")
       ->check(non_empty("a directory"));
   c->add_flag("--accept-poor", a.accept_poor, "write --out even when the quality gate finds the identification poor");
-  c->add_option("--report", a.report,
-                "directory for an HTML report (measured and predicted torques, residuals, %sigma, the consistent estimate's bodies)")
+  c->add_option(
+       "--report", a.report,
+       "directory for an HTML report (measured and predicted torques, residuals, %sigma, the consistent estimate's bodies)")
       ->check(non_empty("a directory"));
   c->add_option("--name", a.name,
                 "prefix of the files of --out and of the generated feedforward (default: the "

@@ -128,7 +128,8 @@ std::string bodies_table(const Model& model, const IdentificationResult& r) {
         "<tr class=\"identified\" data-frame=\"{0}\"><td class=\"l\" rowspan=\"{1}\">{0}</td><td class=\"l\" "
         "rowspan=\"{1}\">{2}</td><td class=\"l\">identified</td>{3}<td rowspan=\"{1}\">{4}</td></tr>\n",
         b.frame, span, esc(b.name), cells(b.standard), sig3(b.min_eigenvalue));
-    if (file) rows += fmt::format("<tr class=\"file\"><td class=\"l\">description</td>{}</tr>\n", cells(file->standard));
+    if (file)
+      rows += fmt::format("<tr class=\"file\"><td class=\"l\">description</td>{}</tr>\n", cells(file->standard));
   }
   return fmt::format(
       "<h2>Identified bodies</h2>\n<p>The consistent estimate's bodies (every body's standard parameters, "
@@ -194,11 +195,11 @@ std::vector<std::string> write_identify_report(const Model& model, const Identif
   const IdentifiedParameters& p = r.parameters;
   for (int c = 0; c < p.size(); ++c) {
     const double s = r.std_rel[c], fv = p.file_values[static_cast<size_t>(c)];
-    rows +=
-        fmt::format("<tr><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"l\"><span class=\"bar\" "
-                    "style=\"width:{:.1f}px;background:{}\"></span></td></tr>\n",
-                    esc(p.names[static_cast<size_t>(c)]), sig3(r.theta[c]), std::isfinite(s) ? sig3(s) : "∞",
-                    std::isfinite(fv) ? sig3(fv) : "–", sigma_bar(s), std::isfinite(s) && s <= 20 ? "#2ca02c" : "#d62728");
+    rows += fmt::format(
+        "<tr><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"l\"><span class=\"bar\" "
+        "style=\"width:{:.1f}px;background:{}\"></span></td></tr>\n",
+        esc(p.names[static_cast<size_t>(c)]), sig3(r.theta[c]), std::isfinite(s) ? sig3(s) : "∞",
+        std::isfinite(fv) ? sig3(fv) : "–", sigma_bar(s), std::isfinite(s) && s <= 20 ? "#2ca02c" : "#d62728");
   }
   std::string joints;
   for (int j = 0; j < n1; ++j)

@@ -113,7 +113,6 @@ void check_actuation(const BuildContext& ctx) {
                          rank, m.n_passive, rank - m.n_passive, rank - m.n_passive == 1 ? "" : "s"));
 }
 
-
 /// Why the given passive values must be near the closed ones, and what the proposal is.
 constexpr const char* kModeNote =
     "the given values select the assembly mode and must lie within 0.01 of the closed configuration";
@@ -212,12 +211,12 @@ void refine_reference(BuildContext& ctx) {
     if (off.empty()) {
       q = proposal;  // Newton had left the assembly mode the given values are near
     } else {
-      ctx.fail(ctx.d.reference_loc,
-               fmt::format("the reference is not consistent: the loops close with {}, more than 0.01 from the given "
-                           "value{} ({}); the closed reference nearest the given values, all passive values at once:\n"
-                           "  {}",
-                           off, off.find(',') == std::string::npos ? "" : "s", kModeNote,
-                           reference_text(ctx.m, proposal)));
+      ctx.fail(
+          ctx.d.reference_loc,
+          fmt::format("the reference is not consistent: the loops close with {}, more than 0.01 from the given "
+                      "value{} ({}); the closed reference nearest the given values, all passive values at once:\n"
+                      "  {}",
+                      off, off.find(',') == std::string::npos ? "" : "s", kModeNote, reference_text(ctx.m, proposal)));
     }
   }
   ctx.m.q_ref = q;

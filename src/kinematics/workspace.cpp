@@ -33,7 +33,6 @@ bool closes(const Model& model, std::vector<double>& q1, const ExplicitOptions& 
   }
 }
 
-
 /// s(q) (sigma_min / sigma_max of J2) at the active values q1 where every loop closes (explicit
 /// solution), else nothing; `loop` gets the most singular loop.
 std::optional<double> closed_measure(const Model& model, const std::vector<double>& q1, const ExplicitOptions& options,
@@ -265,7 +264,8 @@ std::vector<std::string> singular_pose_warnings(const Model& model, const Explic
       const int m = std::max(2, static_cast<int>(std::floor(std::pow(1024.0, 1.0 / limited) + 1e-9)));
       Start st{best->q1, std::vector<double>(static_cast<size_t>(model.n_active), 0.0)};
       for (int c = 0; c < model.n_active; ++c)
-        if (const auto& lim = model.limits[static_cast<size_t>(c)]) st.step[static_cast<size_t>(c)] = ((*lim)[1] - (*lim)[0]) / (m - 1);
+        if (const auto& lim = model.limits[static_cast<size_t>(c)])
+          st.step[static_cast<size_t>(c)] = ((*lim)[1] - (*lim)[0]) / (m - 1);
       starts.push_back(std::move(st));
     }
   }
@@ -281,7 +281,8 @@ std::vector<std::string> singular_pose_warnings(const Model& model, const Explic
         const auto& lim = *model.limits[static_cast<size_t>(c)];
         const double x = st.q1[static_cast<size_t>(c)];
         std::vector<double> q1 = st.q1;
-        const double v = golden_minimum(model, q1, c, std::max(lim[0], x - h), std::min(lim[1], x + h), lim[1] - lim[0], options);
+        const double v =
+            golden_minimum(model, q1, c, std::max(lim[0], x - h), std::min(lim[1], x + h), lim[1] - lim[0], options);
         if (v <= s) {
           s = v;
           st.q1 = q1;

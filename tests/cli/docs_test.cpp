@@ -85,7 +85,8 @@ std::vector<Use> uses(const std::string& file, const std::string& text, const st
     if (fenced) {
       std::string joined = line;
       const int at = static_cast<int>(i) + 1;
-      while (!joined.empty() && joined.back() == '\\' && i + 1 < all.size()) joined = joined.substr(0, joined.size() - 1) + " " + all[++i];
+      while (!joined.empty() && joined.back() == '\\' && i + 1 < all.size())
+        joined = joined.substr(0, joined.size() - 1) + " " + all[++i];
       // a command line, not the output of one (whose text may quote a command)
       const std::string trimmed = joined.substr(std::min(joined.size(), joined.find_first_not_of(" $")));
       if (trimmed.find("loopdyn ") == std::string::npos || trimmed.rfind("# ", 0) == 0) continue;
@@ -124,8 +125,8 @@ TEST(Docs, EveryDocumentedOptionExistsInTheCommandsHelp) {
     for (const Use& u : uses(rel, slurp(f), known)) {
       ++checked;
       EXPECT_TRUE(help[u.command].count(u.option))
-          << u.file << ":" << u.line << ": `loopdyn " << u.command << "` has no option " << u.option
-          << " (loopdyn " << u.command << " --help)\n  in: " << u.text;
+          << u.file << ":" << u.line << ": `loopdyn " << u.command << "` has no option " << u.option << " (loopdyn "
+          << u.command << " --help)\n  in: " << u.text;
     }
   }
   EXPECT_GT(checked, 80u) << "the docs' commands were found";

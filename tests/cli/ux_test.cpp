@@ -73,9 +73,8 @@ TEST(CliUx, ExciteIsExactlyAtRestAndSimulateAddsNoFrictionThere) {
   fs::create_directories(dir);
   for (const std::string robot : {"robots/lifting_fourbar.yaml", "robots/parallelogram.yaml"}) {
     const fs::path exc = dir / "exc.csv";
-    const CliRun e =
-        run("excite " + robot + " --out " + q(exc) + " --duration 4 --harmonics 3 --sample-rate 50 --starts 1 " +
-            "--max-evaluations 40 --force");
+    const CliRun e = run("excite " + robot + " --out " + q(exc) +
+                         " --duration 4 --harmonics 3 --sample-rate 50 --starts 1 " + "--max-evaluations 40 --force");
     ASSERT_EQ(e.code, 0) << e.err;
     const Csv c = read_csv(exc);
     ASSERT_GT(c.rows.size(), 3u);
@@ -89,8 +88,8 @@ TEST(CliUx, ExciteIsExactlyAtRestAndSimulateAddsNoFrictionThere) {
     ASSERT_EQ(run("simulate " + robot + " " + q(exc) + " --out " + q(plain) + " --noise 0 --force").code, 0);
     std::string coulomb = "5";
     for (size_t j = 1; j < n; ++j) coulomb += ",5";
-    const CliRun s =
-        run("simulate " + robot + " " + q(exc) + " --out " + q(rubbing) + " --noise 0 --coulomb " + coulomb + " --force");
+    const CliRun s = run("simulate " + robot + " " + q(exc) + " --out " + q(rubbing) + " --noise 0 --coulomb " +
+                         coulomb + " --force");
     ASSERT_EQ(s.code, 0) << s.err;
     const Csv a = read_csv(plain), b = read_csv(rubbing);
     ASSERT_EQ(a.rows.size(), c.rows.size());
@@ -218,11 +217,9 @@ CliRun run_on_terminal(const std::vector<std::string>& args) {
 // results; with --quiet, or when stderr is no terminal (a file, as in run), nothing of it.
 TEST(CliUx, ProgressOnATerminalOnly) {
   const fs::path out = temp_dir() / "progress.csv";
-  const std::vector<std::string> excite = {"excite",      "robots/lifting_fourbar.yaml", "--out", out.string(),
-                                           "--duration",  "4",
-                                           "--harmonics", "3",
-                                           "--starts",    "1",
-                                           "--max-evaluations", "40", "--force"};
+  const std::vector<std::string> excite = {
+      "excite", "robots/lifting_fourbar.yaml", "--out", out.string(), "--duration", "4", "--harmonics", "3", "--starts",
+      "1",      "--max-evaluations",           "40",    "--force"};
   const CliRun tty = run_on_terminal(excite);
   ASSERT_EQ(tty.code, 0) << tty.out;
   const size_t line = tty.out.find("\rexcite: ");
@@ -315,8 +312,8 @@ TEST(CliUx, IdentifyReportShowsBodiesValidationResidualAndUncappedSigma) {
                 " --noise 0.005 --viscous 3 --coulomb 5 --seed 2")
                 .code,
             0);
-  const CliRun r = run("identify robots/lifting_fourbar.yaml " + q(rec) + " --method consistent --validate " +
-                       q(recv) + " --report " + q(dir / "report") + " --json");
+  const CliRun r = run("identify robots/lifting_fourbar.yaml " + q(rec) + " --method consistent --validate " + q(recv) +
+                       " --report " + q(dir / "report") + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   const std::string page = slurp(dir / "report" / "index.html");
