@@ -193,12 +193,13 @@ void refine_reference(BuildContext& ctx) {
   } catch (const NumericalError& e) {
     // the given values are too far for Newton: the closed configuration nearest them, if any, to paste
     const std::optional<std::vector<double>> near = nearest_closed(ctx.m, q1, ctx.m.q_ref);
-    ctx.fail(ctx.d.reference_loc,
-             fmt::format("the reference is not consistent: starting from its passive values, {}{}",
-                         std::string(e.what()).substr(7),
-                         near ? fmt::format("; the loops close nearest the given values at {} ({}):\n  {}",
-                                            deviations(ctx.m, *near, 0), kModeNote, reference_text(ctx.m, *near))
-                              : std::string()));
+    ctx.fail(
+        ctx.d.reference_loc,
+        fmt::format(
+            "the reference is not consistent: starting from its passive values, {}{}", std::string(e.what()).substr(7),
+            near ? fmt::format("; the loops close nearest the given values at {} ({}); to paste over the reference: {}",
+                               deviations(ctx.m, *near, 0), kModeNote, reference_text(ctx.m, *near))
+                 : std::string()));
   }
   if (const std::string far = deviations(ctx.m, q, 0.01); !far.empty()) {
     // the proposal: of the closed configuration Newton reached and those around the given values,
@@ -214,8 +215,8 @@ void refine_reference(BuildContext& ctx) {
       ctx.fail(
           ctx.d.reference_loc,
           fmt::format("the reference is not consistent: the loops close with {}, more than 0.01 from the given "
-                      "value{} ({}); the closed reference nearest the given values, all passive values at once:\n"
-                      "  {}",
+                      "value{} ({}); the closed reference nearest the given values, all passive values at once, to "
+                      "paste over the reference: {}",
                       off, off.find(',') == std::string::npos ? "" : "s", kModeNote, reference_text(ctx.m, proposal)));
     }
   }

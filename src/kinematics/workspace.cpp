@@ -274,7 +274,10 @@ std::vector<std::string> singular_pose_warnings(const Model& model, const Explic
   std::vector<double> pose;
   for (Start& st : starts) {
     double s = std::numeric_limits<double>::infinity();
-    for (int round = 0; round < 3; ++round)
+    // rounds over the coordinates until a round gains less than 1 % (at most 12: a narrow valley
+    // across the coordinates' directions converges slowly, a singular pose fast)
+    for (int round = 0, gained = 1; round < 12 && gained; ++round) {
+      const double before = s;
       for (int c = 0; c < model.n_active; ++c) {
         const double h = st.step[static_cast<size_t>(c)];
         if (h <= 0) continue;
@@ -288,6 +291,8 @@ std::vector<std::string> singular_pose_warnings(const Model& model, const Explic
           st.q1 = q1;
         }
       }
+      gained = std::isinf(before) || s < 0.99 * before ? 1 : 0;
+    }
     if (s < worst) {
       worst = s;
       pose = st.q1;

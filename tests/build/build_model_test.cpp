@@ -173,11 +173,13 @@ TEST(BuildModel, ReferenceNotConsistent) {
   expect_error(t, place(t, "{q: [1.57"), {"the reference is not consistent"});
   // 0.02 off: the loops close with the right values, which differ by more than 0.01
   const std::string s = with(kFourBar, "xi: 1.5395412383", "xi: 1.5595412383");
-  expect_error(s, place(s, "{q: [1.57"),
-               {"the reference is not consistent: the loops close with xi = 1.53954 (given 1.55954), more than 0.01 "
-                "from the given value (",
-                "all passive values at once:\n  reference: {q: [1.5707963267948966], passive: {rho: 2.09993745604, "
-                "eta: 2.06868236754, xi: 1.5395412383}}"});
+  expect_error(
+      s, place(s, "{q: [1.57"),
+      {"the reference is not consistent: the loops close with xi = 1.53954 (given 1.55954), more than 0.01 "
+       "from the given value (",
+       "all passive values at once, to paste over the reference: reference: {q: [1.5707963267948966], passive: "
+       "{rho: 2.09993745604, "
+       "eta: 2.06868236754, xi: 1.5395412383}}"});
 }
 
 TEST(BuildModel, ReferenceWithinToleranceIsRefined) {

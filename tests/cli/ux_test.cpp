@@ -133,10 +133,12 @@ TEST(CliUx, CheckProposesTheClosedReference) {
     const CliRun r = run("check " + q(f));
     EXPECT_EQ(r.code, 2) << c.robot << " " << c.to << ": " << r.out;
     for (const std::string& name : c.named) EXPECT_TRUE(contains(r.err, name + " = ")) << c.to << ": " << r.err;
-    // the proposal: one line "  reference: {...}" to paste
-    std::string proposal;
-    for (const std::string& line : lines(r.err))
-      if (line.rfind("  reference: {q: [", 0) == 0) proposal = line.substr(2);
+    // the proposal, at the end of the one-line error: "... paste over the reference: reference: {...}"
+    const size_t at_proposal = r.err.find("paste over the reference: reference: {q: [");
+    ASSERT_NE(at_proposal, std::string::npos) << r.err;
+    const size_t from = r.err.find("reference: {q: [", at_proposal);
+    const std::string proposal = r.err.substr(from, r.err.find('\n', from) - from);
+    EXPECT_EQ(lines(r.err).size(), 1u) << r.err;
     ASSERT_FALSE(proposal.empty()) << r.err;
     const size_t ref = text.find("reference: {");
     ASSERT_NE(ref, std::string::npos);

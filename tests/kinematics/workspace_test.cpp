@@ -101,5 +101,34 @@ TEST(LimitsBox, TheWarningNamesTheFirstPoseThatDoesNotCloseAndCountsThem) {
     EXPECT_TRUE(box_workspace_warnings(load_model(source_path(robot))).empty()) << robot;
 }
 
+// The five-bar's folded pose: the crank tips B and D coincide at th1 = pi/3, th2 = 2 pi/3, where C
+// may turn about them (J2 singular) although every loop closes around it. Limits around that
+// pose: the box sampling finds it, refined to the pose within 1e-6; limits clear of it and the
+// shipped robots: no warning. Also the parallelogram's change point on a one-coordinate sweep.
+TEST(SingularPoses, InsideTheLimitsAreFoundAndNamed) {
+  const double pi = 3.14159265358979323846;
+  const Model m =
+      load_model_from_string(with(kFiveBar, "th1: [1.1, 2.7], th2: [0.4, 2.0]", "th1: [0.9, 1.3], th2: [1.9, 2.3]"));
+  const std::vector<std::string> w = singular_pose_warnings(m);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("the limits include a singular pose of loop 1 (frame 6 closes frame 5)"), std::string::npos)
+      << w[0];
+  const size_t a = w[0].find("th1 = "), b = w[0].find("th2 = ");
+  ASSERT_NE(a, std::string::npos);
+  ASSERT_NE(b, std::string::npos);
+  EXPECT_NEAR(std::stod(w[0].substr(a + 6)), pi / 3, 1e-5) << w[0];  // 6 digits printed
+  EXPECT_NEAR(std::stod(w[0].substr(b + 6)), 2 * pi / 3, 1e-5) << w[0];
+  EXPECT_TRUE(singular_pose_warnings(load_model_from_string(with(kFiveBar, "th1: [1.1, 2.7], th2: [0.4, 2.0]",
+                                                                 "th1: [1.5, 2.3], th2: [0.8, 1.6]")))
+                  .empty());
+  for (const std::string& robot : robot_files())
+    EXPECT_TRUE(singular_pose_warnings(load_model(source_path(robot))).empty()) << robot;
+  const std::string par = slurp(source_path("robots/parallelogram.yaml"));
+  const std::vector<std::string> p =
+      singular_pose_warnings(load_model_from_string(with(par, "phi: [0.1745, 2.9671]", "phi: [-0.3, 2.9671]")));
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_NE(p[0].find("at phi = 0 "), std::string::npos) << p[0];
+}
+
 }  // namespace
 }  // namespace loopdyn::test
