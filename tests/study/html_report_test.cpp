@@ -657,7 +657,7 @@ TEST_F(HtmlReport, IdentifyPageInChromium) {
             0);
   const loopdyn::test::PageLoad load =
       loopdyn::test::load_page(dir_ / "report" / "index.html", "html_report_identify.png", 1200, 1600);
-  expect_page_works(load, 3, "identify page");
+  expect_page_works(load, 5, "identify page");  // torque, residual, validation and its residual; %sigma
 }
 
 }  // namespace
