@@ -46,12 +46,4 @@ std::vector<std::string> write_identified_files(const Model& model, const BasePa
                                                 const std::string& file, const std::string& id, const std::string& dir,
                                                 bool force);
 
-/// index.html: the parameters with their relative standard deviations, the torques per joint, and
-/// charts of the measured and predicted torques per joint (training, and validation when given)
-/// and of the residuals, Chart.js and the data inlined. Plots (*.svg) an older loopdyn wrote there
-/// stay (stale_report_plots). Throws InputError when index.html is not loopdyn's (unless `force`)
-/// or Chart.js cannot be read. Returns the paths written.
-std::vector<std::string> write_identification_report(const Model& model, const IdentificationResult& r,
-                                                     const Validation* validation, const std::string& dir, bool force);
-
 }  // namespace loopdyn::cli

@@ -12,11 +12,13 @@
 #include "chart_page.hpp"
 #include "cli_common.hpp"
 #include "identified_files.hpp"
+#include "identify_report.hpp"
 #include "loopdyn/build/load_model.hpp"
 #include "loopdyn/codegen/program.hpp"
 #include "loopdyn/identification/identify.hpp"
 #include "loopdyn/regressor/symbolic_base.hpp"
 #include "owned_files.hpp"
+#include "progress.hpp"
 
 namespace loopdyn::cli {
 
@@ -175,8 +177,9 @@ CLI::App* add_identify_command(CLI::App& app, IdentifyArgs& a) {
                 "identification is poor (the reasons are listed) unless --accept-poor")
       ->check(non_empty("a directory"));
   c->add_flag("--accept-poor", a.accept_poor, "write --out even when the quality gate finds the identification poor");
-  c->add_option("--report", a.report,
-                "directory for an HTML report (measured and predicted torques, residuals, %sigma)")
+  c->add_option(
+       "--report", a.report,
+       "directory for an HTML report (measured and predicted torques, residuals, %sigma, the consistent estimate's bodies)")
       ->check(non_empty("a directory"));
   c->add_option("--name", a.name,
                 "prefix of the files of --out and of the generated feedforward (default: the "
@@ -184,6 +187,7 @@ CLI::App* add_identify_command(CLI::App& app, IdentifyArgs& a) {
       ->check(non_empty("a prefix; leave the option out for the file's base name"));
   c->add_flag("--force", a.force, "let --out and --report overwrite files loopdyn did not write");
   c->add_flag("--json", a.as_json, "machine-readable output");
+  c->add_flag("--quiet", a.quiet, "no progress line on a terminal (it is never written when stderr is no terminal)");
   return c;
 }
 
@@ -212,18 +216,26 @@ int run_identify(const IdentifyArgs& a) {
     default_load = a.payload == "none" ? std::nullopt : std::optional(load_payload(model, a.payload));
   std::vector<RecordingArg> args;
   for (const std::string& r : a.recordings) args.push_back(recording_arg(model, r, default_load, "RECORDING"));
+  Progress progress("identify", a.quiet);
+  progress.update("base parameters");
   const BaseParameterSet base = symbolic_base_parameters(model, GravityCase::File);
   RecordingOptions ro;
   ro.min_samples = 1;
   std::vector<LoadedRecording> recs;
-  for (const RecordingArg& r : args) recs.push_back({read_recording(model, r.file, ro), r.load});
+  for (const RecordingArg& r : args) {
+    progress.update("reading " + r.file);
+    recs.push_back({read_recording(model, r.file, ro), r.load});
+  }
+  progress.update(fmt::format("estimating ({})", estimation_method_name(o.method)));
   const IdentificationResult r = identify(model, base, recs, o);
   std::optional<Validation> v;
   std::optional<RecordingArg> varg;
   if (!a.validate.empty()) {
     varg = recording_arg(model, a.validate, default_load, "--validate");
+    progress.update("validating on " + varg->file);
     v = validate(model, r, LoadedRecording{read_recording(model, varg->file, ro), varg->load});
   }
+  progress.done();
   const std::vector<std::string> problems = quality_problems(model, r, v ? &*v : nullptr, o.quality);
   const IdentifiedParameters& p = r.parameters;
   const int n1 = model.n_active;
@@ -299,7 +311,7 @@ int run_identify(const IdentifyArgs& a) {
   std::vector<std::string> written;
   if (!a.out.empty() && !refuse) written = write_identified_files(model, base, r, j, a.file, id, a.out, a.force);
   if (!a.report.empty()) {
-    const auto rep = write_identification_report(model, r, v ? &*v : nullptr, a.report, a.force);
+    const auto rep = write_identify_report(model, r, v ? &*v : nullptr, a.report, a.force);
     written.insert(written.end(), rep.begin(), rep.end());
     if (const std::string note = stale_report_note(a.report); !note.empty()) std::cerr << note << "\n";
   }

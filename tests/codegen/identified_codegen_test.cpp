@@ -219,9 +219,6 @@ TEST(IdentifiedCodegenRefusals, OffsetsHaveNoPlace) {
   EXPECT_FALSE(fs::exists(d / "out" / "lifting_fourbar_xb.h"));
 }
 
-}  // namespace
-}  // namespace loopdyn::test
-
 // Issue 21 (4), acceptance: the payload round trip on the KR 700 PA type. Recorded with a known
 // 630 kg box on the flange (the description's payload), identified (the box moved to the torque
 // side: xb of the robot alone), then the generated feedforward of ID_identified.yaml with the same box
@@ -236,7 +233,7 @@ TEST(PayloadRoundTrip, TheIdentifiedRobotWithTheBoxAsInputReproducesTheRecording
   std::ofstream(d / "kr700pa_box.yaml") << text;
   const Model model = load_model((d / "kr700pa_box.yaml").string());
   ASSERT_TRUE(model.payload);
-  // four sums of sines about the middle of the limits (q2, q3 in [0.785, 1.571]), 20 s at 100 Hz
+  // four sums of sines about the middle of the limits (q2, q3 in [0.785, 1.571]), at 100 Hz
   const auto motion = [&](const fs::path& file, double seconds, double shift) {
     std::ofstream out(file);
     out << "t,q1,q2,q3,q4,qd_q1,qd_q2,qd_q3,qd_q4,qdd_q1,qdd_q2,qdd_q3,qdd_q4\n";
@@ -261,22 +258,29 @@ TEST(PayloadRoundTrip, TheIdentifiedRobotWithTheBoxAsInputReproducesTheRecording
       out << "\n";
     }
   };
-  motion(d / "exc.csv", 20, 0);
-  motion(d / "valexc.csv", 6, 0.05);
-  const std::string rob = "'" + (d / "kr700pa_box.yaml").string() + "'";
+  motion(d / "exc.csv", 12, 0);
+  motion(d / "valexc.csv", 4, 0.05);
+  const auto at = [&](const std::string& name) {
+    return "'" + (d / name).string() + "'";
+  };  // (run_cli's cwd: the sources)
+  const std::string rob = at("kr700pa_box.yaml");
   const std::string noise = " --noise 0.01 --viscous 40,55,70,85 --coulomb 60,80,100,120";
-  ASSERT_EQ(run_cli("simulate " + rob + " exc.csv --out rec.csv" + noise, d).code, 0);
-  ASSERT_EQ(run_cli("simulate " + rob + " valexc.csv --out val.csv --seed 3" + noise, d).code, 0);
+  ASSERT_EQ(run_cli("simulate " + rob + " " + at("exc.csv") + " --out " + at("rec.csv") + noise, d).code, 0);
+  ASSERT_EQ(
+      run_cli("simulate " + rob + " " + at("valexc.csv") + " --out " + at("val.csv") + " --seed 3" + noise, d).code, 0);
   // the feedforward of each identification's description, with the box as the payload input, on val.csv
   const Recording val = read_recording(model, (d / "val.csv").string());
   const std::vector<std::vector<double>> rows = excitation_rows(d / "valexc.csv", model);
   ASSERT_EQ(static_cast<Eigen::Index>(rows.size()), val.samples());
   const std::vector<double> box(model.payload->standard.begin(), model.payload->standard.end());
   const auto errors = [&](const std::string& recording, const std::string& out) {
-    const CliRun r = run_cli("identify " + rob + " " + recording + " --out " + out + " --accept-poor", d);
+    const CliRun r = run_cli("identify " + rob + " " + at(recording) + " --out " + at(out) + " --accept-poor", d);
     EXPECT_EQ(r.code, 0) << r.err;
     const Model identified = load_model((d / out / "kr700pa_box_identified.yaml").string());
-    EXPECT_FALSE(identified.payload) << "the identified description carries no payload";
+    // the description's payload stays in the identified description (codegen without
+    // --payload-input builds it in); xb is the robot's alone (payload_included: false)
+    EXPECT_TRUE(identified.payload);
+    EXPECT_NE(slurp(d / out / "kr700pa_box_xb.h").find("payload_included: false"), std::string::npos);
     codegen::CodegenOptions o;
     o.payload_input = true;
     o.payload_frame = 5;
@@ -306,3 +310,6 @@ TEST(PayloadRoundTrip, TheIdentifiedRobotWithTheBoxAsInputReproducesTheRecording
   for (int j = 0; j < 4; ++j) EXPECT_LT(known[j], 0.02) << j;
   EXPECT_GT(ignored.maxCoeff(), 0.2);  // the box twice in the torques
 }
+
+}  // namespace
+}  // namespace loopdyn::test
