@@ -202,7 +202,9 @@ IdentifiedDescription identified_description_of(const Model& model, const BasePa
     out.base = symbolic_base_parameters(plain, GravityCase::File);
     std::vector<std::string> missing;
     bool moved = false;
-    for (const auto& [name, value] : terms) {
+    for (const auto& term : terms) {
+      const auto& name = term.first;
+      const double value = term.second;
       const auto it = std::find_if(out.base.parameters.begin(), out.base.parameters.end(),
                                    [&](const BaseParameter& b) { return b.name == name; });
       if (it == out.base.parameters.end()) {
