@@ -102,7 +102,8 @@ Eigen::MatrixXd stacked_regressor(const Model& model, GravityCase gravity, int s
       qdd1[i] = rate(rng);
     }
     const ClosedState cs = closed_state(m, q1, qd1, qdd1, km, {}, options);
-    W.middleRows(static_cast<Eigen::Index>(s) * n1, n1) = regressor(m, cs, qd1, qdd1);
+    // (no columns: a robot without inertial parameters; an empty matrix has no rows to address)
+    if (p > 0) W.middleRows(static_cast<Eigen::Index>(s) * n1, n1) = regressor(m, cs, qd1, qdd1);
   }
   return W;
 }

@@ -29,7 +29,8 @@ Eigen::MatrixXd stack(const Model& m, const Trajectory& t) {
   Eigen::MatrixXd Y(static_cast<Eigen::Index>(t.t.size()) * n1, p);
   for (size_t k = 0; k < t.t.size(); ++k) {
     const ClosedState s = closed_state(m, t.q[k], t.qd[k], t.qdd[k], KinematicsMethod::TE);
-    Y.middleRows(static_cast<Eigen::Index>(k) * n1, n1) = regressor(m, s, t.qd[k], t.qdd[k]);
+    // (no columns: a robot without inertial parameters; an empty matrix has no rows to address)
+    if (p > 0) Y.middleRows(static_cast<Eigen::Index>(k) * n1, n1) = regressor(m, s, t.qd[k], t.qdd[k]);
   }
   return Y;
 }
