@@ -1273,6 +1273,11 @@ std::string damaged_matrix_header(const unsigned char* p, std::uint64_t n, std::
     const std::uint32_t type = small ? (word & 0xffff) : word, count = small ? (word >> 16) : u32(p + at + 4, big);
     const std::uint64_t total = small ? 8 : 8 + (std::uint64_t{count} + 7) / 8 * 8;
     if (part == 3) {
+      // any class but sparse (5: its dimensions are not its storage) holds at least a byte per element
+      if (array_class == 0 || array_class > 17)
+        return fmt::format("its class code {} is none of MATLAB's (1 to 17)", array_class);
+      if (array_class != 5 && values > static_cast<double>(bytes))
+        return fmt::format("its dimensions say {:.0f} elements, more than its {} bytes hold", values, bytes);
       // the data of a char, sparse or numeric array (classes 4 ... 15; cells, structures and objects
       // hold sub-elements of their own) lies within the variable; the real part of a numeric one
       // (mxDOUBLE 6 ... mxUINT64 15) has the dimensions' product times the size of its type

@@ -1040,9 +1040,17 @@ TEST_F(TempDir, MatVariablesWithDamagedHeadersAreRefusedBeforeLibmatioReadsThem)
                              mat5::column("phi", 20, compressed) + mat5::column("tau_phi", 20, compressed);
     std::ofstream(path("damaged.mat"), std::ios::binary) << file;
     EXPECT_EQ(input_error_of([&] { read_recording(m, path("damaged.mat")); }, "damaged.mat"),
-              path("damaged.mat") + ": error: the 1st variable (from byte 128) is damaged: its dimensions say "
-                                    "167772180 values (1342177440 bytes), its data holds 160 bytes; copy or save "
-                                    "the file again");
+              path("damaged.mat") +
+                  ": error: the 1st variable (from byte 128) is damaged: its dimensions say "
+                  "167772180 elements, more than its " +
+                  std::to_string(mat5::column("t", 20, false).size() - 8) + " bytes hold; copy or save the file again");
+    // fewer, but still more than its data: 21 rows over 20 values
+    const std::string one_more = mat5::header("loopdyn test") + mat5::column("t", 20, compressed, 8, 21) +
+                                 mat5::column("phi", 20, compressed) + mat5::column("tau_phi", 20, compressed);
+    std::ofstream(path("damaged.mat"), std::ios::binary) << one_more;
+    EXPECT_EQ(input_error_of([&] { read_recording(m, path("damaged.mat")); }, "damaged.mat"),
+              path("damaged.mat") + ": error: the 1st variable (from byte 128) is damaged: its dimensions say 21 "
+                                    "values (168 bytes), its data holds 160 bytes; copy or save the file again");
   }
   // what stands where a variable should, found by fuzz_mat (libmatio allocated 1 to 4 GB for each):
   // another type code at the top, a variable shorter than its header, data of no numeric type
@@ -1053,6 +1061,9 @@ TEST_F(TempDir, MatVariablesWithDamagedHeadersAreRefusedBeforeLibmatioReadsThem)
     other[128 + t.size()] = 7;  // phi's tag: miSINGLE
     std::string short_header = mat5::header("loopdyn test") + t + phi + tau;
     short_header.replace(128 + 4, 4, std::string("\x01\0\0\0", 4));  // t claims 1 byte
+    std::string function_class = mat5::header("loopdyn test") + t + phi + tau;
+    function_class[128 + 16] = 16;  // t's class: mxFUNCTION, its dimensions 20 x 1 over 168 bytes
+    function_class.replace(128 + 32, 4, std::string("\x14\xfc\xff\xff", 4));  // 4294966292 rows
     std::string no_number = mat5::header("loopdyn test") + t + phi + tau;
     no_number[128 + 8 + 16 + 16 + 16] = 0;  // t's data type: 0 (after its tag, flags, dimensions, name)
     for (const auto& [bytes, says] :
@@ -1061,6 +1072,8 @@ TEST_F(TempDir, MatVariablesWithDamagedHeadersAreRefusedBeforeLibmatioReadsThem)
                                                                  128 + t.size())},
           {short_header, "the 1st variable (from byte 128) is damaged: it claims 1 bytes, less than the 40 of a "
                          "variable's header"},
+          {function_class, "the 1st variable (from byte 128) is damaged: its dimensions say 4294966292 elements, "
+                           "more than its 216 bytes hold"},
           {no_number, "the 1st variable (from byte 128) is damaged: its data have the type code 0, which is no numeric "
                       "type"}}) {
       std::ofstream(path("d5.mat"), std::ios::binary) << bytes;
