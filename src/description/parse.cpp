@@ -483,16 +483,31 @@ Description::SpringSpec read_spring(const Reader& r, const YAML::Node& n, const 
   return spec;
 }
 
+/// A payload: block (a body's keys and rules) as the 10 standard parameters about its frame.
+Payload read_payload(Reader& r, const YAML::Node& pl) {
+  const Body b = read_body(r, pl, "payload");
+  Payload p;
+  p.frame = b.frame;
+  if (pl["name"]) p.name = b.name;
+  p.standard = b.standard;
+  p.loc = b.loc;
+  return p;
+}
+
+/// The YAML document of `text`; malformed YAML is an InputError at its place in `file`.
+YAML::Node load_yaml(const std::string& text, const std::string& file) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(located_message(file, {e.mark.line + 1, e.mark.column + 1}, "malformed YAML: " + e.msg));
+  }
+}
+
 }  // namespace
 
 Payload parse_payload(const std::string& text, const std::string& file) {
   Reader r(file);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(located_message(file, {e.mark.line + 1, e.mark.column + 1}, "malformed YAML: " + e.msg));
-  }
+  const YAML::Node root = load_yaml(text, file);
   if (!root.IsMap())
     throw InputError(
         located_message(file, loc_of(root),
@@ -503,23 +518,12 @@ Payload parse_payload(const std::string& text, const std::string& file) {
     r.check_keys(root, {"payload", "name", "loopdyn"}, "the top level");
     pl = root["payload"];
   }
-  const Body b = read_body(r, pl, "payload");
-  Payload p;
-  p.frame = b.frame;
-  if (pl["name"]) p.name = b.name;
-  p.standard = b.standard;
-  p.loc = b.loc;
-  return p;
+  return read_payload(r, pl);
 }
 
 Description parse_description(const std::string& text, const std::string& file) {
   Reader r(file);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(located_message(file, {e.mark.line + 1, e.mark.column + 1}, "malformed YAML: " + e.msg));
-  }
+  const YAML::Node root = load_yaml(text, file);
   if (!root.IsMap())
     throw InputError(located_message(file, loc_of(root),
                                      "a description file is a YAML mapping starting with "
@@ -699,13 +703,7 @@ Description parse_description(const std::string& text, const std::string& file) 
   }
 
   if (const YAML::Node pl = root["payload"]) {
-    const Body b = read_body(r, pl, "payload");
-    Payload p;
-    p.frame = b.frame;
-    if (pl["name"]) p.name = b.name;
-    p.standard = b.standard;
-    p.loc = b.loc;
-    d.payload = p;
+    d.payload = read_payload(r, pl);
     d.payload_frame_loc = loc_of(pl["frame"]);
   }
 
